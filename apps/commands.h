@@ -1,0 +1,33 @@
+#ifndef OBSLAM_APPS_COMMANDS_H_
+#define OBSLAM_APPS_COMMANDS_H_
+
+// The obslam subcommands. Each is thin: it reads its flags, calls one library
+// entry point, prints the result and returns the process exit code
+// (0 success, 1 failure with a message on stderr, 2 usage error).
+
+#include <string>
+#include <vector>
+
+namespace obslam::apps {
+
+struct Command {
+  const char* name;
+  const char* summary;      // one line for `obslam help`
+  const char* usage;        // synopsis
+  const char* description;  // what it does and writes
+  std::vector<const char*> flags;  // the flags it accepts
+  int (*run)();
+};
+
+const std::vector<Command>& Commands();
+
+int RunObservability();
+int RunDemo();
+
+// Shared helpers for commands.
+int Fail(const std::string& message);       // prints "obslam: message", returns 1
+int UsageError(const std::string& message);  // prints it and a hint, returns 2
+
+}  // namespace obslam::apps
+
+#endif  // OBSLAM_APPS_COMMANDS_H_

@@ -1,0 +1,17 @@
+#include "flags.h"
+
+DEFINE_string(scenario, "", "scenario YAML file, or the name of a built-in scenario");
+DEFINE_string(format, "text", "output format: text or json");
+DEFINE_string(sign, "consistent",
+              "sign of the attitude term of H: consistent (-[r x], default) or paper (+[r x])");
+DEFINE_string(transition, "exact",
+              "PWCS transition over a segment: exact (I + F dt + F^2 dt^2/2) or first_order "
+              "(I + F dt, the paper's)");
+DEFINE_string(method, "auto",
+              "TOM rank method: auto, dense (SVD of the stacked matrix) or eliminated "
+              "(landmarks projected out as rows stream in)");
+DEFINE_double(rank_tol, 1e-9,
+              "relative rank tolerance: singular values above rank_tol * sigma_1 of the "
+              "column-scaled matrix count");
+DEFINE_string(out, "", "output directory");
+DEFINE_bool(quiet, false, "no progress output on stderr");

@@ -1,0 +1,18 @@
+#ifndef OBSLAM_APPS_FLAGS_H_
+#define OBSLAM_APPS_FLAGS_H_
+
+// Command-line flags of the obslam subcommands (defined once in flags.cc;
+// each command lists the ones it accepts in commands.cc).
+
+#include <gflags/gflags.h>
+
+DECLARE_string(scenario);
+DECLARE_string(format);
+DECLARE_string(sign);
+DECLARE_string(transition);
+DECLARE_string(method);
+DECLARE_double(rank_tol);
+DECLARE_string(out);
+DECLARE_bool(quiet);
+
+#endif  // OBSLAM_APPS_FLAGS_H_

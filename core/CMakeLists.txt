@@ -1,0 +1,28 @@
+# Built-in scenarios: scenarios/*.yaml compiled in as strings.
+file(GLOB OBSLAM_SCENARIO_FILES ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${OBSLAM_SCENARIO_FILES} ${PROJECT_SOURCE_DIR}/scenarios)
+set(OBSLAM_BUILTIN_SCENARIO_ENTRIES "")
+foreach(file ${OBSLAM_SCENARIO_FILES})
+  get_filename_component(name ${file} NAME_WE)
+  file(READ ${file} text)
+  string(APPEND OBSLAM_BUILTIN_SCENARIO_ENTRIES
+         "      {\"${name}\", R\"OBSLAM_YAML(${text})OBSLAM_YAML\"},\n")
+endforeach()
+configure_file(src/builtin_scenarios.cc.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cc @ONLY)
+
+obslam_add_library(
+  NAME obslam_core
+  SOURCES
+    ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cc
+    src/camera_model.cc
+    src/file_io.cc
+    src/ins_error_model.cc
+    src/observation_schedule.cc
+    src/scenario.cc
+    src/scenario_loader.cc
+    src/segments_trajectory.cc
+    src/so3.cc
+    src/text_table.cc
+    src/yaml_fields.cc
+  DEPS Eigen3::Eigen glog::glog yaml-cpp)

@@ -1,0 +1,21 @@
+#ifndef OBSLAM_CORE_FILE_IO_H_
+#define OBSLAM_CORE_FILE_IO_H_
+
+// Writing output files so that no half-written file is ever left: contents go
+// to a temporary file next to the target, which is renamed over it only once
+// completely written and flushed.
+
+#include <string>
+
+#include "obslam/core/status.h"
+
+namespace obslam {
+
+Status WriteFileAtomically(const std::string& path, const std::string& contents);
+
+// Creates the directory and its parents if missing.
+Status EnsureDirectory(const std::string& path);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_CORE_FILE_IO_H_

@@ -1,0 +1,87 @@
+#ifndef OBSLAM_CORE_SCENARIO_H_
+#define OBSLAM_CORE_SCENARIO_H_
+
+// A scenario: the true flight, the map, the sensors and the prior, as read
+// from a scenario YAML file (keys documented in scenario_loader.h).
+//
+// Units: metres, seconds, radians inside the program. Noise values are
+// per-sample standard deviations (1 sigma) at the sensor's rate; the YAML file
+// gives angles in degrees where the key says so (`_deg`, `_deg_s`).
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "obslam/core/camera_model.h"
+#include "obslam/core/nav_state.h"
+#include "obslam/core/segments_trajectory.h"
+#include "obslam/core/trajectory.h"
+
+namespace obslam {
+
+struct LandmarkSpec {
+  int id = 0;
+  Eigen::Vector3d m_n = Eigen::Vector3d::Zero();  // [m]
+  bool known = false;  // surveyed: estimators hold it fixed.
+};
+
+struct ImuSpec {
+  double rate_hz = 100.0;
+  double accel_noise = 0.0;  // [m/s^2] per sample, 1 sigma.
+  double gyro_noise = 0.0;   // [rad/s] per sample, 1 sigma.
+};
+
+struct CameraSpec {
+  CameraModel model = CameraModel::kRelativePosition;
+  double rate_hz = 25.0;
+  // Field of view: a cone of this half-angle about mount_axis_b. Absent only
+  // when the scenario gives an explicit visibility schedule.
+  std::optional<double> fov_half_angle_rad;
+  Eigen::Vector3d mount_axis_b{0.0, 0.0, -1.0};  // unit; default straight down.
+  double range_noise = 0.0;          // [m]
+  double bearing_noise_rad = 0.0;    // [rad]
+  double elevation_noise_rad = 0.0;  // [rad]
+  double position_noise = 0.0;       // [m], relative_position only.
+};
+
+// Variances of the initial state estimate.
+struct PriorSpec {
+  double position_var = 1.0;  // [m^2]
+  double velocity_var = 1.0;  // [(m/s)^2]
+  double attitude_var = 0.0;  // [rad^2]
+};
+
+struct TrajectorySpec {
+  enum class Kind { kSegments };
+  Kind kind = Kind::kSegments;
+  std::vector<SpecificForceSegment> segments;
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;  // file path or built-in name, for messages.
+  double gravity = 9.81;  // [m/s^2]
+  NavState initial;       // true initial state.
+  TrajectorySpec trajectory;
+  std::vector<LandmarkSpec> landmarks;
+  // Landmark ids seen in each segment; absent: the camera's field of view.
+  std::optional<std::vector<std::vector<int>>> visibility;
+  ImuSpec imu;
+  CameraSpec camera;
+  std::optional<PriorSpec> prior;             // absent: free gauge.
+  std::optional<double> landmark_prior_var;   // [m^2]
+
+  Eigen::Vector3d gravity_n() const { return GravityNav(gravity); }
+  // Index into landmarks of the landmark with this id, or -1.
+  int LandmarkIndex(int id) const;
+};
+
+// The true trajectory the scenario describes.
+std::unique_ptr<Trajectory> MakeTrajectory(const Scenario& scenario);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_CORE_SCENARIO_H_

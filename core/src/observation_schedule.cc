@@ -1,0 +1,70 @@
+#include "obslam/core/observation_schedule.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace obslam {
+
+bool InFieldOfView(const CameraSpec& camera, const Eigen::Vector3d& y_b) {
+  const double norm = y_b.norm();
+  if (!(norm > 0.0) || !camera.fov_half_angle_rad) return false;
+  const double cos_angle = camera.mount_axis_b.dot(y_b) / norm;
+  return cos_angle >= std::cos(*camera.fov_half_angle_rad);
+}
+
+StatusOr<ObservationSchedule> BuildObservationSchedule(const Scenario& scenario,
+                                                       const Trajectory& trajectory,
+                                                       std::size_t max_observations) {
+  const TimeNs period = FromSeconds(1.0 / scenario.camera.rate_hz);
+  if (period <= 0) return Status::Error(scenario.source + ": camera.rate_hz: period below 1 ns");
+  const TimeNs start = trajectory.start_ns();
+  const TimeNs end = trajectory.end_ns();
+  const auto num_epochs = static_cast<std::size_t>((end - start + period - 1) / period);
+  const std::size_t num_landmarks = scenario.landmarks.size();
+  if (num_epochs > max_observations) {
+    return Status::Error(scenario.source + ": " + std::to_string(num_epochs) +
+                         " camera epochs exceed the limit of " + std::to_string(max_observations));
+  }
+
+  // Explicit schedule: landmark indices per segment.
+  std::vector<std::vector<int>> per_segment;
+  const SegmentsTrajectory* segments = dynamic_cast<const SegmentsTrajectory*>(&trajectory);
+  if (scenario.visibility) {
+    if (segments == nullptr) {
+      return Status::Error(scenario.source + ": visibility: needs a segments trajectory");
+    }
+    for (const std::vector<int>& ids : *scenario.visibility) {
+      std::vector<int> indices;
+      for (int id : ids) indices.push_back(scenario.LandmarkIndex(id));
+      std::sort(indices.begin(), indices.end());
+      per_segment.push_back(std::move(indices));
+    }
+  }
+
+  ObservationSchedule schedule;
+  schedule.epochs.reserve(num_epochs);
+  for (TimeNs t = start; t < end; t += period) {
+    CameraEpoch epoch;
+    epoch.t_ns = t;
+    if (scenario.visibility) {
+      epoch.landmarks = per_segment[static_cast<std::size_t>(segments->SegmentAt(t))];
+    } else {
+      const TrajectorySample s = trajectory.Sample(t);
+      for (std::size_t l = 0; l < num_landmarks; ++l) {
+        const Eigen::Vector3d y_b =
+            s.state.C_nb.transpose() * (scenario.landmarks[l].m_n - s.state.p_n);
+        if (InFieldOfView(scenario.camera, y_b)) epoch.landmarks.push_back(static_cast<int>(l));
+      }
+    }
+    schedule.num_observations += epoch.landmarks.size();
+    if (schedule.num_observations > max_observations) {
+      return Status::Error(scenario.source + ": more than " + std::to_string(max_observations) +
+                           " landmark observations");
+    }
+    schedule.epochs.push_back(std::move(epoch));
+  }
+  return schedule;
+}
+
+}  // namespace obslam

@@ -1,0 +1,58 @@
+#ifndef OBSLAM_DIAGNOSTICS_LANDMARK_ELIMINATED_TOM_H_
+#define OBSLAM_DIAGNOSTICS_LANDMARK_ELIMINATED_TOM_H_
+
+// Rank and null space of a TOM with the landmarks eliminated as the rows
+// stream in: cost linear in the number of row blocks, memory O(L), the stacked
+// matrix never held.
+//
+// Landmark l's rows are [A_i | I] in the columns (x0, dm_l). A QR factor of
+// them, kept as one 12 x 12 upper-triangular R_l = [R11 R12; 0 R22] (dm_l
+// columns first), is updated with each block by Householder reflections.
+// Eliminating dm_l leaves R22, whose rows span exactly the projection of the
+// A_i that is orthogonal to dm_l (R22^T R22 = sum A_i^T A_i - n_l Abar^T Abar).
+// Stacking every R22 with the vehicle-only rows gives the landmark-free
+// reduced matrix over x0 (9 columns), factored the same way. Then
+//   rank(TOM) = rank(reduced) + 3 (number of observed landmarks),
+// and the null space is {(x, dm): x in null(reduced), dm_l = -R11^{-1} R12 x}
+// plus the three axes of every landmark that was never observed.
+//
+// The reduced matrix is column-scaled with the column norms of the full TOM's
+// x0 columns before its SVD (numerical_rank.h), so units do not matter; the
+// singular values reported are those of the scaled reduced matrix.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "obslam/diagnostics/numerical_rank.h"
+#include "obslam/diagnostics/tom_rows.h"
+
+namespace obslam {
+
+class LandmarkEliminatedTom final : public TomRows {
+ public:
+  explicit LandmarkEliminatedTom(int num_landmarks);
+
+  void AddVehicleRows(const MatrixX9d& A) override;
+  void AddLandmarkRows(int landmark, const Matrix39d& A) override;
+
+  int rows() const { return rows_; }
+  int columns() const { return kVehicleErrorDim + 3 * static_cast<int>(landmarks_.size()); }
+  // Rank and null space of the full TOM (see the header comment).
+  RankResult Analyze(const RankOptions& options) const;
+
+ private:
+  using Matrix12d = Eigen::Matrix<double, 12, 12>;
+  struct LandmarkFactor {
+    Matrix12d R = Matrix12d::Zero();
+    int blocks = 0;
+  };
+  std::vector<LandmarkFactor> landmarks_;
+  Matrix9d R_vehicle_ = Matrix9d::Zero();     // factor of the vehicle-only rows.
+  Eigen::Matrix<double, 9, 1> column_sq_norms_ = Eigen::Matrix<double, 9, 1>::Zero();
+  int rows_ = 0;
+};
+
+}  // namespace obslam
+
+#endif  // OBSLAM_DIAGNOSTICS_LANDMARK_ELIMINATED_TOM_H_

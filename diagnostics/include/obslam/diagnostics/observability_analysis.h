@@ -1,0 +1,97 @@
+#ifndef OBSLAM_DIAGNOSTICS_OBSERVABILITY_ANALYSIS_H_
+#define OBSLAM_DIAGNOSTICS_OBSERVABILITY_ANALYSIS_H_
+
+// The observability analysis of a scenario: the paper's PWCS analysis (LOM per
+// segment, TOM) next to the time-varying TOM along the true trajectory, with
+// their null spaces named in gauge directions, their observable modes, a gauge
+// table and the directions in which the two disagree.
+//
+// Expected answer (DESIGN.md): the time-varying TOM is rank-deficient by
+// exactly four (translation x/y/z and yaw) plus three per landmark never
+// seen; the PWCS TOM, with r frozen per segment, loses yaw from its null
+// space as soon as the specific force changes direction.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "obslam/core/ins_error_model.h"
+#include "obslam/core/scenario.h"
+#include "obslam/core/status.h"
+#include "obslam/diagnostics/gauge_directions.h"
+#include "obslam/diagnostics/numerical_rank.h"
+#include "obslam/diagnostics/observable_modes.h"
+
+namespace obslam {
+
+// How a TOM's rank and null space are computed.
+enum class TomMethod {
+  kAuto,        // dense when the stacked matrix is small (<= 4e6 entries).
+  kDense,       // column-scaled SVD of the stacked matrix.
+  kEliminated,  // landmarks eliminated as rows stream in (landmark_eliminated_tom.h).
+};
+std::string ToString(TomMethod method);
+bool FromString(std::string_view text, TomMethod* method);
+
+struct ObservabilityOptions {
+  TransitionOrder transition = TransitionOrder::kExact;  // PWCS transition.
+  AttitudeSign sign = AttitudeSign::kConsistent;
+  TomMethod method = TomMethod::kAuto;
+  RankOptions rank;
+  double angle_tolerance_rad = kGaugeAngleTolerance;  // gauge membership of N.
+};
+
+// One matrix analysed: rank, null space in gauge terms, observable modes.
+struct SubspaceAnalysis {
+  TomMethod method = TomMethod::kDense;  // kDense or kEliminated, never kAuto.
+  int rows = 0;
+  RankResult rank;
+  NullSpaceDescription null_space;
+  ObservableModes modes;
+};
+
+struct SegmentLom {
+  int index = 0;  // 1-based, as in the paper.
+  double start_s = 0.0;
+  double duration_s = 0.0;
+  Eigen::Vector3d f_n = Eigen::Vector3d::Zero();
+  std::vector<int> seen_ids;
+  SubspaceAnalysis lom;
+};
+
+struct GaugeRow {
+  std::string name;
+  bool pwcs_observable = true;
+  bool time_varying_observable = true;
+  double pwcs_angle_rad = 0.0;          // largest angle of the direction to the null space.
+  double time_varying_angle_rad = 0.0;
+};
+
+struct ObservabilityReport {
+  std::string scenario;
+  std::string camera;
+  std::vector<int> landmark_ids;
+  std::vector<int> never_seen_ids;
+  int states = 0;
+  int epochs = 0;
+  std::size_t observations = 0;
+  ObservabilityOptions options;
+
+  std::vector<SegmentLom> segments;
+  SubspaceAnalysis pwcs;
+  SubspaceAnalysis time_varying;
+  std::vector<GaugeRow> gauges;
+  // Largest principal angle between the two null spaces (the smaller one
+  // measured inside the larger one).
+  double null_space_angle_rad = 0.0;
+  std::vector<std::string> disagreements;
+  double elapsed_s = 0.0;
+};
+
+StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
+                                                   const ObservabilityOptions& options);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_DIAGNOSTICS_OBSERVABILITY_ANALYSIS_H_

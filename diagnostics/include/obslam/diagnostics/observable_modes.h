@@ -1,0 +1,38 @@
+#ifndef OBSLAM_DIAGNOSTICS_OBSERVABLE_MODES_H_
+#define OBSLAM_DIAGNOSTICS_OBSERVABLE_MODES_H_
+
+// Names for the observable subspace of a TOM or LOM (one vehicle state).
+//
+// A linear functional c^T dx is observable iff c is orthogonal to the null
+// space N. Named functionals are tried in order and kept when observable and
+// independent of those already kept, until their span reaches the rank:
+//   1. whole blocks: dp, dv, psi, dm_l;
+//   2. relative positions: dp - dm_ref, dm_l - dm_ref (ref = the last landmark
+//      that is observed), as in the paper's "dp - dm2, dm1 - dm2"; then dp - dm_l;
+//   3. single components of those (dv_z, psi_x, (dp - dm2)_z, ...);
+//   4. a component completed by one vehicle component, c + alpha e, with alpha
+//      making it orthogonal to N (e.g. "dv_x - 0.1 psi_z" when yaw is free).
+// Whatever rank remains is counted as unnamed combinations. Levels 3-4 run
+// for up to 40 landmarks.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "obslam/diagnostics/state_layout.h"
+
+namespace obslam {
+
+struct ObservableModes {
+  std::vector<std::string> named;
+  int named_dimension = 0;
+  int unnamed_dimension = 0;
+};
+
+ObservableModes NameObservableModes(const StateLayout& layout, const Eigen::MatrixXd& null_space,
+                                    int rank);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_DIAGNOSTICS_OBSERVABLE_MODES_H_

@@ -1,0 +1,44 @@
+#ifndef OBSLAM_DIAGNOSTICS_STATE_LAYOUT_H_
+#define OBSLAM_DIAGNOSTICS_STATE_LAYOUT_H_
+
+// Column layout of an error state with K vehicle states and L landmarks:
+//   (x_0, ..., x_{K-1}, dm_1, ..., dm_L),  x_k = (dp, dv, psi) (ins_error_model.h),
+// with names for reports: "dp_x", "psi_z", "dm2_y" (landmark by id); with
+// several vehicle states the vehicle names carry the index ("x3.dv_y").
+// A TOM or LOM has K = 1.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace obslam {
+
+struct StateLayout {
+  int vehicle_states = 1;
+  std::vector<int> landmark_ids;
+
+  int columns() const { return 9 * vehicle_states + 3 * num_landmarks(); }
+  int num_landmarks() const { return static_cast<int>(landmark_ids.size()); }
+  int VehicleOffset(int k) const { return 9 * k; }
+  int LandmarkOffset(int l) const { return 9 * vehicle_states + 3 * l; }
+
+  // "dp", "dv", "psi" (k = 0 for a single state) or "x3.dp".
+  std::string VehicleBlockName(int k, int block) const;  // block: 0 dp, 1 dv, 2 psi
+  std::string LandmarkName(int l) const { return "dm" + std::to_string(landmark_ids[l]); }
+  std::string ColumnName(int column) const;
+};
+
+// "c1 name1 + c2 name2 - ..." with coefficients at 3 significant digits and
+// unit coefficients omitted, e.g. "dv_x - 0.1 psi_z".
+std::string FormatCombination(const std::vector<std::string>& names,
+                              const std::vector<double>& coefficients);
+
+// The largest components of v (at most max_terms, those above 1e-3 of the
+// largest), scaled so the largest is +1: a readable name of a raw direction.
+std::string DescribeDirection(const StateLayout& layout, const Eigen::VectorXd& v,
+                              int max_terms = 6);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_DIAGNOSTICS_STATE_LAYOUT_H_

@@ -1,0 +1,39 @@
+#ifndef OBSLAM_DIAGNOSTICS_TIME_VARYING_OBSERVABILITY_H_
+#define OBSLAM_DIAGNOSTICS_TIME_VARYING_OBSERVABILITY_H_
+
+// The time-varying TOM along the true trajectory: for every observation of
+// landmark l at camera time t_k, the rows
+//   [H(r_kl) Phi(t_k, t_0) | I in dm_l],   r_kl = m_l - p(t_k),
+// with the exact transition Phi(t_k, t_0) of ins_error_model.h. Nothing is
+// frozen: this is the linearisation of the real system about the truth.
+//
+// Expected (DESIGN.md): nullity exactly 4 whenever every segment sees a
+// landmark at three or more times — the three translations and the rotation
+// about gravity, N_yaw = [u x p0; u x v0; -u; u x m_1; ...], u = (0, 0, 1) —
+// plus 3 for every landmark never seen. Rotating the whole world about the
+// gravity axis changes no IMU reading and no body-frame observation, so no
+// manoeuvre makes yaw observable from relative observations.
+//
+// The rows use the nav-frame relative-position form for either sensor: the
+// body-frame Jacobian of a sensor is M H with M = C^T or J_h(y) C^T invertible
+// (camera_model.h), which changes singular values but not the null space.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "obslam/core/ins_error_model.h"
+#include "obslam/core/observation_schedule.h"
+#include "obslam/core/trajectory.h"
+#include "obslam/diagnostics/tom_rows.h"
+
+namespace obslam {
+
+void AppendTimeVaryingTomRows(const Trajectory& trajectory,
+                              const std::vector<Eigen::Vector3d>& landmarks_n,
+                              const ObservationSchedule& schedule, AttitudeSign sign,
+                              TomRows* sink);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_DIAGNOSTICS_TIME_VARYING_OBSERVABILITY_H_

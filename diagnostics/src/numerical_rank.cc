@@ -1,0 +1,64 @@
+#include "obslam/diagnostics/numerical_rank.h"
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+
+namespace obslam {
+
+Eigen::VectorXd UnitColumnScales(const Eigen::MatrixXd& Q) {
+  Eigen::VectorXd d(Q.cols());
+  for (Eigen::Index j = 0; j < Q.cols(); ++j) {
+    const double n = Q.col(j).norm();
+    d[j] = n > 0.0 ? 1.0 / n : 1.0;
+  }
+  return d;
+}
+
+RankDecision DecideRank(const Eigen::VectorXd& s, const RankOptions& options) {
+  RankDecision decision;
+  if (s.size() == 0) return decision;
+  decision.tolerance = options.relative_tolerance * s[0];
+  while (decision.rank < s.size() && s[decision.rank] > decision.tolerance) ++decision.rank;
+  if (decision.rank == 0) {
+    decision.gap = 0.0;
+  } else if (decision.rank < s.size() && s[decision.rank] > 0.0) {
+    decision.gap = s[decision.rank - 1] / s[decision.rank];
+  }
+  return decision;
+}
+
+Eigen::MatrixXd OrthonormalBasis(const Eigen::MatrixXd& A) {
+  if (A.cols() == 0) return Eigen::MatrixXd(A.rows(), 0);
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(A.rows(), A.cols());
+}
+
+RankResult ComputeNumericalRank(const Eigen::MatrixXd& Q, const RankOptions& options) {
+  RankResult result;
+  result.columns = static_cast<int>(Q.cols());
+  const Eigen::VectorXd d = UnitColumnScales(Q);
+  const Eigen::MatrixXd Qs = Q * d.asDiagonal();
+
+  // The SVD of a tall matrix through its R factor: Q_s = Qr R, sigma(Q_s) = sigma(R).
+  Eigen::MatrixXd R;
+  if (Qs.rows() > Qs.cols()) {
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(Qs);
+    R = qr.matrixQR().topRows(Qs.cols()).triangularView<Eigen::Upper>();
+  } else {
+    R = Qs;
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeFullV);
+  Eigen::VectorXd s = Eigen::VectorXd::Zero(Q.cols());
+  s.head(svd.singularValues().size()) = svd.singularValues();
+  result.singular_values = s;
+
+  const RankDecision decision = DecideRank(s, options);
+  result.rank = decision.rank;
+  result.tolerance = decision.tolerance;
+  result.gap = decision.gap;
+  const Eigen::MatrixXd V_null = svd.matrixV().rightCols(result.nullity());
+  result.null_space = OrthonormalBasis(d.asDiagonal() * V_null);
+  return result;
+}
+
+}  // namespace obslam

@@ -1,0 +1,162 @@
+#include "obslam/diagnostics/observability_report.h"
+
+#include <cmath>
+
+#include "obslam/core/text_table.h"
+
+namespace obslam {
+
+namespace {
+
+std::string Join(const std::vector<std::string>& items, const std::string& sep) {
+  std::string out;
+  for (const std::string& s : items) out += (out.empty() ? "" : sep) + s;
+  return out.empty() ? "(none)" : out;
+}
+
+std::string JoinIds(const std::vector<int>& ids) {
+  std::string out;
+  for (int id : ids) out += (out.empty() ? "" : ",") + std::to_string(id);
+  return out.empty() ? "-" : out;
+}
+
+std::string Vector(const Eigen::Vector3d& v) {
+  return "(" + FormatG(v.x(), 4) + ", " + FormatG(v.y(), 4) + ", " + FormatG(v.z(), 4) + ")";
+}
+
+std::string Gap(double gap) { return std::isinf(gap) ? "inf" : FormatG(gap, 2); }
+
+std::string NullSpaceText(const SubspaceAnalysis& a) {
+  std::vector<std::string> parts = a.null_space.gauges;
+  for (const std::string& u : a.null_space.unexplained) parts.push_back("[" + u + "]");
+  return Join(parts, ", ");
+}
+
+std::string ModesText(const SubspaceAnalysis& a) {
+  std::string text = Join(a.modes.named, ", ");
+  if (a.modes.unnamed_dimension > 0) {
+    text += " + " + std::to_string(a.modes.unnamed_dimension) + " unnamed combination(s)";
+  }
+  return text;
+}
+
+nlohmann::ordered_json SubspaceJson(const SubspaceAnalysis& a) {
+  nlohmann::ordered_json j;
+  j["rank"] = a.rank.rank;
+  j["nullity"] = a.rank.nullity();
+  j["states"] = a.rank.columns;
+  j["gap"] = std::isinf(a.rank.gap) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(a.rank.gap);
+  j["method"] = ToString(a.method);
+  j["rows"] = a.rows;
+  j["singular_values"] = std::vector<double>(a.rank.singular_values.data(),
+                                             a.rank.singular_values.data() + a.rank.singular_values.size());
+  j["null_space"] = a.null_space.gauges;
+  j["unexplained"] = a.null_space.unexplained;
+  j["observable_modes"] = a.modes.named;
+  j["unnamed_observable_dimensions"] = a.modes.unnamed_dimension;
+  return j;
+}
+
+}  // namespace
+
+std::string FormatObservabilityText(const ObservabilityReport& r) {
+  std::string out;
+  out += "Observability of " + r.scenario + "\n";
+  std::string states = "dp, dv, psi";
+  for (int id : r.landmark_ids) states += ", dm" + std::to_string(id);
+  if (r.landmark_ids.size() > 6) {
+    states = "dp, dv, psi, dm for " + std::to_string(r.landmark_ids.size()) + " landmarks";
+  }
+  out += "  " + std::to_string(r.states) + " error states (" + states + "); camera " + r.camera +
+         ", " + std::to_string(r.epochs) + " epochs, " + std::to_string(r.observations) +
+         " observations\n";
+  if (!r.never_seen_ids.empty()) out += "  never seen: landmarks " + JoinIds(r.never_seen_ids) + "\n";
+  out += "  rank: singular values above " + FormatG(r.options.rank.relative_tolerance, 2) +
+         " x sigma_1 of the column-scaled matrix; attitude sign " + ToString(r.options.sign) +
+         "; PWCS transition " + ToString(r.options.transition) + "\n\n";
+
+  out += "PWCS local observability per segment (r frozen at the segment start)\n";
+  TextTable segments({"seg", "start [s]", "duration [s]", "f_n [m/s^2]", "seen", "states", "rank",
+                      "nullity", "gap"});
+  for (const SegmentLom& s : r.segments) {
+    segments.AddRow({std::to_string(s.index), FormatG(s.start_s, 6), FormatG(s.duration_s, 6),
+                     Vector(s.f_n), JoinIds(s.seen_ids), std::to_string(s.lom.rank.columns),
+                     std::to_string(s.lom.rank.rank), std::to_string(s.lom.rank.nullity()),
+                     Gap(s.lom.rank.gap)});
+  }
+  out += segments.Render() + "\n";
+
+  TextTable toms({"", "PWCS TOM (paper)", "time-varying TOM (true r(t))"});
+  const auto rank_text = [](const SubspaceAnalysis& a) {
+    return std::to_string(a.rank.rank) + " of " + std::to_string(a.rank.columns);
+  };
+  toms.AddRow({"rank", rank_text(r.pwcs), rank_text(r.time_varying)});
+  toms.AddRow({"nullity", std::to_string(r.pwcs.rank.nullity()),
+               std::to_string(r.time_varying.rank.nullity())});
+  toms.AddRow({"gap", Gap(r.pwcs.rank.gap), Gap(r.time_varying.rank.gap)});
+  toms.AddRow({"method", ToString(r.pwcs.method) + ", " + std::to_string(r.pwcs.rows) + " rows",
+               ToString(r.time_varying.method) + ", " + std::to_string(r.time_varying.rows) + " rows"});
+  out += toms.Render() + "\n";
+  out += "Null space\n  PWCS:          " + NullSpaceText(r.pwcs) +
+         "\n  time-varying:  " + NullSpaceText(r.time_varying) + "\n\n";
+  out += "Observable modes\n  PWCS:          " + ModesText(r.pwcs) +
+         "\n  time-varying:  " + ModesText(r.time_varying) + "\n\n";
+
+  TextTable gauges({"gauge", "PWCS", "time-varying", ""});
+  for (const GaugeRow& g : r.gauges) {
+    gauges.AddRow({g.name, g.pwcs_observable ? "observable" : "unobservable",
+                   g.time_varying_observable ? "observable" : "unobservable",
+                   g.pwcs_observable != g.time_varying_observable ? "<- differs" : ""});
+  }
+  out += gauges.Render() + "\n";
+  out += "Where the analyses disagree\n";
+  if (r.disagreements.empty()) {
+    out += "  nowhere: both null spaces agree (largest principal angle " +
+           FormatG(r.null_space_angle_rad, 2) + " rad)\n";
+  }
+  for (const std::string& d : r.disagreements) out += "  " + d + "\n";
+  return out;
+}
+
+nlohmann::ordered_json ObservabilityJson(const ObservabilityReport& r) {
+  nlohmann::ordered_json j;
+  j["scenario"] = r.scenario;
+  j["states"] = r.states;
+  j["landmarks"] = r.landmark_ids;
+  j["never_seen"] = r.never_seen_ids;
+  j["camera"] = r.camera;
+  j["epochs"] = r.epochs;
+  j["observations"] = r.observations;
+  j["options"] = {{"sign", ToString(r.options.sign)},
+                  {"transition", ToString(r.options.transition)},
+                  {"relative_tolerance", r.options.rank.relative_tolerance},
+                  {"angle_tolerance_rad", r.options.angle_tolerance_rad}};
+  j["pwcs"] = SubspaceJson(r.pwcs);
+  nlohmann::ordered_json segments = nlohmann::ordered_json::array();
+  for (const SegmentLom& s : r.segments) {
+    nlohmann::ordered_json js = SubspaceJson(s.lom);
+    js["index"] = s.index;
+    js["start_s"] = s.start_s;
+    js["duration_s"] = s.duration_s;
+    js["specific_force"] = {s.f_n.x(), s.f_n.y(), s.f_n.z()};
+    js["seen"] = s.seen_ids;
+    segments.push_back(js);
+  }
+  j["pwcs"]["segments"] = segments;
+  j["time_varying"] = SubspaceJson(r.time_varying);
+  nlohmann::ordered_json gauges = nlohmann::ordered_json::array();
+  for (const GaugeRow& g : r.gauges) {
+    gauges.push_back({{"name", g.name},
+                      {"pwcs", g.pwcs_observable ? "observable" : "unobservable"},
+                      {"time_varying", g.time_varying_observable ? "observable" : "unobservable"},
+                      {"pwcs_angle_rad", g.pwcs_angle_rad},
+                      {"time_varying_angle_rad", g.time_varying_angle_rad}});
+  }
+  j["gauges"] = gauges;
+  j["null_space_max_principal_angle_rad"] = r.null_space_angle_rad;
+  j["disagreements"] = r.disagreements;
+  j["elapsed_s"] = r.elapsed_s;
+  return j;
+}
+
+}  // namespace obslam

@@ -1,0 +1,76 @@
+#include "obslam/diagnostics/pwcs_observability.h"
+
+#include <algorithm>
+#include <set>
+
+#include <glog/logging.h>
+
+namespace obslam {
+
+PwcsModel MakePwcsModel(const SegmentsTrajectory& trajectory,
+                        const std::vector<Eigen::Vector3d>& landmarks_n,
+                        const ObservationSchedule& schedule) {
+  PwcsModel model;
+  model.landmarks_n = landmarks_n;
+  std::vector<std::set<int>> seen(static_cast<std::size_t>(trajectory.num_segments()));
+  for (const CameraEpoch& epoch : schedule.epochs) {
+    auto& s = seen[static_cast<std::size_t>(trajectory.SegmentAt(epoch.t_ns))];
+    s.insert(epoch.landmarks.begin(), epoch.landmarks.end());
+  }
+  for (int j = 0; j < trajectory.num_segments(); ++j) {
+    PwcsSegment seg;
+    seg.duration_s = ToSeconds(trajectory.segment_start_ns(j + 1) - trajectory.segment_start_ns(j));
+    seg.f_n = trajectory.segment(j).f_n;
+    const NavState start = trajectory.Sample(trajectory.segment_start_ns(j)).state;
+    seg.p_start_n = start.p_n;
+    seg.v_start_n = start.v_n;
+    const auto& s = seen[static_cast<std::size_t>(j)];
+    seg.seen.assign(s.begin(), s.end());
+    model.segments.push_back(std::move(seg));
+  }
+  return model;
+}
+
+Eigen::MatrixXd PwcsLocalObservabilityMatrix(const PwcsModel& model, int segment,
+                                             const PwcsOptions& options) {
+  const PwcsSegment& seg = model.segments.at(static_cast<std::size_t>(segment));
+  const int n_seen = static_cast<int>(seg.seen.size());
+  const int n = kVehicleErrorDim + 3 * n_seen;
+  // Augmented F (eq. 9) and H (eq. 10) over the states seen in the segment.
+  Eigen::MatrixXd F = Eigen::MatrixXd::Zero(n, n);
+  F.topLeftCorner<9, 9>() = ErrorDynamics(seg.f_n);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3 * n_seen, n);
+  for (int c = 0; c < n_seen; ++c) {
+    const Eigen::Vector3d r = model.landmarks_n[static_cast<std::size_t>(seg.seen[c])] - seg.p_start_n;
+    H.block(3 * c, 0, 3, 9) = RelativePositionJacobianVehicle(r, options.sign);
+    H.block(3 * c, LandmarkErrorOffset(c), 3, 3).setIdentity();
+  }
+  Eigen::MatrixXd Q(3 * n_seen * (options.max_power + 1), n);
+  Eigen::MatrixXd HFk = H;
+  for (int k = 0; k <= options.max_power; ++k) {
+    Q.middleRows(3 * n_seen * k, 3 * n_seen) = HFk;
+    HFk = HFk * F;
+  }
+  return Q;
+}
+
+void AppendPwcsTomRows(const PwcsModel& model, const PwcsOptions& options, TomRows* sink) {
+  CHECK_GE(options.max_power, 0);
+  Matrix9d Phi = Matrix9d::Identity();  // Phi_{0->j}
+  for (const PwcsSegment& seg : model.segments) {
+    const Matrix9d F = ErrorDynamics(seg.f_n);
+    for (int c : seg.seen) {
+      const Eigen::Vector3d r = model.landmarks_n[static_cast<std::size_t>(c)] - seg.p_start_n;
+      Matrix39d HFk = RelativePositionJacobianVehicle(r, options.sign);
+      sink->AddLandmarkRows(c, HFk * Phi);
+      // The landmark block of H F^k is zero for k >= 1: vehicle rows only.
+      for (int k = 1; k <= options.max_power; ++k) {
+        HFk = HFk * F;
+        sink->AddVehicleRows(HFk * Phi);
+      }
+    }
+    Phi = ErrorTransition(seg.f_n, seg.duration_s, options.transition) * Phi;
+  }
+}
+
+}  // namespace obslam
