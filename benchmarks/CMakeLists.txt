@@ -1,1 +1,14 @@
+# Benchmark programs: each prints its figures (medians of several runs).
 
+function(obslam_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE obslam_diagnostics gflags obslam_options)
+endfunction()
+
+obslam_add_benchmark(observability_scale observability_scale.cc)
+
+# Smoke runs (tiny sizes) keep the benchmark programs working; they time nothing.
+if(OBSLAM_BUILD_TESTS)
+  add_test(NAME BenchmarkSmoke.observability_scale
+           COMMAND observability_scale --runs=1 --duration_s=30 --landmarks=30 --compare_max_s=20)
+endif()

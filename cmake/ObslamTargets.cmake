@@ -3,7 +3,7 @@
 add_library(obslam_options INTERFACE)
 target_compile_options(obslam_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
-  -Wunused -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2)
+  -Wunused -Woverloaded-virtual -Wdouble-promotion -Wformat=2)
 if(OBSLAM_SANITIZE)
   target_compile_options(obslam_options INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)

@@ -6,11 +6,17 @@
 
 namespace obslam {
 
-bool InFieldOfView(const CameraSpec& camera, const Eigen::Vector3d& y_b) {
+namespace {
+// y_b within the cone {y : axis . y >= cos(half angle) |y|}, y != 0.
+bool InCone(const Eigen::Vector3d& axis_b, double cos_half_angle, const Eigen::Vector3d& y_b) {
   const double norm = y_b.norm();
-  if (!(norm > 0.0) || !camera.fov_half_angle_rad) return false;
-  const double cos_angle = camera.mount_axis_b.dot(y_b) / norm;
-  return cos_angle >= std::cos(*camera.fov_half_angle_rad);
+  return norm > 0.0 && axis_b.dot(y_b) >= cos_half_angle * norm;
+}
+}  // namespace
+
+bool InFieldOfView(const CameraSpec& camera, const Eigen::Vector3d& y_b) {
+  return camera.fov_half_angle_rad &&
+         InCone(camera.mount_axis_b, std::cos(*camera.fov_half_angle_rad), y_b);
 }
 
 StatusOr<ObservationSchedule> BuildObservationSchedule(const Scenario& scenario,
@@ -42,6 +48,8 @@ StatusOr<ObservationSchedule> BuildObservationSchedule(const Scenario& scenario,
     }
   }
 
+  const double cos_half_angle =
+      scenario.camera.fov_half_angle_rad ? std::cos(*scenario.camera.fov_half_angle_rad) : 2.0;
   ObservationSchedule schedule;
   schedule.epochs.reserve(num_epochs);
   for (TimeNs t = start; t < end; t += period) {
@@ -50,11 +58,13 @@ StatusOr<ObservationSchedule> BuildObservationSchedule(const Scenario& scenario,
     if (scenario.visibility) {
       epoch.landmarks = per_segment[static_cast<std::size_t>(segments->SegmentAt(t))];
     } else {
-      const TrajectorySample s = trajectory.Sample(t);
+      // In the nav frame: axis_b . (C^T r) = (C axis_b) . r, |C^T r| = |r|.
+      const NavState x = trajectory.Sample(t).state;
+      const Eigen::Vector3d axis_n = x.C_nb * scenario.camera.mount_axis_b;
       for (std::size_t l = 0; l < num_landmarks; ++l) {
-        const Eigen::Vector3d y_b =
-            s.state.C_nb.transpose() * (scenario.landmarks[l].m_n - s.state.p_n);
-        if (InFieldOfView(scenario.camera, y_b)) epoch.landmarks.push_back(static_cast<int>(l));
+        if (InCone(axis_n, cos_half_angle, scenario.landmarks[l].m_n - x.p_n)) {
+          epoch.landmarks.push_back(static_cast<int>(l));
+        }
       }
     }
     schedule.num_observations += epoch.landmarks.size();

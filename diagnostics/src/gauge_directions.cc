@@ -54,12 +54,18 @@ std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout,
   for (int l = 0; l < layout.num_landmarks(); ++l) {
     GaugeDirection g;
     g.name = "landmark_" + std::to_string(layout.landmark_ids[static_cast<std::size_t>(l)]);
-    g.basis = Eigen::MatrixXd::Zero(layout.columns(), 3);
-    g.basis.block(layout.LandmarkOffset(l), 0, 3, 3).setIdentity();
     g.landmark = l;
+    g.offset = layout.LandmarkOffset(l);
     dictionary.push_back(std::move(g));
   }
   return dictionary;
+}
+
+Eigen::MatrixXd GaugeDirection::Basis(int columns) const {
+  if (landmark < 0) return basis;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(columns, 3);
+  B.block(offset, 0, 3, 3).setIdentity();
+  return B;
 }
 
 GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& null_space,
@@ -71,12 +77,13 @@ GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& n
   }
   // Angles of span(basis) against N: smallest first. With dim N < dim basis
   // only dim N dimensions can be free.
+  const Eigen::MatrixXd basis = gauge.Basis(static_cast<int>(null_space.rows()));
   Eigen::VectorXd angles;
-  if (gauge.basis.cols() <= null_space.cols()) {
-    angles = PrincipalAngles(gauge.basis, null_space);
+  if (basis.cols() <= null_space.cols()) {
+    angles = PrincipalAngles(basis, null_space);
   } else {
-    const Eigen::VectorXd inside = PrincipalAngles(null_space, gauge.basis);
-    angles = Eigen::VectorXd::Constant(gauge.basis.cols(), 1.5707963267948966);
+    const Eigen::VectorXd inside = PrincipalAngles(null_space, basis);
+    angles = Eigen::VectorXd::Constant(basis.cols(), 1.5707963267948966);
     angles.head(inside.size()) = inside;
   }
   m.max_angle_rad = angles.maxCoeff();
@@ -95,8 +102,8 @@ NullSpaceDescription DescribeNullSpace(const StateLayout& layout,
   for (const GaugeDirection& g : dictionary) {
     if (!Membership(g, null_space, angle_tolerance_rad).unobservable(g)) continue;
     description.gauges.push_back(g.name);
-    Eigen::MatrixXd grown(layout.columns(), explained.cols() + g.basis.cols());
-    grown << explained, g.basis;
+    Eigen::MatrixXd grown(layout.columns(), explained.cols() + g.dimension());
+    grown << explained, g.Basis(layout.columns());
     explained = grown;
   }
   // The part of N not spanned by the free dictionary directions.

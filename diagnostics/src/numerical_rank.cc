@@ -47,7 +47,8 @@ RankResult ComputeNumericalRank(const Eigen::MatrixXd& Q, const RankOptions& opt
   } else {
     R = Qs;
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeFullV);
+  // Divide and conquer (Jacobi below 16 columns): both are backward stable.
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeFullV);
   Eigen::VectorXd s = Eigen::VectorXd::Zero(Q.cols());
   s.head(svd.singularValues().size()) = svd.singularValues();
   result.singular_values = s;

@@ -26,7 +26,17 @@ class ModeNamer {
   ModeNamer(int columns, const Eigen::MatrixXd& null_space, int rank)
       : N_(null_space), rank_(rank), S_(columns, 0) {}
 
-  bool done() const { return static_cast<int>(S_.cols()) >= rank_; }
+  int dimension() const { return static_cast<int>(S_.cols()) + bulk_dimension_; }
+  bool done() const { return dimension() >= rank_; }
+
+  // Keeps a family of functionals known to be independent of each other and
+  // of everything offered before (each involves columns no other one does),
+  // without adding them to the basis: for landmark differences on large maps.
+  void AddIndependent(const std::string& name, int dimension) {
+    modes_.named.push_back(name);
+    bulk_dimension_ += dimension;
+    modes_.named_dimension = this->dimension();
+  }
   const ObservableModes& modes() const { return modes_; }
 
   bool Observable(const Eigen::MatrixXd& C) const {
@@ -47,7 +57,7 @@ class ModeNamer {
     grown << S_, svd.matrixU();
     S_ = grown;
     modes_.named.push_back(f.name);
-    modes_.named_dimension = static_cast<int>(S_.cols());
+    modes_.named_dimension = dimension();
     return true;
   }
 
@@ -55,6 +65,7 @@ class ModeNamer {
   const Eigen::MatrixXd& N_;
   int rank_;
   Eigen::MatrixXd S_;  // orthonormal basis of the kept functionals' span.
+  int bulk_dimension_ = 0;
   ObservableModes modes_;
 };
 
@@ -73,13 +84,16 @@ ObservableModes NameObservableModes(const StateLayout& layout, const Eigen::Matr
   const int n = layout.columns();
   ModeNamer namer(n, null_space, rank);
 
+  const bool large = layout.num_landmarks() > kMaxLandmarksForComponents;
   // Blocks, in the candidate order of the header comment.
   std::vector<Functional> blocks;
   for (int b = 0; b < 3; ++b) {
     blocks.push_back({layout.VehicleBlockName(0, b), BlockRows(n, 3 * b, -1)});
   }
-  for (int l = 0; l < layout.num_landmarks(); ++l) {
-    blocks.push_back({layout.LandmarkName(l), BlockRows(n, layout.LandmarkOffset(l), -1)});
+  if (!large) {
+    for (int l = 0; l < layout.num_landmarks(); ++l) {
+      blocks.push_back({layout.LandmarkName(l), BlockRows(n, layout.LandmarkOffset(l), -1)});
+    }
   }
   // Reference landmark: the last one not entirely free.
   int ref = -1;
@@ -91,51 +105,66 @@ ObservableModes NameObservableModes(const StateLayout& layout, const Eigen::Matr
   if (ref >= 0) {
     const std::string ref_name = layout.LandmarkName(ref);
     blocks.push_back({"dp - " + ref_name, BlockRows(n, 0, layout.LandmarkOffset(ref))});
-    for (int l = 0; l < layout.num_landmarks(); ++l) {
+    for (int l = 0; l < layout.num_landmarks() && !large; ++l) {
       if (l == ref) continue;
       blocks.push_back({layout.LandmarkName(l) + " - " + ref_name,
                         BlockRows(n, layout.LandmarkOffset(l), layout.LandmarkOffset(ref))});
     }
-    for (int l = 0; l < layout.num_landmarks(); ++l) {
+    for (int l = 0; l < layout.num_landmarks() && !large; ++l) {
       if (l == ref) continue;
       blocks.push_back({"dp - " + layout.LandmarkName(l), BlockRows(n, 0, layout.LandmarkOffset(l))});
     }
   }
   for (const Functional& f : blocks) namer.Offer(f);
 
-  if (!namer.done() && layout.num_landmarks() <= kMaxLandmarksForComponents) {
-    // Components of every block.
-    std::vector<Functional> components;
-    for (const Functional& f : blocks) {
-      const bool compound = f.name.find(' ') != std::string::npos;
-      for (int a = 0; a < 3; ++a) {
-        const std::string name = compound ? "(" + f.name + ")_" + kAxis[a] : f.name + "_" + kAxis[a];
-        components.push_back({name, f.C.row(a)});
-      }
+  // Components of every block.
+  std::vector<Functional> components;
+  for (const Functional& f : blocks) {
+    const bool compound = f.name.find(' ') != std::string::npos;
+    for (int a = 0; a < 3; ++a) {
+      const std::string name = compound ? "(" + f.name + ")_" + kAxis[a] : f.name + "_" + kAxis[a];
+      components.push_back({name, f.C.row(a)});
     }
-    for (const Functional& f : components) namer.Offer(f);
+  }
+  for (const Functional& f : components) namer.Offer(f);
 
-    // Components completed by one vehicle component: c + alpha e, alpha from
-    // (c + alpha e)^T N = 0 in least squares.
-    std::vector<Functional> vehicle;  // psi first: yaw is the usual coupling.
-    for (int b : {2, 1, 0}) {
-      for (int a = 0; a < 3; ++a) {
-        vehicle.push_back({layout.VehicleBlockName(0, b) + "_" + kAxis[a], blocks[b].C.row(a)});
+  // Components completed by one vehicle component: c + alpha e, alpha from
+  // (c + alpha e)^T N = 0 in least squares.
+  std::vector<Functional> vehicle;  // psi first: yaw is the usual coupling.
+  for (int b : {2, 1, 0}) {
+    for (int a = 0; a < 3; ++a) {
+      vehicle.push_back({layout.VehicleBlockName(0, b) + "_" + kAxis[a], blocks[b].C.row(a)});
+    }
+  }
+  for (const Functional& c : components) {
+    if (namer.done()) break;
+    if (namer.Observable(c.C)) continue;
+    const Eigen::RowVectorXd cn = c.C * null_space;
+    for (const Functional& e : vehicle) {
+      const Eigen::RowVectorXd en = e.C * null_space;
+      const double ee = en.squaredNorm();
+      if (e.name == c.name || !(ee > 1e-24)) continue;
+      const double alpha = -cn.dot(en) / ee;
+      if (!(std::abs(alpha) < 1e6)) continue;
+      const Eigen::MatrixXd C = c.C + alpha * e.C;
+      if (namer.Offer({FormatCombination({c.name, e.name}, {1.0, alpha}), C})) break;
+    }
+  }
+
+  // Large maps: the landmark differences dm_l - dm_ref as one family. Each
+  // involves its own dm_l, so the observable ones are independent of each
+  // other and of the vehicle functionals above.
+  if (large && ref >= 0 && !namer.done()) {
+    int observable = 0;
+    for (int l = 0; l < layout.num_landmarks(); ++l) {
+      if (l != ref && namer.Observable(BlockRows(n, layout.LandmarkOffset(l), layout.LandmarkOffset(ref)))) {
+        ++observable;
       }
     }
-    for (const Functional& c : components) {
-      if (namer.done()) break;
-      if (namer.Observable(c.C)) continue;
-      const Eigen::RowVectorXd cn = c.C * null_space;
-      for (const Functional& e : vehicle) {
-        const Eigen::RowVectorXd en = e.C * null_space;
-        const double ee = en.squaredNorm();
-        if (e.name == c.name || !(ee > 1e-24)) continue;
-        const double alpha = -cn.dot(en) / ee;
-        if (!(std::abs(alpha) < 1e6)) continue;
-        const Eigen::MatrixXd C = c.C + alpha * e.C;
-        if (namer.Offer({FormatCombination({c.name, e.name}, {1.0, alpha}), C})) break;
-      }
+    if (observable > 0) {
+      namer.AddIndependent("dm_l - " + layout.LandmarkName(ref) + " for " + std::to_string(observable) +
+                               " landmarks",
+                           3 * observable);
     }
   }
   ObservableModes modes = namer.modes();

@@ -13,6 +13,9 @@
 //   C_nb = Rz(yaw) Ry(pitch) Rx(roll),
 // so yaw is the angle of the body x axis from east, counter-clockwise about up;
 // roll = pitch = yaw = 0 means body forward = east, left = north, up = up.
+// Each angle is a right-handed rotation about its axis, so in FLU a positive
+// pitch (about body y, left) lowers the nose and a positive roll (about body
+// x, forward) raises the left side.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>

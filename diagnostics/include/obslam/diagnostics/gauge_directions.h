@@ -28,8 +28,14 @@ namespace obslam {
 
 struct GaugeDirection {
   std::string name;       // translation_x, ..., pitch, landmark_<id>
-  Eigen::MatrixXd basis;  // columns x (1 or 3), orthonormal.
-  int landmark = -1;      // landmark index for per-landmark entries.
+  Eigen::MatrixXd basis;  // columns x 1, unit; empty for landmark entries.
+  int landmark = -1;      // landmark index for per-landmark entries,
+  int offset = -1;        // and the first column of its dm.
+
+  int dimension() const { return landmark >= 0 ? 3 : static_cast<int>(basis.cols()); }
+  // The orthonormal basis (columns x dimension); landmark entries are built
+  // on demand so that a large map's dictionary stays O(L) in memory.
+  Eigen::MatrixXd Basis(int columns) const;
 };
 
 // states: the K vehicle states of the layout; landmarks_n: the L landmarks.
@@ -41,9 +47,7 @@ std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout,
 struct GaugeMembership {
   int free_dimensions = 0;  // how many of its basis dimensions lie in N.
   double max_angle_rad = 0.0;  // largest principal angle of span(basis) to N.
-  bool unobservable(const GaugeDirection& g) const {
-    return free_dimensions == static_cast<int>(g.basis.cols());
-  }
+  bool unobservable(const GaugeDirection& g) const { return free_dimensions == g.dimension(); }
 };
 GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& null_space,
                            double angle_tolerance_rad);

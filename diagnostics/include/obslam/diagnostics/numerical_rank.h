@@ -11,7 +11,8 @@
 // answer does not change when a column's unit changes (m to km). The gap
 // sigma_r / sigma_{r+1} says how clear the decision was. The null space is
 // returned as an orthonormal basis in the original (unscaled) coordinates:
-// N = orth(D V_null).
+// N = orth(D V_null), accurate to about eps * max(D) / min(D) (the ratio of the
+// largest to the smallest column scale).
 
 #include <limits>
 

@@ -12,8 +12,10 @@
 //   3. single components of those (dv_z, psi_x, (dp - dm2)_z, ...);
 //   4. a component completed by one vehicle component, c + alpha e, with alpha
 //      making it orthogonal to N (e.g. "dv_x - 0.1 psi_z" when yaw is free).
-// Whatever rank remains is counted as unnamed combinations. Levels 3-4 run
-// for up to 40 landmarks.
+// Whatever rank remains is counted as unnamed combinations. Above 40
+// landmarks the per-landmark candidates are left out of levels 1-4 and the
+// observable differences dm_l - dm_ref are counted as one family (their
+// dimensions are independent by construction), keeping the cost linear in L.
 
 #include <string>
 #include <vector>

@@ -1,0 +1,37 @@
+#ifndef OBSLAM_BENCHMARKS_BENCHMARK_UTILS_H_
+#define OBSLAM_BENCHMARKS_BENCHMARK_UTILS_H_
+
+// Timing and memory figures for the benchmark programs: medians of repeated
+// runs (the machines are shared and noisy) and the process's peak resident set.
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <vector>
+
+namespace obslam::benchmarks {
+
+// Median wall time [s] of `runs` calls of f.
+inline double MedianSeconds(int runs, const std::function<void()>& f) {
+  std::vector<double> t;
+  for (int i = 0; i < runs; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// Peak resident set size of this process so far [MB].
+inline double PeakRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+}  // namespace obslam::benchmarks
+
+#endif  // OBSLAM_BENCHMARKS_BENCHMARK_UTILS_H_

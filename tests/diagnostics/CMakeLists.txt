@@ -1,0 +1,13 @@
+obslam_add_test(
+  NAME obslam_diagnostics_tests
+  SOURCES
+    gauge_directions_test.cc
+    landmark_eliminated_tom_test.cc
+    numerical_rank_test.cc
+    observability_analysis_test.cc
+    observability_properties_test.cc
+    observable_modes_test.cc
+    pwcs_observability_test.cc
+    subspace_test.cc
+    time_varying_observability_test.cc
+  DEPS obslam_diagnostics)
