@@ -22,6 +22,7 @@ obslam_add_library(
     src/scenario.cc
     src/scenario_loader.cc
     src/segments_trajectory.cc
+    src/sensor_yaml.cc
     src/so3.cc
     src/text_table.cc
     src/yaml_fields.cc

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <set>
 
-#include "obslam/core/so3.h"
+#include "sensor_yaml.h"
 #include "yaml_fields.h"
 
 namespace obslam {
@@ -12,22 +12,9 @@ namespace {
 
 using internal::YamlFields;
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 // Limits that keep every later stage finite and within memory.
 constexpr double kMaxDurationS = 1e6;
-constexpr double kMaxRateHz = 1e4;
 constexpr std::size_t kMaxLandmarks = 1'000'000;
-
-void LoadInitial(const YamlFields& y, const YAML::Node& node, Scenario* s) {
-  y.CheckKeys(node, "initial", {"position", "velocity", "attitude_rpy_deg"});
-  s->initial.p_n = y.Vector3(y.Required(node, "initial", "position"), "initial.position");
-  s->initial.v_n = y.Vector3(y.Required(node, "initial", "velocity"), "initial.velocity");
-  Eigen::Vector3d rpy_deg = Eigen::Vector3d::Zero();
-  if (YamlFields::Has(node, "attitude_rpy_deg")) {
-    rpy_deg = y.Vector3(node["attitude_rpy_deg"], "initial.attitude_rpy_deg");
-  }
-  s->initial.C_nb = RotationFromRpy(rpy_deg * kDegToRad);
-}
 
 void LoadTrajectory(const YamlFields& y, const YAML::Node& node, Scenario* s) {
   y.CheckKeys(node, "trajectory", {"kind", "segments"});
@@ -100,68 +87,6 @@ void LoadVisibility(const YamlFields& y, const YAML::Node& node, Scenario* s) {
   s->visibility = std::move(visibility);
 }
 
-void LoadImu(const YamlFields& y, const YAML::Node& node, Scenario* s) {
-  y.CheckKeys(node, "imu", {"rate_hz", "accel_noise", "gyro_noise_deg_s"});
-  const YAML::Node rate = y.Required(node, "imu", "rate_hz");
-  s->imu.rate_hz = y.Positive(rate, "imu.rate_hz");
-  if (s->imu.rate_hz > kMaxRateHz) y.Fail(rate, "imu.rate_hz", "above 10 kHz");
-  s->imu.accel_noise = y.NonNegative(y.Required(node, "imu", "accel_noise"), "imu.accel_noise");
-  s->imu.gyro_noise =
-      y.NonNegative(y.Required(node, "imu", "gyro_noise_deg_s"), "imu.gyro_noise_deg_s") *
-      kDegToRad;
-}
-
-void LoadCamera(const YamlFields& y, const YAML::Node& node, Scenario* s) {
-  y.RequireMap(node, "camera");
-  const YAML::Node model = y.Required(node, "camera", "model");
-  if (!FromString(y.String(model, "camera.model"), &s->camera.model)) {
-    y.Fail(model, "camera.model",
-           "unknown model '" + model.Scalar() +
-               "' (known: range_bearing_elevation, relative_position)");
-  }
-  CameraSpec& c = s->camera;
-  if (c.model == CameraModel::kRangeBearingElevation) {
-    y.CheckKeys(node, "camera",
-                {"model", "rate_hz", "fov_half_angle_deg", "mount_axis", "range_noise",
-                 "bearing_noise_deg", "elevation_noise_deg"});
-    c.range_noise = y.NonNegative(y.Required(node, "camera", "range_noise"), "camera.range_noise");
-    c.bearing_noise_rad =
-        y.NonNegative(y.Required(node, "camera", "bearing_noise_deg"), "camera.bearing_noise_deg") *
-        kDegToRad;
-    c.elevation_noise_rad = y.NonNegative(y.Required(node, "camera", "elevation_noise_deg"),
-                                          "camera.elevation_noise_deg") *
-                            kDegToRad;
-  } else {
-    y.CheckKeys(node, "camera",
-                {"model", "rate_hz", "fov_half_angle_deg", "mount_axis", "position_noise"});
-    c.position_noise =
-        y.NonNegative(y.Required(node, "camera", "position_noise"), "camera.position_noise");
-  }
-  const YAML::Node rate = y.Required(node, "camera", "rate_hz");
-  c.rate_hz = y.Positive(rate, "camera.rate_hz");
-  if (c.rate_hz > kMaxRateHz) y.Fail(rate, "camera.rate_hz", "above 10 kHz");
-  if (YamlFields::Has(node, "fov_half_angle_deg")) {
-    const YAML::Node fov = node["fov_half_angle_deg"];
-    const double deg = y.Positive(fov, "camera.fov_half_angle_deg");
-    if (deg > 180.0) y.Fail(fov, "camera.fov_half_angle_deg", "must be at most 180");
-    c.fov_half_angle_rad = deg * kDegToRad;
-  }
-  if (YamlFields::Has(node, "mount_axis")) {
-    const Eigen::Vector3d axis = y.Vector3(node["mount_axis"], "camera.mount_axis");
-    if (!(axis.norm() > 1e-9)) y.Fail(node["mount_axis"], "camera.mount_axis", "must be nonzero");
-    c.mount_axis_b = axis.normalized();
-  }
-}
-
-void LoadPrior(const YamlFields& y, const YAML::Node& node, Scenario* s) {
-  y.CheckKeys(node, "prior", {"position_var", "velocity_var", "attitude_var"});
-  PriorSpec p;
-  p.position_var = y.Positive(y.Required(node, "prior", "position_var"), "prior.position_var");
-  p.velocity_var = y.Positive(y.Required(node, "prior", "velocity_var"), "prior.velocity_var");
-  p.attitude_var = y.Positive(y.Required(node, "prior", "attitude_var"), "prior.attitude_var");
-  s->prior = p;
-}
-
 Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& source) {
   y.CheckKeys(root, "",
               {"name", "gravity", "initial", "trajectory", "landmarks", "visibility", "imu",
@@ -170,17 +95,17 @@ Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& so
   s.source = source;
   s.name = YamlFields::Has(root, "name") ? y.String(root["name"], "name") : source;
   if (YamlFields::Has(root, "gravity")) s.gravity = y.Positive(root["gravity"], "gravity");
-  LoadInitial(y, y.Required(root, "", "initial"), &s);
+  s.initial = internal::ParseInitial(y, y.Required(root, "", "initial"));
   LoadTrajectory(y, y.Required(root, "", "trajectory"), &s);
   LoadLandmarks(y, y.Required(root, "", "landmarks"), &s);
   if (YamlFields::Has(root, "visibility")) LoadVisibility(y, root["visibility"], &s);
-  LoadImu(y, y.Required(root, "", "imu"), &s);
-  LoadCamera(y, y.Required(root, "", "camera"), &s);
+  s.imu = internal::ParseImu(y, y.Required(root, "", "imu"), /*with_true_biases=*/true);
+  s.camera = internal::ParseCamera(y, y.Required(root, "", "camera"));
   if (!s.visibility && !s.camera.fov_half_angle_rad) {
     y.Fail(root["camera"], "camera.fov_half_angle_deg",
            "required when the scenario has no visibility schedule");
   }
-  if (YamlFields::Has(root, "prior")) LoadPrior(y, root["prior"], &s);
+  if (YamlFields::Has(root, "prior")) s.prior = internal::ParsePrior(y, root["prior"]);
   if (YamlFields::Has(root, "landmark_prior_var")) {
     s.landmark_prior_var = y.Positive(root["landmark_prior_var"], "landmark_prior_var");
   }

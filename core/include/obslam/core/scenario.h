@@ -8,6 +8,7 @@
 // per-sample standard deviations (1 sigma) at the sensor's rate; the YAML file
 // gives angles in degrees where the key says so (`_deg`, `_deg_s`).
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "obslam/core/camera_model.h"
+#include "obslam/core/imu_sample.h"
 #include "obslam/core/nav_state.h"
 #include "obslam/core/segments_trajectory.h"
 #include "obslam/core/trajectory.h"
@@ -28,11 +30,22 @@ struct LandmarkSpec {
   bool known = false;  // surveyed: estimators hold it fixed.
 };
 
+// IMU noise model. White noise is given per sample (1 sigma at rate_hz); a
+// noise density sigma_d [unit/sqrt(Hz)] corresponds to sigma_d * sqrt(rate_hz)
+// per sample (PerSampleSigma). Bias random walk: over dt the bias changes by
+// a Gaussian of sigma = random_walk * sqrt(dt).
 struct ImuSpec {
   double rate_hz = 100.0;
-  double accel_noise = 0.0;  // [m/s^2] per sample, 1 sigma.
-  double gyro_noise = 0.0;   // [rad/s] per sample, 1 sigma.
+  double accel_noise = 0.0;             // [m/s^2] per sample, 1 sigma.
+  double gyro_noise = 0.0;              // [rad/s] per sample, 1 sigma.
+  double accel_bias_random_walk = 0.0;  // [m/s^2/sqrt(s)] = [m/s^3/sqrt(Hz)]
+  double gyro_bias_random_walk = 0.0;   // [rad/s/sqrt(s)] = [rad/s^2/sqrt(Hz)]
+  ImuBiases bias;  // simulation only: the true initial biases.
 };
+
+// The one conversion from a white-noise density [unit/sqrt(Hz)] to the
+// per-sample standard deviation at rate_hz.
+inline double PerSampleSigma(double density, double rate_hz) { return density * std::sqrt(rate_hz); }
 
 struct CameraSpec {
   CameraModel model = CameraModel::kRelativePosition;

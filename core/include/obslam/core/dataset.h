@@ -1,0 +1,48 @@
+#ifndef OBSLAM_CORE_DATASET_H_
+#define OBSLAM_CORE_DATASET_H_
+
+// A dataset: what the estimators read, the way EuRoC's mav0/ is a folder
+// (dataset_io.h reads and writes it):
+//   dataset.yaml       DatasetConfig: gravity, imu noise and rate, camera model
+//                      and noise, initial state estimate and its prior,
+//                      landmark prior, optional initial bias estimate
+//   imu.csv            ImuSample rows (EuRoC ASL columns)
+//   observations.csv   Observation rows, in time order
+//   groundtruth.tum    optional: true poses (TUM: t x y z qx qy qz qw)
+//   landmarks.csv      optional: true landmarks (id, x, y, z, known)
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "obslam/core/imu_sample.h"
+#include "obslam/core/nav_state.h"
+#include "obslam/core/observation.h"
+#include "obslam/core/scenario.h"
+#include "obslam/core/stamped_pose.h"
+
+namespace obslam {
+
+struct DatasetConfig {
+  double gravity = 9.81;  // [m/s^2]
+  ImuSpec imu;            // rate and noise the estimators assume
+  CameraSpec camera;      // model, rate, noise (field of view unused)
+  NavState initial;       // estimate of the state at the first IMU sample
+  std::optional<PriorSpec> prior;            // absent: free gauge
+  std::optional<double> landmark_prior_var;  // [m^2]
+  std::optional<ImuBiases> biases;           // initial bias estimate
+
+  Eigen::Vector3d gravity_n() const { return GravityNav(gravity); }
+};
+
+struct Dataset {
+  DatasetConfig config;
+  std::vector<ImuSample> imu;
+  std::vector<Observation> observations;
+  std::optional<std::vector<StampedPose>> groundtruth;
+  std::optional<std::vector<LandmarkSpec>> landmarks;
+};
+
+}  // namespace obslam
+
+#endif  // OBSLAM_CORE_DATASET_H_
