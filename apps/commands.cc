@@ -16,6 +16,20 @@ const std::vector<Command>& Commands() {
        "and says where the two analyses disagree. FILE is a scenario YAML file or a\n"
        "built-in name (paper-case-1 ... paper-case-4, paper-section-6).",
        {"scenario", "format", "sign", "transition", "method", "rank_tol"}, &RunObservability},
+      {"simulate", "simulate a dataset folder (IMU, landmark observations, ground truth) from a scenario",
+       "obslam simulate --scenario FILE --out DIR [--seed N] [--exact_initial]",
+       "Simulates the scenario's flight and writes a dataset folder DIR:\n"
+       "  dataset.yaml      gravity, IMU and camera noise, prior, initial state estimate\n"
+       "  imu.csv           EuRoC ASL format, body frame, sample k = mean over [t_k, t_k+1)\n"
+       "  observations.csv  landmark measurements in time order\n"
+       "  groundtruth.tum   true poses (TUM: t x y z qx qy qz qw), at every IMU sample\n"
+       "  groundtruth.csv   true states with velocity and biases (EuRoC ground-truth format)\n"
+       "  landmarks.csv     true landmarks\n"
+       "Noise values of 0 give exact data; the same seed gives the same files. With a\n"
+       "`euroc` trajectory and an `imu` file, imu.csv is the real log (real IMU,\n"
+       "simulated landmarks). DIR is replaced as a whole, and only if it is empty or a\n"
+       "dataset folder; nothing is left half-written.",
+       {"scenario", "out", "seed", "exact_initial", "quiet"}, &RunSimulate},
       {"demo", "the paper's scenarios end to end (observability for now)",
        "obslam demo [--out DIR]",
        "Runs the observability analysis of the paper's Table-1 cases and Section-6\n"

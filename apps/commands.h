@@ -23,6 +23,7 @@ const std::vector<Command>& Commands();
 
 int RunObservability();
 int RunDemo();
+int RunSimulate();
 
 // Shared helpers for commands.
 int Fail(const std::string& message);       // prints "obslam: message", returns 1

@@ -15,3 +15,6 @@ DEFINE_double(rank_tol, 1e-9,
               "column-scaled matrix count");
 DEFINE_string(out, "", "output directory");
 DEFINE_bool(quiet, false, "no progress output on stderr");
+DEFINE_int64(seed, 1, "random seed: the same seed reproduces the same data bit for bit");
+DEFINE_bool(exact_initial, false,
+            "write the true initial state as the estimate (default: truth minus a draw from the prior)");

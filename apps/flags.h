@@ -14,5 +14,7 @@ DECLARE_string(method);
 DECLARE_double(rank_tol);
 DECLARE_string(out);
 DECLARE_bool(quiet);
+DECLARE_int64(seed);
+DECLARE_bool(exact_initial);
 
 #endif  // OBSLAM_APPS_FLAGS_H_

@@ -5,10 +5,12 @@ function(obslam_add_benchmark name)
   target_link_libraries(${name} PRIVATE obslam_diagnostics gflags obslam_options)
 endfunction()
 
+obslam_add_benchmark(dataset_io dataset_io.cc)
 obslam_add_benchmark(observability_scale observability_scale.cc)
 
 # Smoke runs (tiny sizes) keep the benchmark programs working; they time nothing.
 if(OBSLAM_BUILD_TESTS)
   add_test(NAME BenchmarkSmoke.observability_scale
            COMMAND observability_scale --runs=1 --duration_s=30 --landmarks=30 --compare_max_s=20)
+  add_test(NAME BenchmarkSmoke.dataset_io COMMAND dataset_io --runs=1 --duration_s=20 --landmarks=20)
 endif()

@@ -7,12 +7,11 @@
 //   build/benchmarks/observability_scale [--runs=5] [--duration_s=1000] [--landmarks=1000]
 //                                        [--compare_max_s=120]
 
-#include <cmath>
 #include <cstdio>
-#include <random>
 
 #include <gflags/gflags.h>
 
+#include "benchmark_flights.h"
 #include "benchmark_utils.h"
 #include "obslam/core/observation_schedule.h"
 #include "obslam/diagnostics/observability_analysis.h"
@@ -26,40 +25,14 @@ DEFINE_double(compare_max_s, 120.0, "longest small flight of the dense-vs-elimin
 namespace obslam::benchmarks {
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-// Level flight east at 7 m/s, 100 m up, weaving north and south (segments of
-// 10 s with lateral specific force +-0.2 m/s^2 in the pattern + - - +), a
-// downward camera with a 45 deg half-angle, landmarks scattered on the ground
-// along the track.
+// The flight of benchmark_flights.h with a 25 Hz camera; IMU unused here.
 Scenario Flight(double duration_s, int num_landmarks, double camera_hz, std::uint32_t seed) {
-  Scenario s;
-  s.name = "weave";
-  s.source = "benchmark";
-  s.initial.p_n = {0, 0, 100};
-  s.initial.v_n = {7, 0, 0};
-  const int segments = std::max(1, static_cast<int>(std::round(duration_s / 10.0)));
-  const double pattern[4] = {0.2, -0.2, -0.2, 0.2};
-  for (int j = 0; j < segments; ++j) {
-    s.trajectory.segments.push_back({duration_s / segments, {0.0, pattern[j % 4], 9.81}});
-  }
-  const auto trajectory = MakeTrajectory(s);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> lateral(-90.0, 90.0);
-  for (int l = 0; l < num_landmarks; ++l) {
-    const TimeNs t = trajectory->start_ns() +
-                     (trajectory->end_ns() - trajectory->start_ns()) * (l + 0.5) / num_landmarks;
-    const Eigen::Vector3d p = trajectory->Sample(t).state.p_n;
-    s.landmarks.push_back({l + 1, {p.x(), p.y() + lateral(rng), 0.0}, false});
-  }
-  s.camera.rate_hz = camera_hz;
-  s.camera.fov_half_angle_rad = 45.0 * kDeg;
-  return s;
+  return WeaveFlight(duration_s, num_landmarks, 100.0, camera_hz, seed);
 }
 
 void LargeFlight() {
   const Scenario s = Flight(FLAGS_duration_s, FLAGS_landmarks, 25.0, 1);
-  const auto trajectory = MakeTrajectory(s);
+  const auto trajectory = MakeTrajectory(s).value();
   const ObservationSchedule schedule = BuildObservationSchedule(s, *trajectory).value();
   std::printf("flight: %.0f s, %zu segments, %d landmarks, %zu camera epochs, %zu observations "
               "(%.1f in view on average)\n",

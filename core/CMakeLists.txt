@@ -16,14 +16,27 @@ obslam_add_library(
   SOURCES
     ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cc
     src/camera_model.cc
+    src/camera_simulator.cc
+    src/csv_reader.cc
+    src/dataset_io.cc
+    src/dataset_yaml.cc
+    src/euroc_groundtruth.cc
     src/file_io.cc
+    src/imu_csv.cc
+    src/imu_simulator.cc
     src/ins_error_model.cc
+    src/landmarks_csv.cc
     src/observation_schedule.cc
+    src/observations_csv.cc
     src/scenario.cc
     src/scenario_loader.cc
     src/segments_trajectory.cc
     src/sensor_yaml.cc
+    src/simulation.cc
     src/so3.cc
+    src/spline_trajectory.cc
+    src/strapdown_ins.cc
     src/text_table.cc
+    src/tum_io.cc
     src/yaml_fields.cc
   DEPS Eigen3::Eigen glog::glog yaml-cpp)

@@ -15,5 +15,6 @@ function(obslam_add_test)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(solver)
 add_subdirectory(diagnostics)
 add_subdirectory(apps)

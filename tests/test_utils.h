@@ -4,6 +4,7 @@
 // Shared test helpers: numeric differentiation and matrix comparison that
 // print both matrices on failure.
 
+#include <cstdlib>
 #include <functional>
 #include <string>
 
@@ -45,6 +46,14 @@ inline ::testing::AssertionResult MatricesNear(const Eigen::MatrixXd& A, const E
 
 inline std::string SourcePath(const std::string& relative) {
   return std::string(OBSLAM_SOURCE_DIR) + "/" + relative;
+}
+
+// The shared reference data (../shared/data next to the checkout), or the
+// directory named by OBSLAM_DATA_DIR.
+inline std::string SharedDataPath(const std::string& relative) {
+  const char* env = std::getenv("OBSLAM_DATA_DIR");
+  const std::string root = env != nullptr ? env : std::string(OBSLAM_SOURCE_DIR) + "/../shared/data";
+  return root + "/" + relative;
 }
 
 }  // namespace obslam::testing

@@ -1,7 +1,10 @@
 #include "obslam/core/scenario_loader.h"
 
 #include <cmath>
+#include <filesystem>
 #include <set>
+
+#include "obslam/core/gaussian_noise.h"
 
 #include "sensor_yaml.h"
 #include "yaml_fields.h"
@@ -16,13 +19,13 @@ using internal::YamlFields;
 constexpr double kMaxDurationS = 1e6;
 constexpr std::size_t kMaxLandmarks = 1'000'000;
 
-void LoadTrajectory(const YamlFields& y, const YAML::Node& node, Scenario* s) {
+std::string Resolve(const std::string& directory, const std::string& path) {
+  if (path.empty() || path[0] == '/' || directory.empty()) return path;
+  return (std::filesystem::path(directory) / path).string();
+}
+
+void LoadSegments(const YamlFields& y, const YAML::Node& node, Scenario* s) {
   y.CheckKeys(node, "trajectory", {"kind", "segments"});
-  const YAML::Node kind = y.Required(node, "trajectory", "kind");
-  if (y.String(kind, "trajectory.kind") != "segments") {
-    y.Fail(kind, "trajectory.kind", "unknown kind '" + kind.Scalar() + "' (known: segments)");
-  }
-  s->trajectory.kind = TrajectorySpec::Kind::kSegments;
   const YAML::Node segments = y.Required(node, "trajectory", "segments");
   y.RequireSequence(segments, "trajectory.segments");
   if (segments.size() == 0) y.Fail(segments, "trajectory.segments", "needs at least one segment");
@@ -41,7 +44,70 @@ void LoadTrajectory(const YamlFields& y, const YAML::Node& node, Scenario* s) {
   }
 }
 
+void LoadPoseFileTrajectory(const YamlFields& y, const YAML::Node& node, Scenario* s) {
+  TrajectorySpec& t = s->trajectory;
+  if (t.kind == TrajectorySpec::Kind::kTum) {
+    y.CheckKeys(node, "trajectory", {"kind", "file", "start_s", "duration_s"});
+    t.pose_file = Resolve(s->directory, y.String(y.Required(node, "trajectory", "file"), "trajectory.file"));
+  } else {
+    y.CheckKeys(node, "trajectory", {"kind", "groundtruth", "imu", "start_s", "duration_s"});
+    t.pose_file = Resolve(s->directory, y.String(y.Required(node, "trajectory", "groundtruth"),
+                                                  "trajectory.groundtruth"));
+    if (YamlFields::Has(node, "imu")) {
+      t.imu_file = Resolve(s->directory, y.String(node["imu"], "trajectory.imu"));
+    }
+  }
+  if (YamlFields::Has(node, "start_s")) t.start_s = y.NonNegative(node["start_s"], "trajectory.start_s");
+  if (YamlFields::Has(node, "duration_s")) {
+    t.duration_s = y.Positive(node["duration_s"], "trajectory.duration_s");
+    if (t.duration_s > kMaxDurationS) y.Fail(node["duration_s"], "trajectory.duration_s", "above 1e6 s");
+  }
+}
+
+void LoadTrajectory(const YamlFields& y, const YAML::Node& node, Scenario* s) {
+  y.RequireMap(node, "trajectory");
+  const YAML::Node kind = y.Required(node, "trajectory", "kind");
+  const std::string name = y.String(kind, "trajectory.kind");
+  if (name == "segments") {
+    s->trajectory.kind = TrajectorySpec::Kind::kSegments;
+    LoadSegments(y, node, s);
+  } else if (name == "tum" || name == "euroc") {
+    s->trajectory.kind = name == "tum" ? TrajectorySpec::Kind::kTum : TrajectorySpec::Kind::kEuroc;
+    LoadPoseFileTrajectory(y, node, s);
+  } else {
+    y.Fail(kind, "trajectory.kind", "unknown kind '" + name + "' (known: segments, tum, euroc)");
+  }
+}
+
+// landmarks: {random: {count: N, min: [x, y, z], max: [x, y, z], seed: S}}:
+// N landmarks uniform in the box, ids 1..N.
+void LoadRandomLandmarks(const YamlFields& y, const YAML::Node& node, Scenario* s) {
+  y.CheckKeys(node, "landmarks", {"random"});
+  const YAML::Node r = y.Required(node, "landmarks", "random");
+  y.CheckKeys(r, "landmarks.random", {"count", "min", "max", "seed"});
+  const YAML::Node count_node = y.Required(r, "landmarks.random", "count");
+  const int count = y.Int(count_node, "landmarks.random.count");
+  if (count < 1 || static_cast<std::size_t>(count) > kMaxLandmarks) {
+    y.Fail(count_node, "landmarks.random.count", "must lie in [1, 1e6]");
+  }
+  const Eigen::Vector3d lo = y.Vector3(y.Required(r, "landmarks.random", "min"), "landmarks.random.min");
+  const Eigen::Vector3d hi = y.Vector3(y.Required(r, "landmarks.random", "max"), "landmarks.random.max");
+  if (!(hi.array() >= lo.array()).all()) y.Fail(r["max"], "landmarks.random.max", "below min");
+  int seed = 1;
+  if (YamlFields::Has(r, "seed")) seed = y.Int(r["seed"], "landmarks.random.seed");
+  GaussianNoise rng(static_cast<std::uint64_t>(seed));
+  for (int i = 0; i < count; ++i) {
+    Eigen::Vector3d m;
+    for (int a = 0; a < 3; ++a) m[a] = lo[a] + (hi[a] - lo[a]) * rng.Uniform();
+    s->landmarks.push_back({i + 1, m, false});
+  }
+}
+
 void LoadLandmarks(const YamlFields& y, const YAML::Node& node, Scenario* s) {
+  if (node.IsMap()) {
+    LoadRandomLandmarks(y, node, s);
+    return;
+  }
   y.RequireSequence(node, "landmarks");
   if (node.size() > kMaxLandmarks) y.Fail(node, "landmarks", "more than 1e6 landmarks");
   std::set<int> ids;
@@ -87,18 +153,29 @@ void LoadVisibility(const YamlFields& y, const YAML::Node& node, Scenario* s) {
   s->visibility = std::move(visibility);
 }
 
-Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& source) {
+Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& source,
+              const std::string& directory) {
   y.CheckKeys(root, "",
               {"name", "gravity", "initial", "trajectory", "landmarks", "visibility", "imu",
                "camera", "prior", "landmark_prior_var"});
   Scenario s;
   s.source = source;
+  s.directory = directory;
   s.name = YamlFields::Has(root, "name") ? y.String(root["name"], "name") : source;
   if (YamlFields::Has(root, "gravity")) s.gravity = y.Positive(root["gravity"], "gravity");
-  s.initial = internal::ParseInitial(y, y.Required(root, "", "initial"));
   LoadTrajectory(y, y.Required(root, "", "trajectory"), &s);
+  if (s.trajectory.kind == TrajectorySpec::Kind::kSegments) {
+    s.initial = internal::ParseInitial(y, y.Required(root, "", "initial"));
+  } else if (YamlFields::Has(root, "initial")) {
+    y.Fail(root["initial"], "initial", "not allowed: the initial state comes from the pose file");
+  }
   LoadLandmarks(y, y.Required(root, "", "landmarks"), &s);
-  if (YamlFields::Has(root, "visibility")) LoadVisibility(y, root["visibility"], &s);
+  if (YamlFields::Has(root, "visibility")) {
+    if (s.trajectory.kind != TrajectorySpec::Kind::kSegments) {
+      y.Fail(root["visibility"], "visibility", "needs a segments trajectory; use the field of view");
+    }
+    LoadVisibility(y, root["visibility"], &s);
+  }
   s.imu = internal::ParseImu(y, y.Required(root, "", "imu"), /*with_true_biases=*/true);
   s.camera = internal::ParseCamera(y, y.Required(root, "", "camera"));
   if (!s.visibility && !s.camera.fov_half_angle_rad) {
@@ -114,13 +191,14 @@ Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& so
 
 }  // namespace
 
-StatusOr<Scenario> LoadScenarioFromString(const std::string& yaml_text, const std::string& source) {
+StatusOr<Scenario> LoadScenarioFromString(const std::string& yaml_text, const std::string& source,
+                                          const std::string& directory) {
   StatusOr<YAML::Node> root = internal::ParseYaml(yaml_text, source);
   if (!root.ok()) return root.status();
   const YamlFields fields(source);
   try {
     if (!root.value().IsMap()) fields.Fail(root.value(), "", "expected a map of scenario keys");
-    return Load(fields, root.value(), source);
+    return Load(fields, root.value(), source, directory);
   } catch (const internal::YamlFieldError& e) {
     return Status::Error(e.what());
   } catch (const YAML::Exception& e) {
@@ -131,7 +209,8 @@ StatusOr<Scenario> LoadScenarioFromString(const std::string& yaml_text, const st
 StatusOr<Scenario> LoadScenarioFile(const std::string& path) {
   StatusOr<std::string> text = internal::ReadTextFile(path);
   if (!text.ok()) return text.status();
-  return LoadScenarioFromString(text.value(), path);
+  return LoadScenarioFromString(text.value(), path,
+                                std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace obslam

@@ -1,5 +1,11 @@
 #include "sensor_yaml.h"
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+
+#include "csv_reader.h"
 #include "obslam/core/so3.h"
 
 namespace obslam::internal {
@@ -102,6 +108,154 @@ PriorSpec ParsePrior(const YamlFields& y, const YAML::Node& node) {
   p.velocity_var = y.Positive(y.Required(node, "prior", "velocity_var"), "prior.velocity_var");
   p.attitude_var = y.Positive(y.Required(node, "prior", "attitude_var"), "prior.attitude_var");
   return p;
+}
+
+namespace {
+
+// Rounds through text and radians usually settle in one step; a value that
+// has not settled after this many is written as it stands.
+constexpr int kMaxFixedPointSteps = 8;
+
+// The degrees d whose text the emitters write for `radians`: d is a fixed
+// point of d -> (d * kDegToRad) / kDegToRad, which is what reading the text
+// (d * kDegToRad) and emitting again computes.
+double FixedPointDegrees(double radians) {
+  double deg = radians / kDegToRad;
+  for (int step = 0; step < kMaxFixedPointSteps; ++step) {
+    const double again = (deg * kDegToRad) / kDegToRad;
+    if (again == deg) break;
+    deg = again;
+  }
+  return deg;
+}
+
+// Roll, pitch, yaw [deg] of C_nb on a decimal grid, so that reading the text
+// (RotationFromRpy(rpy_deg * kDegToRad)) and emitting again lands on the same
+// grid point: the round trip through a rotation matrix moves the angles by
+// rounding noise (at most about 3e-14 deg / cos(pitch)), several times less
+// than half the grid spacing. Roll and yaw lose conditioning as 1 / cos(pitch)
+// towards gimbal lock, so their grid coarsens there.
+constexpr int kRpyDecimals = 12;        // 1e-12 deg = 1.7e-14 rad
+constexpr int kMinRpyDecimals = 6;      // reached within 2e-4 deg of +-90 pitch
+constexpr double kRpyNoiseDeg = 3e-13;  // 10 x the rounding noise at level attitude
+
+double RoundToDecimals(double value, double decimals) {
+  const double scale = std::pow(10.0, decimals);
+  return std::round(value * scale) / scale + 0.0;  // + 0.0: no "-0"
+}
+
+Eigen::Vector3d GridRpyDegrees(const Eigen::Matrix3d& C_nb) {
+  const Eigen::Vector3d deg = RpyFromRotation(C_nb) / kDegToRad;
+  const double pitch = RoundToDecimals(deg.y(), kRpyDecimals);
+  const double decimals =
+      std::clamp(std::floor(-std::log10(kRpyNoiseDeg / std::cos(pitch * kDegToRad))),
+                 double{kMinRpyDecimals}, double{kRpyDecimals});
+  return {RoundToDecimals(deg.x(), decimals), pitch, RoundToDecimals(deg.z(), decimals)};
+}
+
+// The mount axis, which ParseCamera normalises: a unit vector that
+// normalising leaves unchanged (its norm evaluates to exactly 1), found by
+// stepping its largest component by a few units in the last place.
+Eigen::Vector3d StableUnitVector(const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d unit = axis.normalized();
+  Eigen::Index largest = 0;
+  unit.cwiseAbs().maxCoeff(&largest);
+  Eigen::Vector3d v = unit;
+  for (int step = 1; step <= 2 * kMaxFixedPointSteps && v.normalized() != v; ++step) {
+    const double direction = step % 2 == 1 ? HUGE_VAL : -HUGE_VAL;
+    v[largest] = unit[largest];
+    for (int k = 0; k < (step + 1) / 2; ++k) v[largest] = std::nextafter(v[largest], direction);
+  }
+  return v.normalized() == v ? v : unit;
+}
+
+void Line(const char* key, const std::string& value, const char* comment, std::string* out) {
+  out->append("  ").append(key).append(": ").append(value);
+  if (comment[0] != '\0') out->append("  # ").append(comment);
+  out->push_back('\n');
+}
+
+}  // namespace
+
+std::string YamlNumber(double value) { return NumberText(value); }
+
+std::string YamlVector(const Eigen::Vector3d& v) {
+  return "[" + NumberText(v.x()) + ", " + NumberText(v.y()) + ", " + NumberText(v.z()) + "]";
+}
+
+// The shortest decimal (at most 17 digits) that reads back, times kDegToRad,
+// to exactly `radians`, or "" if none does.
+std::string ShortestExactDegrees(double radians) {
+  const double deg = radians / kDegToRad;
+  for (int digits = 1; digits <= 17; ++digits) {
+    char text[40];
+    std::snprintf(text, sizeof(text), "%.*g", digits, deg);
+    if (std::strtod(text, nullptr) * kDegToRad == radians) return text;
+  }
+  return "";
+}
+
+// So that 15 deg is written "15", not "14.999999999999998": the shortest exact
+// decimal; when there is none, that of the value the fixed point above reads
+// back as, so that writing what was read reproduces the text.
+std::string YamlDegrees(double radians) {
+  const std::string exact = ShortestExactDegrees(radians);
+  if (!exact.empty()) return exact;
+  const std::string fixed = NumberText(FixedPointDegrees(radians));
+  const std::string again = ShortestExactDegrees(std::strtod(fixed.c_str(), nullptr) * kDegToRad);
+  return again.empty() ? fixed : again;
+}
+
+std::string YamlDegreesVector(const Eigen::Vector3d& radians) {
+  return "[" + YamlDegrees(radians.x()) + ", " + YamlDegrees(radians.y()) + ", " + YamlDegrees(radians.z()) + "]";
+}
+
+void EmitInitial(const NavState& x, std::string* out) {
+  out->append("initial:\n");
+  Line("position", YamlVector(x.p_n), "p_n [m], ENU", out);
+  Line("velocity", YamlVector(x.v_n), "v_n [m/s]", out);
+  Line("attitude_rpy_deg", YamlVector(GridRpyDegrees(x.C_nb)),
+       "[deg], C_nb = Rz(yaw) Ry(pitch) Rx(roll)", out);
+}
+
+void EmitImu(const ImuSpec& imu, bool with_true_biases, std::string* out) {
+  out->append("imu:\n");
+  Line("rate_hz", YamlNumber(imu.rate_hz), "[Hz]", out);
+  Line("accel_noise", YamlNumber(imu.accel_noise), "[m/s^2] per sample, 1 sigma", out);
+  Line("gyro_noise_deg_s", YamlDegrees(imu.gyro_noise), "[deg/s] per sample, 1 sigma", out);
+  Line("accel_bias_random_walk", YamlNumber(imu.accel_bias_random_walk), "[m/s^2/sqrt(s)]", out);
+  Line("gyro_bias_random_walk_deg_s", YamlDegrees(imu.gyro_bias_random_walk),
+       "[deg/s/sqrt(s)]", out);
+  if (with_true_biases) {
+    Line("accel_bias", YamlVector(imu.bias.accel), "true initial bias [m/s^2]", out);
+    Line("gyro_bias_deg_s", YamlDegreesVector(imu.bias.gyro), "true initial bias [deg/s]", out);
+  }
+}
+
+void EmitCamera(const CameraSpec& camera, std::string* out) {
+  out->append("camera:\n");
+  Line("model", ToString(camera.model), "", out);
+  Line("rate_hz", YamlNumber(camera.rate_hz), "[Hz]", out);
+  if (camera.model == CameraModel::kRangeBearingElevation) {
+    Line("range_noise", YamlNumber(camera.range_noise), "[m], 1 sigma", out);
+    Line("bearing_noise_deg", YamlDegrees(camera.bearing_noise_rad), "[deg], 1 sigma", out);
+    Line("elevation_noise_deg", YamlDegrees(camera.elevation_noise_rad), "[deg], 1 sigma", out);
+  } else {
+    Line("position_noise", YamlNumber(camera.position_noise), "[m] per axis, 1 sigma", out);
+  }
+  if (camera.fov_half_angle_rad) {
+    Line("fov_half_angle_deg", YamlDegrees(*camera.fov_half_angle_rad),
+         "[deg], cone about mount_axis", out);
+  }
+  Line("mount_axis", YamlVector(StableUnitVector(camera.mount_axis_b)), "body frame (FLU)",
+       out);
+}
+
+void EmitPrior(const PriorSpec& prior, std::string* out) {
+  out->append("prior:  # variances of the initial state estimate\n");
+  Line("position_var", YamlNumber(prior.position_var), "[m^2]", out);
+  Line("velocity_var", YamlNumber(prior.velocity_var), "[(m/s)^2]", out);
+  Line("attitude_var", YamlNumber(prior.attitude_var), "[rad^2]", out);
 }
 
 }  // namespace obslam::internal

@@ -35,6 +35,34 @@ CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node);
 
 PriorSpec ParsePrior(const YamlFields& y, const YAML::Node& node);
 
+// Emitters, one per section, that the parsers above read back. Each appends
+// "section:\n" and one block-style line per field, "  key: value  # unit".
+// Numbers are written in the shortest text that parses back to the same
+// double, so a value the file holds in the program's unit reads back exactly.
+// A value the file gives in degrees (the _deg and _deg_s keys) is converted
+// from radians, and its text is chosen so that parsing it and emitting again
+// reproduces it (a fixed point); it agrees with the radian value to a few
+// units in the last place. The attitude C_nb, which the file gives as roll,
+// pitch, yaw in degrees, cannot be held exactly that way: its angles are
+// written to 12 decimals (1e-12 deg = 1.7e-14 rad), roll and yaw with one
+// decimal less for each factor of 10 by which cos(pitch) falls below 0.3
+// (they are ill-conditioned near gimbal lock), at least 6. That makes the text
+// a fixed point too, except within about 4e-6 deg of +-90 pitch; the matrix
+// read back agrees to about 1e-13. Fields the parsers fill in by default are
+// written out.
+void EmitInitial(const NavState& x, std::string* out);
+void EmitImu(const ImuSpec& imu, bool with_true_biases, std::string* out);
+// The noise fields of the camera's model only; fov_half_angle_deg if set.
+void EmitCamera(const CameraSpec& camera, std::string* out);
+void EmitPrior(const PriorSpec& prior, std::string* out);
+
+// Values as the emitters write them: a number, "[x, y, z]", and the degree
+// text (described above) of an angle or a rate given in radians.
+std::string YamlNumber(double value);
+std::string YamlVector(const Eigen::Vector3d& v);
+std::string YamlDegrees(double radians);
+std::string YamlDegreesVector(const Eigen::Vector3d& radians);
+
 }  // namespace obslam::internal
 
 #endif  // OBSLAM_CORE_SRC_SENSOR_YAML_H_

@@ -5,6 +5,7 @@
 
 #include "obslam/core/observation_schedule.h"
 #include "obslam/core/segments_trajectory.h"
+#include "obslam/core/trajectory.h"
 #include "obslam/diagnostics/dense_tom.h"
 #include "obslam/diagnostics/landmark_eliminated_tom.h"
 #include "obslam/diagnostics/pwcs_observability.h"
@@ -93,8 +94,9 @@ bool FromString(std::string_view text, TomMethod* method) {
 StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
                                                    const ObservabilityOptions& options) {
   const auto start_time = std::chrono::steady_clock::now();
-  const SegmentsTrajectory trajectory(scenario.initial, scenario.trajectory.segments,
-                                      scenario.gravity_n());
+  StatusOr<std::unique_ptr<Trajectory>> trajectory_or = MakeTrajectory(scenario);
+  if (!trajectory_or.ok()) return trajectory_or.status();
+  const Trajectory& trajectory = *trajectory_or.value();
   StatusOr<ObservationSchedule> schedule_or = BuildObservationSchedule(scenario, trajectory);
   if (!schedule_or.ok()) return schedule_or.status();
   const ObservationSchedule& schedule = schedule_or.value();
@@ -120,66 +122,74 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
     if (seen.count(l) == 0) report.never_seen_ids.push_back(layout.landmark_ids[static_cast<std::size_t>(l)]);
   }
 
-  // PWCS: one LOM per segment, then the TOM.
-  const PwcsModel pwcs = MakePwcsModel(trajectory, landmarks_n, schedule);
-  PwcsOptions pwcs_options;
-  pwcs_options.transition = options.transition;
-  pwcs_options.sign = options.sign;
-  double pwcs_rows = 0.0;
-  for (std::size_t j = 0; j < pwcs.segments.size(); ++j) {
-    const PwcsSegment& seg = pwcs.segments[j];
-    pwcs_rows += 9.0 * static_cast<double>(seg.seen.size());
-    SegmentLom lom;
-    lom.index = static_cast<int>(j) + 1;
-    lom.start_s = ToSeconds(trajectory.segment_start_ns(static_cast<int>(j)));
-    lom.duration_s = seg.duration_s;
-    lom.f_n = seg.f_n;
-    StateLayout local;
-    std::vector<Eigen::Vector3d> local_landmarks;
-    for (int c : seg.seen) {
-      local.landmark_ids.push_back(layout.landmark_ids[static_cast<std::size_t>(c)]);
-      local_landmarks.push_back(landmarks_n[static_cast<std::size_t>(c)]);
-    }
-    lom.seen_ids = local.landmark_ids;
-    NavState at_start;
-    at_start.p_n = seg.p_start_n;
-    at_start.v_n = seg.v_start_n;
-    const Eigen::MatrixXd Q = PwcsLocalObservabilityMatrix(pwcs, static_cast<int>(j), pwcs_options);
-    lom.lom = Describe(ComputeNumericalRank(Q, options.rank), TomMethod::kDense,
-                       static_cast<int>(Q.rows()), local,
-                       GaugeDictionary(local, {at_start}, local_landmarks), options);
-    report.segments.push_back(std::move(lom));
-  }
-
   const NavState x0 = trajectory.Sample(trajectory.start_ns()).state;
   const std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, {x0}, landmarks_n);
-  report.pwcs = AnalyzeTom([&](TomRows* sink) { AppendPwcsTomRows(pwcs, pwcs_options, sink); },
-                           pwcs_rows, layout, dictionary, options);
   report.time_varying = AnalyzeTom(
       [&](TomRows* sink) {
         AppendTimeVaryingTomRows(trajectory, landmarks_n, schedule, options.sign, sink);
       },
       3.0 * static_cast<double>(schedule.num_observations), layout, dictionary, options);
 
+  // PWCS: one LOM per segment, then the TOM (piecewise-constant flights only).
+  const auto* segments = dynamic_cast<const SegmentsTrajectory*>(&trajectory);
+  report.has_pwcs = segments != nullptr;
+  if (report.has_pwcs) {
+    const PwcsModel pwcs = MakePwcsModel(*segments, landmarks_n, schedule);
+    PwcsOptions pwcs_options;
+    pwcs_options.transition = options.transition;
+    pwcs_options.sign = options.sign;
+    double pwcs_rows = 0.0;
+    for (std::size_t j = 0; j < pwcs.segments.size(); ++j) {
+      const PwcsSegment& seg = pwcs.segments[j];
+      pwcs_rows += 9.0 * static_cast<double>(seg.seen.size());
+      SegmentLom lom;
+      lom.index = static_cast<int>(j) + 1;
+      lom.start_s = ToSeconds(segments->segment_start_ns(static_cast<int>(j)));
+      lom.duration_s = seg.duration_s;
+      lom.f_n = seg.f_n;
+      StateLayout local;
+      std::vector<Eigen::Vector3d> local_landmarks;
+      for (int c : seg.seen) {
+        local.landmark_ids.push_back(layout.landmark_ids[static_cast<std::size_t>(c)]);
+        local_landmarks.push_back(landmarks_n[static_cast<std::size_t>(c)]);
+      }
+      lom.seen_ids = local.landmark_ids;
+      NavState at_start;
+      at_start.p_n = seg.p_start_n;
+      at_start.v_n = seg.v_start_n;
+      const Eigen::MatrixXd Q = PwcsLocalObservabilityMatrix(pwcs, static_cast<int>(j), pwcs_options);
+      lom.lom = Describe(ComputeNumericalRank(Q, options.rank), TomMethod::kDense,
+                         static_cast<int>(Q.rows()), local,
+                         GaugeDictionary(local, {at_start}, local_landmarks), options);
+      report.segments.push_back(std::move(lom));
+    }
+    report.pwcs = AnalyzeTom([&](TomRows* sink) { AppendPwcsTomRows(pwcs, pwcs_options, sink); },
+                             pwcs_rows, layout, dictionary, options);
+    report.null_space_angle_rad =
+        MaxPrincipalAngle(report.pwcs.rank.null_space, report.time_varying.rank.null_space);
+  }
+
   // Gauge table: the global directions, and landmarks that are free in either analysis.
   for (const GaugeDirection& g : dictionary) {
-    const GaugeMembership p = Membership(g, report.pwcs.rank.null_space, options.angle_tolerance_rad);
     const GaugeMembership t =
         Membership(g, report.time_varying.rank.null_space, options.angle_tolerance_rad);
     GaugeRow row;
     row.name = g.name;
-    row.pwcs_observable = !p.unobservable(g);
     row.time_varying_observable = !t.unobservable(g);
-    row.pwcs_angle_rad = p.max_angle_rad;
     row.time_varying_angle_rad = t.max_angle_rad;
+    if (report.has_pwcs) {
+      const GaugeMembership p = Membership(g, report.pwcs.rank.null_space, options.angle_tolerance_rad);
+      row.pwcs_observable = !p.unobservable(g);
+      row.pwcs_angle_rad = p.max_angle_rad;
+    } else {
+      row.pwcs_observable = row.time_varying_observable;
+    }
     if (g.landmark >= 0 && row.pwcs_observable && row.time_varying_observable) continue;
     if (row.pwcs_observable != row.time_varying_observable) {
       report.disagreements.push_back(Disagreement(row));
     }
     report.gauges.push_back(row);
   }
-  report.null_space_angle_rad =
-      MaxPrincipalAngle(report.pwcs.rank.null_space, report.time_varying.rank.null_space);
   report.elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return report;

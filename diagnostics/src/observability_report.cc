@@ -75,6 +75,16 @@ std::string FormatObservabilityText(const ObservabilityReport& r) {
          " x sigma_1 of the column-scaled matrix; attitude sign " + ToString(r.options.sign) +
          "; PWCS transition " + ToString(r.options.transition) + "\n\n";
 
+  if (!r.has_pwcs) {
+    out += "Time-varying TOM (true r(t)): rank " + std::to_string(r.time_varying.rank.rank) + " of " +
+           std::to_string(r.time_varying.rank.columns) + ", nullity " +
+           std::to_string(r.time_varying.rank.nullity()) + ", gap " + Gap(r.time_varying.rank.gap) +
+           ", " + ToString(r.time_varying.method) + ", " + std::to_string(r.time_varying.rows) +
+           " rows\n  null space:       " + NullSpaceText(r.time_varying) +
+           "\n  observable modes: " + ModesText(r.time_varying) +
+           "\n(no PWCS analysis: it needs a flight of piecewise-constant specific-force segments)\n";
+    return out;
+  }
   out += "PWCS local observability per segment (r frozen at the segment start)\n";
   TextTable segments({"seg", "start [s]", "duration [s]", "f_n [m/s^2]", "seen", "states", "rank",
                       "nullity", "gap"});
@@ -131,7 +141,7 @@ nlohmann::ordered_json ObservabilityJson(const ObservabilityReport& r) {
                   {"transition", ToString(r.options.transition)},
                   {"relative_tolerance", r.options.rank.relative_tolerance},
                   {"angle_tolerance_rad", r.options.angle_tolerance_rad}};
-  j["pwcs"] = SubspaceJson(r.pwcs);
+  j["pwcs"] = r.has_pwcs ? SubspaceJson(r.pwcs) : nlohmann::ordered_json(nullptr);
   nlohmann::ordered_json segments = nlohmann::ordered_json::array();
   for (const SegmentLom& s : r.segments) {
     nlohmann::ordered_json js = SubspaceJson(s.lom);
@@ -142,18 +152,19 @@ nlohmann::ordered_json ObservabilityJson(const ObservabilityReport& r) {
     js["seen"] = s.seen_ids;
     segments.push_back(js);
   }
-  j["pwcs"]["segments"] = segments;
+  if (r.has_pwcs) j["pwcs"]["segments"] = segments;
   j["time_varying"] = SubspaceJson(r.time_varying);
   nlohmann::ordered_json gauges = nlohmann::ordered_json::array();
   for (const GaugeRow& g : r.gauges) {
-    gauges.push_back({{"name", g.name},
-                      {"pwcs", g.pwcs_observable ? "observable" : "unobservable"},
-                      {"time_varying", g.time_varying_observable ? "observable" : "unobservable"},
-                      {"pwcs_angle_rad", g.pwcs_angle_rad},
-                      {"time_varying_angle_rad", g.time_varying_angle_rad}});
+    nlohmann::ordered_json jg = {{"name", g.name}};
+    if (r.has_pwcs) jg["pwcs"] = g.pwcs_observable ? "observable" : "unobservable";
+    jg["time_varying"] = g.time_varying_observable ? "observable" : "unobservable";
+    if (r.has_pwcs) jg["pwcs_angle_rad"] = g.pwcs_angle_rad;
+    jg["time_varying_angle_rad"] = g.time_varying_angle_rad;
+    gauges.push_back(jg);
   }
   j["gauges"] = gauges;
-  j["null_space_max_principal_angle_rad"] = r.null_space_angle_rad;
+  if (r.has_pwcs) j["null_space_max_principal_angle_rad"] = r.null_space_angle_rad;
   j["disagreements"] = r.disagreements;
   j["elapsed_s"] = r.elapsed_s;
   return j;

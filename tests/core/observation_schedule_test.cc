@@ -11,7 +11,7 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 TEST(ObservationSchedule, ExplicitVisibilityFollowsSegments) {
   const Scenario s = LoadScenario("paper-case-2").value();
-  const auto traj = MakeTrajectory(s);
+  const auto traj = MakeTrajectory(s).value();
   const ObservationSchedule schedule = BuildObservationSchedule(s, *traj).value();
   ASSERT_EQ(schedule.epochs.size(), 2500u);  // [0, 100) s at 25 Hz
   EXPECT_EQ(schedule.epochs[0].t_ns, 0);
@@ -39,7 +39,7 @@ TEST(ObservationSchedule, PaperFieldOfViewCannotGiveCaseTwo) {
   // once the vehicle has drifted east to x > 75 m (t > 88.8 s).
   Scenario s = LoadScenario("paper-section-6").value();
   s.visibility.reset();
-  const auto traj = MakeTrajectory(s);
+  const auto traj = MakeTrajectory(s).value();
   const ObservationSchedule schedule = BuildObservationSchedule(s, *traj).value();
   double first_sighting_s = -1.0;
   for (const CameraEpoch& e : schedule.epochs) {
@@ -55,7 +55,7 @@ TEST(ObservationSchedule, PaperFieldOfViewCannotGiveCaseTwo) {
 
 TEST(ObservationSchedule, RefusesOversizedSchedules) {
   const Scenario s = LoadScenario("paper-case-2").value();
-  const auto traj = MakeTrajectory(s);
+  const auto traj = MakeTrajectory(s).value();
   const StatusOr<ObservationSchedule> schedule = BuildObservationSchedule(s, *traj, 1000);
   ASSERT_FALSE(schedule.ok());
   EXPECT_NE(schedule.status().message().find("limit"), std::string::npos);

@@ -9,6 +9,9 @@
 //   imu.csv            ImuSample rows (EuRoC ASL columns)
 //   observations.csv   Observation rows, in time order
 //   groundtruth.tum    optional: true poses (TUM: t x y z qx qy qz qw)
+//   groundtruth.csv    optional: true states with velocity and IMU biases, in
+//                      EuRoC's state_groundtruth_estimate0 format (a EuRoC
+//                      ground-truth file can be copied in as it is)
 //   landmarks.csv      optional: true landmarks (id, x, y, z, known)
 
 #include <optional>
@@ -40,6 +43,7 @@ struct Dataset {
   std::vector<ImuSample> imu;
   std::vector<Observation> observations;
   std::optional<std::vector<StampedPose>> groundtruth;
+  std::optional<std::vector<GroundTruthState>> groundtruth_states;
   std::optional<std::vector<LandmarkSpec>> landmarks;
 };
 

@@ -20,6 +20,7 @@
 #include "obslam/core/imu_sample.h"
 #include "obslam/core/nav_state.h"
 #include "obslam/core/segments_trajectory.h"
+#include "obslam/core/status.h"
 #include "obslam/core/trajectory.h"
 
 namespace obslam {
@@ -68,16 +69,27 @@ struct PriorSpec {
 };
 
 struct TrajectorySpec {
-  enum class Kind { kSegments };
+  enum class Kind {
+    kSegments,  // piecewise-constant specific force from `initial`
+    kTum,       // a TUM pose file through a C2 spline
+    kEuroc,     // EuRoC ground truth through a C2 spline, optionally with the real IMU log
+  };
   Kind kind = Kind::kSegments;
-  std::vector<SpecificForceSegment> segments;
+  std::vector<SpecificForceSegment> segments;  // kSegments
+  std::string pose_file;  // kTum: TUM file; kEuroc: state_groundtruth_estimate0 csv
+  std::string imu_file;   // kEuroc, optional: the real IMU log (EuRoC ASL) to use
+  // Optional window of the pose file: from start_s after its first pose, for
+  // duration_s (0: to the end).
+  double start_s = 0.0;
+  double duration_s = 0.0;
 };
 
 struct Scenario {
   std::string name;
   std::string source;  // file path or built-in name, for messages.
+  std::string directory;  // of the scenario file; relative paths in it resolve here.
   double gravity = 9.81;  // [m/s^2]
-  NavState initial;       // true initial state.
+  NavState initial;       // true initial state (segments trajectories; otherwise from the pose file).
   TrajectorySpec trajectory;
   std::vector<LandmarkSpec> landmarks;
   // Landmark ids seen in each segment; absent: the camera's field of view.
@@ -92,8 +104,8 @@ struct Scenario {
   int LandmarkIndex(int id) const;
 };
 
-// The true trajectory the scenario describes.
-std::unique_ptr<Trajectory> MakeTrajectory(const Scenario& scenario);
+// The true trajectory the scenario describes (reading its pose file, if any).
+StatusOr<std::unique_ptr<Trajectory>> MakeTrajectory(const Scenario& scenario);
 
 }  // namespace obslam
 

@@ -78,6 +78,9 @@ struct ObservabilityReport {
   std::size_t observations = 0;
   ObservabilityOptions options;
 
+  // The PWCS analysis needs piecewise-constant segments: absent for flights
+  // given as pose files (then `segments` and `pwcs` are empty).
+  bool has_pwcs = false;
   std::vector<SegmentLom> segments;
   SubspaceAnalysis pwcs;
   SubspaceAnalysis time_varying;

@@ -1,0 +1,89 @@
+#ifndef OBSLAM_CORE_DATASET_IO_H_
+#define OBSLAM_CORE_DATASET_IO_H_
+
+// Dataset folders (dataset.h) and their configuration file, dataset.yaml.
+//
+// A folder holds
+//   dataset.yaml       required, below
+//   imu.csv            required, imu_csv.h (EuRoC ASL IMU columns)
+//   observations.csv   required, observations_csv.h (header of the camera model)
+//   groundtruth.tum    optional, tum_io.h (true poses)
+//   groundtruth.csv    optional, euroc_groundtruth.h (true poses, velocities and
+//                      IMU biases; a EuRoC ground-truth file as it is)
+//   landmarks.csv      optional, landmarks_csv.h (true map; when present, every
+//                      landmark id in observations.csv must be in it)
+//
+// dataset.yaml, for a user writing one by hand next to their own logs (the
+// vocabulary of scenario files, scenario_loader.h):
+//   gravity: 9.81                 # optional [m/s^2], default 9.81
+//   initial:                      # estimate of the state at the first IMU sample
+//     position: [0, 0, 100]       # p_n [m], ENU
+//     velocity: [0, 0.1, 0]       # v_n [m/s]
+//     attitude_rpy_deg: [0, 0, 0] # optional, C_nb = Rz(yaw) Ry(pitch) Rx(roll)
+//   imu:                          # what the estimators assume
+//     rate_hz: 200
+//     accel_noise: 0.0186         # [m/s^2] per sample, 1 sigma
+//     gyro_noise_deg_s: 0.0097    # [deg/s] per sample, 1 sigma
+//     accel_bias_random_walk: 0   # optional [m/s^2/sqrt(s)]
+//     gyro_bias_random_walk_deg_s: 0  # optional [deg/s/sqrt(s)]
+//   camera:
+//     model: range_bearing_elevation  # or relative_position (position_noise [m])
+//     rate_hz: 25
+//     range_noise: 5              # [m], 1 sigma
+//     bearing_noise_deg: 0.1      # [deg], 1 sigma
+//     elevation_noise_deg: 0.1    # [deg], 1 sigma
+//     fov_half_angle_deg: 15      # optional, unused by the estimators
+//     mount_axis: [0, 0, -1]      # optional, body frame
+//   prior:                        # optional (absent: free gauge)
+//     position_var: 1             # [m^2]
+//     velocity_var: 1             # [(m/s)^2]
+//     attitude_var: 0.0873        # [rad^2]
+//   landmark_prior_var: 1.0e9     # optional [m^2]
+//   biases:                       # optional initial bias estimate, default 0
+//     accel: [0, 0, 0]            # [m/s^2]
+//     gyro_deg_s: [0, 0, 0]       # [deg/s]
+// Unknown keys are errors. Errors name the file, line, column and key:
+// "run/dataset.yaml:7:14: imu.rate_hz: must be positive, got -3"; errors in
+// the other files name the file, line and column (see their headers).
+
+#include <string>
+#include <vector>
+
+#include "obslam/core/dataset.h"
+#include "obslam/core/status.h"
+
+namespace obslam {
+
+inline constexpr char kDatasetConfigFile[] = "dataset.yaml";
+inline constexpr char kImuFile[] = "imu.csv";
+inline constexpr char kObservationsFile[] = "observations.csv";
+inline constexpr char kGroundTruthFile[] = "groundtruth.tum";
+inline constexpr char kGroundTruthStatesFile[] = "groundtruth.csv";
+inline constexpr char kLandmarksFile[] = "landmarks.csv";
+
+StatusOr<DatasetConfig> ReadDatasetConfig(const std::string& path);
+// `source` names the text in messages.
+StatusOr<DatasetConfig> ParseDatasetConfig(const std::string& yaml_text, const std::string& source);
+
+// The text of dataset.yaml for `config`: a comment saying what the file is and
+// its units, then the keys above, numbers in the shortest text that reads
+// back exactly (values in degrees: see sensor_yaml.h). Parsing it and writing
+// again reproduces the text.
+std::string DatasetConfigYaml(const DatasetConfig& config);
+Status WriteDatasetConfig(const std::string& path, const DatasetConfig& config);
+
+// Reads a dataset folder. Warnings (gaps in the IMU log) are appended to
+// `warnings` if given.
+StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* warnings = nullptr);
+
+// Writes a dataset folder, leaving no partial output: every file goes into a
+// new temporary sibling directory (".NAME.tmp-*"), which then replaces `dir`.
+// An existing `dir` is first renamed aside (".NAME.old-*"), then deleted once
+// the new folder is in place. An existing `dir` is replaced only if it is
+// empty or is a dataset folder (holds dataset.yaml), so that a mistyped path
+// never deletes unrelated files; its other contents are replaced as a whole.
+Status WriteDataset(const std::string& dir, const Dataset& dataset);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_CORE_DATASET_IO_H_

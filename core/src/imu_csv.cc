@@ -1,0 +1,121 @@
+#include "obslam/core/imu_csv.h"
+
+#include <algorithm>
+#include <cstdint>
+
+#include "csv_reader.h"
+#include "obslam/core/file_io.h"
+
+namespace obslam {
+
+namespace {
+
+using internal::CsvReader;
+
+constexpr std::size_t kMaxGapWarnings = 10;
+constexpr std::size_t kMinSamples = 2;
+// Characters per written line, for reserving the output buffer.
+constexpr std::size_t kBytesPerLine = 128;
+
+enum Column : std::size_t { kTime, kOmegaX, kOmegaY, kOmegaZ, kForceX, kForceY, kForceZ };
+
+const std::vector<std::string>& Columns() {
+  static const std::vector<std::string> kColumns = {
+      "timestamp [ns]",    "w_RS_S_x [rad s^-1]", "w_RS_S_y [rad s^-1]", "w_RS_S_z [rad s^-1]",
+      "a_RS_S_x [m s^-2]", "a_RS_S_y [m s^-2]",   "a_RS_S_z [m s^-2]"};
+  return kColumns;
+}
+
+std::string Seconds(std::uint64_t ns) {
+  return internal::NumberText(static_cast<double>(ns) /
+                              static_cast<double>(kNanosecondsPerSecond)) +
+         " s";
+}
+
+// Warnings for intervals longer than kImuGapFactor times the median.
+void ReportGaps(const std::string& path, const std::vector<ImuSample>& samples,
+                const std::vector<std::int64_t>& lines, std::vector<std::string>* warnings) {
+  // Timestamps are non-negative and increasing, so differences fit.
+  std::vector<std::uint64_t> intervals(samples.size() - 1);
+  for (std::size_t k = 0; k + 1 < samples.size(); ++k) {
+    intervals[k] = static_cast<std::uint64_t>(samples[k + 1].t_ns - samples[k].t_ns);
+  }
+  std::vector<std::uint64_t> sorted = intervals;
+  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), middle, sorted.end());
+  const double median = static_cast<double>(*middle);
+  std::size_t gaps = 0;
+  for (std::size_t k = 0; k < intervals.size(); ++k) {
+    if (!(static_cast<double>(intervals[k]) > kImuGapFactor * median)) continue;
+    if (++gaps > kMaxGapWarnings) continue;
+    warnings->push_back(path + ":" + std::to_string(lines[k + 1]) + ": gap of " +
+                        Seconds(intervals[k]) + " since the sample on line " +
+                        std::to_string(lines[k]) + " (median interval " +
+                        Seconds(static_cast<std::uint64_t>(median)) + ")");
+  }
+  if (gaps > kMaxGapWarnings) {
+    warnings->push_back(path + ": " + std::to_string(gaps - kMaxGapWarnings) +
+                        " more gaps not listed (" + std::to_string(gaps) + " in all)");
+  }
+}
+
+std::vector<ImuSample> Read(const std::string& path, std::vector<std::string>* warnings) {
+  CsvReader csv(path, internal::FieldSeparator::kComma, Columns());
+  csv.ReadHeader();
+  std::vector<ImuSample> samples;
+  std::vector<std::int64_t> lines;
+  const std::size_t rows = csv.RowsToReserve();
+  samples.reserve(rows);
+  lines.reserve(rows);
+  while (csv.NextRow()) {
+    ImuSample s;
+    s.t_ns = csv.Int64(kTime);
+    if (s.t_ns < 0) csv.FailColumn(kTime, "timestamps must not be negative");
+    if (!samples.empty() && s.t_ns <= samples.back().t_ns) {
+      csv.FailColumn(kTime, std::string(s.t_ns == samples.back().t_ns ? "repeats" : "is before") +
+                                " the timestamp on line " + std::to_string(lines.back()) +
+                                "; timestamps must be strictly increasing");
+    }
+    s.omega_b = {csv.Double(kOmegaX), csv.Double(kOmegaY), csv.Double(kOmegaZ)};
+    s.f_b = {csv.Double(kForceX), csv.Double(kForceY), csv.Double(kForceZ)};
+    samples.push_back(s);
+    lines.push_back(csv.line());
+  }
+  if (samples.size() < kMinSamples) {
+    csv.FailFile("needs at least 2 samples, got " + std::to_string(samples.size()));
+  }
+  if (warnings != nullptr) ReportGaps(path, samples, lines, warnings);
+  return samples;
+}
+
+}  // namespace
+
+StatusOr<std::vector<ImuSample>> ReadImuCsv(const std::string& path,
+                                            std::vector<std::string>* warnings) {
+  try {
+    return Read(path, warnings);
+  } catch (const internal::CsvError& e) {
+    return Status::Error(e.what());
+  }
+}
+
+Status WriteImuCsv(const std::string& path, const std::vector<ImuSample>& samples) {
+  std::string text;
+  text.reserve((samples.size() + 1) * kBytesPerLine);
+  internal::AppendHeader(Columns(), ",", &text);
+  for (const ImuSample& s : samples) {
+    internal::AppendInteger(s.t_ns, &text);
+    for (int i = 0; i < 3; ++i) {
+      text.push_back(',');
+      internal::AppendNumber(s.omega_b[i], &text);
+    }
+    for (int i = 0; i < 3; ++i) {
+      text.push_back(',');
+      internal::AppendNumber(s.f_b[i], &text);
+    }
+    text.push_back('\n');
+  }
+  return WriteFileAtomically(path, text);
+}
+
+}  // namespace obslam

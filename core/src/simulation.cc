@@ -1,0 +1,130 @@
+#include "obslam/core/simulation.h"
+
+#include <cstdio>
+
+#include "obslam/core/camera_simulator.h"
+#include "obslam/core/euroc_groundtruth.h"
+#include "obslam/core/imu_csv.h"
+#include "obslam/core/gaussian_noise.h"
+#include "obslam/core/imu_simulator.h"
+#include "obslam/core/observation_schedule.h"
+#include "obslam/core/so3.h"
+
+namespace obslam {
+
+namespace {
+
+// Independent sub-seeds from one seed (SplitMix64 finaliser).
+std::uint64_t SubSeed(std::uint64_t seed, std::uint64_t stream) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (stream + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+NavState InitialEstimate(const NavState& truth, const PriorSpec& prior, std::uint64_t seed) {
+  GaussianNoise noise(seed);
+  const Eigen::Vector3d dp = noise.Vector3(std::sqrt(prior.position_var));
+  const Eigen::Vector3d dv = noise.Vector3(std::sqrt(prior.velocity_var));
+  const Eigen::Vector3d psi = noise.Vector3(std::sqrt(prior.attitude_var));
+  NavState estimate;
+  estimate.p_n = truth.p_n - dp;
+  estimate.v_n = truth.v_n - dv;
+  estimate.C_nb = Exp(psi) * truth.C_nb;  // C = Exp(-psi) C_hat
+  return estimate;
+}
+
+void Report(const SimulationOptions& options, const std::string& stage) {
+  if (options.progress) options.progress(stage);
+}
+
+std::string FormatRate(double hz) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g Hz", hz);
+  return buf;
+}
+
+// The real IMU log over the trajectory's window, with the biases of the EuRoC
+// ground truth (the last estimate at or before each sample).
+StatusOr<SimulatedImu> RealImu(const Scenario& scenario, const Trajectory& trajectory) {
+  StatusOr<std::vector<ImuSample>> log = ReadImuCsv(scenario.trajectory.imu_file);
+  if (!log.ok()) return log.status();
+  StatusOr<std::vector<GroundTruthState>> gt = ReadEurocGroundTruth(scenario.trajectory.pose_file);
+  if (!gt.ok()) return gt.status();
+  SimulatedImu imu;
+  std::size_t g = 0;
+  for (const ImuSample& s : log.value()) {
+    if (s.t_ns < trajectory.start_ns() || s.t_ns > trajectory.end_ns()) continue;
+    while (g + 1 < gt.value().size() && gt.value()[g + 1].t_ns <= s.t_ns) ++g;
+    imu.samples.push_back(s);
+    imu.true_biases.push_back(gt.value()[g].biases);
+  }
+  if (imu.samples.size() < 2) {
+    return Status::Error(scenario.trajectory.imu_file + ": fewer than 2 samples in the trajectory's window");
+  }
+  const double mean_rate = static_cast<double>(imu.samples.size() - 1) /
+                           ToSeconds(imu.samples.back().t_ns - imu.samples.front().t_ns);
+  if (std::abs(mean_rate - scenario.imu.rate_hz) > 0.01 * scenario.imu.rate_hz) {
+    return Status::Error(scenario.source + ": imu.rate_hz: " + FormatRate(scenario.imu.rate_hz) +
+                         " but " + scenario.trajectory.imu_file + " runs at " + FormatRate(mean_rate));
+  }
+  return imu;
+}
+
+}  // namespace
+
+StatusOr<SimulatedDataset> SimulateDataset(const Scenario& scenario, const SimulationOptions& options) {
+  StatusOr<std::unique_ptr<Trajectory>> trajectory_or = MakeTrajectory(scenario);
+  if (!trajectory_or.ok()) return trajectory_or.status();
+  const Trajectory& trajectory = *trajectory_or.value();
+
+  SimulatedDataset out;
+  Dataset& d = out.dataset;
+  SimulatedImu imu;
+  if (scenario.trajectory.imu_file.empty()) {
+    Report(options, "IMU at " + FormatRate(scenario.imu.rate_hz));
+    imu = SimulateImu(trajectory, scenario.imu, SubSeed(options.seed, 0));
+  } else {
+    Report(options, "real IMU log " + scenario.trajectory.imu_file);
+    StatusOr<SimulatedImu> real = RealImu(scenario, trajectory);
+    if (!real.ok()) return real.status();
+    imu = std::move(real).value();
+  }
+  d.imu = imu.samples;
+
+  Report(options, "observation schedule");
+  StatusOr<ObservationSchedule> schedule = BuildObservationSchedule(scenario, trajectory);
+  if (!schedule.ok()) return schedule.status();
+  Report(options, std::to_string(schedule.value().num_observations) + " observations");
+  d.observations = SimulateObservations(scenario.camera, scenario.landmarks, trajectory,
+                                        schedule.value(), SubSeed(options.seed, 1));
+
+  Report(options, "ground truth");
+  std::vector<StampedPose> poses;
+  poses.reserve(d.imu.size());
+  out.truth.reserve(d.imu.size());
+  for (std::size_t k = 0; k < d.imu.size(); ++k) {
+    const NavState x = trajectory.Sample(d.imu[k].t_ns).state;
+    const Eigen::Quaterniond q(x.C_nb);
+    poses.push_back({d.imu[k].t_ns, x.p_n, q});
+    out.truth.push_back({d.imu[k].t_ns, x.p_n, q, x.v_n, imu.true_biases[k]});
+  }
+  d.groundtruth = std::move(poses);
+  d.groundtruth_states = out.truth;
+  d.landmarks = scenario.landmarks;
+
+  DatasetConfig& c = d.config;
+  c.gravity = scenario.gravity;
+  c.imu = scenario.imu;
+  c.imu.bias = ImuBiases{};  // the true biases are not the estimator's to know.
+  c.camera = scenario.camera;
+  c.prior = scenario.prior;
+  c.landmark_prior_var = scenario.landmark_prior_var;
+  const NavState x0 = trajectory.Sample(trajectory.start_ns()).state;
+  c.initial = scenario.prior && !options.exact_initial
+                  ? InitialEstimate(x0, *scenario.prior, SubSeed(options.seed, 2))
+                  : x0;
+  return out;
+}
+
+}  // namespace obslam

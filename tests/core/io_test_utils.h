@@ -1,0 +1,195 @@
+#ifndef OBSLAM_TESTS_CORE_IO_TEST_UTILS_H_
+#define OBSLAM_TESTS_CORE_IO_TEST_UTILS_H_
+
+// Helpers for the file-format tests: a scratch directory per test, whole-file
+// text I/O, random values that exercise shortest-form printing, random
+// corruption of a valid file, and a table runner for bad inputs.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "obslam/core/status.h"
+#include "obslam/core/time.h"
+
+namespace obslam::testing {
+
+// A fresh directory named after the running test, removed afterwards.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = std::filesystem::path(::testing::TempDir()) /
+            ("obslam_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+             std::to_string(::getpid()));
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+
+  std::string path() const { return path_.string(); }
+  std::string File(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline void WriteText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  ASSERT_TRUE(out.good()) << path;
+}
+
+inline std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Doubles of every magnitude and sign, with full 17-digit mantissas, plus the
+// values printing gets wrong most easily.
+inline double RandomDouble(std::mt19937* rng) {
+  static const double kSpecial[] = {0.0,
+                                    -0.0,
+                                    1.0,
+                                    0.1,
+                                    1e-300,
+                                    -1.7976931348623157e308,
+                                    5e-324,
+                                    123456789012345680.0,
+                                    2.2250738585072014e-308};
+  const std::uint32_t pick = (*rng)() % 16;
+  if (pick < std::size(kSpecial)) return kSpecial[pick];
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-30, 30);
+  return mantissa(*rng) * std::pow(10.0, exponent(*rng));
+}
+
+inline Eigen::Vector3d RandomVector(std::mt19937* rng) {
+  return {RandomDouble(rng), RandomDouble(rng), RandomDouble(rng)};
+}
+
+inline Eigen::Quaterniond RandomRotation(std::mt19937* rng) {
+  std::normal_distribution<double> n;
+  return Eigen::Quaterniond(n(*rng), n(*rng), n(*rng), n(*rng)).normalized();
+}
+
+// Strictly increasing times from `start`, with steps of 1 ns to 1 s.
+inline std::vector<TimeNs> RandomTimes(std::mt19937* rng, std::size_t count, TimeNs start) {
+  std::vector<TimeNs> t(count);
+  std::uniform_int_distribution<TimeNs> step(1, kNanosecondsPerSecond);
+  for (std::size_t k = 0; k < count; ++k) t[k] = (k == 0 ? start : t[k - 1] + step(*rng));
+  return t;
+}
+
+// 1 to 4 random edits of `text`: delete, insert or replace characters,
+// duplicate, swap or delete lines, truncate.
+inline std::string Corrupt(std::string text, std::mt19937* rng) {
+  static const std::string kAlphabet = "0123456789,.-+eE# \n\r\tx#nainf\xff";
+  const int edits = 1 + static_cast<int>((*rng)() % 4);
+  for (int e = 0; e < edits && !text.empty(); ++e) {
+    const std::size_t at = (*rng)() % text.size();
+    const std::size_t line_start =
+        text.rfind('\n', at) == std::string::npos ? 0 : text.rfind('\n', at) + 1;
+    const std::size_t line_end = std::min(text.find('\n', at), text.size());
+    const std::string line = text.substr(line_start, line_end - line_start) + "\n";
+    switch ((*rng)() % 7) {
+      case 0:
+        text.erase(at, 1 + (*rng)() % 6);
+        break;
+      case 1:
+        text.insert(at, 1, kAlphabet[(*rng)() % kAlphabet.size()]);
+        break;
+      case 2:
+        text[at] = kAlphabet[(*rng)() % kAlphabet.size()];
+        break;
+      case 3:
+        text.insert(line_start, line);
+        break;   // duplicate the line
+      case 4: {  // swap the line with the next one
+        const std::size_t next_end = std::min(text.find('\n', line_end + 1), text.size());
+        if (line_end >= text.size()) break;
+        const std::string next = text.substr(line_end + 1, next_end - line_end - 1);
+        text.replace(line_start, next_end - line_start,
+                     next + "\n" + line.substr(0, line.size() - 1));
+        break;
+      }
+      case 5:
+        text.erase(line_start, std::min(line.size(), text.size() - line_start));
+        break;
+      default:
+        text.resize(at);
+        break;  // truncate
+    }
+  }
+  return text;
+}
+
+// Writes `trials` corruptions of `valid` to `path` and reads each with `read`;
+// asserts that every rejection message starts with the path. Returns how many
+// were accepted (`read` checks what it accepts).
+inline int FuzzReader(const std::string& valid, const std::string& path, int trials,
+                      std::uint32_t seed, const std::function<Status(const std::string&)>& read) {
+  std::mt19937 rng(seed);
+  int accepted = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    WriteText(path, Corrupt(valid, &rng));
+    const Status status = read(path);
+    if (status.ok()) {
+      ++accepted;
+    } else {
+      EXPECT_EQ(status.message().rfind(path, 0), 0u) << status.message();
+    }
+  }
+  return accepted;
+}
+
+// One bad input: the file text, the ":LINE:" (or ": " for the whole file)
+// that must follow the path in the message, and text the message must hold.
+struct BadInput {
+  std::string text;
+  std::string location;
+  std::string expected;
+};
+
+// Writes each bad input to `path`, reads it with `read`, and checks that it
+// is rejected with a message that starts with the path, names the location
+// and holds the expected text.
+inline void ExpectRejected(const std::vector<BadInput>& cases, const std::string& path,
+                           const std::function<Status(const std::string&)>& read) {
+  for (const BadInput& c : cases) {
+    WriteText(path, c.text);
+    const Status status = read(path);
+    ASSERT_FALSE(status.ok()) << "accepted:\n" << c.text;
+    const std::string& message = status.message();
+    EXPECT_EQ(message.rfind(path + c.location, 0), 0u)
+        << "message: " << message << "\nexpected to start with: " << path << c.location;
+    EXPECT_NE(message.find(c.expected), std::string::npos)
+        << "message: " << message << "\nexpected: " << c.expected;
+  }
+}
+
+}  // namespace obslam::testing
+
+#endif  // OBSLAM_TESTS_CORE_IO_TEST_UTILS_H_
