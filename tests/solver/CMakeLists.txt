@@ -1,6 +1,7 @@
 obslam_add_test(
   NAME obslam_solver_tests
   SOURCES
+    batch_smoother_test.cc
     factor_jacobians_test.cc
     imu_preintegration_test.cc
     nav_state_manifold_test.cc

@@ -1,0 +1,74 @@
+#ifndef OBSLAM_CORE_TRAJECTORY_EVALUATION_H_
+#define OBSLAM_CORE_TRAJECTORY_EVALUATION_H_
+
+// Accuracy of an estimated trajectory against ground truth.
+//
+// GroundTruth interpolates the dataset's truth at any time it covers: linear in
+// position and velocity, geodesic in attitude, between the two bracketing
+// samples. Velocity comes from groundtruth.csv; with only groundtruth.tum it is
+// the central difference of the positions.
+//
+// Errors: position |p - p_true| [m], velocity |v - v_true| [m/s], attitude the
+// angle of C^T C_true [deg]; RMSE over the given times. With `align`, the
+// estimate is first moved by the 4-DoF transform (rotation R about the up
+// axis by yaw theta, translation t) that best fits its positions to the truth in
+// least squares, the gauge freedom of inertial SLAM:
+//   theta = atan2(sum a_x b_y - a_y b_x, sum a_x b_x + a_y b_y)  (centred horizontal a, b),
+//   t = mean(b) - R mean(a);  p' = R p + t, v' = R v, C' = R C.
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "obslam/core/dataset.h"
+#include "obslam/core/nav_state.h"
+#include "obslam/core/stamped_pose.h"
+#include "obslam/core/status.h"
+
+namespace obslam {
+
+class GroundTruth {
+ public:
+  // Fails when the dataset has neither groundtruth.csv nor groundtruth.tum
+  // (with at least 2 samples).
+  static StatusOr<GroundTruth> FromDataset(const Dataset& dataset);
+  explicit GroundTruth(std::vector<GroundTruthState> states, bool has_biases = true);
+
+  bool Covers(TimeNs t) const { return t >= states_.front().t_ns && t <= states_.back().t_ns; }
+  NavState At(TimeNs t) const;       // t covered
+  ImuBiases BiasesAt(TimeNs t) const;
+  bool has_biases() const { return has_biases_; }
+
+ private:
+  std::vector<GroundTruthState> states_;
+  bool has_biases_ = true;
+};
+
+// x' = R x + t with R a rotation about the up axis.
+struct YawTranslation {
+  double yaw_rad = 0.0;
+  Eigen::Vector3d t_n = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R() const;
+  NavState Apply(const NavState& x) const;
+  Eigen::Vector3d Apply(const Eigen::Vector3d& p) const { return R() * p + t_n; }
+};
+
+YawTranslation AlignPositionAndYaw(const std::vector<Eigen::Vector3d>& estimate,
+                                   const std::vector<Eigen::Vector3d>& truth);
+
+struct TrajectoryRmse {
+  double position_m = 0.0;
+  double velocity_mps = 0.0;
+  double attitude_deg = 0.0;
+  int samples = 0;
+  std::optional<YawTranslation> alignment;  // set when aligned
+};
+
+// RMSE at the times the truth covers (times outside are skipped).
+TrajectoryRmse ComputeRmse(const std::vector<TimeNs>& times, const std::vector<NavState>& estimate,
+                           const GroundTruth& truth, bool align);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_CORE_TRAJECTORY_EVALUATION_H_

@@ -1,0 +1,134 @@
+#include "obslam/core/trajectory_evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <glog/logging.h>
+
+#include "obslam/core/so3.h"
+
+namespace obslam {
+
+namespace {
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+}  // namespace
+
+GroundTruth::GroundTruth(std::vector<GroundTruthState> states, bool has_biases)
+    : states_(std::move(states)), has_biases_(has_biases) {
+  CHECK_GE(states_.size(), 2u) << "ground truth needs at least 2 samples";
+}
+
+StatusOr<GroundTruth> GroundTruth::FromDataset(const Dataset& d) {
+  if (d.groundtruth_states && d.groundtruth_states->size() >= 2) return GroundTruth(*d.groundtruth_states, true);
+  if (!d.groundtruth || d.groundtruth->size() < 2) {
+    return Status::Error("dataset has no ground truth (groundtruth.csv or groundtruth.tum)");
+  }
+  const std::vector<StampedPose>& poses = *d.groundtruth;
+  std::vector<GroundTruthState> states;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const std::size_t a = k == 0 ? 0 : k - 1;
+    const std::size_t b = std::min(k + 1, poses.size() - 1);
+    GroundTruthState s;
+    s.t_ns = poses[k].t_ns;
+    s.p_n = poses[k].p_n;
+    s.q_nb = poses[k].q_nb;
+    s.v_n = (poses[b].p_n - poses[a].p_n) / ToSeconds(poses[b].t_ns - poses[a].t_ns);
+    states.push_back(s);
+  }
+  return GroundTruth(std::move(states), false);
+}
+
+NavState GroundTruth::At(TimeNs t) const {
+  CHECK(Covers(t)) << "time " << t << " ns outside the ground truth";
+  const auto it = std::upper_bound(states_.begin(), states_.end(), t,
+                                   [](TimeNs x, const GroundTruthState& s) { return x < s.t_ns; });
+  const std::size_t j = std::min<std::size_t>(static_cast<std::size_t>(it - states_.begin()), states_.size() - 1);
+  const std::size_t i = j == 0 ? 0 : j - 1;
+  const GroundTruthState& a = states_[i];
+  const GroundTruthState& b = states_[j];
+  const double w = b.t_ns == a.t_ns ? 0.0 : static_cast<double>(t - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
+  NavState x;
+  x.p_n = (1.0 - w) * a.p_n + w * b.p_n;
+  x.v_n = (1.0 - w) * a.v_n + w * b.v_n;
+  const Eigen::Matrix3d Ca = a.q_nb.toRotationMatrix();
+  x.C_nb = Ca * Exp(w * Log(Ca.transpose() * b.q_nb.toRotationMatrix()));
+  return x;
+}
+
+ImuBiases GroundTruth::BiasesAt(TimeNs t) const {
+  const auto it = std::upper_bound(states_.begin(), states_.end(), t,
+                                   [](TimeNs x, const GroundTruthState& s) { return x < s.t_ns; });
+  return it == states_.begin() ? states_.front().biases : std::prev(it)->biases;
+}
+
+Eigen::Matrix3d YawTranslation::R() const {
+  return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+NavState YawTranslation::Apply(const NavState& x) const {
+  const Eigen::Matrix3d Rz = R();
+  NavState y;
+  y.p_n = Rz * x.p_n + t_n;
+  y.v_n = Rz * x.v_n;
+  y.C_nb = Rz * x.C_nb;
+  return y;
+}
+
+YawTranslation AlignPositionAndYaw(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+  CHECK_EQ(a.size(), b.size());
+  YawTranslation out;
+  if (a.empty()) return out;
+  Eigen::Vector3d ma = Eigen::Vector3d::Zero(), mb = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ma += a[i];
+    mb += b[i];
+  }
+  ma /= static_cast<double>(a.size());
+  mb /= static_cast<double>(b.size());
+  double s = 0.0, c = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Eigen::Vector3d x = a[i] - ma, y = b[i] - mb;
+    s += x.x() * y.y() - x.y() * y.x();
+    c += x.x() * y.x() + x.y() * y.y();
+  }
+  out.yaw_rad = (s == 0.0 && c == 0.0) ? 0.0 : std::atan2(s, c);
+  out.t_n = mb - out.R() * ma;
+  return out;
+}
+
+TrajectoryRmse ComputeRmse(const std::vector<TimeNs>& times, const std::vector<NavState>& estimate,
+                           const GroundTruth& truth, bool align) {
+  CHECK_EQ(times.size(), estimate.size());
+  std::vector<NavState> est, tru;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    if (!truth.Covers(times[k])) continue;
+    est.push_back(estimate[k]);
+    tru.push_back(truth.At(times[k]));
+  }
+  TrajectoryRmse r;
+  r.samples = static_cast<int>(est.size());
+  if (est.empty()) return r;
+  if (align) {
+    std::vector<Eigen::Vector3d> a, b;
+    for (std::size_t k = 0; k < est.size(); ++k) {
+      a.push_back(est[k].p_n);
+      b.push_back(tru[k].p_n);
+    }
+    r.alignment = AlignPositionAndYaw(a, b);
+    for (NavState& x : est) x = r.alignment->Apply(x);
+  }
+  double sp = 0.0, sv = 0.0, sa = 0.0;
+  for (std::size_t k = 0; k < est.size(); ++k) {
+    sp += (est[k].p_n - tru[k].p_n).squaredNorm();
+    sv += (est[k].v_n - tru[k].v_n).squaredNorm();
+    sa += std::pow(Log(est[k].C_nb.transpose() * tru[k].C_nb).norm() * kRadToDeg, 2);
+  }
+  const double n = static_cast<double>(est.size());
+  r.position_m = std::sqrt(sp / n);
+  r.velocity_mps = std::sqrt(sv / n);
+  r.attitude_deg = std::sqrt(sa / n);
+  return r;
+}
+
+}  // namespace obslam

@@ -1,0 +1,37 @@
+#ifndef OBSLAM_SOLVER_BATCH_SMOOTHER_H_
+#define OBSLAM_SOLVER_BATCH_SMOOTHER_H_
+
+// Solving the smoother's problem (smoother_problem.h) with Ceres'
+// Levenberg-Marquardt: SuiteSparse, either the Schur complement with the
+// landmarks eliminated first or sparse normal Cholesky, multi-threaded, with
+// one progress line per iteration on stderr.
+
+#include <string>
+
+#include "obslam/core/status.h"
+#include "obslam/solver/smoother_options.h"
+#include "obslam/solver/smoother_problem.h"
+
+namespace obslam {
+
+struct SolveReport {
+  bool converged = false;      // Ceres reported CONVERGENCE
+  std::string termination;     // Ceres' termination type and message
+  int iterations = 0;
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  int parameters = 0;          // tangent dimension of the free blocks
+  int residuals = 0;
+  std::string linear_solver;   // as Ceres names it, with its ordering
+  // Wall time [s]: total, residual and Jacobian evaluation, linear solves.
+  double total_s = 0.0;
+  double evaluation_s = 0.0;
+  double linear_solver_s = 0.0;
+  std::string brief;           // Ceres' BriefReport
+};
+
+SolveReport Solve(const SmootherOptions& options, SmootherProblem* problem);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_SOLVER_BATCH_SMOOTHER_H_

@@ -1,0 +1,75 @@
+#ifndef OBSLAM_SOLVER_SMOOTHER_OPTIONS_H_
+#define OBSLAM_SOLVER_SMOOTHER_OPTIONS_H_
+
+// Options of the batch smoother, and the conventions they name.
+
+#include <string>
+#include <string_view>
+
+namespace obslam {
+
+// How the 4-DoF gauge (translation x, y, z and yaw) of inertial SLAM is handled
+// (Zhang, Gallego, Scaramuzza, RA-L 2018).
+enum class GaugeMode {
+  kPrior,  // a Gaussian prior on the first state (dataset.yaml's prior, the paper's P0)
+  kFixed,  // the first position and yaw held at their initial estimate
+  kFree,   // nothing: the solution is defined up to the gauge; covariances are
+           // pseudo-inverses
+};
+std::string ToString(GaugeMode mode);
+bool FromString(std::string_view text, GaugeMode* mode);
+
+// How the IMU biases are modelled.
+enum class BiasMode {
+  kNone,        // held at dataset.yaml's estimate (zero if absent)
+  kConstant,    // one bias block for the whole flight
+  kRandomWalk,  // one block per keyframe, linked by the random-walk factor
+};
+std::string ToString(BiasMode mode);
+bool FromString(std::string_view text, BiasMode* mode);
+
+// Ceres linear solver for the Levenberg-Marquardt steps.
+enum class LinearSolver {
+  // kSparseSchur unless a landmark is seen from more than
+  // kMaxSchurObservationsPerLandmark keyframes: eliminating such a landmark
+  // couples all those keyframes densely in the reduced system, while sparse
+  // normal Cholesky orders it last at no cost (the paper's scenario: 2
+  // landmarks seen 1,250 and 2,500 times).
+  kAuto,
+  kSparseSchur,           // landmarks eliminated first (SuiteSparse on the reduced system)
+  kSparseNormalCholesky,  // J^T J factored as a whole (SuiteSparse)
+};
+inline constexpr int kMaxSchurObservationsPerLandmark = 200;
+std::string ToString(LinearSolver solver);
+bool FromString(std::string_view text, LinearSolver* solver);
+
+struct SmootherOptions {
+  GaugeMode gauge = GaugeMode::kPrior;
+  // Bias model; kAuto picks kRandomWalk when dataset.yaml gives a bias random
+  // walk, kNone otherwise.
+  bool auto_biases = true;
+  BiasMode biases = BiasMode::kNone;
+  // Prior on the first bias block (kConstant, kRandomWalk), around
+  // dataset.yaml's estimate: sigma per axis.
+  double accel_bias_prior_sigma = 0.5;   // [m/s^2]
+  double gyro_bias_prior_sigma = 0.05;   // [rad/s]
+  // Prior on every landmark, around its first-observation estimate, with
+  // dataset.yaml's landmark_prior_var (the paper's 1e9 m^2): off by default.
+  bool landmark_prior = false;
+  // Robust loss on the landmark observations: "none", "huber" or "cauchy",
+  // with its scale in units of the whitened residual (sigma).
+  std::string robust_loss = "none";
+  double robust_scale = 3.0;
+  LinearSolver linear_solver = LinearSolver::kAuto;
+  int max_iterations = 100;
+  int num_threads = 2;
+  double function_tolerance = 1e-12;
+  double gradient_tolerance = 1e-14;
+  double parameter_tolerance = 1e-12;
+  // Ceres' per-iteration line on stderr.
+  bool progress = true;
+};
+
+}  // namespace obslam
+
+#endif  // OBSLAM_SOLVER_SMOOTHER_OPTIONS_H_

@@ -1,0 +1,182 @@
+#include "obslam/solver/smoother_problem.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include <ceres/loss_function.h>
+
+#include "obslam/core/camera_model.h"
+#include "obslam/core/strapdown_ins.h"
+#include "obslam/solver/imu_factor.h"
+#include "obslam/solver/landmark_factor.h"
+#include "obslam/solver/nav_state_manifold.h"
+#include "obslam/solver/prior_factors.h"
+
+namespace obslam {
+
+namespace {
+
+ceres::LossFunction* MakeLoss(const SmootherOptions& options) {
+  if (options.robust_loss == "huber") return new ceres::HuberLoss(options.robust_scale);
+  if (options.robust_loss == "cauchy") return new ceres::CauchyLoss(options.robust_scale);
+  return nullptr;
+}
+
+Status CheckInputs(const Dataset& d, const SmootherOptions& options) {
+  if (d.imu.size() < 2) return Status::Error("dataset: imu.csv needs at least 2 samples");
+  if (d.observations.empty()) return Status::Error("dataset: observations.csv has no observations");
+  const DatasetConfig& c = d.config;
+  if (!(c.imu.accel_noise > 0.0) || !(c.imu.gyro_noise > 0.0)) {
+    return Status::Error("dataset.yaml: imu.accel_noise and imu.gyro_noise_deg_s must be positive for the "
+                         "smoother (they weigh the IMU factors)");
+  }
+  const Eigen::Vector3d sigma = MeasurementSigma(c.camera);
+  if (!(sigma.minCoeff() > 0.0)) {
+    return Status::Error("dataset.yaml: the camera noise must be positive for the smoother");
+  }
+  if (options.gauge == GaugeMode::kPrior && !c.prior) {
+    return Status::Error("dataset.yaml has no prior: use the fixed or free gauge, or add a prior");
+  }
+  if (options.landmark_prior && !c.landmark_prior_var) {
+    return Status::Error("dataset.yaml has no landmark_prior_var for the landmark prior");
+  }
+  if (options.robust_loss != "none" && options.robust_loss != "huber" && options.robust_loss != "cauchy") {
+    return Status::Error("robust loss must be none, huber or cauchy, got '" + options.robust_loss + "'");
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+ImuBiases SmootherProblem::Biases(int k) const { return BiasesFromBlock(biases_[BiasIndex(k)].data()); }
+
+StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset& d, const SmootherOptions& options) {
+  if (Status s = CheckInputs(d, options); !s.ok()) return s;
+  const DatasetConfig& c = d.config;
+  std::unique_ptr<SmootherProblem> p(new SmootherProblem());
+  p->gauge_ = options.gauge;
+  p->bias_mode_ = options.biases;
+  if (options.auto_biases) {
+    p->bias_mode_ = c.imu.accel_bias_random_walk > 0.0 && c.imu.gyro_bias_random_walk > 0.0
+                        ? BiasMode::kRandomWalk
+                        : BiasMode::kNone;
+  }
+  if (p->bias_mode_ == BiasMode::kRandomWalk &&
+      !(c.imu.accel_bias_random_walk > 0.0 && c.imu.gyro_bias_random_walk > 0.0)) {
+    return Status::Error("dataset.yaml: the random-walk bias model needs imu.accel_bias_random_walk and "
+                         "imu.gyro_bias_random_walk_deg_s");
+  }
+
+  // Keyframes: the first IMU sample, then every observation time inside the log.
+  const TimeNs t_first = d.imu.front().t_ns;
+  const TimeNs t_last = d.imu.back().t_ns;
+  p->times_.push_back(t_first);
+  for (const Observation& o : d.observations) {
+    if (o.t_ns < t_first || o.t_ns > t_last) {
+      ++p->dropped_observations_;
+      continue;
+    }
+    if (o.t_ns > p->times_.back()) p->times_.push_back(o.t_ns);
+  }
+  if (p->times_.size() < 2) return Status::Error("dataset: no observation inside the IMU log");
+  const int K = p->num_keyframes();
+
+  // Initial values: the strapdown INS from the dataset's estimate.
+  const ImuBiases b0 = c.biases.value_or(ImuBiases{});
+  const Eigen::Vector3d g_n = c.gravity_n();
+  const InsTrajectory ins = Mechanize(c.initial, d.imu, g_n, b0);
+  p->states_.reserve(static_cast<std::size_t>(K));
+  for (TimeNs t : p->times_) p->states_.push_back(ToBlock(StateAt(ins, d.imu, t, g_n, b0)));
+  p->states_.front() = ToBlock(c.initial);
+  const std::size_t bias_blocks = p->bias_mode_ == BiasMode::kRandomWalk ? static_cast<std::size_t>(K) : 1;
+  SmootherProblem::BiasBlock b0_block;
+  Eigen::Map<Eigen::Matrix<double, 6, 1>>(b0_block.data()) << b0.accel, b0.gyro;
+  p->biases_.assign(bias_blocks, b0_block);
+
+  ceres::Problem::Options problem_options;
+  p->problem_ = std::make_unique<ceres::Problem>(problem_options);
+  ceres::Problem& problem = *p->problem_;
+  for (int k = 0; k < K; ++k) {
+    std::array<bool, 9> held{};
+    if (k == 0 && p->gauge_ == GaugeMode::kFixed) held = {true, true, true, false, false, false, false, false, true};
+    problem.AddParameterBlock(p->state_block(k), kNavStateAmbientSize, new NavStateManifold(held));
+  }
+  for (SmootherProblem::BiasBlock& b : p->biases_) problem.AddParameterBlock(b.data(), 6);
+  if (p->bias_mode_ == BiasMode::kNone) problem.SetParameterBlockConstant(p->biases_[0].data());
+
+  // IMU factors, bias random walk and bias prior.
+  const ImuNoise noise{c.imu.accel_noise, c.imu.gyro_noise};
+  std::size_t hint = 0;
+  for (int k = 0; k + 1 < K; ++k) {
+    const TimeNs ti = p->times_[static_cast<std::size_t>(k)];
+    const TimeNs tj = p->times_[static_cast<std::size_t>(k + 1)];
+    while (hint + 1 < d.imu.size() && d.imu[hint + 1].t_ns <= ti) ++hint;
+    ImuPreintegration pre = ImuPreintegration::Between(d.imu, ti, tj, b0, noise, hint);
+    p->factors_.imu.push_back(problem.AddResidualBlock(new ImuFactor(std::move(pre), g_n), nullptr,
+                                                       p->state_block(k), p->state_block(k + 1),
+                                                       p->bias_block(k)));
+    if (p->bias_mode_ == BiasMode::kRandomWalk) {
+      p->factors_.bias_random_walk.push_back(problem.AddResidualBlock(
+          new BiasRandomWalkFactor(c.imu.accel_bias_random_walk, c.imu.gyro_bias_random_walk, ToSeconds(tj - ti)),
+          nullptr, p->bias_block(k), p->bias_block(k + 1)));
+    }
+  }
+  if (p->bias_mode_ != BiasMode::kNone) {
+    p->factors_.bias_prior.push_back(problem.AddResidualBlock(
+        new BiasPriorFactor(b0, options.accel_bias_prior_sigma, options.gyro_bias_prior_sigma), nullptr,
+        p->bias_block(0)));
+  }
+  if (p->gauge_ == GaugeMode::kPrior) {
+    p->factors_.state_prior.push_back(
+        problem.AddResidualBlock(new NavStatePriorFactor(c.initial, *c.prior), nullptr, p->state_block(0)));
+  }
+
+  // Landmarks: surveyed ones from landmarks.csv, the others at their first observation.
+  std::map<int, Eigen::Vector3d> surveyed;
+  if (d.landmarks) {
+    for (const LandmarkSpec& lm : *d.landmarks) {
+      if (lm.known) surveyed[lm.id] = lm.m_n;
+    }
+  }
+  std::map<int, int> index_of;
+  std::set<int> observed;
+  for (const Observation& o : d.observations) observed.insert(o.landmark_id);
+  p->landmarks_.reserve(observed.size());  // stable block addresses
+  const Eigen::Vector3d sigma = MeasurementSigma(c.camera);
+  std::vector<int> observations_of(observed.size(), 0);
+  std::size_t k = 0;
+  for (const Observation& o : d.observations) {
+    if (o.t_ns < t_first || o.t_ns > t_last) continue;
+    while (p->times_[k] < o.t_ns) ++k;
+    auto it = index_of.find(o.landmark_id);
+    if (it == index_of.end()) {
+      const NavState x = p->State(static_cast<int>(k));
+      const auto s = surveyed.find(o.landmark_id);
+      const bool known = s != surveyed.end();
+      p->landmarks_.push_back(known ? s->second
+                                    : Eigen::Vector3d(x.p_n + x.C_nb * BodyVectorFromMeasurement(c.camera.model, o.z)));
+      p->landmark_ids_.push_back(o.landmark_id);
+      p->known_.push_back(known);
+      it = index_of.emplace(o.landmark_id, p->num_landmarks() - 1).first;
+      double* m = p->landmark_block(it->second);
+      problem.AddParameterBlock(m, 3);
+      if (known) {
+        problem.SetParameterBlockConstant(m);
+      } else if (options.landmark_prior) {
+        p->factors_.landmark_prior.push_back(problem.AddResidualBlock(
+            new LandmarkPriorFactor(p->landmarks_.back(), *c.landmark_prior_var), nullptr, m));
+      }
+    }
+    ++observations_of[static_cast<std::size_t>(it->second)];
+    const ceres::ResidualBlockId id = problem.AddResidualBlock(
+        new LandmarkFactor(c.camera.model, o.z, sigma), MakeLoss(options), p->state_block(static_cast<int>(k)),
+        p->landmark_block(it->second));
+    (p->landmark_known(it->second) ? p->factors_.known_landmark : p->factors_.landmark).push_back(id);
+  }
+  p->max_observations_per_landmark_ =
+      observations_of.empty() ? 0 : *std::max_element(observations_of.begin(), observations_of.end());
+  return p;
+}
+
+}  // namespace obslam

@@ -1,0 +1,126 @@
+#include "obslam/solver/batch_smoother.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/simulation.h"
+#include "obslam/core/so3.h"
+#include "obslam/solver/nav_state_manifold.h"
+#include "test_utils.h"
+
+namespace obslam {
+namespace {
+
+// A dataset with exact readings, but the noise model of the scenario (the
+// paper's Table 2) in dataset.yaml to weigh the factors.
+SimulatedDataset ExactDataset(const std::string& scenario_name) {
+  Scenario s = LoadScenario(scenario_name).value();
+  const Scenario noisy = s;
+  s.imu.accel_noise = s.imu.gyro_noise = 0.0;
+  s.camera.position_noise = s.camera.range_noise = s.camera.bearing_noise_rad = s.camera.elevation_noise_rad = 0.0;
+  SimulationOptions options;
+  options.exact_initial = true;
+  SimulatedDataset sim = SimulateDataset(s, options).value();
+  sim.dataset.config.imu = noisy.imu;
+  sim.dataset.config.camera = noisy.camera;
+  return sim;
+}
+
+// Moves every free block away from the truth.
+void Perturb(SmootherProblem* p, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const NavStateManifold nav;
+  for (int k = 1; k < p->num_keyframes(); ++k) {
+    double d[9];
+    for (int i = 0; i < 9; ++i) d[i] = (i < 3 ? 0.5 : i < 6 ? 0.05 : 0.01) * g(rng);
+    double moved[10];
+    nav.Plus(p->state_block(k), d, moved);
+    std::copy(moved, moved + 10, p->state_block(k));
+  }
+  for (int l = 0; l < p->num_landmarks(); ++l) {
+    for (int i = 0; i < 3; ++i) p->landmark_block(l)[i] += 3.0 * g(rng);
+  }
+}
+
+struct Errors {
+  double position = 0, velocity = 0, attitude = 0, landmark = 0;
+};
+
+Errors MaxErrors(const SmootherProblem& p, const SimulatedDataset& sim) {
+  Errors e;
+  std::size_t j = 0;
+  for (int k = 0; k < p.num_keyframes(); ++k) {
+    while (sim.truth[j].t_ns < p.keyframe_time(k)) ++j;
+    const GroundTruthState& t = sim.truth[j];
+    const NavState x = p.State(k);
+    e.position = std::max(e.position, (x.p_n - t.p_n).norm());
+    e.velocity = std::max(e.velocity, (x.v_n - t.v_n).norm());
+    e.attitude = std::max(e.attitude, Log(x.C_nb.transpose() * t.q_nb.toRotationMatrix()).norm());
+  }
+  for (int l = 0; l < p.num_landmarks(); ++l) {
+    for (const LandmarkSpec& lm : *sim.dataset.landmarks) {
+      if (lm.id == p.landmark_id(l)) e.landmark = std::max(e.landmark, (p.Landmark(l) - lm.m_n).norm());
+    }
+  }
+  return e;
+}
+
+TEST(BatchSmoother, NoiseFreeDataGiveTheTruth) {
+  for (const char* name : {"paper-section-6", "paper-case-2"}) {
+    for (LinearSolver solver : {LinearSolver::kAuto, LinearSolver::kSparseNormalCholesky}) {
+      const SimulatedDataset sim = ExactDataset(name);
+      SmootherOptions options;
+      options.progress = false;
+      options.linear_solver = solver;
+      std::unique_ptr<SmootherProblem> p = SmootherProblem::Build(sim.dataset, options).value();
+      EXPECT_EQ(p->num_keyframes(), 2500);
+      Perturb(p.get(), 1);
+      const SolveReport r = Solve(options, p.get());
+      EXPECT_TRUE(r.converged) << name << ": " << r.termination;
+      const Errors e = MaxErrors(*p, sim);
+      EXPECT_LT(e.position, 1e-6) << name << " " << ToString(solver);
+      EXPECT_LT(e.velocity, 1e-7) << name;
+      EXPECT_LT(e.attitude, 1e-8) << name;
+      EXPECT_LT(e.landmark, 1e-6) << name;
+      EXPECT_LT(r.final_cost, 1e-12) << name;
+    }
+  }
+}
+
+TEST(BatchSmoother, FixedGaugeHoldsTheFirstPositionAndYaw) {
+  const SimulatedDataset sim = ExactDataset("paper-case-2");
+  SmootherOptions options;
+  options.progress = false;
+  options.gauge = GaugeMode::kFixed;
+  std::unique_ptr<SmootherProblem> p = SmootherProblem::Build(sim.dataset, options).value();
+  Perturb(p.get(), 2);
+  const NavState first = p->State(0);
+  ASSERT_TRUE(Solve(options, p.get()).converged);
+  EXPECT_EQ(p->State(0).p_n, first.p_n);
+  // Solver tolerance: 1e-4 of the camera's 0.1 m sigma.
+  const Errors e = MaxErrors(*p, sim);
+  EXPECT_LT(e.position, 1e-5);
+  EXPECT_LT(e.attitude, 1e-7);
+}
+
+TEST(BatchSmoother, RefusesDatasetsItCannotWeigh) {
+  SimulatedDataset sim = ExactDataset("paper-case-2");
+  SmootherOptions options;
+  sim.dataset.config.imu.gyro_noise = 0.0;
+  const auto zero_noise = SmootherProblem::Build(sim.dataset, options);
+  ASSERT_FALSE(zero_noise.ok());
+  EXPECT_NE(zero_noise.status().message().find("must be positive"), std::string::npos);
+  sim = ExactDataset("paper-case-2");
+  sim.dataset.config.prior.reset();
+  const auto no_prior = SmootherProblem::Build(sim.dataset, options);
+  ASSERT_FALSE(no_prior.ok());
+  EXPECT_NE(no_prior.status().message().find("no prior"), std::string::npos);
+  options.gauge = GaugeMode::kFree;
+  EXPECT_TRUE(SmootherProblem::Build(sim.dataset, options).ok());
+}
+
+}  // namespace
+}  // namespace obslam
