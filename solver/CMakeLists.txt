@@ -5,9 +5,19 @@ obslam_add_library(
     src/gauge_transform.cc
     src/imu_factor.cc
     src/imu_preintegration.cc
+    src/inertial_alignment.cc
     src/landmark_factor.cc
+    src/marginal_covariance.cc
     src/nav_state_manifold.cc
     src/prior_factors.cc
     src/smoother_options.cc
+    src/selected_inverse.cc
     src/smoother_problem.cc
+    src/solve_form.cc
   DEPS obslam_core Ceres::ceres)
+# CHOLMOD (SuiteSparse, which Debian ships without a CMake config) for the
+# marginal covariances.
+find_library(OBSLAM_CHOLMOD_LIBRARY cholmod REQUIRED)
+find_path(OBSLAM_SUITESPARSE_INCLUDE_DIR suitesparse/cholmod.h REQUIRED)
+target_link_libraries(obslam_solver PRIVATE ${OBSLAM_CHOLMOD_LIBRARY})
+target_include_directories(obslam_solver SYSTEM PRIVATE ${OBSLAM_SUITESPARSE_INCLUDE_DIR})

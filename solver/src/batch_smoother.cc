@@ -1,21 +1,28 @@
 #include "obslam/solver/batch_smoother.h"
 
+#include <chrono>
+#include <algorithm>
 #include <cstdio>
-#include <memory>
-
-#include <set>
 #include <vector>
+#include <memory>
 
 #include <ceres/iteration_callback.h>
 #include <ceres/solver.h>
 
-#include "obslam/solver/gauge_transform.h"
+#include "obslam/solver/imu_factor.h"
 #include "obslam/solver/nav_state_block.h"
-#include "obslam/solver/nav_state_manifold.h"
+#include "inertial_alignment.h"
+#include "solve_form.h"
 
 namespace obslam {
 
 namespace {
+
+constexpr double kAlignmentWindowS = 10.0;
+// Below this mean cost per residual (half of 5 sigma squared) the estimate
+// is close enough for the whole problem at once.
+constexpr double kWellInitializedMeanCost = 12.5;
+constexpr double kWindowGrowth = 1.25;
 
 class ProgressCallback final : public ceres::IterationCallback {
  public:
@@ -28,92 +35,7 @@ class ProgressCallback final : public ceres::IterationCallback {
   }
 };
 
-// The problem as Ceres solves it, sharing the parameter memory of the problem
-// as posed. The data fix the shape of the solution but not its gauge
-// (gauge_transform.h): in the as-posed prior gauge the gauge directions are
-// held only by the prior (information ~1) against IMU factors of information
-// ~1e12, which leaves the normal equations too ill-conditioned to converge.
-// So the first keyframe's position and yaw are held, and with a prior the
-// gauge becomes the explicit block g seen by the prior (and the absolute
-// factors) alone; afterwards G(g) is applied to the states and landmarks. The
-// optimum is the same point.
-struct SolveForm {
-  ceres::Problem problem;
-  std::vector<std::unique_ptr<ceres::CostFunction>> wrappers;
-  std::unique_ptr<NavStateManifold> held_first;
-  double gauge[4] = {0.0, 0.0, 0.0, 0.0};
-  bool with_gauge_block = false;
-
-  static ceres::Problem::Options Borrowing() {
-    ceres::Problem::Options o;
-    o.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    o.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    o.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    return o;
-  }
-  SolveForm() : problem(Borrowing()) {}
-};
-
-void BuildSolveForm(SmootherProblem* p, SolveForm* form) {
-  const ceres::Problem& posed = p->problem();
-  const bool hold_gauge = p->gauge() == GaugeMode::kPrior ||
-                          (p->gauge() == GaugeMode::kFree && !p->has_absolute_factors());
-  form->with_gauge_block = p->gauge() == GaugeMode::kPrior;
-  std::set<ceres::ResidualBlockId> seen_through_gauge;
-  if (form->with_gauge_block) {
-    const SmootherProblem::Factors& f = p->factors();
-    seen_through_gauge.insert(f.state_prior.begin(), f.state_prior.end());
-    seen_through_gauge.insert(f.known_landmark.begin(), f.known_landmark.end());
-  }
-  std::vector<double*> blocks;
-  posed.GetParameterBlocks(&blocks);
-  double* first = p->state_block(0);
-  for (double* b : blocks) {
-    const ceres::Manifold* manifold = posed.GetManifold(b);
-    if (b == first && hold_gauge) {
-      form->held_first = std::make_unique<NavStateManifold>(
-          std::array<bool, 9>{true, true, true, false, false, false, false, false, true});
-      manifold = form->held_first.get();
-    }
-    form->problem.AddParameterBlock(b, posed.ParameterBlockSize(b), const_cast<ceres::Manifold*>(manifold));
-    if (posed.IsParameterBlockConstant(b)) form->problem.SetParameterBlockConstant(b);
-  }
-  if (form->with_gauge_block) form->problem.AddParameterBlock(form->gauge, 4);
-  std::vector<ceres::ResidualBlockId> residuals;
-  posed.GetResidualBlocks(&residuals);
-  for (ceres::ResidualBlockId id : residuals) {
-    std::vector<double*> params;
-    posed.GetParameterBlocksForResidualBlock(id, &params);
-    const ceres::CostFunction* cost = posed.GetCostFunctionForResidualBlock(id);
-    ceres::LossFunction* loss = const_cast<ceres::LossFunction*>(posed.GetLossFunctionForResidualBlock(id));
-    if (seen_through_gauge.count(id) != 0) {
-      form->wrappers.push_back(std::make_unique<GaugeTransformedCost>(cost));
-      cost = form->wrappers.back().get();
-      params.push_back(form->gauge);
-    }
-    form->problem.AddResidualBlock(const_cast<ceres::CostFunction*>(cost), loss, params);
-  }
-}
-
-// Moves the solution by G(g): every state, every estimated landmark.
-void ApplyGauge(const double* g, SmootherProblem* p) {
-  const GaugeTransform G = GaugeTransform::FromBlock(g);
-  for (int k = 0; k < p->num_keyframes(); ++k) {
-    const NavStateBlock moved = ToBlock(G.Apply(p->State(k)));
-    std::copy(moved.begin(), moved.end(), p->state_block(k));
-  }
-  for (int l = 0; l < p->num_landmarks(); ++l) {
-    if (p->landmark_known(l)) continue;
-    Eigen::Map<Eigen::Vector3d> m(p->landmark_block(l));
-    m = G.Apply(Eigen::Vector3d(m));
-  }
-}
-
-}  // namespace
-
-SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
-  SolveForm form;
-  BuildSolveForm(p, &form);
+ceres::Solver::Options CeresOptions(const SmootherOptions& options) {
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -127,32 +49,99 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   // The problems are nearly linear once the INS initialises them: start close to
   // Gauss-Newton rather than spend iterations growing the radius from 1e4.
   o.initial_trust_region_radius = 1e12;
+  return o;
+}
+
+void SetLinearSolver(const SmootherOptions& options, const SmootherProblem& p, const internal::SolveForm& form,
+                     ceres::Solver::Options* o) {
   LinearSolver solver = options.linear_solver;
   if (solver == LinearSolver::kAuto) {
-    solver = p->max_observations_per_landmark() > kMaxSchurObservationsPerLandmark
+    solver = p.max_observations_per_landmark() > kMaxSchurObservationsPerLandmark
                  ? LinearSolver::kSparseNormalCholesky
                  : LinearSolver::kSparseSchur;
   }
   if (solver == LinearSolver::kSparseSchur) {
-    o.linear_solver_type = ceres::SPARSE_SCHUR;
-    // Landmarks first (eliminated), then states and biases.
+    o->linear_solver_type = ceres::SPARSE_SCHUR;
+    // Landmarks first (eliminated), then states, biases and the gauge.
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (int l = 0; l < p->num_landmarks(); ++l) ordering->AddElementToGroup(p->landmark_block(l), 0);
-    for (int k = 0; k < p->num_keyframes(); ++k) ordering->AddElementToGroup(p->state_block(k), 1);
-    for (int k = 0; k < p->num_keyframes(); ++k) ordering->AddElementToGroup(p->bias_block(k), 1);
-    if (form.with_gauge_block) ordering->AddElementToGroup(form.gauge, 1);
-    o.linear_solver_ordering = ordering;
+    std::vector<double*> blocks;
+    form.problem.GetParameterBlocks(&blocks);
+    for (double* b : blocks) ordering->AddElementToGroup(b, p.LandmarkOf(b) >= 0 ? 0 : 1);
+    o->linear_solver_ordering = ordering;
   } else {
-    o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    o->linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   }
+}
+
+// Solves growing windows of the flight from its start before the whole
+// problem: the first window_s seconds, then windows longer by a quarter each
+// time, each one's new part predicted by the IMU from the last solution. A
+// bad initial state (the paper's prior allows 17 deg of tilt) leaves the INS
+// alone kilometres off after 100 s, far outside the region where Gauss-Newton
+// converges quickly against IMU factors this stiff; each window starts close
+// to its optimum, and the geometric growth keeps the total work a few times
+// that of one solve. (Sliding windows with the earlier states held do not
+// work: the held states' errors are carried on by the stiff IMU factors.)
+void InitializeInWindows(const SmootherOptions& options, SmootherProblem* p, SolveReport* report) {
+  const int K = p->num_keyframes();
+  const TimeNs t0 = p->keyframe_time(0);
+  int windows = 0;
+  for (double window_s = options.initial_window_s;; window_s *= kWindowGrowth) {
+    int end = 0;
+    while (end < K && p->keyframe_time(end) <= t0 + FromSeconds(window_s)) ++end;
+    if (end >= K) return;
+    internal::SolveForm form;
+    internal::BuildSolveForm(p, &form, end);
+    ceres::Solver::Options o = CeresOptions(options);
+    SetLinearSolver(options, *p, form, &o);
+    o.max_num_iterations = 20;
+    o.function_tolerance = 1e-6;
+    ceres::Solver::Summary summary;
+    ceres::Solve(o, &form.problem, &summary);
+    if (form.with_gauge_block) internal::ApplyGauge(form.gauge, p);
+    p->PredictFrom(end - 1);
+    ++windows;
+    report->initialization_iterations += static_cast<int>(summary.iterations.size()) - 1;
+    if (options.progress) {
+      std::fprintf(stderr, "refine: initialising over %.1f s (%d keyframes): cost %.3e -> %.3e in %zu iterations\n",
+                   window_s, end, summary.initial_cost, summary.final_cost, summary.iterations.size() - 1);
+    }
+  }
+}
+
+// Half the mean squared whitened residual at the current estimate.
+double MeanCost(SmootherProblem* p) {
+  double cost = 0.0;
+  p->problem().Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+  return cost / std::max(1, p->problem().NumResiduals());
+}
+
+}  // namespace
+
+SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
+  const auto start = std::chrono::steady_clock::now();
+  SolveReport r;
+  if (options.progressive_initialization && MeanCost(p) > kWellInitializedMeanCost) {
+    r.aligned = internal::AlignWithLandmarks(p, kAlignmentWindowS);
+    if (options.progress) {
+      std::fprintf(stderr, "refine: %s\n", r.aligned ? "tilt and velocity aligned with the first landmark observations"
+                                                    : "no alignment (too few early observations)");
+    }
+    if (MeanCost(p) > kWellInitializedMeanCost) InitializeInWindows(options, p, &r);
+  }
+  r.initialization_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  internal::SolveForm form;
+  internal::BuildSolveForm(p, &form);
+  ceres::Solver::Options o = CeresOptions(options);
+  SetLinearSolver(options, *p, form, &o);
   ProgressCallback progress;
   if (options.progress) o.callbacks.push_back(&progress);
 
   ceres::Solver::Summary summary;
   ceres::Solve(o, &form.problem, &summary);
-  if (form.with_gauge_block) ApplyGauge(form.gauge, p);
+  if (form.with_gauge_block) internal::ApplyGauge(form.gauge, p);
 
-  SolveReport r;
   r.converged = summary.termination_type == ceres::CONVERGENCE;
   r.termination = ceres::TerminationTypeToString(summary.termination_type) + std::string(": ") + summary.message;
   r.iterations = static_cast<int>(summary.iterations.size()) - 1;
@@ -161,7 +150,7 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   r.parameters = summary.num_effective_parameters;
   r.residuals = summary.num_residuals;
   r.linear_solver = ceres::LinearSolverTypeToString(summary.linear_solver_type_used);
-  r.total_s = summary.total_time_in_seconds;
+  r.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.evaluation_s = summary.residual_evaluation_time_in_seconds + summary.jacobian_evaluation_time_in_seconds;
   r.linear_solver_s = summary.linear_solver_time_in_seconds;
   r.brief = summary.BriefReport();

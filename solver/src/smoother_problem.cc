@@ -23,6 +23,22 @@ ceres::LossFunction* MakeLoss(const SmootherOptions& options) {
   return nullptr;
 }
 
+// y_b = h^{-1}(z) and its covariance J_h^{-1} diag(sigma^2) J_h^{-T}.
+SmootherProblem::BodyObservation BodyObservationOf(const CameraSpec& camera, int keyframe, int landmark,
+                                                   const Eigen::Vector3d& z) {
+  SmootherProblem::BodyObservation o{keyframe, landmark, BodyVectorFromMeasurement(camera.model, z),
+                                     Eigen::Matrix3d::Identity()};
+  const Eigen::Vector3d sigma = MeasurementSigma(camera);
+  Eigen::Matrix3d J;
+  if (MeasurementJacobianBody(camera.model, o.y_b, &J)) {
+    const Eigen::Matrix3d J_inv = J.inverse();
+    o.covariance = J_inv * sigma.cwiseAbs2().asDiagonal() * J_inv.transpose();
+  } else {
+    o.covariance = Eigen::Matrix3d::Identity() * sigma.squaredNorm() * (1.0 + o.y_b.squaredNorm());
+  }
+  return o;
+}
+
 Status CheckInputs(const Dataset& d, const SmootherOptions& options) {
   if (d.imu.size() < 2) return Status::Error("dataset: imu.csv needs at least 2 samples");
   if (d.observations.empty()) return Status::Error("dataset: observations.csv has no observations");
@@ -51,11 +67,56 @@ Status CheckInputs(const Dataset& d, const SmootherOptions& options) {
 
 ImuBiases SmootherProblem::Biases(int k) const { return BiasesFromBlock(biases_[BiasIndex(k)].data()); }
 
+void SmootherProblem::ReinitializeLandmark(int l) {
+  const std::size_t i = static_cast<std::size_t>(l);
+  if (known_[i]) return;
+  const NavState x = State(first_keyframe_[i]);
+  landmarks_[i] = x.p_n + x.C_nb * BodyVectorFromMeasurement(camera_model_, first_z_[i]);
+}
+
+const ImuPreintegration& SmootherProblem::Preintegration(int k) const {
+  const auto* imu = dynamic_cast<const ImuFactor*>(
+      problem_->GetCostFunctionForResidualBlock(factors_.imu[static_cast<std::size_t>(k)]));
+  return imu->preintegration();
+}
+
+void SmootherProblem::PredictFrom(int from) {
+  const Eigen::Vector3d g_n = GravityNav(gravity_);
+  for (int k = from; k + 1 < num_keyframes(); ++k) {
+    if (bias_mode_ == BiasMode::kRandomWalk) std::copy(bias_block(k), bias_block(k) + 6, bias_block(k + 1));
+    const NavStateBlock next = ToBlock(Preintegration(k).Predict(State(k), Biases(k), g_n));
+    std::copy(next.begin(), next.end(), state_block(k + 1));
+  }
+  for (int l = 0; l < num_landmarks(); ++l) {
+    if (first_keyframe(l) >= from) ReinitializeLandmark(l);
+  }
+}
+
+int SmootherProblem::KeyframeOf(const double* block) const {
+  if (states_.empty() || block < states_.front().data() || block > states_.back().data()) return -1;
+  const std::ptrdiff_t offset = block - states_.front().data();
+  return offset % kNavStateAmbientSize == 0 ? static_cast<int>(offset / kNavStateAmbientSize) : -1;
+}
+
+int SmootherProblem::BiasOf(const double* block) const {
+  if (biases_.empty() || block < biases_.front().data() || block > biases_.back().data()) return -1;
+  const std::ptrdiff_t offset = block - biases_.front().data();
+  return offset % 6 == 0 ? static_cast<int>(offset / 6) : -1;
+}
+
+int SmootherProblem::LandmarkOf(const double* block) const {
+  if (landmarks_.empty() || block < landmarks_.front().data() || block > landmarks_.back().data()) return -1;
+  const std::ptrdiff_t offset = block - landmarks_.front().data();
+  return offset % 3 == 0 ? static_cast<int>(offset / 3) : -1;
+}
+
 StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset& d, const SmootherOptions& options) {
   if (Status s = CheckInputs(d, options); !s.ok()) return s;
   const DatasetConfig& c = d.config;
   std::unique_ptr<SmootherProblem> p(new SmootherProblem());
   p->gauge_ = options.gauge;
+  p->camera_model_ = c.camera.model;
+  p->gravity_ = c.gravity;
   p->bias_mode_ = options.biases;
   if (options.auto_biases) {
     p->bias_mode_ = c.imu.accel_bias_random_walk > 0.0 && c.imu.gyro_bias_random_walk > 0.0
@@ -158,6 +219,8 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
                                     : Eigen::Vector3d(x.p_n + x.C_nb * BodyVectorFromMeasurement(c.camera.model, o.z)));
       p->landmark_ids_.push_back(o.landmark_id);
       p->known_.push_back(known);
+      p->first_keyframe_.push_back(static_cast<int>(k));
+      p->first_z_.push_back(o.z);
       it = index_of.emplace(o.landmark_id, p->num_landmarks() - 1).first;
       double* m = p->landmark_block(it->second);
       problem.AddParameterBlock(m, 3);
@@ -169,6 +232,7 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
       }
     }
     ++observations_of[static_cast<std::size_t>(it->second)];
+    p->body_observations_.push_back(BodyObservationOf(c.camera, static_cast<int>(k), it->second, o.z));
     const ceres::ResidualBlockId id = problem.AddResidualBlock(
         new LandmarkFactor(c.camera.model, o.z, sigma), MakeLoss(options), p->state_block(static_cast<int>(k)),
         p->landmark_block(it->second));

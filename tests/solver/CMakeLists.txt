@@ -4,5 +4,6 @@ obslam_add_test(
     batch_smoother_test.cc
     factor_jacobians_test.cc
     imu_preintegration_test.cc
+    marginal_covariance_test.cc
     nav_state_manifold_test.cc
   DEPS obslam_solver GTest::gmock)

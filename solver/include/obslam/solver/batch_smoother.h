@@ -4,7 +4,13 @@
 // Solving the smoother's problem (smoother_problem.h) with Ceres'
 // Levenberg-Marquardt: SuiteSparse, either the Schur complement with the
 // landmarks eliminated first or sparse normal Cholesky, multi-threaded, with
-// one progress line per iteration on stderr.
+// one progress line per iteration on stderr. When the initial estimate is
+// poor (mean whitened residual above 5 sigma), the tilt is first aligned with
+// the landmark observations in closed form and the flight solved in sliding
+// windows from its start (progressive initialisation), so that a bad initial
+// attitude does not leave the solver kilometres from the optimum. The problem is solved in its
+// solve form (solve_form.h): the optimum of the problem as posed, reached
+// without its ill-conditioning in the gauge directions.
 
 #include <string>
 
@@ -23,8 +29,13 @@ struct SolveReport {
   int parameters = 0;          // tangent dimension of the free blocks
   int residuals = 0;
   std::string linear_solver;   // as Ceres names it, with its ordering
-  // Wall time [s]: total, residual and Jacobian evaluation, linear solves.
+  // Wall time [s]: total (with the initialisation), the progressive
+  // initialisation, then the final solve's residual and Jacobian evaluation
+  // and linear solves.
   double total_s = 0.0;
+  double initialization_s = 0.0;
+  int initialization_iterations = 0;
+  bool aligned = false;  // tilt and velocity aligned with the landmarks first
   double evaluation_s = 0.0;
   double linear_solver_s = 0.0;
   std::string brief;           // Ceres' BriefReport

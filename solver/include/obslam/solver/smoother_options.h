@@ -63,11 +63,16 @@ struct SmootherOptions {
   LinearSolver linear_solver = LinearSolver::kAuto;
   int max_iterations = 100;
   int num_threads = 2;
-  double function_tolerance = 1e-12;
-  double gradient_tolerance = 1e-14;
-  double parameter_tolerance = 1e-12;
+  double function_tolerance = 1e-10;  // |dcost| / cost
+  double gradient_tolerance = 1e-12;
+  double parameter_tolerance = 1e-10;  // |dx| / (|x| + tolerance)
   // Ceres' per-iteration line on stderr.
   bool progress = true;
+  // When the initial estimate is poor, align the tilt with the first
+  // observations and solve sliding windows of initial_window_s from the start
+  // first (batch_smoother.h).
+  bool progressive_initialization = true;
+  double initial_window_s = 4.0;
 };
 
 }  // namespace obslam

@@ -27,8 +27,10 @@
 #include <ceres/problem.h>
 #include <Eigen/Core>
 
+#include "obslam/core/camera_model.h"
 #include "obslam/core/dataset.h"
 #include "obslam/core/status.h"
+#include "obslam/solver/imu_preintegration.h"
 #include "obslam/solver/nav_state_block.h"
 #include "obslam/solver/smoother_options.h"
 
@@ -59,6 +61,7 @@ class SmootherProblem {
   const ceres::Problem& problem() const { return *problem_; }
   const Factors& factors() const { return factors_; }
   GaugeMode gauge() const { return gauge_; }
+  double gravity() const { return gravity_; }
   BiasMode bias_mode() const { return bias_mode_; }
 
   int num_keyframes() const { return static_cast<int>(times_.size()); }
@@ -85,6 +88,32 @@ class SmootherProblem {
   int max_observations_per_landmark() const { return max_observations_per_landmark_; }
   // Observations left out (outside the IMU log), for the report.
   int dropped_observations() const { return dropped_observations_; }
+  // Every observation as a body-frame landmark vector (camera_model.h's
+  // inverse of the measurement), for initialisation.
+  struct BodyObservation {
+    int keyframe;
+    int landmark;
+    Eigen::Vector3d y_b;
+    Eigen::Matrix3d covariance;  // of y_b, from the camera noise
+  };
+  const std::vector<BodyObservation>& body_observations() const { return body_observations_; }
+  // The keyframe of a landmark's first observation.
+  int first_keyframe(int l) const { return first_keyframe_[static_cast<std::size_t>(l)]; }
+  // Re-places an estimated landmark at its first observation as seen from the
+  // current estimate of that keyframe (initialisation).
+  void ReinitializeLandmark(int l);
+  // Initialisation: the IMU factors' prediction of every keyframe after
+  // `from` (biases carried forward), and the landmarks first seen from `from`
+  // on re-placed at their first observation.
+  void PredictFrom(int from);
+  // The preintegration of the IMU factor from keyframe k to k + 1.
+  const ImuPreintegration& Preintegration(int k) const;
+  // Index of the keyframe whose state block is `block`, or -1.
+  int KeyframeOf(const double* block) const;
+  // Index of the landmark whose block is `block`, or -1.
+  int LandmarkOf(const double* block) const;
+  // Index of the bias block `block` (random walk: its keyframe), or -1.
+  int BiasOf(const double* block) const;
 
  private:
   SmootherProblem() = default;
@@ -95,6 +124,7 @@ class SmootherProblem {
   std::unique_ptr<ceres::Problem> problem_;
   Factors factors_;
   GaugeMode gauge_ = GaugeMode::kPrior;
+  double gravity_ = 9.81;
   BiasMode bias_mode_ = BiasMode::kNone;
   std::vector<TimeNs> times_;
   std::vector<NavStateBlock> states_;
@@ -102,6 +132,10 @@ class SmootherProblem {
   std::vector<int> landmark_ids_;
   std::vector<bool> known_;
   std::vector<Eigen::Vector3d> landmarks_;
+  std::vector<int> first_keyframe_;
+  std::vector<Eigen::Vector3d> first_z_;
+  std::vector<BodyObservation> body_observations_;
+  CameraModel camera_model_ = CameraModel::kRelativePosition;
   int dropped_observations_ = 0;
   int max_observations_per_landmark_ = 0;
 };

@@ -1,0 +1,46 @@
+#ifndef OBSLAM_SOLVER_MARGINAL_COVARIANCE_H_
+#define OBSLAM_SOLVER_MARGINAL_COVARIANCE_H_
+
+// Marginal covariances of every keyframe state, bias block and landmark at the
+// smoother's solution: blocks of H^{-1}, H = J^T J in the tangent coordinates
+// of the nav-state manifold (dp, dv, psi) — the same coordinates as the
+// observability matrices.
+//
+// H is inverted in the solve form of the problem (solve_form.h), where the
+// gauge is either held or an explicit 4-dim block g, so that the inverse is
+// well conditioned whatever fixes the gauge, and then mapped to the world:
+//   prior  x = G(g) x_shape: Cov(x_i) = [I B_i] Cov(x_shape_i, g) [I B_i]^T with
+//          B_i = dx/dg (gauge_transform.h): the covariance of the problem as posed;
+//   fixed  the first position and yaw are held: their variance is zero;
+//   free   the pseudo-inverse H^+ = P S P, S the covariance with the first
+//          position and yaw held and P the projector orthogonal to the gauge
+//          directions N (translation x, y, z and yaw at the solution): the
+//          minimum-norm covariance, the gauge in which no gauge direction has
+//          variance. With surveyed landmarks the data fix the gauge and H is
+//          inverted as it is.
+// A problem whose information is singular beyond the gauge (a direction that
+// nothing fixes) fails with a message naming the parameter.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "obslam/core/status.h"
+#include "obslam/solver/smoother_problem.h"
+
+namespace obslam {
+
+struct MarginalCovariances {
+  std::vector<Eigen::Matrix<double, 9, 9>> states;     // per keyframe, (dp, dv, psi)
+  std::vector<Eigen::Matrix<double, 6, 6>> biases;     // per bias block (zero when held)
+  std::vector<Eigen::Matrix3d> landmarks;              // per landmark (zero when surveyed)
+  std::string gauge;  // in which gauge they are expressed, for reports
+  double seconds = 0.0;
+};
+
+StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* problem, int num_threads = 2);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_SOLVER_MARGINAL_COVARIANCE_H_

@@ -1,0 +1,230 @@
+#include "obslam/solver/marginal_covariance.h"
+
+#include <chrono>
+#include <numeric>
+
+#include <Eigen/Geometry>
+#include <Eigen/QR>
+
+#include "obslam/solver/gauge_transform.h"
+#include "selected_inverse.h"
+#include "solve_form.h"
+
+namespace obslam {
+
+namespace {
+
+// Column layout of the solve form's Jacobian: each free block's tangent
+// columns, in the order states, biases, gauge, landmarks.
+struct Columns {
+  std::vector<double*> blocks;
+  std::vector<int> offset;  // per block
+  std::vector<int> size;    // tangent size per block
+  int total = 0;
+  int Add(const ceres::Problem& problem, double* b) {
+    blocks.push_back(b);
+    offset.push_back(total);
+    const int s = problem.ParameterBlockTangentSize(b);
+    size.push_back(s);
+    total += s;
+    return static_cast<int>(blocks.size()) - 1;
+  }
+  std::vector<int> Indices(int block) const {
+    std::vector<int> out(static_cast<std::size_t>(size[static_cast<std::size_t>(block)]));
+    std::iota(out.begin(), out.end(), offset[static_cast<std::size_t>(block)]);
+    return out;
+  }
+};
+
+// The 9 columns of a state in full coordinates (dp, dv, psi): for a first state
+// whose position and yaw are held, -1 marks the held columns.
+std::vector<int> FullStateColumns(const Columns& c, int block, bool held_first) {
+  std::vector<int> out(9, -1);
+  const int o = c.offset[static_cast<std::size_t>(block)];
+  if (!held_first) {
+    for (int i = 0; i < 9; ++i) out[static_cast<std::size_t>(i)] = o + i;
+  } else {
+    const int free[5] = {3, 4, 5, 6, 7};
+    for (int i = 0; i < 5; ++i) out[static_cast<std::size_t>(free[i])] = o + i;
+  }
+  return out;
+}
+
+// S restricted to (a, b) with -1 entries (held coordinates) as zero rows/cols.
+Eigen::MatrixXd Embedded(const internal::SelectedInverse& S, const std::vector<int>& a, const std::vector<int>& b) {
+  std::vector<int> ra, rb;
+  for (int i : a) if (i >= 0) ra.push_back(i);
+  for (int j : b) if (j >= 0) rb.push_back(j);
+  const Eigen::MatrixXd compact = S.Block(ra, rb);
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(a.size()), static_cast<Eigen::Index>(b.size()));
+  int ci = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] < 0) continue;
+    int cj = 0;
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      if (b[j] < 0) continue;
+      out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = compact(ci, cj++);
+    }
+    ++ci;
+  }
+  return out;
+}
+
+// Rows `index` (-1: zero) of a dense n x k matrix.
+Eigen::MatrixXd Rows(const Eigen::MatrixXd& X, const std::vector<int>& index) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(index.size()), X.cols());
+  for (std::size_t i = 0; i < index.size(); ++i) {
+    if (index[i] >= 0) out.row(static_cast<Eigen::Index>(i)) = X.row(index[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int num_threads) {
+  const auto start = std::chrono::steady_clock::now();
+  internal::SolveForm form;
+  internal::BuildSolveForm(p, &form);
+  const ceres::Problem& problem = form.problem;
+  // The first state's position and yaw are held (fixed gauge, or the solve
+  // form of the prior and free gauges): its tangent has 5 dimensions.
+  const bool held_first = problem.ParameterBlockTangentSize(p->state_block(0)) == 5;
+
+  Columns c;
+  std::vector<int> state_block(static_cast<std::size_t>(p->num_keyframes()));
+  for (int k = 0; k < p->num_keyframes(); ++k) state_block[static_cast<std::size_t>(k)] = c.Add(problem, p->state_block(k));
+  std::vector<int> bias_block(static_cast<std::size_t>(p->num_bias_blocks()), -1);
+  for (int b = 0; b < p->num_bias_blocks(); ++b) {
+    double* block = p->bias_block(p->bias_mode() == BiasMode::kRandomWalk ? b : 0);
+    if (!problem.IsParameterBlockConstant(block)) bias_block[static_cast<std::size_t>(b)] = c.Add(problem, block);
+  }
+  const int gauge_block = form.with_gauge_block ? c.Add(problem, form.gauge) : -1;
+  std::vector<int> landmark_block(static_cast<std::size_t>(p->num_landmarks()), -1);
+  for (int l = 0; l < p->num_landmarks(); ++l) {
+    if (!p->landmark_known(l)) landmark_block[static_cast<std::size_t>(l)] = c.Add(problem, p->landmark_block(l));
+  }
+
+  ceres::Problem::EvaluateOptions eval;
+  eval.parameter_blocks = c.blocks;
+  eval.num_threads = num_threads;
+  ceres::CRSMatrix J;
+  if (!const_cast<ceres::Problem&>(problem).Evaluate(eval, nullptr, nullptr, nullptr, &J)) {
+    return Status::Error("covariance: the problem could not be evaluated at the solution");
+  }
+  StatusOr<std::unique_ptr<internal::SelectedInverse>> inverse_or = internal::SelectedInverse::Compute(J);
+  if (!inverse_or.ok()) return inverse_or.status();
+  const internal::SelectedInverse& S = *inverse_or.value();
+
+  MarginalCovariances out;
+  std::vector<std::vector<int>> state_cols(static_cast<std::size_t>(p->num_keyframes()));
+  for (int k = 0; k < p->num_keyframes(); ++k) {
+    state_cols[static_cast<std::size_t>(k)] =
+        FullStateColumns(c, state_block[static_cast<std::size_t>(k)], held_first && k == 0);
+  }
+  std::vector<std::vector<int>> landmark_cols(static_cast<std::size_t>(p->num_landmarks()), std::vector<int>(3, -1));
+  for (int l = 0; l < p->num_landmarks(); ++l) {
+    if (landmark_block[static_cast<std::size_t>(l)] >= 0) {
+      landmark_cols[static_cast<std::size_t>(l)] = c.Indices(landmark_block[static_cast<std::size_t>(l)]);
+    }
+  }
+  for (int k = 0; k < p->num_keyframes(); ++k) {
+    const auto& cols = state_cols[static_cast<std::size_t>(k)];
+    out.states.push_back(Embedded(S, cols, cols));
+  }
+  for (int b = 0; b < p->num_bias_blocks(); ++b) {
+    const int block = bias_block[static_cast<std::size_t>(b)];
+    out.biases.push_back(block < 0 ? Eigen::Matrix<double, 6, 6>::Zero().eval()
+                                   : Eigen::Matrix<double, 6, 6>(S.Block(c.Indices(block), c.Indices(block))));
+  }
+  for (int l = 0; l < p->num_landmarks(); ++l) {
+    const auto& cols = landmark_cols[static_cast<std::size_t>(l)];
+    out.landmarks.push_back(Embedded(S, cols, cols));
+  }
+
+  // Gauge directions at the solution, in full coordinates: d x / d g.
+  std::vector<Eigen::Matrix<double, 9, 4>> B_state;
+  for (int k = 0; k < p->num_keyframes(); ++k) B_state.push_back(GaugeTransform::JacobianWrtGauge(p->State(k)));
+  std::vector<Eigen::Matrix<double, 3, 4>> B_landmark;
+  for (int l = 0; l < p->num_landmarks(); ++l) {
+    Eigen::Matrix<double, 3, 4> B;
+    B << Eigen::Matrix3d::Identity(), Eigen::Vector3d::UnitZ().cross(p->Landmark(l));
+    B_landmark.push_back(B);
+  }
+
+  if (p->gauge() == GaugeMode::kPrior) {
+    // x = G(g) x_shape at g = 0: Cov(x) = Cov(x_s) + B Cov(g, x_s) + Cov(x_s, g) B^T + B Cov(g) B^T.
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(c.total, 4);
+    E.block(c.offset[static_cast<std::size_t>(gauge_block)], 0, 4, 4).setIdentity();
+    const Eigen::MatrixXd X = S.Solve(E);  // Cov(., g)
+    const Eigen::Matrix4d Sgg = X.block(c.offset[static_cast<std::size_t>(gauge_block)], 0, 4, 4);
+    for (int k = 0; k < p->num_keyframes(); ++k) {
+      const Eigen::MatrixXd Sxg = Rows(X, state_cols[static_cast<std::size_t>(k)]);
+      const auto& B = B_state[static_cast<std::size_t>(k)];
+      out.states[static_cast<std::size_t>(k)] += B * Sxg.transpose() + Sxg * B.transpose() + B * Sgg * B.transpose();
+    }
+    for (int l = 0; l < p->num_landmarks(); ++l) {
+      if (landmark_block[static_cast<std::size_t>(l)] < 0) continue;
+      const Eigen::MatrixXd Smg = Rows(X, landmark_cols[static_cast<std::size_t>(l)]);
+      const auto& B = B_landmark[static_cast<std::size_t>(l)];
+      out.landmarks[static_cast<std::size_t>(l)] += B * Smg.transpose() + Smg * B.transpose() + B * Sgg * B.transpose();
+    }
+    out.gauge = "prior on the first state";
+  } else if (p->gauge() == GaugeMode::kFixed) {
+    out.gauge = "first position and yaw held";
+  } else if (held_first) {
+    // Pseudo-inverse P S P; N orthonormal basis of the gauge directions over
+    // the states and estimated landmarks (held coordinates included).
+    int full = 9 * p->num_keyframes();
+    std::vector<int> landmark_row(static_cast<std::size_t>(p->num_landmarks()), -1);
+    for (int l = 0; l < p->num_landmarks(); ++l) {
+      if (landmark_block[static_cast<std::size_t>(l)] >= 0) {
+        landmark_row[static_cast<std::size_t>(l)] = full;
+        full += 3;
+      }
+    }
+    Eigen::MatrixXd G(full, 4);
+    for (int k = 0; k < p->num_keyframes(); ++k) G.middleRows<9>(9 * k) = B_state[static_cast<std::size_t>(k)];
+    for (int l = 0; l < p->num_landmarks(); ++l) {
+      if (landmark_row[static_cast<std::size_t>(l)] >= 0) {
+        G.middleRows<3>(landmark_row[static_cast<std::size_t>(l)]) = B_landmark[static_cast<std::size_t>(l)];
+      }
+    }
+    const Eigen::MatrixXd N = Eigen::HouseholderQR<Eigen::MatrixXd>(G).householderQ() * Eigen::MatrixXd::Identity(full, 4);
+    // X = S N in full coordinates: solve with N's rows on the free columns.
+    Eigen::MatrixXd Nc = Eigen::MatrixXd::Zero(c.total, 4);
+    const auto scatter = [&](const std::vector<int>& cols, int row0, Eigen::MatrixXd* target, const Eigen::MatrixXd& src) {
+      for (std::size_t i = 0; i < cols.size(); ++i) {
+        if (cols[i] >= 0) target->row(cols[i]) = src.row(row0 + static_cast<int>(i));
+      }
+    };
+    for (int k = 0; k < p->num_keyframes(); ++k) scatter(state_cols[static_cast<std::size_t>(k)], 9 * k, &Nc, N);
+    for (int l = 0; l < p->num_landmarks(); ++l) {
+      if (landmark_row[static_cast<std::size_t>(l)] >= 0) {
+        scatter(landmark_cols[static_cast<std::size_t>(l)], landmark_row[static_cast<std::size_t>(l)], &Nc, N);
+      }
+    }
+    const Eigen::MatrixXd Xc = S.Solve(Nc);
+    Eigen::MatrixXd NtSN = Nc.transpose() * Xc;
+    const auto project = [&](const Eigen::MatrixXd& Sa, const Eigen::MatrixXd& Na, const Eigen::MatrixXd& Xa) {
+      return Eigen::MatrixXd(Sa - Na * Xa.transpose() - Xa * Na.transpose() + Na * NtSN * Na.transpose());
+    };
+    for (int k = 0; k < p->num_keyframes(); ++k) {
+      const auto& cols = state_cols[static_cast<std::size_t>(k)];
+      out.states[static_cast<std::size_t>(k)] =
+          project(out.states[static_cast<std::size_t>(k)], N.middleRows<9>(9 * k), Rows(Xc, cols));
+    }
+    for (int l = 0; l < p->num_landmarks(); ++l) {
+      if (landmark_row[static_cast<std::size_t>(l)] < 0) continue;
+      out.landmarks[static_cast<std::size_t>(l)] =
+          project(out.landmarks[static_cast<std::size_t>(l)], N.middleRows<3>(landmark_row[static_cast<std::size_t>(l)]),
+                  Rows(Xc, landmark_cols[static_cast<std::size_t>(l)]));
+    }
+    out.gauge = "minimum-norm (pseudo-inverse): translation x, y, z and yaw carry no variance";
+  } else {
+    out.gauge = "fixed by the surveyed landmarks";
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace obslam

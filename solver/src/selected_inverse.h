@@ -1,0 +1,60 @@
+#ifndef OBSLAM_SOLVER_SRC_SELECTED_INVERSE_H_
+#define OBSLAM_SOLVER_SRC_SELECTED_INVERSE_H_
+
+// Entries of the inverse of the information matrix A = J^T J in the pattern of
+// its Cholesky factor: the marginal covariances of a least-squares problem
+// without ever forming the dense inverse.
+//
+// CHOLMOD factors P A P^T = L L^T (supernodal, fill-reducing P). Z = A^{-1} is
+// then computed supernode by supernode from the last (Takahashi, Fagan, Chen,
+// 1973): for a supernode with columns J and row structure R below them,
+//   Y    = L_RJ L_JJ^{-1}
+//   Z_RJ = -Z_RR Y
+//   Z_JJ = (L_JJ L_JJ^T)^{-1} - Y^T Z_RJ,
+// where Z_RR (rows of ancestors, already known) lies in the pattern of L
+// because R is a clique of the filled graph. The cost is that of the
+// factorization, in dense blocks. Any two columns of one parameter block, or of
+// two blocks coupled by a residual, are in the pattern.
+
+#include <memory>
+#include <vector>
+
+#include <ceres/crs_matrix.h>
+#include <Eigen/Core>
+
+#include "obslam/core/status.h"
+
+namespace obslam::internal {
+
+class SelectedInverse {
+ public:
+  // J: the Jacobian (rows = residuals, columns = the parameters); fails if
+  // J^T J is not positive definite, naming the first failing column.
+  static StatusOr<std::unique_ptr<SelectedInverse>> Compute(const ceres::CRSMatrix& J);
+  ~SelectedInverse();
+  SelectedInverse(const SelectedInverse&) = delete;
+  SelectedInverse& operator=(const SelectedInverse&) = delete;
+
+  int size() const { return n_; }
+  // A^{-1} restricted to rows x cols (column indices of J); every entry must be
+  // in the pattern of the factor (see the header comment), else CHECK fails.
+  Eigen::MatrixXd Block(const std::vector<int>& rows, const std::vector<int>& cols) const;
+  // A^{-1} B.
+  Eigen::MatrixXd Solve(const Eigen::MatrixXd& B) const;
+
+ private:
+  SelectedInverse() = default;
+  void Invert();
+  double Entry(int permuted_row, int permuted_col) const;  // row >= col
+
+  struct Cholmod;
+  std::unique_ptr<Cholmod> cholmod_;
+  int n_ = 0;
+  std::vector<int> iperm_;         // original column -> permuted index
+  std::vector<int> col_super_;     // permuted column -> supernode
+  std::vector<double> z_;          // Z in the layout of L->x
+};
+
+}  // namespace obslam::internal
+
+#endif  // OBSLAM_SOLVER_SRC_SELECTED_INVERSE_H_
