@@ -4,7 +4,8 @@ add_executable(obslam
   flags.cc
   main.cc
   observability_command.cc
+  refine_command.cc
   simulate_command.cc)
-target_link_libraries(obslam PRIVATE obslam_diagnostics gflags obslam_options)
+target_link_libraries(obslam PRIVATE obslam_diagnostics obslam_solver gflags obslam_options)
 # The executable lands at build/obslam.
 set_target_properties(obslam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -30,6 +30,22 @@ const std::vector<Command>& Commands() {
        "simulated landmarks). DIR is replaced as a whole, and only if it is empty or a\n"
        "dataset folder; nothing is left half-written.",
        {"scenario", "out", "seed", "exact_initial", "quiet"}, &RunSimulate},
+      {"refine", "batch smoother: refine the trajectory and map of a dataset (Ceres)",
+       "obslam refine --dataset DIR --out DIR [--gauge prior|fixed|free]",
+       "Estimates the nav state (position, velocity, attitude) at every camera epoch,\n"
+       "the IMU biases and the landmarks of the dataset by batch least squares over the\n"
+       "whole flight (preintegrated IMU factors, landmark factors, priors), with their\n"
+       "marginal covariances, and writes DIR:\n"
+       "  trajectory.tum      estimated poses (TUM)\n"
+       "  landmarks.csv       estimated landmarks\n"
+       "  std_over_time.csv   standard deviations of dp, dv, psi per keyframe\n"
+       "  landmarks_std.csv   standard deviations of the landmarks\n"
+       "  summary.json        iterations, cost, termination, times, RMSE against the\n"
+       "                      ground truth when the dataset has it\n"
+       "A solve that fails or does not converge exits with status 1 and writes nothing.",
+       {"dataset", "out", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations",
+        "covariance", "quiet"},
+       &RunRefine},
       {"demo", "the paper's scenarios end to end (observability for now)",
        "obslam demo [--out DIR]",
        "Runs the observability analysis of the paper's Table-1 cases and Section-6\n"

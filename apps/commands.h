@@ -24,6 +24,7 @@ const std::vector<Command>& Commands();
 int RunObservability();
 int RunDemo();
 int RunSimulate();
+int RunRefine();
 
 // Shared helpers for commands.
 int Fail(const std::string& message);       // prints "obslam: message", returns 1

@@ -18,3 +18,15 @@ DEFINE_bool(quiet, false, "no progress output on stderr");
 DEFINE_int64(seed, 1, "random seed: the same seed reproduces the same data bit for bit");
 DEFINE_bool(exact_initial, false,
             "write the true initial state as the estimate (default: truth minus a draw from the prior)");
+DEFINE_string(dataset, "", "dataset folder (dataset.yaml, imu.csv, observations.csv, ...)");
+DEFINE_string(gauge, "prior",
+              "gauge: prior (dataset.yaml's prior on the first state), fixed (first position and yaw "
+              "held) or free (nothing; covariances are pseudo-inverses)");
+DEFINE_string(biases, "auto",
+              "IMU bias model: auto (random_walk when dataset.yaml gives bias random walks, else none), "
+              "none, constant or random_walk");
+DEFINE_string(linear_solver, "auto", "Ceres linear solver: auto, sparse_schur or sparse_normal_cholesky");
+DEFINE_string(robust_loss, "none", "robust loss on landmark observations: none, huber or cauchy (scale 3 sigma)");
+DEFINE_bool(landmark_prior, false, "a prior on every landmark with dataset.yaml's landmark_prior_var");
+DEFINE_int32(max_iterations, 100, "maximum Levenberg-Marquardt iterations");
+DEFINE_bool(covariance, true, "compute the marginal covariances (std_over_time.csv, landmarks_std.csv)");

@@ -16,5 +16,13 @@ DECLARE_string(out);
 DECLARE_bool(quiet);
 DECLARE_int64(seed);
 DECLARE_bool(exact_initial);
+DECLARE_string(dataset);
+DECLARE_string(gauge);
+DECLARE_string(biases);
+DECLARE_string(linear_solver);
+DECLARE_string(robust_loss);
+DECLARE_bool(landmark_prior);
+DECLARE_int32(max_iterations);
+DECLARE_bool(covariance);
 
 #endif  // OBSLAM_APPS_FLAGS_H_

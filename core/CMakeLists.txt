@@ -37,6 +37,7 @@ obslam_add_library(
     src/spline_trajectory.cc
     src/strapdown_ins.cc
     src/text_table.cc
+    src/trajectory_estimate.cc
     src/trajectory_evaluation.cc
     src/tum_io.cc
     src/yaml_fields.cc

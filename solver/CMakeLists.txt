@@ -10,11 +10,12 @@ obslam_add_library(
     src/marginal_covariance.cc
     src/nav_state_manifold.cc
     src/prior_factors.cc
+    src/refine.cc
     src/smoother_options.cc
     src/selected_inverse.cc
     src/smoother_problem.cc
     src/solve_form.cc
-  DEPS obslam_core Ceres::ceres)
+  DEPS obslam_core Ceres::ceres nlohmann_json::nlohmann_json)
 # CHOLMOD (SuiteSparse, which Debian ships without a CMake config) for the
 # marginal covariances.
 find_library(OBSLAM_CHOLMOD_LIBRARY cholmod REQUIRED)

@@ -23,9 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Attempts at finding an unused name for a temporary sibling directory.
-constexpr int kMaxNameAttempts = 16;
-
 std::string InDir(const std::string& dir, const char* name) {
   return (fs::path(dir) / name).string();
 }
@@ -42,21 +39,7 @@ Status Missing(const std::string& path) {
                        "landmarks.csv)");
 }
 
-// An unused path next to `target`: ".NAME<tag>NUMBER".
-fs::path UnusedSibling(const fs::path& target, const std::string& tag) {
-  std::random_device rd;
-  fs::path candidate;
-  for (int attempt = 0; attempt < kMaxNameAttempts; ++attempt) {
-    candidate =
-        target.parent_path() / ("." + target.filename().string() + tag + std::to_string(rd()));
-    std::error_code ec;
-    if (!fs::exists(candidate, ec) && !ec) break;
-  }
-  return candidate;
-}
-
-Status WriteFiles(const fs::path& dir, const Dataset& dataset) {
-  const std::string d = dir.string();
+Status WriteFiles(const std::string& d, const Dataset& dataset) {
   Status s = WriteDatasetConfig(InDir(d, kDatasetConfigFile), dataset.config);
   if (s.ok()) s = WriteImuCsv(InDir(d, kImuFile), dataset.imu);
   if (s.ok()) {
@@ -71,17 +54,6 @@ Status WriteFiles(const fs::path& dir, const Dataset& dataset) {
     s = WriteLandmarksCsv(InDir(d, kLandmarksFile), *dataset.landmarks);
   }
   return s;
-}
-
-// Whether an existing `target` may be replaced: an empty directory or a
-// dataset folder. Returns an error saying why not otherwise.
-Status CheckReplaceable(const fs::path& target, const std::string& dir) {
-  std::error_code ec;
-  if (!fs::exists(target, ec)) return Status::Ok();
-  if (!fs::is_directory(target, ec)) return Status::Error(dir + ": exists and is not a directory");
-  if (fs::is_empty(target, ec) || fs::exists(target / kDatasetConfigFile, ec)) return Status::Ok();
-  return Status::Error(dir + ": exists and is not a dataset folder (no " +
-                       std::string(kDatasetConfigFile) + "); not replacing it");
 }
 
 }  // namespace
@@ -135,51 +107,8 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
 }
 
 Status WriteDataset(const std::string& dir, const Dataset& dataset) {
-  std::error_code ec;
-  fs::path target = fs::absolute(dir, ec).lexically_normal();
-  if (!ec && !target.has_filename()) target = target.parent_path();  // "out/" -> "out"
-  if (ec || target.filename().empty() || target.filename() == "..") {
-    return Status::Error(dir + ": not a usable folder path");
-  }
-  Status status = EnsureDirectory(target.parent_path().string());
-  if (!status.ok()) return status;
-  status = CheckReplaceable(target, dir);
-  if (!status.ok()) return status;
-
-  const fs::path staging = UnusedSibling(target, ".tmp-");
-  if (!fs::create_directory(staging, ec)) {
-    return Status::Error(dir + ": cannot create the temporary folder " + staging.string() +
-                         (ec ? ": " + ec.message() : ""));
-  }
-  status = WriteFiles(staging, dataset);
-  if (!status.ok()) {
-    fs::remove_all(staging, ec);
-    return Status::Error(dir + ": not written: " + status.message());
-  }
-
-  const bool replacing = fs::exists(target, ec);
-  const fs::path old = replacing ? UnusedSibling(target, ".old-") : fs::path();
-  if (replacing) {
-    fs::rename(target, old, ec);
-    if (ec) {
-      const std::string reason = ec.message();
-      fs::remove_all(staging, ec);
-      return Status::Error(dir + ": cannot move the existing folder aside: " + reason);
-    }
-  }
-  fs::rename(staging, target, ec);
-  if (ec) {
-    const std::string reason = ec.message();
-    if (replacing) fs::rename(old, target, ec);
-    fs::remove_all(staging, ec);
-    return Status::Error(dir + ": cannot move the new folder into place: " + reason);
-  }
-  if (replacing) {
-    fs::remove_all(old, ec);
-    LOG_IF(WARNING, ec) << "could not delete the replaced dataset folder " << old << ": "
-                        << ec.message();
-  }
-  return Status::Ok();
+  return ReplaceFolder(dir, kDatasetConfigFile,
+                       [&dataset](const std::string& staging) { return WriteFiles(staging, dataset); });
 }
 
 }  // namespace obslam

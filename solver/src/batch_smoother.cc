@@ -22,7 +22,7 @@ constexpr double kAlignmentWindowS = 10.0;
 // Below this mean cost per residual (half of 5 sigma squared) the estimate
 // is close enough for the whole problem at once.
 constexpr double kWellInitializedMeanCost = 12.5;
-constexpr double kWindowGrowth = 1.25;
+constexpr double kWindowGrowth = 2.0;
 
 class ProgressCallback final : public ceres::IterationCallback {
  public:
@@ -74,14 +74,14 @@ void SetLinearSolver(const SmootherOptions& options, const SmootherProblem& p, c
 }
 
 // Solves growing windows of the flight from its start before the whole
-// problem: the first window_s seconds, then windows longer by a quarter each
-// time, each one's new part predicted by the IMU from the last solution. A
-// bad initial state (the paper's prior allows 17 deg of tilt) leaves the INS
-// alone kilometres off after 100 s, far outside the region where Gauss-Newton
-// converges quickly against IMU factors this stiff; each window starts close
-// to its optimum, and the geometric growth keeps the total work a few times
-// that of one solve. (Sliding windows with the earlier states held do not
-// work: the held states' errors are carried on by the stiff IMU factors.)
+// problem: the first window_s seconds, then windows twice as long each time,
+// each one's new part predicted by the IMU from the last solution. A bad
+// initial state leaves the INS alone kilometres off after 100 s, far outside
+// the region where Gauss-Newton converges quickly against IMU factors this
+// stiff; each window starts close to its optimum, and the geometric growth
+// keeps the total work about twice that of one solve. (Sliding windows with
+// the earlier states held do not work: the held states' errors are carried on
+// by the stiff IMU factors.)
 void InitializeInWindows(const SmootherOptions& options, SmootherProblem* p, SolveReport* report) {
   const int K = p->num_keyframes();
   const TimeNs t0 = p->keyframe_time(0);

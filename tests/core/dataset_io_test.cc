@@ -430,7 +430,7 @@ TEST(DatasetFolder, WriteReplacesADatasetFolderAndNothingElse) {
   const Status refused = WriteDataset(dir.File("home"), d);
   EXPECT_EQ(refused.message(),
             dir.File("home") +
-                ": exists and is not a dataset folder (no dataset.yaml); not replacing it");
+                ": exists and is not a folder obslam wrote (no dataset.yaml); not replacing it");
   EXPECT_EQ(ReadText(dir.File("home/thesis.tex")), "precious");
   EXPECT_EQ(Listing(dir.File("home")), std::vector<std::string>({"thesis.tex"}));
 

@@ -1,0 +1,93 @@
+#include <cstdio>
+#include <iostream>
+
+#include "commands.h"
+#include "flags.h"
+#include "obslam/core/dataset_io.h"
+#include "obslam/core/text_table.h"
+#include "obslam/solver/refine.h"
+
+namespace obslam::apps {
+
+namespace {
+
+// The smoother's options from the shared flags; false with a usage message.
+bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
+  if (!FromString(FLAGS_gauge, &o->gauge)) {
+    *error = "--gauge must be prior, fixed or free, got '" + FLAGS_gauge + "'";
+    return false;
+  }
+  o->auto_biases = FLAGS_biases == "auto";
+  if (!o->auto_biases && !FromString(FLAGS_biases, &o->biases)) {
+    *error = "--biases must be auto, none, constant or random_walk, got '" + FLAGS_biases + "'";
+    return false;
+  }
+  if (!FromString(FLAGS_linear_solver, &o->linear_solver)) {
+    *error = "--linear_solver must be auto, sparse_schur or sparse_normal_cholesky";
+    return false;
+  }
+  if (FLAGS_robust_loss != "none" && FLAGS_robust_loss != "huber" && FLAGS_robust_loss != "cauchy") {
+    *error = "--robust_loss must be none, huber or cauchy";
+    return false;
+  }
+  if (FLAGS_max_iterations < 1) {
+    *error = "--max_iterations must be positive";
+    return false;
+  }
+  o->robust_loss = FLAGS_robust_loss;
+  o->landmark_prior = FLAGS_landmark_prior;
+  o->max_iterations = FLAGS_max_iterations;
+  o->progress = !FLAGS_quiet;
+  return true;
+}
+
+}  // namespace
+
+int RunRefine() {
+  if (FLAGS_dataset.empty()) return UsageError("refine needs --dataset DIR");
+  if (FLAGS_out.empty()) return UsageError("refine needs --out DIR");
+  RefineOptions options;
+  std::string error;
+  if (!SmootherOptionsFromFlags(&options.smoother, &error)) return UsageError(error);
+  options.covariance = FLAGS_covariance;
+
+  std::vector<std::string> warnings;
+  StatusOr<Dataset> dataset = ReadDataset(FLAGS_dataset, &warnings);
+  if (!dataset.ok()) return Fail(dataset.status().message());
+  if (!FLAGS_quiet) {
+    for (const std::string& w : warnings) std::cerr << "refine: warning: " << w << "\n";
+  }
+  StatusOr<RefineResult> result = Refine(dataset.value(), options);
+  if (!result.ok()) return Fail(result.status().message());
+  const RefineResult& r = result.value();
+  if (!r.solve.converged) {
+    return Fail("the solve did not converge (" + r.solve.termination + "); nothing written to " + FLAGS_out);
+  }
+  if (Status s = WriteEstimateFolder(FLAGS_out, r.Estimate(), r.Summary().dump(2) + "\n"); !s.ok()) {
+    return Fail(s.message());
+  }
+
+  const SmootherProblem& p = *r.problem;
+  TextTable table({"", ""});
+  table.AddRow({"keyframes, landmarks", std::to_string(p.num_keyframes()) + ", " + std::to_string(p.num_landmarks())});
+  table.AddRow({"observations", std::to_string(p.num_observations())});
+  table.AddRow({"gauge, biases", ToString(p.gauge()) + ", " + ToString(p.bias_mode())});
+  table.AddRow({"iterations", std::to_string(r.solve.iterations) + " (+" +
+                                  std::to_string(r.solve.initialization_iterations) + " initialising), " +
+                                  r.solve.linear_solver});
+  table.AddRow({"cost", FormatG(r.solve.initial_cost, 4) + " -> " + FormatG(r.solve.final_cost, 4)});
+  table.AddRow({"wall time [s]", FormatF(r.wall_time_s, 3) + " (solve " + FormatF(r.solve.total_s, 3) +
+                                     ", covariance " + FormatF(r.covariances ? r.covariances->seconds : 0.0, 3) + ")"});
+  if (r.covariances) table.AddRow({"covariance gauge", r.covariances->gauge});
+  if (!r.covariance_error.empty()) table.AddRow({"covariance", "not computed: " + r.covariance_error});
+  if (r.rmse) {
+    table.AddRow({"RMSE position [m]", FormatG(r.rmse->position_m, 4) + (r.rmse->alignment ? " (4-DoF aligned)" : "")});
+    table.AddRow({"RMSE velocity [m/s]", FormatG(r.rmse->velocity_mps, 4)});
+    table.AddRow({"RMSE attitude [deg]", FormatG(r.rmse->attitude_deg, 4)});
+    if (r.landmark_rmse_m) table.AddRow({"RMSE landmarks [m]", FormatG(*r.landmark_rmse_m, 4)});
+  }
+  std::cout << "Refined " << FLAGS_dataset << " -> " << FLAGS_out << "\n" << table.Render();
+  return 0;
+}
+
+}  // namespace obslam::apps

@@ -1,0 +1,59 @@
+#ifndef OBSLAM_SOLVER_REFINE_H_
+#define OBSLAM_SOLVER_REFINE_H_
+
+// Offline trajectory refinement of a dataset, end to end: build the
+// smoother's problem, solve it, compute the marginal covariances, evaluate
+// against the ground truth when the dataset has it, and describe it all in a
+// summary (the JSON of `obslam refine`'s summary.json).
+//
+// summary.json keys: estimator ("batch"), wall_time_s, converged, termination,
+// iterations, initial_cost, final_cost, keyframes, landmarks, observations,
+// parameters, residuals, gauge, biases, linear_solver, covariance_gauge,
+// times_s {build, initialization, solve, evaluation, linear_solver,
+// covariance}, and with ground truth rmse {position_m, velocity_mps,
+// attitude_deg, landmark_m, aligned_4dof} (aligned by position and yaw when
+// the gauge is free).
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "obslam/core/dataset.h"
+#include "obslam/core/status.h"
+#include "obslam/core/trajectory_estimate.h"
+#include "obslam/core/trajectory_evaluation.h"
+#include "obslam/solver/batch_smoother.h"
+#include "obslam/solver/marginal_covariance.h"
+#include "obslam/solver/smoother_problem.h"
+
+namespace obslam {
+
+struct RefineOptions {
+  SmootherOptions smoother;
+  bool covariance = true;
+};
+
+struct RefineResult {
+  std::unique_ptr<SmootherProblem> problem;  // at the solution
+  SolveReport solve;
+  std::optional<MarginalCovariances> covariances;
+  std::string covariance_error;  // why covariances are missing, if they are
+  std::optional<TrajectoryRmse> rmse;
+  std::optional<double> landmark_rmse_m;
+  double build_s = 0.0;
+  double evaluation_s = 0.0;
+  double wall_time_s = 0.0;
+
+  TrajectoryEstimate Estimate() const;
+  nlohmann::ordered_json Summary() const;
+};
+
+// Fails on input the smoother cannot use; a solve that does not converge is
+// returned (solve.converged false) for the caller to report.
+StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& options);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_SOLVER_REFINE_H_

@@ -1,0 +1,115 @@
+#include "obslam/solver/refine.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace obslam {
+
+namespace {
+double Since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+}  // namespace
+
+StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  RefineResult r;
+  StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(dataset, options.smoother);
+  if (!built.ok()) return built.status();
+  r.problem = std::move(built).value();
+  r.build_s = Since(start);
+  r.solve = Solve(options.smoother, r.problem.get());
+  if (options.covariance && r.solve.converged) {
+    StatusOr<MarginalCovariances> cov = ComputeMarginalCovariances(r.problem.get(), options.smoother.num_threads);
+    if (cov.ok()) {
+      r.covariances = std::move(cov).value();
+    } else {
+      r.covariance_error = cov.status().message();
+    }
+  }
+
+  const auto evaluation_start = std::chrono::steady_clock::now();
+  StatusOr<GroundTruth> truth = GroundTruth::FromDataset(dataset);
+  if (truth.ok()) {
+    const SmootherProblem& p = *r.problem;
+    std::vector<TimeNs> t;
+    std::vector<NavState> x;
+    for (int k = 0; k < p.num_keyframes(); ++k) {
+      t.push_back(p.keyframe_time(k));
+      x.push_back(p.State(k));
+    }
+    r.rmse = ComputeRmse(t, x, truth.value(), p.gauge() == GaugeMode::kFree);
+    if (dataset.landmarks) {
+      double sum = 0.0;
+      int n = 0;
+      for (int l = 0; l < p.num_landmarks(); ++l) {
+        if (p.landmark_known(l)) continue;
+        for (const LandmarkSpec& lm : *dataset.landmarks) {
+          if (lm.id != p.landmark_id(l)) continue;
+          const Eigen::Vector3d m = r.rmse->alignment ? r.rmse->alignment->Apply(p.Landmark(l)) : p.Landmark(l);
+          sum += (m - lm.m_n).squaredNorm();
+          ++n;
+        }
+      }
+      if (n > 0) r.landmark_rmse_m = std::sqrt(sum / n);
+    }
+  }
+  r.evaluation_s = Since(evaluation_start);
+  r.wall_time_s = Since(start);
+  return r;
+}
+
+TrajectoryEstimate RefineResult::Estimate() const {
+  TrajectoryEstimate e;
+  const SmootherProblem& p = *problem;
+  for (int k = 0; k < p.num_keyframes(); ++k) {
+    e.t_ns.push_back(p.keyframe_time(k));
+    e.states.push_back(p.State(k));
+  }
+  for (int l = 0; l < p.num_landmarks(); ++l) e.landmarks.push_back({p.landmark_id(l), p.Landmark(l), p.landmark_known(l)});
+  if (covariances) {
+    e.covariances = covariances->states;
+    e.landmark_covariances = covariances->landmarks;
+  }
+  return e;
+}
+
+nlohmann::ordered_json RefineResult::Summary() const {
+  const SmootherProblem& p = *problem;
+  nlohmann::ordered_json j;
+  j["estimator"] = "batch";
+  j["wall_time_s"] = wall_time_s;
+  j["converged"] = solve.converged;
+  j["termination"] = solve.termination;
+  j["iterations"] = solve.iterations;
+  j["initialization_iterations"] = solve.initialization_iterations;
+  j["initial_cost"] = solve.initial_cost;
+  j["final_cost"] = solve.final_cost;
+  j["keyframes"] = p.num_keyframes();
+  j["landmarks"] = p.num_landmarks();
+  j["observations"] = p.num_observations();
+  j["dropped_observations"] = p.dropped_observations();
+  j["parameters"] = solve.parameters;
+  j["residuals"] = solve.residuals;
+  j["gauge"] = ToString(p.gauge());
+  j["biases"] = ToString(p.bias_mode());
+  j["linear_solver"] = solve.linear_solver;
+  j["covariance_gauge"] = covariances ? nlohmann::ordered_json(covariances->gauge) : nlohmann::ordered_json(nullptr);
+  if (!covariance_error.empty()) j["covariance_error"] = covariance_error;
+  j["times_s"] = {{"build", build_s},
+                  {"initialization", solve.initialization_s},
+                  {"solve", solve.total_s - solve.initialization_s},
+                  {"evaluation", solve.evaluation_s},
+                  {"linear_solver", solve.linear_solver_s},
+                  {"covariance", covariances ? covariances->seconds : 0.0}};
+  if (rmse) {
+    j["rmse"] = {{"position_m", rmse->position_m},
+                 {"velocity_mps", rmse->velocity_mps},
+                 {"attitude_deg", rmse->attitude_deg},
+                 {"aligned_4dof", rmse->alignment.has_value()}};
+    if (landmark_rmse_m) j["rmse"]["landmark_m"] = *landmark_rmse_m;
+  }
+  return j;
+}
+
+}  // namespace obslam
