@@ -6,4 +6,5 @@ obslam_add_test(
     imu_preintegration_test.cc
     marginal_covariance_test.cc
     nav_state_manifold_test.cc
+    smoother_consistency_test.cc
   DEPS obslam_solver GTest::gmock)

@@ -1,0 +1,70 @@
+// End-to-end tests of `obslam refine`.
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+#include "test_utils.h"
+
+namespace obslam {
+namespace {
+
+using testing::ReadAll;
+using testing::RunObslam;
+
+TEST(RefineCli, RefinesASimulatedDatasetAndWritesTheOutputs) {
+  const std::string dir = testing::FreshTempDir("refine");
+  ASSERT_EQ(RunObslam("simulate --scenario paper-case-2 --out " + dir + "/data --quiet", "ref_sim").exit_code, 0);
+  const auto r = RunObslam("refine --dataset " + dir + "/data --out " + dir + "/out --quiet", "ref_run");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("RMSE position [m]"), std::string::npos) << r.out;
+  for (const char* f : {"trajectory.tum", "landmarks.csv", "std_over_time.csv", "landmarks_std.csv", "summary.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + f)) << f;
+  }
+  const auto j = nlohmann::json::parse(ReadAll(dir + "/out/summary.json"));
+  EXPECT_EQ(j["estimator"], "batch");
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["keyframes"], 2500);
+  EXPECT_LT(j["rmse"]["velocity_mps"].get<double>(), 1.0);
+  EXPECT_GT(j["wall_time_s"].get<double>(), 0.0);
+  // One TUM line per keyframe after the header.
+  std::ifstream tum(dir + "/out/trajectory.tum");
+  int lines = 0;
+  for (std::string line; std::getline(tum, line);) lines += !line.empty() && line[0] != '#';
+  EXPECT_EQ(lines, 2500);
+  // The free gauge: aligned RMSE and the pseudo-inverse covariance.
+  const auto free = RunObslam("refine --dataset " + dir + "/data --out " + dir + "/free --gauge free --quiet", "ref_free");
+  ASSERT_EQ(free.exit_code, 0) << free.err;
+  const auto jf = nlohmann::json::parse(ReadAll(dir + "/free/summary.json"));
+  EXPECT_TRUE(jf["rmse"]["aligned_4dof"].get<bool>());
+  EXPECT_NE(jf["covariance_gauge"].get<std::string>().find("pseudo-inverse"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RefineCli, FailuresExitNonZeroAndWriteNothing) {
+  const std::string dir = testing::FreshTempDir("refine_bad");
+  ASSERT_EQ(RunObslam("simulate --scenario paper-case-2 --out " + dir + "/data --quiet", "refb_sim").exit_code, 0);
+  const auto short_run = RunObslam(
+      "refine --dataset " + dir + "/data --out " + dir + "/out --max_iterations 1 --quiet", "refb_iter");
+  EXPECT_EQ(short_run.exit_code, 1);
+  EXPECT_NE(short_run.err.find("did not converge"), std::string::npos) << short_run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+  const auto missing = RunObslam("refine --dataset " + dir + "/nothing --out " + dir + "/out", "refb_missing");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("nothing"), std::string::npos);
+  EXPECT_EQ(RunObslam("refine --dataset " + dir + "/data --out " + dir + "/o --gauge loose", "refb_gauge").exit_code, 2);
+  // A dataset without a prior needs the fixed or free gauge.
+  std::string yaml = ReadAll(dir + "/data/dataset.yaml");
+  yaml = yaml.substr(0, yaml.find("prior:"));
+  std::ofstream(dir + "/data/dataset.yaml") << yaml;
+  const auto no_prior = RunObslam("refine --dataset " + dir + "/data --out " + dir + "/out --quiet", "refb_prior");
+  EXPECT_EQ(no_prior.exit_code, 1);
+  EXPECT_NE(no_prior.err.find("no prior"), std::string::npos) << no_prior.err;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace obslam
