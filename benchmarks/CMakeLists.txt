@@ -2,15 +2,17 @@
 
 function(obslam_add_benchmark name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE obslam_diagnostics gflags obslam_options)
+  target_link_libraries(${name} PRIVATE obslam_diagnostics obslam_solver gflags obslam_options)
 endfunction()
 
 obslam_add_benchmark(dataset_io dataset_io.cc)
 obslam_add_benchmark(observability_scale observability_scale.cc)
+obslam_add_benchmark(smoother_scale smoother_scale.cc)
 
 # Smoke runs (tiny sizes) keep the benchmark programs working; they time nothing.
 if(OBSLAM_BUILD_TESTS)
   add_test(NAME BenchmarkSmoke.observability_scale
            COMMAND observability_scale --runs=1 --duration_s=30 --landmarks=30 --compare_max_s=20)
   add_test(NAME BenchmarkSmoke.dataset_io COMMAND dataset_io --runs=1 --duration_s=20 --landmarks=20)
+  add_test(NAME BenchmarkSmoke.smoother_scale COMMAND smoother_scale --runs=1 --quick)
 endif()

@@ -52,6 +52,32 @@ inline Scenario WeaveFlight(double duration_s, int num_landmarks, double imu_hz,
   return s;
 }
 
+// The smoother benchmark's flight (the shape the GTSAM reference figures were
+// measured on): the weave above at 10 m/s, a camera at camera_hz with a
+// narrow downward cone (half-angle 6 deg, a 21 m footprint at 100 m) and the
+// landmarks within +-8 m of the track, so that each is seen for about 2 s
+// (~20 keyframes at 10 Hz) and 3-4 are in view at a time. A 100 Hz IMU with
+// Table-2 noise, a relative-position camera with 0.1 m noise, and a prior of
+// 1 m / 0.1 m/s / 0.6 deg on the first state (yaw fixed only by that loose
+// prior).
+inline Scenario CorridorFlight(double duration_s, int num_landmarks, double camera_hz, std::uint32_t seed) {
+  Scenario s = WeaveFlight(duration_s, 0, 100.0, camera_hz, seed);
+  s.initial.v_n = {10, 0, 0};
+  const SegmentsTrajectory trajectory(s.initial, s.trajectory.segments, s.gravity_n());
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> lateral(-8.0, 8.0);
+  for (int l = 0; l < num_landmarks; ++l) {
+    const TimeNs t = trajectory.end_ns() * (2 * l + 1) / (2 * static_cast<TimeNs>(num_landmarks));
+    const Eigen::Vector3d p = trajectory.Sample(t).state.p_n;
+    s.landmarks.push_back({l + 1, {p.x(), p.y() + lateral(rng), 0.0}, false});
+  }
+  s.camera.model = CameraModel::kRelativePosition;
+  s.camera.position_noise = 0.1;
+  s.camera.fov_half_angle_rad = 6.0 * kDeg;
+  s.prior = PriorSpec{1.0, 0.01, 1e-4};
+  return s;
+}
+
 }  // namespace obslam::benchmarks
 
 #endif  // OBSLAM_BENCHMARKS_BENCHMARK_FLIGHTS_H_

@@ -38,6 +38,7 @@ template <typename Phase>
 PhaseResult InChild(const Phase& phase) {
   int fds[2];
   if (pipe(fds) != 0) return {};
+  std::fflush(stdout);
   const pid_t pid = fork();
   if (pid == 0) {
     close(fds[0]);

@@ -19,20 +19,37 @@ namespace obslam {
 namespace {
 
 constexpr double kAlignmentWindowS = 10.0;
+constexpr double kNegligibleCostChange = 1e-2;
 // Below this mean cost per residual (half of 5 sigma squared) the estimate
 // is close enough for the whole problem at once.
 constexpr double kWellInitializedMeanCost = 12.5;
-constexpr double kWindowGrowth = 2.0;
 
-class ProgressCallback final : public ceres::IterationCallback {
+// Stops once a successful step lowers the cost by less than
+// kNegligibleCostChange in chi-square units (the estimate then moves by a few
+// hundredths of a standard deviation) and by less than 1e-6 of it: weakly
+// fixed directions (yaw held by a loose prior over kilometres) otherwise take
+// many iterations of such steps before Ceres' relative tolerance is met. Noise-free
+// problems, whose cost goes to zero, are left to the relative tolerances.
+// Also prints Ceres' per-iteration line when asked.
+class IterationControl final : public ceres::IterationCallback {
  public:
+  explicit IterationControl(bool progress) : progress_(progress) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
-    std::fprintf(stderr, "refine: iteration %3d  cost %.6e  |dcost| %.2e  |gradient| %.2e  |step| %.2e  "
-                 "trust region %.1e  %.3f s\n",
-                 s.iteration, s.cost, s.cost_change, s.gradient_max_norm, s.step_norm,
-                 s.trust_region_radius, s.cumulative_time_in_seconds);
+    if (progress_) {
+      std::fprintf(stderr, "refine: iteration %3d  cost %.6e  |dcost| %.2e  |gradient| %.2e  |step| %.2e  "
+                   "trust region %.1e  %.3f s\n",
+                   s.iteration, s.cost, s.cost_change, s.gradient_max_norm, s.step_norm,
+                   s.trust_region_radius, s.cumulative_time_in_seconds);
+    }
+    if (s.iteration > 0 && s.step_is_successful && s.cost_change < kNegligibleCostChange &&
+        s.cost_change < 1e-6 * s.cost) {
+      return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    }
     return ceres::SOLVER_CONTINUE;
   }
+
+ private:
+  bool progress_;
 };
 
 ceres::Solver::Options CeresOptions(const SmootherOptions& options) {
@@ -54,13 +71,7 @@ ceres::Solver::Options CeresOptions(const SmootherOptions& options) {
 
 void SetLinearSolver(const SmootherOptions& options, const SmootherProblem& p, const internal::SolveForm& form,
                      ceres::Solver::Options* o) {
-  LinearSolver solver = options.linear_solver;
-  if (solver == LinearSolver::kAuto) {
-    solver = p.max_observations_per_landmark() > kMaxSchurObservationsPerLandmark
-                 ? LinearSolver::kSparseNormalCholesky
-                 : LinearSolver::kSparseSchur;
-  }
-  if (solver == LinearSolver::kSparseSchur) {
+  if (options.linear_solver == LinearSolver::kSparseSchur) {
     o->linear_solver_type = ceres::SPARSE_SCHUR;
     // Landmarks first (eliminated), then states, biases and the gauge.
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
@@ -86,7 +97,7 @@ void InitializeInWindows(const SmootherOptions& options, SmootherProblem* p, Sol
   const int K = p->num_keyframes();
   const TimeNs t0 = p->keyframe_time(0);
   int windows = 0;
-  for (double window_s = options.initial_window_s;; window_s *= kWindowGrowth) {
+  for (double window_s = options.initial_window_s;; window_s *= options.window_growth) {
     int end = 0;
     while (end < K && p->keyframe_time(end) <= t0 + FromSeconds(window_s)) ++end;
     if (end >= K) return;
@@ -135,14 +146,15 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   internal::BuildSolveForm(p, &form);
   ceres::Solver::Options o = CeresOptions(options);
   SetLinearSolver(options, *p, form, &o);
-  ProgressCallback progress;
-  if (options.progress) o.callbacks.push_back(&progress);
+  IterationControl control(options.progress);
+  o.callbacks.push_back(&control);
 
   ceres::Solver::Summary summary;
   ceres::Solve(o, &form.problem, &summary);
   if (form.with_gauge_block) internal::ApplyGauge(form.gauge, p);
 
-  r.converged = summary.termination_type == ceres::CONVERGENCE;
+  r.converged = summary.termination_type == ceres::CONVERGENCE ||
+                summary.termination_type == ceres::USER_SUCCESS;
   r.termination = ceres::TerminationTypeToString(summary.termination_type) + std::string(": ") + summary.message;
   r.iterations = static_cast<int>(summary.iterations.size()) - 1;
   r.initial_cost = summary.initial_cost;

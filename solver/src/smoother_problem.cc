@@ -205,7 +205,6 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   for (const Observation& o : d.observations) observed.insert(o.landmark_id);
   p->landmarks_.reserve(observed.size());  // stable block addresses
   const Eigen::Vector3d sigma = MeasurementSigma(c.camera);
-  std::vector<int> observations_of(observed.size(), 0);
   std::size_t k = 0;
   for (const Observation& o : d.observations) {
     if (o.t_ns < t_first || o.t_ns > t_last) continue;
@@ -231,15 +230,12 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
             new LandmarkPriorFactor(p->landmarks_.back(), *c.landmark_prior_var), nullptr, m));
       }
     }
-    ++observations_of[static_cast<std::size_t>(it->second)];
     p->body_observations_.push_back(BodyObservationOf(c.camera, static_cast<int>(k), it->second, o.z));
     const ceres::ResidualBlockId id = problem.AddResidualBlock(
         new LandmarkFactor(c.camera.model, o.z, sigma), MakeLoss(options), p->state_block(static_cast<int>(k)),
         p->landmark_block(it->second));
     (p->landmark_known(it->second) ? p->factors_.known_landmark : p->factors_.landmark).push_back(id);
   }
-  p->max_observations_per_landmark_ =
-      observations_of.empty() ? 0 : *std::max_element(observations_of.begin(), observations_of.end());
   return p;
 }
 

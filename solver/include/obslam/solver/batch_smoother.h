@@ -21,7 +21,7 @@
 namespace obslam {
 
 struct SolveReport {
-  bool converged = false;      // Ceres reported CONVERGENCE
+  bool converged = false;      // Ceres' tolerances met, or a negligible cost change
   std::string termination;     // Ceres' termination type and message
   int iterations = 0;
   double initial_cost = 0.0;

@@ -30,16 +30,17 @@ bool FromString(std::string_view text, BiasMode* mode);
 
 // Ceres linear solver for the Levenberg-Marquardt steps.
 enum class LinearSolver {
-  // kSparseSchur unless a landmark is seen from more than
-  // kMaxSchurObservationsPerLandmark keyframes: eliminating such a landmark
-  // couples all those keyframes densely in the reduced system, while sparse
-  // normal Cholesky orders it last at no cost (the paper's scenario: 2
-  // landmarks seen 1,250 and 2,500 times).
+  // The faster one, measured (benchmarks/smoother_scale): sparse normal
+  // Cholesky on every shape tried, 10x faster than the Schur complement on the
+  // 600 s / 6,000-keyframe / 1,000-landmark flight (87 vs 891 ms per
+  // iteration; CHOLMOD's ordering of the whole system eliminates the
+  // landmarks first anyway), and on the paper's scenario, where eliminating
+  // two landmarks seen from 1,250 and 2,500 keyframes would make the reduced
+  // system dense.
   kAuto,
   kSparseSchur,           // landmarks eliminated first (SuiteSparse on the reduced system)
   kSparseNormalCholesky,  // J^T J factored as a whole (SuiteSparse)
 };
-inline constexpr int kMaxSchurObservationsPerLandmark = 200;
 std::string ToString(LinearSolver solver);
 bool FromString(std::string_view text, LinearSolver* solver);
 
@@ -69,10 +70,11 @@ struct SmootherOptions {
   // Ceres' per-iteration line on stderr.
   bool progress = true;
   // When the initial estimate is poor, align the tilt with the first
-  // observations and solve sliding windows of initial_window_s from the start
-  // first (batch_smoother.h).
+  // observations and solve growing windows from the start first
+  // (batch_smoother.h): initial_window_s, then window_growth times longer.
   bool progressive_initialization = true;
   double initial_window_s = 4.0;
+  double window_growth = 4.0;
 };
 
 }  // namespace obslam

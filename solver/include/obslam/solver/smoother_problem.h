@@ -84,8 +84,6 @@ class SmootherProblem {
   // Factors that see the world's absolute position and heading (surveyed
   // landmarks), which fix the gauge by themselves.
   bool has_absolute_factors() const { return !factors_.known_landmark.empty(); }
-  // The most keyframes any one landmark is observed from.
-  int max_observations_per_landmark() const { return max_observations_per_landmark_; }
   // Observations left out (outside the IMU log), for the report.
   int dropped_observations() const { return dropped_observations_; }
   // Every observation as a body-frame landmark vector (camera_model.h's
@@ -137,7 +135,6 @@ class SmootherProblem {
   std::vector<BodyObservation> body_observations_;
   CameraModel camera_model_ = CameraModel::kRelativePosition;
   int dropped_observations_ = 0;
-  int max_observations_per_landmark_ = 0;
 };
 
 }  // namespace obslam

@@ -1,0 +1,182 @@
+// The batch smoother's speed and memory (issue 4):
+//   1. the paper's Section-6 scenario (100 s, 100 Hz IMU, 25 Hz camera,
+//      keyframes at the camera rate): full solve, target < 0.5 s;
+//   2. a 600 s flight with 6,000 keyframes (10 Hz) and 1,000 landmarks each
+//      seen from ~20 keyframes: solve < 2 s and < 200 MB peak on 2 cores, time
+//      per iteration split into evaluation and linear solve, both Ceres linear
+//      solvers; marginal covariances of every state and landmark < 1.5 s;
+//   3. scaling with the flight's length (fixed landmark density) and with
+//      the number of landmarks, with the log-log slope against length.
+// Reference (GTSAM batch LM with ImuFactor and BearingRangeFactor on the same
+// shapes, 2 cores): 0.6 s for 100 s/2,501 keyframes/2 landmarks; 2.3 s and 110 MB
+// for 600 s/6,001 keyframes/1,000 landmarks; 5.1 s for twice that; Marginals
+// 1.9 s with QR.
+//
+//   build/benchmarks/smoother_scale [--runs=3] [--csv=scaling.csv] [--quick]
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include <gflags/gflags.h>
+
+#include "benchmark_flights.h"
+#include "benchmark_utils.h"
+#include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/simulation.h"
+#include "obslam/solver/refine.h"
+
+DEFINE_int32(runs, 3, "timed runs per configuration (the median is reported)");
+DEFINE_string(csv, "", "write the scaling table to this CSV file");
+DEFINE_bool(quick, false, "small sizes only (a smoke run)");
+
+namespace obslam::benchmarks {
+namespace {
+
+struct Timing {
+  double solve_s = 0.0, covariance_s = 0.0, per_iteration_s = 0.0, evaluation_s = 0.0, linear_s = 0.0;
+  double rss_mb = 0.0, rmse_m = 0.0;
+  int iterations = 0, keyframes = 0, observations = 0;
+  bool ok = false;
+  char solver[64] = {};  // POD throughout: the child process sends it through a pipe
+};
+
+// Median of `runs` refinements of the dataset, in a child process (for its
+// own peak RSS).
+Timing Measure(const Dataset& d, LinearSolver solver, bool covariance) {
+  int fds[2];
+  if (pipe(fds) != 0) return {};
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    std::vector<Timing> all;
+    for (int i = 0; i < FLAGS_runs; ++i) {
+      RefineOptions o;
+      o.smoother.progress = false;
+      o.smoother.linear_solver = solver;
+      o.covariance = covariance;
+      StatusOr<RefineResult> r = Refine(d, o);
+      Timing t;
+      if (r.ok() && r.value().solve.converged) {
+        const RefineResult& x = r.value();
+        t.ok = true;
+        t.solve_s = x.build_s + x.solve.total_s;
+        t.covariance_s = x.covariances ? x.covariances->seconds : 0.0;
+        t.iterations = x.solve.iterations + x.solve.initialization_iterations;
+        t.per_iteration_s = (x.solve.total_s - x.solve.initialization_s) / std::max(1, x.solve.iterations);
+        t.evaluation_s = x.solve.evaluation_s / std::max(1, x.solve.iterations);
+        t.linear_s = x.solve.linear_solver_s / std::max(1, x.solve.iterations);
+        t.rmse_m = x.rmse ? x.rmse->position_m : -1.0;
+        t.keyframes = x.problem->num_keyframes();
+        t.observations = x.problem->num_observations();
+        std::snprintf(t.solver, sizeof(t.solver), "%s", x.solve.linear_solver.c_str());
+      }
+      all.push_back(t);
+    }
+    std::sort(all.begin(), all.end(), [](const Timing& a, const Timing& b) { return a.solve_s < b.solve_s; });
+    Timing median = all[all.size() / 2];
+    std::vector<double> cov;
+    for (const Timing& t : all) cov.push_back(t.covariance_s);
+    std::sort(cov.begin(), cov.end());
+    median.covariance_s = cov[cov.size() / 2];
+    median.rss_mb = PeakRssMb();
+    const ssize_t w = write(fds[1], &median, sizeof(Timing));
+    _exit(w == sizeof(Timing) ? 0 : 1);
+  }
+  close(fds[1]);
+  Timing t;
+  const ssize_t got = read(fds[0], &t, sizeof(Timing));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (got != sizeof(Timing)) t.ok = false;
+  return t;
+}
+
+Dataset Simulate(const Scenario& s) {
+  SimulationOptions o;
+  o.seed = 7;
+  return SimulateDataset(s, o).value().dataset;
+}
+
+void Print(const char* what, const Timing& t) {
+  if (!t.ok) {
+    std::printf("  %-34s FAILED to converge\n", what);
+    return;
+  }
+  std::printf("  %-34s %5d kf %6d obs  solve %6.3f s  %3d it  %6.1f ms/it (eval %5.1f, linear %5.1f)  "
+              "cov %6.3f s  %5.0f MB  RMSE %.3f m  [%s]\n",
+              what, t.keyframes, t.observations, t.solve_s, t.iterations, 1e3 * t.per_iteration_s,
+              1e3 * t.evaluation_s, 1e3 * t.linear_s, t.covariance_s, t.rss_mb, t.rmse_m, t.solver);
+}
+
+}  // namespace
+}  // namespace obslam::benchmarks
+
+int main(int argc, char** argv) {
+  using namespace obslam;
+  using namespace obslam::benchmarks;
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+
+  std::printf("1. paper Section 6 (target: solve < 0.5 s)\n");
+  const Dataset paper = Simulate(LoadScenario("paper-section-6").value());
+  Print("paper-section-6, auto solver", Measure(paper, LinearSolver::kAuto, true));
+
+  const double length = FLAGS_quick ? 60.0 : 600.0;
+  const int landmarks = FLAGS_quick ? 100 : 1000;
+  std::printf("\n2. %.0f s, 10 Hz keyframes, %d landmarks (targets: solve < 2 s, < 200 MB; covariance < 1.5 s)\n",
+              length, landmarks);
+  const Dataset big = Simulate(CorridorFlight(length, landmarks, 10.0, 1));
+  const Timing schur = Measure(big, LinearSolver::kSparseSchur, true);
+  const Timing normal = Measure(big, LinearSolver::kSparseNormalCholesky, false);
+  Print("sparse_schur (+ covariance)", schur);
+  Print("sparse_normal_cholesky", normal);
+  Print("auto", Measure(big, LinearSolver::kAuto, false));
+
+  std::printf("\n3. scaling\n");
+  std::vector<std::string> rows;
+  const std::vector<double> lengths = FLAGS_quick ? std::vector<double>{30, 60} : std::vector<double>{75, 150, 300, 600, 1200};
+  std::vector<double> logx, logy;
+  for (double L : lengths) {
+    const int n = static_cast<int>(std::round(landmarks * L / length));
+    const Timing t = Measure(Simulate(CorridorFlight(L, n, 10.0, 2)), LinearSolver::kAuto, true);
+    char label[64];
+    std::snprintf(label, sizeof(label), "length %5.0f s, %4d landmarks", L, n);
+    Print(label, t);
+    if (t.ok) {
+      logx.push_back(std::log(L));
+      logy.push_back(std::log(t.solve_s));
+      rows.push_back("length," + std::to_string(L) + "," + std::to_string(n) + "," + std::to_string(t.keyframes) + "," +
+                     std::to_string(t.solve_s) + "," + std::to_string(t.covariance_s) + "," + std::to_string(t.rss_mb));
+    }
+  }
+  if (logx.size() >= 2) {
+    double mx = 0, my = 0;
+    for (std::size_t i = 0; i < logx.size(); ++i) mx += logx[i] / logx.size(), my += logy[i] / logy.size();
+    double sxy = 0, sxx = 0;
+    for (std::size_t i = 0; i < logx.size(); ++i) sxy += (logx[i] - mx) * (logy[i] - my), sxx += (logx[i] - mx) * (logx[i] - mx);
+    std::printf("  log-log slope of solve time against length: %.2f (linear: 1)\n", sxy / sxx);
+  }
+  const std::vector<int> counts = FLAGS_quick ? std::vector<int>{50, 100} : std::vector<int>{250, 500, 1000, 2000};
+  for (int n : counts) {
+    const Timing t = Measure(Simulate(CorridorFlight(length, n, 10.0, 3)), LinearSolver::kAuto, true);
+    char label[64];
+    std::snprintf(label, sizeof(label), "length %5.0f s, %4d landmarks", length, n);
+    Print(label, t);
+    if (t.ok) {
+      rows.push_back("landmarks," + std::to_string(length) + "," + std::to_string(n) + "," + std::to_string(t.keyframes) +
+                     "," + std::to_string(t.solve_s) + "," + std::to_string(t.covariance_s) + "," + std::to_string(t.rss_mb));
+    }
+  }
+  if (!FLAGS_csv.empty()) {
+    std::ofstream out(FLAGS_csv);
+    out << "sweep,length_s,landmarks,keyframes,solve_s,covariance_s,peak_rss_mb\n";
+    for (const std::string& r : rows) out << r << "\n";
+    std::printf("scaling table written to %s\n", FLAGS_csv.c_str());
+  }
+  return 0;
+}
