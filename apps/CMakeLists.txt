@@ -2,10 +2,12 @@ add_executable(obslam
   commands.cc
   demo_command.cc
   flags.cc
+  gauge_command.cc
   main.cc
   observability_command.cc
   refine_command.cc
-  simulate_command.cc)
+  simulate_command.cc
+  smoother_flags.cc)
 target_link_libraries(obslam PRIVATE obslam_diagnostics obslam_solver gflags obslam_options)
 # The executable lands at build/obslam.
 set_target_properties(obslam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

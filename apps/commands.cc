@@ -46,6 +46,28 @@ const std::vector<Command>& Commands() {
        {"dataset", "out", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations",
         "covariance", "quiet"},
        &RunRefine},
+      {"gauge", "null space of the stacked Jacobian, its match with the TOM, and the gauge table",
+       "obslam gauge --dataset DIR [--gauge prior|fixed|free] [--format text|json]",
+       "Builds the smoother's problem for the dataset (with the same flags as refine),\n"
+       "solves it (--at solution, the default) or keeps the INS initial estimate\n"
+       "(--at initial), and at that linearisation point:\n"
+       "  - computes the null space of the stacked Jacobian of the measurements, and\n"
+       "    of the problem as posed (column-scaled; dense SVD for small problems,\n"
+       "    CHOLMOD shifted subspace iteration for large ones), each null vector\n"
+       "    verified by |J n| / |J|;\n"
+       "  - restricts it to (first state, landmarks) and compares it with the null\n"
+       "    space of the time-varying TOM at the same estimate and keyframe times, of\n"
+       "    the paper's PWCS TOM of the estimate (--pwcs_segment_s), and of the\n"
+       "    paper's linear error-state batch problem;\n"
+       "  - names every null direction (translation_x/y/z, yaw, roll, pitch,\n"
+       "    landmark_<id>) and says, for each gauge, whether it is free, fixed (by the\n"
+       "    data, the held first position and yaw, the first-state prior, position\n"
+       "    fixes, surveyed landmarks, landmark priors) or weakly_fixed (the implied\n"
+       "    standard deviation exceeds 1 km or 1 rad), and in which gauge the\n"
+       "    covariances of `obslam refine` are expressed.",
+       {"dataset", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations", "at",
+        "format", "pwcs_segment_s", "null_space", "rank_tol", "quiet"},
+       &RunGauge},
       {"demo", "the paper's scenarios end to end (observability for now)",
        "obslam demo [--out DIR]",
        "Runs the observability analysis of the paper's Table-1 cases and Section-6\n"

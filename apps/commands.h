@@ -25,6 +25,7 @@ int RunObservability();
 int RunDemo();
 int RunSimulate();
 int RunRefine();
+int RunGauge();
 
 // Shared helpers for commands.
 int Fail(const std::string& message);       // prints "obslam: message", returns 1

@@ -30,3 +30,8 @@ DEFINE_string(robust_loss, "none", "robust loss on landmark observations: none, 
 DEFINE_bool(landmark_prior, false, "a prior on every landmark with dataset.yaml's landmark_prior_var");
 DEFINE_int32(max_iterations, 100, "maximum Levenberg-Marquardt iterations");
 DEFINE_bool(covariance, true, "compute the marginal covariances (std_over_time.csv, landmarks_std.csv)");
+DEFINE_string(at, "solution",
+              "linearisation point of the gauge analysis: solution (after the smoother's solve) or initial "
+              "(the INS initial estimate)");
+DEFINE_double(pwcs_segment_s, 50.0, "segment length [s] of the PWCS model built from the estimate");
+DEFINE_string(null_space, "auto", "null-space method: auto, dense (SVD) or sparse (CHOLMOD subspace iteration)");

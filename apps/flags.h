@@ -24,5 +24,8 @@ DECLARE_string(robust_loss);
 DECLARE_bool(landmark_prior);
 DECLARE_int32(max_iterations);
 DECLARE_bool(covariance);
+DECLARE_string(at);
+DECLARE_double(pwcs_segment_s);
+DECLARE_string(null_space);
 
 #endif  // OBSLAM_APPS_FLAGS_H_

@@ -5,43 +5,12 @@
 #include "flags.h"
 #include "obslam/core/dataset_io.h"
 #include "obslam/core/text_table.h"
+#include "obslam/diagnostics/gauge_analysis.h"
 #include "obslam/solver/refine.h"
+#include "smoother_flags.h"
 
 namespace obslam::apps {
 
-namespace {
-
-// The smoother's options from the shared flags; false with a usage message.
-bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
-  if (!FromString(FLAGS_gauge, &o->gauge)) {
-    *error = "--gauge must be prior, fixed or free, got '" + FLAGS_gauge + "'";
-    return false;
-  }
-  o->auto_biases = FLAGS_biases == "auto";
-  if (!o->auto_biases && !FromString(FLAGS_biases, &o->biases)) {
-    *error = "--biases must be auto, none, constant or random_walk, got '" + FLAGS_biases + "'";
-    return false;
-  }
-  if (!FromString(FLAGS_linear_solver, &o->linear_solver)) {
-    *error = "--linear_solver must be auto, sparse_schur or sparse_normal_cholesky";
-    return false;
-  }
-  if (FLAGS_robust_loss != "none" && FLAGS_robust_loss != "huber" && FLAGS_robust_loss != "cauchy") {
-    *error = "--robust_loss must be none, huber or cauchy";
-    return false;
-  }
-  if (FLAGS_max_iterations < 1) {
-    *error = "--max_iterations must be positive";
-    return false;
-  }
-  o->robust_loss = FLAGS_robust_loss;
-  o->landmark_prior = FLAGS_landmark_prior;
-  o->max_iterations = FLAGS_max_iterations;
-  o->progress = !FLAGS_quiet;
-  return true;
-}
-
-}  // namespace
 
 int RunRefine() {
   if (FLAGS_dataset.empty()) return UsageError("refine needs --dataset DIR");
@@ -78,6 +47,7 @@ int RunRefine() {
   table.AddRow({"cost", FormatG(r.solve.initial_cost, 4) + " -> " + FormatG(r.solve.final_cost, 4)});
   table.AddRow({"wall time [s]", FormatF(r.wall_time_s, 3) + " (solve " + FormatF(r.solve.total_s, 3) +
                                      ", covariance " + FormatF(r.covariances ? r.covariances->seconds : 0.0, 3) + ")"});
+  table.AddRow({"gauge", GaugeSummaryLine(r.problem.get())});
   if (r.covariances) table.AddRow({"covariance gauge", r.covariances->gauge});
   if (!r.covariance_error.empty()) table.AddRow({"covariance", "not computed: " + r.covariance_error});
   if (r.rmse) {

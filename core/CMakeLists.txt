@@ -28,6 +28,8 @@ obslam_add_library(
     src/landmarks_csv.cc
     src/observation_schedule.cc
     src/observations_csv.cc
+    src/position_fixes_csv.cc
+    src/pwcs_model.cc
     src/scenario.cc
     src/scenario_loader.cc
     src/segments_trajectory.cc

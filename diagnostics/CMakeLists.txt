@@ -2,14 +2,26 @@ obslam_add_library(
   NAME obslam_diagnostics
   SOURCES
     src/dense_tom.cc
+    src/gauge_analysis.cc
     src/gauge_directions.cc
+    src/gauge_report.cc
+    src/jacobian_null_space.cc
     src/landmark_eliminated_tom.cc
     src/numerical_rank.cc
     src/observability_analysis.cc
     src/observability_report.cc
     src/observable_modes.cc
+    src/problem_jacobian.cc
     src/pwcs_observability.cc
+    src/shifted_qr.cc
     src/state_layout.cc
     src/subspace.cc
     src/time_varying_observability.cc
-  DEPS obslam_core nlohmann_json::nlohmann_json)
+  DEPS obslam_core obslam_solver nlohmann_json::nlohmann_json)
+# SuiteSparseQR (Debian ships no CMake config for SuiteSparse) for the null
+# space of large Jacobians.
+find_library(OBSLAM_SPQR_LIBRARY spqr REQUIRED)
+find_library(OBSLAM_CHOLMOD_LIBRARY cholmod REQUIRED)
+find_path(OBSLAM_SUITESPARSE_INCLUDE_DIR suitesparse/SuiteSparseQR.hpp REQUIRED)
+target_link_libraries(obslam_diagnostics PRIVATE ${OBSLAM_SPQR_LIBRARY} ${OBSLAM_CHOLMOD_LIBRARY})
+target_include_directories(obslam_diagnostics SYSTEM PRIVATE ${OBSLAM_SUITESPARSE_INCLUDE_DIR})

@@ -7,6 +7,7 @@ obslam_add_library(
     src/imu_preintegration.cc
     src/inertial_alignment.cc
     src/landmark_factor.cc
+    src/linear_error_state_problem.cc
     src/marginal_covariance.cc
     src/nav_state_manifold.cc
     src/prior_factors.cc
@@ -14,6 +15,7 @@ obslam_add_library(
     src/smoother_options.cc
     src/selected_inverse.cc
     src/smoother_problem.cc
+    src/sparse_normal_cholesky.cc
     src/solve_form.cc
   DEPS obslam_core Ceres::ceres nlohmann_json::nlohmann_json)
 # CHOLMOD (SuiteSparse, which Debian ships without a CMake config) for the

@@ -15,6 +15,7 @@
 #include "obslam/core/imu_csv.h"
 #include "obslam/core/landmarks_csv.h"
 #include "obslam/core/observations_csv.h"
+#include "obslam/core/position_fixes_csv.h"
 #include "obslam/core/tum_io.h"
 
 namespace obslam {
@@ -35,8 +36,8 @@ bool Exists(const std::string& path) {
 Status Missing(const std::string& path) {
   return Status::Error(path +
                        ": missing; a dataset folder holds dataset.yaml, imu.csv and "
-                       "observations.csv (and optionally groundtruth.tum, groundtruth.csv and "
-                       "landmarks.csv)");
+                       "observations.csv (and optionally groundtruth.tum, groundtruth.csv, "
+                       "landmarks.csv and position_fixes.csv)");
 }
 
 Status WriteFiles(const std::string& d, const Dataset& dataset) {
@@ -53,6 +54,9 @@ Status WriteFiles(const std::string& d, const Dataset& dataset) {
   if (s.ok() && dataset.landmarks) {
     s = WriteLandmarksCsv(InDir(d, kLandmarksFile), *dataset.landmarks);
   }
+  if (s.ok() && !dataset.position_fixes.empty()) {
+    s = WritePositionFixesCsv(InDir(d, kPositionFixesFile), dataset.position_fixes);
+  }
   return s;
 }
 
@@ -67,6 +71,7 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
   const std::string groundtruth_path = InDir(dir, kGroundTruthFile);
   const std::string states_path = InDir(dir, kGroundTruthStatesFile);
   const std::string landmarks_path = InDir(dir, kLandmarksFile);
+  const std::string fixes_path = InDir(dir, kPositionFixesFile);
   for (const std::string& required : {config_path, imu_path, observations_path}) {
     if (!Exists(required)) return Missing(required);
   }
@@ -93,6 +98,11 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
   if (!observations.ok()) return observations.status();
   dataset.observations = std::move(observations).value();
 
+  if (Exists(fixes_path)) {
+    StatusOr<std::vector<PositionFix>> fixes = ReadPositionFixesCsv(fixes_path);
+    if (!fixes.ok()) return fixes.status();
+    dataset.position_fixes = std::move(fixes).value();
+  }
   if (Exists(groundtruth_path)) {
     StatusOr<std::vector<StampedPose>> groundtruth = ReadTum(groundtruth_path);
     if (!groundtruth.ok()) return groundtruth.status();

@@ -157,7 +157,7 @@ Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& so
               const std::string& directory) {
   y.CheckKeys(root, "",
               {"name", "gravity", "initial", "trajectory", "landmarks", "visibility", "imu",
-               "camera", "prior", "landmark_prior_var"});
+               "camera", "prior", "landmark_prior_var", "gps"});
   Scenario s;
   s.source = source;
   s.directory = directory;
@@ -185,6 +185,14 @@ Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& so
   if (YamlFields::Has(root, "prior")) s.prior = internal::ParsePrior(y, root["prior"]);
   if (YamlFields::Has(root, "landmark_prior_var")) {
     s.landmark_prior_var = y.Positive(root["landmark_prior_var"], "landmark_prior_var");
+  }
+  if (YamlFields::Has(root, "gps")) {
+    const YAML::Node& gps = root["gps"];
+    y.CheckKeys(gps, "gps", {"rate_hz", "noise"});
+    PositionFixSpec spec;
+    spec.rate_hz = y.Positive(y.Required(gps, "gps", "rate_hz"), "gps.rate_hz");
+    spec.noise = y.Positive(y.Required(gps, "gps", "noise"), "gps.noise");
+    s.gps = spec;
   }
   return s;
 }

@@ -34,6 +34,18 @@ NavState InitialEstimate(const NavState& truth, const PriorSpec& prior, std::uin
   return estimate;
 }
 
+// Fixes at start + k / rate_hz over the trajectory, z = p_n(t) + n.
+std::vector<PositionFix> SimulatePositionFixes(const PositionFixSpec& spec, const Trajectory& trajectory,
+                                               std::uint64_t seed) {
+  GaussianNoise noise(seed);
+  const TimeNs period = FromSeconds(1.0 / spec.rate_hz);
+  std::vector<PositionFix> fixes;
+  for (TimeNs t = trajectory.start_ns(); t <= trajectory.end_ns(); t += period) {
+    fixes.push_back({t, trajectory.Sample(t).state.p_n + noise.Vector3(spec.noise), spec.noise});
+  }
+  return fixes;
+}
+
 void Report(const SimulationOptions& options, const std::string& stage) {
   if (options.progress) options.progress(stage);
 }
@@ -98,6 +110,11 @@ StatusOr<SimulatedDataset> SimulateDataset(const Scenario& scenario, const Simul
   Report(options, std::to_string(schedule.value().num_observations) + " observations");
   d.observations = SimulateObservations(scenario.camera, scenario.landmarks, trajectory,
                                         schedule.value(), SubSeed(options.seed, 1));
+
+  if (scenario.gps) {
+    Report(options, "position fixes at " + FormatRate(scenario.gps->rate_hz));
+    d.position_fixes = SimulatePositionFixes(*scenario.gps, trajectory, SubSeed(options.seed, 3));
+  }
 
   Report(options, "ground truth");
   std::vector<StampedPose> poses;

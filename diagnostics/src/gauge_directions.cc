@@ -1,6 +1,7 @@
 #include "obslam/diagnostics/gauge_directions.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <glog/logging.h>
 
@@ -43,7 +44,7 @@ std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout,
   CHECK_EQ(static_cast<int>(landmarks_n.size()), layout.num_landmarks());
   std::vector<GaugeDirection> dictionary;
   const auto add = [&dictionary](std::string name, const Eigen::VectorXd& d) {
-    dictionary.push_back({std::move(name), d.normalized(), -1});
+    dictionary.push_back({std::move(name), d.normalized(), d.norm(), -1});
   };
   add("translation_x", Translation(layout, Eigen::Vector3d::UnitX()));
   add("translation_y", Translation(layout, Eigen::Vector3d::UnitY()));
@@ -77,8 +78,23 @@ GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& n
   }
   // Angles of span(basis) against N: smallest first. With dim N < dim basis
   // only dim N dimensions can be free.
-  const Eigen::MatrixXd basis = gauge.Basis(static_cast<int>(null_space.rows()));
   Eigen::VectorXd angles;
+  if (gauge.landmark >= 0) {
+    // The landmark's own axes: sin^2 of the angles are the eigenvalues of
+    // I - N_l N_l^T, N_l the landmark's three rows of N (O(nullity), not
+    // O(columns); accurate to ~1e-8 rad, ample for the membership test).
+    const Eigen::MatrixXd Nl = null_space.middleRows(gauge.offset, 3);
+    const Eigen::Vector3d sin2 =
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(Eigen::Matrix3d::Identity() - Nl * Nl.transpose())
+            .eigenvalues();
+    angles = sin2.cwiseMax(0.0).cwiseMin(1.0).cwiseSqrt().array().asin();
+    m.max_angle_rad = angles.maxCoeff();
+    for (Eigen::Index i = 0; i < angles.size(); ++i) {
+      if (angles[i] < angle_tolerance_rad) ++m.free_dimensions;
+    }
+    return m;
+  }
+  const Eigen::MatrixXd basis = gauge.Basis(static_cast<int>(null_space.rows()));
   if (basis.cols() <= null_space.cols()) {
     angles = PrincipalAngles(basis, null_space);
   } else {
@@ -97,13 +113,22 @@ NullSpaceDescription DescribeNullSpace(const StateLayout& layout,
                                        const std::vector<GaugeDirection>& dictionary,
                                        const Eigen::MatrixXd& null_space,
                                        double angle_tolerance_rad) {
+  return DescribeNullSpace([&layout](int column) { return layout.ColumnName(column); }, dictionary, null_space,
+                           angle_tolerance_rad);
+}
+
+NullSpaceDescription DescribeNullSpace(const ColumnNamer& column_name,
+                                       const std::vector<GaugeDirection>& dictionary,
+                                       const Eigen::MatrixXd& null_space,
+                                       double angle_tolerance_rad) {
   NullSpaceDescription description;
-  Eigen::MatrixXd explained(layout.columns(), 0);
+  const int columns = static_cast<int>(null_space.rows());
+  Eigen::MatrixXd explained(columns, 0);
   for (const GaugeDirection& g : dictionary) {
     if (!Membership(g, null_space, angle_tolerance_rad).unobservable(g)) continue;
     description.gauges.push_back(g.name);
-    Eigen::MatrixXd grown(layout.columns(), explained.cols() + g.dimension());
-    grown << explained, g.Basis(layout.columns());
+    Eigen::MatrixXd grown(columns, explained.cols() + g.dimension());
+    grown << explained, g.Basis(columns);
     explained = grown;
   }
   // The part of N not spanned by the free dictionary directions.
@@ -118,7 +143,7 @@ NullSpaceDescription DescribeNullSpace(const StateLayout& layout,
   Eigen::JacobiSVD<Eigen::MatrixXd> svd_r(remainder, Eigen::ComputeThinU);
   const Eigen::VectorXd s = svd_r.singularValues();
   for (Eigen::Index i = 0; i < s.size(); ++i) {
-    if (s[i] > 1e-6) description.unexplained.push_back(DescribeDirection(layout, svd_r.matrixU().col(i)));
+    if (s[i] > 1e-6) description.unexplained.push_back(DescribeDirection(column_name, svd_r.matrixU().col(i)));
   }
   return description;
 }

@@ -1,35 +1,10 @@
 #include "obslam/diagnostics/pwcs_observability.h"
 
 #include <algorithm>
-#include <set>
 
 #include <glog/logging.h>
 
 namespace obslam {
-
-PwcsModel MakePwcsModel(const SegmentsTrajectory& trajectory,
-                        const std::vector<Eigen::Vector3d>& landmarks_n,
-                        const ObservationSchedule& schedule) {
-  PwcsModel model;
-  model.landmarks_n = landmarks_n;
-  std::vector<std::set<int>> seen(static_cast<std::size_t>(trajectory.num_segments()));
-  for (const CameraEpoch& epoch : schedule.epochs) {
-    auto& s = seen[static_cast<std::size_t>(trajectory.SegmentAt(epoch.t_ns))];
-    s.insert(epoch.landmarks.begin(), epoch.landmarks.end());
-  }
-  for (int j = 0; j < trajectory.num_segments(); ++j) {
-    PwcsSegment seg;
-    seg.duration_s = ToSeconds(trajectory.segment_start_ns(j + 1) - trajectory.segment_start_ns(j));
-    seg.f_n = trajectory.segment(j).f_n;
-    const NavState start = trajectory.Sample(trajectory.segment_start_ns(j)).state;
-    seg.p_start_n = start.p_n;
-    seg.v_start_n = start.v_n;
-    const auto& s = seen[static_cast<std::size_t>(j)];
-    seg.seen.assign(s.begin(), s.end());
-    model.segments.push_back(std::move(seg));
-  }
-  return model;
-}
 
 Eigen::MatrixXd PwcsLocalObservabilityMatrix(const PwcsModel& model, int segment,
                                              const PwcsOptions& options) {

@@ -49,6 +49,10 @@ std::string FormatCombination(const std::vector<std::string>& names,
 }
 
 std::string DescribeDirection(const StateLayout& layout, const Eigen::VectorXd& v, int max_terms) {
+  return DescribeDirection([&layout](int column) { return layout.ColumnName(column); }, v, max_terms);
+}
+
+std::string DescribeDirection(const ColumnNamer& column_name, const Eigen::VectorXd& v, int max_terms) {
   Eigen::Index imax = 0;
   const double vmax = v.cwiseAbs().maxCoeff(&imax);
   if (!(vmax > 0.0)) return "0";
@@ -64,7 +68,7 @@ std::string DescribeDirection(const StateLayout& layout, const Eigen::VectorXd& 
     if (std::abs(u[i]) < 1e-3) break;
     ++significant;
     if (static_cast<int>(names.size()) < max_terms) {
-      names.push_back(layout.ColumnName(i));
+      names.push_back(column_name(i));
       coefficients.push_back(u[i]);
     }
   }

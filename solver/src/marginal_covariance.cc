@@ -81,6 +81,21 @@ Eigen::MatrixXd Rows(const Eigen::MatrixXd& X, const std::vector<int>& index) {
 
 }  // namespace
 
+std::string CovarianceGauge(const SmootherProblem& p) {
+  switch (p.gauge()) {
+    case GaugeMode::kPrior:
+      return "prior on the first state (the covariance of the problem as posed)";
+    case GaugeMode::kFixed:
+      return "first position and yaw held (their variance is zero)";
+    case GaugeMode::kFree:
+      break;
+  }
+  if (!p.has_absolute_factors()) {
+    return "minimum-norm (pseudo-inverse): translation x, y, z and yaw carry no variance";
+  }
+  return p.factors().position_fix.empty() ? "fixed by the surveyed landmarks" : "fixed by the position fixes";
+}
+
 StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int num_threads) {
   const auto start = std::chrono::steady_clock::now();
   internal::SolveForm form;
@@ -168,10 +183,7 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
       const auto& B = B_landmark[static_cast<std::size_t>(l)];
       out.landmarks[static_cast<std::size_t>(l)] += B * Smg.transpose() + Smg * B.transpose() + B * Sgg * B.transpose();
     }
-    out.gauge = "prior on the first state";
-  } else if (p->gauge() == GaugeMode::kFixed) {
-    out.gauge = "first position and yaw held";
-  } else if (held_first) {
+  } else if (held_first && p->gauge() == GaugeMode::kFree) {
     // Pseudo-inverse P S P; N orthonormal basis of the gauge directions over
     // the states and estimated landmarks (held coordinates included).
     int full = 9 * p->num_keyframes();
@@ -219,10 +231,8 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
           project(out.landmarks[static_cast<std::size_t>(l)], N.middleRows<3>(landmark_row[static_cast<std::size_t>(l)]),
                   Rows(Xc, landmark_cols[static_cast<std::size_t>(l)]));
     }
-    out.gauge = "minimum-norm (pseudo-inverse): translation x, y, z and yaw carry no variance";
-  } else {
-    out.gauge = "fixed by the surveyed landmarks";
   }
+  out.gauge = CovarianceGauge(*p);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

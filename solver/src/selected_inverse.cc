@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include <suitesparse/cholmod.h>
+#include "cholmod_factor.h"
 #include <glog/logging.h>
 
 namespace obslam::internal {
@@ -12,75 +12,27 @@ using ColMajorMap = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 using ConstColMajorMap = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 }  // namespace
 
-struct SelectedInverse::Cholmod {
-  cholmod_common common;
-  cholmod_factor* L = nullptr;
-  Cholmod() { cholmod_start(&common); }
-  ~Cholmod() {
-    if (L != nullptr) cholmod_free_factor(&L, &common);
-    cholmod_finish(&common);
-  }
-  const int* super() const { return static_cast<const int*>(L->super); }
-  const int* pi() const { return static_cast<const int*>(L->pi); }
-  const int* px() const { return static_cast<const int*>(L->px); }
-  const int* s() const { return static_cast<const int*>(L->s); }
-  const double* x() const { return static_cast<const double*>(L->x); }
-};
-
 SelectedInverse::~SelectedInverse() = default;
 
 StatusOr<std::unique_ptr<SelectedInverse>> SelectedInverse::Compute(const ceres::CRSMatrix& J) {
+  StatusOr<std::unique_ptr<SparseNormalCholesky>> factor = SparseNormalCholesky::Factor(J);
+  if (!factor.ok()) return Status::Error("covariance: " + factor.status().message());
   std::unique_ptr<SelectedInverse> inv(new SelectedInverse());
-  inv->cholmod_ = std::make_unique<Cholmod>();
-  cholmod_common& c = inv->cholmod_->common;
-  c.supernodal = CHOLMOD_SUPERNODAL;
-  c.final_ll = 1;
-  c.print = 0;
+  inv->factor_ = std::move(factor).value();
   inv->n_ = J.num_cols;
-
-  // J's CRS arrays are J^T in compressed columns; CHOLMOD factors J^T (J^T)^T.
-  std::vector<int> rows(J.rows.begin(), J.rows.end());
-  std::vector<int> cols(J.cols.begin(), J.cols.end());
-  std::vector<double> values(J.values.begin(), J.values.end());
-  cholmod_sparse Jt{};
-  Jt.nrow = static_cast<std::size_t>(J.num_cols);
-  Jt.ncol = static_cast<std::size_t>(J.num_rows);
-  Jt.nzmax = values.size();
-  Jt.p = rows.data();
-  Jt.i = cols.data();
-  Jt.x = values.data();
-  Jt.stype = 0;
-  Jt.itype = CHOLMOD_INT;
-  Jt.xtype = CHOLMOD_REAL;
-  Jt.dtype = CHOLMOD_DOUBLE;
-  Jt.sorted = 1;
-  Jt.packed = 1;
-
-  cholmod_factor* L = cholmod_analyze(&Jt, &c);
-  if (L == nullptr) return Status::Error("covariance: symbolic analysis failed");
-  inv->cholmod_->L = L;
-  cholmod_factorize(&Jt, L, &c);
-  if (c.status == CHOLMOD_NOT_POSDEF || L->minor < L->n) {
-    const int* perm = static_cast<const int*>(L->Perm);
-    return Status::Error("covariance: the information matrix is singular at parameter " +
-                         std::to_string(perm[L->minor]) + " (a direction no factor fixes)");
-  }
-  if (c.status != CHOLMOD_OK || !L->is_super) return Status::Error("covariance: factorization failed");
-
-  const int* perm = static_cast<const int*>(L->Perm);
+  const CholmodFactor& ch = inv->factor_->cholmod();
   inv->iperm_.assign(static_cast<std::size_t>(inv->n_), 0);
-  for (int k = 0; k < inv->n_; ++k) inv->iperm_[static_cast<std::size_t>(perm[k])] = k;
+  for (int k = 0; k < inv->n_; ++k) inv->iperm_[static_cast<std::size_t>(ch.perm()[k])] = k;
   inv->col_super_.assign(static_cast<std::size_t>(inv->n_), 0);
-  const int* super = inv->cholmod_->super();
-  for (std::size_t sn = 0; sn < L->nsuper; ++sn) {
-    for (int k = super[sn]; k < super[sn + 1]; ++k) inv->col_super_[static_cast<std::size_t>(k)] = static_cast<int>(sn);
+  for (std::size_t sn = 0; sn < ch.L->nsuper; ++sn) {
+    for (int k = ch.super()[sn]; k < ch.super()[sn + 1]; ++k) inv->col_super_[static_cast<std::size_t>(k)] = static_cast<int>(sn);
   }
   inv->Invert();
   return inv;
 }
 
 double SelectedInverse::Entry(int row, int col) const {
-  const Cholmod& ch = *cholmod_;
+  const CholmodFactor& ch = factor_->cholmod();
   const int sn = col_super_[static_cast<std::size_t>(col)];
   const int* rows = ch.s() + ch.pi()[sn];
   const int nrows = ch.pi()[sn + 1] - ch.pi()[sn];
@@ -91,7 +43,7 @@ double SelectedInverse::Entry(int row, int col) const {
 }
 
 void SelectedInverse::Invert() {
-  const Cholmod& ch = *cholmod_;
+  const CholmodFactor& ch = factor_->cholmod();
   const cholmod_factor* L = ch.L;
   z_.assign(L->xsize, 0.0);
   const int* super = ch.super();
@@ -149,17 +101,6 @@ Eigen::MatrixXd SelectedInverse::Block(const std::vector<int>& rows, const std::
   return out;
 }
 
-Eigen::MatrixXd SelectedInverse::Solve(const Eigen::MatrixXd& B) const {
-  CHECK_EQ(B.rows(), n_);
-  cholmod_common& c = cholmod_->common;
-  cholmod_dense* b = cholmod_allocate_dense(static_cast<std::size_t>(n_), static_cast<std::size_t>(B.cols()),
-                                            static_cast<std::size_t>(n_), CHOLMOD_REAL, &c);
-  Eigen::Map<Eigen::MatrixXd>(static_cast<double*>(b->x), n_, B.cols()) = B;
-  cholmod_dense* x = cholmod_solve(CHOLMOD_A, cholmod_->L, b, &c);
-  Eigen::MatrixXd out = Eigen::Map<Eigen::MatrixXd>(static_cast<double*>(x->x), n_, B.cols());
-  cholmod_free_dense(&b, &c);
-  cholmod_free_dense(&x, &c);
-  return out;
-}
+Eigen::MatrixXd SelectedInverse::Solve(const Eigen::MatrixXd& B) const { return factor_->Solve(B); }
 
 }  // namespace obslam::internal

@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "obslam/core/status.h"
+#include "obslam/solver/sparse_normal_cholesky.h"
 
 namespace obslam::internal {
 
@@ -47,8 +48,7 @@ class SelectedInverse {
   void Invert();
   double Entry(int permuted_row, int permuted_col) const;  // row >= col
 
-  struct Cholmod;
-  std::unique_ptr<Cholmod> cholmod_;
+  std::unique_ptr<SparseNormalCholesky> factor_;
   int n_ = 0;
   std::vector<int> iperm_;         // original column -> permuted index
   std::vector<int> col_super_;     // permuted column -> supernode

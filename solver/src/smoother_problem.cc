@@ -129,18 +129,29 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
                          "imu.gyro_bias_random_walk_deg_s");
   }
 
-  // Keyframes: the first IMU sample, then every observation time inside the log.
+  // Keyframes: the first IMU sample, then every observation and position-fix
+  // time inside the log.
   const TimeNs t_first = d.imu.front().t_ns;
   const TimeNs t_last = d.imu.back().t_ns;
-  p->times_.push_back(t_first);
+  std::vector<TimeNs> times = {t_first};
   for (const Observation& o : d.observations) {
     if (o.t_ns < t_first || o.t_ns > t_last) {
       ++p->dropped_observations_;
       continue;
     }
-    if (o.t_ns > p->times_.back()) p->times_.push_back(o.t_ns);
+    times.push_back(o.t_ns);
   }
-  if (p->times_.size() < 2) return Status::Error("dataset: no observation inside the IMU log");
+  for (const PositionFix& f : d.position_fixes) {
+    if (f.t_ns < t_first || f.t_ns > t_last) {
+      ++p->dropped_observations_;
+      continue;
+    }
+    times.push_back(f.t_ns);
+  }
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  p->times_ = std::move(times);
+  if (p->times_.size() < 2) return Status::Error("dataset: no observation or position fix inside the IMU log");
   const int K = p->num_keyframes();
 
   // Initial values: the strapdown INS from the dataset's estimate.
@@ -191,6 +202,13 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   if (p->gauge_ == GaugeMode::kPrior) {
     p->factors_.state_prior.push_back(
         problem.AddResidualBlock(new NavStatePriorFactor(c.initial, *c.prior), nullptr, p->state_block(0)));
+  }
+
+  for (const PositionFix& f : d.position_fixes) {
+    if (f.t_ns < t_first || f.t_ns > t_last) continue;
+    const int k = static_cast<int>(std::lower_bound(p->times_.begin(), p->times_.end(), f.t_ns) - p->times_.begin());
+    p->factors_.position_fix.push_back(
+        problem.AddResidualBlock(new PositionFactor(f.p_n, f.sigma), nullptr, p->state_block(k)));
   }
 
   // Landmarks: surveyed ones from landmarks.csv, the others at their first observation.

@@ -12,6 +12,7 @@
 #include "obslam/core/imu_csv.h"
 #include "obslam/core/landmarks_csv.h"
 #include "obslam/core/observations_csv.h"
+#include "obslam/core/position_fixes_csv.h"
 
 namespace obslam {
 namespace {
@@ -19,6 +20,7 @@ namespace {
 using testing::BadInput;
 using testing::ExpectRejected;
 using testing::RandomTimes;
+using testing::RandomDouble;
 using testing::RandomVector;
 using testing::ReadText;
 using testing::ScratchDir;
@@ -251,6 +253,36 @@ TEST(LandmarksCsv, RoundTripAndBadFiles) {
   };
   ExpectRejected(cases, dir.File("lm.csv"),
                  [](const std::string& p) { return ReadLandmarksCsv(p).status(); });
+}
+
+TEST(PositionFixesCsv, RoundTripAndBadFiles) {
+  ScratchDir dir;
+  std::mt19937 rng(5);
+  std::vector<PositionFix> fixes;
+  const std::vector<TimeNs> times = RandomTimes(&rng, 40, 1'000'000'000);
+  for (TimeNs t : times) fixes.push_back({t, RandomVector(&rng), 0.1 + std::abs(RandomDouble(&rng))});
+  ASSERT_TRUE(WritePositionFixesCsv(dir.File("gps.csv"), fixes).ok());
+  const std::vector<PositionFix> read = ReadPositionFixesCsv(dir.File("gps.csv")).value();
+  ASSERT_EQ(read.size(), fixes.size());
+  for (std::size_t i = 0; i < read.size(); ++i) {
+    EXPECT_EQ(read[i].t_ns, fixes[i].t_ns);
+    EXPECT_EQ(read[i].p_n, fixes[i].p_n);
+    EXPECT_EQ(read[i].sigma, fixes[i].sigma);
+  }
+  ASSERT_TRUE(WritePositionFixesCsv(dir.File("again.csv"), read).ok());
+  EXPECT_EQ(ReadText(dir.File("again.csv")), ReadText(dir.File("gps.csv")));
+
+  const std::string header = "#timestamp [ns],x [m],y [m],z [m],sigma [m]\n";
+  const std::vector<BadInput> cases = {
+      {header + "100,0,0,0,1\n100,1,1,1,1\n", ":3: ", "column 1 (timestamp [ns]): duplicates the timestamp on line 2"},
+      {header + "200,0,0,0,1\n100,1,1,1,1\n", ":3: ", "column 1 (timestamp [ns]): is before the timestamp on line 2"},
+      {header + "100,0,0,0,0\n", ":2: ", "column 5 (sigma [m]): must be > 0, got '0'"},
+      {header + "100,0,0,0,-1\n", ":2: ", "column 5 (sigma [m]): must be > 0"},
+      {header + "100,0,nan,0,1\n", ":2: ", "column 3 (y [m])"},
+      {header + "-5,0,0,0,1\n", ":2: ", "column 1 (timestamp [ns]): timestamps must not be negative"},
+      {header + "100,0,0,0\n", ":2: ", "expected 5 columns, got 4"},
+  };
+  ExpectRejected(cases, dir.File("gps.csv"), [](const std::string& p) { return ReadPositionFixesCsv(p).status(); });
 }
 
 }  // namespace

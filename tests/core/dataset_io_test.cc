@@ -267,6 +267,7 @@ Dataset SmallDataset(CameraModel model) {
       d.observations.push_back({40'000'000 * k, id, {10.0 + k, 0.25 * id, -0.5}});
   }
   d.landmarks = std::vector<LandmarkSpec>{{2, {0, 10, 0}, false}, {5, {100, 20, 0}, true}};
+  d.position_fixes = {{0, {0.25, -1.5, 100.125}, 0.5}, {1'000'000'000, {1.0 / 3.0, 2.0, 99.0}, 1.5}};
   d.groundtruth = std::vector<StampedPose>{
       {0, {0, 0, 100}, Eigen::Quaterniond::Identity()},
       {1'000'000'001, {0.1, 0.2, 100}, Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5)}};
@@ -296,6 +297,12 @@ void ExpectSameDataset(const Dataset& a, const Dataset& b) {
   ASSERT_EQ(a.landmarks.has_value(), b.landmarks.has_value());
   if (a.landmarks) {
     ASSERT_EQ(a.landmarks->size(), b.landmarks->size());
+    ASSERT_EQ(a.position_fixes.size(), b.position_fixes.size());
+    for (std::size_t i = 0; i < a.position_fixes.size(); ++i) {
+      EXPECT_EQ(a.position_fixes[i].t_ns, b.position_fixes[i].t_ns);
+      EXPECT_EQ(a.position_fixes[i].p_n, b.position_fixes[i].p_n);
+      EXPECT_EQ(a.position_fixes[i].sigma, b.position_fixes[i].sigma);
+    }
     for (std::size_t i = 0; i < a.landmarks->size(); ++i) {
       EXPECT_EQ((*a.landmarks)[i].id, (*b.landmarks)[i].id);
       EXPECT_EQ((*a.landmarks)[i].m_n, (*b.landmarks)[i].m_n);
@@ -343,14 +350,14 @@ TEST(DatasetFolder, RoundTripOfEveryFileIsExact) {
     ASSERT_TRUE(WriteDataset(dir.File("ds"), d).ok());
     EXPECT_EQ(Listing(dir.File("ds")),
               std::vector<std::string>({"dataset.yaml", "groundtruth.csv", "groundtruth.tum",
-                                        "imu.csv", "landmarks.csv", "observations.csv"}));
+                                        "imu.csv", "landmarks.csv", "observations.csv", "position_fixes.csv"}));
     const StatusOr<Dataset> read = ReadDataset(dir.File("ds"));
     ASSERT_TRUE(read.ok()) << read.status().message();
     ExpectSameDataset(read.value(), d);
     ASSERT_TRUE(WriteDataset(dir.File("again/"), read.value()).ok());
     for (const char* name :
          {kDatasetConfigFile, kImuFile, kObservationsFile, kGroundTruthFile, kGroundTruthStatesFile,
-          kLandmarksFile}) {
+          kLandmarksFile, kPositionFixesFile}) {
       EXPECT_EQ(ReadText(dir.File("again/") + name), ReadText(dir.File("ds/") + name)) << name;
     }
     fs::remove_all(dir.File("again"));
@@ -359,6 +366,7 @@ TEST(DatasetFolder, RoundTripOfEveryFileIsExact) {
   minimal.landmarks.reset();
   minimal.groundtruth.reset();
   minimal.groundtruth_states.reset();
+  minimal.position_fixes.clear();
   ASSERT_TRUE(WriteDataset(dir.File("a/b/minimal"), minimal).ok());
   EXPECT_EQ(Listing(dir.File("a/b/minimal")),
             std::vector<std::string>({"dataset.yaml", "imu.csv", "observations.csv"}));

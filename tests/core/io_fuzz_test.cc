@@ -14,6 +14,7 @@
 #include "obslam/core/imu_csv.h"
 #include "obslam/core/landmarks_csv.h"
 #include "obslam/core/observations_csv.h"
+#include "obslam/core/position_fixes_csv.h"
 #include "obslam/core/tum_io.h"
 
 namespace obslam {
@@ -93,6 +94,25 @@ TEST(FileFuzz, LandmarksCsv) {
                                       EXPECT_GE(lm.id, 0);
                                       EXPECT_TRUE(seen.insert(lm.id).second);
                                     }
+                                    return Status::Ok();
+                                  });
+  EXPECT_GT(accepted, 0);
+  EXPECT_LT(accepted, kTrials);
+}
+
+TEST(FileFuzz, PositionFixesCsv) {
+  ScratchDir dir;
+  std::vector<PositionFix> fixes;
+  for (int k = 0; k < 10; ++k) fixes.push_back({1'000'000'000LL * k, {0.5 * k, 10.0 - k, 100.25}, 0.5});
+  ASSERT_TRUE(WritePositionFixesCsv(dir.File("valid.csv"), fixes).ok());
+  const int accepted = FuzzReader(ReadText(dir.File("valid.csv")), dir.File("gps.csv"), kTrials, 24,
+                                  [](const std::string& path) {
+                                    const StatusOr<std::vector<PositionFix>> read = ReadPositionFixesCsv(path);
+                                    if (!read.ok()) return read.status();
+                                    for (std::size_t k = 1; k < read.value().size(); ++k) {
+                                      EXPECT_GT(read.value()[k].t_ns, read.value()[k - 1].t_ns);
+                                    }
+                                    for (const PositionFix& f : read.value()) EXPECT_GT(f.sigma, 0.0);
                                     return Status::Ok();
                                   });
   EXPECT_GT(accepted, 0);

@@ -62,6 +62,11 @@ TEST(ScenarioLoader, DefaultsOfOptionalKeys) {
   EXPECT_TRUE(s.landmarks[1].known);
   EXPECT_FALSE(s.landmarks[0].known);
   EXPECT_EQ(s.camera.mount_axis_b, Eigen::Vector3d(0, 0, -1));
+  EXPECT_FALSE(s.gps.has_value());
+  const Scenario g = LoadScenarioFromString(std::string(kValid) + "gps: {rate_hz: 2, noise: 0.5}\n", "gps.yaml").value();
+  ASSERT_TRUE(g.gps.has_value());
+  EXPECT_DOUBLE_EQ(g.gps->rate_hz, 2.0);
+  EXPECT_DOUBLE_EQ(g.gps->noise, 0.5);
 }
 
 std::string Replace(std::string text, const std::string& from, const std::string& to) {
@@ -96,6 +101,9 @@ TEST(ScenarioLoader, BadFilesNameLineColumnAndKey) {
       {"fov_half_angle_deg: 15, ", "", ":12:", "camera.fov_half_angle_deg: required when"},
       {"imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.1}\n", "", ":1:", "imu: missing required key"},
       {"name: test", "name: [unclosed", "", "not valid YAML"},
+      {"name: test", "name: test\ngps: {rate_hz: 1, noise: 0}", ":2:", "gps.noise: must be positive"},
+      {"name: test", "name: test\ngps: {rate_hz: 1}", ":2:", "gps.noise: missing required key"},
+      {"name: test", "name: test\ngps: {rate_hz: 1, noise: 1, sigma: 2}", ":2:", "gps.sigma: unknown key"},
       {"name: test", "name: test\nname: again", ":", "name"},
       {"gyro_noise_deg_s: 0.1", "gyro_noise_deg_s: [0.1]", ":11:", "imu.gyro_noise_deg_s: expected a number, got a list"},
       {"segments:\n    - {duration: 50, specific_force: [0, 0, 9.81]}\n    - {duration: 50, specific_force: [0.1, 0, 9.81]}",

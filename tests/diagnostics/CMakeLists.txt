@@ -1,7 +1,10 @@
 obslam_add_test(
   NAME obslam_diagnostics_tests
   SOURCES
+    gauge_analysis_test.cc
     gauge_directions_test.cc
+    jacobian_null_space_test.cc
+    linear_error_state_problem_test.cc
     landmark_eliminated_tom_test.cc
     numerical_rank_test.cc
     observability_analysis_test.cc

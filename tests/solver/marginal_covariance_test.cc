@@ -130,7 +130,8 @@ TEST(MarginalCovariance, PriorGaugeMatchesTheDenseInverse) {
     // works on the Cholesky factor of J^T J, whose condition (~1e13 here: the
     // IMU factors' stiffness) costs digits: measured 2e-6 to 4e-4.
     EXPECT_LT(worst, 1e-3) << ToString(biases);
-    EXPECT_EQ(m.gauge, "prior on the first state");
+    EXPECT_EQ(m.gauge, CovarianceGauge(*p));
+    EXPECT_NE(m.gauge.find("prior on the first state"), std::string::npos);
   }
 }
 

@@ -13,6 +13,7 @@
 //                      EuRoC's state_groundtruth_estimate0 format (a EuRoC
 //                      ground-truth file can be copied in as it is)
 //   landmarks.csv      optional: true landmarks (id, x, y, z, known)
+//   position_fixes.csv optional: GPS-like position fixes (position_fixes_csv.h)
 
 #include <optional>
 #include <string>
@@ -21,6 +22,7 @@
 #include "obslam/core/imu_sample.h"
 #include "obslam/core/nav_state.h"
 #include "obslam/core/observation.h"
+#include "obslam/core/position_fix.h"
 #include "obslam/core/scenario.h"
 #include "obslam/core/stamped_pose.h"
 
@@ -42,6 +44,7 @@ struct Dataset {
   DatasetConfig config;
   std::vector<ImuSample> imu;
   std::vector<Observation> observations;
+  std::vector<PositionFix> position_fixes;  // empty when the folder has none
   std::optional<std::vector<StampedPose>> groundtruth;
   std::optional<std::vector<GroundTruthState>> groundtruth_states;
   std::optional<std::vector<LandmarkSpec>> landmarks;

@@ -60,6 +60,7 @@ inline constexpr char kObservationsFile[] = "observations.csv";
 inline constexpr char kGroundTruthFile[] = "groundtruth.tum";
 inline constexpr char kGroundTruthStatesFile[] = "groundtruth.csv";
 inline constexpr char kLandmarksFile[] = "landmarks.csv";
+inline constexpr char kPositionFixesFile[] = "position_fixes.csv";
 
 StatusOr<DatasetConfig> ReadDatasetConfig(const std::string& path);
 // `source` names the text in messages.

@@ -19,6 +19,7 @@
 #include "obslam/core/camera_model.h"
 #include "obslam/core/imu_sample.h"
 #include "obslam/core/nav_state.h"
+#include "obslam/core/position_fix.h"
 #include "obslam/core/segments_trajectory.h"
 #include "obslam/core/status.h"
 #include "obslam/core/trajectory.h"
@@ -98,6 +99,7 @@ struct Scenario {
   CameraSpec camera;
   std::optional<PriorSpec> prior;             // absent: free gauge.
   std::optional<double> landmark_prior_var;   // [m^2]
+  std::optional<PositionFixSpec> gps;         // absent: no position fixes.
 
   Eigen::Vector3d gravity_n() const { return GravityNav(gravity); }
   // Index into landmarks of the landmark with this id, or -1.

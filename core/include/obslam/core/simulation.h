@@ -5,6 +5,7 @@
 //   - IMU samples along the true trajectory (imu_simulator.h) at imu.rate_hz;
 //   - landmark observations at the camera epochs (observation_schedule.h,
 //     camera_simulator.h);
+//   - GPS-like position fixes when the scenario has `gps`;
 //   - ground truth at every IMU sample (pose, velocity, true biases) and the
 //     true landmarks;
 //   - dataset.yaml: the scenario's gravity, IMU and camera noise, prior and
@@ -12,7 +13,7 @@
 //     error drawn from the prior, dx ~ N(0, P0) (p_hat = p - dp,
 //     v_hat = v - dv, C_hat = Exp(psi) C), or the truth itself when the scenario
 //     has no prior or exact_initial is set.
-// The three random streams (IMU, camera, initial error) are derived from one
+// The random streams (IMU, camera, initial error, position fixes) are derived from one
 // seed, so a seed reproduces the dataset bit for bit.
 
 #include <cstdint>

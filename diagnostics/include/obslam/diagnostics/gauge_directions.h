@@ -29,6 +29,9 @@ namespace obslam {
 struct GaugeDirection {
   std::string name;       // translation_x, ..., pitch, landmark_<id>
   Eigen::MatrixXd basis;  // columns x 1, unit; empty for landmark entries.
+  // Norm of the physical direction (a 1 m translation, a 1 rad rotation)
+  // that `basis` normalises; 1 for landmark entries (1 m along each axis).
+  double physical_norm = 1.0;
   int landmark = -1;      // landmark index for per-landmark entries,
   int offset = -1;        // and the first column of its dm.
 
@@ -59,6 +62,11 @@ struct NullSpaceDescription {
   std::vector<std::string> unexplained;  // DescribeDirection of the remainder.
 };
 NullSpaceDescription DescribeNullSpace(const StateLayout& layout,
+                                       const std::vector<GaugeDirection>& dictionary,
+                                       const Eigen::MatrixXd& null_space,
+                                       double angle_tolerance_rad);
+// The same for any column layout, named by `column_name`.
+NullSpaceDescription DescribeNullSpace(const ColumnNamer& column_name,
                                        const std::vector<GaugeDirection>& dictionary,
                                        const Eigen::MatrixXd& null_space,
                                        double angle_tolerance_rad);

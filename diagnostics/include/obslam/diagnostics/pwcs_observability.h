@@ -26,24 +26,10 @@
 #include <Eigen/Core>
 
 #include "obslam/core/ins_error_model.h"
-#include "obslam/core/observation_schedule.h"
-#include "obslam/core/segments_trajectory.h"
+#include "obslam/core/pwcs_model.h"
 #include "obslam/diagnostics/tom_rows.h"
 
 namespace obslam {
-
-struct PwcsSegment {
-  double duration_s = 0.0;
-  Eigen::Vector3d f_n = Eigen::Vector3d::Zero();
-  Eigen::Vector3d p_start_n = Eigen::Vector3d::Zero();  // where r is frozen.
-  Eigen::Vector3d v_start_n = Eigen::Vector3d::Zero();
-  std::vector<int> seen;  // landmark indices seen in the segment, ascending.
-};
-
-struct PwcsModel {
-  std::vector<PwcsSegment> segments;
-  std::vector<Eigen::Vector3d> landmarks_n;
-};
 
 struct PwcsOptions {
   TransitionOrder transition = TransitionOrder::kExact;
@@ -51,11 +37,6 @@ struct PwcsOptions {
   // Highest power K of F in the LOM; rows for K > 2 vanish (F^3 = 0).
   int max_power = 2;
 };
-
-// Segments of the trajectory, with the landmarks the schedule sees in each.
-PwcsModel MakePwcsModel(const SegmentsTrajectory& trajectory,
-                        const std::vector<Eigen::Vector3d>& landmarks_n,
-                        const ObservationSchedule& schedule);
 
 // Q_j over (x, dm_c for c in segment j's seen list, in that order).
 Eigen::MatrixXd PwcsLocalObservabilityMatrix(const PwcsModel& model, int segment,

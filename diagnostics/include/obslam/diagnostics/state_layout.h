@@ -7,6 +7,7 @@
 // several vehicle states the vehicle names carry the index ("x3.dv_y").
 // A TOM or LOM has K = 1.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,8 @@ std::string FormatCombination(const std::vector<std::string>& names,
 // largest), scaled so the largest is +1: a readable name of a raw direction.
 std::string DescribeDirection(const StateLayout& layout, const Eigen::VectorXd& v,
                               int max_terms = 6);
+using ColumnNamer = std::function<std::string(int)>;
+std::string DescribeDirection(const ColumnNamer& column_name, const Eigen::VectorXd& v, int max_terms = 6);
 
 }  // namespace obslam
 

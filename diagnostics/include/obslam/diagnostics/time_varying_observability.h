@@ -34,6 +34,18 @@ void AppendTimeVaryingTomRows(const Trajectory& trajectory,
                               const ObservationSchedule& schedule, AttitudeSign sign,
                               TomRows* sink);
 
+// The same rows along a flight given as states (an estimate, at the
+// linearisation point of a batch problem): Phi(t_k, t_0) follows from the
+// states at both ends (ins_error_model.h), r_kl = m_l - p_k.
+struct StateEpoch {
+  TimeNs t_ns = 0;
+  NavState state;
+  std::vector<int> landmarks;  // indices into landmarks_n
+};
+void AppendTimeVaryingTomRows(const StateEpoch& first, const std::vector<StateEpoch>& epochs,
+                              const std::vector<Eigen::Vector3d>& landmarks_n, const Eigen::Vector3d& g_n,
+                              AttitudeSign sign, TomRows* sink);
+
 }  // namespace obslam
 
 #endif  // OBSLAM_DIAGNOSTICS_TIME_VARYING_OBSERVABILITY_H_

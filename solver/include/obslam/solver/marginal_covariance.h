@@ -16,8 +16,8 @@
 //          position and yaw held and P the projector orthogonal to the gauge
 //          directions N (translation x, y, z and yaw at the solution): the
 //          minimum-norm covariance, the gauge in which no gauge direction has
-//          variance. With surveyed landmarks the data fix the gauge and H is
-//          inverted as it is.
+//          variance. With surveyed landmarks or position fixes the data fix
+//          the gauge and H is inverted as it is.
 // A problem whose information is singular beyond the gauge (a direction that
 // nothing fixes) fails with a message naming the parameter.
 
@@ -38,6 +38,9 @@ struct MarginalCovariances {
   std::string gauge;  // in which gauge they are expressed, for reports
   double seconds = 0.0;
 };
+
+// In which gauge the covariances of `problem` are expressed, for reports.
+std::string CovarianceGauge(const SmootherProblem& problem);
 
 StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* problem, int num_threads = 2);
 

@@ -3,9 +3,9 @@
 
 // The batch smoother's least-squares problem over a whole dataset.
 //
-// Keyframes are the camera epochs (every distinct observation time), plus the
-// first IMU sample when it comes earlier: dataset.yaml's initial estimate
-// belongs to it. Parameter blocks:
+// Keyframes are the camera epochs (every distinct observation time) and the
+// times of position fixes, plus the first IMU sample when it comes earlier:
+// dataset.yaml's initial estimate belongs to it. Parameter blocks:
 //   x_k  nav state of keyframe k (nav_state_block.h, nav_state_manifold.h)
 //   b_k  IMU biases [b_a, b_g]: one per keyframe (random walk), one shared
 //        (constant), or one shared and held (none)
@@ -14,7 +14,8 @@
 // Factors (their residuals in imu_factor.h, landmark_factor.h,
 // prior_factors.h): an IMU factor between consecutive keyframes from the
 // preintegrated samples, a landmark factor per observation, the bias random
-// walk between bias blocks and a prior on the first one, and per the gauge a
+// walk between bias blocks and a prior on the first one, a position factor per
+// GPS-like fix, and per the gauge a
 // prior on x_0 or the first position and yaw held (x_0 gets a manifold that
 // holds dp and psi_z). Initial values: the strapdown INS from dataset.yaml's
 // estimate, and each landmark at its first observation.
@@ -48,8 +49,10 @@ class SmootherProblem {
     std::vector<ceres::ResidualBlockId> bias_prior;
     std::vector<ceres::ResidualBlockId> landmark;  // observations of landmarks to estimate
     std::vector<ceres::ResidualBlockId> landmark_prior;
-    // Absolute information: observations of surveyed (held) landmarks.
+    // Absolute information: observations of surveyed (held) landmarks, and
+    // GPS-like position fixes.
     std::vector<ceres::ResidualBlockId> known_landmark;
+    std::vector<ceres::ResidualBlockId> position_fix;
   };
 
   static StatusOr<std::unique_ptr<SmootherProblem>> Build(const Dataset& dataset, const SmootherOptions& options);
@@ -81,9 +84,11 @@ class SmootherProblem {
   int num_observations() const {
     return static_cast<int>(factors_.landmark.size() + factors_.known_landmark.size());
   }
-  // Factors that see the world's absolute position and heading (surveyed
-  // landmarks), which fix the gauge by themselves.
-  bool has_absolute_factors() const { return !factors_.known_landmark.empty(); }
+  // Factors that see the world's absolute position (surveyed landmarks,
+  // position fixes), which fix the gauge, or part of it, by themselves.
+  bool has_absolute_factors() const {
+    return !factors_.known_landmark.empty() || !factors_.position_fix.empty();
+  }
   // Observations left out (outside the IMU log), for the report.
   int dropped_observations() const { return dropped_observations_; }
   // Every observation as a body-frame landmark vector (camera_model.h's

@@ -1,0 +1,69 @@
+#include <iostream>
+#include <set>
+
+#include "commands.h"
+#include "flags.h"
+#include "obslam/core/dataset_io.h"
+#include "obslam/diagnostics/gauge_analysis.h"
+#include "obslam/diagnostics/gauge_report.h"
+#include "obslam/solver/batch_smoother.h"
+#include "smoother_flags.h"
+
+namespace obslam::apps {
+
+int RunGauge() {
+  if (FLAGS_dataset.empty()) return UsageError("gauge needs --dataset DIR");
+  if (FLAGS_format != "text" && FLAGS_format != "json") {
+    return UsageError("--format must be text or json, got '" + FLAGS_format + "'");
+  }
+  if (FLAGS_at != "solution" && FLAGS_at != "initial") {
+    return UsageError("--at must be solution or initial, got '" + FLAGS_at + "'");
+  }
+  if (!(FLAGS_pwcs_segment_s > 0.0)) return UsageError("--pwcs_segment_s must be positive");
+  if (!(FLAGS_rank_tol > 0.0 && FLAGS_rank_tol < 1.0)) return UsageError("--rank_tol must lie in (0, 1)");
+  GaugeOptions options;
+  if (FLAGS_null_space == "dense") {
+    options.null_space.method = NullSpaceMethod::kDense;
+  } else if (FLAGS_null_space == "sparse") {
+    options.null_space.method = NullSpaceMethod::kSparse;
+  } else if (FLAGS_null_space != "auto") {
+    return UsageError("--null_space must be auto, dense or sparse, got '" + FLAGS_null_space + "'");
+  }
+  options.null_space.relative_tolerance = FLAGS_rank_tol;
+  options.pwcs_segment_s = FLAGS_pwcs_segment_s;
+  SmootherOptions smoother;
+  std::string error;
+  if (!SmootherOptionsFromFlags(&smoother, &error)) return UsageError(error);
+
+  StatusOr<Dataset> dataset = ReadDataset(FLAGS_dataset, nullptr);
+  if (!dataset.ok()) return Fail(dataset.status().message());
+  StatusOr<std::unique_ptr<SmootherProblem>> problem = SmootherProblem::Build(dataset.value(), smoother);
+  if (!problem.ok()) return Fail(problem.status().message());
+  SmootherProblem* p = problem.value().get();
+  if (FLAGS_at == "solution") {
+    const SolveReport solve = Solve(smoother, p);
+    if (!solve.converged) return Fail("the solve did not converge (" + solve.termination + ")");
+  }
+  // Landmarks of the map that nothing observes are free; list them.
+  if (dataset.value().landmarks) {
+    std::set<int> in_problem;
+    for (int l = 0; l < p->num_landmarks(); ++l) in_problem.insert(p->landmark_id(l));
+    for (const LandmarkSpec& lm : *dataset.value().landmarks) {
+      if (!lm.known && in_problem.count(lm.id) == 0) options.unobserved_landmarks.push_back(lm);
+    }
+  }
+  StatusOr<GaugeReport> report = AnalyzeGauges(p, options);
+  if (!report.ok()) return Fail(report.status().message());
+  if (FLAGS_format == "json") {
+    nlohmann::ordered_json j = GaugeJson(report.value());
+    j["dataset"] = FLAGS_dataset;
+    j["linearization"] = FLAGS_at;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "Dataset " << FLAGS_dataset << ", linearised at the " << FLAGS_at << "\n"
+              << FormatGaugeText(report.value());
+  }
+  return 0;
+}
+
+}  // namespace obslam::apps

@@ -1,0 +1,37 @@
+#include "smoother_flags.h"
+
+#include "flags.h"
+
+namespace obslam::apps {
+
+bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
+  if (!FromString(FLAGS_gauge, &o->gauge)) {
+    *error = "--gauge must be prior, fixed or free, got '" + FLAGS_gauge + "'";
+    return false;
+  }
+  o->auto_biases = FLAGS_biases == "auto";
+  if (!o->auto_biases && !FromString(FLAGS_biases, &o->biases)) {
+    *error = "--biases must be auto, none, constant or random_walk, got '" + FLAGS_biases + "'";
+    return false;
+  }
+  if (!FromString(FLAGS_linear_solver, &o->linear_solver)) {
+    *error = "--linear_solver must be auto, sparse_schur or sparse_normal_cholesky";
+    return false;
+  }
+  if (FLAGS_robust_loss != "none" && FLAGS_robust_loss != "huber" && FLAGS_robust_loss != "cauchy") {
+    *error = "--robust_loss must be none, huber or cauchy";
+    return false;
+  }
+  if (FLAGS_max_iterations < 1) {
+    *error = "--max_iterations must be positive";
+    return false;
+  }
+  o->robust_loss = FLAGS_robust_loss;
+  o->landmark_prior = FLAGS_landmark_prior;
+  o->max_iterations = FLAGS_max_iterations;
+  o->progress = !FLAGS_quiet;
+  return true;
+}
+
+
+}  // namespace obslam::apps

@@ -1,0 +1,35 @@
+#ifndef OBSLAM_DIAGNOSTICS_GAUGE_REPORT_H_
+#define OBSLAM_DIAGNOSTICS_GAUGE_REPORT_H_
+
+// Text and JSON forms of a GaugeReport (`obslam gauge`).
+//
+// JSON keys (the contract of DESIGN.md, plus detail):
+//   {"gauge_mode", "covariance_gauge", "keyframes", "landmarks", "unobserved_landmarks",
+//    "bias_blocks", "held": [...],
+//    "jacobian": {"factors": "data", "rows", "columns", "nullity", "method", "sigma_max",
+//                 "tolerance", "gap", "max_residual", "smallest_singular_values",
+//                 "null_space": [gauge names], "unexplained": [...], "iterations", "seconds"},
+//    "posed": {same keys, "factors": "all"},
+//    "tom_match": {"against", "nullity", "rank", "columns", "jacobian_nullity",
+//                  "max_principal_angle_rad", "null_space", "jacobian_null_space", "differences"},
+//    "pwcs": {same keys as tom_match}, "linear_model": {same keys},
+//    "gauges": [{"name", "status", "fixed_by": [...], "free_in_data", "free_as_posed",
+//                "singular_value", "std", "unit"}],
+//    "elapsed_s"}
+// status is free, fixed or weakly_fixed; singular_value and std are null where
+// they do not apply (held, observable, free).
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "obslam/diagnostics/gauge_analysis.h"
+
+namespace obslam {
+
+std::string FormatGaugeText(const GaugeReport& report);
+nlohmann::ordered_json GaugeJson(const GaugeReport& report);
+
+}  // namespace obslam
+
+#endif  // OBSLAM_DIAGNOSTICS_GAUGE_REPORT_H_

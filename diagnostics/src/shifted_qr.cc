@@ -1,0 +1,85 @@
+#include "shifted_qr.h"
+
+#include <numeric>
+
+#include <suitesparse/SuiteSparseQR.hpp>
+
+namespace obslam::internal {
+
+StatusOr<std::unique_ptr<ShiftedQr>> ShiftedQr::Factor(const ceres::CRSMatrix& J, double sqrt_beta) {
+  const long m = J.num_rows;
+  const long n = J.num_cols;
+  // [J; sqrt(beta) I] in compressed columns (J's rows are its columns' entries).
+  std::vector<long> p(static_cast<std::size_t>(n) + 1, 0);
+  for (int c : J.cols) ++p[static_cast<std::size_t>(c) + 1];
+  for (long j = 0; j < n; ++j) p[static_cast<std::size_t>(j) + 1] += p[static_cast<std::size_t>(j)] + 1;
+  std::vector<long> i(static_cast<std::size_t>(p.back()));
+  std::vector<double> x(static_cast<std::size_t>(p.back()));
+  std::vector<long> next(p.begin(), p.end() - 1);
+  for (long r = 0; r < m; ++r) {
+    for (int k = J.rows[static_cast<std::size_t>(r)]; k < J.rows[static_cast<std::size_t>(r) + 1]; ++k) {
+      const long at = next[static_cast<std::size_t>(J.cols[static_cast<std::size_t>(k)])]++;
+      i[static_cast<std::size_t>(at)] = r;
+      x[static_cast<std::size_t>(at)] = J.values[static_cast<std::size_t>(k)];
+    }
+  }
+  for (long j = 0; j < n; ++j) {
+    const long at = next[static_cast<std::size_t>(j)]++;
+    i[static_cast<std::size_t>(at)] = m + j;
+    x[static_cast<std::size_t>(at)] = sqrt_beta;
+  }
+  cholmod_sparse A{};
+  A.nrow = static_cast<std::size_t>(m + n);
+  A.ncol = static_cast<std::size_t>(n);
+  A.nzmax = x.size();
+  A.p = p.data();
+  A.i = i.data();
+  A.x = x.data();
+  A.stype = 0;
+  A.itype = CHOLMOD_LONG;
+  A.xtype = CHOLMOD_REAL;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+
+  cholmod_common cc;
+  cholmod_l_start(&cc);
+  cc.print = 0;
+  cholmod_sparse* R = nullptr;
+  SuiteSparse_long* E = nullptr;
+  // No rank detection: the shift makes the matrix full rank by construction.
+  SuiteSparseQR<double>(SPQR_ORDERING_DEFAULT, SPQR_NO_TOL, n, &A, &R, &E, &cc);
+  if (R == nullptr || cc.status != CHOLMOD_OK) {
+    if (R != nullptr) cholmod_l_free_sparse(&R, &cc);
+    cholmod_l_finish(&cc);
+    return Status::Error("sparse QR: factorization failed (CHOLMOD status " + std::to_string(cc.status) + ")");
+  }
+  std::unique_ptr<ShiftedQr> f(new ShiftedQr());
+  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::ColMajor, long>> Rmap(
+      static_cast<long>(R->nrow), static_cast<long>(R->ncol), static_cast<long>(static_cast<long*>(R->p)[R->ncol]),
+      static_cast<const long*>(R->p), static_cast<const long*>(R->i), static_cast<const double*>(R->x));
+  f->R_ = Rmap.topRows(n);
+  f->E_.resize(static_cast<std::size_t>(n));
+  if (E != nullptr) {
+    std::copy(E, E + n, f->E_.begin());
+  } else {
+    std::iota(f->E_.begin(), f->E_.end(), 0L);
+  }
+  cholmod_l_free_sparse(&R, &cc);
+  if (E != nullptr) cholmod_l_free(static_cast<std::size_t>(n), sizeof(SuiteSparse_long), E, &cc);
+  cholmod_l_finish(&cc);
+  return f;
+}
+
+Eigen::MatrixXd ShiftedQr::Solve(const Eigen::MatrixXd& X) const {
+  // (J^T J + beta I)^{-1} = E R^{-1} R^{-T} E^T.
+  Eigen::MatrixXd Y(X.rows(), X.cols());
+  for (std::size_t k = 0; k < E_.size(); ++k) Y.row(static_cast<Eigen::Index>(k)) = X.row(E_[k]);
+  R_.transpose().triangularView<Eigen::Lower>().solveInPlace(Y);
+  R_.triangularView<Eigen::Upper>().solveInPlace(Y);
+  Eigen::MatrixXd out(X.rows(), X.cols());
+  for (std::size_t k = 0; k < E_.size(); ++k) out.row(E_[k]) = Y.row(static_cast<Eigen::Index>(k));
+  return out;
+}
+
+}  // namespace obslam::internal

@@ -1,0 +1,66 @@
+#include "obslam/solver/sparse_normal_cholesky.h"
+
+#include <vector>
+
+#include <glog/logging.h>
+
+#include "cholmod_factor.h"
+
+namespace obslam {
+
+SparseNormalCholesky::~SparseNormalCholesky() = default;
+
+StatusOr<std::unique_ptr<SparseNormalCholesky>> SparseNormalCholesky::Factor(const ceres::CRSMatrix& J, double beta) {
+  std::unique_ptr<SparseNormalCholesky> f(new SparseNormalCholesky());
+  f->cholmod_ = std::make_unique<internal::CholmodFactor>();
+  cholmod_common& c = f->cholmod_->common;
+  c.supernodal = CHOLMOD_SUPERNODAL;
+  c.final_ll = 1;
+  c.print = 0;
+  f->n_ = J.num_cols;
+
+  // J's CRS arrays are J^T in compressed columns; CHOLMOD factors J^T (J^T)^T.
+  std::vector<int> rows(J.rows.begin(), J.rows.end());
+  std::vector<int> cols(J.cols.begin(), J.cols.end());
+  std::vector<double> values(J.values.begin(), J.values.end());
+  cholmod_sparse Jt{};
+  Jt.nrow = static_cast<std::size_t>(J.num_cols);
+  Jt.ncol = static_cast<std::size_t>(J.num_rows);
+  Jt.nzmax = values.size();
+  Jt.p = rows.data();
+  Jt.i = cols.data();
+  Jt.x = values.data();
+  Jt.stype = 0;
+  Jt.itype = CHOLMOD_INT;
+  Jt.xtype = CHOLMOD_REAL;
+  Jt.dtype = CHOLMOD_DOUBLE;
+  Jt.sorted = 1;
+  Jt.packed = 1;
+
+  cholmod_factor* L = cholmod_analyze(&Jt, &c);
+  if (L == nullptr) return Status::Error("sparse Cholesky: symbolic analysis failed");
+  f->cholmod_->L = L;
+  double shift[2] = {beta, 0.0};
+  cholmod_factorize_p(&Jt, shift, nullptr, 0, L, &c);
+  if (c.status == CHOLMOD_NOT_POSDEF || L->minor < L->n) {
+    return Status::Error("the information matrix is singular at parameter " +
+                         std::to_string(f->cholmod_->perm()[L->minor]) + " (a direction no factor fixes)");
+  }
+  if (c.status != CHOLMOD_OK || !L->is_super) return Status::Error("sparse Cholesky: factorization failed");
+  return f;
+}
+
+Eigen::MatrixXd SparseNormalCholesky::Solve(const Eigen::MatrixXd& B) const {
+  CHECK_EQ(B.rows(), n_);
+  cholmod_common& c = cholmod_->common;
+  cholmod_dense* b = cholmod_allocate_dense(static_cast<std::size_t>(n_), static_cast<std::size_t>(B.cols()),
+                                            static_cast<std::size_t>(n_), CHOLMOD_REAL, &c);
+  Eigen::Map<Eigen::MatrixXd>(static_cast<double*>(b->x), n_, B.cols()) = B;
+  cholmod_dense* x = cholmod_solve(CHOLMOD_A, cholmod_->L, b, &c);
+  Eigen::MatrixXd out = Eigen::Map<Eigen::MatrixXd>(static_cast<double*>(x->x), n_, B.cols());
+  cholmod_free_dense(&b, &c);
+  cholmod_free_dense(&x, &c);
+  return out;
+}
+
+}  // namespace obslam

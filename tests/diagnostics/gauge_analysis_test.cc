@@ -1,0 +1,200 @@
+// The gauge analysis of smoother problems: which gauge is free and what fixes
+// it, and the match of the Jacobian's null space with the TOMs.
+
+#include "obslam/diagnostics/gauge_analysis.h"
+
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include "smoother_fixtures.h"
+
+namespace obslam {
+namespace {
+
+using testing::Build;
+using testing::BuiltProblem;
+using testing::Shortened;
+using testing::TurningFlight;
+
+const GaugeEntry* Find(const GaugeReport& r, const std::string& name) {
+  for (const GaugeEntry& e : r.gauges) {
+    if (e.name == name) return &e;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> Names(const GaugeReport& r, GaugeStatus status) {
+  std::vector<std::string> names;
+  for (const GaugeEntry& e : r.gauges) {
+    if (e.status == status) names.push_back(e.name);
+  }
+  return names;
+}
+
+bool FixedBy(const GaugeEntry& e, const std::string& what) {
+  return std::find(e.fixed_by.begin(), e.fixed_by.end(), what) != e.fixed_by.end();
+}
+
+const std::vector<std::string> kFourGauges = {"translation_x", "translation_y", "translation_z", "yaw"};
+
+TEST(GaugeAnalysis, FreeGaugeLeavesTranslationAndYawFree) {
+  BuiltProblem b = Build(Shortened("paper-case-2", 3.0), GaugeMode::kFree);
+  const GaugeReport r = AnalyzeGauges(b.problem.get()).value();
+  EXPECT_EQ(r.data.nullity(), 4);
+  EXPECT_EQ(r.posed.nullity(), 4);
+  EXPECT_EQ(Names(r, GaugeStatus::kFree), kFourGauges);
+  EXPECT_EQ(r.data_description.gauges, kFourGauges);
+  EXPECT_TRUE(r.data_description.unexplained.empty());
+  for (const char* observable : {"roll", "pitch"}) {
+    ASSERT_NE(Find(r, observable), nullptr);
+    EXPECT_EQ(Find(r, observable)->status, GaugeStatus::kFixed);
+    EXPECT_TRUE(FixedBy(*Find(r, observable), "the data (observable)"));
+  }
+  EXPECT_NE(r.covariance_gauge.find("pseudo-inverse"), std::string::npos);
+}
+
+TEST(GaugeAnalysis, FixedAndPriorGaugesAreFixedByTheFirstState) {
+  for (GaugeMode mode : {GaugeMode::kFixed, GaugeMode::kPrior}) {
+    BuiltProblem b = Build(Shortened("paper-case-2", 3.0), mode);
+    const GaugeReport r = AnalyzeGauges(b.problem.get()).value();
+    EXPECT_EQ(r.data.nullity(), 4) << ToString(mode);
+    EXPECT_EQ(r.posed.nullity(), 0) << ToString(mode);
+    for (const std::string& g : kFourGauges) {
+      const GaugeEntry* e = Find(r, g);
+      ASSERT_NE(e, nullptr);
+      EXPECT_EQ(e->status, GaugeStatus::kFixed) << g;
+      EXPECT_EQ(e->fixed_by, std::vector<std::string>{mode == GaugeMode::kFixed ? "the held first position and yaw"
+                                                                                : "the first-state prior"})
+          << g;
+    }
+    if (mode == GaugeMode::kPrior) {
+      // The prior's information along the gauge: 1 / (1 m^2) for a
+      // translation; for yaw, which also turns the first position and
+      // velocity (dp = u x p0, dv = u x v0), 1 / 0.0873 + |u x p0|^2 / 1 +
+      // |u x v0|^2 / 1.
+      EXPECT_NEAR(Find(r, "translation_x")->std, 1.0, 1e-9);
+      const NavState x0 = b.problem->State(0);
+      const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
+      const double information = 1.0 / 0.0873 + u.cross(x0.p_n).squaredNorm() + u.cross(x0.v_n).squaredNorm();
+      // (to the curvature of the prior's attitude residual, Log of an error
+      // of the prior's size: 1%)
+      EXPECT_NEAR(Find(r, "yaw")->std, 1.0 / std::sqrt(information), 1e-2 / std::sqrt(information));
+    } else {
+      EXPECT_FALSE(r.held.empty());
+    }
+  }
+}
+
+TEST(GaugeAnalysis, PositionFixesFixEverythingWhenTheFlightTurns) {
+  Scenario s = TurningFlight(6.0, 6, "gps");
+  const auto without = Build(s, GaugeMode::kFree);
+  const GaugeReport r0 = AnalyzeGauges(without.problem.get()).value();
+  EXPECT_EQ(Names(r0, GaugeStatus::kFree), kFourGauges);
+
+  s.gps = PositionFixSpec{2.0, 0.5};
+  const auto with = Build(s, GaugeMode::kFree);
+  const GaugeReport r = AnalyzeGauges(with.problem.get()).value();
+  EXPECT_EQ(r.posed.nullity(), 0);
+  EXPECT_TRUE(Names(r, GaugeStatus::kFree).empty());
+  for (const std::string& g : kFourGauges) {
+    ASSERT_NE(Find(r, g), nullptr);
+    EXPECT_EQ(Find(r, g)->status, GaugeStatus::kFixed) << g;
+    EXPECT_EQ(Find(r, g)->fixed_by, std::vector<std::string>{"the position fixes"}) << g;
+  }
+  EXPECT_NE(r.covariance_gauge.find("position fixes"), std::string::npos);
+}
+
+TEST(GaugeAnalysis, LandmarkSeenOnceIsDeterminedAndUnobservedOneIsFree) {
+  Scenario s = Shortened("paper-case-2", 3.0);
+  BuiltProblem b;
+  b.sim = SimulateDataset(s, {}).value();
+  // Landmark 2 seen from one keyframe only (relative-position sensor).
+  std::vector<Observation> kept;
+  bool seen = false;
+  for (const Observation& o : b.sim.dataset.observations) {
+    if (o.landmark_id == 2) {
+      if (seen) continue;
+      seen = true;
+    }
+    kept.push_back(o);
+  }
+  b.sim.dataset.observations = kept;
+  SmootherOptions options;
+  options.progress = false;
+  options.gauge = GaugeMode::kFree;
+  b.problem = SmootherProblem::Build(b.sim.dataset, options).value();
+  GaugeOptions g;
+  g.unobserved_landmarks = {{7, {50, 50, 0}, false}};
+  const GaugeReport r = AnalyzeGauges(b.problem.get(), g).value();
+  EXPECT_EQ(r.data.nullity(), 4 + 3);
+  EXPECT_EQ(Find(r, "landmark_2"), nullptr);  // determined: not a gauge
+  const GaugeEntry* m7 = Find(r, "landmark_7");
+  ASSERT_NE(m7, nullptr);
+  EXPECT_EQ(m7->status, GaugeStatus::kFree);
+  EXPECT_EQ(m7->free_in_data, 3);
+  EXPECT_EQ(Names(r, GaugeStatus::kFree),
+            (std::vector<std::string>{"translation_x", "translation_y", "translation_z", "yaw", "landmark_7"}));
+}
+
+TEST(GaugeAnalysis, OnlyTheLandmarkPriorHoldsTheGaugeWeakly) {
+  BuiltProblem b = Build(Shortened("paper-case-2", 3.0), GaugeMode::kFree, true,
+                         [](SmootherOptions* o) { o->landmark_prior = true; });
+  const GaugeReport r = AnalyzeGauges(b.problem.get()).value();
+  for (const std::string& g : kFourGauges) {
+    const GaugeEntry* e = Find(r, g);
+    ASSERT_NE(e, nullptr);
+    EXPECT_EQ(e->status, GaugeStatus::kWeaklyFixed) << g;
+    EXPECT_TRUE(FixedBy(*e, "the landmark priors")) << g;
+    EXPECT_GT(e->singular_value, 0.0) << g;
+  }
+  // Two landmarks with 1e9 m^2 each: sigma = sqrt(1e9 / 2) m along a translation.
+  EXPECT_NEAR(Find(r, "translation_x")->std, std::sqrt(1e9 / 2.0), 1e-3 * std::sqrt(1e9 / 2.0));
+}
+
+TEST(GaugeAnalysis, JacobianNullSpaceMatchesTheTimeVaryingTom) {
+  std::vector<Scenario> scenarios;
+  for (const char* name : {"paper-case-1", "paper-case-2", "paper-case-3", "paper-case-4"}) {
+    scenarios.push_back(Shortened(name, 3.0));
+  }
+  scenarios.push_back(TurningFlight(5.0, 5, "tom"));
+  for (const Scenario& s : scenarios) {
+    BuiltProblem b = Build(s, GaugeMode::kPrior);
+    const GaugeReport r = AnalyzeGauges(b.problem.get()).value();
+    ASSERT_TRUE(r.time_varying.computed);
+    EXPECT_EQ(r.time_varying.jacobian_nullity, r.data.nullity()) << s.name;
+    EXPECT_EQ(r.time_varying.tom_nullity, r.time_varying.jacobian_nullity) << s.name;
+    EXPECT_LT(r.time_varying.max_principal_angle_rad, 1e-6) << s.name;
+    EXPECT_TRUE(r.time_varying.differences.empty()) << s.name;
+  }
+}
+
+TEST(GaugeAnalysis, PwcsTomReportsSpuriousYawAndTheLinearProblemMatchesIt) {
+  // Paper case 2 as flown (two 50 s segments, the specific force changes
+  // direction): the PWCS TOM of the estimate loses yaw from its null space.
+  BuiltProblem b = Build(LoadScenario("paper-case-2").value(), GaugeMode::kPrior);
+  const GaugeReport r = AnalyzeGauges(b.problem.get()).value();
+  ASSERT_TRUE(r.pwcs.computed);
+  EXPECT_EQ(r.pwcs.tom_nullity, 3);
+  EXPECT_EQ(r.pwcs.jacobian_nullity, 4);
+  EXPECT_EQ(r.pwcs.tom_gauges, (std::vector<std::string>{"translation_x", "translation_y", "translation_z"}));
+  ASSERT_EQ(r.pwcs.differences.size(), 1u);
+  EXPECT_EQ(r.pwcs.differences[0].rfind("yaw:", 0), 0u);
+  // The translations lie in both: the PWCS null space inside the Jacobian's.
+  EXPECT_LT(r.pwcs.max_principal_angle_rad, 1e-6);
+  ASSERT_TRUE(r.linear_model.computed);
+  EXPECT_EQ(r.linear_model.jacobian_nullity, r.pwcs.tom_nullity);
+  EXPECT_LT(r.linear_model.max_principal_angle_rad, 1e-8);
+  EXPECT_TRUE(r.linear_model.differences.empty());
+}
+
+TEST(GaugeAnalysis, SummaryLineNamesTheSameGauges) {
+  BuiltProblem free_gauge = Build(Shortened("paper-case-2", 3.0), GaugeMode::kFree);
+  EXPECT_EQ(GaugeSummaryLine(free_gauge.problem.get()), "gauge free: translation_x, translation_y, translation_z, yaw");
+  BuiltProblem prior = Build(Shortened("paper-case-2", 3.0), GaugeMode::kPrior);
+  EXPECT_EQ(GaugeSummaryLine(prior.problem.get()),
+            "gauge translation_x, translation_y, translation_z, yaw fixed by the first-state prior");
+}
+
+}  // namespace
+}  // namespace obslam

@@ -1,0 +1,120 @@
+// The null space of sparse Jacobians: the sparse path against the dense SVD,
+// null vectors against the matrix, and the rank decisions at the edges.
+
+#include "obslam/diagnostics/jacobian_null_space.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "obslam/diagnostics/numerical_rank.h"
+#include "obslam/diagnostics/problem_jacobian.h"
+#include "obslam/diagnostics/subspace.h"
+#include "smoother_fixtures.h"
+
+namespace obslam {
+namespace {
+
+ceres::CRSMatrix ToCrs(const Eigen::MatrixXd& A) {
+  ceres::CRSMatrix J;
+  J.num_rows = static_cast<int>(A.rows());
+  J.num_cols = static_cast<int>(A.cols());
+  J.rows.push_back(0);
+  for (Eigen::Index r = 0; r < A.rows(); ++r) {
+    for (Eigen::Index c = 0; c < A.cols(); ++c) {
+      if (A(r, c) != 0.0) {
+        J.cols.push_back(static_cast<int>(c));
+        J.values.push_back(A(r, c));
+      }
+    }
+    J.rows.push_back(static_cast<int>(J.cols.size()));
+  }
+  return J;
+}
+
+Eigen::MatrixXd ToDense(const ceres::CRSMatrix& J) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(J.num_rows, J.num_cols);
+  for (int r = 0; r < J.num_rows; ++r) {
+    for (int i = J.rows[static_cast<std::size_t>(r)]; i < J.rows[static_cast<std::size_t>(r) + 1]; ++i) {
+      A(r, J.cols[static_cast<std::size_t>(i)]) = J.values[static_cast<std::size_t>(i)];
+    }
+  }
+  return A;
+}
+
+NullSpaceOptions Forced(NullSpaceMethod method) {
+  NullSpaceOptions o;
+  o.method = method;
+  return o;
+}
+
+// A banded random matrix with columns of very different units and a planted
+// null space: A = B (I - N N^T) for a random orthonormal N of dimension k.
+Eigen::MatrixXd Planted(int rows, int cols, int k, std::uint32_t seed, Eigen::MatrixXd* N) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(rows, cols);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = std::max(0, r * cols / rows - 3); c < std::min(cols, r * cols / rows + 4); ++c) B(r, c) = g(rng);
+  }
+  Eigen::MatrixXd M(cols, k);
+  for (int i = 0; i < cols; ++i) {
+    for (int j = 0; j < k; ++j) M(i, j) = g(rng);
+  }
+  *N = Eigen::HouseholderQR<Eigen::MatrixXd>(M).householderQ() * Eigen::MatrixXd::Identity(cols, k);
+  Eigen::MatrixXd A = B - (B * *N) * N->transpose();
+  for (int c = 0; c < cols; ++c) A.col(c) *= std::pow(10.0, (c % 5) - 2);  // units
+  // Null space of A D is D^{-1} N.
+  Eigen::VectorXd d(cols);
+  for (int c = 0; c < cols; ++c) d[c] = std::pow(10.0, -((c % 5) - 2));
+  *N = OrthonormalBasis(d.asDiagonal() * *N);
+  return A;
+}
+
+TEST(JacobianNullSpace, PlantedNullSpaceIsFoundByBothPaths) {
+  Eigen::MatrixXd N;
+  const Eigen::MatrixXd A = Planted(300, 120, 5, 7, &N);
+  const ceres::CRSMatrix J = ToCrs(A);
+  for (NullSpaceMethod method : {NullSpaceMethod::kDense, NullSpaceMethod::kSparse}) {
+    const JacobianNullSpace n = ComputeJacobianNullSpace(J, Forced(method)).value();
+    EXPECT_EQ(n.nullity(), 5) << ToString(method);
+    EXPECT_LT(MaxPrincipalAngle(n.basis, N), 1e-9) << ToString(method);
+    EXPECT_LT((A * n.basis).norm(), 1e-9 * A.norm()) << ToString(method);
+    EXPECT_LT(n.max_residual, 1e-12) << ToString(method);
+    EXPECT_GT(n.gap, 1e3) << ToString(method);
+  }
+}
+
+TEST(JacobianNullSpace, FullRankAndEmptyColumns) {
+  Eigen::MatrixXd N;
+  Eigen::MatrixXd A = Planted(200, 60, 1, 3, &N);
+  A -= (A * N) * N.transpose();  // still rank 59
+  const Eigen::MatrixXd full = A + Eigen::MatrixXd(Eigen::MatrixXd::Identity(200, 60) * 1e-3);
+  for (NullSpaceMethod method : {NullSpaceMethod::kDense, NullSpaceMethod::kSparse}) {
+    EXPECT_EQ(ComputeJacobianNullSpace(ToCrs(full), Forced(method)).value().nullity(), 0) << ToString(method);
+    // An all-zero column is a null direction of its own.
+    Eigen::MatrixXd with_zero = Eigen::MatrixXd::Zero(200, 61);
+    with_zero.leftCols(60) = full;
+    const JacobianNullSpace n = ComputeJacobianNullSpace(ToCrs(with_zero), Forced(method)).value();
+    ASSERT_EQ(n.nullity(), 1) << ToString(method);
+    EXPECT_NEAR(std::abs(n.basis(60, 0)), 1.0, 1e-12) << ToString(method);
+  }
+}
+
+TEST(JacobianNullSpace, SparseMatchesDenseOnASmootherJacobian) {
+  // The stacked Jacobian of the measurements of a short flight (paper case 2,
+  // 3 s segments): null space translation x, y, z and yaw.
+  testing::BuiltProblem b = testing::Build(testing::Shortened("paper-case-2", 3.0), GaugeMode::kFree);
+  const ProblemJacobian J = ExtractJacobian(b.problem.get(), {FactorKind::kData}, true);
+  const JacobianNullSpace dense = ComputeJacobianNullSpace(J.J, Forced(NullSpaceMethod::kDense)).value();
+  const JacobianNullSpace sparse = ComputeJacobianNullSpace(J.J, Forced(NullSpaceMethod::kSparse)).value();
+  EXPECT_EQ(dense.nullity(), 4);
+  EXPECT_EQ(sparse.nullity(), 4);
+  EXPECT_LT(MaxPrincipalAngle(dense.basis, sparse.basis), 1e-8);
+  const Eigen::MatrixXd A = ToDense(J.J);
+  EXPECT_LT((A * sparse.basis).norm(), 1e-9 * A.norm());
+  EXPECT_GT(sparse.gap, 1e3);
+}
+
+}  // namespace
+}  // namespace obslam
