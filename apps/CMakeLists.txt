@@ -1,6 +1,7 @@
 add_executable(obslam
   commands.cc
   demo_command.cc
+  ekf_command.cc
   flags.cc
   gauge_command.cc
   main.cc

@@ -46,6 +46,21 @@ const std::vector<Command>& Commands() {
        {"dataset", "out", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations",
         "covariance", "quiet"},
        &RunRefine},
+      {"ekf", "error-state EKF over a dataset (standard, first-estimates Jacobians, or covariance simulation)",
+       "obslam ekf --dataset DIR --out DIR [--variant standard|fej|truth]",
+       "Runs the error-state EKF of the strapdown INS and the landmarks over the\n"
+       "dataset: propagation at every IMU sample, updates at every camera epoch\n"
+       "(Joseph form, NIS gate), landmarks added when first seen. Writes DIR with the\n"
+       "files of `obslam refine` (trajectory.tum, landmarks.csv, std_over_time.csv,\n"
+       "landmarks_std.csv, summary.json), one state per camera epoch: the filter's\n"
+       "estimate after the epoch's update, so std_over_time.csv holds the filtered,\n"
+       "not smoothed, uncertainty. The variant truth linearises about the dataset's\n"
+       "ground truth (the paper's covariance simulation): its covariances are those\n"
+       "of the paper's Figs. 3-9 and its trajectory is the truth. The filter needs\n"
+       "dataset.yaml's prior on the first state and does not estimate IMU biases\n"
+       "(dataset.yaml's biases are removed).",
+       {"dataset", "out", "variant", "landmark_init", "nis_gate", "sign", "frozen_geometry_s", "quiet"},
+       &RunEkf},
       {"gauge", "null space of the stacked Jacobian, its match with the TOM, and the gauge table",
        "obslam gauge --dataset DIR [--gauge prior|fixed|free] [--format text|json]",
        "Builds the smoother's problem for the dataset (with the same flags as refine),\n"
@@ -53,7 +68,7 @@ const std::vector<Command>& Commands() {
        "(--at initial), and at that linearisation point:\n"
        "  - computes the null space of the stacked Jacobian of the measurements, and\n"
        "    of the problem as posed (column-scaled; dense SVD for small problems,\n"
-       "    CHOLMOD shifted subspace iteration for large ones), each null vector\n"
+       "    SuiteSparseQR shifted subspace iteration for large ones), each null vector\n"
        "    verified by |J n| / |J|;\n"
        "  - restricts it to (first state, landmarks) and compares it with the null\n"
        "    space of the time-varying TOM at the same estimate and keyframe times, of\n"

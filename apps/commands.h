@@ -26,6 +26,7 @@ int RunDemo();
 int RunSimulate();
 int RunRefine();
 int RunGauge();
+int RunEkf();
 
 // Shared helpers for commands.
 int Fail(const std::string& message);       // prints "obslam: message", returns 1

@@ -34,4 +34,16 @@ DEFINE_string(at, "solution",
               "linearisation point of the gauge analysis: solution (after the smoother's solve) or initial "
               "(the INS initial estimate)");
 DEFINE_double(pwcs_segment_s, 50.0, "segment length [s] of the PWCS model built from the estimate");
-DEFINE_string(null_space, "auto", "null-space method: auto, dense (SVD) or sparse (CHOLMOD subspace iteration)");
+DEFINE_string(null_space, "auto", "null-space method: auto, dense (SVD) or sparse (SuiteSparseQR shifted subspace iteration)");
+DEFINE_string(variant, "standard",
+              "EKF variant: standard (Jacobians at the current estimate), fej (first-estimates Jacobians) or "
+              "truth (the paper's covariance simulation, linearised about the ground truth)");
+DEFINE_string(landmark_init, "first_observation",
+              "how the EKF adds a landmark: first_observation (from the measurement, with its covariance) or "
+              "augmented_prior (the paper's eq. 17 with dataset.yaml's landmark_prior_var, default 1e9 m^2)");
+DEFINE_double(nis_gate, 0.9999,
+              "EKF innovation gate: reject observations whose NIS exceeds this chi-square(3) probability "
+              "(0: no gate)");
+DEFINE_double(frozen_geometry_s, 0.0,
+              "covariance simulation only: freeze r = m - p at the start of segments of this length [s], as the "
+              "paper's PWCS model does (0: the true r(t))");

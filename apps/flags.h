@@ -27,5 +27,9 @@ DECLARE_bool(covariance);
 DECLARE_string(at);
 DECLARE_double(pwcs_segment_s);
 DECLARE_string(null_space);
+DECLARE_string(variant);
+DECLARE_string(landmark_init);
+DECLARE_double(nis_gate);
+DECLARE_double(frozen_geometry_s);
 
 #endif  // OBSLAM_APPS_FLAGS_H_

@@ -17,6 +17,7 @@ obslam_add_library(
     ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cc
     src/camera_model.cc
     src/camera_simulator.cc
+    src/chi_square.cc
     src/csv_reader.cc
     src/dataset_io.cc
     src/dataset_yaml.cc

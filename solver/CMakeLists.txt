@@ -2,6 +2,9 @@ obslam_add_library(
   NAME obslam_solver
   SOURCES
     src/batch_smoother.cc
+    src/ekf_options.cc
+    src/ekf_run.cc
+    src/error_state_ekf.cc
     src/gauge_transform.cc
     src/imu_factor.cc
     src/imu_preintegration.cc

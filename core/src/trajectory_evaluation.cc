@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include <Eigen/Geometry>
 #include <glog/logging.h>
@@ -97,6 +98,12 @@ YawTranslation AlignPositionAndYaw(const std::vector<Eigen::Vector3d>& a, const 
   return out;
 }
 
+Eigen::Matrix<double, 9, 1> NavErrorState(const NavState& truth, const NavState& estimate) {
+  Eigen::Matrix<double, 9, 1> e;
+  e << truth.p_n - estimate.p_n, truth.v_n - estimate.v_n, -Log(truth.C_nb * estimate.C_nb.transpose());
+  return e;
+}
+
 TrajectoryRmse ComputeRmse(const std::vector<TimeNs>& times, const std::vector<NavState>& estimate,
                            const GroundTruth& truth, bool align) {
   CHECK_EQ(times.size(), estimate.size());
@@ -129,6 +136,23 @@ TrajectoryRmse ComputeRmse(const std::vector<TimeNs>& times, const std::vector<N
   r.velocity_mps = std::sqrt(sv / n);
   r.attitude_deg = std::sqrt(sa / n);
   return r;
+}
+
+std::optional<double> LandmarkRmse(const std::vector<LandmarkSpec>& estimate, const std::vector<LandmarkSpec>& truth,
+                                   const std::optional<YawTranslation>& alignment) {
+  std::map<int, Eigen::Vector3d> true_position;
+  for (const LandmarkSpec& lm : truth) true_position[lm.id] = lm.m_n;
+  double sum = 0.0;
+  int n = 0;
+  for (const LandmarkSpec& lm : estimate) {
+    const auto it = true_position.find(lm.id);
+    if (lm.known || it == true_position.end()) continue;
+    const Eigen::Vector3d m = alignment ? alignment->Apply(lm.m_n) : lm.m_n;
+    sum += (m - it->second).squaredNorm();
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  return std::sqrt(sum / n);
 }
 
 }  // namespace obslam

@@ -11,6 +11,16 @@ Eigen::Vector3d MeasurementSigma(const CameraSpec& camera) {
   return {camera.range_noise, camera.bearing_noise_rad, camera.elevation_noise_rad};
 }
 
+Eigen::Matrix3d BodyVectorCovariance(const CameraSpec& camera, const Eigen::Vector3d& y_b) {
+  const Eigen::Vector3d sigma = MeasurementSigma(camera);
+  Eigen::Matrix3d J;
+  if (MeasurementJacobianBody(camera.model, y_b, &J)) {
+    const Eigen::Matrix3d J_inv = J.inverse();
+    return J_inv * sigma.cwiseAbs2().asDiagonal() * J_inv.transpose();
+  }
+  return Eigen::Matrix3d::Identity() * sigma.squaredNorm() * (1.0 + y_b.squaredNorm());
+}
+
 LandmarkFactor::LandmarkFactor(CameraModel model, const Eigen::Vector3d& z, const Eigen::Vector3d& sigma)
     : model_(model), z_(z), inverse_sigma_(sigma.cwiseInverse()) {}
 

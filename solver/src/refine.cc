@@ -39,20 +39,7 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
       x.push_back(p.State(k));
     }
     r.rmse = ComputeRmse(t, x, truth.value(), p.gauge() == GaugeMode::kFree);
-    if (dataset.landmarks) {
-      double sum = 0.0;
-      int n = 0;
-      for (int l = 0; l < p.num_landmarks(); ++l) {
-        if (p.landmark_known(l)) continue;
-        for (const LandmarkSpec& lm : *dataset.landmarks) {
-          if (lm.id != p.landmark_id(l)) continue;
-          const Eigen::Vector3d m = r.rmse->alignment ? r.rmse->alignment->Apply(p.Landmark(l)) : p.Landmark(l);
-          sum += (m - lm.m_n).squaredNorm();
-          ++n;
-        }
-      }
-      if (n > 0) r.landmark_rmse_m = std::sqrt(sum / n);
-    }
+    if (dataset.landmarks) r.landmark_rmse_m = LandmarkRmse(r.Estimate().landmarks, *dataset.landmarks, r.rmse->alignment);
   }
   r.evaluation_s = Since(evaluation_start);
   r.wall_time_s = Since(start);

@@ -26,17 +26,8 @@ ceres::LossFunction* MakeLoss(const SmootherOptions& options) {
 // y_b = h^{-1}(z) and its covariance J_h^{-1} diag(sigma^2) J_h^{-T}.
 SmootherProblem::BodyObservation BodyObservationOf(const CameraSpec& camera, int keyframe, int landmark,
                                                    const Eigen::Vector3d& z) {
-  SmootherProblem::BodyObservation o{keyframe, landmark, BodyVectorFromMeasurement(camera.model, z),
-                                     Eigen::Matrix3d::Identity()};
-  const Eigen::Vector3d sigma = MeasurementSigma(camera);
-  Eigen::Matrix3d J;
-  if (MeasurementJacobianBody(camera.model, o.y_b, &J)) {
-    const Eigen::Matrix3d J_inv = J.inverse();
-    o.covariance = J_inv * sigma.cwiseAbs2().asDiagonal() * J_inv.transpose();
-  } else {
-    o.covariance = Eigen::Matrix3d::Identity() * sigma.squaredNorm() * (1.0 + o.y_b.squaredNorm());
-  }
-  return o;
+  const Eigen::Vector3d y_b = BodyVectorFromMeasurement(camera.model, z);
+  return {keyframe, landmark, y_b, BodyVectorCovariance(camera, y_b)};
 }
 
 Status CheckInputs(const Dataset& d, const SmootherOptions& options) {

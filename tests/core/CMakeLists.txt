@@ -3,6 +3,7 @@ obslam_add_test(
   SOURCES
     camera_model_test.cc
     camera_simulator_test.cc
+    chi_square_test.cc
     euroc_data_test.cc
     csv_readers_test.cc
     dataset_io_test.cc

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/chi_square.h"
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
 #include "obslam/core/so3.h"
@@ -17,17 +18,6 @@
 
 namespace obslam {
 namespace {
-
-// 95% interval of the mean of N chi-square(dof) draws, by the Wilson-Hilferty
-// approximation of chi-square(N dof) quantiles (accurate to 1e-3 here).
-std::pair<double, double> MeanChiSquareBounds(int dof, int runs) {
-  const double k = static_cast<double>(dof * runs);
-  const auto quantile = [k](double z) {
-    const double a = 2.0 / (9.0 * k);
-    return k * std::pow(1.0 - a + z * std::sqrt(a), 3);
-  };
-  return {quantile(-1.959964) / runs, quantile(1.959964) / runs};
-}
 
 TEST(SmootherConsistency, MonteCarloNeesInsideTheChiSquareBounds) {
   // The paper's Section-6 flight shortened to 2 x 10 s, 50 seeds: every run's
@@ -62,8 +52,7 @@ TEST(SmootherConsistency, MonteCarloNeesInsideTheChiSquareBounds) {
       int k = 0;
       while (p.keyframe_time(k) < t) ++k;
       const NavState x = p.State(k), x_true = truth.At(p.keyframe_time(k));
-      Eigen::Matrix<double, 9, 1> e;  // truth minus estimate in the error state
-      e << x_true.p_n - x.p_n, x_true.v_n - x.v_n, -Log(x_true.C_nb * x.C_nb.transpose());
+      const Eigen::Matrix<double, 9, 1> e = NavErrorState(x_true, x);
       const Eigen::Matrix<double, 9, 9>& P = r.covariances->states[static_cast<std::size_t>(k)];
       for (int b = 0; b < 3; ++b) {
         const Eigen::Vector3d eb = e.segment<3>(3 * b);
@@ -77,7 +66,7 @@ TEST(SmootherConsistency, MonteCarloNeesInsideTheChiSquareBounds) {
       ++samples;
     }
   }
-  const auto [lo, hi] = MeanChiSquareBounds(3, runs);
+  const auto [lo, hi] = MeanChiSquareInterval(3, runs);
   for (std::size_t i = 0; i < times_s.size(); ++i) {
     for (int b = 0; b < 3; ++b) {
       EXPECT_GT(nees[i][b], lo) << "block " << b << " at " << times_s[i] << " s";

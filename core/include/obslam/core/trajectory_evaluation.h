@@ -69,6 +69,16 @@ struct TrajectoryRmse {
 TrajectoryRmse ComputeRmse(const std::vector<TimeNs>& times, const std::vector<NavState>& estimate,
                            const GroundTruth& truth, bool align);
 
+// RMSE [m] of the estimated landmarks that are not surveyed against the true
+// ones with the same id (after `alignment` when given); empty when none match.
+// The error state (dp, dv, psi) of `estimate` with respect to `truth`: truth
+// minus estimate, C_true = Exp(-psi) C_hat (the convention of
+// ins_error_model.h), so its NEES with the estimator's covariance is e^T P^-1 e.
+Eigen::Matrix<double, 9, 1> NavErrorState(const NavState& truth, const NavState& estimate);
+
+std::optional<double> LandmarkRmse(const std::vector<LandmarkSpec>& estimate, const std::vector<LandmarkSpec>& truth,
+                                   const std::optional<YawTranslation>& alignment);
+
 }  // namespace obslam
 
 #endif  // OBSLAM_CORE_TRAJECTORY_EVALUATION_H_

@@ -34,6 +34,11 @@ class LandmarkFactor final : public ceres::SizedCostFunction<3, 10, 3> {
 // The per-axis measurement sigma of a camera.
 Eigen::Vector3d MeasurementSigma(const CameraSpec& camera);
 
+// Covariance of the body-frame landmark vector y_b = h^{-1}(z) of a
+// measurement: J_h^{-1} diag(sigma^2) J_h^{-T} (J_h = dh/dy_b at y_b), or an
+// isotropic bound where h is not differentiable.
+Eigen::Matrix3d BodyVectorCovariance(const CameraSpec& camera, const Eigen::Vector3d& y_b);
+
 }  // namespace obslam
 
 #endif  // OBSLAM_SOLVER_LANDMARK_FACTOR_H_

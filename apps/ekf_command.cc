@@ -1,0 +1,66 @@
+#include <iostream>
+
+#include "commands.h"
+#include "flags.h"
+#include "obslam/core/dataset_io.h"
+#include "obslam/core/text_table.h"
+#include "obslam/solver/ekf_run.h"
+
+namespace obslam::apps {
+
+int RunEkf() {
+  if (FLAGS_dataset.empty()) return UsageError("ekf needs --dataset DIR");
+  if (FLAGS_out.empty()) return UsageError("ekf needs --out DIR");
+  EkfOptions options;
+  if (!FromString(FLAGS_variant, &options.variant)) {
+    return UsageError("--variant must be standard, fej or truth, got '" + FLAGS_variant + "'");
+  }
+  if (!FromString(FLAGS_landmark_init, &options.landmark_initialization)) {
+    return UsageError("--landmark_init must be first_observation or augmented_prior, got '" + FLAGS_landmark_init +
+                      "'");
+  }
+  if (!FromString(FLAGS_sign, &options.sign)) {
+    return UsageError("--sign must be consistent or paper, got '" + FLAGS_sign + "'");
+  }
+  if (!(FLAGS_nis_gate >= 0.0 && FLAGS_nis_gate < 1.0)) {
+    return UsageError("--nis_gate must be a probability in [0, 1), got " + std::to_string(FLAGS_nis_gate));
+  }
+  options.nis_gate_probability = FLAGS_nis_gate;
+  options.frozen_geometry_s = FLAGS_frozen_geometry_s;
+
+  std::vector<std::string> warnings;
+  StatusOr<Dataset> dataset = ReadDataset(FLAGS_dataset, &warnings);
+  if (!dataset.ok()) return Fail(dataset.status().message());
+  if (!FLAGS_quiet) {
+    for (const std::string& w : warnings) std::cerr << "ekf: warning: " << w << "\n";
+  }
+  StatusOr<EkfResult> result = RunEkf(dataset.value(), options);
+  if (!result.ok()) return Fail(result.status().message());
+  const EkfResult& r = result.value();
+  if (Status s = WriteEstimateFolder(FLAGS_out, r.estimate, r.Summary().dump(2) + "\n"); !s.ok()) {
+    return Fail(s.message());
+  }
+
+  TextTable table({"", ""});
+  table.AddRow({"estimator", r.EstimatorName() + " (landmarks: " + ToString(options.landmark_initialization) + ")"});
+  table.AddRow({"epochs, landmarks", std::to_string(r.estimate.t_ns.size()) + ", " +
+                                         std::to_string(r.estimate.landmarks.size())});
+  table.AddRow({"observations", std::to_string(r.observations) + " (" + std::to_string(r.updates) + " updates, " +
+                                    std::to_string(r.initialized) + " initialising, " + std::to_string(r.rejected) +
+                                    " rejected by the gate)"});
+  if (r.updates > 0 && options.variant != EkfVariant::kTruth) {
+    table.AddRow({"mean NIS", FormatF(r.nis_sum / r.updates, 3) + " (3 when consistent)"});
+  }
+  table.AddRow({"wall time [s]", FormatF(r.wall_time_s, 3) + " (propagation " + FormatF(r.propagation_s, 3) +
+                                     ", update " + FormatF(r.update_s, 3) + ")"});
+  if (r.rmse) {
+    table.AddRow({"RMSE position [m]", FormatG(r.rmse->position_m, 4)});
+    table.AddRow({"RMSE velocity [m/s]", FormatG(r.rmse->velocity_mps, 4)});
+    table.AddRow({"RMSE attitude [deg]", FormatG(r.rmse->attitude_deg, 4)});
+    if (r.landmark_rmse_m) table.AddRow({"RMSE landmarks [m]", FormatG(*r.landmark_rmse_m, 4)});
+  }
+  std::cout << "EKF " << FLAGS_dataset << " -> " << FLAGS_out << "\n" << table.Render();
+  return 0;
+}
+
+}  // namespace obslam::apps

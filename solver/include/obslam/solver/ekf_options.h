@@ -1,0 +1,55 @@
+#ifndef OBSLAM_SOLVER_EKF_OPTIONS_H_
+#define OBSLAM_SOLVER_EKF_OPTIONS_H_
+
+// Options of the error-state EKF (error_state_ekf.h), and the variants it
+// names.
+
+#include <string>
+#include <string_view>
+
+#include "obslam/core/ins_error_model.h"
+
+namespace obslam {
+
+// Where the filter's Jacobians (the transition and the measurement matrices)
+// are evaluated.
+enum class EkfVariant {
+  kStandard,  // at the filter's current estimates (a real filter)
+  kFej,       // first-estimates Jacobians where the unobservable directions
+              // need them: the transition from the vehicle's prediction and
+              // H's yaw column from the landmark's first estimate (see
+              // error_state_ekf.h); keeps the 4-dim unobservable subspace
+  kTruth,     // at the true trajectory and map (the paper's covariance
+              // simulation): covariances only, no estimate
+};
+std::string ToString(EkfVariant variant);
+bool FromString(std::string_view text, EkfVariant* variant);
+
+// How a landmark enters the state when it is first seen.
+enum class LandmarkInitialization {
+  kFirstObservation,  // m = p + C y from the first observation, with its
+                      // covariance and correlation to the vehicle (the default)
+  kAugmentedPrior,    // the paper's eq. 17: at the first observation's
+                      // position, uncorrelated, with variance U_m
+                      // (landmark_prior_var), then updated with that observation
+};
+std::string ToString(LandmarkInitialization init);
+bool FromString(std::string_view text, LandmarkInitialization* init);
+
+struct EkfOptions {
+  EkfVariant variant = EkfVariant::kStandard;
+  LandmarkInitialization landmark_initialization = LandmarkInitialization::kFirstObservation;
+  // U_m of kAugmentedPrior when dataset.yaml has no landmark_prior_var [m^2].
+  double landmark_prior_var = 1e9;
+  AttitudeSign sign = AttitudeSign::kConsistent;
+  // kTruth only: freeze the geometry r = m - p at the start of segments of
+  // this length [s], as the paper's PWCS model does (0: the true r(t)).
+  double frozen_geometry_s = 0.0;
+  // Observations whose innovation's NIS exceeds the chi-square quantile of
+  // this probability (3 degrees of freedom) are rejected; 0 disables the gate.
+  double nis_gate_probability = 0.9999;
+};
+
+}  // namespace obslam
+
+#endif  // OBSLAM_SOLVER_EKF_OPTIONS_H_

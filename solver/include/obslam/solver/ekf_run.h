@@ -1,0 +1,62 @@
+#ifndef OBSLAM_SOLVER_EKF_RUN_H_
+#define OBSLAM_SOLVER_EKF_RUN_H_
+
+// The EKF over a whole dataset (`obslam ekf`): the filter (error_state_ekf.h)
+// started at the first IMU sample from dataset.yaml's initial estimate and
+// prior, propagated through every IMU sample and updated at every camera
+// epoch, with its estimate and vehicle covariance recorded after each epoch's
+// update. The covariance simulation (kTruth) needs the dataset's ground truth
+// (groundtruth.csv and landmarks.csv) and records the truth as its "estimate".
+//
+// summary.json keys (those of refine's where they apply): estimator ("ekf",
+// "fej_ekf" or "ekf_truth"), wall_time_s, variant, landmark_initialization,
+// epochs, landmarks, observations, updates, rejected, dropped_observations,
+// initialized,
+// mean_nis (over accepted updates; 3 for a consistent filter), nis_gate,
+// times_s {propagation, update}, and with ground truth rmse {position_m,
+// velocity_mps, attitude_deg, landmark_m}.
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "obslam/core/dataset.h"
+#include "obslam/core/status.h"
+#include "obslam/core/trajectory_estimate.h"
+#include "obslam/core/trajectory_evaluation.h"
+#include "obslam/solver/error_state_ekf.h"
+
+namespace obslam {
+
+struct EkfResult {
+  EkfOptions options;
+  TrajectoryEstimate estimate;  // per camera epoch (after its update), landmarks at the end
+  int observations = 0;
+  int updates = 0;
+  int rejected = 0;
+  int dropped = 0;  // outside the IMU log
+  int initialized = 0;
+  double nis_sum = 0.0;
+  double gate = 0.0;
+  double propagation_s = 0.0;
+  double update_s = 0.0;
+  double wall_time_s = 0.0;
+  std::optional<TrajectoryRmse> rmse;
+  std::optional<double> landmark_rmse_m;
+
+  std::string EstimatorName() const;
+  nlohmann::ordered_json Summary() const;
+};
+
+// Called after every epoch's update, for quantities beyond the recorded ones
+// (cross-covariances, relative positions).
+using EkfObserver = std::function<void(const ErrorStateEkf&)>;
+
+StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, const EkfObserver& observer = {});
+
+}  // namespace obslam
+
+#endif  // OBSLAM_SOLVER_EKF_RUN_H_

@@ -1,0 +1,143 @@
+#ifndef OBSLAM_SOLVER_ERROR_STATE_EKF_H_
+#define OBSLAM_SOLVER_ERROR_STATE_EKF_H_
+
+// Error-state EKF on the strapdown INS (inertial SLAM with landmarks).
+//
+// Nominal state: the INS (p, v, C) propagated by imu_integration.h's step, and
+// the landmark estimates m_l. Error state and covariance P over
+//   dx = (dp, dv, psi, dm_1, ..., dm_L),   C = Exp(-psi) C_hat,
+// the error state of ins_error_model.h; landmarks are appended as they are
+// first seen.
+//
+// Propagation over each IMU sample (held over [t_k, t_k + dt)):
+//   P_vv <- Phi P_vv Phi^T + Q,  P_vm <- Phi P_vm,
+// with Phi the exact transition along the nominal step (ErrorTransitionAlong,
+// e^{F dt} for the step's mean specific force) and Q the sample's white noise
+// (per-sample sigmas s_a, s_g): Q_pp = s_a^2 dt^4 / 4, Q_pv = s_a^2 dt^3 / 2,
+// Q_vv = s_a^2 dt^2, Q_psipsi = s_g^2 dt^2.
+//
+// Update with one observation z of landmark l (camera_model.h): innovation
+// nu = z - h(x_hat, m_hat) (bearing wrapped), H from
+// ErrorStateMeasurementJacobian at the variant's linearisation point,
+// S = H P H^T + R, gate NIS = nu^T S^-1 nu, K = P H^T S^-1, and the Joseph form
+//   P <- (I - K H) P (I - K H)^T + K R K^T
+//      = P - K H P - P H^T K^T + K S K^T     (the same for any K; O(n^2)),
+// symmetrised; then dx = K nu is injected (p += dp, v += dv,
+// C <- Exp(-psi) C, m += dm).
+//
+// kFej keeps the 4 unobservable directions of the true system (translation,
+// and yaw N = [u x p; u x v; -u; u x m_first], u up) unobservable, as
+// first-estimates Jacobians do (Huang, Mourikis, Roumeliotis, IJRR 2010),
+// but only where they must:
+//  - the transition of an epoch starts at the vehicle's prediction x_{k|k-1}:
+//    after the epoch's updates P <- T P T^T with T = [I 0 [dp x]; 0 I [dv x];
+//    0 0 I] (dp, dv the epoch's correction), since the transition from
+//    x_{k|k-1} equals the one along the nominal from x_{k|k} times T; then
+//    Phi N(x_{k|k-1}) = N(x_{k+1|k});
+//  - H is evaluated at the current estimates except its yaw column,
+//    A (u x (m_first - p_{k|k-1})), A = H_landmark: the one column that makes
+//    H N = 0 (the observability constraint of Huang et al. 2010's OC-EKF).
+// Taking every column of H at the first estimates, as FEJ proper does, fails
+// on the paper's scenario: the landmark lies almost below the aircraft, so
+// the bearing's Jacobian turns with cm-level horizontal changes, while the
+// first estimate (from a 5 m range) is off by decimetres — the filter
+// diverges (mean NIS ~1e16 over 100 s). The standard EKF, whose Jacobians
+// follow the changing estimates, gains spurious yaw information (DESIGN.md).
+
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "obslam/core/dataset.h"
+#include "obslam/core/observation.h"
+#include "obslam/solver/ekf_options.h"
+
+namespace obslam {
+
+class ErrorStateEkf {
+ public:
+  // The filter at time t0 with the state x0 and vehicle covariance P0
+  // (9 x 9, (dp, dv, psi)).
+  ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
+                const Eigen::Matrix<double, 9, 9>& P0);
+
+  // A surveyed landmark: observations of it update the vehicle only, and it
+  // never enters the state.
+  void SetKnownLandmark(int id, const Eigen::Vector3d& m_n) { known_landmarks_[id] = m_n; }
+
+  // kTruth: the linearisation point, given by the caller: the true states at
+  // the start and the end of the next propagation step (the IMU sample is
+  // then unused: the covariance simulation is free of the readings' noise),
+  // the true state at each update, and the true landmarks.
+  void SetTruthStep(const NavState& start, const NavState& end) {
+    truth_ = start;
+    truth_end_ = end;
+  }
+  void SetTruth(const NavState& x) { truth_ = x; }
+  void SetTrueLandmark(int id, const Eigen::Vector3d& m_n) { true_landmarks_[id] = m_n; }
+  // kTruth with frozen geometry: the vehicle position r is measured from.
+  void SetFrozenPosition(const Eigen::Vector3d& p_n) { frozen_p_ = p_n; }
+
+  // Propagates over [t(), t() + dt) with one IMU sample (raw readings; the
+  // configured biases are removed). kTruth needs SetTruthStep first.
+  void Propagate(const ImuSample& sample, double dt);
+
+  struct EpochStats {
+    int updates = 0;
+    int rejected = 0;
+    int initialized = 0;
+    double nis_sum = 0.0;  // over the accepted updates
+  };
+  // Processes the observations of one camera epoch (all at t()).
+  EpochStats Update(const std::vector<Observation>& observations);
+
+  TimeNs t() const { return t_; }
+  // The NIS gate (chi-square quantile, 3 dof); +inf when off.
+  double gate() const { return gate_; }
+  const NavState& state() const { return x_; }
+  // The full covariance, (dp, dv, psi, dm_1, ...) in the order landmarks were added.
+  const Eigen::MatrixXd& covariance() const { return P_; }
+  int num_landmarks() const { return static_cast<int>(ids_.size()); }
+  int landmark_id(int slot) const { return ids_[static_cast<std::size_t>(slot)]; }
+  Eigen::Vector3d landmark(int slot) const { return m_[static_cast<std::size_t>(slot)]; }
+  // Slot of landmark `id`, -1 if not in the state; its columns are 9 + 3 slot.
+  int SlotOf(int id) const;
+
+ private:
+  struct Linearization {
+    Eigen::Vector3d p_n;
+    Eigen::Matrix3d C_nb;
+    Eigen::Vector3d m_n;
+    // kFej: r = m_first - p_prediction, for H's yaw column.
+    std::optional<Eigen::Vector3d> r_null_n;
+  };
+  // The variant's linearisation point for landmark `slot` (-1: the vehicle
+  // only, m_n left zero).
+  Linearization LinearizationFor(int slot, const NavState& epoch_prior) const;
+  void AddLandmark(int id, const Eigen::Vector3d& y_measured_b, const NavState& epoch_prior);
+  // slot -1: the surveyed landmark at lin.m_n.
+  bool UpdateOne(int slot, const Eigen::Vector3d& z, const Linearization& lin, EpochStats* stats);
+  void Inject(const Eigen::VectorXd& dx);
+
+  DatasetConfig config_;
+  EkfOptions options_;
+  Eigen::Vector3d g_n_;
+  Eigen::Matrix3d R_;  // measurement covariance
+  double gate_ = 0.0;  // NIS threshold, +inf when off
+  TimeNs t_ = 0;
+  NavState x_;
+  Eigen::MatrixXd P_;
+  std::vector<int> ids_;
+  std::vector<Eigen::Vector3d> m_, m_first_;
+  std::unordered_map<int, int> slot_of_;
+  std::unordered_map<int, Eigen::Vector3d> known_landmarks_;
+  std::optional<NavState> truth_, truth_end_;
+  std::unordered_map<int, Eigen::Vector3d> true_landmarks_;
+  std::optional<Eigen::Vector3d> frozen_p_;
+};
+
+}  // namespace obslam
+
+#endif  // OBSLAM_SOLVER_ERROR_STATE_EKF_H_

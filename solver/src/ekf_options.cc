@@ -1,0 +1,22 @@
+#include "obslam/solver/ekf_options.h"
+
+#include "obslam/core/enum_names.h"
+
+namespace obslam {
+
+namespace {
+constexpr std::pair<EkfVariant, const char*> kVariants[] = {
+    {EkfVariant::kStandard, "standard"}, {EkfVariant::kFej, "fej"}, {EkfVariant::kTruth, "truth"}};
+constexpr std::pair<LandmarkInitialization, const char*> kInitializations[] = {
+    {LandmarkInitialization::kFirstObservation, "first_observation"},
+    {LandmarkInitialization::kAugmentedPrior, "augmented_prior"}};
+}  // namespace
+
+std::string ToString(EkfVariant variant) { return EnumName(variant, kVariants); }
+bool FromString(std::string_view text, EkfVariant* variant) { return LookupEnumName(text, kVariants, variant); }
+std::string ToString(LandmarkInitialization init) { return EnumName(init, kInitializations); }
+bool FromString(std::string_view text, LandmarkInitialization* init) {
+  return LookupEnumName(text, kInitializations, init);
+}
+
+}  // namespace obslam

@@ -1,0 +1,159 @@
+#include "obslam/solver/ekf_run.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace obslam {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+Eigen::Matrix<double, 9, 9> PriorCovariance(const PriorSpec& prior) {
+  Eigen::Matrix<double, 9, 1> d;
+  d << Eigen::Vector3d::Constant(prior.position_var), Eigen::Vector3d::Constant(prior.velocity_var),
+      Eigen::Vector3d::Constant(prior.attitude_var);
+  return d.asDiagonal();
+}
+Status TruthCoverageError(TimeNs t) {
+  return Status::Error("the covariance simulation (variant truth) needs ground truth over the whole IMU log; it "
+                       "ends before t = " + std::to_string(ToSeconds(t)) + " s");
+}
+}  // namespace
+
+std::string EkfResult::EstimatorName() const {
+  switch (options.variant) {
+    case EkfVariant::kStandard:
+      return "ekf";
+    case EkfVariant::kFej:
+      return "fej_ekf";
+    case EkfVariant::kTruth:
+      return "ekf_truth";
+  }
+  return "ekf";
+}
+
+nlohmann::ordered_json EkfResult::Summary() const {
+  nlohmann::ordered_json j;
+  j["estimator"] = EstimatorName();
+  j["wall_time_s"] = wall_time_s;
+  j["variant"] = ToString(options.variant);
+  j["landmark_initialization"] = ToString(options.landmark_initialization);
+  j["epochs"] = estimate.t_ns.size();
+  j["landmarks"] = estimate.landmarks.size();
+  j["observations"] = observations;
+  j["updates"] = updates;
+  j["rejected"] = rejected;
+  j["dropped_observations"] = dropped;
+  j["initialized"] = initialized;
+  const int nis_count = options.variant == EkfVariant::kTruth ? 0 : updates;
+  j["mean_nis"] = nis_count > 0 ? nlohmann::ordered_json(nis_sum / nis_count) : nlohmann::ordered_json(nullptr);
+  j["nis_gate"] = std::isfinite(gate) ? nlohmann::ordered_json(gate) : nlohmann::ordered_json(nullptr);
+  j["times_s"] = {{"propagation", propagation_s}, {"update", update_s}};
+  if (rmse) {
+    j["rmse"] = {{"position_m", rmse->position_m},
+                 {"velocity_mps", rmse->velocity_mps},
+                 {"attitude_deg", rmse->attitude_deg}};
+    if (landmark_rmse_m) j["rmse"]["landmark_m"] = *landmark_rmse_m;
+  }
+  return j;
+}
+
+StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, const EkfObserver& observer) {
+  const auto start = Clock::now();
+  const DatasetConfig& c = dataset.config;
+  if (dataset.imu.size() < 2) return Status::Error("dataset: imu.csv needs at least 2 samples");
+  if (!c.prior) {
+    return Status::Error("dataset.yaml: the EKF needs the initial state's prior (prior: position_var, velocity_var, "
+                         "attitude_var); it has no free-gauge mode");
+  }
+  std::optional<GroundTruth> truth;
+  if (StatusOr<GroundTruth> t = GroundTruth::FromDataset(dataset); t.ok()) truth = std::move(t).value();
+  const bool simulate_covariance = options.variant == EkfVariant::kTruth;
+  if (simulate_covariance && (!truth || !dataset.landmarks)) {
+    return Status::Error("the covariance simulation (variant truth) needs the dataset's ground truth "
+                         "(groundtruth.csv or groundtruth.tum) and true landmarks (landmarks.csv)");
+  }
+  if (options.frozen_geometry_s < 0.0 || (options.frozen_geometry_s > 0.0 && !simulate_covariance)) {
+    return Status::Error("frozen geometry needs the covariance simulation (variant truth) and a positive length");
+  }
+
+  const TimeNs t0 = dataset.imu.front().t_ns;
+  if (simulate_covariance && !truth->Covers(t0)) return Status::Error("ground truth does not cover the first IMU sample");
+  ErrorStateEkf ekf(c, options, t0, simulate_covariance ? truth->At(t0) : c.initial, PriorCovariance(*c.prior));
+  if (dataset.landmarks) {
+    for (const LandmarkSpec& l : *dataset.landmarks) {
+      if (l.known) ekf.SetKnownLandmark(l.id, l.m_n);
+      if (simulate_covariance) ekf.SetTrueLandmark(l.id, l.m_n);
+    }
+  }
+
+  EkfResult r;
+  r.options = options;
+  r.gate = ekf.gate();
+  const std::vector<Observation>& obs = dataset.observations;
+  std::size_t j = 0;
+  for (; j < obs.size() && obs[j].t_ns < t0; ++j) ++r.dropped;
+  long frozen_segment = -1;
+  // False when the covariance simulation leaves the ground truth.
+  auto propagate = [&](const ImuSample& sample, TimeNs until) {
+    if (until <= ekf.t()) return true;
+    const auto t = Clock::now();
+    if (simulate_covariance) {
+      if (!truth->Covers(ekf.t()) || !truth->Covers(until)) return false;
+      ekf.SetTruthStep(truth->At(ekf.t()), truth->At(until));
+    }
+    ekf.Propagate(sample, ToSeconds(until - ekf.t()));
+    r.propagation_s += Since(t);
+    return true;
+  };
+  std::vector<Observation> epoch;
+  for (std::size_t k = 0; k < dataset.imu.size(); ++k) {
+    const bool last = k + 1 == dataset.imu.size();
+    const TimeNs t_end = last ? dataset.imu[k].t_ns : dataset.imu[k + 1].t_ns;
+    while (j < obs.size() && (obs[j].t_ns < t_end || (last && obs[j].t_ns == t_end))) {
+      if (!propagate(dataset.imu[k], obs[j].t_ns)) return TruthCoverageError(obs[j].t_ns);
+      epoch.clear();
+      const TimeNs te = obs[j].t_ns;
+      for (; j < obs.size() && obs[j].t_ns == te; ++j) epoch.push_back(obs[j]);
+      const auto t = Clock::now();
+      if (simulate_covariance) {
+        ekf.SetTruth(truth->At(te));
+        if (options.frozen_geometry_s > 0.0) {
+          const long segment = static_cast<long>(std::floor(ToSeconds(te - t0) / options.frozen_geometry_s));
+          if (segment != frozen_segment) {
+            const TimeNs ts = t0 + FromSeconds(static_cast<double>(segment) * options.frozen_geometry_s);
+            ekf.SetFrozenPosition(truth->At(std::max(ts, t0)).p_n);
+            frozen_segment = segment;
+          }
+        }
+      }
+      const ErrorStateEkf::EpochStats s = ekf.Update(epoch);
+      r.update_s += Since(t);
+      r.observations += static_cast<int>(epoch.size());
+      r.updates += s.updates;
+      r.rejected += s.rejected;
+      r.initialized += s.initialized;
+      r.nis_sum += s.nis_sum;
+      r.estimate.t_ns.push_back(te);
+      r.estimate.states.push_back(ekf.state());
+      r.estimate.covariances.push_back(ekf.covariance().topLeftCorner<9, 9>());
+      if (observer) observer(ekf);
+    }
+    if (!last && !propagate(dataset.imu[k], t_end)) return TruthCoverageError(t_end);
+  }
+  r.dropped += static_cast<int>(obs.size() - j);
+
+  for (int l = 0; l < ekf.num_landmarks(); ++l) {
+    r.estimate.landmarks.push_back({ekf.landmark_id(l), ekf.landmark(l), false});
+    r.estimate.landmark_covariances.push_back(ekf.covariance().block<3, 3>(9 + 3 * l, 9 + 3 * l));
+  }
+  if (truth && !simulate_covariance) {
+    r.rmse = ComputeRmse(r.estimate.t_ns, r.estimate.states, *truth, /*align=*/false);
+    if (dataset.landmarks) r.landmark_rmse_m = LandmarkRmse(r.estimate.landmarks, *dataset.landmarks, std::nullopt);
+  }
+  r.wall_time_s = Since(start);
+  return r;
+}
+
+}  // namespace obslam

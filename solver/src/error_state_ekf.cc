@@ -1,0 +1,216 @@
+#include "obslam/solver/error_state_ekf.h"
+
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Cholesky>
+#include <glog/logging.h>
+
+#include "obslam/core/camera_model.h"
+#include "obslam/core/chi_square.h"
+#include "obslam/core/imu_integration.h"
+#include "obslam/core/ins_error_model.h"
+#include "obslam/core/so3.h"
+#include "obslam/solver/landmark_factor.h"
+
+namespace obslam {
+
+ErrorStateEkf::ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
+                             const Eigen::Matrix<double, 9, 9>& P0)
+    : config_(config), options_(options), g_n_(config.gravity_n()), t_(t0), x_(x0), P_(P0) {
+  R_ = MeasurementSigma(config.camera).cwiseAbs2().asDiagonal();
+  gate_ = options.nis_gate_probability > 0.0 && options.variant != EkfVariant::kTruth
+              ? ChiSquareQuantile(options.nis_gate_probability, 3.0)
+              : std::numeric_limits<double>::infinity();
+  if (options.variant == EkfVariant::kTruth) truth_ = x0;
+}
+
+int ErrorStateEkf::SlotOf(int id) const {
+  const auto it = slot_of_.find(id);
+  return it == slot_of_.end() ? -1 : it->second;
+}
+
+void ErrorStateEkf::Propagate(const ImuSample& sample, double dt) {
+  NavState from = x_, to;
+  if (options_.variant == EkfVariant::kTruth) {
+    CHECK(truth_end_.has_value()) << "covariance simulation: SetTruthStep before Propagate";
+    from = *truth_;
+    to = *truth_end_;
+    truth_end_.reset();
+  } else {
+    const ImuBiases b = config_.biases.value_or(ImuBiases{});
+    to = ImuStep(from, sample.omega_b - b.gyro, sample.f_b - b.accel, dt, g_n_);
+  }
+  const Matrix9d Phi = ErrorTransitionAlong(from.p_n, from.v_n, to.p_n, to.v_n, dt, g_n_);
+
+  const double sa2 = config_.imu.accel_noise * config_.imu.accel_noise;
+  const double sg2 = config_.imu.gyro_noise * config_.imu.gyro_noise;
+  Matrix9d Q = Matrix9d::Zero();
+  Q.block<3, 3>(kPos, kPos).diagonal().setConstant(sa2 * std::pow(dt, 4) / 4.0);
+  Q.block<3, 3>(kPos, kVel).diagonal().setConstant(sa2 * std::pow(dt, 3) / 2.0);
+  Q.block<3, 3>(kVel, kPos).diagonal().setConstant(sa2 * std::pow(dt, 3) / 2.0);
+  Q.block<3, 3>(kVel, kVel).diagonal().setConstant(sa2 * dt * dt);
+  Q.block<3, 3>(kAtt, kAtt).diagonal().setConstant(sg2 * dt * dt);
+
+  const Eigen::Index n = P_.rows();
+  P_.topLeftCorner<9, 9>() = Phi * P_.topLeftCorner<9, 9>() * Phi.transpose() + Q;
+  if (n > 9) {
+    P_.topRightCorner(9, n - 9) = Phi * P_.topRightCorner(9, n - 9);
+    P_.bottomLeftCorner(n - 9, 9) = P_.topRightCorner(9, n - 9).transpose();
+  }
+  x_ = to;
+  if (options_.variant == EkfVariant::kTruth) truth_ = to;
+  t_ += FromSeconds(dt);
+}
+
+ErrorStateEkf::Linearization ErrorStateEkf::LinearizationFor(int slot, const NavState& epoch_prior) const {
+  Linearization lin;
+  if (options_.variant == EkfVariant::kTruth) {
+    lin = {frozen_p_.value_or(truth_->p_n), truth_->C_nb, Eigen::Vector3d::Zero(), std::nullopt};
+  } else {
+    lin = {x_.p_n, x_.C_nb, Eigen::Vector3d::Zero(), std::nullopt};
+  }
+  if (slot < 0) return lin;
+  const std::size_t s = static_cast<std::size_t>(slot);
+  if (options_.variant == EkfVariant::kTruth) {
+    const auto it = true_landmarks_.find(ids_[s]);
+    CHECK(it != true_landmarks_.end()) << "covariance simulation: no true position of landmark " << ids_[s];
+    lin.m_n = it->second;
+  } else {
+    lin.m_n = m_[s];
+  }
+  if (options_.variant == EkfVariant::kFej) lin.r_null_n = m_first_[s] - epoch_prior.p_n;
+  return lin;
+}
+
+void ErrorStateEkf::AddLandmark(int id, const Eigen::Vector3d& y_measured_b, const NavState& epoch_prior) {
+  const Eigen::Index n = P_.rows();
+  // r = m - p in the nav frame, at the filter's estimate (the truth for kTruth).
+  Eigen::Vector3d r, m, m_first;
+  Eigen::Vector3d y_b = y_measured_b;
+  if (options_.variant == EkfVariant::kTruth) {
+    m = true_landmarks_.at(id);
+    r = m - LinearizationFor(-1, epoch_prior).p_n;
+    y_b = truth_->C_nb.transpose() * r;
+    m_first = m;
+  } else {
+    r = x_.C_nb * y_b;
+    m = x_.p_n + r;
+    // The yaw gauge direction's landmark entry u x m_first must be the image
+    // of the vehicle's, u x p, under dm = dp + [r x] psi (psi = -u) at the
+    // epoch's null-space reference p (the prediction, for kFej).
+    m_first = (options_.variant == EkfVariant::kFej ? epoch_prior.p_n : x_.p_n) + r;
+  }
+  P_.conservativeResize(n + 3, n + 3);
+  P_.bottomRows(3).setZero();
+  P_.rightCols(3).setZero();
+  if (options_.landmark_initialization == LandmarkInitialization::kAugmentedPrior) {
+    P_.bottomRightCorner<3, 3>() =
+        Eigen::Matrix3d::Identity() * config_.landmark_prior_var.value_or(options_.landmark_prior_var);
+  } else {
+    // m = p + C y with C = Exp(-psi) C_hat: dm = dp + [r x] psi + C dy.
+    Matrix39d J = Matrix39d::Zero();
+    J.block<3, 3>(0, kPos).setIdentity();
+    J.block<3, 3>(0, kAtt) = Skew(r);
+    const Eigen::Matrix3d C = options_.variant == EkfVariant::kTruth ? truth_->C_nb : x_.C_nb;
+    const Eigen::MatrixXd JP = J * P_.topRows(9).leftCols(n);  // 3 x n
+    P_.bottomLeftCorner(3, n) = JP;
+    P_.topRightCorner(n, 3) = JP.transpose();
+    P_.bottomRightCorner<3, 3>() =
+        JP.leftCols(9) * J.transpose() + C * BodyVectorCovariance(config_.camera, y_b) * C.transpose();
+  }
+  slot_of_[id] = static_cast<int>(ids_.size());
+  ids_.push_back(id);
+  m_.push_back(m);
+  m_first_.push_back(m_first);
+}
+
+bool ErrorStateEkf::UpdateOne(int slot, const Eigen::Vector3d& z, const Linearization& lin, EpochStats* stats) {
+  MeasurementJacobian H;
+  if (!ErrorStateMeasurementJacobian(config_.camera.model, lin.p_n, lin.C_nb, lin.m_n, options_.sign, &H)) {
+    ++stats->rejected;
+    return false;
+  }
+  if (lin.r_null_n) {
+    // H N_yaw = 0 with N_yaw = [u x p; u x v; -u; u x m_first] (u up, p the
+    // prediction) holds iff the psi_z column is A (u x r_null), A = H_landmark,
+    // for the consistent sign (-A (u x r_null) for the paper's).
+    const double s = options_.sign == AttitudeSign::kConsistent ? 1.0 : -1.0;
+    H.vehicle.col(kAtt + 2) = s * H.landmark * Eigen::Vector3d::UnitZ().cross(*lin.r_null_n);
+  }
+  const bool known = slot < 0;
+  const Eigen::Index o = 9 + 3 * slot;
+  // P H^T from the column blocks H touches (a surveyed landmark has none).
+  Eigen::MatrixXd PHt = P_.leftCols(9) * H.vehicle.transpose();
+  if (!known) PHt.noalias() += P_.middleCols(o, 3) * H.landmark.transpose();
+  Eigen::Matrix3d S = H.vehicle * PHt.topRows(9) + R_;
+  if (!known) S.noalias() += H.landmark * PHt.middleRows(o, 3);
+  const Eigen::LDLT<Eigen::Matrix3d> S_ldlt(S);
+  Eigen::Vector3d nu = Eigen::Vector3d::Zero();
+  if (options_.variant != EkfVariant::kTruth) {
+    const Eigen::Vector3d m = known ? lin.m_n : m_[static_cast<std::size_t>(slot)];
+    const Eigen::Vector3d y_b = x_.C_nb.transpose() * (m - x_.p_n);
+    nu = MeasurementResidual(config_.camera.model, z, PredictMeasurement(config_.camera.model, y_b));
+    const double nis = nu.dot(S_ldlt.solve(nu));
+    if (!(nis <= gate_)) {
+      ++stats->rejected;
+      return false;
+    }
+    stats->nis_sum += nis;
+  }
+  const Eigen::MatrixXd K = S_ldlt.solve(PHt.transpose()).transpose();  // n x 3
+  // Joseph form, expanded: P - K (H P) - (P H^T) K^T + K S K^T.
+  const Eigen::MatrixXd KS = K * S;
+  P_.noalias() -= K * PHt.transpose();
+  P_.noalias() -= PHt * K.transpose();
+  P_.noalias() += KS * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose()).eval();
+  if (options_.variant != EkfVariant::kTruth) Inject(K * nu);
+  ++stats->updates;
+  return true;
+}
+
+void ErrorStateEkf::Inject(const Eigen::VectorXd& dx) {
+  x_.p_n += dx.segment<3>(kPos);
+  x_.v_n += dx.segment<3>(kVel);
+  x_.C_nb = Exp(-Eigen::Vector3d(dx.segment<3>(kAtt))) * x_.C_nb;
+  for (std::size_t l = 0; l < m_.size(); ++l) m_[l] += dx.segment<3>(9 + 3 * static_cast<Eigen::Index>(l));
+}
+
+ErrorStateEkf::EpochStats ErrorStateEkf::Update(const std::vector<Observation>& observations) {
+  EpochStats stats;
+  const NavState prior = x_;
+  for (const Observation& o : observations) {
+    const auto known = known_landmarks_.find(o.landmark_id);
+    if (known != known_landmarks_.end()) {
+      Linearization lin = LinearizationFor(-1, prior);
+      lin.m_n = known->second;
+      UpdateOne(-1, o.z, lin, &stats);
+      continue;
+    }
+    int slot = SlotOf(o.landmark_id);
+    const bool is_new = slot < 0;
+    if (is_new) {
+      AddLandmark(o.landmark_id, BodyVectorFromMeasurement(config_.camera.model, o.z), prior);
+      slot = SlotOf(o.landmark_id);
+      ++stats.initialized;
+      // The first observation initialised the landmark; only the paper's
+      // augmented prior uses it again as a measurement.
+      if (options_.landmark_initialization == LandmarkInitialization::kFirstObservation) continue;
+    }
+    UpdateOne(slot, o.z, LinearizationFor(slot, prior), &stats);
+  }
+  if (options_.variant == EkfVariant::kFej) {
+    // T = [I 0 [dp x]; 0 I [dv x]; 0 0 I]: P <- T P T^T on the vehicle rows and columns.
+    Matrix9d T = Matrix9d::Identity();
+    T.block<3, 3>(kPos, kAtt) = Skew(x_.p_n - prior.p_n);
+    T.block<3, 3>(kVel, kAtt) = Skew(x_.v_n - prior.v_n);
+    const Eigen::MatrixXd rows = T * P_.topRows(9);
+    P_.topRows(9) = rows;
+    const Eigen::MatrixXd cols = P_.leftCols(9) * T.transpose();
+    P_.leftCols(9) = cols;
+  }
+  return stats;
+}
+
+}  // namespace obslam

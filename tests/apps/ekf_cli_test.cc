@@ -1,0 +1,74 @@
+// End-to-end tests of `obslam ekf`.
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+namespace obslam {
+namespace {
+
+using testing::ReadAll;
+using testing::RunObslam;
+
+int TumLines(const std::string& path) {
+  std::ifstream tum(path);
+  int lines = 0;
+  for (std::string line; std::getline(tum, line);) lines += !line.empty() && line[0] != '#';
+  return lines;
+}
+
+TEST(EkfCli, RunsEveryVariantAndWritesTheOutputsOfRefine) {
+  const std::string dir = testing::FreshTempDir("ekf");
+  ASSERT_EQ(RunObslam("simulate --scenario paper-section-6 --exact_initial --out " + dir + "/data --quiet", "ekf_sim")
+                .exit_code,
+            0);
+  for (const auto& [variant, name] : {std::pair<std::string, std::string>{"standard", "ekf"},
+                                      {"fej", "fej_ekf"},
+                                      {"truth", "ekf_truth"}}) {
+    const std::string out = dir + "/" + variant;
+    const auto r = RunObslam("ekf --dataset " + dir + "/data --out " + out + " --variant " + variant, "ekf_" + variant);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("epochs, landmarks"), std::string::npos) << r.out;
+    for (const char* f : {"trajectory.tum", "landmarks.csv", "std_over_time.csv", "landmarks_std.csv", "summary.json"}) {
+      EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << variant << " " << f;
+    }
+    const auto j = nlohmann::json::parse(ReadAll(out + "/summary.json"));
+    EXPECT_EQ(j["estimator"], name);
+    EXPECT_EQ(j["epochs"], 2500);
+    EXPECT_EQ(j["landmarks"], 2);
+    EXPECT_EQ(j["observations"], j["updates"].get<int>() + j["initialized"].get<int>() + j["rejected"].get<int>());
+    EXPECT_EQ(TumLines(out + "/trajectory.tum"), 2500);
+    if (variant == "truth") {
+      EXPECT_FALSE(j.contains("rmse"));
+    } else {
+      EXPECT_LT(j["rmse"]["velocity_mps"].get<double>(), 0.5);
+      EXPECT_NEAR(j["mean_nis"].get<double>(), 3.0, 0.2);
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EkfCli, BadInputExitsNonZeroAndWritesNothing) {
+  const std::string dir = testing::FreshTempDir("ekf_bad");
+  ASSERT_EQ(RunObslam("simulate --scenario paper-case-2 --out " + dir + "/data --quiet", "ekfb_sim").exit_code, 0);
+  EXPECT_EQ(RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --variant kalman", "ekfb_v").exit_code, 2);
+  EXPECT_EQ(RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --nis_gate 1.5", "ekfb_g").exit_code, 2);
+  EXPECT_EQ(RunObslam("ekf --dataset " + dir + "/data", "ekfb_out").exit_code, 2);
+  const auto frozen = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --frozen_geometry_s 10", "ekfb_f");
+  EXPECT_EQ(frozen.exit_code, 1);
+  EXPECT_NE(frozen.err.find("truth"), std::string::npos) << frozen.err;
+  std::string yaml = ReadAll(dir + "/data/dataset.yaml");
+  std::ofstream(dir + "/data/dataset.yaml") << yaml.substr(0, yaml.find("prior:"));
+  const auto no_prior = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o", "ekfb_prior");
+  EXPECT_EQ(no_prior.exit_code, 1);
+  EXPECT_NE(no_prior.err.find("prior"), std::string::npos) << no_prior.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/o"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace obslam

@@ -1,0 +1,178 @@
+// The error-state EKF on the paper's Section-6 flight: covariance hygiene,
+// the yaw gauge (kept by the covariance simulation and FEJ, lost by the
+// standard EKF and by frozen geometry), the NIS gate, the paper's augmented
+// landmark prior, and agreement with the batch smoother.
+
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/scenario_loader.h"
+#include "obslam/core/simulation.h"
+#include "obslam/solver/ekf_run.h"
+#include "obslam/solver/refine.h"
+
+namespace obslam {
+namespace {
+
+Dataset PaperFlight(bool exact_initial, std::uint64_t seed = 7) {
+  const Scenario s = LoadScenario("paper-section-6").value();
+  SimulationOptions o;
+  o.seed = seed;
+  o.exact_initial = exact_initial;
+  return SimulateDataset(s, o).value().dataset;
+}
+
+// The same flight with exact readings, the estimators told the paper's noise:
+// every estimate is the truth, so all of them linearise at the same point.
+Dataset ExactPaperFlight() {
+  Scenario s = LoadScenario("paper-section-6").value();
+  const ImuSpec imu = s.imu;
+  const CameraSpec camera = s.camera;
+  s.imu.accel_noise = s.imu.gyro_noise = 0.0;
+  s.camera.range_noise = s.camera.bearing_noise_rad = s.camera.elevation_noise_rad = 0.0;
+  SimulationOptions o;
+  o.exact_initial = true;
+  Dataset d = SimulateDataset(s, o).value().dataset;
+  d.config.imu = imu;
+  d.config.camera = camera;
+  return d;
+}
+
+double YawStd(const EkfResult& r) { return std::sqrt(r.estimate.covariances.back()(8, 8)); }
+double PriorYawStd(const Dataset& d) { return std::sqrt(d.config.prior->attitude_var); }
+
+EkfOptions Variant(EkfVariant v) {
+  EkfOptions o;
+  o.variant = v;
+  return o;
+}
+
+TEST(ErrorStateEkf, CovarianceStaysSymmetricPositiveDefinite) {
+  const Dataset d = PaperFlight(/*exact_initial=*/true);
+  int epoch = 0, checked = 0;
+  const EkfResult r = RunEkf(d, Variant(EkfVariant::kStandard), [&](const ErrorStateEkf& ekf) {
+                        if (epoch++ % 97 != 0) return;
+                        const Eigen::MatrixXd& P = ekf.covariance();
+                        ASSERT_EQ((P - P.transpose()).cwiseAbs().maxCoeff(), 0.0);
+                        const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues();
+                        EXPECT_GT(eig.minCoeff(), 0.0) << "epoch " << epoch;
+                        ++checked;
+                      }).value();
+  EXPECT_GT(checked, 20);
+  EXPECT_EQ(r.updates + r.initialized, r.observations);
+  // Noisy readings, exact start: the innovations are consistent.
+  EXPECT_NEAR(r.nis_sum / r.updates, 3.0, 0.15);
+}
+
+TEST(ErrorStateEkf, CovarianceSimulationKeepsYawUnobservableFrozenGeometryDoesNot) {
+  const Dataset d = PaperFlight(/*exact_initial=*/true);
+  const EkfResult tv = RunEkf(d, Variant(EkfVariant::kTruth)).value();
+  EkfOptions frozen = Variant(EkfVariant::kTruth);
+  frozen.frozen_geometry_s = 50.0;  // the paper's PWCS segments
+  const EkfResult pwcs = RunEkf(d, frozen).value();
+  // Along the true r(t) yaw is a gauge: only the prior holds it (the prior on
+  // p, v leaks a little into N_yaw = [u x p; u x v; -u; u x m]).
+  EXPECT_GT(YawStd(tv), 0.95 * PriorYawStd(d));
+  EXPECT_LE(YawStd(tv), PriorYawStd(d));
+  // Frozen r gives the spurious yaw information of the PWCS analysis.
+  EXPECT_LT(YawStd(pwcs), 0.5 * PriorYawStd(d));
+  // The covariance simulation reports the truth as its trajectory.
+  EXPECT_FALSE(tv.rmse.has_value());
+}
+
+TEST(ErrorStateEkf, FejKeepsTheYawGaugeTheStandardEkfLosesIt) {
+  const Dataset d = PaperFlight(/*exact_initial=*/true);
+  const EkfResult standard = RunEkf(d, Variant(EkfVariant::kStandard)).value();
+  const EkfResult fej = RunEkf(d, Variant(EkfVariant::kFej)).value();
+  EXPECT_GT(YawStd(fej), 0.95 * PriorYawStd(d));
+  EXPECT_LT(YawStd(standard), 0.1 * PriorYawStd(d));
+  // FEJ's vehicle covariance is the smoother's last marginal (same data,
+  // close linearisation points); the standard EKF's is not.
+  RefineOptions options;
+  options.smoother.progress = false;
+  const RefineResult batch = Refine(d, options).value();
+  ASSERT_TRUE(batch.covariances.has_value());
+  const auto& Pb = batch.covariances->states.back();
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_NEAR(std::sqrt(fej.estimate.covariances.back()(i, i) / Pb(i, i)), 1.0, 0.02) << "state " << i;
+  }
+  EXPECT_LT(std::sqrt(standard.estimate.covariances.back()(0, 0) / Pb(0, 0)), 0.5);
+  EXPECT_NEAR(fej.nis_sum / fej.updates, 3.0, 0.15);
+  EXPECT_LT(fej.rmse->velocity_mps, 0.2);
+}
+
+TEST(ErrorStateEkf, NisGateRejectsAnOutlierAndNothingElse) {
+  const Dataset clean = PaperFlight(/*exact_initial=*/true);
+  Dataset corrupted = clean;
+  Dataset removed = clean;
+  const std::size_t k = clean.observations.size() / 2;
+  corrupted.observations[k].z[0] += 200.0;  // range +40 sigma
+  removed.observations.erase(removed.observations.begin() + static_cast<long>(k));
+  const EkfOptions gated = Variant(EkfVariant::kStandard);
+  const EkfResult base = RunEkf(clean, gated).value();
+  const EkfResult with = RunEkf(corrupted, gated).value();
+  const EkfResult without = RunEkf(removed, gated).value();
+  EXPECT_EQ(with.rejected, base.rejected + 1);
+  // A rejected observation changes nothing: the run equals the one without it.
+  EXPECT_LT((with.estimate.states.back().p_n - without.estimate.states.back().p_n).norm(), 1e-9);
+  EkfOptions open = gated;
+  open.nis_gate_probability = 0.0;
+  const EkfResult ungated = RunEkf(corrupted, open).value();
+  EXPECT_EQ(ungated.rejected, 0);
+  EXPECT_FALSE(std::isfinite(ungated.gate));
+  EXPECT_GT((ungated.estimate.states.back().p_n - without.estimate.states.back().p_n).norm(), 1e-3);
+}
+
+TEST(ErrorStateEkf, AugmentedPriorApproachesFirstObservationInitialisation) {
+  // The paper's eq. 17 (U_m = 1e9 m^2, then an update) is the first-observation
+  // initialisation in the limit U_m -> infinity.
+  const Dataset d = PaperFlight(/*exact_initial=*/true);
+  const EkfResult first = RunEkf(d, Variant(EkfVariant::kTruth)).value();
+  EkfOptions augmented = Variant(EkfVariant::kTruth);
+  augmented.landmark_initialization = LandmarkInitialization::kAugmentedPrior;
+  const EkfResult aug = RunEkf(d, augmented).value();
+  ASSERT_EQ(aug.estimate.covariances.size(), first.estimate.covariances.size());
+  const auto& Pa = aug.estimate.covariances.back();
+  const auto& Pf = first.estimate.covariances.back();
+  EXPECT_LT((Pa - Pf).norm(), 1e-4 * Pf.norm());
+  EXPECT_LT((aug.estimate.landmark_covariances[0] - first.estimate.landmark_covariances[0]).norm(),
+            1e-4 * first.estimate.landmark_covariances[0].norm());
+}
+
+TEST(ErrorStateEkf, AtTheTruthEveryVariantEqualsTheSmoothersLastMarginal) {
+  // At the last epoch the filter's posterior is the smoother's marginal (both
+  // condition on all the data) when both linearise at the same point.
+  const Dataset d = ExactPaperFlight();
+  RefineOptions options;
+  options.smoother.progress = false;
+  const RefineResult batch = Refine(d, options).value();
+  ASSERT_TRUE(batch.covariances.has_value());
+  const auto& Pb = batch.covariances->states.back();
+  for (EkfVariant v : {EkfVariant::kTruth, EkfVariant::kStandard, EkfVariant::kFej}) {
+    const EkfResult r = RunEkf(d, Variant(v)).value();
+    const auto& Pe = r.estimate.covariances.back();
+    for (int i = 0; i < 9; ++i) EXPECT_NEAR(std::sqrt(Pe(i, i) / Pb(i, i)), 1.0, 1e-3) << ToString(v) << " state " << i;
+  }
+}
+
+TEST(ErrorStateEkf, RejectsDatasetsItCannotRun) {
+  Dataset d = PaperFlight(/*exact_initial=*/true);
+  Dataset no_truth = d;
+  no_truth.groundtruth.reset();
+  no_truth.groundtruth_states.reset();
+  EXPECT_FALSE(RunEkf(no_truth, Variant(EkfVariant::kTruth)).ok());
+  EXPECT_TRUE(RunEkf(no_truth, Variant(EkfVariant::kStandard)).ok());
+  EkfOptions frozen = Variant(EkfVariant::kStandard);
+  frozen.frozen_geometry_s = 10.0;
+  EXPECT_FALSE(RunEkf(d, frozen).ok());
+  d.config.prior.reset();
+  const auto no_prior = RunEkf(d, Variant(EkfVariant::kStandard));
+  ASSERT_FALSE(no_prior.ok());
+  EXPECT_NE(no_prior.status().message().find("prior"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace obslam
