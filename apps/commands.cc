@@ -46,17 +46,21 @@ const std::vector<Command>& Commands() {
        {"dataset", "out", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations",
         "covariance", "quiet"},
        &RunRefine},
-      {"ekf", "error-state EKF over a dataset (standard, first-estimates Jacobians, or covariance simulation)",
-       "obslam ekf --dataset DIR --out DIR [--variant standard|fej|truth]",
+      {"ekf", "error-state EKF over a dataset (standard, FEJ, invariant, or covariance simulation)",
+       "obslam ekf --dataset DIR --out DIR [--variant standard|fej|invariant|truth]",
        "Runs the error-state EKF of the strapdown INS and the landmarks over the\n"
        "dataset: propagation at every IMU sample, updates at every camera epoch\n"
        "(Joseph form, NIS gate), landmarks added when first seen. Writes DIR with the\n"
        "files of `obslam refine` (trajectory.tum, landmarks.csv, std_over_time.csv,\n"
        "landmarks_std.csv, summary.json), one state per camera epoch: the filter's\n"
        "estimate after the epoch's update, so std_over_time.csv holds the filtered,\n"
-       "not smoothed, uncertainty. The variant truth linearises about the dataset's\n"
-       "ground truth (the paper's covariance simulation): its covariances are those\n"
-       "of the paper's Figs. 3-9 and its trajectory is the truth. The filter needs\n"
+       "not smoothed, uncertainty. Variants: standard (Jacobians at the current\n"
+       "estimates; gains spurious yaw information), fej (first-estimates Jacobians\n"
+       "where the unobservable directions need them), invariant (the right-invariant\n"
+       "EKF's correction and covariance reset: consistent, and robust to large\n"
+       "initial attitude errors), truth (linearised about the dataset's ground\n"
+       "truth: the paper's covariance simulation, whose covariances are those of its\n"
+       "Figs. 3-9 and whose trajectory is the truth). The filter needs\n"
        "dataset.yaml's prior on the first state and does not estimate IMU biases\n"
        "(dataset.yaml's biases are removed).",
        {"dataset", "out", "variant", "landmark_init", "nis_gate", "sign", "frozen_geometry_s", "quiet"},
@@ -83,12 +87,46 @@ const std::vector<Command>& Commands() {
        {"dataset", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations", "at",
         "format", "pwcs_segment_s", "null_space", "rank_tol", "quiet"},
        &RunGauge},
-      {"demo", "the paper's scenarios end to end (observability for now)",
-       "obslam demo [--out DIR]",
-       "Runs the observability analysis of the paper's Table-1 cases and Section-6\n"
-       "scenario, prints a summary table and writes per-scenario reports (text and\n"
-       "JSON) and summary.json into DIR (default ./obslam-demo).",
-       {"out", "quiet"}, &RunDemo},
+      {"bench", "batch smoother against the EKF: the paper's figures, Monte Carlo, timing vs map size",
+       "obslam bench [--out DIR] [--runs N] [--parts paper,monte_carlo,map_size] [--scenario FILE]",
+       "Benchmarks the batch smoother against the EKF and the FEJ-EKF and writes DIR\n"
+       "(default ./obslam-bench, replaced as a whole):\n"
+       "  paper: the paper's Section-6 flight (seeded noisy readings, true start):\n"
+       "    standard deviations over time of position, velocity, roll, pitch, yaw,\n"
+       "    feature 1, feature 2, feature 2 relative to the vehicle and between the\n"
+       "    features (Figs. 2-9) for the covariance simulation (along the true r(t),\n"
+       "    and with r frozen per 50 s segment as in the paper's PWCS analysis), the\n"
+       "    EKF, the FEJ-EKF and the smoother's marginals: paper_std.csv,\n"
+       "    paper_trajectories.csv;\n"
+       "  monte_carlo: N seeded runs (default the paper's flight with a 1e-3 rad^2\n"
+       "    attitude prior; --scenario to choose): average NEES of position,\n"
+       "    velocity, attitude and yaw over time against the 95% chi-square bounds,\n"
+       "    RMSE, wall time: monte_carlo_over_time.csv, monte_carlo_bounds.csv,\n"
+       "    monte_carlo_table.csv;\n"
+       "  map_size: EKF and smoother wall time for 2 ... 1000 landmarks on one\n"
+       "    flight: timing_vs_map_size.csv (a few minutes for the largest maps);\n"
+       "figures/*.png drawn from the CSV files by plot_figures.py (python3-matplotlib),\n"
+       "and summary.json (\"estimators\": ekf, fej_ekf, batch with RMSE and NEES).",
+       {"out", "runs", "parts", "scenario", "seed", "quiet"}, &RunBench},
+      {"demo", "the paper's Section-6 scenario end to end: observability, estimators, gauges, figures",
+       "obslam demo [--out DIR] [--runs N]",
+       "Runs the whole story on the paper's scenarios and writes DIR (default\n"
+       "./obslam-demo, replaced as a whole):\n"
+       "  observability/  PWCS and time-varying TOM of the Table-1 cases and the\n"
+       "                  Section-6 scenario, and where they disagree (yaw)\n"
+       "  dataset/        the simulated Section-6 flight (obslam simulate's folder)\n"
+       "  paper_*.csv     covariance simulation, EKF, FEJ-EKF, invariant EKF and the\n"
+       "                  smoother's marginals over time (the paper's Figs. 2-9)\n"
+       "  monte_carlo_*   N seeded runs (default 25): RMSE and NEES against the\n"
+       "                  95% chi-square bounds\n"
+       "  gauge.txt/json  null space of the smoother's Jacobian, its match with the\n"
+       "                  TOM, and what fixes each gauge\n"
+       "  figures/*.png   drawn by plot_figures.py (python3-matplotlib)\n"
+       "  summary.json    observability, estimators {ekf, fej_ekf, invariant_ekf,\n"
+       "                  batch} with RMSE and NEES, paper, gauge\n"
+       "and prints the summary tables. `obslam bench` adds the timing against map\n"
+       "size and 50 Monte-Carlo runs.",
+       {"out", "runs", "quiet"}, &RunDemo},
   };
   return kCommands;
 }

@@ -27,6 +27,7 @@ int RunSimulate();
 int RunRefine();
 int RunGauge();
 int RunEkf();
+int RunBench();
 
 // Shared helpers for commands.
 int Fail(const std::string& message);       // prints "obslam: message", returns 1

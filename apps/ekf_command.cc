@@ -13,7 +13,7 @@ int RunEkf() {
   if (FLAGS_out.empty()) return UsageError("ekf needs --out DIR");
   EkfOptions options;
   if (!FromString(FLAGS_variant, &options.variant)) {
-    return UsageError("--variant must be standard, fej or truth, got '" + FLAGS_variant + "'");
+    return UsageError("--variant must be standard, fej, invariant or truth, got '" + FLAGS_variant + "'");
   }
   if (!FromString(FLAGS_landmark_init, &options.landmark_initialization)) {
     return UsageError("--landmark_init must be first_observation or augmented_prior, got '" + FLAGS_landmark_init +

@@ -36,8 +36,9 @@ DEFINE_string(at, "solution",
 DEFINE_double(pwcs_segment_s, 50.0, "segment length [s] of the PWCS model built from the estimate");
 DEFINE_string(null_space, "auto", "null-space method: auto, dense (SVD) or sparse (SuiteSparseQR shifted subspace iteration)");
 DEFINE_string(variant, "standard",
-              "EKF variant: standard (Jacobians at the current estimate), fej (first-estimates Jacobians) or "
-              "truth (the paper's covariance simulation, linearised about the ground truth)");
+              "EKF variant: standard (Jacobians at the current estimate), fej (first-estimates Jacobians where "
+              "the unobservable directions need them), invariant (right-invariant correction and covariance "
+              "reset) or truth (the paper's covariance simulation, linearised about the ground truth)");
 DEFINE_string(landmark_init, "first_observation",
               "how the EKF adds a landmark: first_observation (from the measurement, with its covariance) or "
               "augmented_prior (the paper's eq. 17 with dataset.yaml's landmark_prior_var, default 1e9 m^2)");
@@ -47,3 +48,7 @@ DEFINE_double(nis_gate, 0.9999,
 DEFINE_double(frozen_geometry_s, 0.0,
               "covariance simulation only: freeze r = m - p at the start of segments of this length [s], as the "
               "paper's PWCS model does (0: the true r(t))");
+DEFINE_int32(runs, 50, "Monte-Carlo runs, each simulating the scenario with its own seed (obslam demo: 25 unless given)");
+DEFINE_string(parts, "paper,monte_carlo,map_size",
+              "benchmark parts, comma-separated: paper (Section-6 figures), monte_carlo (NEES and RMSE), "
+              "map_size (EKF and smoother wall time against the number of landmarks)");

@@ -31,5 +31,7 @@ DECLARE_string(variant);
 DECLARE_string(landmark_init);
 DECLARE_double(nis_gate);
 DECLARE_double(frozen_geometry_s);
+DECLARE_int32(runs);
+DECLARE_string(parts);
 
 #endif  // OBSLAM_APPS_FLAGS_H_

@@ -13,8 +13,8 @@
 
 #include <gflags/gflags.h>
 
-#include "benchmark_flights.h"
-#include "benchmark_utils.h"
+#include "obslam/benchmarks/benchmark_flights.h"
+#include "obslam/benchmarks/benchmark_utils.h"
 #include "obslam/core/simulation.h"
 #include "obslam/diagnostics/gauge_analysis.h"
 #include "obslam/diagnostics/jacobian_null_space.h"

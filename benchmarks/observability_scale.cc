@@ -11,8 +11,8 @@
 
 #include <gflags/gflags.h>
 
-#include "benchmark_flights.h"
-#include "benchmark_utils.h"
+#include "obslam/benchmarks/benchmark_flights.h"
+#include "obslam/benchmarks/benchmark_utils.h"
 #include "obslam/core/observation_schedule.h"
 #include "obslam/diagnostics/observability_analysis.h"
 #include "obslam/diagnostics/subspace.h"

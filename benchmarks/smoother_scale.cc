@@ -23,8 +23,8 @@
 
 #include <gflags/gflags.h>
 
-#include "benchmark_flights.h"
-#include "benchmark_utils.h"
+#include "obslam/benchmarks/benchmark_flights.h"
+#include "obslam/benchmarks/benchmark_utils.h"
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/simulation.h"
 #include "obslam/solver/refine.h"

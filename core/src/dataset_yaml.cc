@@ -25,7 +25,7 @@ ImuBiases ParseBiases(const YamlFields& y, const YAML::Node& node) {
   ImuBiases b;
   if (YamlFields::Has(node, "accel")) b.accel = y.Vector3(node["accel"], "biases.accel");
   if (YamlFields::Has(node, "gyro_deg_s")) {
-    b.gyro = y.Vector3(node["gyro_deg_s"], "biases.gyro_deg_s") * internal::kDegToRad;
+    b.gyro = y.Vector3(node["gyro_deg_s"], "biases.gyro_deg_s") * kDegToRad;
   }
   return b;
 }

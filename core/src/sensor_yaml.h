@@ -19,11 +19,11 @@
 
 #include "obslam/core/nav_state.h"
 #include "obslam/core/scenario.h"
+#include "obslam/core/units.h"
 #include "yaml_fields.h"
 
 namespace obslam::internal {
 
-inline constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 inline constexpr double kMaxRateHz = 1e4;
 
 NavState ParseInitial(const YamlFields& y, const YAML::Node& node);

@@ -85,6 +85,16 @@ Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy) {
       .toRotationMatrix();
 }
 
+Eigen::Matrix3d RpyJacobianOfNavRotation(const Eigen::Vector3d& rpy) {
+  const double cp = std::cos(rpy.y()), sp = std::sin(rpy.y());
+  const double cy = std::cos(rpy.z()), sy = std::sin(rpy.z());
+  Eigen::Matrix3d E;
+  E << cy * cp, -sy, 0.0,  //
+      sy * cp, cy, 0.0,    //
+      -sp, 0.0, 1.0;
+  return E.inverse();
+}
+
 Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& C) {
   // C = Rz(y) Ry(p) Rx(r): C(2,0) = -sin p, C(2,1) = cos p sin r, C(2,2) = cos p cos r,
   // C(1,0) = sin y cos p, C(0,0) = cos y cos p.

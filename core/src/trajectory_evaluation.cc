@@ -8,12 +8,9 @@
 #include <glog/logging.h>
 
 #include "obslam/core/so3.h"
+#include "obslam/core/units.h"
 
 namespace obslam {
-
-namespace {
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-}  // namespace
 
 GroundTruth::GroundTruth(std::vector<GroundTruthState> states, bool has_biases)
     : states_(std::move(states)), has_biases_(has_biases) {

@@ -6,7 +6,8 @@ namespace obslam {
 
 namespace {
 constexpr std::pair<EkfVariant, const char*> kVariants[] = {
-    {EkfVariant::kStandard, "standard"}, {EkfVariant::kFej, "fej"}, {EkfVariant::kTruth, "truth"}};
+    {EkfVariant::kStandard, "standard"}, {EkfVariant::kFej, "fej"},
+    {EkfVariant::kInvariant, "invariant"}, {EkfVariant::kTruth, "truth"}};
 constexpr std::pair<LandmarkInitialization, const char*> kInitializations[] = {
     {LandmarkInitialization::kFirstObservation, "first_observation"},
     {LandmarkInitialization::kAugmentedPrior, "augmented_prior"}};

@@ -27,6 +27,8 @@ std::string EkfResult::EstimatorName() const {
       return "ekf";
     case EkfVariant::kFej:
       return "fej_ekf";
+    case EkfVariant::kInvariant:
+      return "invariant_ekf";
     case EkfVariant::kTruth:
       return "ekf_truth";
   }

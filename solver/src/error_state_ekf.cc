@@ -79,7 +79,7 @@ ErrorStateEkf::Linearization ErrorStateEkf::LinearizationFor(int slot, const Nav
   } else {
     lin.m_n = m_[s];
   }
-  if (options_.variant == EkfVariant::kFej) lin.r_null_n = m_first_[s] - epoch_prior.p_n;
+  if (options_.variant == EkfVariant::kFej) lin.null_reference = NullReference{epoch_prior.p_n, m_first_[s]};
   return lin;
 }
 
@@ -131,12 +131,14 @@ bool ErrorStateEkf::UpdateOne(int slot, const Eigen::Vector3d& z, const Lineariz
     ++stats->rejected;
     return false;
   }
-  if (lin.r_null_n) {
+  if (lin.null_reference) {
     // H N_yaw = 0 with N_yaw = [u x p; u x v; -u; u x m_first] (u up, p the
     // prediction) holds iff the psi_z column is A (u x r_null), A = H_landmark,
-    // for the consistent sign (-A (u x r_null) for the paper's).
-    const double s = options_.sign == AttitudeSign::kConsistent ? 1.0 : -1.0;
-    H.vehicle.col(kAtt + 2) = s * H.landmark * Eigen::Vector3d::UnitZ().cross(*lin.r_null_n);
+    // r_null = m_first - p, for the consistent sign (-A (u x r_null) for the
+    // paper's); H N_translation = 0 holds for any H of this form.
+    const double sign = options_.sign == AttitudeSign::kConsistent ? 1.0 : -1.0;
+    const Eigen::Vector3d r_null = lin.null_reference->m_n - lin.null_reference->p_n;
+    H.vehicle.col(kAtt + 2) = sign * H.landmark * Eigen::Vector3d::UnitZ().cross(r_null);
   }
   const bool known = slot < 0;
   const Eigen::Index o = 9 + 3 * slot;
@@ -159,13 +161,20 @@ bool ErrorStateEkf::UpdateOne(int slot, const Eigen::Vector3d& z, const Lineariz
     stats->nis_sum += nis;
   }
   const Eigen::MatrixXd K = S_ldlt.solve(PHt.transpose()).transpose();  // n x 3
-  // Joseph form, expanded: P - K (H P) - (P H^T) K^T + K S K^T.
-  const Eigen::MatrixXd KS = K * S;
-  P_.noalias() -= K * PHt.transpose();
-  P_.noalias() -= PHt * K.transpose();
-  P_.noalias() += KS * K.transpose();
-  P_ = 0.5 * (P_ + P_.transpose()).eval();
-  if (options_.variant != EkfVariant::kTruth) Inject(K * nu);
+  // Joseph form, expanded: P - K (H P) - (P H^T) K^T + K S K^T
+  // = P - K A^T - A K^T with A = P H^T - K S / 2: one rank-6 product (one
+  // pass over P). Update symmetrises P once per epoch.
+  const Eigen::Index n = P_.rows();
+  const Eigen::MatrixXd A = PHt - 0.5 * K * S;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> U(n, 6), V(n, 6);
+  U << K, A;
+  V << A, K;
+  P_.noalias() -= U * V.transpose();
+  if (options_.variant == EkfVariant::kInvariant) {
+    InjectInvariant(K * nu);
+  } else if (options_.variant != EkfVariant::kTruth) {
+    Inject(K * nu);
+  }
   ++stats->updates;
   return true;
 }
@@ -175,6 +184,42 @@ void ErrorStateEkf::Inject(const Eigen::VectorXd& dx) {
   x_.v_n += dx.segment<3>(kVel);
   x_.C_nb = Exp(-Eigen::Vector3d(dx.segment<3>(kAtt))) * x_.C_nb;
   for (std::size_t l = 0; l < m_.size(); ++l) m_[l] += dx.segment<3>(9 + 3 * static_cast<Eigen::Index>(l));
+}
+
+void ErrorStateEkf::InjectInvariant(const Eigen::VectorXd& dx) {
+  // xi = T(x) dx: xi_psi = -psi, xi_a = da - [a x] psi for a = v, p, m_l.
+  const Eigen::Vector3d psi = dx.segment<3>(kAtt);
+  const Eigen::Vector3d xi_theta = -psi;
+  const Eigen::Matrix3d R = Exp(xi_theta);
+  const Eigen::Matrix3d Jl = RightJacobian(-xi_theta);  // left Jacobian of SO(3)
+  const auto retract = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& da) -> Eigen::Vector3d {
+    return R * a + Jl * (da - a.cross(psi));
+  };
+  const Eigen::Index n = P_.rows();
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, 3);  // [(a+ - a) x] per block
+  const Eigen::Vector3d p = retract(x_.p_n, dx.segment<3>(kPos));
+  const Eigen::Vector3d v = retract(x_.v_n, dx.segment<3>(kVel));
+  W.middleRows<3>(kPos) = Skew(p - x_.p_n);
+  W.middleRows<3>(kVel) = Skew(v - x_.v_n);
+  x_.p_n = p;
+  x_.v_n = v;
+  x_.C_nb = R * x_.C_nb;
+  for (std::size_t l = 0; l < m_.size(); ++l) {
+    const Eigen::Index o = 9 + 3 * static_cast<Eigen::Index>(l);
+    const Eigen::Vector3d m = retract(m_[l], dx.segment<3>(o));
+    W.middleRows<3>(o) = Skew(m - m_[l]);
+    m_[l] = m;
+  }
+  // The covariance of xi is kept (the right-invariant EKF's reset); in dx
+  // coordinates at the new estimate that is P <- T P T^T with
+  // T = T(x+)^-1 T(x) = I + W E_psi^T.
+  const Eigen::MatrixXd P_psi = P_.middleRows<3>(kAtt);  // 3 x n
+  const Eigen::Matrix3d P_psipsi = P_.block<3, 3>(kAtt, kAtt);
+  // T P T^T = P + W P_psi + P_psi^T W^T + W P_psipsi W^T, as one product.
+  Eigen::Matrix<double, Eigen::Dynamic, 6> U(n, 6), V(n, 6);
+  U << W, P_psi.transpose() + 0.5 * W * P_psipsi;
+  V << P_psi.transpose() + 0.5 * W * P_psipsi, W;
+  P_.noalias() += U * V.transpose();
 }
 
 ErrorStateEkf::EpochStats ErrorStateEkf::Update(const std::vector<Observation>& observations) {
@@ -210,6 +255,8 @@ ErrorStateEkf::EpochStats ErrorStateEkf::Update(const std::vector<Observation>& 
     const Eigen::MatrixXd cols = P_.leftCols(9) * T.transpose();
     P_.leftCols(9) = cols;
   }
+  // The rank updates above are symmetric up to rounding: take the lower triangle.
+  P_.triangularView<Eigen::StrictlyUpper>() = P_.transpose();
   return stats;
 }
 

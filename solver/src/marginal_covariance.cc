@@ -96,7 +96,8 @@ std::string CovarianceGauge(const SmootherProblem& p) {
   return p.factors().position_fix.empty() ? "fixed by the surveyed landmarks" : "fixed by the position fixes";
 }
 
-StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int num_threads) {
+StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int num_threads,
+                                                         const CrossCovarianceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   internal::SolveForm form;
   internal::BuildSolveForm(p, &form);
@@ -166,12 +167,24 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
     B_landmark.push_back(B);
   }
 
-  if (p->gauge() == GaugeMode::kPrior) {
-    // x = G(g) x_shape at g = 0: Cov(x) = Cov(x_s) + B Cov(g, x_s) + Cov(x_s, g) B^T + B Cov(g) B^T.
+  // The map from the solve form's covariance S to the world's, for any two
+  // items a, b (states or landmarks) given their columns, gauge Jacobians B
+  // and (free gauge) rows of N:
+  //   prior  S_ab + B_a S_gb + S_ag B_b^T + B_a S_gg B_b^T   (X = S E_g)
+  //   free   S_ab - N_a X_b^T - X_a N_b^T + N_a (N^T S N) N_b^T   (X = S N)
+  //   fixed  S_ab.
+  Eigen::MatrixXd X;            // S E_g (prior) or S N (free), rows in solve columns
+  Eigen::MatrixXd NtSN, N;      // free
+  Eigen::Matrix4d Sgg = Eigen::Matrix4d::Zero();
+  std::vector<int> landmark_row(static_cast<std::size_t>(p->num_landmarks()), -1);  // rows of N (free)
+  const bool prior_gauge = p->gauge() == GaugeMode::kPrior;
+  const bool free_gauge = held_first && p->gauge() == GaugeMode::kFree;
+  if (prior_gauge) {
+    // x = G(g) x_shape at g = 0.
     Eigen::MatrixXd E = Eigen::MatrixXd::Zero(c.total, 4);
     E.block(c.offset[static_cast<std::size_t>(gauge_block)], 0, 4, 4).setIdentity();
-    const Eigen::MatrixXd X = S.Solve(E);  // Cov(., g)
-    const Eigen::Matrix4d Sgg = X.block(c.offset[static_cast<std::size_t>(gauge_block)], 0, 4, 4);
+    X = S.Solve(E);  // Cov(., g)
+    Sgg = X.block(c.offset[static_cast<std::size_t>(gauge_block)], 0, 4, 4);
     for (int k = 0; k < p->num_keyframes(); ++k) {
       const Eigen::MatrixXd Sxg = Rows(X, state_cols[static_cast<std::size_t>(k)]);
       const auto& B = B_state[static_cast<std::size_t>(k)];
@@ -183,11 +196,10 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
       const auto& B = B_landmark[static_cast<std::size_t>(l)];
       out.landmarks[static_cast<std::size_t>(l)] += B * Smg.transpose() + Smg * B.transpose() + B * Sgg * B.transpose();
     }
-  } else if (held_first && p->gauge() == GaugeMode::kFree) {
+  } else if (free_gauge) {
     // Pseudo-inverse P S P; N orthonormal basis of the gauge directions over
     // the states and estimated landmarks (held coordinates included).
     int full = 9 * p->num_keyframes();
-    std::vector<int> landmark_row(static_cast<std::size_t>(p->num_landmarks()), -1);
     for (int l = 0; l < p->num_landmarks(); ++l) {
       if (landmark_block[static_cast<std::size_t>(l)] >= 0) {
         landmark_row[static_cast<std::size_t>(l)] = full;
@@ -201,7 +213,7 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
         G.middleRows<3>(landmark_row[static_cast<std::size_t>(l)]) = B_landmark[static_cast<std::size_t>(l)];
       }
     }
-    const Eigen::MatrixXd N = Eigen::HouseholderQR<Eigen::MatrixXd>(G).householderQ() * Eigen::MatrixXd::Identity(full, 4);
+    N = Eigen::HouseholderQR<Eigen::MatrixXd>(G).householderQ() * Eigen::MatrixXd::Identity(full, 4);
     // X = S N in full coordinates: solve with N's rows on the free columns.
     Eigen::MatrixXd Nc = Eigen::MatrixXd::Zero(c.total, 4);
     const auto scatter = [&](const std::vector<int>& cols, int row0, Eigen::MatrixXd* target, const Eigen::MatrixXd& src) {
@@ -215,8 +227,9 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
         scatter(landmark_cols[static_cast<std::size_t>(l)], landmark_row[static_cast<std::size_t>(l)], &Nc, N);
       }
     }
-    const Eigen::MatrixXd Xc = S.Solve(Nc);
-    Eigen::MatrixXd NtSN = Nc.transpose() * Xc;
+    X = S.Solve(Nc);
+    const Eigen::MatrixXd& Xc = X;
+    NtSN = Nc.transpose() * Xc;
     const auto project = [&](const Eigen::MatrixXd& Sa, const Eigen::MatrixXd& Na, const Eigen::MatrixXd& Xa) {
       return Eigen::MatrixXd(Sa - Na * Xa.transpose() - Xa * Na.transpose() + Na * NtSN * Na.transpose());
     };
@@ -230,6 +243,58 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
       out.landmarks[static_cast<std::size_t>(l)] =
           project(out.landmarks[static_cast<std::size_t>(l)], N.middleRows<3>(landmark_row[static_cast<std::size_t>(l)]),
                   Rows(Xc, landmark_cols[static_cast<std::size_t>(l)]));
+    }
+  }
+  if (!options.cross_landmarks.empty()) {
+    // Cov(., m_l) in the solve form: S E_l, then mapped item by item.
+    const auto world = [&](const Eigen::MatrixXd& S_ab, const std::vector<int>& cols_a, const Eigen::MatrixXd& B_a,
+                           const Eigen::MatrixXd& N_a, const std::vector<int>& cols_b, const Eigen::MatrixXd& B_b,
+                           const Eigen::MatrixXd& N_b) -> Eigen::MatrixXd {
+      if (prior_gauge) {
+        const Eigen::MatrixXd Sag = Rows(X, cols_a), Sbg = Rows(X, cols_b);
+        return S_ab + B_a * Sbg.transpose() + Sag * B_b.transpose() + B_a * Sgg * B_b.transpose();
+      }
+      if (free_gauge) {
+        return S_ab - N_a * Rows(X, cols_b).transpose() - Rows(X, cols_a) * N_b.transpose() +
+               N_a * NtSN * N_b.transpose();
+      }
+      return S_ab;
+    };
+    const auto landmark_N = [&](int l) {
+      return free_gauge && landmark_row[static_cast<std::size_t>(l)] >= 0
+                 ? Eigen::MatrixXd(N.middleRows<3>(landmark_row[static_cast<std::size_t>(l)]))
+                 : Eigen::MatrixXd(Eigen::MatrixXd::Zero(3, 4));
+    };
+    const std::size_t L = options.cross_landmarks.size();
+    out.state_landmark.assign(L, {});
+    out.landmark_landmark = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(L), 3 * static_cast<Eigen::Index>(L));
+    for (std::size_t i = 0; i < L; ++i) {
+      const int l = options.cross_landmarks[i];
+      if (l < 0 || l >= p->num_landmarks()) return Status::Error("covariance: no landmark slot " + std::to_string(l));
+      const auto& cols_l = landmark_cols[static_cast<std::size_t>(l)];
+      Eigen::MatrixXd E = Eigen::MatrixXd::Zero(c.total, 3);
+      for (int j = 0; j < 3; ++j) {
+        if (cols_l[static_cast<std::size_t>(j)] >= 0) E(cols_l[static_cast<std::size_t>(j)], j) = 1.0;
+      }
+      const Eigen::MatrixXd Y = S.Solve(E);
+      const Eigen::MatrixXd Yl = Rows(Y, cols_l);  // zero columns where held
+      Eigen::MatrixXd Sl = Eigen::MatrixXd::Zero(c.total, 3);
+      for (int j = 0; j < 3; ++j) {
+        if (cols_l[static_cast<std::size_t>(j)] >= 0) Sl.col(j) = Y.col(j);
+      }
+      for (int k = 0; k < p->num_keyframes(); ++k) {
+        const auto& cols_k = state_cols[static_cast<std::size_t>(k)];
+        const Eigen::MatrixXd N_k = free_gauge ? Eigen::MatrixXd(N.middleRows<9>(9 * k)) : Eigen::MatrixXd::Zero(9, 4);
+        out.state_landmark[i].push_back(world(Rows(Sl, cols_k), cols_k, B_state[static_cast<std::size_t>(k)], N_k, cols_l,
+                                              B_landmark[static_cast<std::size_t>(l)], landmark_N(l)));
+      }
+      for (std::size_t i2 = 0; i2 < L; ++i2) {
+        const int l2 = options.cross_landmarks[i2];
+        const auto& cols_l2 = landmark_cols[static_cast<std::size_t>(l2)];
+        out.landmark_landmark.block<3, 3>(3 * static_cast<Eigen::Index>(i2), 3 * static_cast<Eigen::Index>(i)) =
+            world(Rows(Sl, cols_l2), cols_l2, B_landmark[static_cast<std::size_t>(l2)], landmark_N(l2), cols_l,
+                  B_landmark[static_cast<std::size_t>(l)], landmark_N(l));
+      }
     }
   }
   out.gauge = CovarianceGauge(*p);

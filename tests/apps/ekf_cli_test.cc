@@ -28,6 +28,7 @@ TEST(EkfCli, RunsEveryVariantAndWritesTheOutputsOfRefine) {
             0);
   for (const auto& [variant, name] : {std::pair<std::string, std::string>{"standard", "ekf"},
                                       {"fej", "fej_ekf"},
+                                      {"invariant", "invariant_ekf"},
                                       {"truth", "ekf_truth"}}) {
     const std::string out = dir + "/" + variant;
     const auto r = RunObslam("ekf --dataset " + dir + "/data --out " + out + " --variant " + variant, "ekf_" + variant);

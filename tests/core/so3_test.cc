@@ -88,6 +88,21 @@ TEST(So3, RpyRoundTripAndAxes) {
   EXPECT_LT((P * Eigen::Vector3d::UnitX()).z(), 0.0);
 }
 
+TEST(So3, RpyJacobianOfNavRotationMatchesNumericDerivative) {
+  const Eigen::Vector3d rpy(0.3, -0.7, 2.5);
+  const Eigen::Matrix3d C = RotationFromRpy(rpy);
+  const Eigen::Matrix3d M = RpyJacobianOfNavRotation(rpy);
+  constexpr double h = 1e-6;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d d = Eigen::Vector3d::Unit(i) * h;
+    const Eigen::Vector3d numeric =
+        (RpyFromRotation(Exp(d) * C) - RpyFromRotation(Exp(-d) * C)) / (2.0 * h);
+    EXPECT_LT((numeric - M.col(i)).norm(), 1e-8) << i;
+  }
+  // Level attitude, yaw 0: the nav axes are the roll, pitch and yaw axes.
+  EXPECT_LT((RpyJacobianOfNavRotation(Eigen::Vector3d::Zero()) - Eigen::Matrix3d::Identity()).norm(), 1e-15);
+}
+
 TEST(So3, OrthonormalizeRestoresRotation) {
   Eigen::Matrix3d R = Exp(Eigen::Vector3d(0.2, 0.3, -0.1));
   R(0, 1) += 1e-6;

@@ -83,25 +83,38 @@ TEST(ErrorStateEkf, CovarianceSimulationKeepsYawUnobservableFrozenGeometryDoesNo
   EXPECT_FALSE(tv.rmse.has_value());
 }
 
-TEST(ErrorStateEkf, FejKeepsTheYawGaugeTheStandardEkfLosesIt) {
+TEST(ErrorStateEkf, FejAndInvariantKeepTheYawGaugeTheStandardEkfLosesIt) {
   const Dataset d = PaperFlight(/*exact_initial=*/true);
   const EkfResult standard = RunEkf(d, Variant(EkfVariant::kStandard)).value();
-  const EkfResult fej = RunEkf(d, Variant(EkfVariant::kFej)).value();
-  EXPECT_GT(YawStd(fej), 0.95 * PriorYawStd(d));
   EXPECT_LT(YawStd(standard), 0.1 * PriorYawStd(d));
-  // FEJ's vehicle covariance is the smoother's last marginal (same data,
-  // close linearisation points); the standard EKF's is not.
+  // Their vehicle covariance is the smoother's last marginal to the
+  // difference their linearisation points make (measured up to 5%); the
+  // standard EKF's position sigma is less than half of it.
   RefineOptions options;
   options.smoother.progress = false;
   const RefineResult batch = Refine(d, options).value();
   ASSERT_TRUE(batch.covariances.has_value());
   const auto& Pb = batch.covariances->states.back();
-  for (int i = 0; i < 9; ++i) {
-    EXPECT_NEAR(std::sqrt(fej.estimate.covariances.back()(i, i) / Pb(i, i)), 1.0, 0.02) << "state " << i;
-  }
   EXPECT_LT(std::sqrt(standard.estimate.covariances.back()(0, 0) / Pb(0, 0)), 0.5);
-  EXPECT_NEAR(fej.nis_sum / fej.updates, 3.0, 0.15);
-  EXPECT_LT(fej.rmse->velocity_mps, 0.2);
+  for (EkfVariant v : {EkfVariant::kFej, EkfVariant::kInvariant}) {
+    const EkfResult r = RunEkf(d, Variant(v)).value();
+    EXPECT_GT(YawStd(r), 0.95 * PriorYawStd(d)) << ToString(v);
+    for (int i = 0; i < 9; ++i) {
+      EXPECT_NEAR(std::sqrt(r.estimate.covariances.back()(i, i) / Pb(i, i)), 1.0, 0.1) << ToString(v) << " " << i;
+    }
+    EXPECT_NEAR(r.nis_sum / r.updates, 3.0, 0.15) << ToString(v);
+    EXPECT_LT(r.rmse->velocity_mps, 0.2) << ToString(v);
+  }
+}
+
+TEST(ErrorStateEkf, InvariantConvergesFromADrawOfThePapersAttitudePrior) {
+  // The initial estimate drawn from the paper's P0 (17 deg per axis).
+  const Dataset d = PaperFlight(/*exact_initial=*/false, /*seed=*/1);
+  const EkfResult r = RunEkf(d, Variant(EkfVariant::kInvariant)).value();
+  EXPECT_EQ(r.rejected, 0);
+  EXPECT_NEAR(r.nis_sum / r.updates, 3.0, 0.2);
+  EXPECT_LT(r.rmse->position_m, 10.0);
+  EXPECT_GT(YawStd(r), 0.85 * PriorYawStd(d));
 }
 
 TEST(ErrorStateEkf, NisGateRejectsAnOutlierAndNothingElse) {
@@ -151,7 +164,7 @@ TEST(ErrorStateEkf, AtTheTruthEveryVariantEqualsTheSmoothersLastMarginal) {
   const RefineResult batch = Refine(d, options).value();
   ASSERT_TRUE(batch.covariances.has_value());
   const auto& Pb = batch.covariances->states.back();
-  for (EkfVariant v : {EkfVariant::kTruth, EkfVariant::kStandard, EkfVariant::kFej}) {
+  for (EkfVariant v : {EkfVariant::kTruth, EkfVariant::kStandard, EkfVariant::kFej, EkfVariant::kInvariant}) {
     const EkfResult r = RunEkf(d, Variant(v)).value();
     const auto& Pe = r.estimate.covariances.back();
     for (int i = 0; i < 9; ++i) EXPECT_NEAR(std::sqrt(Pe(i, i) / Pb(i, i)), 1.0, 1e-3) << ToString(v) << " state " << i;

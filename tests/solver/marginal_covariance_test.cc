@@ -164,5 +164,36 @@ TEST(MarginalCovariance, FreeGaugeIsThePseudoInverse) {
   EXPECT_NE(m.gauge.find("pseudo-inverse"), std::string::npos);
 }
 
+TEST(MarginalCovariance, CrossCovariancesMatchTheDenseInverseInEveryGauge) {
+  for (GaugeMode gauge : {GaugeMode::kPrior, GaugeMode::kFixed, GaugeMode::kFree}) {
+    auto p = SolvedShortFlight(gauge, BiasMode::kNone, "paper-case-2");
+    ASSERT_EQ(p->num_landmarks(), 2);
+    CrossCovarianceOptions options;
+    options.cross_landmarks = {1, 0};
+    const MarginalCovariances m = ComputeMarginalCovariances(p.get(), 2, options).value();
+    const Dense d = DenseCovariance(p.get(), gauge == GaugeMode::kFree);
+    ASSERT_EQ(m.state_landmark.size(), 2u);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const int l = options.cross_landmarks[i];
+      const int ol = d.landmark_offset[static_cast<std::size_t>(l)];
+      // The fixed gauge's first state has the 5-dim held tangent in the reference.
+      for (int k = gauge == GaugeMode::kFixed ? 1 : 0; k < p->num_keyframes(); k += 5) {
+        const int o = d.state_offset[static_cast<std::size_t>(k)];
+        worst = std::max(worst, RelativeError(m.state_landmark[i][static_cast<std::size_t>(k)], d.cov.block(o, ol, 9, 3)));
+      }
+      for (std::size_t i2 = 0; i2 < 2; ++i2) {
+        const int o2 = d.landmark_offset[static_cast<std::size_t>(options.cross_landmarks[i2])];
+        worst = std::max(worst, RelativeError(m.landmark_landmark.block(3 * static_cast<Eigen::Index>(i2),
+                                                                        3 * static_cast<Eigen::Index>(i), 3, 3),
+                                              d.cov.block(o2, ol, 3, 3)));
+      }
+    }
+    EXPECT_LT(worst, 1e-3) << ToString(gauge);
+    // The diagonal blocks are the marginals.
+    EXPECT_LT(RelativeError(m.landmark_landmark.block(0, 0, 3, 3), m.landmarks[1]), 1e-9) << ToString(gauge);
+  }
+}
+
 }  // namespace
 }  // namespace obslam

@@ -38,6 +38,13 @@ Eigen::Matrix3d RotationFromRpy(const Eigen::Vector3d& rpy);
 // Inverse of RotationFromRpy with pitch in [-pi/2, pi/2], roll and yaw in (-pi, pi].
 Eigen::Vector3d RpyFromRotation(const Eigen::Matrix3d& C_nb);
 
+// d rpy / d theta for a nav-frame rotation C' = Exp(theta) C at C =
+// RotationFromRpy(rpy): the inverse of E = [Rz Ry e_x, Rz e_y, e_z] (the roll,
+// pitch and yaw axes in the nav frame), singular at pitch = +-90 deg. With the
+// attitude error psi (C = Exp(-psi) C_hat) the roll, pitch and yaw errors are
+// -M psi, their covariance M P_psi M^T.
+Eigen::Matrix3d RpyJacobianOfNavRotation(const Eigen::Vector3d& rpy);
+
 // Nearest rotation matrix (polar factor); used to re-orthonormalise after long
 // products.
 Eigen::Matrix3d Orthonormalize(const Eigen::Matrix3d& R);

@@ -19,6 +19,10 @@ enum class EkfVariant {
               // need them: the transition from the vehicle's prediction and
               // H's yaw column from the landmark's first estimate (see
               // error_state_ekf.h); keeps the 4-dim unobservable subspace
+  kInvariant, // at the current estimates, with the covariance carried
+              // through each correction as the right-invariant EKF does
+              // (Barrau & Bonnabel 2017): keeps the 4-dim unobservable
+              // subspace without first estimates (error_state_ekf.h)
   kTruth,     // at the true trajectory and map (the paper's covariance
               // simulation): covariances only, no estimate
 };

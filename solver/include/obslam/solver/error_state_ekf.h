@@ -22,8 +22,8 @@
 // S = H P H^T + R, gate NIS = nu^T S^-1 nu, K = P H^T S^-1, and the Joseph form
 //   P <- (I - K H) P (I - K H)^T + K R K^T
 //      = P - K H P - P H^T K^T + K S K^T     (the same for any K; O(n^2)),
-// symmetrised; then dx = K nu is injected (p += dp, v += dv,
-// C <- Exp(-psi) C, m += dm).
+// symmetrised after each epoch; then dx = K nu is injected (p += dp, v += dv,
+// C <- Exp(-psi) C, m += dm; kInvariant: below).
 //
 // kFej keeps the 4 unobservable directions of the true system (translation,
 // and yaw N = [u x p; u x v; -u; u x m_first], u up) unobservable, as
@@ -37,12 +37,33 @@
 //  - H is evaluated at the current estimates except its yaw column,
 //    A (u x (m_first - p_{k|k-1})), A = H_landmark: the one column that makes
 //    H N = 0 (the observability constraint of Huang et al. 2010's OC-EKF).
-// Taking every column of H at the first estimates, as FEJ proper does, fails
-// on the paper's scenario: the landmark lies almost below the aircraft, so
-// the bearing's Jacobian turns with cm-level horizontal changes, while the
-// first estimate (from a 5 m range) is off by decimetres — the filter
-// diverges (mean NIS ~1e16 over 100 s). The standard EKF, whose Jacobians
-// follow the changing estimates, gains spurious yaw information (DESIGN.md).
+//    Changing H least in norm instead (over dp, psi, dm) moves the change
+//    into the landmark columns, which near nadir wrecks the bearing model
+//    (measured: covariances 30-250 times the smoother's).
+// Taking H at the first estimates, as FEJ proper does, fails on the paper's
+// scenario: the landmark lies almost below the aircraft, so the bearing's
+// Jacobian turns with cm-level horizontal changes, while the first estimate
+// (from a 5 m range) is off by decimetres to metres — the filter
+// diverges (mean NIS ~1e16 over 100 s). Even this form stays sensitive to
+// the first estimate: the yaw uncertainty times the first estimate's error,
+// over the horizontal range, biases the predicted bearing (measured: 9 mrad
+// against a 2 mrad sigma in one of 50 Monte-Carlo runs, which the NIS gate
+// then starves).
+//
+// kInvariant takes every Jacobian at the current estimates, like the
+// standard EKF, but corrects the estimate and carries the covariance as the
+// right-invariant EKF does (Barrau & Bonnabel, IEEE TAC 2017; Brossard et
+// al. 2019 for SLAM). Its error xi = T(x) dx,
+//   xi_theta = -psi,  xi_a = da - [a x] psi  (a = v, p, m_l),
+// makes the gauge directions constant (xi_theta = u for yaw, xi_p = xi_m = t
+// for translation) and the transition and H of any estimate annihilate or
+// preserve them. The correction is the group's: with R = Exp(xi_theta),
+//   C+ = R C,  a+ = R a + J_l(xi_theta) xi_a,
+// and P of xi is kept, i.e. in dx coordinates P <- T P T^T with
+// T = T(x+)^-1 T(x) = I + [(a+ - a) x] in the (a, psi) blocks. Since
+// T N(x) = N(x+), the information along the gauge directions stays zero.
+// The standard EKF, whose Jacobians follow the changing estimates without
+// this reset, gains spurious yaw information (DESIGN.md).
 
 #include <optional>
 #include <unordered_map>
@@ -106,12 +127,16 @@ class ErrorStateEkf {
   int SlotOf(int id) const;
 
  private:
+  struct NullReference {
+    Eigen::Vector3d p_n;  // the vehicle's prediction
+    Eigen::Vector3d m_n;  // the landmark's first estimate
+  };
   struct Linearization {
     Eigen::Vector3d p_n;
     Eigen::Matrix3d C_nb;
     Eigen::Vector3d m_n;
-    // kFej: r = m_first - p_prediction, for H's yaw column.
-    std::optional<Eigen::Vector3d> r_null_n;
+    // kFej: where the gauge directions H must annihilate are taken.
+    std::optional<NullReference> null_reference;
   };
   // The variant's linearisation point for landmark `slot` (-1: the vehicle
   // only, m_n left zero).
@@ -120,6 +145,8 @@ class ErrorStateEkf {
   // slot -1: the surveyed landmark at lin.m_n.
   bool UpdateOne(int slot, const Eigen::Vector3d& z, const Linearization& lin, EpochStats* stats);
   void Inject(const Eigen::VectorXd& dx);
+  // kInvariant: the right-invariant correction and reset (header comment).
+  void InjectInvariant(const Eigen::VectorXd& dx);
 
   DatasetConfig config_;
   EkfOptions options_;

@@ -35,6 +35,11 @@ struct MarginalCovariances {
   std::vector<Eigen::Matrix<double, 9, 9>> states;     // per keyframe, (dp, dv, psi)
   std::vector<Eigen::Matrix<double, 6, 6>> biases;     // per bias block (zero when held)
   std::vector<Eigen::Matrix3d> landmarks;              // per landmark (zero when surveyed)
+  // With CrossCovarianceOptions::cross_landmarks {l_0, l_1, ...}:
+  // state_landmark[i][k] = Cov(x_k, m_{l_i}) (9 x 3), and landmark_landmark
+  // the joint covariance of those landmarks (3 x 3 blocks in that order).
+  std::vector<std::vector<Eigen::Matrix<double, 9, 3>>> state_landmark;
+  Eigen::MatrixXd landmark_landmark;
   std::string gauge;  // in which gauge they are expressed, for reports
   double seconds = 0.0;
 };
@@ -42,7 +47,15 @@ struct MarginalCovariances {
 // In which gauge the covariances of `problem` are expressed, for reports.
 std::string CovarianceGauge(const SmootherProblem& problem);
 
-StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* problem, int num_threads = 2);
+// Cross-covariances beyond the marginal blocks, for relative quantities (the
+// landmark seen from the vehicle, the baseline between two landmarks): each
+// requested landmark costs 3 solves with the factor.
+struct CrossCovarianceOptions {
+  std::vector<int> cross_landmarks;  // landmark slots
+};
+
+StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* problem, int num_threads = 2,
+                                                         const CrossCovarianceOptions& options = {});
 
 }  // namespace obslam
 

@@ -9,10 +9,9 @@
 #include <random>
 
 #include "obslam/core/scenario.h"
+#include "obslam/core/units.h"
 
 namespace obslam::benchmarks {
-
-inline constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // Level flight east at 7 m/s, 100 m up, weaving north and south (segments of
 // 10 s with lateral specific force +-0.2 m/s^2 in the pattern + - - +), a
@@ -41,13 +40,13 @@ inline Scenario WeaveFlight(double duration_s, int num_landmarks, double imu_hz,
   }
   s.imu.rate_hz = imu_hz;
   s.imu.accel_noise = 0.01;
-  s.imu.gyro_noise = 0.1 * kDeg;
+  s.imu.gyro_noise = 0.1 * kDegToRad;
   s.camera.model = CameraModel::kRangeBearingElevation;
   s.camera.rate_hz = camera_hz;
-  s.camera.fov_half_angle_rad = 45.0 * kDeg;
+  s.camera.fov_half_angle_rad = 45.0 * kDegToRad;
   s.camera.range_noise = 5.0;
-  s.camera.bearing_noise_rad = 0.1 * kDeg;
-  s.camera.elevation_noise_rad = 0.1 * kDeg;
+  s.camera.bearing_noise_rad = 0.1 * kDegToRad;
+  s.camera.elevation_noise_rad = 0.1 * kDegToRad;
   s.prior = PriorSpec{1.0, 1.0, 0.0873};
   return s;
 }
@@ -73,7 +72,7 @@ inline Scenario CorridorFlight(double duration_s, int num_landmarks, double came
   }
   s.camera.model = CameraModel::kRelativePosition;
   s.camera.position_noise = 0.1;
-  s.camera.fov_half_angle_rad = 6.0 * kDeg;
+  s.camera.fov_half_angle_rad = 6.0 * kDegToRad;
   s.prior = PriorSpec{1.0, 0.01, 1e-4};
   return s;
 }

@@ -1,0 +1,63 @@
+#include <algorithm>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "flags.h"
+#include "obslam/benchmarks/bench_suite.h"
+#include "obslam/benchmarks/figures.h"
+#include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/file_io.h"
+
+namespace obslam::apps {
+
+int RunBench() {
+  benchmarks::BenchSuiteOptions options;
+  options.paper = options.monte_carlo = options.map_size = false;
+  std::stringstream parts(FLAGS_parts);
+  for (std::string part; std::getline(parts, part, ',');) {
+    if (part == "paper") {
+      options.paper = true;
+    } else if (part == "monte_carlo") {
+      options.monte_carlo = true;
+    } else if (part == "map_size") {
+      options.map_size = true;
+    } else {
+      return UsageError("--parts: unknown part '" + part + "' (paper, monte_carlo, map_size)");
+    }
+  }
+  if (FLAGS_runs < 2) return UsageError("--runs must be at least 2");
+  if (FLAGS_seed < 0) return UsageError("--seed must be non-negative");
+  options.seed = static_cast<std::uint64_t>(FLAGS_seed);
+  options.monte_carlo_options.runs = FLAGS_runs;
+  if (!FLAGS_scenario.empty()) {
+    StatusOr<Scenario> s = LoadScenario(FLAGS_scenario);
+    if (!s.ok()) return Fail(s.status().message());
+    options.monte_carlo_scenario = std::move(s).value();
+  }
+  if (!FLAGS_quiet) {
+    options.progress = [](const std::string& line) { std::cerr << "bench: " << line << "\n"; };
+    options.monte_carlo_options.progress = [](int done, int total) {
+      if (done == total || done % std::max(1, total / 10) == 0) {
+        std::cerr << "bench: Monte Carlo " << done << "/" << total << " runs\n";
+      }
+    };
+    options.map_size_options.progress = [](const std::string& line) { std::cerr << "bench: " << line << "\n"; };
+  }
+  StatusOr<benchmarks::BenchSuiteResult> result = benchmarks::RunBenchSuite(options);
+  if (!result.ok()) return Fail(result.status().message());
+  const benchmarks::BenchSuiteResult& r = result.value();
+
+  const std::string out = FLAGS_out.empty() ? "obslam-bench" : FLAGS_out;
+  std::string figures;
+  const Status written = ReplaceFolder(out, "summary.json", [&](const std::string& dir) {
+    if (Status s = benchmarks::WriteBenchCsv(dir, r); !s.ok()) return s;
+    if (Status s = benchmarks::DrawFigures(dir, out, &figures); !s.ok()) return s;
+    return WriteFileAtomically(dir + "/summary.json", r.Summary().dump(2) + "\n");
+  });
+  if (!written.ok()) return Fail(written.message());
+  std::cout << r.Text() << "\nCSV files and summary.json in " << out << "/; " << figures << "\n";
+  return 0;
+}
+
+}  // namespace obslam::apps

@@ -1,0 +1,75 @@
+#ifndef OBSLAM_BENCHMARKS_BENCH_SUITE_H_
+#define OBSLAM_BENCHMARKS_BENCH_SUITE_H_
+
+// The batch-vs-EKF benchmark of `obslam bench` (and the estimator part of
+// `obslam demo`): the paper's Section-6 figures (paper_reproduction.h), the
+// Monte Carlo (monte_carlo.h) and the timing against map size
+// (map_size_timing.h), with their CSV files, figures and summary.json.
+//
+// Two departures from the paper's numbers, both because its attitude prior,
+// 0.0873 rad^2 per axis (17 deg 1-sigma; 0.0873 rad is 5 deg, perhaps what
+// was meant), is meant for a covariance simulation, not for estimators that
+// start from a draw of it:
+//  - the figures' dataset starts from the true state (exact_initial): noisy
+//    readings, the paper's P0, linearisation points near the truth;
+//  - the Monte Carlo's default scenario is the paper's with an attitude prior
+//    of 1e-3 rad^2 (1.8 deg): with 17 deg draws both EKFs diverge in a third
+//    of the runs (the landmark lies almost straight below, where the bearing
+//    is nonlinear), and a NEES over diverged runs measures nothing.
+//
+// summary.json: "estimators" {ekf, fej_ekf, batch}: Monte-Carlo averages
+// (monte_carlo.h's EstimatorsJson); "monte_carlo" {scenario, runs,
+// bounds_95 {dof3, dof1}}; "paper" {name: {summary (the estimator's own),
+// final_std {position_m, velocity_mps, roll_deg, pitch_deg, yaw_deg}}};
+// "map_size" [{landmarks, observations, ekf_state, ekf_s, batch_s}].
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "obslam/benchmarks/map_size_timing.h"
+#include "obslam/benchmarks/monte_carlo.h"
+#include "obslam/benchmarks/paper_reproduction.h"
+#include "obslam/core/dataset.h"
+#include "obslam/core/scenario.h"
+#include "obslam/core/status.h"
+
+namespace obslam::benchmarks {
+
+// paper-section-6 with the attitude prior of the Monte Carlo (above).
+Scenario MonteCarloPaperScenario();
+
+struct BenchSuiteOptions {
+  bool paper = true;
+  bool monte_carlo = true;
+  bool map_size = true;
+  std::uint64_t seed = 1;  // of the figures' dataset and the first Monte-Carlo run
+  MonteCarloOptions monte_carlo_options;
+  std::optional<Scenario> monte_carlo_scenario;  // default MonteCarloPaperScenario()
+  MapSizeOptions map_size_options;
+  std::function<void(const std::string&)> progress;  // stage lines
+};
+
+struct BenchSuiteResult {
+  std::optional<Dataset> paper_dataset;
+  std::optional<PaperReproduction> paper;
+  std::optional<MonteCarloResult> monte_carlo;
+  std::optional<std::vector<MapSizePoint>> map_size;
+
+  nlohmann::ordered_json Summary() const;
+  // Tables of the parts that ran.
+  std::string Text() const;
+};
+
+StatusOr<BenchSuiteResult> RunBenchSuite(const BenchSuiteOptions& options);
+
+// The CSV files of the parts that ran.
+Status WriteBenchCsv(const std::string& dir, const BenchSuiteResult& result);
+
+}  // namespace obslam::benchmarks
+
+#endif  // OBSLAM_BENCHMARKS_BENCH_SUITE_H_

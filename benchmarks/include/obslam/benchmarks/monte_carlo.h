@@ -1,0 +1,85 @@
+#ifndef OBSLAM_BENCHMARKS_MONTE_CARLO_H_
+#define OBSLAM_BENCHMARKS_MONTE_CARLO_H_
+
+// Monte-Carlo consistency of the estimators (EKF, FEJ-EKF, invariant EKF,
+// batch smoother) on
+// one scenario: every run simulates it with its own seed (the initial estimate
+// drawn from the prior, noisy readings), runs the three, and compares each
+// with the truth at every camera epoch:
+//   NEES of position, velocity and attitude (3 dof each: e^T P^-1 e with e the
+//   error state of trajectory_evaluation.h's NavErrorState and P the block of
+//   the estimator's covariance) and of yaw alone (psi_z, 1 dof);
+//   squared errors for the RMSE over runs (position, velocity, attitude angle).
+// The averages over N runs of a consistent estimator lie in the 95% interval
+// of chi2(N d) / N (chi_square.h) at each epoch.
+//
+// Files (WriteMonteCarloCsv):
+//   monte_carlo_over_time.csv  t [s], estimator, nees_position, nees_velocity,
+//                              nees_attitude, nees_yaw, rmse_position [m],
+//                              rmse_velocity [m/s], rmse_attitude [deg]
+//   monte_carlo_bounds.csv     dof, runs, lower, upper (95%)
+//   monte_carlo_table.csv      estimator, runs, lost runs (the gate rejected
+//                              most observations), rmse (3), time-averaged
+//                              nees (4), median wall time [s]
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "obslam/core/chi_square.h"
+#include "obslam/core/scenario.h"
+#include "obslam/core/status.h"
+#include "obslam/core/time.h"
+
+namespace obslam::benchmarks {
+
+struct MonteCarloOptions {
+  int runs = 50;
+  std::uint64_t first_seed = 1;
+  int threads = 2;  // runs in parallel (each smoother then single-threaded)
+  std::function<void(int done, int total)> progress;
+};
+
+struct MonteCarloEstimator {
+  std::string name;  // "ekf", "fej_ekf", "invariant_ekf", "batch"
+  // Per epoch, averaged over the runs.
+  std::vector<Eigen::Vector4d> nees;  // position, velocity, attitude, yaw
+  std::vector<Eigen::Vector3d> rmse;  // position [m], velocity [m/s], attitude [deg]
+  std::vector<double> wall_time_s;    // per run
+  int lost_runs = 0;  // filter runs whose NIS gate rejected most observations
+
+  Eigen::Vector4d MeanNees() const;  // over epochs
+  // Share of the epochs whose average NEES lies inside the 95% interval.
+  Eigen::Vector4d FractionInside(const ChiSquareInterval& bounds3, const ChiSquareInterval& bounds1) const;
+  Eigen::Vector3d OverallRmse() const;
+  double MedianWallTime() const;
+};
+
+struct MonteCarloResult {
+  std::string scenario;
+  int runs = 0;
+  std::vector<TimeNs> t_ns;  // the camera epochs
+  std::vector<MonteCarloEstimator> estimators;
+  ChiSquareInterval bounds3, bounds1;  // 95%, for the averages of 3- and 1-dof NEES
+
+  // summary.json's "estimators": {name: {wall_time_s, runs, lost_runs, rmse {position_m,
+// velocity_mps, attitude_deg}, nees {position, velocity, attitude, yaw},
+// nees_inside_95 {...}}} (time averages of the run averages).
+  nlohmann::ordered_json EstimatorsJson() const;
+};
+
+// A table a person reads at a glance: RMSE, time-averaged NEES with the
+// share of epochs inside the bounds, and median wall time per estimator.
+std::string FormatMonteCarloTable(const MonteCarloResult& result);
+
+StatusOr<MonteCarloResult> RunMonteCarlo(const Scenario& scenario, const MonteCarloOptions& options);
+
+Status WriteMonteCarloCsv(const std::string& dir, const MonteCarloResult& result);
+
+}  // namespace obslam::benchmarks
+
+#endif  // OBSLAM_BENCHMARKS_MONTE_CARLO_H_
