@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 
 #include "commands.h"
 #include "flags.h"
@@ -27,6 +28,21 @@ int RunBench() {
     }
   }
   if (FLAGS_runs < 2) return UsageError("--runs must be at least 2");
+  options.map_size_options.landmarks.clear();
+  std::stringstream sizes(FLAGS_map_sizes);
+  for (std::string size; std::getline(sizes, size, ',');) {
+    std::size_t used = 0;
+    int value = 0;
+    try {
+      value = std::stoi(size, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != size.size() || value < 1 || value > 100000) {
+      return UsageError("--map_sizes: '" + size + "' is not a number of landmarks in [1, 100000]");
+    }
+    options.map_size_options.landmarks.push_back(value);
+  }
   if (FLAGS_seed < 0) return UsageError("--seed must be non-negative");
   options.seed = static_cast<std::uint64_t>(FLAGS_seed);
   options.monte_carlo_options.runs = FLAGS_runs;

@@ -103,11 +103,11 @@ const std::vector<Command>& Commands() {
        "    velocity, attitude and yaw over time against the 95% chi-square bounds,\n"
        "    RMSE, wall time: monte_carlo_over_time.csv, monte_carlo_bounds.csv,\n"
        "    monte_carlo_table.csv;\n"
-       "  map_size: EKF and smoother wall time for 2 ... 1000 landmarks on one\n"
-       "    flight: timing_vs_map_size.csv (a few minutes for the largest maps);\n"
+       "  map_size: EKF and smoother wall time for 2 ... 1000 landmarks (--map_sizes)\n"
+       "    on one flight: timing_vs_map_size.csv (the EKF needs ~2 minutes at 1000);\n"
        "figures/*.png drawn from the CSV files by plot_figures.py (python3-matplotlib),\n"
        "and summary.json (\"estimators\": ekf, fej_ekf, batch with RMSE and NEES).",
-       {"out", "runs", "parts", "scenario", "seed", "quiet"}, &RunBench},
+       {"out", "runs", "parts", "map_sizes", "scenario", "seed", "quiet"}, &RunBench},
       {"demo", "the paper's Section-6 scenario end to end: observability, estimators, gauges, figures",
        "obslam demo [--out DIR] [--runs N]",
        "Runs the whole story on the paper's scenarios and writes DIR (default\n"

@@ -52,3 +52,5 @@ DEFINE_int32(runs, 50, "Monte-Carlo runs, each simulating the scenario with its 
 DEFINE_string(parts, "paper,monte_carlo,map_size",
               "benchmark parts, comma-separated: paper (Section-6 figures), monte_carlo (NEES and RMSE), "
               "map_size (EKF and smoother wall time against the number of landmarks)");
+DEFINE_string(map_sizes, "2,5,10,20,50,100,200,500,1000",
+              "numbers of landmarks of the map_size benchmark, comma-separated");

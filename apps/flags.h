@@ -33,5 +33,6 @@ DECLARE_double(nis_gate);
 DECLARE_double(frozen_geometry_s);
 DECLARE_int32(runs);
 DECLARE_string(parts);
+DECLARE_string(map_sizes);
 
 #endif  // OBSLAM_APPS_FLAGS_H_

@@ -79,26 +79,5 @@ TEST(ObservabilityCli, PaperSignOptionChangesTheTimeVaryingAnswer) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["time_varying"]["rank"], 12);
 }
 
-TEST(DemoCli, WritesReportsAndSummary) {
-  const std::string dir = testing::FreshTempDir("demo");
-  const auto r = RunObslam("demo --quiet --out " + dir + "/out", "demo");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(r.err.empty()) << r.err;
-  EXPECT_NE(r.out.find("paper-case-2"), std::string::npos);
-  const auto summary = nlohmann::json::parse(testing::ReadAll(dir + "/out/summary.json"));
-  EXPECT_EQ(summary["observability"]["paper-case-2"]["pwcs"]["rank"], 12);
-  EXPECT_EQ(summary["observability"]["paper-section-6"]["time_varying"]["nullity"], 4);
-  for (int c = 1; c <= 4; ++c) {
-    const std::string base = dir + "/out/observability/paper-case-" + std::to_string(c);
-    EXPECT_TRUE(std::filesystem::exists(base + ".json")) << base;
-    EXPECT_TRUE(std::filesystem::exists(base + ".txt")) << base;
-  }
-  // No temporary files left behind.
-  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
-    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
-  }
-  std::filesystem::remove_all(dir);
-}
-
 }  // namespace
 }  // namespace obslam

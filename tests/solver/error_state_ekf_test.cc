@@ -1,45 +1,22 @@
 // The error-state EKF on the paper's Section-6 flight: covariance hygiene,
-// the yaw gauge (kept by the covariance simulation and FEJ, lost by the
-// standard EKF and by frozen geometry), the NIS gate, the paper's augmented
-// landmark prior, and agreement with the batch smoother.
+// the yaw gauge (kept by the covariance simulation, FEJ and the invariant
+// EKF, lost by the standard EKF and by frozen geometry), the NIS gate, the
+// paper's augmented landmark prior, and agreement with the batch smoother.
 
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "obslam/core/builtin_scenarios.h"
-#include "obslam/core/scenario_loader.h"
-#include "obslam/core/simulation.h"
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/refine.h"
+#include "paper_flights.h"
 
 namespace obslam {
 namespace {
 
-Dataset PaperFlight(bool exact_initial, std::uint64_t seed = 7) {
-  const Scenario s = LoadScenario("paper-section-6").value();
-  SimulationOptions o;
-  o.seed = seed;
-  o.exact_initial = exact_initial;
-  return SimulateDataset(s, o).value().dataset;
-}
-
-// The same flight with exact readings, the estimators told the paper's noise:
-// every estimate is the truth, so all of them linearise at the same point.
-Dataset ExactPaperFlight() {
-  Scenario s = LoadScenario("paper-section-6").value();
-  const ImuSpec imu = s.imu;
-  const CameraSpec camera = s.camera;
-  s.imu.accel_noise = s.imu.gyro_noise = 0.0;
-  s.camera.range_noise = s.camera.bearing_noise_rad = s.camera.elevation_noise_rad = 0.0;
-  SimulationOptions o;
-  o.exact_initial = true;
-  Dataset d = SimulateDataset(s, o).value().dataset;
-  d.config.imu = imu;
-  d.config.camera = camera;
-  return d;
-}
+using testing::ExactPaperFlight;
+using testing::PaperFlight;
 
 double YawStd(const EkfResult& r) { return std::sqrt(r.estimate.covariances.back()(8, 8)); }
 double PriorYawStd(const Dataset& d) { return std::sqrt(d.config.prior->attitude_var); }
