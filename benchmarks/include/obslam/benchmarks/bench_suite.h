@@ -13,9 +13,14 @@
 //  - the figures' dataset starts from the true state (exact_initial): noisy
 //    readings, the paper's P0, linearisation points near the truth;
 //  - the Monte Carlo's default scenario is the paper's with an attitude prior
-//    of 1e-3 rad^2 (1.8 deg): with 17 deg draws both EKFs diverge in a third
-//    of the runs (the landmark lies almost straight below, where the bearing
-//    is nonlinear), and a NEES over diverged runs measures nothing.
+//    of 1e-3 rad^2 (1.8 deg). With the paper's (measured, 20 runs: `obslam
+//    bench --parts monte_carlo --runs 20 --scenario paper-section-6`) the
+//    NIS gate loses the standard EKF in 17 runs and the FEJ-EKF in all 20
+//    (the landmark lies almost straight below, where the bearing is
+//    nonlinear); the invariant EKF and the smoother converge, but a yaw error
+//    of tens of degrees bends the nav-frame errors off the straight lines any
+//    first-order covariance describes (the smoother's velocity NEES is ~1000),
+//    so the NEES would measure the linearisation, not the estimators.
 //
 // summary.json: "estimators" {ekf, fej_ekf, batch}: Monte-Carlo averages
 // (monte_carlo.h's EstimatorsJson); "monte_carlo" {scenario, runs,
