@@ -2,6 +2,9 @@
 
 #include <iostream>
 
+#include "flags.h"
+#include "obslam/core/dataset_io.h"
+
 namespace obslam::apps {
 
 const std::vector<Command>& Commands() {
@@ -134,6 +137,24 @@ const std::vector<Command>& Commands() {
 int Fail(const std::string& message) {
   std::cerr << "obslam: " << message << "\n";
   return 1;
+}
+
+StatusOr<Dataset> ReadDatasetOfFlags(const std::string& command) {
+  std::vector<std::string> warnings;
+  StatusOr<Dataset> dataset = ReadDataset(FLAGS_dataset, &warnings);
+  if (dataset.ok() && !FLAGS_quiet) {
+    for (const std::string& w : warnings) std::cerr << command << ": warning: " << w << "\n";
+  }
+  return dataset;
+}
+
+void AddRmseRows(const std::optional<TrajectoryRmse>& rmse, const std::optional<double>& landmark_rmse_m,
+                 TextTable* table) {
+  if (!rmse) return;
+  table->AddRow({"RMSE position [m]", FormatG(rmse->position_m, 4) + (rmse->alignment ? " (4-DoF aligned)" : "")});
+  table->AddRow({"RMSE velocity [m/s]", FormatG(rmse->velocity_mps, 4)});
+  table->AddRow({"RMSE attitude [deg]", FormatG(rmse->attitude_deg, 4)});
+  if (landmark_rmse_m) table->AddRow({"RMSE landmarks [m]", FormatG(*landmark_rmse_m, 4)});
 }
 
 int UsageError(const std::string& message) {

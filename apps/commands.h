@@ -5,8 +5,14 @@
 // entry point, prints the result and returns the process exit code
 // (0 success, 1 failure with a message on stderr, 2 usage error).
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "obslam/core/dataset.h"
+#include "obslam/core/status.h"
+#include "obslam/core/text_table.h"
+#include "obslam/core/trajectory_evaluation.h"
 
 namespace obslam::apps {
 
@@ -32,6 +38,12 @@ int RunBench();
 // Shared helpers for commands.
 int Fail(const std::string& message);       // prints "obslam: message", returns 1
 int UsageError(const std::string& message);  // prints it and a hint, returns 2
+// The dataset folder of --dataset, its readers' warnings printed on stderr
+// as "<command>: warning: ..." unless --quiet.
+StatusOr<Dataset> ReadDatasetOfFlags(const std::string& command);
+// The RMSE rows of refine's and ekf's tables.
+void AddRmseRows(const std::optional<TrajectoryRmse>& rmse, const std::optional<double>& landmark_rmse_m,
+                 TextTable* table);
 
 }  // namespace obslam::apps
 

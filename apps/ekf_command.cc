@@ -28,12 +28,8 @@ int RunEkf() {
   options.nis_gate_probability = FLAGS_nis_gate;
   options.frozen_geometry_s = FLAGS_frozen_geometry_s;
 
-  std::vector<std::string> warnings;
-  StatusOr<Dataset> dataset = ReadDataset(FLAGS_dataset, &warnings);
+  StatusOr<Dataset> dataset = ReadDatasetOfFlags("ekf");
   if (!dataset.ok()) return Fail(dataset.status().message());
-  if (!FLAGS_quiet) {
-    for (const std::string& w : warnings) std::cerr << "ekf: warning: " << w << "\n";
-  }
   StatusOr<EkfResult> result = RunEkf(dataset.value(), options);
   if (!result.ok()) return Fail(result.status().message());
   const EkfResult& r = result.value();
@@ -53,12 +49,7 @@ int RunEkf() {
   }
   table.AddRow({"wall time [s]", FormatF(r.wall_time_s, 3) + " (propagation " + FormatF(r.propagation_s, 3) +
                                      ", update " + FormatF(r.update_s, 3) + ")"});
-  if (r.rmse) {
-    table.AddRow({"RMSE position [m]", FormatG(r.rmse->position_m, 4)});
-    table.AddRow({"RMSE velocity [m/s]", FormatG(r.rmse->velocity_mps, 4)});
-    table.AddRow({"RMSE attitude [deg]", FormatG(r.rmse->attitude_deg, 4)});
-    if (r.landmark_rmse_m) table.AddRow({"RMSE landmarks [m]", FormatG(*r.landmark_rmse_m, 4)});
-  }
+  AddRmseRows(r.rmse, r.landmark_rmse_m, &table);
   std::cout << "EKF " << FLAGS_dataset << " -> " << FLAGS_out << "\n" << table.Render();
   return 0;
 }

@@ -35,7 +35,7 @@ int RunGauge() {
   std::string error;
   if (!SmootherOptionsFromFlags(&smoother, &error)) return UsageError(error);
 
-  StatusOr<Dataset> dataset = ReadDataset(FLAGS_dataset, nullptr);
+  StatusOr<Dataset> dataset = ReadDatasetOfFlags("gauge");
   if (!dataset.ok()) return Fail(dataset.status().message());
   StatusOr<std::unique_ptr<SmootherProblem>> problem = SmootherProblem::Build(dataset.value(), smoother);
   if (!problem.ok()) return Fail(problem.status().message());

@@ -20,12 +20,8 @@ int RunRefine() {
   if (!SmootherOptionsFromFlags(&options.smoother, &error)) return UsageError(error);
   options.covariance = FLAGS_covariance;
 
-  std::vector<std::string> warnings;
-  StatusOr<Dataset> dataset = ReadDataset(FLAGS_dataset, &warnings);
+  StatusOr<Dataset> dataset = ReadDatasetOfFlags("refine");
   if (!dataset.ok()) return Fail(dataset.status().message());
-  if (!FLAGS_quiet) {
-    for (const std::string& w : warnings) std::cerr << "refine: warning: " << w << "\n";
-  }
   StatusOr<RefineResult> result = Refine(dataset.value(), options);
   if (!result.ok()) return Fail(result.status().message());
   const RefineResult& r = result.value();
@@ -49,13 +45,13 @@ int RunRefine() {
                                      ", covariance " + FormatF(r.covariances ? r.covariances->seconds : 0.0, 3) + ")"});
   table.AddRow({"gauge", GaugeSummaryLine(r.problem.get())});
   if (r.covariances) table.AddRow({"covariance gauge", r.covariances->gauge});
-  if (!r.covariance_error.empty()) table.AddRow({"covariance", "not computed: " + r.covariance_error});
-  if (r.rmse) {
-    table.AddRow({"RMSE position [m]", FormatG(r.rmse->position_m, 4) + (r.rmse->alignment ? " (4-DoF aligned)" : "")});
-    table.AddRow({"RMSE velocity [m/s]", FormatG(r.rmse->velocity_mps, 4)});
-    table.AddRow({"RMSE attitude [deg]", FormatG(r.rmse->attitude_deg, 4)});
-    if (r.landmark_rmse_m) table.AddRow({"RMSE landmarks [m]", FormatG(*r.landmark_rmse_m, 4)});
+  if (r.covariances && r.covariances->shift > 0.0) {
+    table.AddRow({"covariance", "shifted by " + FormatG(r.covariances->shift, 1) +
+                                    ": the weakest directions are beyond double precision, their variances are "
+                                    "lower bounds (summary.json: covariance_note)"});
   }
+  if (!r.covariance_error.empty()) table.AddRow({"covariance", "not computed: " + r.covariance_error});
+  AddRmseRows(r.rmse, r.landmark_rmse_m, &table);
   std::cout << "Refined " << FLAGS_dataset << " -> " << FLAGS_out << "\n" << table.Render();
   return 0;
 }

@@ -7,6 +7,8 @@ Reads whichever of these DIR holds and writes PNG files into DIR/figures/:
   paper_std.csv, paper_trajectories.csv   the paper's Section-6 figures (Figs. 2-9)
   monte_carlo_over_time.csv, monte_carlo_bounds.csv   NEES and RMSE over time
   timing_vs_map_size.csv                  wall time against the number of landmarks
+  smoother_scaling.csv                    benchmarks/smoother_scale --csv: the smoother
+                                          against flight length and landmark count
 The CSV files are the record; this script only draws them (matplotlib, no other
 dependency), so it can be edited and re-run on them.
 """
@@ -185,6 +187,28 @@ def timing_figure(d, out):
     save(fig, out, "timing_vs_map_size.png")
 
 
+def smoother_scaling_figure(d, out):
+    path = os.path.join(d, "smoother_scaling.csv")
+    if not os.path.exists(path):
+        return
+    rows = by_key(read(path), "sweep")
+    fig, (by_length, by_landmarks) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, sweep, x_key, x_label in ((by_length, "length", "length_s", "flight length [s] (landmarks in proportion)"),
+                                      (by_landmarks, "landmarks", "landmarks", "landmarks (fixed length)")):
+        data = rows.get(sweep, [])
+        if not data:
+            continue
+        x = [number(r[x_key]) for r in data]
+        ax.loglog(x, [number(r["solve_s"]) for r in data], "o-", color="tab:green", label="solve")
+        ax.loglog(x, [number(r["covariance_s"]) for r in data], "s--", color="tab:olive", label="marginal covariances")
+        ax.set_xlabel(x_label)
+        ax.set_ylabel("wall time [s]")
+        ax.grid(True, alpha=0.3, which="both")
+        ax.legend(fontsize=8)
+    fig.suptitle("Batch smoother scaling (corridor flight, 10 Hz keyframes)")
+    save(fig, out, "smoother_scaling.png")
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -194,6 +218,7 @@ def main():
     paper_figures(d, out)
     monte_carlo_figures(d, out)
     timing_figure(d, out)
+    smoother_scaling_figure(d, out)
 
 
 if __name__ == "__main__":

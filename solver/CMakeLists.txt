@@ -5,6 +5,7 @@ obslam_add_library(
     src/ekf_options.cc
     src/ekf_run.cc
     src/error_state_ekf.cc
+    src/filter_initialization.cc
     src/gauge_transform.cc
     src/imu_factor.cc
     src/imu_preintegration.cc

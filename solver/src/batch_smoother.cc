@@ -11,6 +11,7 @@
 
 #include "obslam/solver/imu_factor.h"
 #include "obslam/solver/nav_state_block.h"
+#include "filter_initialization.h"
 #include "inertial_alignment.h"
 #include "solve_form.h"
 
@@ -133,6 +134,12 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   const auto start = std::chrono::steady_clock::now();
   SolveReport r;
   if (options.progressive_initialization && MeanCost(p) > kWellInitializedMeanCost) {
+    std::string note = "filter initialisation off";
+    r.initialization =
+        options.filter_initialization && internal::InitializeFromFilter(p, &note) ? "filter" : "windows";
+    if (options.progress) std::fprintf(stderr, "refine: %s%s\n", r.initialization == "filter" ? "" : "windows: ", note.c_str());
+  }
+  if (r.initialization == "windows") {
     r.aligned = internal::AlignWithLandmarks(p, kAlignmentWindowS);
     if (options.progress) {
       std::fprintf(stderr, "refine: %s\n", r.aligned ? "tilt and velocity aligned with the first landmark observations"

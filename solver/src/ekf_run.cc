@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <unordered_map>
 
 namespace obslam {
 
@@ -110,6 +112,8 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     return true;
   };
   std::vector<Observation> epoch;
+  std::unordered_map<int, TimeNs> last_seen;
+  std::map<int, ErrorStateEkf::RetiredLandmark> retired;  // by id
   for (std::size_t k = 0; k < dataset.imu.size(); ++k) {
     const bool last = k + 1 == dataset.imu.size();
     const TimeNs t_end = last ? dataset.imu[k].t_ns : dataset.imu[k + 1].t_ns;
@@ -131,6 +135,17 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
         }
       }
       const ErrorStateEkf::EpochStats s = ekf.Update(epoch);
+      if (options.landmark_window_s > 0.0) {
+        for (const Observation& o : epoch) last_seen[o.landmark_id] = te;
+        const TimeNs window = FromSeconds(options.landmark_window_s);
+        for (int l = ekf.num_landmarks() - 1; l >= 0; --l) {
+          const auto seen = last_seen.find(ekf.landmark_id(l));
+          if (seen != last_seen.end() && te - seen->second > window) {
+            const ErrorStateEkf::RetiredLandmark gone = ekf.Marginalize(l);
+            retired[gone.id] = gone;
+          }
+        }
+      }
       r.update_s += Since(t);
       r.observations += static_cast<int>(epoch.size());
       r.updates += s.updates;
@@ -147,8 +162,12 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   r.dropped += static_cast<int>(obs.size() - j);
 
   for (int l = 0; l < ekf.num_landmarks(); ++l) {
-    r.estimate.landmarks.push_back({ekf.landmark_id(l), ekf.landmark(l), false});
-    r.estimate.landmark_covariances.push_back(ekf.covariance().block<3, 3>(9 + 3 * l, 9 + 3 * l));
+    retired[ekf.landmark_id(l)] = {ekf.landmark_id(l), ekf.landmark(l),
+                                   ekf.covariance().block<3, 3>(9 + 3 * l, 9 + 3 * l)};
+  }
+  for (const auto& [id, l] : retired) {
+    r.estimate.landmarks.push_back({id, l.m_n, false});
+    r.estimate.landmark_covariances.push_back(l.covariance);
   }
   if (truth && !simulate_covariance) {
     r.rmse = ComputeRmse(r.estimate.t_ns, r.estimate.states, *truth, /*align=*/false);

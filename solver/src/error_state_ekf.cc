@@ -30,6 +30,25 @@ int ErrorStateEkf::SlotOf(int id) const {
   return it == slot_of_.end() ? -1 : it->second;
 }
 
+ErrorStateEkf::RetiredLandmark ErrorStateEkf::Marginalize(int slot) {
+  CHECK(slot >= 0 && slot < num_landmarks()) << slot;
+  const std::size_t s = static_cast<std::size_t>(slot);
+  const Eigen::Index o = 9 + 3 * slot;
+  RetiredLandmark r{ids_[s], m_[s], P_.block<3, 3>(o, o)};
+  const Eigen::Index n = P_.rows();
+  const Eigen::Index tail = n - o - 3;
+  // Shift the trailing rows and columns over the removed ones.
+  P_.block(o, 0, tail, n) = P_.block(o + 3, 0, tail, n).eval();
+  P_.block(0, o, n, tail) = P_.block(0, o + 3, n, tail).eval();
+  P_.conservativeResize(n - 3, n - 3);
+  ids_.erase(ids_.begin() + slot);
+  m_.erase(m_.begin() + slot);
+  m_first_.erase(m_first_.begin() + slot);
+  slot_of_.erase(r.id);
+  for (std::size_t l = s; l < ids_.size(); ++l) slot_of_[ids_[l]] = static_cast<int>(l);
+  return r;
+}
+
 void ErrorStateEkf::Propagate(const ImuSample& sample, double dt) {
   NavState from = x_, to;
   if (options_.variant == EkfVariant::kTruth) {

@@ -1,6 +1,7 @@
 #include "obslam/solver/marginal_covariance.h"
 
 #include <chrono>
+#include <cstdio>
 #include <numeric>
 
 #include <Eigen/Geometry>
@@ -127,7 +128,16 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
   if (!const_cast<ceres::Problem&>(problem).Evaluate(eval, nullptr, nullptr, nullptr, &J)) {
     return Status::Error("covariance: the problem could not be evaluated at the solution");
   }
+  // A long flight's weakest directions can fall below what the normal
+  // equations resolve in double precision; then the smallest shift that
+  // factors is used, and said.
   StatusOr<std::unique_ptr<internal::SelectedInverse>> inverse_or = internal::SelectedInverse::Compute(J);
+  double shift = 0.0;
+  for (double beta : {1e-15, 1e-14, 1e-13, 1e-12}) {
+    if (inverse_or.ok()) break;
+    inverse_or = internal::SelectedInverse::Compute(J, beta);
+    shift = beta;
+  }
   if (!inverse_or.ok()) return inverse_or.status();
   const internal::SelectedInverse& S = *inverse_or.value();
 
@@ -298,6 +308,16 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
     }
   }
   out.gauge = CovarianceGauge(*p);
+  out.shift = shift;
+  if (shift > 0.0) {
+    char note[320];
+    std::snprintf(note, sizeof(note),
+                  "the information matrix is singular in double precision (condition beyond 1/eps in its weakest "
+                  "directions); computed for A + %.0e I in unit-column scaling, so the variances of directions "
+                  "with less information than that are capped: lower bounds",
+                  shift);
+    out.note = note;
+  }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -69,6 +69,7 @@ nlohmann::ordered_json RefineResult::Summary() const {
   j["converged"] = solve.converged;
   j["termination"] = solve.termination;
   j["iterations"] = solve.iterations;
+  j["initialization"] = solve.initialization;
   j["initialization_iterations"] = solve.initialization_iterations;
   j["initial_cost"] = solve.initial_cost;
   j["final_cost"] = solve.final_cost;
@@ -82,6 +83,10 @@ nlohmann::ordered_json RefineResult::Summary() const {
   j["biases"] = ToString(p.bias_mode());
   j["linear_solver"] = solve.linear_solver;
   j["covariance_gauge"] = covariances ? nlohmann::ordered_json(covariances->gauge) : nlohmann::ordered_json(nullptr);
+  if (covariances && covariances->shift > 0.0) {
+    j["covariance_shift"] = covariances->shift;
+    j["covariance_note"] = covariances->note;
+  }
   if (!covariance_error.empty()) j["covariance_error"] = covariance_error;
   j["times_s"] = {{"build", build_s},
                   {"initialization", solve.initialization_s},

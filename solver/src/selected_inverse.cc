@@ -1,6 +1,7 @@
 #include "selected_inverse.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "cholmod_factor.h"
 #include <glog/logging.h>
@@ -14,10 +15,16 @@ using ConstColMajorMap = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride
 
 SelectedInverse::~SelectedInverse() = default;
 
-StatusOr<std::unique_ptr<SelectedInverse>> SelectedInverse::Compute(const ceres::CRSMatrix& J) {
-  StatusOr<std::unique_ptr<SparseNormalCholesky>> factor = SparseNormalCholesky::Factor(J);
-  if (!factor.ok()) return Status::Error("covariance: " + factor.status().message());
+StatusOr<std::unique_ptr<SelectedInverse>> SelectedInverse::Compute(const ceres::CRSMatrix& J, double beta) {
   std::unique_ptr<SelectedInverse> inv(new SelectedInverse());
+  // Unit columns: A_s = D A D with D = diag(1 / |J e_j|).
+  Eigen::VectorXd norm2 = Eigen::VectorXd::Zero(J.num_cols);
+  for (std::size_t i = 0; i < J.values.size(); ++i) norm2[J.cols[i]] += J.values[i] * J.values[i];
+  inv->scale_ = norm2.unaryExpr([](double v) { return v > 0.0 ? 1.0 / std::sqrt(v) : 1.0; });
+  ceres::CRSMatrix Js = J;
+  for (std::size_t i = 0; i < Js.values.size(); ++i) Js.values[i] *= inv->scale_[Js.cols[i]];
+  StatusOr<std::unique_ptr<SparseNormalCholesky>> factor = SparseNormalCholesky::Factor(Js, beta);
+  if (!factor.ok()) return Status::Error("covariance: " + factor.status().message());
   inv->factor_ = std::move(factor).value();
   inv->n_ = J.num_cols;
   const CholmodFactor& ch = inv->factor_->cholmod();
@@ -95,12 +102,15 @@ Eigen::MatrixXd SelectedInverse::Block(const std::vector<int>& rows, const std::
     for (std::size_t b = 0; b < cols.size(); ++b) {
       const int pr = iperm_[static_cast<std::size_t>(rows[a])];
       const int pc = iperm_[static_cast<std::size_t>(cols[b])];
-      out(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = Entry(std::max(pr, pc), std::min(pr, pc));
+      out(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
+          scale_[rows[a]] * Entry(std::max(pr, pc), std::min(pr, pc)) * scale_[cols[b]];
     }
   }
   return out;
 }
 
-Eigen::MatrixXd SelectedInverse::Solve(const Eigen::MatrixXd& B) const { return factor_->Solve(B); }
+Eigen::MatrixXd SelectedInverse::Solve(const Eigen::MatrixXd& B) const {
+  return scale_.asDiagonal() * factor_->Solve(scale_.asDiagonal() * B);
+}
 
 }  // namespace obslam::internal

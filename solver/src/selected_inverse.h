@@ -5,8 +5,12 @@
 // its Cholesky factor: the marginal covariances of a least-squares problem
 // without ever forming the dense inverse.
 //
-// CHOLMOD factors P A P^T = L L^T (supernodal, fill-reducing P). Z = A^{-1} is
-// then computed supernode by supernode from the last (Takahashi, Fagan, Chen,
+// The columns of J are scaled to unit norm first (A_s = D A D, D diagonal),
+// which keeps the factorization of the long flights' A, whose condition
+// otherwise reaches 1/eps in the weakly fixed directions, positive; then
+// A^{-1} = D A_s^{-1} D.
+// CHOLMOD factors P A_s P^T = L L^T (supernodal, fill-reducing P). Z = A_s^{-1}
+// is then computed supernode by supernode from the last (Takahashi, Fagan, Chen,
 // 1973): for a supernode with columns J and row structure R below them,
 //   Y    = L_RJ L_JJ^{-1}
 //   Z_RJ = -Z_RR Y
@@ -31,7 +35,8 @@ class SelectedInverse {
  public:
   // J: the Jacobian (rows = residuals, columns = the parameters); fails if
   // J^T J is not positive definite, naming the first failing column.
-  static StatusOr<std::unique_ptr<SelectedInverse>> Compute(const ceres::CRSMatrix& J);
+  // beta: a shift of the column-scaled A (A_s + beta I), 0 for none.
+  static StatusOr<std::unique_ptr<SelectedInverse>> Compute(const ceres::CRSMatrix& J, double beta = 0.0);
   ~SelectedInverse();
   SelectedInverse(const SelectedInverse&) = delete;
   SelectedInverse& operator=(const SelectedInverse&) = delete;
@@ -52,7 +57,8 @@ class SelectedInverse {
   int n_ = 0;
   std::vector<int> iperm_;         // original column -> permuted index
   std::vector<int> col_super_;     // permuted column -> supernode
-  std::vector<double> z_;          // Z in the layout of L->x
+  std::vector<double> z_;          // Z of the column-scaled A, in the layout of L->x
+  Eigen::VectorXd scale_;          // D: A^{-1} = D Z D
 };
 
 }  // namespace obslam::internal

@@ -105,6 +105,7 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   if (Status s = CheckInputs(d, options); !s.ok()) return s;
   const DatasetConfig& c = d.config;
   std::unique_ptr<SmootherProblem> p(new SmootherProblem());
+  p->dataset_ = d;
   p->gauge_ = options.gauge;
   p->camera_model_ = c.camera.model;
   p->gravity_ = c.gravity;

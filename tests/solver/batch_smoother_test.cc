@@ -106,6 +106,38 @@ TEST(BatchSmoother, FixedGaugeHoldsTheFirstPositionAndYaw) {
   EXPECT_LT(e.attitude, 1e-7);
 }
 
+TEST(BatchSmoother, FilterAndWindowInitialisationReachTheSameOptimum) {
+  // The paper's flight from a draw of its 17-degree attitude prior: the
+  // invariant EKF's forward pass and the aligned growing windows both bring
+  // the solve to the same minimum; the filter with fewer iterations.
+  Scenario s = LoadScenario("paper-section-6").value();
+  SimulationOptions sim_options;
+  sim_options.seed = 1;
+  const Dataset d = SimulateDataset(s, sim_options).value().dataset;
+  SmootherOptions filter;
+  filter.progress = false;
+  SmootherOptions windows = filter;
+  windows.filter_initialization = false;
+  auto a = SmootherProblem::Build(d, filter).value();
+  auto b = SmootherProblem::Build(d, windows).value();
+  const SolveReport ra = Solve(filter, a.get());
+  const SolveReport rb = Solve(windows, b.get());
+  ASSERT_TRUE(ra.converged && rb.converged);
+  EXPECT_EQ(ra.initialization, "filter");
+  EXPECT_EQ(rb.initialization, "windows");
+  EXPECT_NEAR(ra.final_cost, rb.final_cost, 1e-6 * rb.final_cost);
+  EXPECT_LT(ra.iterations + ra.initialization_iterations, rb.iterations + rb.initialization_iterations);
+  for (int k = 0; k < a->num_keyframes(); k += 250) {
+    EXPECT_LT((a->State(k).p_n - b->State(k).p_n).norm(), 1e-2) << k;  // the stopping rule; sigma_p >= 1 m
+  }
+  // With biases to estimate the filter does not apply.
+  SmootherOptions with_biases = filter;
+  with_biases.auto_biases = false;
+  with_biases.biases = BiasMode::kConstant;
+  auto c = SmootherProblem::Build(d, with_biases).value();
+  EXPECT_EQ(Solve(with_biases, c.get()).initialization, "windows");
+}
+
 TEST(BatchSmoother, RefusesDatasetsItCannotWeigh) {
   SimulatedDataset sim = ExactDataset("paper-case-2");
   SmootherOptions options;

@@ -52,6 +52,11 @@ struct EkfOptions {
   // Observations whose innovation's NIS exceeds the chi-square quantile of
   // this probability (3 degrees of freedom) are rejected; 0 disables the gate.
   double nis_gate_probability = 0.9999;
+  // Marginalise a landmark out of the state once it has not been observed
+  // for this long [s], keeping the state (and the O(n^2) update) to the
+  // landmarks in view; 0 keeps every landmark (EKF-SLAM). A landmark seen
+  // again after that enters the state anew.
+  double landmark_window_s = 0.0;
 };
 
 }  // namespace obslam

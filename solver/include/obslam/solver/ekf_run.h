@@ -33,7 +33,9 @@ namespace obslam {
 
 struct EkfResult {
   EkfOptions options;
-  TrajectoryEstimate estimate;  // per camera epoch (after its update), landmarks at the end
+  // Per camera epoch (after its update); landmarks by id, at the end or when
+  // marginalised (landmark_window_s).
+  TrajectoryEstimate estimate;
   int observations = 0;
   int updates = 0;
   int rejected = 0;

@@ -126,6 +126,16 @@ class ErrorStateEkf {
   // Slot of landmark `id`, -1 if not in the state; its columns are 9 + 3 slot.
   int SlotOf(int id) const;
 
+  // Marginalises landmark `slot` out of the state (deletes its rows and
+  // columns: the marginal of the others is unchanged), returning its last
+  // estimate and covariance. Later slots move down by one.
+  struct RetiredLandmark {
+    int id = 0;
+    Eigen::Vector3d m_n = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  };
+  RetiredLandmark Marginalize(int slot);
+
  private:
   struct NullReference {
     Eigen::Vector3d p_n;  // the vehicle's prediction

@@ -18,8 +18,14 @@
 //          minimum-norm covariance, the gauge in which no gauge direction has
 //          variance. With surveyed landmarks or position fixes the data fix
 //          the gauge and H is inverted as it is.
-// A problem whose information is singular beyond the gauge (a direction that
-// nothing fixes) fails with a message naming the parameter.
+// The information A is factored with unit columns (D A D). When a long
+// flight's weakest directions (heading and altitude drift along the track)
+// carry less information than double precision resolves against the stiff
+// IMU factors, A does not factor; the smallest shift D A D + beta I,
+// beta in {1e-15, ..., 1e-12}, that does is used and reported (shift, note):
+// the variances along directions with less information than beta are then
+// capped, lower bounds. A problem singular beyond that (a direction nothing
+// fixes) fails with a message naming the parameter.
 
 #include <string>
 #include <vector>
@@ -41,6 +47,10 @@ struct MarginalCovariances {
   std::vector<std::vector<Eigen::Matrix<double, 9, 3>>> state_landmark;
   Eigen::MatrixXd landmark_landmark;
   std::string gauge;  // in which gauge they are expressed, for reports
+  // The shift of the column-scaled information used when the unshifted one
+  // does not factor in double precision (0: none), and what it means.
+  double shift = 0.0;
+  std::string note;
   double seconds = 0.0;
 };
 

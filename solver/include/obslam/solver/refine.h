@@ -7,8 +7,10 @@
 // summary (the JSON of `obslam refine`'s summary.json).
 //
 // summary.json keys: estimator ("batch"), wall_time_s, converged, termination,
-// iterations, initial_cost, final_cost, keyframes, landmarks, observations,
-// parameters, residuals, gauge, biases, linear_solver, covariance_gauge,
+// iterations, initialization (none, filter or windows),
+// initialization_iterations, initial_cost, final_cost, keyframes, landmarks, observations,
+// parameters, residuals, gauge, biases, linear_solver, covariance_gauge
+// (and covariance_shift, covariance_note when marginal_covariance.h shifted),
 // times_s {build, initialization, solve, evaluation, linear_solver,
 // covariance}, and with ground truth rmse {position_m, velocity_mps,
 // attitude_deg, landmark_m, aligned_4dof} (aligned by position and yaw when

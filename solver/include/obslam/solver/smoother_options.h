@@ -69,10 +69,13 @@ struct SmootherOptions {
   double parameter_tolerance = 1e-10;  // |dx| / (|x| + tolerance)
   // Ceres' per-iteration line on stderr.
   bool progress = true;
-  // When the initial estimate is poor, align the tilt with the first
-  // observations and solve growing windows from the start first
-  // (batch_smoother.h): initial_window_s, then window_growth times longer.
+  // When the initial estimate is poor, start from a forward pass of the
+  // invariant EKF (filter_initialization), or where it does not apply
+  // (biases estimated, no prior, or the filter inconsistent), align the tilt
+  // with the first observations and solve growing windows from the start
+  // first (batch_smoother.h): initial_window_s, then window_growth times longer.
   bool progressive_initialization = true;
+  bool filter_initialization = true;
   double initial_window_s = 4.0;
   double window_growth = 4.0;
 };

@@ -89,6 +89,8 @@ class SmootherProblem {
   bool has_absolute_factors() const {
     return !factors_.known_landmark.empty() || !factors_.position_fix.empty();
   }
+  // The dataset the problem was built from (for initialisation).
+  const Dataset& dataset() const { return dataset_; }
   // Observations left out (outside the IMU log), for the report.
   int dropped_observations() const { return dropped_observations_; }
   // Every observation as a body-frame landmark vector (camera_model.h's
@@ -140,6 +142,7 @@ class SmootherProblem {
   std::vector<BodyObservation> body_observations_;
   CameraModel camera_model_ = CameraModel::kRelativePosition;
   int dropped_observations_ = 0;
+  Dataset dataset_;
 };
 
 }  // namespace obslam

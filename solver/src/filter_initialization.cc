@@ -1,0 +1,69 @@
+#include "filter_initialization.h"
+
+#include <algorithm>
+#include <unordered_map>
+
+#include "obslam/solver/ekf_run.h"
+#include "obslam/solver/nav_state_block.h"
+
+namespace obslam::internal {
+
+namespace {
+constexpr double kLandmarkWindowS = 1.0;
+constexpr double kMaxRejectedShare = 0.05;
+constexpr double kMaxMeanNis = 10.0;
+}  // namespace
+
+bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
+  const Dataset& d = p->dataset();
+  if (!d.config.prior) {
+    *note = "no prior on the first state";
+    return false;
+  }
+  if (p->bias_mode() != BiasMode::kNone) {
+    *note = "the filter does not estimate IMU biases";
+    return false;
+  }
+  EkfOptions options;
+  options.variant = EkfVariant::kInvariant;
+  options.landmark_window_s = kLandmarkWindowS;
+  StatusOr<EkfResult> run = RunEkf(d, options);
+  if (!run.ok()) {
+    *note = run.status().message();
+    return false;
+  }
+  const EkfResult& r = run.value();
+  const double mean_nis = r.updates > 0 ? r.nis_sum / r.updates : 0.0;
+  if (r.updates == 0 || r.rejected > kMaxRejectedShare * r.observations || mean_nis > kMaxMeanNis) {
+    *note = "the filter was not consistent (" + std::to_string(r.rejected) + " of " + std::to_string(r.observations) +
+            " observations rejected, mean NIS " + std::to_string(mean_nis) + ")";
+    return false;
+  }
+  std::unordered_map<TimeNs, std::size_t> epoch;
+  for (std::size_t k = 0; k < r.estimate.t_ns.size(); ++k) epoch[r.estimate.t_ns[k]] = k;
+  std::vector<std::size_t> at(static_cast<std::size_t>(p->num_keyframes()));
+  for (int k = 1; k < p->num_keyframes(); ++k) {
+    const auto it = epoch.find(p->keyframe_time(k));
+    if (it == epoch.end()) {
+      *note = "a keyframe is not a camera epoch (a position fix)";
+      return false;
+    }
+    at[static_cast<std::size_t>(k)] = it->second;
+  }
+  for (int k = 1; k < p->num_keyframes(); ++k) {
+    const NavStateBlock b = ToBlock(r.estimate.states[at[static_cast<std::size_t>(k)]]);
+    std::copy(b.begin(), b.end(), p->state_block(k));
+  }
+  std::unordered_map<int, Eigen::Vector3d> landmark;
+  for (const LandmarkSpec& l : r.estimate.landmarks) landmark[l.id] = l.m_n;
+  for (int l = 0; l < p->num_landmarks(); ++l) {
+    const auto it = landmark.find(p->landmark_id(l));
+    if (p->landmark_known(l) || it == landmark.end()) continue;
+    std::copy(it->second.data(), it->second.data() + 3, p->landmark_block(l));
+  }
+  *note = "initialised by the invariant EKF (mean NIS " + std::to_string(mean_nis) + ", " +
+          std::to_string(r.wall_time_s) + " s)";
+  return true;
+}
+
+}  // namespace obslam::internal

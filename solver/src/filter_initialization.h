@@ -1,0 +1,30 @@
+#ifndef OBSLAM_SOLVER_SRC_FILTER_INITIALIZATION_H_
+#define OBSLAM_SOLVER_SRC_FILTER_INITIALIZATION_H_
+
+// The smoother's initial estimate from one forward pass of the invariant EKF
+// (error_state_ekf.h) over the problem's dataset, with landmarks
+// marginalised once out of view for a second (so the pass costs O(landmarks
+// in view^2) per update: 0.15 s for 600 s and 1,000 landmarks): every
+// keyframe takes the filter's estimate at its epoch, every landmark its last
+// filtered estimate. The filtered trajectory jumps at each update (the IMU
+// factors see those jumps: the initial cost is large) but is close to the
+// smoothed one everywhere, where the INS prediction of the growing windows
+// (batch_smoother.h) drifts: on the 1,200 s corridor flight the final solve
+// then needs 29 iterations instead of 83 plus 38 initialising.
+
+#include <string>
+
+#include "obslam/solver/smoother_problem.h"
+
+namespace obslam::internal {
+
+// Used when the dataset has a prior on the first state, no bias blocks are
+// estimated, every keyframe after the first is a camera epoch and the filter
+// stays consistent (its gate rejects at most 5 % of the observations and its
+// mean NIS is below 10). Returns false, changing nothing, otherwise, with the
+// reason in `note`.
+bool InitializeFromFilter(SmootherProblem* problem, std::string* note);
+
+}  // namespace obslam::internal
+
+#endif  // OBSLAM_SOLVER_SRC_FILTER_INITIALIZATION_H_
