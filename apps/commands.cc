@@ -66,7 +66,8 @@ const std::vector<Command>& Commands() {
        "Figs. 3-9 and whose trajectory is the truth). The filter needs\n"
        "dataset.yaml's prior on the first state and does not estimate IMU biases\n"
        "(dataset.yaml's biases are removed).",
-       {"dataset", "out", "variant", "landmark_init", "nis_gate", "sign", "frozen_geometry_s", "quiet"},
+       {"dataset", "out", "variant", "landmark_init", "nis_gate", "sign", "frozen_geometry_s", "landmark_window_s",
+        "quiet"},
        &RunEkf},
       {"gauge", "null space of the stacked Jacobian, its match with the TOM, and the gauge table",
        "obslam gauge --dataset DIR [--gauge prior|fixed|free] [--format text|json]",

@@ -27,6 +27,8 @@ int RunEkf() {
   }
   options.nis_gate_probability = FLAGS_nis_gate;
   options.frozen_geometry_s = FLAGS_frozen_geometry_s;
+  if (!(FLAGS_landmark_window_s >= 0.0)) return UsageError("--landmark_window_s must not be negative");
+  options.landmark_window_s = FLAGS_landmark_window_s;
 
   StatusOr<Dataset> dataset = ReadDatasetOfFlags("ekf");
   if (!dataset.ok()) return Fail(dataset.status().message());

@@ -54,3 +54,6 @@ DEFINE_string(parts, "paper,monte_carlo,map_size",
               "map_size (EKF and smoother wall time against the number of landmarks)");
 DEFINE_string(map_sizes, "2,5,10,20,50,100,200,500,1000",
               "numbers of landmarks of the map_size benchmark, comma-separated");
+DEFINE_double(landmark_window_s, 0.0,
+              "EKF: marginalise a landmark out of the state once it has not been seen for this long [s], keeping "
+              "the state to the landmarks in view (0: keep every landmark, EKF-SLAM)");

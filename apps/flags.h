@@ -31,6 +31,7 @@ DECLARE_string(variant);
 DECLARE_string(landmark_init);
 DECLARE_double(nis_gate);
 DECLARE_double(frozen_geometry_s);
+DECLARE_double(landmark_window_s);
 DECLARE_int32(runs);
 DECLARE_string(parts);
 DECLARE_string(map_sizes);

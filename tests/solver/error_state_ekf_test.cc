@@ -4,6 +4,7 @@
 // paper's augmented landmark prior, and agreement with the batch smoother.
 
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -146,6 +147,43 @@ TEST(ErrorStateEkf, AtTheTruthEveryVariantEqualsTheSmoothersLastMarginal) {
     const auto& Pe = r.estimate.covariances.back();
     for (int i = 0; i < 9; ++i) EXPECT_NEAR(std::sqrt(Pe(i, i) / Pb(i, i)), 1.0, 1e-3) << ToString(v) << " state " << i;
   }
+}
+
+TEST(ErrorStateEkf, MarginalizingALandmarkKeepsTheOthersJointCovariance) {
+  const Dataset d = PaperFlight(/*exact_initial=*/true);
+  std::optional<ErrorStateEkf> last;
+  RunEkf(d, Variant(EkfVariant::kStandard), [&](const ErrorStateEkf& ekf) { last.emplace(ekf); }).value();
+  ASSERT_TRUE(last.has_value());
+  ASSERT_EQ(last->num_landmarks(), 2);
+  const Eigen::MatrixXd P = last->covariance();
+  const int id0 = last->landmark_id(0), id1 = last->landmark_id(1);
+  const Eigen::Matrix3d first_landmark = P.block<3, 3>(9, 9);
+  const ErrorStateEkf::RetiredLandmark gone = last->Marginalize(0);
+  EXPECT_EQ(gone.id, id0);
+  EXPECT_TRUE(gone.covariance == first_landmark);
+  EXPECT_EQ(last->SlotOf(id0), -1);
+  EXPECT_EQ(last->SlotOf(id1), 0);
+  // The marginal of a Gaussian: the other rows and columns, unchanged.
+  Eigen::MatrixXd expected(12, 12);
+  expected << P.block<9, 9>(0, 0), P.block<9, 3>(0, 12), P.block<3, 9>(12, 0), P.block<3, 3>(12, 12);
+  EXPECT_TRUE(last->covariance() == expected);
+  // With every other observation of one landmark removed, a window shorter
+  // than the gap marginalises it between its sightings and re-enters it at
+  // each; the output keeps one estimate per id.
+  Dataset gappy = d;
+  gappy.observations.clear();
+  int sightings = 0;
+  for (const Observation& o : d.observations) {
+    if (o.landmark_id == id1 && sightings++ % 2 == 1) continue;
+    gappy.observations.push_back(o);
+  }
+  EkfOptions windowed = Variant(EkfVariant::kStandard);
+  windowed.landmark_window_s = 0.01;
+  const EkfResult r = RunEkf(gappy, windowed).value();
+  EXPECT_EQ(r.estimate.landmarks.size(), 2u);
+  EXPECT_GT(r.initialized, sightings / 4);
+  windowed.landmark_window_s = 1.0;
+  EXPECT_EQ(RunEkf(gappy, windowed).value().initialized, 2);
 }
 
 TEST(ErrorStateEkf, RejectsDatasetsItCannotRun) {
