@@ -13,6 +13,7 @@
 // 1.9 s with QR.
 //
 //   build/benchmarks/smoother_scale [--runs=3] [--csv=scaling.csv] [--quick]
+//   build/benchmarks/smoother_scale --length=1200 [--progress]   (one flight)
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -32,6 +33,9 @@
 DEFINE_int32(runs, 3, "timed runs per configuration (the median is reported)");
 DEFINE_string(csv, "", "write the scaling table to this CSV file");
 DEFINE_bool(quick, false, "small sizes only (a smoke run)");
+DEFINE_double(length, 0.0,
+              "measure only the scaling sweep's flight of this length [s] (landmark density of the 600 s flight)");
+DEFINE_bool(progress, false, "print the solver's per-iteration lines (timings then include printing)");
 
 namespace obslam::benchmarks {
 namespace {
@@ -56,7 +60,7 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance) {
     std::vector<Timing> all;
     for (int i = 0; i < FLAGS_runs; ++i) {
       RefineOptions o;
-      o.smoother.progress = false;
+      o.smoother.progress = FLAGS_progress;
       o.smoother.linear_solver = solver;
       o.covariance = covariance;
       StatusOr<RefineResult> r = Refine(d, o);
@@ -121,6 +125,14 @@ int main(int argc, char** argv) {
   using namespace obslam;
   using namespace obslam::benchmarks;
   gflags::ParseCommandLineFlags(&argc, &argv, true);
+
+  if (FLAGS_length > 0.0) {
+    const int n = static_cast<int>(std::round(1000.0 * FLAGS_length / 600.0));
+    char label[64];
+    std::snprintf(label, sizeof(label), "length %5.0f s, %4d landmarks", FLAGS_length, n);
+    Print(label, Measure(Simulate(CorridorFlight(FLAGS_length, n, 10.0, 2)), LinearSolver::kAuto, true));
+    return 0;
+  }
 
   std::printf("1. paper Section 6 (target: solve < 0.5 s)\n");
   const Dataset paper = Simulate(LoadScenario("paper-section-6").value());

@@ -64,9 +64,18 @@ ceres::Solver::Options CeresOptions(const SmootherOptions& options) {
   o.gradient_tolerance = options.gradient_tolerance;
   o.parameter_tolerance = options.parameter_tolerance;
   o.logging_type = ceres::SILENT;
-  // The problems are nearly linear once the INS initialises them: start close to
-  // Gauss-Newton rather than spend iterations growing the radius from 1e4.
-  o.initial_trust_region_radius = 1e12;
+  // Ceres regularises the Jacobi-scaled normal equations with diag(J^T J) /
+  // radius, about I / radius. A long flight's weakest directions (heading and
+  // altitude drift, weakly fixed by a loose prior over kilometres) have scaled
+  // curvature down to 1e-17, so any radius below ~1e18 damps them: LM then
+  // converges along them linearly, at ratio mu / (lambda + mu) per iteration,
+  // while the radius grows at most threefold per step (1,200 s flight: 29
+  // iterations from 1e12 against 5 from 1e20). The problems are nearly linear
+  // once initialised, so the first steps are Gauss-Newton; a rejected step
+  // shrinks the radius geometrically (by 2, 4, 8, ...), so a poor start falls
+  // back to damped steps within a few rejections.
+  o.initial_trust_region_radius = 1e20;
+  o.max_trust_region_radius = 1e32;
   return o;
 }
 

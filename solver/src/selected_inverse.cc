@@ -21,9 +21,7 @@ StatusOr<std::unique_ptr<SelectedInverse>> SelectedInverse::Compute(const ceres:
   Eigen::VectorXd norm2 = Eigen::VectorXd::Zero(J.num_cols);
   for (std::size_t i = 0; i < J.values.size(); ++i) norm2[J.cols[i]] += J.values[i] * J.values[i];
   inv->scale_ = norm2.unaryExpr([](double v) { return v > 0.0 ? 1.0 / std::sqrt(v) : 1.0; });
-  ceres::CRSMatrix Js = J;
-  for (std::size_t i = 0; i < Js.values.size(); ++i) Js.values[i] *= inv->scale_[Js.cols[i]];
-  StatusOr<std::unique_ptr<SparseNormalCholesky>> factor = SparseNormalCholesky::Factor(Js, beta);
+  StatusOr<std::unique_ptr<SparseNormalCholesky>> factor = SparseNormalCholesky::Factor(J, inv->scale_, beta);
   if (!factor.ok()) return Status::Error("covariance: " + factor.status().message());
   inv->factor_ = std::move(factor).value();
   inv->n_ = J.num_cols;

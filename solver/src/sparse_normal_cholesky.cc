@@ -10,7 +10,10 @@ namespace obslam {
 
 SparseNormalCholesky::~SparseNormalCholesky() = default;
 
-StatusOr<std::unique_ptr<SparseNormalCholesky>> SparseNormalCholesky::Factor(const ceres::CRSMatrix& J, double beta) {
+StatusOr<std::unique_ptr<SparseNormalCholesky>> SparseNormalCholesky::Factor(const ceres::CRSMatrix& J,
+                                                                             const Eigen::VectorXd& column_scale,
+                                                                             double beta) {
+  CHECK_EQ(column_scale.size(), J.num_cols);
   std::unique_ptr<SparseNormalCholesky> f(new SparseNormalCholesky());
   f->cholmod_ = std::make_unique<internal::CholmodFactor>();
   cholmod_common& c = f->cholmod_->common;
@@ -19,16 +22,16 @@ StatusOr<std::unique_ptr<SparseNormalCholesky>> SparseNormalCholesky::Factor(con
   c.print = 0;
   f->n_ = J.num_cols;
 
-  // J's CRS arrays are J^T in compressed columns; CHOLMOD factors J^T (J^T)^T.
-  std::vector<int> rows(J.rows.begin(), J.rows.end());
-  std::vector<int> cols(J.cols.begin(), J.cols.end());
-  std::vector<double> values(J.values.begin(), J.values.end());
+  // J's CRS arrays are J^T in compressed columns; CHOLMOD factors J^T (J^T)^T
+  // and only reads them (the const_casts), so only the scaled values are copied.
+  std::vector<double> values(J.values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = J.values[i] * column_scale[J.cols[i]];
   cholmod_sparse Jt{};
   Jt.nrow = static_cast<std::size_t>(J.num_cols);
   Jt.ncol = static_cast<std::size_t>(J.num_rows);
   Jt.nzmax = values.size();
-  Jt.p = rows.data();
-  Jt.i = cols.data();
+  Jt.p = const_cast<int*>(J.rows.data());
+  Jt.i = const_cast<int*>(J.cols.data());
   Jt.x = values.data();
   Jt.stype = 0;
   Jt.itype = CHOLMOD_INT;
