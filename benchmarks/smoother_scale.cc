@@ -20,8 +20,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <chrono>
 #include <fstream>
+#include <functional>
+#include <utility>
 
+#include <ceres/covariance.h>
 #include <gflags/gflags.h>
 
 #include "obslam/benchmarks/benchmark_flights.h"
@@ -48,15 +52,33 @@ struct Timing {
   char solver[64] = {};  // POD throughout: the child process sends it through a pipe
 };
 
-// Median of `runs` refinements of the dataset, in a child process (for its
-// own peak RSS).
-Timing Measure(const Dataset& d, LinearSolver solver, bool covariance) {
+// Runs `measure` in a child process (for its own peak RSS) and returns its
+// Timing with that peak.
+Timing InChild(const std::function<Timing()>& measure) {
   int fds[2];
   if (pipe(fds) != 0) return {};
   std::fflush(stdout);
   const pid_t pid = fork();
   if (pid == 0) {
     close(fds[0]);
+    Timing t = measure();
+    t.rss_mb = PeakRssMb();
+    const ssize_t w = write(fds[1], &t, sizeof(Timing));
+    _exit(w == sizeof(Timing) ? 0 : 1);
+  }
+  close(fds[1]);
+  Timing t;
+  const ssize_t got = read(fds[0], &t, sizeof(Timing));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (got != sizeof(Timing)) t.ok = false;
+  return t;
+}
+
+// Median of `runs` refinements of the dataset.
+Timing Measure(const Dataset& d, LinearSolver solver, bool covariance) {
+  return InChild([&] {
     std::vector<Timing> all;
     for (int i = 0; i < FLAGS_runs; ++i) {
       RefineOptions o;
@@ -87,18 +109,38 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance) {
     for (const Timing& t : all) cov.push_back(t.covariance_s);
     std::sort(cov.begin(), cov.end());
     median.covariance_s = cov[cov.size() / 2];
-    median.rss_mb = PeakRssMb();
-    const ssize_t w = write(fds[1], &median, sizeof(Timing));
-    _exit(w == sizeof(Timing) ? 0 : 1);
-  }
-  close(fds[1]);
-  Timing t;
-  const ssize_t got = read(fds[0], &t, sizeof(Timing));
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (got != sizeof(Timing)) t.ok = false;
-  return t;
+    return median;
+  });
+}
+
+// What the selected inverse replaces: ceres::Covariance (SPARSE_QR on
+// SuiteSparse, the rank-revealing choice) for the diagonal block of every
+// state and landmark of the problem as posed (prior on the first state), once.
+void MeasureCeresCovariance(const Dataset& d) {
+  const Timing t = InChild([&] {
+    RefineOptions o;
+    o.smoother.progress = false;
+    o.covariance = false;
+    StatusOr<RefineResult> r = Refine(d, o);
+    Timing c;
+    if (!r.ok() || !r.value().solve.converged) return c;
+    SmootherProblem& p = *r.value().problem;
+    std::vector<std::pair<const double*, const double*>> blocks;
+    for (int k = 0; k < p.num_keyframes(); ++k) blocks.emplace_back(p.state_block(k), p.state_block(k));
+    for (int l = 0; l < p.num_landmarks(); ++l) blocks.emplace_back(p.landmark_block(l), p.landmark_block(l));
+    ceres::Covariance::Options options;
+    options.algorithm_type = ceres::SPARSE_QR;
+    options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+    options.num_threads = 2;
+    ceres::Covariance covariance(options);
+    const auto start = std::chrono::steady_clock::now();
+    c.ok = covariance.Compute(blocks, &p.problem());
+    c.covariance_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    c.keyframes = p.num_keyframes();
+    return c;
+  });
+  std::printf("  %-34s %s after %.3f s, %.0f MB peak (refine + covariance)\n", "ceres::Covariance (SPARSE_QR)",
+              t.ok ? "computed" : "FAILED (rank deficient in its test)", t.covariance_s, t.rss_mb);
 }
 
 Dataset Simulate(const Scenario& s) {
@@ -148,6 +190,7 @@ int main(int argc, char** argv) {
   Print("sparse_schur (+ covariance)", schur);
   Print("sparse_normal_cholesky", normal);
   Print("auto", Measure(big, LinearSolver::kAuto, false));
+  MeasureCeresCovariance(big);
 
   std::printf("\n3. scaling\n");
   std::vector<std::string> rows;

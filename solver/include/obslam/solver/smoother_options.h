@@ -31,10 +31,11 @@ bool FromString(std::string_view text, BiasMode* mode);
 // Ceres linear solver for the Levenberg-Marquardt steps.
 enum class LinearSolver {
   // The faster one, measured (benchmarks/smoother_scale): sparse normal
-  // Cholesky on every shape tried, 10x faster than the Schur complement on the
-  // 600 s / 6,000-keyframe / 1,000-landmark flight (87 vs 891 ms per
-  // iteration; CHOLMOD's ordering of the whole system eliminates the
-  // landmarks first anyway), and on the paper's scenario, where eliminating
+  // Cholesky on every shape tried, 6-8x faster than the Schur complement on the
+  // 600 s / 6,000-keyframe / 1,000-landmark flight (150-210 vs 1,250 ms per
+  // iteration; CHOLMOD's AMD ordering of the whole system eliminates each
+  // landmark next to the keyframes that see it, while the reduced camera
+  // system couples all of them), and on the paper's scenario, where eliminating
   // two landmarks seen from 1,250 and 2,500 keyframes would make the reduced
   // system dense.
   kAuto,
