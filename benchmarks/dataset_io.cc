@@ -5,9 +5,6 @@
 //
 //   build/benchmarks/dataset_io [--runs=3] [--duration_s=1000] [--landmarks=1000] [--dir=/tmp/...]
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
 #include <filesystem>
 
@@ -32,30 +29,15 @@ struct PhaseResult {
   bool ok = false;
 };
 
-// Runs `phase` `runs` times in a child process; the child reports its median
-// time and peak RSS through a pipe.
+// Runs `phase` `runs` times in a child process: its median time and peak RSS.
 template <typename Phase>
 PhaseResult InChild(const Phase& phase) {
-  int fds[2];
-  if (pipe(fds) != 0) return {};
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fds[0]);
-    bool ok = true;
-    const double t = MedianSeconds(FLAGS_runs, [&] { ok = ok && phase(); });
-    PhaseResult r{t, PeakRssMb(), ok};
-    const ssize_t written = write(fds[1], &r, sizeof(r));
-    _exit(written == sizeof(r) ? 0 : 1);
-  }
-  close(fds[1]);
-  PhaseResult r;
-  const ssize_t got = read(fds[0], &r, sizeof(r));
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (got != sizeof(r)) r.ok = false;
-  return r;
+  return InChildProcess([&] {
+           bool ok = true;
+           const double t = MedianSeconds(FLAGS_runs, [&] { ok = ok && phase(); });
+           return PhaseResult{t, PeakRssMb(), ok};
+         })
+      .value_or(PhaseResult{});
 }
 
 double FolderMb(const std::string& dir) {

@@ -15,12 +15,9 @@
 //   build/benchmarks/smoother_scale [--runs=3] [--csv=scaling.csv] [--quick]
 //   build/benchmarks/smoother_scale --length=1200 [--progress]   (one flight)
 
-#include <sys/wait.h>
-#include <unistd.h>
-
+#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <chrono>
 #include <fstream>
 #include <functional>
 #include <utility>
@@ -52,28 +49,15 @@ struct Timing {
   char solver[64] = {};  // POD throughout: the child process sends it through a pipe
 };
 
-// Runs `measure` in a child process (for its own peak RSS) and returns its
-// Timing with that peak.
+// Runs `measure` in a child process and returns its Timing with the child's
+// peak RSS.
 Timing InChild(const std::function<Timing()>& measure) {
-  int fds[2];
-  if (pipe(fds) != 0) return {};
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(fds[0]);
-    Timing t = measure();
-    t.rss_mb = PeakRssMb();
-    const ssize_t w = write(fds[1], &t, sizeof(Timing));
-    _exit(w == sizeof(Timing) ? 0 : 1);
-  }
-  close(fds[1]);
-  Timing t;
-  const ssize_t got = read(fds[0], &t, sizeof(Timing));
-  close(fds[0]);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (got != sizeof(Timing)) t.ok = false;
-  return t;
+  return InChildProcess([&] {
+           Timing t = measure();
+           t.rss_mb = PeakRssMb();
+           return t;
+         })
+      .value_or(Timing{});
 }
 
 // Median of `runs` refinements of the dataset.

@@ -5,11 +5,16 @@
 // runs (the machines are shared and noisy) and the process's peak resident set.
 
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <limits>
+#include <optional>
+#include <type_traits>
 #include <vector>
 
 namespace obslam::benchmarks {
@@ -39,6 +44,38 @@ inline double PeakRssMb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+// Runs f in a forked child process, so that the peak RSS it measures
+// (PeakRssMb) is its own, and returns its result, sent back through a pipe;
+// nullopt if the child did not deliver one.
+template <typename F>
+auto InChildProcess(const F& f) -> std::optional<decltype(f())> {
+  using Result = decltype(f());
+  static_assert(std::is_trivially_copyable_v<Result>, "the result crosses a pipe as bytes");
+  int fds[2];
+  if (pipe(fds) != 0) return std::nullopt;
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return std::nullopt;
+  }
+  if (pid == 0) {
+    close(fds[0]);
+    const Result r = f();
+    const ssize_t written = write(fds[1], &r, sizeof(Result));
+    _exit(written == static_cast<ssize_t>(sizeof(Result)) ? 0 : 1);
+  }
+  close(fds[1]);
+  Result r;
+  const ssize_t got = read(fds[0], &r, sizeof(Result));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (got != static_cast<ssize_t>(sizeof(Result))) return std::nullopt;
+  return r;
 }
 
 }  // namespace obslam::benchmarks
