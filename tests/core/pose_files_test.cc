@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "io_test_utils.h"
+#include "test_utils.h"
 #include "obslam/core/euroc_groundtruth.h"
 #include "obslam/core/imu_csv.h"
 #include "obslam/core/tum_io.h"
@@ -147,7 +148,7 @@ TEST(EurocGroundTruth, RoundTripIsExact) {
 }
 
 // The real EuRoC files (V1_02_medium, first 40 s), read unchanged.
-const std::string kEurocDir = "/work/shared/data/euroc/V1_02_medium_40s";
+const std::string kEurocDir = testing::SharedDataPath("euroc/V1_02_medium_40s");
 
 TEST(EurocFiles, ReadsTheRealImuLog) {
   if (!std::filesystem::exists(kEurocDir + "/imu0_data.csv")) {
