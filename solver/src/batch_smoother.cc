@@ -75,9 +75,9 @@ ceres::Solver::Options CeresOptions(const SmootherOptions& options) {
   // converges along them linearly, at ratio mu / (lambda + mu) per iteration,
   // while the radius grows at most threefold per step (1,200 s flight: 29
   // iterations from 1e12 against 5 from 1e20). The problems are nearly linear
-  // once initialised, so the first steps are Gauss-Newton; a rejected step
-  // shrinks the radius geometrically (by 2, 4, 8, ...), so a poor start falls
-  // back to damped steps within a few rejections.
+  // once initialised, so the first steps are Gauss-Newton; rejected steps
+  // shrink the radius by 2, then 4, 8, ... (seven take 1e20 to 1e12), so a
+  // poor start falls back to damped steps.
   o.initial_trust_region_radius = 1e20;
   o.max_trust_region_radius = 1e32;
   return o;
