@@ -120,11 +120,10 @@ void MeasureCeresCovariance(const Dataset& d) {
     const auto start = std::chrono::steady_clock::now();
     c.ok = covariance.Compute(blocks, &p.problem());
     c.covariance_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    c.keyframes = p.num_keyframes();
     return c;
   });
   std::printf("  %-34s %s after %.3f s, %.0f MB peak (refine + covariance)\n", "ceres::Covariance (SPARSE_QR)",
-              t.ok ? "computed" : "FAILED (rank deficient in its test)", t.covariance_s, t.rss_mb);
+              t.ok ? "computed" : "FAILED", t.covariance_s, t.rss_mb);
 }
 
 Dataset Simulate(const Scenario& s) {
@@ -144,6 +143,22 @@ void Print(const char* what, const Timing& t) {
               1e3 * t.evaluation_s, 1e3 * t.linear_s, t.covariance_s, t.rss_mb, t.rmse_m, t.solver);
 }
 
+// The flight of section 2 (600 s, 1,000 landmarks; 60 s, 100 with --quick).
+double FlightLength() { return FLAGS_quick ? 60.0 : 600.0; }
+int FlightLandmarks() { return FLAGS_quick ? 100 : 1000; }
+
+// Length sweep (section 3): the corridor flight of length L [s] at the
+// landmark density of section 2's flight, measured and printed; returns the
+// number of landmarks and the timing.
+std::pair<int, Timing> MeasureLength(double L) {
+  const int n = static_cast<int>(std::round(FlightLandmarks() * L / FlightLength()));
+  const Timing t = Measure(Simulate(CorridorFlight(L, n, 10.0, 2)), LinearSolver::kAuto, true);
+  char label[64];
+  std::snprintf(label, sizeof(label), "length %5.0f s, %4d landmarks", L, n);
+  Print(label, t);
+  return {n, t};
+}
+
 }  // namespace
 }  // namespace obslam::benchmarks
 
@@ -153,10 +168,7 @@ int main(int argc, char** argv) {
   gflags::ParseCommandLineFlags(&argc, &argv, true);
 
   if (FLAGS_length > 0.0) {
-    const int n = static_cast<int>(std::round(1000.0 * FLAGS_length / 600.0));
-    char label[64];
-    std::snprintf(label, sizeof(label), "length %5.0f s, %4d landmarks", FLAGS_length, n);
-    Print(label, Measure(Simulate(CorridorFlight(FLAGS_length, n, 10.0, 2)), LinearSolver::kAuto, true));
+    MeasureLength(FLAGS_length);
     return 0;
   }
 
@@ -164,8 +176,8 @@ int main(int argc, char** argv) {
   const Dataset paper = Simulate(LoadScenario("paper-section-6").value());
   Print("paper-section-6, auto solver", Measure(paper, LinearSolver::kAuto, true));
 
-  const double length = FLAGS_quick ? 60.0 : 600.0;
-  const int landmarks = FLAGS_quick ? 100 : 1000;
+  const double length = FlightLength();
+  const int landmarks = FlightLandmarks();
   std::printf("\n2. %.0f s, 10 Hz keyframes, %d landmarks (targets: solve < 2 s, < 200 MB; covariance < 1.5 s)\n",
               length, landmarks);
   const Dataset big = Simulate(CorridorFlight(length, landmarks, 10.0, 1));
@@ -181,11 +193,7 @@ int main(int argc, char** argv) {
   const std::vector<double> lengths = FLAGS_quick ? std::vector<double>{30, 60} : std::vector<double>{75, 150, 300, 600, 1200};
   std::vector<double> logx, logy;
   for (double L : lengths) {
-    const int n = static_cast<int>(std::round(landmarks * L / length));
-    const Timing t = Measure(Simulate(CorridorFlight(L, n, 10.0, 2)), LinearSolver::kAuto, true);
-    char label[64];
-    std::snprintf(label, sizeof(label), "length %5.0f s, %4d landmarks", L, n);
-    Print(label, t);
+    const auto [n, t] = MeasureLength(L);
     if (t.ok) {
       logx.push_back(std::log(L));
       logy.push_back(std::log(t.solve_s));

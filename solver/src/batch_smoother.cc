@@ -44,17 +44,13 @@ class IterationControl final : public ceres::IterationCallback {
     }
     if (s.iteration > 0 && s.step_is_successful && s.cost_change < kNegligibleCostChange &&
         s.cost_change < 1e-6 * s.cost) {
-      stopped_ = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
     return ceres::SOLVER_CONTINUE;
   }
-  // Whether the solve ended here (Ceres then reports USER_SUCCESS).
-  bool stopped() const { return stopped_; }
 
  private:
   bool progress_;
-  bool stopped_ = false;
 };
 
 ceres::Solver::Options CeresOptions(const SmootherOptions& options) {
@@ -175,7 +171,7 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
 
   r.converged = summary.termination_type == ceres::CONVERGENCE ||
                 summary.termination_type == ceres::USER_SUCCESS;
-  if (control.stopped()) {
+  if (summary.termination_type == ceres::USER_SUCCESS) {  // IterationControl stopped it
     char reason[128];
     std::snprintf(reason, sizeof(reason), "CONVERGENCE: the last step lowered the cost (chi-square / 2) by less than %g",
                   kNegligibleCostChange);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <optional>
+#include <set>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -177,11 +178,27 @@ TEST(ErrorStateEkf, MarginalizingALandmarkKeepsTheOthersJointCovariance) {
     if (o.landmark_id == id1 && sightings++ % 2 == 1) continue;
     gappy.observations.push_back(o);
   }
+  // A window shorter than the camera period marginalises a landmark at every
+  // epoch that does not see it, so it enters at each sighting that the
+  // previous epoch did not have.
+  int entries = 0;
+  std::set<int> previous_epoch, this_epoch;
+  TimeNs epoch = -1;
+  for (const Observation& o : gappy.observations) {
+    if (o.t_ns != epoch) {
+      previous_epoch.swap(this_epoch);
+      this_epoch.clear();
+      epoch = o.t_ns;
+    }
+    this_epoch.insert(o.landmark_id);
+    if (previous_epoch.count(o.landmark_id) == 0) ++entries;
+  }
+  ASSERT_GT(entries, sightings / 4);  // the thinning made gaps
   EkfOptions windowed = Variant(EkfVariant::kStandard);
   windowed.landmark_window_s = 0.01;
   const EkfResult r = RunEkf(gappy, windowed).value();
   EXPECT_EQ(r.estimate.landmarks.size(), 2u);
-  EXPECT_GT(r.initialized, sightings / 4);
+  EXPECT_EQ(r.initialized, entries);
   windowed.landmark_window_s = 1.0;
   EXPECT_EQ(RunEkf(gappy, windowed).value().initialized, 2);
 }

@@ -9,26 +9,13 @@
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include "crs_matrix_utils.h"
 #include "obslam/solver/sparse_normal_cholesky.h"
 
 namespace obslam {
 namespace {
 
-ceres::CRSMatrix Crs(const Eigen::MatrixXd& J) {
-  ceres::CRSMatrix m;
-  m.num_rows = static_cast<int>(J.rows());
-  m.num_cols = static_cast<int>(J.cols());
-  m.rows.push_back(0);
-  for (Eigen::Index i = 0; i < J.rows(); ++i) {
-    for (Eigen::Index j = 0; j < J.cols(); ++j) {
-      if (J(i, j) == 0.0) continue;
-      m.cols.push_back(static_cast<int>(j));
-      m.values.push_back(J(i, j));
-    }
-    m.rows.push_back(static_cast<int>(m.cols.size()));
-  }
-  return m;
-}
+using testing::ToCrs;
 
 TEST(SparseNormalCholesky, SolvesTheColumnScaledNormalEquations) {
   std::mt19937 rng(11);
@@ -44,7 +31,7 @@ TEST(SparseNormalCholesky, SolvesTheColumnScaledNormalEquations) {
   const Eigen::MatrixXd B = Eigen::MatrixXd::Random(9, 2);
   const Eigen::MatrixXd Js = J * scale.asDiagonal();
   for (double beta : {0.0, 0.5}) {
-    auto f = SparseNormalCholesky::Factor(Crs(J), scale, beta);
+    auto f = SparseNormalCholesky::Factor(ToCrs(J), scale, beta);
     ASSERT_TRUE(f.ok()) << f.status().message();
     const Eigen::MatrixXd A = Js.transpose() * Js + beta * Eigen::MatrixXd::Identity(9, 9);
     const Eigen::MatrixXd expected = A.llt().solve(B);
@@ -58,13 +45,13 @@ TEST(SparseNormalCholesky, AnInformationSingularInDoubleFactorsOnlyWithAShift) {
   Eigen::MatrixXd J(2, 2);
   J << 1.0, 1.0, 0.0, 1e-9;
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(2);
-  const auto singular = SparseNormalCholesky::Factor(Crs(J), ones, 0.0);
+  const auto singular = SparseNormalCholesky::Factor(ToCrs(J), ones, 0.0);
   ASSERT_FALSE(singular.ok());
   EXPECT_NE(singular.status().message().find("singular at parameter"), std::string::npos)
       << singular.status().message();
 
   const double beta = 1e-12;
-  const auto shifted = SparseNormalCholesky::Factor(Crs(J), ones, beta);
+  const auto shifted = SparseNormalCholesky::Factor(ToCrs(J), ones, beta);
   ASSERT_TRUE(shifted.ok()) << shifted.status().message();
   // Reference in long double: (A + beta I)^{-1} b, condition 2e12, so a
   // double solve is good to about 1e-4 relative.
