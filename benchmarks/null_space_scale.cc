@@ -44,7 +44,7 @@ std::unique_ptr<SmootherProblem> Solved(double duration_s, int landmarks, double
 int Run() {
   double solve_s = 0.0;
   std::unique_ptr<SmootherProblem> p = Solved(FLAGS_duration_s, FLAGS_landmarks, &solve_s);
-  const ProblemJacobian J = ExtractJacobian(p.get(), {FactorKind::kData}, true);
+  const ProblemJacobian J = ExtractJacobian(p.get(), IsData, true);
   std::printf("flight: %.0f s, %d keyframes, %d landmarks, %d observations; Jacobian %d x %d, %zu nonzeros\n",
               FLAGS_duration_s, p->num_keyframes(), p->num_landmarks(), p->num_observations(), J.J.num_rows,
               J.J.num_cols, J.J.values.size());
@@ -73,7 +73,7 @@ int Run() {
               report.linear_model.max_principal_angle_rad);
 
   std::unique_ptr<SmootherProblem> small = Solved(FLAGS_compare_s, std::max(2, FLAGS_landmarks / 30), nullptr);
-  const ProblemJacobian Js = ExtractJacobian(small.get(), {FactorKind::kData}, true);
+  const ProblemJacobian Js = ExtractJacobian(small.get(), IsData, true);
   NullSpaceOptions dense;
   dense.method = NullSpaceMethod::kDense;
   const JacobianNullSpace a = ComputeJacobianNullSpace(Js.J, dense).value();

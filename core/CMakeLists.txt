@@ -44,4 +44,5 @@ obslam_add_library(
     src/trajectory_evaluation.cc
     src/tum_io.cc
     src/yaml_fields.cc
+    src/yaw_translation.cc
   DEPS Eigen3::Eigen glog::glog yaml-cpp)

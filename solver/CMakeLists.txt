@@ -6,7 +6,8 @@ obslam_add_library(
     src/ekf_run.cc
     src/error_state_ekf.cc
     src/filter_initialization.cc
-    src/gauge_transform.cc
+    src/factor_kind.cc
+    src/gauge_transformed_cost.cc
     src/imu_factor.cc
     src/imu_preintegration.cc
     src/inertial_alignment.cc

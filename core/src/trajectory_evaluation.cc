@@ -60,19 +60,6 @@ ImuBiases GroundTruth::BiasesAt(TimeNs t) const {
   return it == states_.begin() ? states_.front().biases : std::prev(it)->biases;
 }
 
-Eigen::Matrix3d YawTranslation::R() const {
-  return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-}
-
-NavState YawTranslation::Apply(const NavState& x) const {
-  const Eigen::Matrix3d Rz = R();
-  NavState y;
-  y.p_n = Rz * x.p_n + t_n;
-  y.v_n = Rz * x.v_n;
-  y.C_nb = Rz * x.C_nb;
-  return y;
-}
-
 YawTranslation AlignPositionAndYaw(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
   CHECK_EQ(a.size(), b.size());
   YawTranslation out;

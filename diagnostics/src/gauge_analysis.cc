@@ -63,7 +63,7 @@ struct Coordinates {
 
 Coordinates MakeCoordinates(SmootherProblem* p, const std::vector<LandmarkSpec>& unobserved) {
   Coordinates c;
-  c.data = ExtractJacobian(p, {FactorKind::kData}, /*free_first_state=*/true);
+  c.data = ExtractJacobian(p, IsData, /*free_first_state=*/true);
   for (const LandmarkSpec& lm : unobserved) c.data.AddUnobservedLandmark(lm.id);
   c.layout.vehicle_states = p->num_keyframes();
   for (int k = 0; k < p->num_keyframes(); ++k) {
@@ -139,14 +139,9 @@ struct Fixer {
 
 std::vector<Fixer> Fixers(SmootherProblem* p, const Coordinates& c) {
   std::vector<Fixer> fixers;
-  const SmootherProblem::Factors& f = p->factors();
-  const std::pair<FactorKind, bool> kinds[] = {{FactorKind::kStatePrior, !f.state_prior.empty()},
-                                               {FactorKind::kPositionFix, !f.position_fix.empty()},
-                                               {FactorKind::kKnownLandmark, !f.known_landmark.empty()},
-                                               {FactorKind::kLandmarkPrior, !f.landmark_prior.empty()}};
-  for (const auto& [kind, present] : kinds) {
-    if (!present) continue;
-    ceres::CRSMatrix J = ExtractJacobian(p, {kind}, /*free_first_state=*/true).J;
+  for (FactorKind kind : kAllFactorKinds) {
+    if (!IsAbsolute(kind) || p->factors(kind).empty()) continue;
+    ceres::CRSMatrix J = ExtractJacobian(p, [kind](FactorKind k) { return k == kind; }, /*free_first_state=*/true).J;
     J.num_cols = c.data.columns;
     fixers.push_back({ToString(kind), std::move(J)});
   }
@@ -311,14 +306,14 @@ StatusOr<GaugeReport> AnalyzeGauges(SmootherProblem* p, const GaugeOptions& opti
   const auto start = std::chrono::steady_clock::now();
   GaugeReport report;
   report.gauge_mode = ToString(p->gauge());
-  report.covariance_gauge = CovarianceGauge(*p);
+  report.covariance_gauge = CovarianceGauge(p);
   report.keyframes = p->num_keyframes();
 
   const Coordinates c = MakeCoordinates(p, options.unobserved_landmarks);
   report.landmarks = c.layout.num_landmarks() - static_cast<int>(options.unobserved_landmarks.size());
   report.unobserved_landmarks = static_cast<int>(options.unobserved_landmarks.size());
   for (const JacobianBlock& b : c.data.biases) report.bias_blocks += b.offset >= 0 ? 1 : 0;
-  ProblemJacobian posed = ExtractJacobian(p, std::vector<FactorKind>(std::begin(kAllFactorKinds), std::end(kAllFactorKinds)));
+  ProblemJacobian posed = ExtractJacobian(p, AnyFactor);
   for (const LandmarkSpec& lm : options.unobserved_landmarks) posed.AddUnobservedLandmark(lm.id);
   report.held = posed.held;
 

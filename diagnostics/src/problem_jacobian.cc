@@ -9,52 +9,6 @@
 
 namespace obslam {
 
-namespace {
-
-const std::vector<ceres::ResidualBlockId>& Factors(const SmootherProblem& p, FactorKind kind,
-                                                   std::vector<ceres::ResidualBlockId>* data) {
-  const SmootherProblem::Factors& f = p.factors();
-  switch (kind) {
-    case FactorKind::kData:
-      data->clear();
-      data->insert(data->end(), f.imu.begin(), f.imu.end());
-      data->insert(data->end(), f.bias_random_walk.begin(), f.bias_random_walk.end());
-      data->insert(data->end(), f.landmark.begin(), f.landmark.end());
-      return *data;
-    case FactorKind::kStatePrior:
-      return f.state_prior;
-    case FactorKind::kBiasPrior:
-      return f.bias_prior;
-    case FactorKind::kLandmarkPrior:
-      return f.landmark_prior;
-    case FactorKind::kKnownLandmark:
-      return f.known_landmark;
-    case FactorKind::kPositionFix:
-      return f.position_fix;
-  }
-  return f.state_prior;
-}
-
-}  // namespace
-
-std::string ToString(FactorKind kind) {
-  switch (kind) {
-    case FactorKind::kData:
-      return "the data";
-    case FactorKind::kStatePrior:
-      return "the first-state prior";
-    case FactorKind::kBiasPrior:
-      return "the bias prior";
-    case FactorKind::kLandmarkPrior:
-      return "the landmark priors";
-    case FactorKind::kKnownLandmark:
-      return "the surveyed landmarks";
-    case FactorKind::kPositionFix:
-      return "the position fixes";
-  }
-  return "?";
-}
-
 std::string JacobianBlock::DirectionName(int i) const {
   static const char* const kState[9] = {"dp_x", "dp_y", "dp_z", "dv_x", "dv_y", "dv_z", "psi_x", "psi_y", "psi_z"};
   static const char* const kBias[6] = {"ba_x", "ba_y", "ba_z", "bg_x", "bg_y", "bg_z"};
@@ -101,7 +55,7 @@ ceres::CRSMatrix StackedJacobian(ceres::Problem* problem, const std::vector<doub
   return J;
 }
 
-ProblemJacobian ExtractJacobian(SmootherProblem* p, const std::vector<FactorKind>& kinds, bool free_first_state) {
+ProblemJacobian ExtractJacobian(SmootherProblem* p, const FactorSelection& select, bool free_first_state) {
   // A problem borrowing the blocks, cost functions and manifolds of `p`, with
   // the chosen residuals only (and, on request, the whole first tangent).
   const ceres::Problem& posed = p->problem();
@@ -123,7 +77,7 @@ ProblemJacobian ExtractJacobian(SmootherProblem* p, const std::vector<FactorKind
     b.name = name;
     b.columns.assign(static_cast<std::size_t>(size), -1);
     const ceres::Manifold* manifold = posed.GetManifold(block);
-    const bool held_dims = kind == JacobianBlock::Kind::kState && posed.ParameterBlockTangentSize(block) == 5;
+    const bool held_dims = kind == JacobianBlock::Kind::kState && posed.ParameterBlockTangentSize(block) < 9;
     if (held_dims && free_first_state) manifold = &full;
     problem.AddParameterBlock(block, posed.ParameterBlockSize(block), const_cast<ceres::Manifold*>(manifold));
     if (posed.IsParameterBlockConstant(block)) {
@@ -134,7 +88,9 @@ ProblemJacobian ExtractJacobian(SmootherProblem* p, const std::vector<FactorKind
       b.offset = column;
       if (held_dims && !free_first_state) {
         out.held.push_back(name + " position and yaw (held by the gauge)");
-        for (int i : {3, 4, 5, 6, 7}) b.columns[static_cast<std::size_t>(i)] = column++;
+        for (int i : dynamic_cast<const NavStateManifold*>(manifold)->free_directions()) {
+          b.columns[static_cast<std::size_t>(i)] = column++;
+        }
       } else {
         std::iota(b.columns.begin(), b.columns.end(), column);
         column += size;
@@ -154,9 +110,9 @@ ProblemJacobian ExtractJacobian(SmootherProblem* p, const std::vector<FactorKind
         &out.landmarks);
   }
   out.columns = column;
-  std::vector<ceres::ResidualBlockId> data;
-  for (FactorKind kind : kinds) {
-    for (ceres::ResidualBlockId id : Factors(*p, kind, &data)) {
+  for (FactorKind kind : kAllFactorKinds) {
+    if (!select(kind)) continue;
+    for (ceres::ResidualBlockId id : p->factors(kind)) {
       std::vector<double*> params;
       posed.GetParameterBlocksForResidualBlock(id, &params);
       problem.AddResidualBlock(const_cast<ceres::CostFunction*>(posed.GetCostFunctionForResidualBlock(id)),

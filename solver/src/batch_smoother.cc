@@ -20,7 +20,7 @@ namespace obslam {
 namespace {
 
 constexpr double kAlignmentWindowS = 10.0;
-constexpr double kNegligibleCostChange = 1e-2;
+constexpr double kNegligibleCostChange = 1e-6;
 // Below this mean cost per residual (half of 5 sigma squared) the estimate
 // is close enough for the whole problem at once.
 constexpr double kWellInitializedMeanCost = 12.5;
@@ -119,7 +119,7 @@ void InitializeInWindows(const SmootherOptions& options, SmootherProblem* p, Sol
     o.function_tolerance = 1e-6;
     ceres::Solver::Summary summary;
     ceres::Solve(o, &form.problem, &summary);
-    if (form.with_gauge_block) internal::ApplyGauge(form.gauge, p);
+    internal::ApplyGauge(&form, p);
     p->PredictFrom(end - 1);
     ++windows;
     report->initialization_iterations += static_cast<int>(summary.iterations.size()) - 1;
@@ -167,7 +167,7 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
 
   ceres::Solver::Summary summary;
   ceres::Solve(o, &form.problem, &summary);
-  if (form.with_gauge_block) internal::ApplyGauge(form.gauge, p);
+  internal::ApplyGauge(&form, p);
 
   r.converged = summary.termination_type == ceres::CONVERGENCE ||
                 summary.termination_type == ceres::USER_SUCCESS;

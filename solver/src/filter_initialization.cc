@@ -54,6 +54,12 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
     const NavStateBlock b = ToBlock(r.estimate.states[at[static_cast<std::size_t>(k)]]);
     std::copy(b.begin(), b.end(), p->state_block(k));
   }
+  // The filter does not smooth back to x_0: take it from x_1 through the
+  // first IMU factor, inverted exactly, so that the start is consistent with
+  // the IMU (else its residual alone is ~1e9 after the filter's corrections).
+  const NavStateBlock x0 = ToBlock(p->Preintegration(0).PredictBackward(p->State(1), p->Biases(0),
+                                                                       GravityNav(p->gravity())));
+  std::copy(x0.begin(), x0.end(), p->state_block(0));
   std::unordered_map<int, Eigen::Vector3d> landmark;
   for (const LandmarkSpec& l : r.estimate.landmarks) landmark[l.id] = l.m_n;
   for (int l = 0; l < p->num_landmarks(); ++l) {

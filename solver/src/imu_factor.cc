@@ -1,7 +1,6 @@
 #include "obslam/solver/imu_factor.h"
 
 #include <Eigen/Cholesky>
-#include <glog/logging.h>
 
 #include "obslam/core/so3.h"
 #include "obslam/solver/nav_state_block.h"
@@ -12,12 +11,16 @@ namespace obslam {
 
 namespace {
 
-// Cov^{-1/2} (upper Cholesky factor of the inverse: r^T Cov^{-1} r = |U r|^2).
-Matrix9d SqrtInformation(const Matrix9d& covariance) {
-  const Matrix9d information = covariance.inverse();
+// Cov^{-1/2} (upper Cholesky factor of the inverse: r^T Cov^{-1} r = |U r|^2);
+// false when Cov is not positive definite in double precision.
+bool SqrtInformation(const Matrix9d& covariance, Matrix9d* sqrt_information) {
+  Eigen::LLT<Matrix9d> cov_llt(covariance);
+  if (cov_llt.info() != Eigen::Success) return false;
+  const Matrix9d information = cov_llt.solve(Matrix9d::Identity());
   Eigen::LLT<Matrix9d> llt(0.5 * (information + information.transpose()));
-  CHECK(llt.info() == Eigen::Success) << "IMU preintegration covariance is not positive definite";
-  return llt.matrixU();
+  if (llt.info() != Eigen::Success || !llt.matrixU().toDenseMatrix().allFinite()) return false;
+  *sqrt_information = llt.matrixU();
+  return true;
 }
 }  // namespace
 
@@ -30,7 +33,8 @@ ImuFactor::ImuFactor(ImuPreintegration preintegration, const Eigen::Vector3d& g_
   for (int r = 0; r < 9; ++r) {
     for (int c = 0; c < 9; ++c) cov(r, c) = pre_.covariance()(order[r], order[c]);
   }
-  sqrt_information_ = SqrtInformation(cov);
+  sqrt_information_.setZero();
+  ok_ = SqrtInformation(cov, &sqrt_information_);
 }
 
 void ImuFactor::Linearize(const double* xi, const double* xj, const double* bi, Eigen::Matrix<double, 9, 1>* r,

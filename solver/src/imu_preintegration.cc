@@ -53,9 +53,10 @@ void ImuPreintegration::Integrate(const Eigen::Vector3d& omega_m, const Eigen::V
   B_f.block<3, 3>(3, 0) = R_m * dt;
   B_f.block<3, 3>(6, 0) = 0.5 * R_m * dt * dt;
 
-  covariance_ = A * covariance_ * A.transpose() +
-                noise_.gyro_sigma * noise_.gyro_sigma * B_w * B_w.transpose() +
-                noise_.accel_sigma * noise_.accel_sigma * B_f * B_f.transpose();
+  const double var_f = noise_.accel_sigma * noise_.accel_sigma;
+  covariance_ = A * covariance_ * A.transpose() + noise_.gyro_sigma * noise_.gyro_sigma * B_w * B_w.transpose() +
+                var_f * B_f * B_f.transpose();
+  covariance_.block<3, 3>(6, 6) += (var_f * dt * dt * dt * dt / 12.0) * Eigen::Matrix3d::Identity();
 
   // Bias Jacobians: the error recursion with n = -db.
   Eigen::Matrix<double, 9, 3> J_g, J_a;
@@ -95,6 +96,15 @@ NavState ImuPreintegration::Predict(const NavState& x_i, const ImuBiases& b, con
   x_j.v_n = x_i.v_n + g_n * T + x_i.C_nb * CorrectedDeltaV(b);
   x_j.p_n = x_i.p_n + x_i.v_n * T + 0.5 * g_n * T * T + x_i.C_nb * CorrectedDeltaP(b);
   return x_j;
+}
+
+NavState ImuPreintegration::PredictBackward(const NavState& x_j, const ImuBiases& b, const Eigen::Vector3d& g_n) const {
+  const double T = duration_;
+  NavState x_i;
+  x_i.C_nb = x_j.C_nb * CorrectedDeltaR(b).transpose();
+  x_i.v_n = x_j.v_n - g_n * T - x_i.C_nb * CorrectedDeltaV(b);
+  x_i.p_n = x_j.p_n - x_i.v_n * T - 0.5 * g_n * T * T - x_i.C_nb * CorrectedDeltaP(b);
+  return x_i;
 }
 
 }  // namespace obslam

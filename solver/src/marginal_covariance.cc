@@ -4,10 +4,9 @@
 #include <cstdio>
 #include <numeric>
 
-#include <Eigen/Geometry>
 #include <Eigen/QR>
 
-#include "obslam/solver/gauge_transform.h"
+#include "obslam/core/yaw_translation.h"
 #include "selected_inverse.h"
 #include "solve_form.h"
 
@@ -15,60 +14,76 @@ namespace obslam {
 
 namespace {
 
-// Column layout of the solve form's Jacobian: each free block's tangent
-// columns, in the order states, biases, gauge, landmarks.
-struct Columns {
+using internal::SelectedInverse;
+using internal::SolveForm;
+
+// 1. Layout: the solve form's Jacobian columns, block by block (states,
+// biases, gauge, landmarks), and each item's columns in its full tangent
+// (-1 for a held coordinate: x_0's position and yaw, a held bias, a surveyed
+// landmark).
+struct Layout {
   std::vector<double*> blocks;
-  std::vector<int> offset;  // per block
-  std::vector<int> size;    // tangent size per block
-  int total = 0;
-  int Add(const ceres::Problem& problem, double* b) {
+  int columns = 0;
+  std::vector<std::vector<int>> state, bias, landmark;
+  std::vector<int> gauge;  // the gauge block's tangent columns (empty without it)
+
+  std::vector<int> Add(const ceres::Problem& problem, double* b, int full_size) {
+    std::vector<int> cols(static_cast<std::size_t>(full_size), -1);
+    if (problem.IsParameterBlockConstant(b)) return cols;
     blocks.push_back(b);
-    offset.push_back(total);
-    const int s = problem.ParameterBlockTangentSize(b);
-    size.push_back(s);
-    total += s;
-    return static_cast<int>(blocks.size()) - 1;
-  }
-  std::vector<int> Indices(int block) const {
-    std::vector<int> out(static_cast<std::size_t>(size[static_cast<std::size_t>(block)]));
-    std::iota(out.begin(), out.end(), offset[static_cast<std::size_t>(block)]);
-    return out;
+    const auto* nav = dynamic_cast<const NavStateManifold*>(problem.GetManifold(b));
+    const int tangent = problem.ParameterBlockTangentSize(b);
+    for (int i = 0; i < tangent; ++i) {
+      const int full = nav != nullptr ? nav->free_directions()[static_cast<std::size_t>(i)] : i;
+      cols[static_cast<std::size_t>(full)] = columns + i;
+    }
+    columns += tangent;
+    return cols;
   }
 };
 
-// The 9 columns of a state in full coordinates (dp, dv, psi): for a first state
-// whose position and yaw are held, -1 marks the held columns.
-std::vector<int> FullStateColumns(const Columns& c, int block, bool held_first) {
-  std::vector<int> out(9, -1);
-  const int o = c.offset[static_cast<std::size_t>(block)];
-  if (!held_first) {
-    for (int i = 0; i < 9; ++i) out[static_cast<std::size_t>(i)] = o + i;
-  } else {
-    const int free[5] = {3, 4, 5, 6, 7};
-    for (int i = 0; i < 5; ++i) out[static_cast<std::size_t>(free[i])] = o + i;
+Layout MakeLayout(SmootherProblem* p, const SolveForm& form) {
+  const ceres::Problem& problem = form.problem;
+  Layout c;
+  for (int k = 0; k < p->num_keyframes(); ++k) c.state.push_back(c.Add(problem, p->state_block(k), 9));
+  for (int b = 0; b < p->num_bias_blocks(); ++b) {
+    c.bias.push_back(c.Add(problem, p->bias_block(p->bias_mode() == BiasMode::kRandomWalk ? b : 0), 6));
   }
-  return out;
+  if (form.with_gauge_block) {
+    const std::vector<int> g = c.Add(problem, const_cast<double*>(form.gauge), 4);
+    for (int col : g) {
+      if (col >= 0) c.gauge.push_back(col);
+    }
+  }
+  for (int l = 0; l < p->num_landmarks(); ++l) c.landmark.push_back(c.Add(problem, p->landmark_block(l), 3));
+  return c;
 }
 
-// S restricted to (a, b) with -1 entries (held coordinates) as zero rows/cols.
-Eigen::MatrixXd Embedded(const internal::SelectedInverse& S, const std::vector<int>& a, const std::vector<int>& b) {
-  std::vector<int> ra, rb;
-  for (int i : a) if (i >= 0) ra.push_back(i);
-  for (int j : b) if (j >= 0) rb.push_back(j);
-  const Eigen::MatrixXd compact = S.Block(ra, rb);
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(a.size()), static_cast<Eigen::Index>(b.size()));
-  int ci = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i] < 0) continue;
-    int cj = 0;
-    for (std::size_t j = 0; j < b.size(); ++j) {
-      if (b[j] < 0) continue;
-      out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = compact(ci, cj++);
-    }
-    ++ci;
+// 2. Factorisation: the selected inverse S of the solve form's information,
+// with the smallest shift that factors when the unshifted one does not.
+struct Factorization {
+  std::unique_ptr<SelectedInverse> S;
+  double shift = 0.0;
+};
+
+StatusOr<Factorization> Factor(SolveForm* form, const Layout& c, int num_threads) {
+  ceres::Problem::EvaluateOptions eval;
+  eval.parameter_blocks = c.blocks;
+  eval.num_threads = num_threads;
+  ceres::CRSMatrix J;
+  if (!form->problem.Evaluate(eval, nullptr, nullptr, nullptr, &J)) {
+    return Status::Error("covariance: the problem could not be evaluated at the solution");
   }
-  return out;
+  Factorization f;
+  StatusOr<std::unique_ptr<SelectedInverse>> inverse = SelectedInverse::Compute(J);
+  for (double beta : {1e-15, 1e-14, 1e-13, 1e-12}) {
+    if (inverse.ok()) break;
+    inverse = SelectedInverse::Compute(J, beta);
+    f.shift = beta;
+  }
+  if (!inverse.ok()) return inverse.status();
+  f.S = std::move(inverse).value();
+  return f;
 }
 
 // Rows `index` (-1: zero) of a dense n x k matrix.
@@ -80,242 +95,207 @@ Eigen::MatrixXd Rows(const Eigen::MatrixXd& X, const std::vector<int>& index) {
   return out;
 }
 
+// S restricted to (a, b), held coordinates (-1) as zero rows and columns.
+Eigen::MatrixXd Embedded(const SelectedInverse& S, const std::vector<int>& a, const std::vector<int>& b) {
+  std::vector<int> ra, rb;
+  for (int i : a) if (i >= 0) ra.push_back(i);
+  for (int j : b) if (j >= 0) rb.push_back(j);
+  const Eigen::MatrixXd compact = S.Block(ra, rb);
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(a.size()), static_cast<Eigen::Index>(b.size()));
+  Eigen::Index ci = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i] < 0) continue;
+    Eigen::Index cj = 0;
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      if (b[j] >= 0) out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = compact(ci, cj++);
+    }
+    ++ci;
+  }
+  return out;
+}
+
+// 3. The map from the solve form's coordinates x to the covariance gauge,
+// linear in x for every item a (a state, landmark or bias block):
+//   x_a,world = E_a x + A_a W^T x
+// so that, with X = S W,
+//   Cov(a, b) = S_ab + A_a X_b^T + X_a A_b^T + A_a (W^T X) A_b^T.
+// Two steps compose it (solve_form.h):
+//   gauge block   y_a = x_a + B_a P_g delta    (B_a = GaugeTangent at the
+//                 solution, P_g = the gauge manifold's PlusJacobian, delta
+//                 g's tangent columns): W_1 = E_delta, A_1,a = B_a P_g;
+//   unfixed gauge z = y - N N^T y with N the orthonormal world directions
+//                 B U (U = SolveForm::unfixed_gauge) over every state and
+//                 estimated landmark: the minimum-norm covariance along
+//                 them. N^T y = N_c^T x + M delta, M = sum_b N_b^T A_1,b,
+//                 N_c = N on the solve columns, so W = [E_delta, N_c] and
+//                 A_a = [A_1,a - N_a M, -N_a].
+// The fixed gauge has neither (A = 0): S is the covariance.
+class GaugeMap {
+ public:
+  GaugeMap(SmootherProblem* p, const SolveForm& form, const Layout& c, const SelectedInverse& S) {
+    const int K = p->num_keyframes();
+    const int L = p->num_landmarks();
+    std::vector<Eigen::MatrixXd> B_state, B_landmark;
+    for (int k = 0; k < K; ++k) B_state.emplace_back(GaugeTangent(p->State(k)));
+    for (int l = 0; l < L; ++l) {
+      B_landmark.emplace_back(p->landmark_known(l) ? Eigen::MatrixXd::Zero(3, 4)
+                                                  : Eigen::MatrixXd(GaugeTangent(p->Landmark(l))));
+    }
+    const int r = static_cast<int>(c.gauge.size());
+    Eigen::MatrixXd P_g = Eigen::MatrixXd::Identity(4, r);
+    if (form.gauge_manifold) {
+      Eigen::Matrix<double, 4, Eigen::Dynamic, Eigen::RowMajor> V(4, r);
+      form.gauge_manifold->PlusJacobian(form.gauge, V.data());
+      P_g = V;
+    }
+    const int r0 = p->gauge() == GaugeMode::kFixed ? 0 : static_cast<int>(form.unfixed_gauge.cols());
+    q_ = r + r0;
+    state_A_.assign(static_cast<std::size_t>(K), Eigen::MatrixXd::Zero(9, q_));
+    landmark_A_.assign(static_cast<std::size_t>(L), Eigen::MatrixXd::Zero(3, q_));
+    if (q_ == 0) return;
+    Eigen::MatrixXd W = Eigen::MatrixXd::Zero(c.columns, q_);
+    for (int i = 0; i < r; ++i) W(c.gauge[static_cast<std::size_t>(i)], i) = 1.0;
+    for (int k = 0; k < K; ++k) state_A_[static_cast<std::size_t>(k)].leftCols(r) = B_state[static_cast<std::size_t>(k)] * P_g;
+    for (int l = 0; l < L; ++l) {
+      landmark_A_[static_cast<std::size_t>(l)].leftCols(r) = B_landmark[static_cast<std::size_t>(l)] * P_g;
+    }
+    if (r0 > 0) {
+      // N over (states, estimated landmarks) in full coordinates, stacked.
+      const int rows = 9 * K + 3 * L;
+      Eigen::MatrixXd G(rows, 4);
+      for (int k = 0; k < K; ++k) G.middleRows(9 * k, 9) = B_state[static_cast<std::size_t>(k)];
+      for (int l = 0; l < L; ++l) G.middleRows(9 * K + 3 * l, 3) = B_landmark[static_cast<std::size_t>(l)];
+      const Eigen::MatrixXd N =
+          Eigen::HouseholderQR<Eigen::MatrixXd>(G * form.unfixed_gauge).householderQ() * Eigen::MatrixXd::Identity(rows, r0);
+      Eigen::MatrixXd M = Eigen::MatrixXd::Zero(r0, r);
+      const auto rows_of = [&](bool state, int i) { return N.middleRows(state ? 9 * i : 9 * K + 3 * i, state ? 9 : 3); };
+      for (int k = 0; k < K; ++k) M += rows_of(true, k).transpose() * state_A_[static_cast<std::size_t>(k)].leftCols(r);
+      for (int l = 0; l < L; ++l) M += rows_of(false, l).transpose() * landmark_A_[static_cast<std::size_t>(l)].leftCols(r);
+      const auto finish = [&](const Eigen::MatrixXd& N_a, const std::vector<int>& cols, Eigen::MatrixXd* A) {
+        A->leftCols(r) -= N_a * M;
+        A->rightCols(r0) = -N_a;
+        for (std::size_t i = 0; i < cols.size(); ++i) {
+          if (cols[i] >= 0) W.block(cols[i], r, 1, r0) = N_a.row(static_cast<Eigen::Index>(i));
+        }
+      };
+      for (int k = 0; k < K; ++k) finish(rows_of(true, k), c.state[static_cast<std::size_t>(k)], &state_A_[static_cast<std::size_t>(k)]);
+      for (int l = 0; l < L; ++l) {
+        finish(rows_of(false, l), c.landmark[static_cast<std::size_t>(l)], &landmark_A_[static_cast<std::size_t>(l)]);
+      }
+    }
+    X_ = S.Solve(W);
+    WtX_ = W.transpose() * X_;
+  }
+
+  const Eigen::MatrixXd& StateA(int k) const { return state_A_[static_cast<std::size_t>(k)]; }
+  const Eigen::MatrixXd& LandmarkA(int l) const { return landmark_A_[static_cast<std::size_t>(l)]; }
+  // Cov(a, b) in the covariance gauge from S_ab (solve form), for items with
+  // solve columns cols_a, cols_b and world maps A_a, A_b (zero rows: biases).
+  Eigen::MatrixXd Map(const Eigen::MatrixXd& S_ab, const std::vector<int>& cols_a, const Eigen::MatrixXd& A_a,
+                      const std::vector<int>& cols_b, const Eigen::MatrixXd& A_b) const {
+    if (q_ == 0) return S_ab;
+    const Eigen::MatrixXd X_a = Rows(X_, cols_a), X_b = Rows(X_, cols_b);
+    return S_ab + A_a * X_b.transpose() + X_a * A_b.transpose() + A_a * WtX_ * A_b.transpose();
+  }
+
+ private:
+  int q_ = 0;
+  std::vector<Eigen::MatrixXd> state_A_, landmark_A_;
+  Eigen::MatrixXd X_, WtX_;
+};
+
+// Cross-covariances of the requested landmarks with every state and with
+// each other: S E_l by one solve per landmark, then mapped.
+Status FillCrossCovariances(const SmootherProblem& p, const Layout& c, const SelectedInverse& S, const GaugeMap& map,
+                            const std::vector<int>& requested, MarginalCovariances* out) {
+  const std::size_t n = requested.size();
+  out->state_landmark.assign(n, {});
+  out->landmark_landmark = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(n), 3 * static_cast<Eigen::Index>(n));
+  for (int l : requested) {
+    if (l < 0 || l >= p.num_landmarks()) return Status::Error("covariance: no landmark slot " + std::to_string(l));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const int l = requested[i];
+    const std::vector<int>& cols_l = c.landmark[static_cast<std::size_t>(l)];
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(c.columns, 3);
+    for (int j = 0; j < 3; ++j) {
+      if (cols_l[static_cast<std::size_t>(j)] >= 0) E(cols_l[static_cast<std::size_t>(j)], j) = 1.0;
+    }
+    Eigen::MatrixXd Y = S.Solve(E);  // S E_l; zero columns where l is held
+    for (int j = 0; j < 3; ++j) {
+      if (cols_l[static_cast<std::size_t>(j)] < 0) Y.col(j).setZero();
+    }
+    for (int k = 0; k < p.num_keyframes(); ++k) {
+      const std::vector<int>& cols_k = c.state[static_cast<std::size_t>(k)];
+      out->state_landmark[i].push_back(map.Map(Rows(Y, cols_k), cols_k, map.StateA(k), cols_l, map.LandmarkA(l)));
+    }
+    for (std::size_t i2 = 0; i2 < n; ++i2) {
+      const int l2 = requested[i2];
+      const std::vector<int>& cols_l2 = c.landmark[static_cast<std::size_t>(l2)];
+      out->landmark_landmark.block<3, 3>(3 * static_cast<Eigen::Index>(i2), 3 * static_cast<Eigen::Index>(i)) =
+          map.Map(Rows(Y, cols_l2), cols_l2, map.LandmarkA(l2), cols_l, map.LandmarkA(l));
+    }
+  }
+  return Status::Ok();
+}
+
+std::string Describe(const SmootherProblem& p, const SolveForm& form) {
+  if (p.gauge() == GaugeMode::kFixed) return "first position and yaw held (their variance is zero)";
+  std::string by;
+  for (FactorKind kind : kAllFactorKinds) {
+    if (IsAbsolute(kind) && !p.factors(kind).empty()) by += (by.empty() ? "" : ", ") + ToString(kind);
+  }
+  const int unfixed = static_cast<int>(form.unfixed_gauge.cols());
+  if (by.empty()) return "minimum-norm (pseudo-inverse): translation x, y, z and yaw carry no variance";
+  std::string text = "fixed by " + by + " (the covariance of the problem as posed)";
+  if (unfixed > 0) {
+    text = "fixed by " + by + " except " + std::to_string(unfixed) +
+           " gauge direction(s) they leave free, minimum-norm (no variance) along those";
+  }
+  return text;
+}
+
 }  // namespace
 
-std::string CovarianceGauge(const SmootherProblem& p) {
-  switch (p.gauge()) {
-    case GaugeMode::kPrior:
-      return "prior on the first state (the covariance of the problem as posed)";
-    case GaugeMode::kFixed:
-      return "first position and yaw held (their variance is zero)";
-    case GaugeMode::kFree:
-      break;
-  }
-  if (!p.has_absolute_factors()) {
-    return "minimum-norm (pseudo-inverse): translation x, y, z and yaw carry no variance";
-  }
-  return p.factors().position_fix.empty() ? "fixed by the surveyed landmarks" : "fixed by the position fixes";
+std::string CovarianceGauge(SmootherProblem* p) {
+  internal::SolveForm form;
+  internal::BuildSolveForm(p, &form);
+  return Describe(*p, form);
 }
 
 StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int num_threads,
                                                          const CrossCovarianceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  internal::SolveForm form;
+  SolveForm form;
   internal::BuildSolveForm(p, &form);
-  const ceres::Problem& problem = form.problem;
-  // The first state's position and yaw are held (fixed gauge, or the solve
-  // form of the prior and free gauges): its tangent has 5 dimensions.
-  const bool held_first = problem.ParameterBlockTangentSize(p->state_block(0)) == 5;
-
-  Columns c;
-  std::vector<int> state_block(static_cast<std::size_t>(p->num_keyframes()));
-  for (int k = 0; k < p->num_keyframes(); ++k) state_block[static_cast<std::size_t>(k)] = c.Add(problem, p->state_block(k));
-  std::vector<int> bias_block(static_cast<std::size_t>(p->num_bias_blocks()), -1);
-  for (int b = 0; b < p->num_bias_blocks(); ++b) {
-    double* block = p->bias_block(p->bias_mode() == BiasMode::kRandomWalk ? b : 0);
-    if (!problem.IsParameterBlockConstant(block)) bias_block[static_cast<std::size_t>(b)] = c.Add(problem, block);
-  }
-  const int gauge_block = form.with_gauge_block ? c.Add(problem, form.gauge) : -1;
-  std::vector<int> landmark_block(static_cast<std::size_t>(p->num_landmarks()), -1);
-  for (int l = 0; l < p->num_landmarks(); ++l) {
-    if (!p->landmark_known(l)) landmark_block[static_cast<std::size_t>(l)] = c.Add(problem, p->landmark_block(l));
-  }
-
-  ceres::Problem::EvaluateOptions eval;
-  eval.parameter_blocks = c.blocks;
-  eval.num_threads = num_threads;
-  ceres::CRSMatrix J;
-  if (!const_cast<ceres::Problem&>(problem).Evaluate(eval, nullptr, nullptr, nullptr, &J)) {
-    return Status::Error("covariance: the problem could not be evaluated at the solution");
-  }
-  // A long flight's weakest directions can fall below what the normal
-  // equations resolve in double precision; then the smallest shift that
-  // factors is used, and said.
-  StatusOr<std::unique_ptr<internal::SelectedInverse>> inverse_or = internal::SelectedInverse::Compute(J);
-  double shift = 0.0;
-  for (double beta : {1e-15, 1e-14, 1e-13, 1e-12}) {
-    if (inverse_or.ok()) break;
-    inverse_or = internal::SelectedInverse::Compute(J, beta);
-    shift = beta;
-  }
-  if (!inverse_or.ok()) return inverse_or.status();
-  const internal::SelectedInverse& S = *inverse_or.value();
+  const Layout c = MakeLayout(p, form);
+  StatusOr<Factorization> factorization = Factor(&form, c, num_threads);
+  if (!factorization.ok()) return factorization.status();
+  const SelectedInverse& S = *factorization.value().S;
+  const GaugeMap map(p, form, c, S);
 
   MarginalCovariances out;
-  std::vector<std::vector<int>> state_cols(static_cast<std::size_t>(p->num_keyframes()));
   for (int k = 0; k < p->num_keyframes(); ++k) {
-    state_cols[static_cast<std::size_t>(k)] =
-        FullStateColumns(c, state_block[static_cast<std::size_t>(k)], held_first && k == 0);
+    const std::vector<int>& cols = c.state[static_cast<std::size_t>(k)];
+    out.states.push_back(map.Map(Embedded(S, cols, cols), cols, map.StateA(k), cols, map.StateA(k)));
   }
-  std::vector<std::vector<int>> landmark_cols(static_cast<std::size_t>(p->num_landmarks()), std::vector<int>(3, -1));
+  for (const std::vector<int>& cols : c.bias) out.biases.push_back(Embedded(S, cols, cols));
   for (int l = 0; l < p->num_landmarks(); ++l) {
-    if (landmark_block[static_cast<std::size_t>(l)] >= 0) {
-      landmark_cols[static_cast<std::size_t>(l)] = c.Indices(landmark_block[static_cast<std::size_t>(l)]);
-    }
-  }
-  for (int k = 0; k < p->num_keyframes(); ++k) {
-    const auto& cols = state_cols[static_cast<std::size_t>(k)];
-    out.states.push_back(Embedded(S, cols, cols));
-  }
-  for (int b = 0; b < p->num_bias_blocks(); ++b) {
-    const int block = bias_block[static_cast<std::size_t>(b)];
-    out.biases.push_back(block < 0 ? Eigen::Matrix<double, 6, 6>::Zero().eval()
-                                   : Eigen::Matrix<double, 6, 6>(S.Block(c.Indices(block), c.Indices(block))));
-  }
-  for (int l = 0; l < p->num_landmarks(); ++l) {
-    const auto& cols = landmark_cols[static_cast<std::size_t>(l)];
-    out.landmarks.push_back(Embedded(S, cols, cols));
-  }
-
-  // Gauge directions at the solution, in full coordinates: d x / d g.
-  std::vector<Eigen::Matrix<double, 9, 4>> B_state;
-  for (int k = 0; k < p->num_keyframes(); ++k) B_state.push_back(GaugeTransform::JacobianWrtGauge(p->State(k)));
-  std::vector<Eigen::Matrix<double, 3, 4>> B_landmark;
-  for (int l = 0; l < p->num_landmarks(); ++l) {
-    Eigen::Matrix<double, 3, 4> B;
-    B << Eigen::Matrix3d::Identity(), Eigen::Vector3d::UnitZ().cross(p->Landmark(l));
-    B_landmark.push_back(B);
-  }
-
-  // The map from the solve form's covariance S to the world's, for any two
-  // items a, b (states or landmarks) given their columns, gauge Jacobians B
-  // and (free gauge) rows of N:
-  //   prior  S_ab + B_a S_gb + S_ag B_b^T + B_a S_gg B_b^T   (X = S E_g)
-  //   free   S_ab - N_a X_b^T - X_a N_b^T + N_a (N^T S N) N_b^T   (X = S N)
-  //   fixed  S_ab.
-  Eigen::MatrixXd X;            // S E_g (prior) or S N (free), rows in solve columns
-  Eigen::MatrixXd NtSN, N;      // free
-  Eigen::Matrix4d Sgg = Eigen::Matrix4d::Zero();
-  std::vector<int> landmark_row(static_cast<std::size_t>(p->num_landmarks()), -1);  // rows of N (free)
-  const bool prior_gauge = p->gauge() == GaugeMode::kPrior;
-  const bool free_gauge = held_first && p->gauge() == GaugeMode::kFree;
-  if (prior_gauge) {
-    // x = G(g) x_shape at g = 0.
-    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(c.total, 4);
-    E.block(c.offset[static_cast<std::size_t>(gauge_block)], 0, 4, 4).setIdentity();
-    X = S.Solve(E);  // Cov(., g)
-    Sgg = X.block(c.offset[static_cast<std::size_t>(gauge_block)], 0, 4, 4);
-    for (int k = 0; k < p->num_keyframes(); ++k) {
-      const Eigen::MatrixXd Sxg = Rows(X, state_cols[static_cast<std::size_t>(k)]);
-      const auto& B = B_state[static_cast<std::size_t>(k)];
-      out.states[static_cast<std::size_t>(k)] += B * Sxg.transpose() + Sxg * B.transpose() + B * Sgg * B.transpose();
-    }
-    for (int l = 0; l < p->num_landmarks(); ++l) {
-      if (landmark_block[static_cast<std::size_t>(l)] < 0) continue;
-      const Eigen::MatrixXd Smg = Rows(X, landmark_cols[static_cast<std::size_t>(l)]);
-      const auto& B = B_landmark[static_cast<std::size_t>(l)];
-      out.landmarks[static_cast<std::size_t>(l)] += B * Smg.transpose() + Smg * B.transpose() + B * Sgg * B.transpose();
-    }
-  } else if (free_gauge) {
-    // Pseudo-inverse P S P; N orthonormal basis of the gauge directions over
-    // the states and estimated landmarks (held coordinates included).
-    int full = 9 * p->num_keyframes();
-    for (int l = 0; l < p->num_landmarks(); ++l) {
-      if (landmark_block[static_cast<std::size_t>(l)] >= 0) {
-        landmark_row[static_cast<std::size_t>(l)] = full;
-        full += 3;
-      }
-    }
-    Eigen::MatrixXd G(full, 4);
-    for (int k = 0; k < p->num_keyframes(); ++k) G.middleRows<9>(9 * k) = B_state[static_cast<std::size_t>(k)];
-    for (int l = 0; l < p->num_landmarks(); ++l) {
-      if (landmark_row[static_cast<std::size_t>(l)] >= 0) {
-        G.middleRows<3>(landmark_row[static_cast<std::size_t>(l)]) = B_landmark[static_cast<std::size_t>(l)];
-      }
-    }
-    N = Eigen::HouseholderQR<Eigen::MatrixXd>(G).householderQ() * Eigen::MatrixXd::Identity(full, 4);
-    // X = S N in full coordinates: solve with N's rows on the free columns.
-    Eigen::MatrixXd Nc = Eigen::MatrixXd::Zero(c.total, 4);
-    const auto scatter = [&](const std::vector<int>& cols, int row0, Eigen::MatrixXd* target, const Eigen::MatrixXd& src) {
-      for (std::size_t i = 0; i < cols.size(); ++i) {
-        if (cols[i] >= 0) target->row(cols[i]) = src.row(row0 + static_cast<int>(i));
-      }
-    };
-    for (int k = 0; k < p->num_keyframes(); ++k) scatter(state_cols[static_cast<std::size_t>(k)], 9 * k, &Nc, N);
-    for (int l = 0; l < p->num_landmarks(); ++l) {
-      if (landmark_row[static_cast<std::size_t>(l)] >= 0) {
-        scatter(landmark_cols[static_cast<std::size_t>(l)], landmark_row[static_cast<std::size_t>(l)], &Nc, N);
-      }
-    }
-    X = S.Solve(Nc);
-    const Eigen::MatrixXd& Xc = X;
-    NtSN = Nc.transpose() * Xc;
-    const auto project = [&](const Eigen::MatrixXd& Sa, const Eigen::MatrixXd& Na, const Eigen::MatrixXd& Xa) {
-      return Eigen::MatrixXd(Sa - Na * Xa.transpose() - Xa * Na.transpose() + Na * NtSN * Na.transpose());
-    };
-    for (int k = 0; k < p->num_keyframes(); ++k) {
-      const auto& cols = state_cols[static_cast<std::size_t>(k)];
-      out.states[static_cast<std::size_t>(k)] =
-          project(out.states[static_cast<std::size_t>(k)], N.middleRows<9>(9 * k), Rows(Xc, cols));
-    }
-    for (int l = 0; l < p->num_landmarks(); ++l) {
-      if (landmark_row[static_cast<std::size_t>(l)] < 0) continue;
-      out.landmarks[static_cast<std::size_t>(l)] =
-          project(out.landmarks[static_cast<std::size_t>(l)], N.middleRows<3>(landmark_row[static_cast<std::size_t>(l)]),
-                  Rows(Xc, landmark_cols[static_cast<std::size_t>(l)]));
-    }
+    const std::vector<int>& cols = c.landmark[static_cast<std::size_t>(l)];
+    out.landmarks.push_back(map.Map(Embedded(S, cols, cols), cols, map.LandmarkA(l), cols, map.LandmarkA(l)));
   }
   if (!options.cross_landmarks.empty()) {
-    // Cov(., m_l) in the solve form: S E_l, then mapped item by item.
-    const auto world = [&](const Eigen::MatrixXd& S_ab, const std::vector<int>& cols_a, const Eigen::MatrixXd& B_a,
-                           const Eigen::MatrixXd& N_a, const std::vector<int>& cols_b, const Eigen::MatrixXd& B_b,
-                           const Eigen::MatrixXd& N_b) -> Eigen::MatrixXd {
-      if (prior_gauge) {
-        const Eigen::MatrixXd Sag = Rows(X, cols_a), Sbg = Rows(X, cols_b);
-        return S_ab + B_a * Sbg.transpose() + Sag * B_b.transpose() + B_a * Sgg * B_b.transpose();
-      }
-      if (free_gauge) {
-        return S_ab - N_a * Rows(X, cols_b).transpose() - Rows(X, cols_a) * N_b.transpose() +
-               N_a * NtSN * N_b.transpose();
-      }
-      return S_ab;
-    };
-    const auto landmark_N = [&](int l) {
-      return free_gauge && landmark_row[static_cast<std::size_t>(l)] >= 0
-                 ? Eigen::MatrixXd(N.middleRows<3>(landmark_row[static_cast<std::size_t>(l)]))
-                 : Eigen::MatrixXd(Eigen::MatrixXd::Zero(3, 4));
-    };
-    const std::size_t L = options.cross_landmarks.size();
-    out.state_landmark.assign(L, {});
-    out.landmark_landmark = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(L), 3 * static_cast<Eigen::Index>(L));
-    for (std::size_t i = 0; i < L; ++i) {
-      const int l = options.cross_landmarks[i];
-      if (l < 0 || l >= p->num_landmarks()) return Status::Error("covariance: no landmark slot " + std::to_string(l));
-      const auto& cols_l = landmark_cols[static_cast<std::size_t>(l)];
-      Eigen::MatrixXd E = Eigen::MatrixXd::Zero(c.total, 3);
-      for (int j = 0; j < 3; ++j) {
-        if (cols_l[static_cast<std::size_t>(j)] >= 0) E(cols_l[static_cast<std::size_t>(j)], j) = 1.0;
-      }
-      const Eigen::MatrixXd Y = S.Solve(E);
-      const Eigen::MatrixXd Yl = Rows(Y, cols_l);  // zero columns where held
-      Eigen::MatrixXd Sl = Eigen::MatrixXd::Zero(c.total, 3);
-      for (int j = 0; j < 3; ++j) {
-        if (cols_l[static_cast<std::size_t>(j)] >= 0) Sl.col(j) = Y.col(j);
-      }
-      for (int k = 0; k < p->num_keyframes(); ++k) {
-        const auto& cols_k = state_cols[static_cast<std::size_t>(k)];
-        const Eigen::MatrixXd N_k = free_gauge ? Eigen::MatrixXd(N.middleRows<9>(9 * k)) : Eigen::MatrixXd::Zero(9, 4);
-        out.state_landmark[i].push_back(world(Rows(Sl, cols_k), cols_k, B_state[static_cast<std::size_t>(k)], N_k, cols_l,
-                                              B_landmark[static_cast<std::size_t>(l)], landmark_N(l)));
-      }
-      for (std::size_t i2 = 0; i2 < L; ++i2) {
-        const int l2 = options.cross_landmarks[i2];
-        const auto& cols_l2 = landmark_cols[static_cast<std::size_t>(l2)];
-        out.landmark_landmark.block<3, 3>(3 * static_cast<Eigen::Index>(i2), 3 * static_cast<Eigen::Index>(i)) =
-            world(Rows(Sl, cols_l2), cols_l2, B_landmark[static_cast<std::size_t>(l2)], landmark_N(l2), cols_l,
-                  B_landmark[static_cast<std::size_t>(l)], landmark_N(l));
-      }
-    }
+    if (Status s = FillCrossCovariances(*p, c, S, map, options.cross_landmarks, &out); !s.ok()) return s;
   }
-  out.gauge = CovarianceGauge(*p);
-  out.shift = shift;
-  if (shift > 0.0) {
+  out.gauge = Describe(*p, form);
+  out.shift = factorization.value().shift;
+  if (out.shift > 0.0) {
     char note[320];
     std::snprintf(note, sizeof(note),
                   "the information matrix is singular in double precision (condition beyond 1/eps in its weakest "
                   "directions); computed for A + %.0e I in unit-column scaling, so the variances of directions "
                   "with less information than that are capped: lower bounds",
-                  shift);
+                  out.shift);
     out.note = note;
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -44,15 +44,19 @@ bool LandmarkPriorFactor::Evaluate(double const* const* parameters, double* resi
   return true;
 }
 
-PositionFactor::PositionFactor(const Eigen::Vector3d& z, double sigma) : z_(z), inverse_sigma_(1.0 / sigma) {}
+PositionFactor::PositionFactor(const Eigen::Vector3d& z, double sigma, double dt_s, const Eigen::Vector3d& f_b,
+                               const Eigen::Vector3d& g_n)
+    : z_(z), inverse_sigma_(1.0 / sigma), dt_s_(dt_s), f_b_(f_b), g_n_(g_n) {}
 
 bool PositionFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
-  internal::MapResidual<3>(residuals) = inverse_sigma_ * (Eigen::Map<const Eigen::Vector3d>(parameters[0]) - z_);
+  const NavState x = FromBlock(parameters[0]);
+  const Eigen::Vector3d f_n = x.C_nb * f_b_;
+  const double half_dt2 = 0.5 * dt_s_ * dt_s_;
+  internal::MapResidual<3>(residuals) = inverse_sigma_ * (x.p_n + x.v_n * dt_s_ + (f_n + g_n_) * half_dt2 - z_);
   if (jacobians != nullptr && jacobians[0] != nullptr) {
-    Eigen::Matrix<double, 3, 9> J = Eigen::Matrix<double, 3, 9>::Zero();
-    J.block<3, 3>(0, 0) = inverse_sigma_ * Eigen::Matrix3d::Identity();
-    internal::MapJacobian<3, 10>(jacobians[0]) =
-        J * NavStateManifold::FullMinusJacobian(parameters[0]);
+    Eigen::Matrix<double, 3, 9> J;
+    J << Eigen::Matrix3d::Identity(), dt_s_ * Eigen::Matrix3d::Identity(), half_dt2 * Skew(f_n);
+    internal::MapJacobian<3, 10>(jacobians[0]) = inverse_sigma_ * J * NavStateManifold::FullMinusJacobian(parameters[0]);
   }
   return true;
 }

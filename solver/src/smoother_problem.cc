@@ -5,6 +5,7 @@
 #include <set>
 
 #include <ceres/loss_function.h>
+#include <glog/logging.h>
 
 #include "obslam/core/camera_model.h"
 #include "obslam/core/strapdown_ins.h"
@@ -56,6 +57,27 @@ Status CheckInputs(const Dataset& d, const SmootherOptions& options) {
 
 }  // namespace
 
+bool SmootherProblem::has_absolute_factors() const {
+  for (FactorKind kind : kAllFactorKinds) {
+    if (IsAbsolute(kind) && !factors(kind).empty()) return true;
+  }
+  return false;
+}
+
+ceres::ResidualBlockId SmootherProblem::AddFactor(FactorKind kind, ceres::CostFunction* cost,
+                                                  ceres::LossFunction* loss, const std::vector<double*>& blocks) {
+  CHECK_EQ(blocks.size(), BlockRoles(kind).size()) << ToString(kind);
+  const ceres::ResidualBlockId id = problem_->AddResidualBlock(cost, loss, blocks);
+  factors_[static_cast<std::size_t>(kind)].push_back(id);
+  return id;
+}
+
+void SmootherProblem::Drop(TimeNs t) {
+  if (dropped_observations_ == 0 || t < dropped_from_) dropped_from_ = t;
+  if (dropped_observations_ == 0 || t > dropped_to_) dropped_to_ = t;
+  ++dropped_observations_;
+}
+
 ImuBiases SmootherProblem::Biases(int k) const { return BiasesFromBlock(biases_[BiasIndex(k)].data()); }
 
 void SmootherProblem::ReinitializeLandmark(int l) {
@@ -67,7 +89,7 @@ void SmootherProblem::ReinitializeLandmark(int l) {
 
 const ImuPreintegration& SmootherProblem::Preintegration(int k) const {
   const auto* imu = dynamic_cast<const ImuFactor*>(
-      problem_->GetCostFunctionForResidualBlock(factors_.imu[static_cast<std::size_t>(k)]));
+      problem_->GetCostFunctionForResidualBlock(factors(FactorKind::kImu)[static_cast<std::size_t>(k)]));
   return imu->preintegration();
 }
 
@@ -101,6 +123,48 @@ int SmootherProblem::LandmarkOf(const double* block) const {
   return offset % 3 == 0 ? static_cast<int>(offset / 3) : -1;
 }
 
+namespace {
+
+// The median interval between IMU samples [ns] (at least 2 samples).
+TimeNs MedianImuInterval(const std::vector<ImuSample>& imu) {
+  std::vector<TimeNs> dt;
+  dt.reserve(imu.size() - 1);
+  for (std::size_t i = 1; i < imu.size(); ++i) dt.push_back(imu[i].t_ns - imu[i - 1].t_ns);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  return dt[dt.size() / 2];
+}
+
+// Sorted times with those within `merge` of the first of a run removed.
+std::vector<TimeNs> Epochs(std::vector<TimeNs> times, TimeNs merge) {
+  std::sort(times.begin(), times.end());
+  std::vector<TimeNs> out;
+  for (TimeNs t : times) {
+    if (out.empty() || t - out.back() >= merge) out.push_back(t);
+  }
+  return out;
+}
+
+// The index of the epoch holding t: the last epoch at or before t.
+std::size_t EpochOf(const std::vector<TimeNs>& epochs, TimeNs t) {
+  const auto it = std::upper_bound(epochs.begin(), epochs.end(), t);
+  return it == epochs.begin() ? 0 : static_cast<std::size_t>(it - epochs.begin() - 1);
+}
+
+// The epoch nearest to t.
+std::size_t NearestEpoch(const std::vector<TimeNs>& epochs, TimeNs t) {
+  const std::size_t k = EpochOf(epochs, t);
+  if (k + 1 < epochs.size() && epochs[k + 1] - t < t - epochs[k]) return k + 1;
+  return k;
+}
+
+// The IMU sample holding at time t.
+const ImuSample& HeldSample(const std::vector<ImuSample>& imu, TimeNs t) {
+  const auto it = std::upper_bound(imu.begin(), imu.end(), t, [](TimeNs x, const ImuSample& s) { return x < s.t_ns; });
+  return it == imu.begin() ? imu.front() : *std::prev(it);
+}
+
+}  // namespace
+
 StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset& d, const SmootherOptions& options) {
   if (Status s = CheckInputs(d, options); !s.ok()) return s;
   const DatasetConfig& c = d.config;
@@ -121,28 +185,30 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
                          "imu.gyro_bias_random_walk_deg_s");
   }
 
-  // Keyframes: the first IMU sample, then every observation and position-fix
-  // time inside the log.
+  // Keyframes: the first IMU sample and the camera epochs inside the log,
+  // then the position fixes farther than an IMU period from all of them.
   const TimeNs t_first = d.imu.front().t_ns;
   const TimeNs t_last = d.imu.back().t_ns;
+  const TimeNs imu_period = MedianImuInterval(d.imu);
+  const auto inside = [&](TimeNs t) { return t >= t_first && t <= t_last; };
   std::vector<TimeNs> times = {t_first};
   for (const Observation& o : d.observations) {
-    if (o.t_ns < t_first || o.t_ns > t_last) {
-      ++p->dropped_observations_;
-      continue;
+    if (inside(o.t_ns)) {
+      times.push_back(o.t_ns);
+    } else {
+      p->Drop(o.t_ns);
     }
-    times.push_back(o.t_ns);
   }
+  const std::vector<TimeNs> camera_epochs = Epochs(times, kSimultaneousNs);
   for (const PositionFix& f : d.position_fixes) {
-    if (f.t_ns < t_first || f.t_ns > t_last) {
-      ++p->dropped_observations_;
+    if (!inside(f.t_ns)) {
+      p->Drop(f.t_ns);
       continue;
     }
-    times.push_back(f.t_ns);
+    const TimeNs nearest = camera_epochs[NearestEpoch(camera_epochs, f.t_ns)];
+    if (std::abs(f.t_ns - nearest) >= imu_period) times.push_back(f.t_ns);
   }
-  std::sort(times.begin(), times.end());
-  times.erase(std::unique(times.begin(), times.end()), times.end());
-  p->times_ = std::move(times);
+  p->times_ = Epochs(std::move(times), kSimultaneousNs);
   if (p->times_.size() < 2) return Status::Error("dataset: no observation or position fix inside the IMU log");
   const int K = p->num_keyframes();
 
@@ -162,9 +228,9 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   p->problem_ = std::make_unique<ceres::Problem>(problem_options);
   ceres::Problem& problem = *p->problem_;
   for (int k = 0; k < K; ++k) {
-    std::array<bool, 9> held{};
-    if (k == 0 && p->gauge_ == GaugeMode::kFixed) held = {true, true, true, false, false, false, false, false, true};
-    problem.AddParameterBlock(p->state_block(k), kNavStateAmbientSize, new NavStateManifold(held));
+    const bool held = k == 0 && p->gauge_ == GaugeMode::kFixed;
+    problem.AddParameterBlock(p->state_block(k), kNavStateAmbientSize,
+                              new NavStateManifold(held ? kGaugeHeldDirections : std::array<bool, 9>{}));
   }
   for (SmootherProblem::BiasBlock& b : p->biases_) problem.AddParameterBlock(b.data(), 6);
   if (p->bias_mode_ == BiasMode::kNone) problem.SetParameterBlockConstant(p->biases_[0].data());
@@ -176,31 +242,37 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
     const TimeNs ti = p->times_[static_cast<std::size_t>(k)];
     const TimeNs tj = p->times_[static_cast<std::size_t>(k + 1)];
     while (hint + 1 < d.imu.size() && d.imu[hint + 1].t_ns <= ti) ++hint;
-    ImuPreintegration pre = ImuPreintegration::Between(d.imu, ti, tj, b0, noise, hint);
-    p->factors_.imu.push_back(problem.AddResidualBlock(new ImuFactor(std::move(pre), g_n), nullptr,
-                                                       p->state_block(k), p->state_block(k + 1),
-                                                       p->bias_block(k)));
+    auto factor = std::make_unique<ImuFactor>(ImuPreintegration::Between(d.imu, ti, tj, b0, noise, hint), g_n);
+    if (!factor->ok()) {
+      return Status::Error("imu.csv: the IMU factor between the keyframes at t = " + std::to_string(ti) + " and " +
+                           std::to_string(tj) + " ns has no usable covariance (check the IMU noise and timestamps)");
+    }
+    p->AddFactor(FactorKind::kImu, factor.release(), nullptr,
+                 {p->state_block(k), p->state_block(k + 1), p->bias_block(k)});
     if (p->bias_mode_ == BiasMode::kRandomWalk) {
-      p->factors_.bias_random_walk.push_back(problem.AddResidualBlock(
-          new BiasRandomWalkFactor(c.imu.accel_bias_random_walk, c.imu.gyro_bias_random_walk, ToSeconds(tj - ti)),
-          nullptr, p->bias_block(k), p->bias_block(k + 1)));
+      p->AddFactor(FactorKind::kBiasRandomWalk,
+                   new BiasRandomWalkFactor(c.imu.accel_bias_random_walk, c.imu.gyro_bias_random_walk,
+                                            ToSeconds(tj - ti)),
+                   nullptr, {p->bias_block(k), p->bias_block(k + 1)});
     }
   }
   if (p->bias_mode_ != BiasMode::kNone) {
-    p->factors_.bias_prior.push_back(problem.AddResidualBlock(
-        new BiasPriorFactor(b0, options.accel_bias_prior_sigma, options.gyro_bias_prior_sigma), nullptr,
-        p->bias_block(0)));
+    p->AddFactor(FactorKind::kBiasPrior,
+                 new BiasPriorFactor(b0, options.accel_bias_prior_sigma, options.gyro_bias_prior_sigma), nullptr,
+                 {p->bias_block(0)});
   }
   if (p->gauge_ == GaugeMode::kPrior) {
-    p->factors_.state_prior.push_back(
-        problem.AddResidualBlock(new NavStatePriorFactor(c.initial, *c.prior), nullptr, p->state_block(0)));
+    p->AddFactor(FactorKind::kStatePrior, new NavStatePriorFactor(c.initial, *c.prior), nullptr, {p->state_block(0)});
   }
 
+  // Position fixes: at their keyframe, or propagated from the nearest one.
   for (const PositionFix& f : d.position_fixes) {
-    if (f.t_ns < t_first || f.t_ns > t_last) continue;
-    const int k = static_cast<int>(std::lower_bound(p->times_.begin(), p->times_.end(), f.t_ns) - p->times_.begin());
-    p->factors_.position_fix.push_back(
-        problem.AddResidualBlock(new PositionFactor(f.p_n, f.sigma), nullptr, p->state_block(k)));
+    if (!inside(f.t_ns)) continue;
+    const std::size_t k = NearestEpoch(p->times_, f.t_ns);
+    const TimeNs offset = f.t_ns - p->times_[k];
+    const Eigen::Vector3d f_b = HeldSample(d.imu, f.t_ns).f_b - b0.accel;
+    p->AddFactor(FactorKind::kPositionFix, new PositionFactor(f.p_n, f.sigma, ToSeconds(offset), f_b, g_n), nullptr,
+                 {p->state_block(static_cast<int>(k))});
   }
 
   // Landmarks: surveyed ones from landmarks.csv, the others at their first observation.
@@ -215,20 +287,19 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   for (const Observation& o : d.observations) observed.insert(o.landmark_id);
   p->landmarks_.reserve(observed.size());  // stable block addresses
   const Eigen::Vector3d sigma = MeasurementSigma(c.camera);
-  std::size_t k = 0;
   for (const Observation& o : d.observations) {
-    if (o.t_ns < t_first || o.t_ns > t_last) continue;
-    while (p->times_[k] < o.t_ns) ++k;
+    if (!inside(o.t_ns)) continue;
+    const int k = static_cast<int>(EpochOf(p->times_, o.t_ns));
     auto it = index_of.find(o.landmark_id);
     if (it == index_of.end()) {
-      const NavState x = p->State(static_cast<int>(k));
+      const NavState x = p->State(k);
       const auto s = surveyed.find(o.landmark_id);
       const bool known = s != surveyed.end();
       p->landmarks_.push_back(known ? s->second
                                     : Eigen::Vector3d(x.p_n + x.C_nb * BodyVectorFromMeasurement(c.camera.model, o.z)));
       p->landmark_ids_.push_back(o.landmark_id);
       p->known_.push_back(known);
-      p->first_keyframe_.push_back(static_cast<int>(k));
+      p->first_keyframe_.push_back(k);
       p->first_z_.push_back(o.z);
       it = index_of.emplace(o.landmark_id, p->num_landmarks() - 1).first;
       double* m = p->landmark_block(it->second);
@@ -236,15 +307,14 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
       if (known) {
         problem.SetParameterBlockConstant(m);
       } else if (options.landmark_prior) {
-        p->factors_.landmark_prior.push_back(problem.AddResidualBlock(
-            new LandmarkPriorFactor(p->landmarks_.back(), *c.landmark_prior_var), nullptr, m));
+        p->AddFactor(FactorKind::kLandmarkPrior, new LandmarkPriorFactor(p->landmarks_.back(), *c.landmark_prior_var),
+                     nullptr, {m});
       }
     }
-    p->body_observations_.push_back(BodyObservationOf(c.camera, static_cast<int>(k), it->second, o.z));
-    const ceres::ResidualBlockId id = problem.AddResidualBlock(
-        new LandmarkFactor(c.camera.model, o.z, sigma), MakeLoss(options), p->state_block(static_cast<int>(k)),
-        p->landmark_block(it->second));
-    (p->landmark_known(it->second) ? p->factors_.known_landmark : p->factors_.landmark).push_back(id);
+    p->body_observations_.push_back(BodyObservationOf(c.camera, k, it->second, o.z));
+    p->AddFactor(p->landmark_known(it->second) ? FactorKind::kKnownLandmark : FactorKind::kLandmark,
+                 new LandmarkFactor(c.camera.model, o.z, sigma), MakeLoss(options),
+                 {p->state_block(k), p->landmark_block(it->second)});
   }
   return p;
 }

@@ -2,12 +2,18 @@
 
 #include <set>
 
-#include "obslam/solver/gauge_transform.h"
+#include <ceres/crs_matrix.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+#include "obslam/core/yaw_translation.h"
+#include "obslam/solver/gauge_transformed_cost.h"
 #include "obslam/solver/nav_state_block.h"
 
 namespace obslam::internal {
 
 namespace {
+
 ceres::Problem::Options Borrowing() {
   ceres::Problem::Options o;
   o.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -15,11 +21,36 @@ ceres::Problem::Options Borrowing() {
   o.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   return o;
 }
-}  // namespace
 
-SolveForm::SolveForm() : problem(Borrowing()) {}
+// g = g_0 + V delta: the gauge block moving only in span(V) (4 x r, orthonormal).
+class GaugeSubspaceManifold final : public ceres::Manifold {
+ public:
+  explicit GaugeSubspaceManifold(Eigen::MatrixXd V) : V_(std::move(V)) {}
+  int AmbientSize() const override { return 4; }
+  int TangentSize() const override { return static_cast<int>(V_.cols()); }
+  bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
+    Eigen::Map<Eigen::Vector4d> out(x_plus_delta);
+    out = Eigen::Map<const Eigen::Vector4d>(x) + V_ * Eigen::Map<const Eigen::VectorXd>(delta, V_.cols());
+    return true;
+  }
+  bool PlusJacobian(const double*, double* jacobian) const override {
+    Eigen::Map<Eigen::Matrix<double, 4, Eigen::Dynamic, Eigen::RowMajor>>(jacobian, 4, V_.cols()) = V_;
+    return true;
+  }
+  bool Minus(const double* y, const double* x, double* y_minus_x) const override {
+    Eigen::Map<Eigen::VectorXd> out(y_minus_x, V_.cols());
+    out = V_.transpose() * (Eigen::Map<const Eigen::Vector4d>(y) - Eigen::Map<const Eigen::Vector4d>(x));
+    return true;
+  }
+  bool MinusJacobian(const double*, double* jacobian) const override {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>(jacobian, V_.cols(), 4) = V_.transpose();
+    return true;
+  }
 
-namespace {
+ private:
+  Eigen::MatrixXd V_;
+};
+
 // Whether every block of a residual lies inside the window.
 bool InWindow(const SmootherProblem& p, const std::vector<double*>& blocks, int keyframe_limit) {
   if (keyframe_limit < 0) return true;
@@ -33,53 +64,117 @@ bool InWindow(const SmootherProblem& p, const std::vector<double*>& blocks, int 
   }
   return true;
 }
+
+// Splits the gauge block's directions into those the absolute residuals see
+// (returned) and those they do not (form->unfixed_gauge), at the current values.
+Eigen::MatrixXd SeenGauge(const std::vector<ceres::ResidualBlockId>& absolute, SolveForm* form) {
+  ceres::Problem::EvaluateOptions eval;
+  eval.residual_blocks = absolute;
+  eval.parameter_blocks = {form->gauge};
+  ceres::CRSMatrix crs;
+  form->problem.Evaluate(eval, nullptr, nullptr, nullptr, &crs);
+  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+  for (int r = 0; r < crs.num_rows; ++r) {
+    Eigen::Vector4d row = Eigen::Vector4d::Zero();
+    for (int i = crs.rows[static_cast<std::size_t>(r)]; i < crs.rows[static_cast<std::size_t>(r) + 1]; ++i) {
+      row[crs.cols[static_cast<std::size_t>(i)]] = crs.values[static_cast<std::size_t>(i)];
+    }
+    A += row * row.transpose();
+  }
+  // Column-scaled (metres against radians), then split by eigenvalue.
+  const Eigen::Vector4d d = A.diagonal().cwiseSqrt();
+  const Eigen::Vector4d inv_d = (d.array() > 0.0).select(d.cwiseInverse(), 0.0);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(inv_d.asDiagonal() * A * inv_d.asDiagonal());
+  const double largest = eig.eigenvalues().maxCoeff();
+  Eigen::MatrixXd unseen_scaled(4, 0);
+  for (int i = 0; i < 4; ++i) {
+    if (!(eig.eigenvalues()[i] > kUnseenGauge * largest)) {
+      unseen_scaled.conservativeResize(4, unseen_scaled.cols() + 1);
+      unseen_scaled.rightCols(1) = eig.eigenvectors().col(i);
+    }
+  }
+  // Null vectors of A: D^{-1} times those of the scaled matrix (an unseen
+  // axis, d_i = 0, is its own null vector).
+  Eigen::MatrixXd unseen = inv_d.asDiagonal() * unseen_scaled;
+  for (int i = 0; i < 4; ++i) {
+    if (d[i] == 0.0) {
+      unseen.conservativeResize(4, unseen.cols() + 1);
+      unseen.rightCols(1) = Eigen::Vector4d::Unit(i);
+    }
+  }
+  Eigen::MatrixXd basis(4, 0);
+  Eigen::MatrixXd seen = Eigen::Matrix4d::Identity();
+  if (unseen.cols() > 0) {
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(unseen, Eigen::ComputeFullU);
+    int r = 0;
+    while (r < svd.singularValues().size() && svd.singularValues()[r] > 1e-12 * svd.singularValues()[0]) ++r;
+    basis = svd.matrixU().leftCols(r);
+    seen = svd.matrixU().rightCols(4 - r);
+  }
+  form->unfixed_gauge = basis;
+  return seen;
+}
+
 }  // namespace
+
+SolveForm::SolveForm() : problem(Borrowing()) {}
 
 void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit) {
   const ceres::Problem& posed = p->problem();
-  const bool hold_gauge = p->gauge() == GaugeMode::kPrior ||
-                          (p->gauge() == GaugeMode::kFree && !p->has_absolute_factors());
-  form->with_gauge_block = p->gauge() == GaugeMode::kPrior;
-  std::set<ceres::ResidualBlockId> seen_through_gauge;
-  if (form->with_gauge_block) {
-    const SmootherProblem::Factors& f = p->factors();
-    seen_through_gauge.insert(f.state_prior.begin(), f.state_prior.end());
-    seen_through_gauge.insert(f.known_landmark.begin(), f.known_landmark.end());
-  }
-  std::vector<ceres::ResidualBlockId> residuals;
-  posed.GetResidualBlocks(&residuals);
+  const bool hold_first = p->gauge() != GaugeMode::kFixed;
   std::set<double*> added;
   double* first = p->state_block(0);
   const auto add_block = [&](double* b) {
     if (!added.insert(b).second) return;
     const ceres::Manifold* manifold = posed.GetManifold(b);
-    if (b == first && hold_gauge) {
-      form->held_first = std::make_unique<NavStateManifold>(
-          std::array<bool, 9>{true, true, true, false, false, false, false, false, true});
+    if (b == first && hold_first) {
+      form->held_first = std::make_unique<NavStateManifold>(kGaugeHeldDirections);
       manifold = form->held_first.get();
     }
     form->problem.AddParameterBlock(b, posed.ParameterBlockSize(b), const_cast<ceres::Manifold*>(manifold));
     if (posed.IsParameterBlockConstant(b)) form->problem.SetParameterBlockConstant(b);
   };
-  if (form->with_gauge_block) form->problem.AddParameterBlock(form->gauge, 4);
-  for (ceres::ResidualBlockId id : residuals) {
-    std::vector<double*> params;
-    posed.GetParameterBlocksForResidualBlock(id, &params);
-    if (!InWindow(*p, params, keyframe_limit)) continue;
-    for (double* b : params) add_block(b);
-    const ceres::CostFunction* cost = posed.GetCostFunctionForResidualBlock(id);
-    ceres::LossFunction* loss = const_cast<ceres::LossFunction*>(posed.GetLossFunctionForResidualBlock(id));
-    if (seen_through_gauge.count(id) != 0) {
-      form->wrappers.push_back(std::make_unique<GaugeTransformedCost>(cost));
-      cost = form->wrappers.back().get();
-      params.push_back(form->gauge);
+  std::vector<ceres::ResidualBlockId> absolute;
+  for (FactorKind kind : kAllFactorKinds) {
+    const bool through_gauge = hold_first && IsAbsolute(kind);
+    for (ceres::ResidualBlockId id : p->factors(kind)) {
+      std::vector<double*> params;
+      posed.GetParameterBlocksForResidualBlock(id, &params);
+      if (!InWindow(*p, params, keyframe_limit)) continue;
+      for (double* b : params) add_block(b);
+      const ceres::CostFunction* cost = posed.GetCostFunctionForResidualBlock(id);
+      ceres::LossFunction* loss = const_cast<ceres::LossFunction*>(posed.GetLossFunctionForResidualBlock(id));
+      if (through_gauge) {
+        if (!form->with_gauge_block) {
+          form->problem.AddParameterBlock(form->gauge, 4);
+          form->with_gauge_block = true;
+        }
+        form->wrappers.push_back(std::make_unique<GaugeTransformedCost>(cost, BlockRoles(kind)));
+        cost = form->wrappers.back().get();
+        params.push_back(form->gauge);
+      }
+      const ceres::ResidualBlockId added_id =
+          form->problem.AddResidualBlock(const_cast<ceres::CostFunction*>(cost), loss, params);
+      if (through_gauge) absolute.push_back(added_id);
     }
-    form->problem.AddResidualBlock(const_cast<ceres::CostFunction*>(cost), loss, params);
+  }
+  if (!hold_first) return;
+  if (!form->with_gauge_block) {
+    form->unfixed_gauge = Eigen::Matrix4d::Identity();
+    return;
+  }
+  const Eigen::MatrixXd seen = SeenGauge(absolute, form);
+  if (seen.cols() == 0) {
+    form->problem.SetParameterBlockConstant(form->gauge);
+  } else if (seen.cols() < 4) {
+    form->gauge_manifold = std::make_unique<GaugeSubspaceManifold>(seen);
+    form->problem.SetManifold(form->gauge, form->gauge_manifold.get());
   }
 }
 
-void ApplyGauge(const double* g, SmootherProblem* p) {
-  const GaugeTransform G = GaugeTransform::FromBlock(g);
+void ApplyGauge(SolveForm* form, SmootherProblem* p) {
+  if (!form->with_gauge_block) return;
+  const YawTranslation G = YawTranslation::FromBlock(form->gauge);
   for (int k = 0; k < p->num_keyframes(); ++k) {
     const NavStateBlock moved = ToBlock(G.Apply(p->State(k)));
     std::copy(moved.begin(), moved.end(), p->state_block(k));
@@ -89,7 +184,7 @@ void ApplyGauge(const double* g, SmootherProblem* p) {
     Eigen::Map<Eigen::Vector3d> m(p->landmark_block(l));
     m = G.Apply(Eigen::Vector3d(m));
   }
+  std::fill(form->gauge, form->gauge + 4, 0.0);
 }
-
 
 }  // namespace obslam::internal

@@ -4,35 +4,57 @@
 // The smoother's problem as Ceres solves it and as its covariance is computed,
 // sharing the parameter memory of the problem as posed (smoother_problem.h).
 //
-// The data fix the shape of the solution but not its gauge
-// (gauge_transform.h): in the as-posed prior gauge the gauge directions are
-// held only by the prior (information ~1) against IMU factors of information
-// ~1e12, which leaves the normal equations too ill-conditioned to converge
-// or to invert. So the first keyframe's position and yaw are held and, with a
-// prior, the gauge becomes the explicit 4-dim block g seen by the prior and
-// the absolute factors alone. After solving, G(g) is applied to the states and
-// landmarks (the same optimum). In the free gauge without absolute factors the
-// first position and yaw are held as well (the solution is then expressed in
-// the gauge of the initial estimate).
+// The relative factors fix the shape of the solution but not its gauge
+// (yaw_translation.h, factor_kind.h): in the prior gauge the gauge directions
+// are held only by the prior (information ~1) against IMU factors of
+// information ~1e12, which leaves the normal equations too ill-conditioned to
+// converge or to invert. So, in the prior and free gauges, the first
+// keyframe's kGaugeHeldDirections (position and yaw) are held, and when the
+// problem has absolute factors the gauge becomes the explicit 4-dim block
+// g = (t, theta) that every absolute factor sees, through
+// GaugeTransformedCost, and nothing else does:
+//   x = G(g) x_shape,  r_relative(x) = r_relative(x_shape),
+//   r_absolute(x) = r_absolute(G(g) x_shape),
+// the same problem in other coordinates, with the same optimum. After solving,
+// ApplyGauge moves every state and estimated landmark by G(g).
+//
+// The absolute factors may leave part of the gauge unfixed (one surveyed
+// landmark: yaw about it; one position fix: yaw): the directions of g along
+// which their Jacobian J_g = d r_absolute / d g vanishes (eigenvalues of the
+// column-scaled J_g^T J_g below kUnseenGauge of the largest) are held at g = 0,
+// i.e. at the gauge of the initial estimate, by a manifold on g. Without any
+// absolute factor all four are (the free gauge). `unfixed_gauge` holds their
+// basis in g coordinates; marginal_covariance.h projects them out.
+// The fixed gauge holds x_0's position and yaw in the problem as posed, which
+// is then solved as it is.
 
-#include <array>
 #include <memory>
 #include <vector>
 
 #include <ceres/cost_function.h>
+#include <ceres/manifold.h>
 #include <ceres/problem.h>
+#include <Eigen/Core>
 
 #include "obslam/solver/nav_state_manifold.h"
 #include "obslam/solver/smoother_problem.h"
 
 namespace obslam::internal {
 
+// Relative eigenvalue of J_g^T J_g below which a gauge direction counts as
+// unseen by the absolute factors (exactly unseen ones sit at ~1e-16).
+inline constexpr double kUnseenGauge = 1e-12;
+
 struct SolveForm {
   ceres::Problem problem;
   std::vector<std::unique_ptr<ceres::CostFunction>> wrappers;
-  std::unique_ptr<NavStateManifold> held_first;  // set when x_0's gauge is held
+  std::unique_ptr<NavStateManifold> held_first;    // set when x_0's gauge is held here
+  std::unique_ptr<ceres::Manifold> gauge_manifold;  // set when part of g is held
   double gauge[4] = {0.0, 0.0, 0.0, 0.0};
   bool with_gauge_block = false;
+  // Orthonormal basis (4 x r) of the gauge directions nothing fixes, in g
+  // coordinates (t_x, t_y, t_z, theta); empty in the fixed gauge.
+  Eigen::MatrixXd unfixed_gauge = Eigen::MatrixXd(4, 0);
 
   SolveForm();
 };
@@ -42,8 +64,9 @@ struct SolveForm {
 // progressive initialisation.
 void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit = -1);
 
-// Moves the solution by G(g): every state, every estimated landmark.
-void ApplyGauge(const double* g, SmootherProblem* p);
+// Moves the solution by G(g): every state, every estimated landmark; then
+// resets g to 0.
+void ApplyGauge(SolveForm* form, SmootherProblem* p);
 
 }  // namespace obslam::internal
 

@@ -82,7 +82,7 @@ TEST(JacobianNullSpace, SparseMatchesDenseOnASmootherJacobian) {
   // The stacked Jacobian of the measurements of a short flight (paper case 2,
   // 3 s segments): null space translation x, y, z and yaw.
   testing::BuiltProblem b = testing::Build(testing::Shortened("paper-case-2", 3.0), GaugeMode::kFree);
-  const ProblemJacobian J = ExtractJacobian(b.problem.get(), {FactorKind::kData}, true);
+  const ProblemJacobian J = ExtractJacobian(b.problem.get(), IsData, true);
   const JacobianNullSpace dense = ComputeJacobianNullSpace(J.J, Forced(NullSpaceMethod::kDense)).value();
   const JacobianNullSpace sparse = ComputeJacobianNullSpace(J.J, Forced(NullSpaceMethod::kSparse)).value();
   EXPECT_EQ(dense.nullity(), 4);

@@ -8,5 +8,6 @@ obslam_add_test(
     marginal_covariance_test.cc
     nav_state_manifold_test.cc
     smoother_consistency_test.cc
+    solve_form_test.cc
     sparse_normal_cholesky_test.cc
   DEPS obslam_solver GTest::gmock)

@@ -59,6 +59,20 @@ TEST(ImuPreintegration, PredictionEqualsTheStrapdownIns) {
   EXPECT_NEAR(pre.duration(), 3.0, 1e-12);
 }
 
+TEST(ImuPreintegration, BackwardPredictionInvertsThePrediction) {
+  const SplineTrajectory traj = Wiggle();
+  const std::vector<ImuSample> imu = CleanImu(traj, 200);
+  ImuBiases bias;
+  bias.accel = {0.02, -0.01, 0.03};
+  const ImuPreintegration pre = ImuPreintegration::Between(imu, 0, FromSeconds(1.3), {}, {});
+  const NavState x_i = traj.Sample(0).state;
+  const NavState x_j = pre.Predict(x_i, bias, GravityNav(9.81));
+  const NavState back = pre.PredictBackward(x_j, bias, GravityNav(9.81));
+  EXPECT_LT((back.p_n - x_i.p_n).norm(), 1e-9);
+  EXPECT_LT((back.v_n - x_i.v_n).norm(), 1e-10);
+  EXPECT_LT(Log(back.C_nb.transpose() * x_i.C_nb).norm(), 1e-12);
+}
+
 // Composition: dR_ac = dR_ab dR_bc, dv_ac = dv_ab + dR_ab dv_bc,
 // dp_ac = dp_ab + dv_ab T_bc + dR_ab dp_bc; returns the largest violation.
 double CompositionError(const std::vector<ImuSample>& imu, TimeNs a, TimeNs b, TimeNs c) {

@@ -14,6 +14,9 @@
 #include "obslam/core/so3.h"
 #include "obslam/core/tum_io.h"
 #include "obslam/solver/batch_smoother.h"
+#include "absolute_factor_flights.h"
+#include "obslam/solver/nav_state_manifold.h"
+#include "obslam/solver/refine.h"
 #include "test_utils.h"
 
 namespace obslam {
@@ -81,8 +84,10 @@ Dense DenseCovariance(SmootherProblem* p, bool pseudo_inverse) {
     }
   }
   for (int l = 0; l < p->num_landmarks(); ++l) {
+    const bool held = p->landmark_known(l);
+    d.landmark_offset.push_back(held ? -1 : offset);
+    if (held) continue;
     eval.parameter_blocks.push_back(p->landmark_block(l));
-    d.landmark_offset.push_back(offset);
     offset += 3;
   }
   ceres::CRSMatrix crs;
@@ -130,8 +135,8 @@ TEST(MarginalCovariance, PriorGaugeMatchesTheDenseInverse) {
     // works on the Cholesky factor of J^T J, whose condition (~1e13 here: the
     // IMU factors' stiffness) costs digits: measured 2e-6 to 4e-4.
     EXPECT_LT(worst, 1e-3) << ToString(biases);
-    EXPECT_EQ(m.gauge, CovarianceGauge(*p));
-    EXPECT_NE(m.gauge.find("prior on the first state"), std::string::npos);
+    EXPECT_EQ(m.gauge, CovarianceGauge(p.get()));
+    EXPECT_NE(m.gauge.find("first-state prior"), std::string::npos);
   }
 }
 
@@ -194,6 +199,54 @@ TEST(MarginalCovariance, CrossCovariancesMatchTheDenseInverseInEveryGauge) {
     EXPECT_LT(RelativeError(m.landmark_landmark.block(0, 0, 3, 3), m.landmarks[1]), 1e-9) << ToString(gauge);
   }
 }
+
+// Every gauge mode with every kind of absolute factor: the marginals are the
+// dense inverse of the posed information, or its pseudo-inverse where the
+// posed problem leaves gauge directions free (the free gauge without absolute
+// factors; one surveyed landmark leaves the yaw about it).
+class CovarianceWithAbsoluteFactors : public ::testing::TestWithParam<testing::AbsoluteFactorCase> {};
+
+TEST_P(CovarianceWithAbsoluteFactors, MatchesTheDenseInverseOfTheProblemAsPosed) {
+  const testing::AbsoluteFactorCase c = GetParam();
+  RefineOptions options;
+  options.smoother.gauge = c.gauge;
+  options.smoother.progress = false;
+  options.smoother.landmark_prior = (c.absolute & testing::kLandmarkPriors) != 0;
+  StatusOr<RefineResult> r = Refine(testing::MakeAbsoluteFactorDataset(c.absolute, 5), options);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_TRUE(r.value().covariances.has_value()) << r.value().covariance_error;
+  const MarginalCovariances& m = *r.value().covariances;
+  SmootherProblem* p = r.value().problem.get();
+  const bool posed_singular =
+      c.gauge == GaugeMode::kFree &&
+      (c.absolute == 0 || c.absolute == testing::kOneKnownLandmark);
+  const Dense d = DenseCovariance(p, posed_singular);
+  double worst = 0.0;
+  for (int k = 0; k < p->num_keyframes(); k += 3) {
+    const int o = d.state_offset[static_cast<std::size_t>(k)];
+    const auto* manifold = dynamic_cast<const NavStateManifold*>(p->problem().GetManifold(p->state_block(k)));
+    const std::vector<int>& free = manifold->free_directions();
+    Eigen::MatrixXd reference = Eigen::MatrixXd::Zero(9, 9);
+    for (std::size_t i = 0; i < free.size(); ++i) {
+      for (std::size_t j = 0; j < free.size(); ++j) {
+        reference(free[i], free[j]) = d.cov(o + static_cast<int>(i), o + static_cast<int>(j));
+      }
+    }
+    worst = std::max(worst, RelativeError(m.states[static_cast<std::size_t>(k)], reference));
+  }
+  for (int l = 0; l < p->num_landmarks(); ++l) {
+    const int o = d.landmark_offset[static_cast<std::size_t>(l)];
+    if (o < 0) {
+      EXPECT_EQ(m.landmarks[static_cast<std::size_t>(l)].norm(), 0.0);
+      continue;
+    }
+    worst = std::max(worst, RelativeError(m.landmarks[static_cast<std::size_t>(l)], d.cov.block(o, o, 3, 3)));
+  }
+  EXPECT_LT(worst, 1e-3) << c.Name() << "; covariance gauge: " << m.gauge;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryGaugeAndAbsoluteFactor, CovarianceWithAbsoluteFactors,
+                         ::testing::ValuesIn(testing::AllAbsoluteFactorCases()), testing::AbsoluteFactorCaseName);
 
 }  // namespace
 }  // namespace obslam

@@ -25,6 +25,7 @@
 #include "obslam/core/nav_state.h"
 #include "obslam/core/stamped_pose.h"
 #include "obslam/core/status.h"
+#include "obslam/core/yaw_translation.h"
 
 namespace obslam {
 
@@ -43,15 +44,6 @@ class GroundTruth {
  private:
   std::vector<GroundTruthState> states_;
   bool has_biases_ = true;
-};
-
-// x' = R x + t with R a rotation about the up axis.
-struct YawTranslation {
-  double yaw_rad = 0.0;
-  Eigen::Vector3d t_n = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d R() const;
-  NavState Apply(const NavState& x) const;
-  Eigen::Vector3d Apply(const Eigen::Vector3d& p) const { return R() * p + t_n; }
 };
 
 YawTranslation AlignPositionAndYaw(const std::vector<Eigen::Vector3d>& estimate,

@@ -11,26 +11,24 @@
 // holds tangent directions (the fixed gauge's first position and yaw) has
 // columns for its free directions only, and `held` names the others.
 //
-// The factors are chosen by kind: the data (IMU, bias random walk,
-// observations of estimated landmarks), the priors (first state, first bias,
-// landmarks) and the absolute factors (observations of surveyed landmarks,
-// position fixes).
+// The factors are chosen by kind (solver/factor_kind.h): e.g. IsData for the
+// data (IMU, bias random walk, observations of estimated landmarks),
+// IsAbsolute for what sees the gauge, AnyFactor for the problem as posed.
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include <ceres/crs_matrix.h>
 #include <Eigen/Core>
 
+#include "obslam/solver/factor_kind.h"
 #include "obslam/solver/smoother_problem.h"
 
 namespace obslam {
 
-enum class FactorKind { kData, kStatePrior, kBiasPrior, kLandmarkPrior, kKnownLandmark, kPositionFix };
-inline constexpr FactorKind kAllFactorKinds[] = {FactorKind::kData,          FactorKind::kStatePrior,
-                                                 FactorKind::kBiasPrior,     FactorKind::kLandmarkPrior,
-                                                 FactorKind::kKnownLandmark, FactorKind::kPositionFix};
-std::string ToString(FactorKind kind);
+using FactorSelection = std::function<bool(FactorKind)>;
+inline bool AnyFactor(FactorKind) { return true; }
 
 struct JacobianBlock {
   enum class Kind { kState, kBias, kLandmark };
@@ -64,9 +62,9 @@ struct ProblemJacobian {
 ceres::CRSMatrix StackedJacobian(ceres::Problem* problem, const std::vector<double*>& blocks);
 
 // The Jacobian over every block of the problem, with the residuals of the
-// given kinds. free_first_state: give the first keyframe its whole tangent
+// selected kinds. free_first_state: give the first keyframe its whole tangent
 // even if the problem holds part of it (for comparisons with a TOM).
-ProblemJacobian ExtractJacobian(SmootherProblem* problem, const std::vector<FactorKind>& kinds,
+ProblemJacobian ExtractJacobian(SmootherProblem* problem, const FactorSelection& select,
                                 bool free_first_state = false);
 
 }  // namespace obslam

@@ -30,6 +30,9 @@ namespace obslam {
 class ImuFactor final : public ceres::SizedCostFunction<9, 10, 10, 6> {
  public:
   ImuFactor(ImuPreintegration preintegration, const Eigen::Vector3d& g_n);
+  // False when the preintegration covariance is not positive definite in
+  // double precision (the factor is then unusable: its whitening is zero).
+  bool ok() const { return ok_; }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
@@ -45,6 +48,7 @@ class ImuFactor final : public ceres::SizedCostFunction<9, 10, 10, 6> {
   ImuPreintegration pre_;
   Eigen::Vector3d g_n_;
   Matrix9d sqrt_information_;
+  bool ok_ = false;
 };
 
 // Bias random walk between consecutive bias blocks b_i, b_j (6 each):

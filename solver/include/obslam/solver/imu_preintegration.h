@@ -21,7 +21,13 @@
 //   A   = [E^T, 0, 0;  -R_m [f x] M^T dt, I, 0;  -R_m [f x] M^T dt^2/2, I dt, I]
 //   B_w = [Jr(w dt) dt;  -R_m [f x] Jr(w dt/2) dt^2/2;  -R_m [f x] Jr(w dt/2) dt^3/4]
 //   B_f = [0;  R_m dt;  R_m dt^2/2]
-// with E = Exp(w dt), M = Exp(w dt/2), R_m = dR M. The same recursion with
+// with E = Exp(w dt), M = Exp(w dt/2), R_m = dR M. One held sample alone
+// ties the position error to the velocity error (B_f's rows: dp = dv dt / 2),
+// so an interval of one step would have a singular covariance; the
+// accelerometer noise is integrated as white within each step instead (density
+// sigma_f^2 dt, equal velocity variance), which adds sigma_f^2 dt^4 / 12 I to
+// the position block per step: the exact continuous-time covariance of the
+// double integrator, positive definite for any interval. The same recursion with
 // n = -db gives the first-order bias Jacobians used for bias correction:
 //   dR(b) = dR Exp(J_R_bg db_g),  dv(b) = dv + J_v_ba db_a + J_v_bg db_g,  dp likewise.
 
@@ -75,8 +81,10 @@ class ImuPreintegration {
   Eigen::Vector3d CorrectedDeltaV(const ImuBiases& b) const;
   Eigen::Vector3d CorrectedDeltaP(const ImuBiases& b) const;
 
-  // x_j predicted from x_i with bias b.
+  // x_j predicted from x_i with bias b, and its exact inverse: x_i from x_j
+  // (C_i = C_j dR^T, v_i = v_j - g_n T - C_i dv, p_i = p_j - v_i T - g_n T^2/2 - C_i dp).
   NavState Predict(const NavState& x_i, const ImuBiases& b, const Eigen::Vector3d& g_n) const;
+  NavState PredictBackward(const NavState& x_j, const ImuBiases& b, const Eigen::Vector3d& g_n) const;
 
  private:
   ImuBiases bias_;

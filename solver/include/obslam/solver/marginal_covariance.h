@@ -7,17 +7,17 @@
 // observability matrices.
 //
 // H is inverted in the solve form of the problem (solve_form.h), where the
-// gauge is either held or an explicit 4-dim block g, so that the inverse is
-// well conditioned whatever fixes the gauge, and then mapped to the world:
-//   prior  x = G(g) x_shape: Cov(x_i) = [I B_i] Cov(x_shape_i, g) [I B_i]^T with
-//          B_i = dx/dg (gauge_transform.h): the covariance of the problem as posed;
-//   fixed  the first position and yaw are held: their variance is zero;
-//   free   the pseudo-inverse H^+ = P S P, S the covariance with the first
-//          position and yaw held and P the projector orthogonal to the gauge
-//          directions N (translation x, y, z and yaw at the solution): the
-//          minimum-norm covariance, the gauge in which no gauge direction has
-//          variance. With surveyed landmarks or position fixes the data fix
-//          the gauge and H is inverted as it is.
+// gauge is either held or an explicit 4-dim block g seen by the absolute
+// factors, so that the inverse is well conditioned whatever fixes the gauge,
+// and then mapped by one linear map to the covariance gauge:
+//   g      x = G(g) x_shape: Cov(x_i) = [I B_i] Cov(x_shape_i, g) [I B_i]^T,
+//          B_i = GaugeTangent(x_i) (yaw_translation.h): the covariance of the
+//          problem as posed (prior gauge; any gauge with absolute factors);
+//   unfixed the gauge directions N nothing fixes (all four in the free gauge
+//          without absolute factors; yaw about a single surveyed landmark):
+//          P S P, P the projector orthogonal to N at the solution: the
+//          minimum-norm covariance, no variance along N;
+//   fixed  the first position and yaw are held: their variance is zero.
 // The information A is factored with unit columns (D A D). When a long
 // flight's weakest directions (heading and altitude drift along the track)
 // carry less information than double precision resolves against the stiff
@@ -55,7 +55,7 @@ struct MarginalCovariances {
 };
 
 // In which gauge the covariances of `problem` are expressed, for reports.
-std::string CovarianceGauge(const SmootherProblem& problem);
+std::string CovarianceGauge(SmootherProblem* problem);
 
 // Cross-covariances beyond the marginal blocks, for relative quantities (the
 // landmark seen from the vehicle, the baseline between two landmarks): each

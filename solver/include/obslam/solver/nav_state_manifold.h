@@ -27,6 +27,12 @@
 
 namespace obslam {
 
+// The tangent directions of a keyframe that, held, fix the gauge of
+// yaw_translation.h: dp (translation) and psi_z (yaw about up). The fixed
+// gauge holds them on the first keyframe, and so does the solve form.
+inline constexpr std::array<bool, 9> kGaugeHeldDirections = {true,  true,  true,  false, false,
+                                                             false, false, false, true};
+
 class NavStateManifold final : public ceres::Manifold {
  public:
   // held[i]: tangent direction i (dp_x, ..., psi_z) stays zero.
@@ -38,6 +44,10 @@ class NavStateManifold final : public ceres::Manifold {
   bool PlusJacobian(const double* x, double* jacobian) const override;
   bool Minus(const double* y, const double* x, double* y_minus_x) const override;
   bool MinusJacobian(const double* x, double* jacobian) const override;
+
+  // The tangent directions (0..8 in dp, dv, psi) of the TangentSize() free
+  // coordinates, ascending.
+  const std::vector<int>& free_directions() const { return free_; }
 
   // Full 9-dim versions, used by factors to map tangent Jacobians to ambient
   // ones: J_ambient = J_tangent * FullMinusJacobian(x).

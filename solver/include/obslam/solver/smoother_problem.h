@@ -3,22 +3,27 @@
 
 // The batch smoother's least-squares problem over a whole dataset.
 //
-// Keyframes are the camera epochs (every distinct observation time) and the
-// times of position fixes, plus the first IMU sample when it comes earlier:
-// dataset.yaml's initial estimate belongs to it. Parameter blocks:
+// Keyframes are the camera epochs (every distinct observation time; times
+// within kSimultaneousNs of each other are one epoch, the first of them), plus
+// the first IMU sample when it comes earlier: dataset.yaml's initial estimate
+// belongs to it. A position fix within one IMU period (the median sample
+// interval) of a keyframe is attached to it with the IMU-propagated offset
+// (prior_factors.h); a fix farther from every camera epoch gets a keyframe of
+// its own, so no IMU factor spans less than an IMU period because of a fix.
+// Parameter blocks:
 //   x_k  nav state of keyframe k (nav_state_block.h, nav_state_manifold.h)
 //   b_k  IMU biases [b_a, b_g]: one per keyframe (random walk), one shared
 //        (constant), or one shared and held (none)
 //   m_l  landmark position [m]; surveyed landmarks (landmarks.csv known = 1)
 //        are held at their surveyed position
-// Factors (their residuals in imu_factor.h, landmark_factor.h,
-// prior_factors.h): an IMU factor between consecutive keyframes from the
-// preintegrated samples, a landmark factor per observation, the bias random
-// walk between bias blocks and a prior on the first one, a position factor per
-// GPS-like fix, and per the gauge a
-// prior on x_0 or the first position and yaw held (x_0 gets a manifold that
-// holds dp and psi_z). Initial values: the strapdown INS from dataset.yaml's
-// estimate, and each landmark at its first observation.
+// Factors, by kind (factor_kind.h: the blocks each sees, relative or
+// absolute; residuals in imu_factor.h, landmark_factor.h, prior_factors.h):
+// an IMU factor between consecutive keyframes from the preintegrated samples,
+// a landmark factor per observation, the bias random walk between bias blocks
+// and a prior on the first one, a position factor per GPS-like fix, and per
+// the gauge a prior on x_0 or the first position and yaw held (x_0 gets a
+// manifold holding kGaugeHeldDirections). Initial values: the strapdown INS
+// from dataset.yaml's estimate, and each landmark at its first observation.
 
 #include <array>
 #include <memory>
@@ -31,6 +36,7 @@
 #include "obslam/core/camera_model.h"
 #include "obslam/core/dataset.h"
 #include "obslam/core/status.h"
+#include "obslam/solver/factor_kind.h"
 #include "obslam/solver/imu_preintegration.h"
 #include "obslam/solver/nav_state_block.h"
 #include "obslam/solver/smoother_options.h"
@@ -41,19 +47,8 @@ class SmootherProblem {
  public:
   using BiasBlock = std::array<double, 6>;
 
-  // Residual blocks by kind, for reports and diagnostics.
-  struct Factors {
-    std::vector<ceres::ResidualBlockId> state_prior;
-    std::vector<ceres::ResidualBlockId> imu;
-    std::vector<ceres::ResidualBlockId> bias_random_walk;
-    std::vector<ceres::ResidualBlockId> bias_prior;
-    std::vector<ceres::ResidualBlockId> landmark;  // observations of landmarks to estimate
-    std::vector<ceres::ResidualBlockId> landmark_prior;
-    // Absolute information: observations of surveyed (held) landmarks, and
-    // GPS-like position fixes.
-    std::vector<ceres::ResidualBlockId> known_landmark;
-    std::vector<ceres::ResidualBlockId> position_fix;
-  };
+  // Keyframe times closer than this are one epoch [ns].
+  static constexpr TimeNs kSimultaneousNs = 1000;
 
   static StatusOr<std::unique_ptr<SmootherProblem>> Build(const Dataset& dataset, const SmootherOptions& options);
 
@@ -62,7 +57,10 @@ class SmootherProblem {
 
   ceres::Problem& problem() { return *problem_; }
   const ceres::Problem& problem() const { return *problem_; }
-  const Factors& factors() const { return factors_; }
+  // Residual blocks of one kind, in the order they were added.
+  const std::vector<ceres::ResidualBlockId>& factors(FactorKind kind) const {
+    return factors_[static_cast<std::size_t>(kind)];
+  }
   GaugeMode gauge() const { return gauge_; }
   double gravity() const { return gravity_; }
   BiasMode bias_mode() const { return bias_mode_; }
@@ -82,17 +80,18 @@ class SmootherProblem {
   double* landmark_block(int l) { return landmarks_[static_cast<std::size_t>(l)].data(); }
   Eigen::Vector3d Landmark(int l) const { return landmarks_[static_cast<std::size_t>(l)]; }
   int num_observations() const {
-    return static_cast<int>(factors_.landmark.size() + factors_.known_landmark.size());
+    return static_cast<int>(factors(FactorKind::kLandmark).size() + factors(FactorKind::kKnownLandmark).size());
   }
-  // Factors that see the world's absolute position (surveyed landmarks,
-  // position fixes), which fix the gauge, or part of it, by themselves.
-  bool has_absolute_factors() const {
-    return !factors_.known_landmark.empty() || !factors_.position_fix.empty();
-  }
+  // Whether any factor sees the gauge (factor_kind.h: the first-state prior,
+  // position fixes, surveyed landmarks, landmark priors).
+  bool has_absolute_factors() const;
   // The dataset the problem was built from (for initialisation).
   const Dataset& dataset() const { return dataset_; }
-  // Observations left out (outside the IMU log), for the report.
+  // Observations and position fixes left out (outside the IMU log), for the
+  // report, and the time range they span.
   int dropped_observations() const { return dropped_observations_; }
+  TimeNs dropped_from() const { return dropped_from_; }
+  TimeNs dropped_to() const { return dropped_to_; }
   // Every observation as a body-frame landmark vector (camera_model.h's
   // inverse of the measurement), for initialisation.
   struct BodyObservation {
@@ -122,12 +121,16 @@ class SmootherProblem {
 
  private:
   SmootherProblem() = default;
+  // Adds a residual of `kind` over `blocks` (in BlockRoles(kind)'s order).
+  ceres::ResidualBlockId AddFactor(FactorKind kind, ceres::CostFunction* cost, ceres::LossFunction* loss,
+                                   const std::vector<double*>& blocks);
+  void Drop(TimeNs t);
   std::size_t BiasIndex(int k) const {
     return bias_mode_ == BiasMode::kRandomWalk ? static_cast<std::size_t>(k) : 0;
   }
 
   std::unique_ptr<ceres::Problem> problem_;
-  Factors factors_;
+  std::array<std::vector<ceres::ResidualBlockId>, kAllFactorKinds.size()> factors_;
   GaugeMode gauge_ = GaugeMode::kPrior;
   double gravity_ = 9.81;
   BiasMode bias_mode_ = BiasMode::kNone;
@@ -142,6 +145,7 @@ class SmootherProblem {
   std::vector<BodyObservation> body_observations_;
   CameraModel camera_model_ = CameraModel::kRelativePosition;
   int dropped_observations_ = 0;
+  TimeNs dropped_from_ = 0, dropped_to_ = 0;
   Dataset dataset_;
 };
 
