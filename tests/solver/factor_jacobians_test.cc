@@ -105,6 +105,8 @@ TEST(FactorJacobians, PriorsAndBiasFactors) {
     NavStateBlock a = ToBlock(x);
     ExpectJacobiansCorrect(NavStatePriorFactor(x0, {1.0, 0.5, 0.01}), {a.data()}, 1e-6, "nav state prior");
     ExpectJacobiansCorrect(PositionFactor({1, 2, 3}, 0.3), {a.data()}, 1e-6, "position factor");
+    ExpectJacobiansCorrect(PositionFactor({1, 2, 3}, 0.3, -0.008, {0.5, -0.2, 9.7}, GravityNav(9.81)), {a.data()},
+                           1e-6, "position factor with a propagated offset");
     Eigen::Vector3d m(1, 2, 3);
     ExpectJacobiansCorrect(LandmarkPriorFactor({0, 1, 0}, 4.0), {m.data()}, 1e-6, "landmark prior");
     double bi[6] = {0.1, 0.2, 0.3, 0.01, 0.02, 0.03}, bj[6] = {0.2, 0.1, 0.3, 0.02, 0.01, 0.0};
