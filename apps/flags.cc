@@ -33,7 +33,9 @@ DEFINE_bool(covariance, true, "compute the marginal covariances (std_over_time.c
 DEFINE_string(at, "solution",
               "linearisation point of the gauge analysis: solution (after the smoother's solve) or initial "
               "(the INS initial estimate)");
-DEFINE_double(pwcs_segment_s, 50.0, "segment length [s] of the PWCS model built from the estimate");
+DEFINE_double(pwcs_segment_s, 0.0,
+              "segment length [s] of the PWCS model of a recorded flight; 0: the segments found in its "
+              "specific force");
 DEFINE_string(null_space, "auto", "null-space method: auto, dense (SVD) or sparse (SuiteSparseQR shifted subspace iteration)");
 DEFINE_string(variant, "standard",
               "EKF variant: standard (Jacobians at the current estimate), fej (first-estimates Jacobians where "

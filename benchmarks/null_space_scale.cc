@@ -62,7 +62,7 @@ int Run() {
   const double gauge_s = MedianSeconds(FLAGS_runs, [&] { report = AnalyzeGauges(p.get()).value(); });
   std::printf("\nwhole gauge analysis: %.3f s median (peak RSS so far %.0f MB)\n", gauge_s, PeakRssMb());
   std::printf("  data null space %.3f s, posed %.3f s, time-varying TOM %.3f s, PWCS TOM %.3f s, linear problem %.3f s\n",
-              report.data.seconds, report.posed.seconds, report.time_varying.seconds, report.pwcs.seconds,
+              report.data.seconds, report.posed_seconds, report.time_varying.seconds, report.pwcs.seconds,
               report.linear_model.seconds);
   std::printf("  time-varying TOM: nullity %d vs %d, largest angle %.2g rad\n", report.time_varying.tom_nullity,
               report.time_varying.jacobian_nullity, report.time_varying.max_principal_angle_rad);

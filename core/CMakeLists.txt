@@ -31,6 +31,7 @@ obslam_add_library(
     src/observations_csv.cc
     src/position_fixes_csv.cc
     src/pwcs_model.cc
+    src/pwcs_segmentation.cc
     src/scenario.cc
     src/scenario_loader.cc
     src/segments_trajectory.cc

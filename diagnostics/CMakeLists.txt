@@ -3,8 +3,10 @@ obslam_add_library(
   SOURCES
     src/dense_tom.cc
     src/gauge_analysis.cc
+    src/gauge_coordinates.cc
     src/gauge_directions.cc
     src/gauge_report.cc
+    src/gauge_tom_comparison.cc
     src/jacobian_null_space.cc
     src/landmark_eliminated_tom.cc
     src/numerical_rank.cc

@@ -1,60 +1,56 @@
 #include "obslam/diagnostics/gauge_directions.h"
 
-#include <Eigen/Geometry>
+#include <cmath>
+#include <numeric>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
-#include <glog/logging.h>
 
-#include "obslam/core/ins_error_model.h"
+#include "obslam/core/yaw_translation.h"
 #include "obslam/diagnostics/numerical_rank.h"
-#include "obslam/diagnostics/subspace.h"
 
 namespace obslam {
 
 namespace {
 
-Eigen::VectorXd Translation(const StateLayout& layout, const Eigen::Vector3d& e) {
-  Eigen::VectorXd d = Eigen::VectorXd::Zero(layout.columns());
-  for (int k = 0; k < layout.vehicle_states; ++k) d.segment<3>(layout.VehicleOffset(k) + kPos) = e;
-  for (int l = 0; l < layout.num_landmarks(); ++l) d.segment<3>(layout.LandmarkOffset(l)) = e;
-  return d;
-}
-
-Eigen::VectorXd Rotation(const StateLayout& layout, const std::vector<NavState>& states,
-                         const std::vector<Eigen::Vector3d>& landmarks_n, const Eigen::Vector3d& a) {
-  Eigen::VectorXd d = Eigen::VectorXd::Zero(layout.columns());
-  for (int k = 0; k < layout.vehicle_states; ++k) {
-    const NavState& x = states[static_cast<std::size_t>(k)];
-    d.segment<3>(layout.VehicleOffset(k) + kPos) = a.cross(x.p_n);
-    d.segment<3>(layout.VehicleOffset(k) + kVel) = a.cross(x.v_n);
-    d.segment<3>(layout.VehicleOffset(k) + kAtt) = -a;
-  }
-  for (int l = 0; l < layout.num_landmarks(); ++l) {
-    d.segment<3>(layout.LandmarkOffset(l)) = a.cross(landmarks_n[static_cast<std::size_t>(l)]);
-  }
-  return d;
-}
+constexpr double kHalfPi = 1.5707963267948966;
+// Singular values of N_0 (N orthonormal) below this are null directions that
+// do not touch the first state.
+constexpr double kTouchesFirstState = 1e-8;
+// The remainder (I - E E^T) N of N outside the named directions E (which lie
+// in N to the angle tolerance) has singular values ~1 for the directions
+// left over and at most ~the tolerance for the named ones.
+constexpr double kRemainder = 0.5;
 
 }  // namespace
 
-std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout,
-                                            const std::vector<NavState>& states,
-                                            const std::vector<Eigen::Vector3d>& landmarks_n) {
-  CHECK_EQ(static_cast<int>(states.size()), layout.vehicle_states);
-  CHECK_EQ(static_cast<int>(landmarks_n.size()), layout.num_landmarks());
+std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout, const NavState& first_state) {
   std::vector<GaugeDirection> dictionary;
-  const auto add = [&dictionary](std::string name, const Eigen::VectorXd& d) {
-    dictionary.push_back({std::move(name), d.normalized(), d.norm(), -1});
+  const Eigen::Matrix<double, 9, 6> T = WorldMotionTangent(first_state);  // e_x, e_y, e_z, a_x, a_y, a_z
+  const auto add = [&](std::string name, const Eigen::Matrix<double, 9, 1>& x0, const char* unit) {
+    GaugeDirection g;
+    g.name = std::move(name);
+    g.x0 = x0;
+    g.unit = unit;
+    g.always_reported = g.unit != "m/s";
+    dictionary.push_back(std::move(g));
   };
-  add("translation_x", Translation(layout, Eigen::Vector3d::UnitX()));
-  add("translation_y", Translation(layout, Eigen::Vector3d::UnitY()));
-  add("translation_z", Translation(layout, Eigen::Vector3d::UnitZ()));
-  add("yaw", Rotation(layout, states, landmarks_n, Eigen::Vector3d::UnitZ()));
-  add("roll", Rotation(layout, states, landmarks_n, Eigen::Vector3d::UnitX()));
-  add("pitch", Rotation(layout, states, landmarks_n, Eigen::Vector3d::UnitY()));
+  add("translation_x", T.col(0), "m");
+  add("translation_y", T.col(1), "m");
+  add("translation_z", T.col(2), "m");
+  add("yaw", T.col(5), "rad");
+  add("roll", T.col(3), "rad");
+  add("pitch", T.col(4), "rad");
+  const char* const axis[3] = {"velocity_x", "velocity_y", "velocity_z"};
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Matrix<double, 9, 1> x0 = Eigen::Matrix<double, 9, 1>::Zero();
+    x0[3 + i] = 1.0;
+    add(axis[i], x0, "m/s");
+  }
   for (int l = 0; l < layout.num_landmarks(); ++l) {
     GaugeDirection g;
     g.name = "landmark_" + std::to_string(layout.landmark_ids[static_cast<std::size_t>(l)]);
+    g.unit = "m";
     g.landmark = l;
     g.offset = layout.LandmarkOffset(l);
     dictionary.push_back(std::move(g));
@@ -62,88 +58,99 @@ std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout,
   return dictionary;
 }
 
-Eigen::MatrixXd GaugeDirection::Basis(int columns) const {
-  if (landmark < 0) return basis;
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(columns, 3);
-  B.block(offset, 0, 3, 3).setIdentity();
-  return B;
+NullSpaceColumns NullSpaceColumns::Of(const StateLayout& layout) {
+  NullSpaceColumns c;
+  c.first_state.resize(9);
+  std::iota(c.first_state.begin(), c.first_state.end(), layout.VehicleOffset(0));
+  c.name = [layout](int column) { return layout.ColumnName(column); };
+  return c;
 }
 
 GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& null_space,
-                           double angle_tolerance_rad) {
+                           const NullSpaceColumns& columns, double angle_tolerance_rad) {
   GaugeMembership m;
+  const Eigen::Index n = null_space.rows();
+  m.directions = Eigen::MatrixXd(n, 0);
   if (null_space.cols() == 0) {
-    m.max_angle_rad = 1.5707963267948966;
+    m.max_angle_rad = kHalfPi;
     return m;
   }
-  // Angles of span(basis) against N: smallest first. With dim N < dim basis
-  // only dim N dimensions can be free.
-  Eigen::VectorXd angles;
-  if (gauge.landmark >= 0) {
-    // The landmark's own axes: sin^2 of the angles are the eigenvalues of
-    // I - N_l N_l^T, N_l the landmark's three rows of N (O(nullity), not
-    // O(columns); accurate to ~1e-8 rad, ample for the membership test).
+  if (gauge.is_landmark()) {
+    // The landmark's own axes: sin^2 of the angles to N are the eigenvalues of
+    // I - N_l N_l^T, N_l the landmark's three rows of N.
     const Eigen::MatrixXd Nl = null_space.middleRows(gauge.offset, 3);
-    const Eigen::Vector3d sin2 =
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(Eigen::Matrix3d::Identity() - Nl * Nl.transpose())
-            .eigenvalues();
-    angles = sin2.cwiseMax(0.0).cwiseMin(1.0).cwiseSqrt().array().asin();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Eigen::Matrix3d::Identity() - Nl * Nl.transpose());
+    const Eigen::Vector3d angles = eig.eigenvalues().cwiseMax(0.0).cwiseMin(1.0).cwiseSqrt().array().asin();
     m.max_angle_rad = angles.maxCoeff();
-    for (Eigen::Index i = 0; i < angles.size(); ++i) {
-      if (angles[i] < angle_tolerance_rad) ++m.free_dimensions;
+    for (int i = 0; i < 3; ++i) {
+      if (angles[i] >= angle_tolerance_rad) continue;
+      ++m.free_dimensions;
+      Eigen::VectorXd axis = Eigen::VectorXd::Zero(n);
+      axis.segment<3>(gauge.offset) = eig.eigenvectors().col(i);
+      m.directions.conservativeResize(n, m.directions.cols() + 1);
+      m.directions.rightCols(1) = axis;
     }
     return m;
   }
-  const Eigen::MatrixXd basis = gauge.Basis(static_cast<int>(null_space.rows()));
-  if (basis.cols() <= null_space.cols()) {
-    angles = PrincipalAngles(basis, null_space);
-  } else {
-    const Eigen::VectorXd inside = PrincipalAngles(null_space, basis);
-    angles = Eigen::VectorXd::Constant(basis.cols(), 1.5707963267948966);
-    angles.head(inside.size()) = inside;
-  }
-  m.max_angle_rad = angles.maxCoeff();
-  for (Eigen::Index i = 0; i < angles.size(); ++i) {
-    if (angles[i] < angle_tolerance_rad) ++m.free_dimensions;
-  }
+  Eigen::MatrixXd N0(9, null_space.cols());
+  for (int i = 0; i < 9; ++i) N0.row(i) = null_space.row(columns.first_state[static_cast<std::size_t>(i)]);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(N0, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  Eigen::Index r = 0;
+  while (r < svd.singularValues().size() && svd.singularValues()[r] > kTouchesFirstState) ++r;
+  const Eigen::MatrixXd U = svd.matrixU().leftCols(r);
+  const Eigen::VectorXd d = gauge.x0.normalized();
+  const double sine = (d - U * (U.transpose() * d)).norm();
+  m.max_angle_rad = std::asin(std::min(1.0, sine));
+  if (m.max_angle_rad >= angle_tolerance_rad) return m;
+  m.free_dimensions = 1;
+  const Eigen::VectorXd a = svd.matrixV().leftCols(r) *
+                            (svd.singularValues().head(r).cwiseInverse().asDiagonal() * (U.transpose() * gauge.x0));
+  m.directions = null_space * a;
   return m;
 }
 
-NullSpaceDescription DescribeNullSpace(const StateLayout& layout,
-                                       const std::vector<GaugeDirection>& dictionary,
-                                       const Eigen::MatrixXd& null_space,
-                                       double angle_tolerance_rad) {
-  return DescribeNullSpace([&layout](int column) { return layout.ColumnName(column); }, dictionary, null_space,
-                           angle_tolerance_rad);
+int NullSpaceDescription::count() const {
+  return std::accumulate(gauge_dimensions.begin(), gauge_dimensions.end(), 0) + static_cast<int>(unexplained.size());
 }
 
-NullSpaceDescription DescribeNullSpace(const ColumnNamer& column_name,
-                                       const std::vector<GaugeDirection>& dictionary,
-                                       const Eigen::MatrixXd& null_space,
+std::string NullSpaceDescription::Text() const {
+  std::string out;
+  for (std::size_t i = 0; i < gauges.size(); ++i) {
+    out += (out.empty() ? "" : ", ") + gauges[i];
+    if (gauge_dimensions[i] > 1) out += " (" + std::to_string(gauge_dimensions[i]) + " axes)";
+  }
+  for (const std::string& u : unexplained) out += (out.empty() ? "" : ", ") + std::string("unexplained [") + u + "]";
+  return out.empty() ? "(none)" : out;
+}
+
+NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictionary,
+                                       const Eigen::MatrixXd& null_space, const NullSpaceColumns& columns,
                                        double angle_tolerance_rad) {
   NullSpaceDescription description;
-  const int columns = static_cast<int>(null_space.rows());
-  Eigen::MatrixXd explained(columns, 0);
+  const Eigen::Index n = null_space.rows();
+  if (null_space.cols() == 0) return description;
+  Eigen::MatrixXd explained(n, 0);
   for (const GaugeDirection& g : dictionary) {
-    if (!Membership(g, null_space, angle_tolerance_rad).unobservable(g)) continue;
+    const GaugeMembership m = Membership(g, null_space, columns, angle_tolerance_rad);
+    if (!m.unobservable(g)) continue;
     description.gauges.push_back(g.name);
-    Eigen::MatrixXd grown(columns, explained.cols() + g.dimension());
-    grown << explained, g.Basis(columns);
+    description.gauge_dimensions.push_back(g.dimension());
+    Eigen::MatrixXd grown(n, explained.cols() + m.directions.cols());
+    grown << explained, m.directions;
     explained = grown;
   }
-  // The part of N not spanned by the free dictionary directions.
-  if (null_space.cols() == 0) return description;
+  // The part of N not spanned by the named directions (which lie in N).
   Eigen::MatrixXd remainder = null_space;
   if (explained.cols() > 0) {
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd_e(explained, Eigen::ComputeThinU);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd_e(explained, Eigen::ComputeThinU);
     const RankDecision d = DecideRank(svd_e.singularValues(), RankOptions{1e-9});
     const Eigen::MatrixXd E = svd_e.matrixU().leftCols(d.rank);
     remainder -= E * (E.transpose() * null_space);
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd_r(remainder, Eigen::ComputeThinU);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd_r(remainder, Eigen::ComputeThinU);
   const Eigen::VectorXd s = svd_r.singularValues();
   for (Eigen::Index i = 0; i < s.size(); ++i) {
-    if (s[i] > 1e-6) description.unexplained.push_back(DescribeDirection(column_name, svd_r.matrixU().col(i)));
+    if (s[i] > kRemainder) description.unexplained.push_back(DescribeDirection(columns.name, svd_r.matrixU().col(i)));
   }
   return description;
 }

@@ -69,14 +69,16 @@ JacobianNullSpace Dense(const ceres::CRSMatrix& J, const NullSpaceOptions& optio
       D(r, J.cols[static_cast<std::size_t>(i)]) = J.values[static_cast<std::size_t>(i)];
     }
   }
-  const RankResult rank = ComputeNumericalRank(D, RankOptions{options.relative_tolerance});
+  const RankResult rank = ComputeNumericalRank(D, RankOptions{options.relative_tolerance, options.min_gap});
   JacobianNullSpace out;
   out.method = NullSpaceMethod::kDense;
   out.basis = rank.null_space;
+  out.weak = rank.weak_space;
+  out.weak_singular_values = rank.singular_values.segment(rank.rank - rank.weak, rank.weak);
   out.sigma_max = rank.singular_values.size() > 0 ? rank.singular_values[0] : 0.0;
   out.tolerance = rank.tolerance;
   out.smallest_singular_values = rank.singular_values.reverse();
-  out.gap = rank.gap;
+  out.gap = rank.nullity() == 0 ? std::numeric_limits<double>::infinity() : rank.gap;
   const Eigen::VectorXd d = UnitColumnScales(D);
   for (Eigen::Index c = 0; c < out.basis.cols(); ++c) {
     // The residual of the scaled direction d^{-1} n, normalised.
@@ -166,13 +168,11 @@ StatusOr<JacobianNullSpace> Sparse(const ceres::CRSMatrix& J, const NullSpaceOpt
   out.iterations = std::min(out.iterations, options.max_iterations);
   out.block = b;
   out.smallest_singular_values = ritz_values;
-  if (null_count == 0) {
-    out.gap = std::numeric_limits<double>::infinity();
-  } else if (null_count < b) {
-    out.gap = ritz_values[null_count - 1] > 0.0 ? ritz_values[null_count] / ritz_values[null_count - 1]
-                                                : std::numeric_limits<double>::infinity();
-  }
-  const Eigen::MatrixXd Ns = ritz_vectors.leftCols(null_count);
+  const NullSplit split = SplitAtGap(ritz_values, out.tolerance, options.min_gap);
+  out.gap = split.gap;
+  const Eigen::MatrixXd Ns = ritz_vectors.leftCols(split.null);
+  out.weak = (d.asDiagonal() * ritz_vectors.middleCols(split.null, split.weak)).colwise().normalized();
+  out.weak_singular_values = ritz_values.segment(split.null, split.weak);
   for (Eigen::Index c = 0; c < Ns.cols(); ++c) {
     out.max_residual = std::max(out.max_residual, (Js * Ns.col(c)).norm() / out.sigma_max);
   }

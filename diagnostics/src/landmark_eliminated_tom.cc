@@ -51,6 +51,7 @@ RankResult LandmarkEliminatedTom::Analyze(const RankOptions& options) const {
   RankResult result;
   result.columns = columns();
   result.rank = decision.rank + 3 * observed;
+  result.weak = decision.weak;
   result.tolerance = decision.tolerance;
   result.gap = decision.gap;
   result.singular_values = s;
@@ -76,6 +77,18 @@ RankResult LandmarkEliminatedTom::Analyze(const RankOptions& options) const {
         -R11.triangularView<Eigen::Upper>().solve(R12 * X);
   }
   result.null_space = OrthonormalBasis(N);
+  // Weak directions of the eliminated vehicle block, landmarks following.
+  const Eigen::MatrixXd Xw = d.asDiagonal() * svd.matrixV().middleCols(decision.rank - decision.weak, decision.weak);
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(columns(), decision.weak);
+  W.topRows<9>() = Xw;
+  for (std::size_t l = 0; l < landmarks_.size(); ++l) {
+    const LandmarkFactor& f = landmarks_[l];
+    if (f.blocks == 0) continue;
+    const Eigen::Matrix3d R11 = f.R.topLeftCorner<3, 3>();
+    W.block(LandmarkErrorOffset(static_cast<int>(l)), 0, 3, decision.weak) =
+        -R11.triangularView<Eigen::Upper>().solve(f.R.topRightCorner<3, 9>() * Xw);
+  }
+  result.weak_space = W.colwise().normalized();
   return result;
 }
 

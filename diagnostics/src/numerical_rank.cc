@@ -1,5 +1,7 @@
 #include "obslam/diagnostics/numerical_rank.h"
 
+#include <limits>
+
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
@@ -14,11 +16,33 @@ Eigen::VectorXd UnitColumnScales(const Eigen::MatrixXd& Q) {
   return d;
 }
 
+NullSplit SplitAtGap(const Eigen::VectorXd& s, double tolerance, double min_gap) {
+  NullSplit split;
+  int below = 0;
+  while (below < s.size() && s[below] <= tolerance) ++below;
+  const auto next = [&](int k) {
+    return k < s.size() ? s[k] : std::numeric_limits<double>::infinity();
+  };
+  // The largest k <= below with a gap above s_{k-1}.
+  for (int k = below; k >= 1; --k) {
+    const double above = next(k);
+    if (s[k - 1] == 0.0 ? above > 0.0 : above >= min_gap * s[k - 1]) {
+      split.null = k;
+      split.gap = s[k - 1] > 0.0 ? above / s[k - 1] : std::numeric_limits<double>::infinity();
+      break;
+    }
+  }
+  split.weak = below - split.null;
+  return split;
+}
+
 RankDecision DecideRank(const Eigen::VectorXd& s, const RankOptions& options) {
   RankDecision decision;
   if (s.size() == 0) return decision;
   decision.tolerance = options.relative_tolerance * s[0];
-  while (decision.rank < s.size() && s[decision.rank] > decision.tolerance) ++decision.rank;
+  const NullSplit split = SplitAtGap(s.reverse(), decision.tolerance, options.min_gap);
+  decision.rank = static_cast<int>(s.size()) - split.null;
+  decision.weak = split.weak;
   if (decision.rank == 0) {
     decision.gap = 0.0;
   } else if (decision.rank < s.size() && s[decision.rank] > 0.0) {
@@ -55,10 +79,13 @@ RankResult ComputeNumericalRank(const Eigen::MatrixXd& Q, const RankOptions& opt
 
   const RankDecision decision = DecideRank(s, options);
   result.rank = decision.rank;
+  result.weak = decision.weak;
   result.tolerance = decision.tolerance;
   result.gap = decision.gap;
   const Eigen::MatrixXd V_null = svd.matrixV().rightCols(result.nullity());
   result.null_space = OrthonormalBasis(d.asDiagonal() * V_null);
+  const Eigen::MatrixXd V_weak = svd.matrixV().middleCols(result.rank - result.weak, result.weak);
+  result.weak_space = (d.asDiagonal() * V_weak).colwise().normalized();
   return result;
 }
 

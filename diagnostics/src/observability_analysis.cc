@@ -25,7 +25,7 @@ SubspaceAnalysis Describe(RankResult rank, TomMethod method, int rows, const Sta
   SubspaceAnalysis a;
   a.method = method;
   a.rows = rows;
-  a.null_space = DescribeNullSpace(layout, dictionary, rank.null_space, options.angle_tolerance_rad);
+  a.null_space = DescribeNullSpace(dictionary, rank.null_space, NullSpaceColumns::Of(layout), options.angle_tolerance_rad);
   a.modes = NameObservableModes(layout, rank.null_space, rank.rank);
   a.rank = std::move(rank);
   return a;
@@ -123,7 +123,7 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
   }
 
   const NavState x0 = trajectory.Sample(trajectory.start_ns()).state;
-  const std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, {x0}, landmarks_n);
+  const std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, x0);
   report.time_varying = AnalyzeTom(
       [&](TomRows* sink) {
         AppendTimeVaryingTomRows(trajectory, landmarks_n, schedule, options.sign, sink);
@@ -148,10 +148,8 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
       lom.duration_s = seg.duration_s;
       lom.f_n = seg.f_n;
       StateLayout local;
-      std::vector<Eigen::Vector3d> local_landmarks;
       for (int c : seg.seen) {
         local.landmark_ids.push_back(layout.landmark_ids[static_cast<std::size_t>(c)]);
-        local_landmarks.push_back(landmarks_n[static_cast<std::size_t>(c)]);
       }
       lom.seen_ids = local.landmark_ids;
       NavState at_start;
@@ -160,7 +158,7 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
       const Eigen::MatrixXd Q = PwcsLocalObservabilityMatrix(pwcs, static_cast<int>(j), pwcs_options);
       lom.lom = Describe(ComputeNumericalRank(Q, options.rank), TomMethod::kDense,
                          static_cast<int>(Q.rows()), local,
-                         GaugeDictionary(local, {at_start}, local_landmarks), options);
+                         GaugeDictionary(local, at_start), options);
       report.segments.push_back(std::move(lom));
     }
     report.pwcs = AnalyzeTom([&](TomRows* sink) { AppendPwcsTomRows(pwcs, pwcs_options, sink); },
@@ -172,19 +170,20 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
   // Gauge table: the global directions, and landmarks that are free in either analysis.
   for (const GaugeDirection& g : dictionary) {
     const GaugeMembership t =
-        Membership(g, report.time_varying.rank.null_space, options.angle_tolerance_rad);
+        Membership(g, report.time_varying.rank.null_space, NullSpaceColumns::Of(layout), options.angle_tolerance_rad);
     GaugeRow row;
     row.name = g.name;
     row.time_varying_observable = !t.unobservable(g);
     row.time_varying_angle_rad = t.max_angle_rad;
     if (report.has_pwcs) {
-      const GaugeMembership p = Membership(g, report.pwcs.rank.null_space, options.angle_tolerance_rad);
+      const GaugeMembership p = Membership(g, report.pwcs.rank.null_space, NullSpaceColumns::Of(layout),
+                                            options.angle_tolerance_rad);
       row.pwcs_observable = !p.unobservable(g);
       row.pwcs_angle_rad = p.max_angle_rad;
     } else {
       row.pwcs_observable = row.time_varying_observable;
     }
-    if (g.landmark >= 0 && row.pwcs_observable && row.time_varying_observable) continue;
+    if (!g.always_reported && row.pwcs_observable && row.time_varying_observable) continue;
     if (row.pwcs_observable != row.time_varying_observable) {
       report.disagreements.push_back(Disagreement(row));
     }

@@ -26,11 +26,7 @@ std::string Vector(const Eigen::Vector3d& v) {
 
 std::string Gap(double gap) { return std::isinf(gap) ? "inf" : FormatG(gap, 2); }
 
-std::string NullSpaceText(const SubspaceAnalysis& a) {
-  std::vector<std::string> parts = a.null_space.gauges;
-  for (const std::string& u : a.null_space.unexplained) parts.push_back("[" + u + "]");
-  return Join(parts, ", ");
-}
+std::string NullSpaceText(const SubspaceAnalysis& a) { return a.null_space.Text(); }
 
 std::string ModesText(const SubspaceAnalysis& a) {
   std::string text = Join(a.modes.named, ", ");

@@ -177,7 +177,7 @@ TEST(GaugeAnalysis, PwcsTomReportsSpuriousYawAndTheLinearProblemMatchesIt) {
   ASSERT_TRUE(r.pwcs.computed);
   EXPECT_EQ(r.pwcs.tom_nullity, 3);
   EXPECT_EQ(r.pwcs.jacobian_nullity, 4);
-  EXPECT_EQ(r.pwcs.tom_gauges, (std::vector<std::string>{"translation_x", "translation_y", "translation_z"}));
+  EXPECT_EQ(r.pwcs.tom_description.gauges, (std::vector<std::string>{"translation_x", "translation_y", "translation_z"}));
   ASSERT_EQ(r.pwcs.differences.size(), 1u);
   EXPECT_EQ(r.pwcs.differences[0].rfind("yaw:", 0), 0u);
   // The translations lie in both: the PWCS null space inside the Jacobian's.

@@ -26,57 +26,53 @@ const GaugeDirection& Find(const std::vector<GaugeDirection>& d, const std::stri
   return d.front();
 }
 
-TEST(GaugeDirections, YawIsTheDesignNullVector) {
+TEST(GaugeDirections, VehicleEntriesAreTheFirstStatesError) {
   const TomInputs in(testing::PaperCase(2));
-  NavState x0 = in.scenario.initial;
-  const auto dict = GaugeDictionary(TwoLandmarks(), {x0}, in.landmarks_n);
-  const Eigen::VectorXd expected = testing::YawNullVector(in.scenario).normalized();
-  EXPECT_TRUE(testing::MatricesNear(Find(dict, "yaw").basis, expected, 1e-15));
-  // Translation x moves the vehicle and both landmarks, nothing else.
-  Eigen::VectorXd tx = Eigen::VectorXd::Zero(15);
-  tx[0] = tx[9] = tx[12] = 1.0;
-  EXPECT_TRUE(testing::MatricesNear(Find(dict, "translation_x").basis, tx.normalized(), 1e-15));
+  const NavState& x0 = in.scenario.initial;
+  const auto dict = GaugeDictionary(TwoLandmarks(), x0);
+  const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
+  Eigen::Matrix<double, 9, 1> yaw;
+  yaw << u.cross(x0.p_n), u.cross(x0.v_n), -u;
+  EXPECT_TRUE(testing::MatricesNear(Find(dict, "yaw").x0, yaw, 1e-15));
+  Eigen::Matrix<double, 9, 1> tx = Eigen::Matrix<double, 9, 1>::Zero();
+  tx[0] = 1.0;
+  EXPECT_TRUE(testing::MatricesNear(Find(dict, "translation_x").x0, tx, 0.0));
   // Roll: rotation about nav x through the origin; psi = -e_x.
-  const Eigen::VectorXd roll = Find(dict, "roll").basis;
-  EXPECT_LT(roll[6], 0.0);
-  EXPECT_EQ(roll[7], 0.0);
+  EXPECT_EQ(Find(dict, "roll").x0[6], -1.0);
+  EXPECT_EQ(Find(dict, "roll").x0[7], 0.0);
+  EXPECT_EQ(Find(dict, "velocity_y").x0[4], 1.0);
   EXPECT_EQ(Find(dict, "landmark_2").dimension(), 3);
-  Eigen::MatrixXd expected_lm = Eigen::MatrixXd::Zero(15, 3);
-  expected_lm.bottomRows<3>().setIdentity();
-  EXPECT_TRUE(testing::MatricesNear(Find(dict, "landmark_2").Basis(15), expected_lm, 0.0));
+  EXPECT_EQ(Find(dict, "landmark_2").offset, 12);
   EXPECT_EQ(Find(dict, "landmark_2").landmark, 1);
 }
 
-TEST(GaugeDirections, RotationMovesEveryStateOfAMultiStateLayout) {
-  StateLayout layout;
-  layout.vehicle_states = 2;
-  layout.landmark_ids = {7};
-  NavState a, b;
-  a.p_n = {1, 2, 3};
-  a.v_n = {0.1, 0, 0};
-  b.p_n = {4, 5, 6};
-  b.v_n = {0, 1, 0};
-  const auto dict = GaugeDictionary(layout, {a, b}, {Eigen::Vector3d(10, 0, 0)});
-  Eigen::VectorXd yaw = Find(dict, "yaw").basis;
-  yaw /= -yaw[8];  // psi_z of state 0 = -1
-  const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
-  EXPECT_TRUE(testing::MatricesNear(yaw.segment<3>(9), u.cross(b.p_n), 1e-14));
-  EXPECT_TRUE(testing::MatricesNear(yaw.segment<3>(12), u.cross(b.v_n), 1e-14));
-  EXPECT_TRUE(testing::MatricesNear(yaw.segment<3>(18), u.cross(Eigen::Vector3d(10, 0, 0)), 1e-14));
-  EXPECT_EQ(layout.ColumnName(12), "x1.dv_x");
-  EXPECT_EQ(layout.ColumnName(19), "dm7_y");
+TEST(GaugeDirections, YawOfATomNullSpaceIsTheDesignNullVector) {
+  // The null direction that carries the first state's yaw error is the
+  // rotation of the whole world of DESIGN.md, landmarks included.
+  const TomInputs in(testing::PaperCase(2));
+  const RankResult r = ComputeNumericalRank(in.DenseTimeVarying());
+  const auto dict = GaugeDictionary(TwoLandmarks(), in.scenario.initial);
+  const GaugeMembership m =
+      Membership(Find(dict, "yaw"), r.null_space, NullSpaceColumns::Of(TwoLandmarks()), kGaugeAngleTolerance);
+  ASSERT_EQ(m.free_dimensions, 1);
+  EXPECT_TRUE(testing::MatricesNear(m.directions.col(0), testing::YawNullVector(in.scenario), 1e-8));
+  EXPECT_EQ(TwoLandmarks().ColumnName(12), "dm2_x");
 }
 
 TEST(GaugeDirections, TimeVaryingNullSpaceIsFullyNamed) {
   const TomInputs in(testing::PaperCase(2));
   const RankResult r = ComputeNumericalRank(in.DenseTimeVarying());
-  const auto dict = GaugeDictionary(TwoLandmarks(), {in.scenario.initial}, in.landmarks_n);
-  const NullSpaceDescription d = DescribeNullSpace(TwoLandmarks(), dict, r.null_space, kGaugeAngleTolerance);
+  const auto dict = GaugeDictionary(TwoLandmarks(), in.scenario.initial);
+  const NullSpaceColumns columns = NullSpaceColumns::Of(TwoLandmarks());
+  const NullSpaceDescription d = DescribeNullSpace(dict, r.null_space, columns, kGaugeAngleTolerance);
   EXPECT_EQ(d.gauges,
             std::vector<std::string>({"translation_x", "translation_y", "translation_z", "yaw"}));
   EXPECT_TRUE(d.unexplained.empty());
-  EXPECT_FALSE(Membership(Find(dict, "roll"), r.null_space, kGaugeAngleTolerance).unobservable(Find(dict, "roll")));
-  EXPECT_GT(Membership(Find(dict, "roll"), r.null_space, kGaugeAngleTolerance).max_angle_rad, 0.1);
+  EXPECT_EQ(d.count(), r.nullity());
+  EXPECT_FALSE(Membership(Find(dict, "roll"), r.null_space, columns, kGaugeAngleTolerance).unobservable(Find(dict, "roll")));
+  // Roll's first-state error (a x p0 = 100 m against 1 rad of tilt) is mostly
+  // a translation: 0.01 rad from the null space, far above the tolerance.
+  EXPECT_GT(Membership(Find(dict, "roll"), r.null_space, columns, kGaugeAngleTolerance).max_angle_rad, 1e-3);
 }
 
 TEST(GaugeDirections, LeftoverNullDirectionsAreReportedAsUnexplained) {
@@ -87,10 +83,12 @@ TEST(GaugeDirections, LeftoverNullDirectionsAreReportedAsUnexplained) {
   const RankResult r = ComputeNumericalRank(Q);
   StateLayout layout;
   layout.landmark_ids = {1};
-  const auto dict = GaugeDictionary(layout, {in.scenario.initial}, {in.landmarks_n[0]});
-  const NullSpaceDescription d = DescribeNullSpace(layout, dict, r.null_space, kGaugeAngleTolerance);
+  const auto dict = GaugeDictionary(layout, in.scenario.initial);
+  const NullSpaceDescription d = DescribeNullSpace(dict, r.null_space, NullSpaceColumns::Of(layout), kGaugeAngleTolerance);
   EXPECT_EQ(d.gauges, std::vector<std::string>({"translation_x", "translation_y", "translation_z"}));
   ASSERT_EQ(d.unexplained.size(), 1u);
+  EXPECT_EQ(d.count(), r.nullity());
+  EXPECT_EQ(d.Text().find("unexplained ["), d.Text().rfind("unexplained ["));
   EXPECT_NE(d.unexplained[0].find("psi_z"), std::string::npos) << d.unexplained[0];
 }
 
@@ -102,11 +100,13 @@ TEST(GaugeDirections, UnseenLandmarkIsItsOwnGauge) {
   layout.landmark_ids = {1, 2, 9};
   const RankResult r = ComputeNumericalRank(in.DenseTimeVarying());
   EXPECT_EQ(r.nullity(), 7);
-  const auto dict = GaugeDictionary(layout, {s.initial}, in.landmarks_n);
-  const NullSpaceDescription d = DescribeNullSpace(layout, dict, r.null_space, kGaugeAngleTolerance);
+  const auto dict = GaugeDictionary(layout, s.initial);
+  const NullSpaceDescription d = DescribeNullSpace(dict, r.null_space, NullSpaceColumns::Of(layout), kGaugeAngleTolerance);
   EXPECT_EQ(d.gauges, std::vector<std::string>({"translation_x", "translation_y", "translation_z",
                                                 "yaw", "landmark_9"}));
   EXPECT_TRUE(d.unexplained.empty());
+  EXPECT_EQ(d.count(), 7);
+  EXPECT_EQ(d.Text(), "translation_x, translation_y, translation_z, yaw, landmark_9 (3 axes)");
 }
 
 }  // namespace

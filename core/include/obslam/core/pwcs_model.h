@@ -47,6 +47,13 @@ PwcsModel MakePwcsModelFromStates(const std::vector<TimeNs>& times, const std::v
                                   const std::vector<std::vector<int>>& seen_at,
                                   const std::vector<Eigen::Vector3d>& landmarks_n,
                                   const Eigen::Vector3d& g_n, double segment_s);
+// The same with segments between the given boundary times (each moved to the
+// first time at or after it; boundaries before the second or at the last
+// time are ignored), e.g. the change points of pwcs_segmentation.h.
+PwcsModel MakePwcsModelFromStates(const std::vector<TimeNs>& times, const std::vector<NavState>& states,
+                                  const std::vector<std::vector<int>>& seen_at,
+                                  const std::vector<Eigen::Vector3d>& landmarks_n, const Eigen::Vector3d& g_n,
+                                  const std::vector<TimeNs>& boundaries);
 
 }  // namespace obslam
 

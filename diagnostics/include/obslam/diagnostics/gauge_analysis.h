@@ -6,39 +6,47 @@
 // observability matrices, and for every gauge freedom whether it is free or
 // what fixes it.
 //
-// Two Jacobians at the current estimate, both over every tangent direction of
-// every block that is not held constant (keyframe states, biases, landmarks;
-// plus three empty columns per unobserved landmark of the map):
-//   data   the measurements only (IMU, bias random walk, observations of the
-//          estimated landmarks): its null space is what the data leave free;
-//   posed  every factor of the problem, without the directions it holds
-//          (the fixed gauge's first position and yaw).
-// The gauge dictionary (gauge_directions.h) names both null spaces. A gauge g
-// (translation_x/y/z, yaw, roll, pitch, landmark_<id>) is
-//   fixed         by "the data (observable)" when it is not in the data's null
-//                 space; otherwise by the factors beyond the data that see it
-//                 (J_F g != 0, computed exactly, not through a rank decision):
-//                 the held first position and yaw, the first-state prior, the
-//                 position fixes, the surveyed landmarks, the landmark priors;
-//   weakly_fixed  when the standard deviation those factors imply along the
-//                 physical direction (1 m, 1 rad), 1 / |J_fixers g|, exceeds
-//                 weak_translation_m or weak_rotation_rad (e.g. only the
-//                 paper's 1e9 m^2 landmark prior holds it);
-//   free          when it is in the data's null space and nothing else sees it.
-// The posed Jacobian's null space is reported too: it counts as free every
-// direction whose singular value is under the rank tolerance, so a gauge held
-// only by a very weak prior may be weakly_fixed in the table and yet lie in
-// that null space (free_as_posed says so).
+// At the current estimate, over every tangent direction of every block that
+// is not held constant (keyframe states, biases, landmarks; plus three empty
+// columns per unobserved landmark of the map):
+//   data   the Jacobian of the measurements (factor_kind.h's IsData: IMU, bias
+//          random walk, observations of the estimated landmarks). Its null
+//          space N is what the data leave free (jacobian_null_space.h: null
+//          only across a gap of at least min_gap; weak directions apart).
+//   posed  what the rest of the problem fixes of N: the factors beyond the
+//          data (the first-state and bias priors, position fixes, surveyed
+//          landmarks, landmark priors; their Jacobian J_F) and the directions
+//          the fixed gauge holds (H). With N_h = N null(H N) (the held
+//          directions removed exactly), the problem as posed is rank-deficient
+//          exactly along N_h null(J_F N_h): the null space of the small matrix
+//          J_F N_h, decided by its own singular values with the same rule
+//          (null at or below relative_tolerance * its largest singular value,
+//          across a gap of min_gap; weak below the tolerance without one),
+//          and reported with them. No second iteration over the whole
+//          Jacobian is needed.
+// The gauge dictionary (gauge_directions.h) names both null spaces; every
+// null or weak direction is named or described as unexplained, and the
+// counts are those of the names. An entry g (translation_x/y/z, yaw, roll,
+// pitch, velocity_x/y/z, landmark_<id>) of the table is
+//   fixed         by "the data (observable)" when it is not in N; otherwise by
+//                 the factors beyond the data that see its null direction n
+//                 (J_F n != 0) and the held first position and yaw;
+//   weakly_fixed  when the standard deviation those factors imply along it,
+//                 1 / |J_fixers n| for n at the entry's physical scale (1 m,
+//                 1 rad, 1 m/s), exceeds weak_translation_m / weak_rotation_rad,
+//                 or when it lies in the posed problem's weak directions;
+//   free          when it lies in the posed null space.
 //
 // TOM match: the data null space restricted to (x_0, landmarks) against the
 // null space of the time-varying TOM built at the same estimate and keyframe
-// times (time_varying_observability.h, from the keyframe states): equal
-// dimension and largest principal angle ~ 0. Against the paper's PWCS TOM of
-// the estimate (segments of pwcs_segment_s seconds, pwcs_model.h) the
-// directions in which they differ are named (yaw: the frozen geometry's
-// spurious information). And the paper's linear error-state batch problem
-// (solver/linear_error_state_problem.h) on the same segments: its Jacobian's
-// null space against the PWCS TOM.
+// times (time_varying_observability.h, from the keyframe states): they agree
+// when their dimensions are equal and the largest principal angle is under
+// kSubspacesAgreeRad. Against the paper's PWCS TOM of the estimate (segments
+// found in the specific force, pwcs_segmentation.h, or of pwcs_segment_s
+// seconds when given) the directions in which they differ are named (yaw:
+// the frozen geometry's spurious information). And the paper's linear
+// error-state batch problem (solver/linear_error_state_problem.h) on the same
+// segments: its Jacobian's null space against the PWCS TOM.
 
 #include <string>
 #include <vector>
@@ -51,15 +59,21 @@
 
 namespace obslam {
 
+// Two subspaces agree when their largest principal angle is under this [rad].
+inline constexpr double kSubspacesAgreeRad = 1e-6;
+
 struct GaugeOptions {
   NullSpaceOptions null_space;
   double angle_tolerance_rad = kGaugeAngleTolerance;
   double weak_translation_m = 1e3;
   double weak_rotation_rad = 1.0;
+  double weak_velocity_mps = 1e2;
   bool compare_tom = true;
   bool compare_pwcs = true;
   bool linear_model = true;
-  double pwcs_segment_s = 50.0;
+  // PWCS segments: of this length [s] when positive, else found in the
+  // specific force of the estimate (pwcs_segmentation.h).
+  double pwcs_segment_s = 0.0;
   // Landmarks of the map that no factor sees (not surveyed): free by nature,
   // reported as such.
   std::vector<LandmarkSpec> unobserved_landmarks;
@@ -76,12 +90,39 @@ struct GaugeEntry {
   int dimension = 1;
   int free_in_data = 0;
   int free_as_posed = 0;
-  // |J_posed g| for the unit direction g (0 when free; absent, -1, when a held
-  // direction fixes it), and the standard deviation the fixing factors imply
-  // along the physical direction [m or rad] (0 when held, +inf when free).
+  // |J_F n| / |n| for its null direction n (the weakest axis for landmarks;
+  // -1 where it does not apply: observable or held), and the standard
+  // deviation the fixing factors imply along the physical direction [unit]
+  // (0 when held, +inf when free, -1 when observable).
   double singular_value = -1.0;
   double std = 0.0;
-  std::string unit;  // "m" or "rad"
+  std::string unit;  // "m", "rad" or "m/s"
+};
+
+// A direction under the rank tolerance without a gap: named, with its
+// singular value (of the column-scaled matrix for the data, of J_F N_h as
+// posed) and the standard deviation its information implies along the unit
+// direction (as posed).
+struct WeakDirection {
+  std::string name;
+  double singular_value = 0.0;
+  double std = 0.0;
+};
+
+// What the factors beyond the data fix of the data null space.
+struct PosedNullSpace {
+  int rows = 0;     // residuals of the factors beyond the data
+  int columns = 0;  // of the problem
+  int data_nullity = 0;
+  int held = 0;     // held directions removed from the data null space
+  // Of J_F N_h, ascending (one per remaining data null direction).
+  Eigen::VectorXd singular_values;
+  double tolerance = 0.0;
+  double gap = 0.0;  // as JacobianNullSpace::gap
+  Eigen::MatrixXd basis;  // orthonormal, data columns
+  std::vector<WeakDirection> weak;
+  Eigen::MatrixXd weak_basis;  // data columns x weak, orthonormal, in the order of `weak`
+  int nullity() const { return static_cast<int>(basis.cols()); }
 };
 
 // A null space compared with a TOM's.
@@ -91,10 +132,15 @@ struct TomComparison {
   int jacobian_nullity = 0;  // of the restricted Jacobian null space
   int tom_nullity = 0;
   int tom_rank = 0;
+  int tom_weak = 0;
   int tom_columns = 0;
+  double tom_gap = 0.0;
   double max_principal_angle_rad = 0.0;  // the smaller subspace inside the larger
-  std::vector<std::string> jacobian_gauges, tom_gauges;  // dictionary names of each
+  // Equal dimensions and max_principal_angle_rad < kSubspacesAgreeRad.
+  bool agree = false;
+  NullSpaceDescription jacobian_description, tom_description;
   std::vector<std::string> differences;  // "yaw: free in the Jacobian, observable in the PWCS TOM"
+  std::string segments;  // PWCS: the segments used, described
   double seconds = 0.0;
 };
 
@@ -106,8 +152,12 @@ struct GaugeReport {
   int unobserved_landmarks = 0;
   int bias_blocks = 0;           // with columns
   std::vector<std::string> held;
-  JacobianNullSpace data, posed;
+  JacobianNullSpace data;
+  PosedNullSpace posed;
   NullSpaceDescription data_description, posed_description;
+  std::vector<WeakDirection> data_weak;  // std unused (-1)
+  double posed_seconds = 0.0;
+  double min_gap = 0.0;  // of the rank rule
   std::vector<GaugeEntry> gauges;
   TomComparison time_varying, pwcs, linear_model;
   double seconds = 0.0;
@@ -117,8 +167,8 @@ StatusOr<GaugeReport> AnalyzeGauges(SmootherProblem* problem, const GaugeOptions
 
 // "gauge free: translation_x, translation_y, translation_z, yaw" or "gauge
 // fixed by the first-state prior": one line for `obslam refine`, from the
-// data Jacobian's action on the six global gauge directions only (cheap: no
-// null space).
+// data Jacobian's action on the rigid motions of the gauge group only (cheap:
+// no null space).
 std::string GaugeSummaryLine(SmootherProblem* problem);
 
 }  // namespace obslam

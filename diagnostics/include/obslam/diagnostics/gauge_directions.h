@@ -1,20 +1,32 @@
 #ifndef OBSLAM_DIAGNOSTICS_GAUGE_DIRECTIONS_H_
 #define OBSLAM_DIAGNOSTICS_GAUGE_DIRECTIONS_H_
 
-// Physical gauge directions of inertial SLAM, at a linearisation point, in the
-// error-state coordinates of state_layout.h, and the null space expressed in
-// them.
+// Named directions of inertial SLAM (the gauge dictionary), and null spaces
+// described in them.
 //
-// A global motion of the world changes every state consistently:
-//   translation along e:            dp_k = e,       dv_k = 0,       psi_k = 0,  dm_l = e
-//   rotation by a about axis a      dp_k = a x p_k, dv_k = a x v_k, psi_k = -a, dm_l = a x m_l
-//   through the origin:
-// (psi = -a because C = Exp(-psi) C_hat and the rotated attitude is Exp(a) C).
-// The dictionary holds translation_x/y/z, yaw (a = up), roll (a = east, nav
-// x), pitch (a = north, nav y), and for each landmark its own three axes
-// (landmark_<id>). Of these only the translations and yaw leave the IMU
-// readings and the relative observations unchanged; with gravity known roll
-// and pitch are observable, and a landmark is free only when nothing observes it.
+// A vehicle entry is named by the error of the first state it carries,
+// x0 = (dp, dv, psi) of ins_error_model.h for a unit physical change:
+//   translation_x/y/z   dp = e                       (1 m)
+//   yaw, roll, pitch    dp = a x p, dv = a x v, psi = -a   (a rotation by 1 rad
+//                       about up, nav x, nav y through the origin; psi = -a
+//                       because C = Exp(-psi) C_hat)
+//   velocity_x/y/z      dv = e                       (1 m/s)
+// A null space N (of a TOM or a stacked Jacobian, orthonormal columns) holds
+// such an entry when x0 lies in the span of N's first-state rows N_0: some
+// null direction changes the first state exactly that way, the rest of the
+// problem following as the measurements require. That null direction,
+// n = N a with N_0 a = x0 (minimum-norm a), is what the entry names: for the
+// translations and yaw it is the rigid motion of the whole world
+// (yaw_translation.h), the gauge of inertial SLAM; roll and pitch are in a
+// null space only where gravity does not fix the tilt (no landmark seen
+// twice, say), velocity where nothing fixes the initial velocity. A landmark
+// entry (landmark_<id>) is the landmark's own three axes, free only when
+// nothing observes it.
+//
+// Description: the entries wholly in N, then the rest of N ("unexplained",
+// each remainder direction by its largest components). Every null direction
+// is counted once: the dimensions of the named entries plus the unexplained
+// ones sum to the nullity.
 
 #include <string>
 #include <vector>
@@ -27,48 +39,54 @@
 namespace obslam {
 
 struct GaugeDirection {
-  std::string name;       // translation_x, ..., pitch, landmark_<id>
-  Eigen::MatrixXd basis;  // columns x 1, unit; empty for landmark entries.
-  // Norm of the physical direction (a 1 m translation, a 1 rad rotation)
-  // that `basis` normalises; 1 for landmark entries (1 m along each axis).
-  double physical_norm = 1.0;
-  int landmark = -1;      // landmark index for per-landmark entries,
-  int offset = -1;        // and the first column of its dm.
+  std::string name;  // translation_x, ..., velocity_z, landmark_<id>
+  Eigen::Matrix<double, 9, 1> x0 = Eigen::Matrix<double, 9, 1>::Zero();  // vehicle entries
+  std::string unit;  // of the unit change: "m", "rad", "m/s"
+  int landmark = -1;  // landmark entries: the landmark's index,
+  int offset = -1;    // and the first column of its dm.
+  // Reported in gauge tables even when observable (translations, yaw, roll,
+  // pitch); velocity and landmark entries only when free.
+  bool always_reported = false;
 
-  int dimension() const { return landmark >= 0 ? 3 : static_cast<int>(basis.cols()); }
-  // The orthonormal basis (columns x dimension); landmark entries are built
-  // on demand so that a large map's dictionary stays O(L) in memory.
-  Eigen::MatrixXd Basis(int columns) const;
+  bool is_landmark() const { return landmark >= 0; }
+  int dimension() const { return is_landmark() ? 3 : 1; }
 };
 
-// states: the K vehicle states of the layout; landmarks_n: the L landmarks.
-std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout,
-                                            const std::vector<NavState>& states,
-                                            const std::vector<Eigen::Vector3d>& landmarks_n);
+// The dictionary: the nine vehicle entries at the first state, then one entry
+// per landmark of the layout.
+std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout, const NavState& first_state);
 
-// Where a gauge direction lies relative to a null space N (orthonormal).
+// Columns of a null space: where the first state's 9 coordinates are, and
+// how to name any column.
+struct NullSpaceColumns {
+  std::vector<int> first_state;  // 9 columns (dp, dv, psi)
+  ColumnNamer name;
+  static NullSpaceColumns Of(const StateLayout& layout);
+};
+
+// Where a dictionary entry lies relative to a null space N.
 struct GaugeMembership {
-  int free_dimensions = 0;  // how many of its basis dimensions lie in N.
-  double max_angle_rad = 0.0;  // largest principal angle of span(basis) to N.
+  int free_dimensions = 0;     // how many of its dimensions lie in N
+  double max_angle_rad = 0.0;  // largest principal angle of the entry to N (first-state rows for vehicle entries)
+  // The null directions that carry it (columns x free_dimensions): n = N a at
+  // the entry's physical scale for vehicle entries, unit axes for landmarks.
+  Eigen::MatrixXd directions;
   bool unobservable(const GaugeDirection& g) const { return free_dimensions == g.dimension(); }
 };
 GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& null_space,
-                           double angle_tolerance_rad);
+                           const NullSpaceColumns& columns, double angle_tolerance_rad);
 
-// The null space named: which dictionary directions it contains, and
-// descriptions of what is left over (unexplained directions).
 struct NullSpaceDescription {
-  std::vector<std::string> gauges;       // fully free dictionary entries.
-  std::vector<std::string> unexplained;  // DescribeDirection of the remainder.
+  std::vector<std::string> gauges;        // dictionary entries wholly in N
+  std::vector<int> gauge_dimensions;      // their dimensions
+  std::vector<std::string> unexplained;   // DescribeDirection of each remainder direction
+  // Named dimensions plus unexplained directions: the nullity.
+  int count() const;
+  // "translation_x, landmark_4 (3 axes), unexplained [dv_x + 0.2 psi_y]".
+  std::string Text() const;
 };
-NullSpaceDescription DescribeNullSpace(const StateLayout& layout,
-                                       const std::vector<GaugeDirection>& dictionary,
-                                       const Eigen::MatrixXd& null_space,
-                                       double angle_tolerance_rad);
-// The same for any column layout, named by `column_name`.
-NullSpaceDescription DescribeNullSpace(const ColumnNamer& column_name,
-                                       const std::vector<GaugeDirection>& dictionary,
-                                       const Eigen::MatrixXd& null_space,
+NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictionary,
+                                       const Eigen::MatrixXd& null_space, const NullSpaceColumns& columns,
                                        double angle_tolerance_rad);
 
 inline constexpr double kGaugeAngleTolerance = 1e-6;  // [rad]

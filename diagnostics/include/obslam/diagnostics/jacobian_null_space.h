@@ -4,7 +4,9 @@
 // Numerical null space of a sparse Jacobian J (m x n) of any size, with the
 // rank rule of numerical_rank.h: columns scaled to unit norm, J_s = J D, and a
 // direction is null when its singular value is at most
-// relative_tolerance * sigma_max(J_s).
+// relative_tolerance * sigma_max(J_s) and a gap of at least min_gap separates
+// it from the next; directions under the tolerance without such a gap are
+// weak (returned apart, with their singular values).
 //
 // Dense (small n): the column-scaled SVD of numerical_rank.h.
 // Sparse (large n): shifted inverse subspace iteration, never forming a dense
@@ -45,6 +47,7 @@ std::string ToString(NullSpaceMethod method);
 struct NullSpaceOptions {
   NullSpaceMethod method = NullSpaceMethod::kAuto;
   double relative_tolerance = 1e-9;
+  double min_gap = 1e3;
   // kAuto is dense when J has at most this many columns and entries.
   int dense_max_columns = 400;
   double dense_max_entries = 2e7;
@@ -66,12 +69,16 @@ struct JacobianNullSpace {
   int columns = 0;
   int nullity() const { return static_cast<int>(basis.cols()); }
   Eigen::MatrixXd basis;  // columns x nullity, orthonormal, unscaled coordinates
+  // Weak directions: columns x weak, unit columns (unscaled coordinates),
+  // and their singular values (of J_s, for the scaled direction).
+  Eigen::MatrixXd weak;
+  Eigen::VectorXd weak_singular_values;
   double sigma_max = 0.0;  // of J_s
   double tolerance = 0.0;  // absolute, on the singular values of J_s
   // The smallest singular values of J_s computed, ascending (dense: all).
   Eigen::VectorXd smallest_singular_values;
-  // Smallest singular value above the tolerance over the largest at or below
-  // it (+inf when J_s is exactly rank-deficient, or has none null).
+  // The smallest singular value above the null ones over the largest null
+  // one (+inf when that is exactly zero, or none is null).
   double gap = 0.0;
   double max_residual = 0.0;  // max over null vectors of ||J_s n_s|| / sigma_max
   int iterations = 0;         // sparse path

@@ -8,8 +8,14 @@
 // (all-zero columns keep scale 1), and the SVD of Q_s itself is taken (never of
 // Q^T Q, which would square its condition number). The rank is the number of
 // singular values above tolerance = relative_tolerance * sigma_1, so the
-// answer does not change when a column's unit changes (m to km). The gap
-// sigma_r / sigma_{r+1} says how clear the decision was. The null space is
+// answer does not change when a column's unit changes (m to km) — except that
+// a direction is called null only across a gap: the null directions are the
+// smallest k singular values at or below the tolerance such that
+// sigma_{n-k} / sigma_{n-k+1} >= min_gap (the largest such k; all of them when
+// every singular value is at or below the tolerance). Directions at or below
+// the tolerance but above that gap are weak: counted in the rank, reported
+// with their singular values. The gap sigma_r / sigma_{r+1} at the decision
+// says how clear it was. The null space is
 // returned as an orthonormal basis in the original (unscaled) coordinates:
 // N = orth(D V_null), accurate to about eps * max(D) / min(D) (the ratio of the
 // largest to the smallest column scale).
@@ -22,11 +28,26 @@ namespace obslam {
 
 struct RankOptions {
   double relative_tolerance = 1e-9;
+  double min_gap = 1e3;
 };
+
+// The split of ascending singular values s_0 <= s_1 <= ... at or below
+// `tolerance` into null (the first `null`) and weak (the next `weak`), by
+// the gap rule above; values beyond the vector are taken to be larger than
+// the tolerance (a partial spectrum, as subspace iteration gives). gap:
+// s_null / s_{null-1} (+inf when s_{null-1} = 0, when no value follows, or
+// when nothing is null).
+struct NullSplit {
+  int null = 0;
+  int weak = 0;
+  double gap = std::numeric_limits<double>::infinity();
+};
+NullSplit SplitAtGap(const Eigen::VectorXd& ascending, double tolerance, double min_gap);
 
 struct RankResult {
   int columns = 0;
-  int rank = 0;
+  int rank = 0;  // weak directions included
+  int weak = 0;  // at or below the tolerance without a gap
   int nullity() const { return columns - rank; }
   Eigen::VectorXd singular_values;  // of the scaled matrix, descending.
   double tolerance = 0.0;           // absolute threshold on singular_values.
@@ -34,6 +55,9 @@ struct RankResult {
   // or sigma_{rank+1} is exactly zero, 0 when the matrix is zero.
   double gap = std::numeric_limits<double>::infinity();
   Eigen::MatrixXd null_space;  // columns x nullity, orthonormal, unscaled coordinates.
+  // columns x weak, unit columns in unscaled coordinates, column i for
+  // singular_values[rank - weak + i].
+  Eigen::MatrixXd weak_space;
 };
 
 RankResult ComputeNumericalRank(const Eigen::MatrixXd& Q, const RankOptions& options = {});
@@ -41,7 +65,8 @@ RankResult ComputeNumericalRank(const Eigen::MatrixXd& Q, const RankOptions& opt
 // Rank decision from the singular values of an already column-scaled matrix,
 // shared by every path that computes them (dense SVD, landmark elimination).
 struct RankDecision {
-  int rank = 0;
+  int rank = 0;  // weak directions included
+  int weak = 0;
   double tolerance = 0.0;
   double gap = std::numeric_limits<double>::infinity();
 };

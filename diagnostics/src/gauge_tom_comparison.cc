@@ -1,0 +1,189 @@
+#include "gauge_tom_comparison.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include <Eigen/SVD>
+
+#include "obslam/core/pwcs_model.h"
+#include "obslam/core/pwcs_segmentation.h"
+#include "obslam/core/text_table.h"
+#include "obslam/diagnostics/landmark_eliminated_tom.h"
+#include "obslam/diagnostics/pwcs_observability.h"
+#include "obslam/diagnostics/subspace.h"
+#include "obslam/diagnostics/time_varying_observability.h"
+#include "obslam/solver/linear_error_state_problem.h"
+
+namespace obslam::internal {
+
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Orthonormal basis of the rows `rows` of N (its restriction), by SVD.
+Eigen::MatrixXd Restrict(const Eigen::MatrixXd& N, const std::vector<int>& rows) {
+  Eigen::MatrixXd R(static_cast<Eigen::Index>(rows.size()), N.cols());
+  for (std::size_t i = 0; i < rows.size(); ++i) R.row(static_cast<Eigen::Index>(i)) = N.row(rows[i]);
+  if (R.cols() == 0) return R;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeThinU);
+  Eigen::Index rank = 0;
+  while (rank < svd.singularValues().size() && svd.singularValues()[rank] > 1e-8) ++rank;
+  return svd.matrixU().leftCols(rank);
+}
+
+// Rows (x_0, landmarks) of the data columns, in TOM order.
+std::vector<int> TomRowsOfData(const GaugeCoordinates& c) {
+  std::vector<int> rows(c.layout_column.begin(), c.layout_column.begin() + 9);
+  rows.insert(rows.end(), c.layout_column.begin() + 9 * c.layout.vehicle_states, c.layout_column.end());
+  return rows;
+}
+
+void Compare(const Eigen::MatrixXd& jacobian, const RankResult& tom, const GaugeCoordinates& c,
+             const GaugeOptions& options, const std::string& tom_name, TomComparison* out) {
+  out->computed = true;
+  out->jacobian_nullity = static_cast<int>(jacobian.cols());
+  out->tom_nullity = tom.nullity();
+  out->tom_rank = tom.rank;
+  out->tom_weak = tom.weak;
+  out->tom_columns = tom.columns;
+  out->tom_gap = tom.gap;
+  out->max_principal_angle_rad = MaxPrincipalAngle(jacobian, tom.null_space);
+  out->agree = out->jacobian_nullity == out->tom_nullity && out->max_principal_angle_rad < kSubspacesAgreeRad;
+  const StateLayout layout{1, c.layout.landmark_ids};
+  const std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, c.states.front());
+  const NullSpaceColumns columns = NullSpaceColumns::Of(layout);
+  out->jacobian_description = DescribeNullSpace(dictionary, jacobian, columns, options.angle_tolerance_rad);
+  out->tom_description = DescribeNullSpace(dictionary, tom.null_space, columns, options.angle_tolerance_rad);
+  const auto contains = [](const std::vector<std::string>& v, const std::string& s) {
+    return std::find(v.begin(), v.end(), s) != v.end();
+  };
+  const std::vector<std::string>& in_jacobian = out->jacobian_description.gauges;
+  const std::vector<std::string>& in_tom = out->tom_description.gauges;
+  for (const std::string& g : in_jacobian) {
+    if (!contains(in_tom, g)) out->differences.push_back(g + ": free in the Jacobian, observable in the " + tom_name);
+  }
+  for (const std::string& g : in_tom) {
+    if (!contains(in_jacobian, g)) out->differences.push_back(g + ": free in the " + tom_name + ", fixed in the Jacobian");
+  }
+  if (!out->agree && out->differences.empty()) {
+    out->differences.push_back("the null spaces differ (nullity " + std::to_string(out->jacobian_nullity) + " vs " +
+                               std::to_string(out->tom_nullity) + ", largest principal angle " +
+                               FormatG(out->max_principal_angle_rad, 2) + " rad) in unnamed directions");
+  }
+}
+
+// Per keyframe: the layout landmarks it observes.
+std::vector<std::vector<int>> SeenAt(const SmootherProblem& p, const GaugeCoordinates& c) {
+  std::vector<std::vector<int>> seen(static_cast<std::size_t>(p.num_keyframes()));
+  for (const SmootherProblem::BodyObservation& o : p.body_observations()) {
+    const int l = c.layout_landmark_of[static_cast<std::size_t>(o.landmark)];
+    if (l >= 0) seen[static_cast<std::size_t>(o.keyframe)].push_back(l);
+  }
+  return seen;
+}
+
+// "[0.0 s, 30.0 s, f_n (0, 0, 9.81)] ...": start (from the first keyframe),
+// duration and specific force of each segment.
+std::string DescribeSegments(const PwcsModel& model) {
+  std::string text;
+  double start = 0.0;
+  for (const PwcsSegment& s : model.segments) {
+    text += (text.empty() ? "" : " ") + std::string("[") + FormatF(start, 1) + " s, " + FormatF(s.duration_s, 1) +
+            " s, f_n (" + FormatG(s.f_n.x(), 3) + ", " + FormatG(s.f_n.y(), 3) + ", " + FormatG(s.f_n.z(), 4) + ")]";
+    start += s.duration_s;
+  }
+  return text;
+}
+
+// The PWCS model of the estimate: fixed-length segments when asked, else
+// segments found in the nav-frame specific force of the IMU log (between
+// keyframes: changes closer than a keyframe interval merge).
+PwcsModel PwcsOfEstimate(SmootherProblem* p, const GaugeCoordinates& c, const std::vector<std::vector<int>>& seen_at,
+                         const GaugeOptions& options, std::string* described) {
+  std::vector<TimeNs> times;
+  std::vector<Eigen::Matrix3d> C_nb;
+  for (int k = 0; k < p->num_keyframes(); ++k) {
+    times.push_back(p->keyframe_time(k));
+    C_nb.push_back(c.states[static_cast<std::size_t>(k)].C_nb);
+  }
+  const Eigen::Vector3d g_n = GravityNav(p->gravity());
+  PwcsModel model;
+  if (options.pwcs_segment_s > 0.0) {
+    model = MakePwcsModelFromStates(times, c.states, seen_at, c.landmarks_n, g_n, options.pwcs_segment_s);
+    *described = "segments of " + FormatG(options.pwcs_segment_s, 3) + " s: ";
+  } else {
+    SegmentationOptions segmentation;
+    segmentation.sigma = p->dataset().config.imu.accel_noise;
+    const std::vector<FoundSegment> found =
+        FindSpecificForceSegments(SpecificForceInNav(p->dataset().imu, times, C_nb, p->Biases(0)), segmentation);
+    std::vector<TimeNs> boundaries;
+    for (std::size_t i = 1; i < found.size(); ++i) boundaries.push_back(found[i].start_ns);
+    model = MakePwcsModelFromStates(times, c.states, seen_at, c.landmarks_n, g_n, boundaries);
+    *described = "segments found in the specific force (" + std::to_string(found.size()) + " change-point segments";
+    if (found.size() != model.segments.size()) *described += ", merged between keyframes";
+    *described += "): ";
+  }
+  *described += DescribeSegments(model);
+  return model;
+}
+
+}  // namespace
+
+Status CompareWithToms(SmootherProblem* p, const GaugeCoordinates& c, const Eigen::MatrixXd& N,
+                       const GaugeOptions& options, GaugeReport* report) {
+  const Eigen::MatrixXd restricted = Restrict(N, TomRowsOfData(c));
+  const std::vector<std::vector<int>> seen_at = SeenAt(*p, c);
+  const Eigen::Vector3d g_n = GravityNav(p->gravity());
+  const RankOptions rank{options.null_space.relative_tolerance, options.null_space.min_gap};
+  if (options.compare_tom) {
+    const auto t = std::chrono::steady_clock::now();
+    std::vector<StateEpoch> epochs;
+    for (int k = 0; k < p->num_keyframes(); ++k) {
+      if (!seen_at[static_cast<std::size_t>(k)].empty()) {
+        epochs.push_back({p->keyframe_time(k), c.states[static_cast<std::size_t>(k)], seen_at[static_cast<std::size_t>(k)]});
+      }
+    }
+    LandmarkEliminatedTom tom(c.layout.num_landmarks());
+    AppendTimeVaryingTomRows({p->keyframe_time(0), c.states.front(), {}}, epochs, c.landmarks_n, g_n,
+                             AttitudeSign::kConsistent, &tom);
+    Compare(restricted, tom.Analyze(rank), c, options, "time-varying TOM", &report->time_varying);
+    report->time_varying.against = "time-varying TOM at the estimate";
+    report->time_varying.seconds = Seconds(t);
+  }
+  if (!options.compare_pwcs && !options.linear_model) return Status::Ok();
+  const auto t = std::chrono::steady_clock::now();
+  std::string segments;
+  const PwcsModel model = PwcsOfEstimate(p, c, seen_at, options, &segments);
+  LandmarkEliminatedTom tom(c.layout.num_landmarks());
+  AppendPwcsTomRows(model, PwcsOptions{}, &tom);
+  const RankResult pwcs = tom.Analyze(rank);
+  if (options.compare_pwcs) {
+    Compare(restricted, pwcs, c, options, "PWCS TOM", &report->pwcs);
+    report->pwcs.against = "the paper's PWCS TOM of the estimate (" + std::to_string(model.segments.size()) +
+                           " segment" + (model.segments.size() == 1 ? "" : "s") + ")";
+    report->pwcs.segments = segments;
+    report->pwcs.seconds = Seconds(t);
+  }
+  if (options.linear_model) {
+    const auto tl = std::chrono::steady_clock::now();
+    std::vector<TimeNs> times;
+    for (int k = 0; k < p->num_keyframes(); ++k) times.push_back(p->keyframe_time(k));
+    const double period =
+        ToSeconds(times.back() - times.front()) / std::max<double>(1.0, static_cast<double>(times.size() - 1));
+    std::unique_ptr<LinearErrorStateProblem> linear = LinearErrorStateProblem::Build(model, period);
+    StatusOr<JacobianNullSpace> n =
+        ComputeJacobianNullSpace(StackedJacobian(&linear->problem(), linear->parameter_blocks()), options.null_space);
+    if (!n.ok()) return Status::Error("linear error-state problem: " + n.status().message());
+    std::vector<int> rows = {0, 1, 2, 3, 4, 5, 6, 7, 8};
+    for (int i = 0; i < 3 * linear->num_landmarks(); ++i) rows.push_back(9 * linear->num_states() + i);
+    Compare(Restrict(n.value().basis, rows), pwcs, c, options, "PWCS TOM", &report->linear_model);
+    report->linear_model.against = "the PWCS TOM (linear error-state batch problem, " +
+                                   std::to_string(linear->num_states()) + " states)";
+    report->linear_model.seconds = Seconds(tl);
+  }
+  return Status::Ok();
+}
+
+}  // namespace obslam::internal
