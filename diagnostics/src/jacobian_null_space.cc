@@ -122,19 +122,23 @@ StatusOr<JacobianNullSpace> Sparse(const ceres::CRSMatrix& J, const NullSpaceOpt
   for (out.iterations = 1; out.iterations <= options.max_iterations; ++out.iterations) {
     X = Orthonormalize(factor.value()->Solve(X));
     // Rayleigh-Ritz on J_s: the SVD of J_s X.
+    // With fewer rows than the block (m < b) W is wide: the full V holds its
+    // null space too (those singular values are zero).
     const Eigen::MatrixXd W = Js * X;
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(W, Eigen::ComputeThinV);
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(W, Eigen::ComputeFullV);
     Eigen::VectorXd s = Eigen::VectorXd::Zero(b);
     s.head(svd.singularValues().size()) = svd.singularValues();
-    Eigen::MatrixXd V = Eigen::MatrixXd::Identity(b, b);
-    V.leftCols(svd.matrixV().cols()) = svd.matrixV();
+    const Eigen::MatrixXd& V = svd.matrixV();
     ritz_values = s.reverse();                    // ascending
     ritz_vectors = (X * V).rowwise().reverse();  // matching columns
     null_count = 0;
     while (null_count < b && ritz_values[null_count] <= out.tolerance) ++null_count;
     if (b - null_count < options.guard && b < n) {
-      // Too few directions above the tolerance to separate the null space: grow.
+      // Too few directions above the tolerance to separate the null space:
+      // grow; a block as large as the space is the dense SVD's job (exact,
+      // and cheaper at that size).
       const int grown = std::min(n, 2 * b);
+      if (grown == n) return Dense(J, options);
       Eigen::MatrixXd Xg(n, grown);
       Xg << ritz_vectors, RandomBlock(n, grown - b, &noise);
       X = Orthonormalize(Xg);

@@ -3,6 +3,7 @@ obslam_add_test(
   SOURCES
     gauge_analysis_test.cc
     gauge_directions_test.cc
+    gauge_random_test.cc
     jacobian_null_space_test.cc
     linear_error_state_problem_test.cc
     landmark_eliminated_tom_test.cc

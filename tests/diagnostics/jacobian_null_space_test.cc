@@ -93,5 +93,47 @@ TEST(JacobianNullSpace, SparseMatchesDenseOnASmootherJacobian) {
   EXPECT_GT(sparse.gap, 1e3);
 }
 
+TEST(JacobianNullSpace, WideJacobianFewerRowsThanTheBlock) {
+  // 18 rows, 60 columns: a null space of 42 directions, found by a block
+  // wider than the matrix is tall.
+  Eigen::MatrixXd N;
+  const Eigen::MatrixXd A = Planted(18, 60, 42, 11, &N);
+  for (NullSpaceMethod method : {NullSpaceMethod::kDense, NullSpaceMethod::kSparse}) {
+    const JacobianNullSpace n = ComputeJacobianNullSpace(ToCrs(A), Forced(method)).value();
+    ASSERT_EQ(n.nullity(), 42) << ToString(method);
+    EXPECT_LT(MaxPrincipalAngle(n.basis, N), 1e-9) << ToString(method);
+    EXPECT_LT((A * n.basis).norm(), 1e-9 * A.norm()) << ToString(method);
+  }
+}
+
+TEST(JacobianNullSpace, DirectionUnderTheToleranceWithoutAGapIsWeak) {
+  // Scaled singular values 1, ..., then 5e-10 (under the 1e-9 tolerance) with
+  // 2e-9 above it: no gap of 1e3 separates it, so it is weak, not null; an
+  // exact null direction below it is null across a gap of 5e-10 / 0.
+  const int n = 40;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::MatrixXd Q1 = Eigen::MatrixXd::NullaryExpr(n, n, [&]() { return g(rng); });
+  Eigen::MatrixXd Q2 = Eigen::MatrixXd::NullaryExpr(n, n, [&]() { return g(rng); });
+  const Eigen::MatrixXd U = Eigen::HouseholderQR<Eigen::MatrixXd>(Q1).householderQ();
+  const Eigen::MatrixXd V = Eigen::HouseholderQR<Eigen::MatrixXd>(Q2).householderQ();
+  Eigen::VectorXd sv = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);
+  sv[n - 1] = 0.0;
+  sv[n - 2] = 5e-10;
+  sv[n - 3] = 2e-9;
+  const Eigen::MatrixXd A = U * sv.asDiagonal() * V.transpose();
+  const JacobianNullSpace r = ComputeJacobianNullSpace(ToCrs(A), Forced(NullSpaceMethod::kDense)).value();
+  ASSERT_EQ(r.nullity(), 1);
+  EXPECT_LT(AngleToSubspace(V.col(n - 1), r.basis), 1e-6);
+  ASSERT_EQ(r.weak.cols(), 1);
+  // The weak direction (of the column-scaled matrix, so only near V's
+  // column): small under A, and not the null one.
+  EXPECT_LT((A * r.weak).norm(), 1e-8 * A.norm());
+  EXPECT_GT(AngleToSubspace(r.weak.col(0), r.basis), 1.0);
+  EXPECT_LT(AngleToSubspace(V.col(n - 2), r.weak), 1e-2);
+  EXPECT_GT(r.weak_singular_values[0], 0.0);
+  EXPECT_TRUE(std::isinf(r.gap));
+}
+
 }  // namespace
 }  // namespace obslam

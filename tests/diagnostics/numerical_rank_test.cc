@@ -86,6 +86,32 @@ TEST(NumericalRank, GapIsTheRatioAtTheDecision) {
   EXPECT_EQ(z.gap, 0.0);
 }
 
+TEST(NumericalRank, NullOnlyAcrossAGap) {
+  const auto split = [](std::vector<double> v) {
+    return SplitAtGap(Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())), 1e-9, 1e3);
+  };
+  // A clear gap: 4 null.
+  NullSplit s = split({0, 1e-17, 2e-17, 3e-17, 1e-7, 1e-3});
+  EXPECT_EQ(s.null, 4);
+  EXPECT_EQ(s.weak, 0);
+  EXPECT_NEAR(s.gap, 1e-7 / 3e-17, 1e-3 * 1e-7 / 3e-17);
+  // The posed case: 1.0e-9 under the 1.6e-9 tolerance, 5e-8 next: weak.
+  s = SplitAtGap((Eigen::VectorXd(3) << 1.0e-9, 5e-8, 1.0).finished(), 1.6e-9, 1e3);
+  EXPECT_EQ(s.null, 0);
+  EXPECT_EQ(s.weak, 1);
+  // Exact nulls, then an unseparated one under the tolerance.
+  s = split({0, 0, 5e-10, 2e-9});
+  EXPECT_EQ(s.null, 2);
+  EXPECT_EQ(s.weak, 1);
+  // Everything under the tolerance of a partial spectrum: the largest split with a gap.
+  s = split({1e-20, 1e-19, 5e-10});
+  EXPECT_EQ(s.null, 3);
+  // Nothing under the tolerance.
+  s = split({1e-3, 1});
+  EXPECT_EQ(s.null + s.weak, 0);
+  EXPECT_TRUE(std::isinf(s.gap));
+}
+
 TEST(NumericalRank, DecisionIsInvariantToColumnUnits) {
   std::mt19937 rng(12);
   const Known k = KnownRank(rng, 30, 10, 6);

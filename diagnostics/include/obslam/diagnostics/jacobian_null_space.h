@@ -27,7 +27,8 @@
 // null space. The iteration stops when the null-space estimate turns by less
 // than convergence_rad between iterations, or stops improving below
 // stagnation_rad (the rounding floor); the block doubles while it holds fewer
-// than `guard` directions above the tolerance. Every null vector is verified:
+// than `guard` directions above the tolerance (to the whole space: then the
+// dense SVD is used instead). Every null vector is verified:
 // residual ||J_s n|| / sigma_max is reported. The basis is returned in the
 // unscaled coordinates, orth(D N_s).
 
