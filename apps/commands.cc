@@ -9,16 +9,30 @@ namespace obslam::apps {
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> kCommands = {
-      {"observability", "PWCS and time-varying observability analysis of a scenario",
-       "obslam observability --scenario FILE [--format text|json]",
+      {"observability", "PWCS and time-varying observability analysis of a scenario or a recorded flight",
+       "obslam observability (--scenario FILE | --dataset DIR) [--format text|json] [--over_time DIR]",
        "Builds the paper's PWCS local and total observability matrices (r frozen per\n"
-       "segment) and the time-varying TOM along the true trajectory, computes their\n"
+       "segment) and the time-varying TOM along the trajectory, computes their\n"
        "numerical rank and null space (column-scaled SVD, or with the landmarks\n"
-       "eliminated for large problems), names the null space in gauge directions\n"
-       "(translation_x/y/z, yaw, roll, pitch, landmark_<id>) and the observable modes,\n"
-       "and says where the two analyses disagree. FILE is a scenario YAML file or a\n"
-       "built-in name (paper-case-1 ... paper-case-4, paper-section-6).",
-       {"scenario", "format", "sign", "transition", "method", "rank_tol"}, &RunObservability},
+       "eliminated for large problems; null only across a gap of 1e3, weak below the\n"
+       "tolerance without one), names the null space in gauge directions\n"
+       "(translation_x/y/z, yaw, roll, pitch, velocity_x/y/z, landmark_<id>) and the\n"
+       "observable modes, and says where the two analyses disagree.\n"
+       "  --scenario FILE  a scenario YAML file or a built-in name (paper-case-1 ...\n"
+       "                   paper-case-4, paper-section-6); the PWCS segments are its\n"
+       "                   own, or found in the specific force of a pose-file flight\n"
+       "  --dataset DIR    a dataset folder: its ground truth when it covers the flight\n"
+       "                   and landmarks.csv lists every observed landmark, else the\n"
+       "                   smoother's estimate (refine); its observation schedule; the\n"
+       "                   PWCS segments found in the specific force of its IMU log\n"
+       "                   (--pwcs_segment_s S: segments of S seconds instead)\n"
+       "  --over_time DIR  also the standard deviation implied along each gauge and the\n"
+       "                   two weakest observable modes as the flight goes on, for both\n"
+       "                   analyses: DIR/observability_over_time.csv, .txt (when each\n"
+       "                   became observable) and figures/observability_over_time.png",
+       {"scenario", "dataset", "format", "sign", "transition", "method", "rank_tol", "pwcs_segment_s", "over_time",
+        "gauge", "biases", "quiet"},
+       &RunObservability},
       {"simulate", "simulate a dataset folder (IMU, landmark observations, ground truth) from a scenario",
        "obslam simulate --scenario FILE --out DIR [--seed N] [--exact_initial]",
        "Simulates the scenario's flight and writes a dataset folder DIR:\n"

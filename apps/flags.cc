@@ -36,6 +36,9 @@ DEFINE_string(at, "solution",
 DEFINE_double(pwcs_segment_s, 0.0,
               "segment length [s] of the PWCS model of a recorded flight; 0: the segments found in its "
               "specific force");
+DEFINE_string(over_time, "",
+              "observability: also write DIR/observability_over_time.csv and a figure of the standard deviation "
+              "implied along each gauge and the weakest observable modes over time (PWCS and time-varying)");
 DEFINE_string(null_space, "auto", "null-space method: auto, dense (SVD) or sparse (SuiteSparseQR shifted subspace iteration)");
 DEFINE_string(variant, "standard",
               "EKF variant: standard (Jacobians at the current estimate), fej (first-estimates Jacobians where "

@@ -26,6 +26,7 @@ DECLARE_int32(max_iterations);
 DECLARE_bool(covariance);
 DECLARE_string(at);
 DECLARE_double(pwcs_segment_s);
+DECLARE_string(over_time);
 DECLARE_string(null_space);
 DECLARE_string(variant);
 DECLARE_string(landmark_init);

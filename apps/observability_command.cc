@@ -1,15 +1,62 @@
+#include <cmath>
 #include <iostream>
 
 #include "commands.h"
 #include "flags.h"
+#include "obslam/benchmarks/figures.h"
 #include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/file_io.h"
 #include "obslam/diagnostics/observability_analysis.h"
+#include "obslam/diagnostics/observability_over_time.h"
 #include "obslam/diagnostics/observability_report.h"
+#include "obslam/diagnostics/observed_flight.h"
+#include "smoother_flags.h"
 
 namespace obslam::apps {
 
+namespace {
+
+// The whitening noise and the prior of the over-time information, from the
+// flight's camera and prior (observability_over_time.h).
+OverTimeOptions OverTimeOf(const CameraSpec& camera, const std::optional<PriorSpec>& prior,
+                           const std::optional<double>& landmark_prior_var) {
+  OverTimeOptions o;
+  o.sign = AttitudeSign::kConsistent;
+  const double noise = camera.model == CameraModel::kRelativePosition ? camera.position_noise : camera.range_noise;
+  if (noise > 0.0) o.noise = noise;
+  if (prior) {
+    o.prior_position_m = std::sqrt(prior->position_var);
+    o.prior_velocity_mps = std::sqrt(prior->velocity_var);
+    if (prior->attitude_var > 0.0) o.prior_attitude_rad = std::sqrt(prior->attitude_var);
+  }
+  if (landmark_prior_var) o.prior_landmark_m = std::sqrt(*landmark_prior_var);
+  return o;
+}
+
+// DIR/observability_over_time.csv, its notes and figure.
+int WriteOverTime(const ObservedFlight& flight, OverTimeOptions o) {
+  const ObservabilityOverTime over_time = ComputeObservabilityOverTime(flight, o);
+  std::string figures;
+  const Status written = ReplaceFolder(FLAGS_over_time, "observability_over_time.csv", [&](const std::string& dir) {
+    std::string notes;
+    for (const std::string& n : over_time.notes) notes += n + "\n";
+    if (Status s = WriteFileAtomically(dir + "/observability_over_time.csv", OverTimeCsv(over_time)); !s.ok()) return s;
+    if (Status s = WriteFileAtomically(dir + "/observability_over_time.txt", notes); !s.ok()) return s;
+    return benchmarks::DrawFigures(dir, FLAGS_over_time, &figures);
+  });
+  if (!written.ok()) return Fail(written.message());
+  std::cout << "\nObservability over time (" << FLAGS_over_time << "/observability_over_time.csv; " << figures
+            << ")\n";
+  for (const std::string& n : over_time.notes) std::cout << "  " << n << "\n";
+  return 0;
+}
+
+}  // namespace
+
 int RunObservability() {
-  if (FLAGS_scenario.empty()) return UsageError("observability needs --scenario FILE");
+  if (FLAGS_scenario.empty() == FLAGS_dataset.empty()) {
+    return UsageError("observability needs --scenario FILE or --dataset DIR (one of them)");
+  }
   if (FLAGS_format != "text" && FLAGS_format != "json") {
     return UsageError("--format must be text or json, got '" + FLAGS_format + "'");
   }
@@ -26,18 +73,42 @@ int RunObservability() {
   if (!(FLAGS_rank_tol > 0.0 && FLAGS_rank_tol < 1.0)) {
     return UsageError("--rank_tol must lie in (0, 1)");
   }
+  if (!(FLAGS_pwcs_segment_s >= 0.0)) return UsageError("--pwcs_segment_s must be positive (or 0: found in the data)");
   options.rank.relative_tolerance = FLAGS_rank_tol;
 
-  StatusOr<Scenario> scenario = LoadScenario(FLAGS_scenario);
-  if (!scenario.ok()) return Fail(scenario.status().message());
-  StatusOr<ObservabilityReport> report = AnalyzeObservability(scenario.value(), options);
+  StatusOr<ObservabilityReport> report = Status::Error("no flight");
+  StatusOr<ObservedFlight> flight = Status::Error("no flight");
+  OverTimeOptions over_time;
+  if (!FLAGS_scenario.empty()) {
+    StatusOr<Scenario> scenario = LoadScenario(FLAGS_scenario);
+    if (!scenario.ok()) return Fail(scenario.status().message());
+    report = AnalyzeObservability(scenario.value(), options);
+    if (!FLAGS_over_time.empty()) flight = ObservedFlightOfScenario(scenario.value());
+    over_time = OverTimeOf(scenario.value().camera, scenario.value().prior, scenario.value().landmark_prior_var);
+  } else {
+    DatasetFlightOptions flight_options;
+    std::string error;
+    if (!SmootherOptionsFromFlags(&flight_options.smoother, &error)) return UsageError(error);
+    flight_options.smoother.progress = false;
+    flight_options.segment_s = FLAGS_pwcs_segment_s;
+    StatusOr<Dataset> dataset = ReadDatasetOfFlags("observability");
+    if (!dataset.ok()) return Fail(dataset.status().message());
+    flight = ObservedFlightOfDataset(dataset.value(), FLAGS_dataset, flight_options);
+    if (!flight.ok()) return Fail(flight.status().message());
+    report = AnalyzeObservability(flight.value(), options);
+    over_time =
+        OverTimeOf(dataset.value().config.camera, dataset.value().config.prior, dataset.value().config.landmark_prior_var);
+  }
   if (!report.ok()) return Fail(report.status().message());
   if (FLAGS_format == "json") {
     std::cout << ObservabilityJson(report.value()).dump(2) << "\n";
   } else {
     std::cout << FormatObservabilityText(report.value());
   }
-  return 0;
+  if (FLAGS_over_time.empty()) return 0;
+  if (!flight.ok()) return Fail(flight.status().message());
+  over_time.sign = options.sign;
+  return WriteOverTime(flight.value(), over_time);
 }
 
 }  // namespace obslam::apps

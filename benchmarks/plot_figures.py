@@ -9,6 +9,8 @@ Reads whichever of these DIR holds and writes PNG files into DIR/figures/:
   timing_vs_map_size.csv                  wall time against the number of landmarks
   smoother_scaling.csv                    benchmarks/smoother_scale --csv: the smoother
                                           against flight length and landmark count
+  observability_over_time.csv             obslam observability --over_time: the standard
+                                          deviation implied along each direction over time
 The CSV files are the record; this script only draws them (matplotlib, no other
 dependency), so it can be edited and re-run on them.
 """
@@ -209,6 +211,42 @@ def smoother_scaling_figure(d, out):
     save(fig, out, "smoother_scaling.png")
 
 
+def observability_over_time_figure(d, out):
+    path = os.path.join(d, "observability_over_time.csv")
+    if not os.path.exists(path):
+        return
+    rows = read(path)
+    by_direction = by_key(rows, "direction")
+    names = list(by_direction)
+    cols = 3
+    nrows = (len(names) + cols - 1) // cols
+    fig, axes = plt.subplots(nrows, cols, figsize=(4.2 * cols, 2.8 * nrows), squeeze=False)
+    style = {"time_varying": dict(color="tab:blue", label="time-varying TOM (true r(t))"),
+             "pwcs": dict(color="tab:red", linestyle="--", marker="o", markersize=3,
+                          label="PWCS TOM (r frozen per segment)")}
+    for ax, name in zip(axes.flat, names):
+        groups = by_key(by_direction[name], "analysis")
+        for analysis in ("time_varying", "pwcs"):
+            data = groups.get(analysis, [])
+            if data:
+                ax.semilogy([number(r["t [s]"]) for r in data], [number(r["std"]) for r in data], **style[analysis])
+        unit = by_direction[name][0]["unit"]
+        values = [number(r["std"]) for r in by_direction[name] if number(r["std"]) > 0]
+        if values:
+            top = max(values)
+            ax.set_ylim(min(min(values) * 0.5, top * 1e-2), top * 1.5)
+        ax.set_title(name, fontsize=9)
+        ax.set_ylabel("std [%s]" % unit if unit != "1" else "std")
+        ax.set_xlabel("t [s]")
+        ax.grid(True, alpha=0.3, which="both")
+    for ax in list(axes.flat)[len(names):]:
+        ax.axis("off")
+    axes.flat[0].legend(fontsize=7)
+    fig.suptitle("Standard deviation implied along each direction by the TOM rows up to t "
+                 "(flat: unobservable; falling: a manoeuvre made it observable)", fontsize=9)
+    save(fig, out, "observability_over_time.png")
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -219,6 +257,7 @@ def main():
     monte_carlo_figures(d, out)
     timing_figure(d, out)
     smoother_scaling_figure(d, out)
+    observability_over_time_figure(d, out)
 
 
 if __name__ == "__main__":

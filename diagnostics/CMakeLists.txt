@@ -1,6 +1,7 @@
 obslam_add_library(
   NAME obslam_diagnostics
   SOURCES
+    src/observed_flight.cc
     src/dense_tom.cc
     src/gauge_analysis.cc
     src/gauge_coordinates.cc
@@ -11,6 +12,7 @@ obslam_add_library(
     src/landmark_eliminated_tom.cc
     src/numerical_rank.cc
     src/observability_analysis.cc
+    src/observability_over_time.cc
     src/observability_report.cc
     src/observable_modes.cc
     src/problem_jacobian.cc

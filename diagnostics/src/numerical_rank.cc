@@ -60,6 +60,14 @@ Eigen::MatrixXd OrthonormalBasis(const Eigen::MatrixXd& A) {
 RankResult ComputeNumericalRank(const Eigen::MatrixXd& Q, const RankOptions& options) {
   RankResult result;
   result.columns = static_cast<int>(Q.cols());
+  if (Q.rows() == 0 || Q.cols() == 0) {
+    // No rows (a segment that sees nothing): every column is null.
+    result.singular_values = Eigen::VectorXd::Zero(Q.cols());
+    result.gap = 0.0;
+    result.null_space = Eigen::MatrixXd::Identity(Q.cols(), Q.cols());
+    result.weak_space = Eigen::MatrixXd(Q.cols(), 0);
+    return result;
+  }
   const Eigen::VectorXd d = UnitColumnScales(Q);
   const Eigen::MatrixXd Qs = Q * d.asDiagonal();
 

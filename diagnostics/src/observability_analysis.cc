@@ -4,6 +4,8 @@
 #include <set>
 
 #include "obslam/core/observation_schedule.h"
+#include "obslam/core/pwcs_model.h"
+#include "obslam/core/pwcs_segmentation.h"
 #include "obslam/core/segments_trajectory.h"
 #include "obslam/core/trajectory.h"
 #include "obslam/diagnostics/dense_tom.h"
@@ -91,6 +93,114 @@ bool FromString(std::string_view text, TomMethod* method) {
   return false;
 }
 
+namespace {
+
+// The landmarks, and those no epoch sees.
+void SetLandmarks(const std::vector<int>& ids, const std::vector<std::vector<int>>& seen_per_epoch,
+                  ObservabilityReport* report) {
+  report->landmark_ids = ids;
+  report->states = 9 + 3 * static_cast<int>(ids.size());
+  std::set<int> seen;
+  for (const std::vector<int>& e : seen_per_epoch) seen.insert(e.begin(), e.end());
+  for (std::size_t l = 0; l < ids.size(); ++l) {
+    if (seen.count(static_cast<int>(l)) == 0) report->never_seen_ids.push_back(ids[l]);
+  }
+}
+
+// The PWCS analysis of a model: a LOM per segment, then the TOM.
+void AnalyzePwcs(const PwcsModel& pwcs, const std::vector<double>& segment_start_s, const StateLayout& layout,
+                 const std::vector<GaugeDirection>& dictionary, const ObservabilityOptions& options,
+                 ObservabilityReport* report) {
+  report->has_pwcs = true;
+  PwcsOptions pwcs_options;
+  pwcs_options.transition = options.transition;
+  pwcs_options.sign = options.sign;
+  double pwcs_rows = 0.0;
+  for (std::size_t j = 0; j < pwcs.segments.size(); ++j) {
+    const PwcsSegment& seg = pwcs.segments[j];
+    pwcs_rows += 9.0 * static_cast<double>(seg.seen.size());
+    SegmentLom lom;
+    lom.index = static_cast<int>(j) + 1;
+    lom.start_s = segment_start_s[j];
+    lom.duration_s = seg.duration_s;
+    lom.f_n = seg.f_n;
+    StateLayout local;
+    for (int c : seg.seen) local.landmark_ids.push_back(layout.landmark_ids[static_cast<std::size_t>(c)]);
+    lom.seen_ids = local.landmark_ids;
+    NavState at_start;
+    at_start.p_n = seg.p_start_n;
+    at_start.v_n = seg.v_start_n;
+    const Eigen::MatrixXd Q = PwcsLocalObservabilityMatrix(pwcs, static_cast<int>(j), pwcs_options);
+    lom.lom = Describe(ComputeNumericalRank(Q, options.rank), TomMethod::kDense, static_cast<int>(Q.rows()), local,
+                       GaugeDictionary(local, at_start), options);
+    report->segments.push_back(std::move(lom));
+  }
+  report->pwcs = AnalyzeTom([&](TomRows* sink) { AppendPwcsTomRows(pwcs, pwcs_options, sink); }, pwcs_rows, layout,
+                            dictionary, options);
+  report->null_space_angle_rad =
+      MaxPrincipalAngle(report->pwcs.rank.null_space, report->time_varying.rank.null_space);
+}
+
+// Gauge table: the global directions, and those free in either analysis.
+void FillGauges(const std::vector<GaugeDirection>& dictionary, const StateLayout& layout,
+                const ObservabilityOptions& options, ObservabilityReport* report) {
+  const NullSpaceColumns columns = NullSpaceColumns::Of(layout);
+  for (const GaugeDirection& g : dictionary) {
+    const GaugeMembership t = Membership(g, report->time_varying.rank.null_space, columns, options.angle_tolerance_rad);
+    GaugeRow row;
+    row.name = g.name;
+    row.time_varying_observable = !t.unobservable(g);
+    row.time_varying_angle_rad = t.max_angle_rad;
+    if (report->has_pwcs) {
+      const GaugeMembership p = Membership(g, report->pwcs.rank.null_space, columns, options.angle_tolerance_rad);
+      row.pwcs_observable = !p.unobservable(g);
+      row.pwcs_angle_rad = p.max_angle_rad;
+    } else {
+      row.pwcs_observable = row.time_varying_observable;
+    }
+    if (!g.always_reported && row.pwcs_observable && row.time_varying_observable) continue;
+    if (row.pwcs_observable != row.time_varying_observable) report->disagreements.push_back(Disagreement(row));
+    report->gauges.push_back(row);
+  }
+}
+
+// The segment start times [s, from t0] of a model.
+std::vector<double> SegmentStarts(const PwcsModel& model) {
+  std::vector<double> starts;
+  double t = 0.0;
+  for (const PwcsSegment& s : model.segments) {
+    starts.push_back(t);
+    t += s.duration_s;
+  }
+  return starts;
+}
+
+// States at t0 and at every epoch, and the landmarks each sees.
+struct StatesAtEpochs {
+  std::vector<TimeNs> times;
+  std::vector<NavState> states;
+  std::vector<std::vector<int>> seen_at;
+};
+
+StatesAtEpochs Stack(const StateEpoch& first, const std::vector<StateEpoch>& epochs) {
+  StatesAtEpochs s;
+  s.times.push_back(first.t_ns);
+  s.states.push_back(first.state);
+  s.seen_at.push_back(first.landmarks);
+  for (const StateEpoch& e : epochs) {
+    if (e.t_ns <= s.times.back()) {
+      s.seen_at.back().insert(s.seen_at.back().end(), e.landmarks.begin(), e.landmarks.end());
+      continue;
+    }
+    s.times.push_back(e.t_ns);
+    s.states.push_back(e.state);
+    s.seen_at.push_back(e.landmarks);
+  }
+  return s;
+}
+
+}  // namespace
+
 StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
                                                    const ObservabilityOptions& options) {
   const auto start_time = std::chrono::steady_clock::now();
@@ -114,13 +224,9 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
     landmarks_n.push_back(lm.m_n);
     layout.landmark_ids.push_back(lm.id);
   }
-  report.landmark_ids = layout.landmark_ids;
-  report.states = layout.columns();
-  std::set<int> seen;
-  for (const CameraEpoch& e : schedule.epochs) seen.insert(e.landmarks.begin(), e.landmarks.end());
-  for (int l = 0; l < layout.num_landmarks(); ++l) {
-    if (seen.count(l) == 0) report.never_seen_ids.push_back(layout.landmark_ids[static_cast<std::size_t>(l)]);
-  }
+  std::vector<std::vector<int>> seen_per_epoch;
+  for (const CameraEpoch& e : schedule.epochs) seen_per_epoch.push_back(e.landmarks);
+  SetLandmarks(layout.landmark_ids, seen_per_epoch, &report);
 
   const NavState x0 = trajectory.Sample(trajectory.start_ns()).state;
   const std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, x0);
@@ -130,67 +236,73 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
       },
       3.0 * static_cast<double>(schedule.num_observations), layout, dictionary, options);
 
-  // PWCS: one LOM per segment, then the TOM (piecewise-constant flights only).
-  const auto* segments = dynamic_cast<const SegmentsTrajectory*>(&trajectory);
-  report.has_pwcs = segments != nullptr;
-  if (report.has_pwcs) {
+  // PWCS: the flight's own segments, or those found in its specific force.
+  if (const auto* segments = dynamic_cast<const SegmentsTrajectory*>(&trajectory)) {
     const PwcsModel pwcs = MakePwcsModel(*segments, landmarks_n, schedule);
-    PwcsOptions pwcs_options;
-    pwcs_options.transition = options.transition;
-    pwcs_options.sign = options.sign;
-    double pwcs_rows = 0.0;
+    std::vector<double> starts;
     for (std::size_t j = 0; j < pwcs.segments.size(); ++j) {
-      const PwcsSegment& seg = pwcs.segments[j];
-      pwcs_rows += 9.0 * static_cast<double>(seg.seen.size());
-      SegmentLom lom;
-      lom.index = static_cast<int>(j) + 1;
-      lom.start_s = ToSeconds(segments->segment_start_ns(static_cast<int>(j)));
-      lom.duration_s = seg.duration_s;
-      lom.f_n = seg.f_n;
-      StateLayout local;
-      for (int c : seg.seen) {
-        local.landmark_ids.push_back(layout.landmark_ids[static_cast<std::size_t>(c)]);
-      }
-      lom.seen_ids = local.landmark_ids;
-      NavState at_start;
-      at_start.p_n = seg.p_start_n;
-      at_start.v_n = seg.v_start_n;
-      const Eigen::MatrixXd Q = PwcsLocalObservabilityMatrix(pwcs, static_cast<int>(j), pwcs_options);
-      lom.lom = Describe(ComputeNumericalRank(Q, options.rank), TomMethod::kDense,
-                         static_cast<int>(Q.rows()), local,
-                         GaugeDictionary(local, at_start), options);
-      report.segments.push_back(std::move(lom));
+      starts.push_back(ToSeconds(segments->segment_start_ns(static_cast<int>(j))));
     }
-    report.pwcs = AnalyzeTom([&](TomRows* sink) { AppendPwcsTomRows(pwcs, pwcs_options, sink); },
-                             pwcs_rows, layout, dictionary, options);
-    report.null_space_angle_rad =
-        MaxPrincipalAngle(report.pwcs.rank.null_space, report.time_varying.rank.null_space);
+    report.segments_source = "the scenario's segments";
+    AnalyzePwcs(pwcs, starts, layout, dictionary, options, &report);
+  } else {
+    StateEpoch first{trajectory.start_ns(), x0, {}};
+    std::vector<StateEpoch> epochs;
+    for (const CameraEpoch& e : schedule.epochs) epochs.push_back({e.t_ns, trajectory.Sample(e.t_ns).state, e.landmarks});
+    std::vector<SpecificForceSample> f;
+    const TimeNs step = FromSeconds(1.0 / scenario.imu.rate_hz);
+    for (TimeNs t = trajectory.start_ns(); t <= trajectory.end_ns(); t += step) f.push_back({t, trajectory.Sample(t).f_n});
+    SegmentationOptions segmentation;
+    segmentation.sigma = scenario.imu.accel_noise;
+    std::vector<TimeNs> boundaries;
+    const std::vector<FoundSegment> found = FindSpecificForceSegments(f, segmentation);
+    for (std::size_t i = 1; i < found.size(); ++i) boundaries.push_back(found[i].start_ns);
+    const StatesAtEpochs s = Stack(first, epochs);
+    if (s.times.size() >= 2) {
+      const PwcsModel pwcs = MakePwcsModelFromStates(s.times, s.states, s.seen_at, landmarks_n,
+                                                     trajectory.gravity_n(), boundaries);
+      report.segments_source = "found in the specific force of the trajectory";
+      AnalyzePwcs(pwcs, SegmentStarts(pwcs), layout, dictionary, options, &report);
+    }
   }
-
-  // Gauge table: the global directions, and landmarks that are free in either analysis.
-  for (const GaugeDirection& g : dictionary) {
-    const GaugeMembership t =
-        Membership(g, report.time_varying.rank.null_space, NullSpaceColumns::Of(layout), options.angle_tolerance_rad);
-    GaugeRow row;
-    row.name = g.name;
-    row.time_varying_observable = !t.unobservable(g);
-    row.time_varying_angle_rad = t.max_angle_rad;
-    if (report.has_pwcs) {
-      const GaugeMembership p = Membership(g, report.pwcs.rank.null_space, NullSpaceColumns::Of(layout),
-                                            options.angle_tolerance_rad);
-      row.pwcs_observable = !p.unobservable(g);
-      row.pwcs_angle_rad = p.max_angle_rad;
-    } else {
-      row.pwcs_observable = row.time_varying_observable;
-    }
-    if (!g.always_reported && row.pwcs_observable && row.time_varying_observable) continue;
-    if (row.pwcs_observable != row.time_varying_observable) {
-      report.disagreements.push_back(Disagreement(row));
-    }
-    report.gauges.push_back(row);
-  }
+  FillGauges(dictionary, layout, options, &report);
   report.elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return report;
+}
+
+StatusOr<ObservabilityReport> AnalyzeObservability(const ObservedFlight& flight, const ObservabilityOptions& options) {
+  const auto start_time = std::chrono::steady_clock::now();
+  if (flight.epochs.empty()) return Status::Error(flight.name + ": no camera epoch to analyse");
+  ObservabilityReport report;
+  report.scenario = flight.name;
+  report.camera = flight.camera;
+  report.source = flight.source;
+  report.options = options;
+  report.epochs = static_cast<int>(flight.epochs.size());
+  std::vector<std::vector<int>> seen_per_epoch;
+  for (const StateEpoch& e : flight.epochs) {
+    report.observations += e.landmarks.size();
+    seen_per_epoch.push_back(e.landmarks);
+  }
+  StateLayout layout;
+  layout.landmark_ids = flight.landmark_ids;
+  SetLandmarks(layout.landmark_ids, seen_per_epoch, &report);
+  const std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, flight.first.state);
+  report.time_varying = AnalyzeTom(
+      [&](TomRows* sink) {
+        AppendTimeVaryingTomRows(flight.first, flight.epochs, flight.landmarks_n, flight.g_n, options.sign, sink);
+      },
+      3.0 * static_cast<double>(report.observations), layout, dictionary, options);
+  const StatesAtEpochs s = Stack(flight.first, flight.epochs);
+  if (s.times.size() >= 2) {
+    const PwcsModel pwcs =
+        MakePwcsModelFromStates(s.times, s.states, s.seen_at, flight.landmarks_n, flight.g_n, flight.segment_boundaries);
+    report.segments_source = flight.segments_source;
+    AnalyzePwcs(pwcs, SegmentStarts(pwcs), layout, dictionary, options, &report);
+  }
+  FillGauges(dictionary, layout, options, &report);
+  report.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return report;
 }
 

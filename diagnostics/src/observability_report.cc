@@ -39,6 +39,7 @@ std::string ModesText(const SubspaceAnalysis& a) {
 nlohmann::ordered_json SubspaceJson(const SubspaceAnalysis& a) {
   nlohmann::ordered_json j;
   j["rank"] = a.rank.rank;
+  j["weak"] = a.rank.weak;
   j["nullity"] = a.rank.nullity();
   j["states"] = a.rank.columns;
   j["gap"] = std::isinf(a.rank.gap) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(a.rank.gap);
@@ -66,9 +67,11 @@ std::string FormatObservabilityText(const ObservabilityReport& r) {
   out += "  " + std::to_string(r.states) + " error states (" + states + "); camera " + r.camera +
          ", " + std::to_string(r.epochs) + " epochs, " + std::to_string(r.observations) +
          " observations\n";
+  if (!r.source.empty()) out += "  states from " + r.source + "\n";
   if (!r.never_seen_ids.empty()) out += "  never seen: landmarks " + JoinIds(r.never_seen_ids) + "\n";
-  out += "  rank: singular values above " + FormatG(r.options.rank.relative_tolerance, 2) +
-         " x sigma_1 of the column-scaled matrix; attitude sign " + ToString(r.options.sign) +
+  out += "  rank: null at or below " + FormatG(r.options.rank.relative_tolerance, 2) +
+         " x sigma_1 of the column-scaled matrix across a gap of at least " + FormatG(r.options.rank.min_gap, 2) +
+         " (weak: below it without one); attitude sign " + ToString(r.options.sign) +
          "; PWCS transition " + ToString(r.options.transition) + "\n\n";
 
   if (!r.has_pwcs) {
@@ -78,15 +81,16 @@ std::string FormatObservabilityText(const ObservabilityReport& r) {
            ", " + ToString(r.time_varying.method) + ", " + std::to_string(r.time_varying.rows) +
            " rows\n  null space:       " + NullSpaceText(r.time_varying) +
            "\n  observable modes: " + ModesText(r.time_varying) +
-           "\n(no PWCS analysis: it needs a flight of piecewise-constant specific-force segments)\n";
+           "\n(no PWCS analysis: the flight has a single epoch)\n";
     return out;
   }
-  out += "PWCS local observability per segment (r frozen at the segment start)\n";
+  out += "PWCS local observability per segment (r frozen at the segment start; segments: " + r.segments_source +
+         ")\n";
   TextTable segments({"seg", "start [s]", "duration [s]", "f_n [m/s^2]", "seen", "states", "rank",
                       "nullity", "gap"});
   for (const SegmentLom& s : r.segments) {
     segments.AddRow({std::to_string(s.index), FormatG(s.start_s, 6), FormatG(s.duration_s, 6),
-                     Vector(s.f_n), JoinIds(s.seen_ids), std::to_string(s.lom.rank.columns),
+                     Vector(s.f_n), s.seen_ids.size() > 8 ? std::to_string(s.seen_ids.size()) + " landmarks" : JoinIds(s.seen_ids), std::to_string(s.lom.rank.columns),
                      std::to_string(s.lom.rank.rank), std::to_string(s.lom.rank.nullity()),
                      Gap(s.lom.rank.gap)});
   }
@@ -100,6 +104,10 @@ std::string FormatObservabilityText(const ObservabilityReport& r) {
   toms.AddRow({"nullity", std::to_string(r.pwcs.rank.nullity()),
                std::to_string(r.time_varying.rank.nullity())});
   toms.AddRow({"gap", Gap(r.pwcs.rank.gap), Gap(r.time_varying.rank.gap)});
+  if (r.pwcs.rank.weak + r.time_varying.rank.weak > 0) {
+    toms.AddRow({"weak (under the tolerance, no gap of " + FormatG(r.options.rank.min_gap, 1) + ")",
+                 std::to_string(r.pwcs.rank.weak), std::to_string(r.time_varying.rank.weak)});
+  }
   toms.AddRow({"method", ToString(r.pwcs.method) + ", " + std::to_string(r.pwcs.rows) + " rows",
                ToString(r.time_varying.method) + ", " + std::to_string(r.time_varying.rows) + " rows"});
   out += toms.Render() + "\n";
@@ -127,6 +135,7 @@ std::string FormatObservabilityText(const ObservabilityReport& r) {
 nlohmann::ordered_json ObservabilityJson(const ObservabilityReport& r) {
   nlohmann::ordered_json j;
   j["scenario"] = r.scenario;
+  if (!r.source.empty()) j["source"] = r.source;
   j["states"] = r.states;
   j["landmarks"] = r.landmark_ids;
   j["never_seen"] = r.never_seen_ids;
@@ -148,7 +157,10 @@ nlohmann::ordered_json ObservabilityJson(const ObservabilityReport& r) {
     js["seen"] = s.seen_ids;
     segments.push_back(js);
   }
-  if (r.has_pwcs) j["pwcs"]["segments"] = segments;
+  if (r.has_pwcs) {
+    j["pwcs"]["segments_source"] = r.segments_source;
+    j["pwcs"]["segments"] = segments;
+  }
   j["time_varying"] = SubspaceJson(r.time_varying);
   nlohmann::ordered_json gauges = nlohmann::ordered_json::array();
   for (const GaugeRow& g : r.gauges) {

@@ -21,7 +21,7 @@ TEST(ObservabilityCli, HelpListsCommandsAndExitsZero) {
   EXPECT_NE(r.out.find("demo"), std::string::npos);
   const auto c = RunObslam("observability --help", "cmd_help");
   EXPECT_EQ(c.exit_code, 0);
-  EXPECT_NE(c.out.find("usage: obslam observability --scenario FILE"), std::string::npos);
+  EXPECT_NE(c.out.find("usage: obslam observability (--scenario FILE | --dataset DIR)"), std::string::npos);
   EXPECT_NE(c.out.find("--rank_tol"), std::string::npos);
   EXPECT_EQ(c.out.find("--out "), std::string::npos);  // only its own flags
 }

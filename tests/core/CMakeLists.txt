@@ -14,6 +14,7 @@ obslam_add_test(
     observation_schedule_test.cc
     pose_file_scenario_test.cc
     pose_files_test.cc
+    pwcs_segmentation_test.cc
     scenario_loader_test.cc
     segments_trajectory_test.cc
     so3_test.cc

@@ -22,6 +22,7 @@
 #include "obslam/diagnostics/gauge_directions.h"
 #include "obslam/diagnostics/numerical_rank.h"
 #include "obslam/diagnostics/observable_modes.h"
+#include "obslam/diagnostics/time_varying_observability.h"
 
 namespace obslam {
 
@@ -71,6 +72,7 @@ struct GaugeRow {
 struct ObservabilityReport {
   std::string scenario;
   std::string camera;
+  std::string source;  // of a recorded flight's states: "the ground truth", "the smoother's estimate"
   std::vector<int> landmark_ids;
   std::vector<int> never_seen_ids;
   int states = 0;
@@ -78,9 +80,11 @@ struct ObservabilityReport {
   std::size_t observations = 0;
   ObservabilityOptions options;
 
-  // The PWCS analysis needs piecewise-constant segments: absent for flights
-  // given as pose files (then `segments` and `pwcs` are empty).
+  // The PWCS analysis: the scenario's segments, or those found in the
+  // specific force (pwcs_segmentation.h) of a pose-file flight or a recorded
+  // one; absent only for a flight of a single epoch.
   bool has_pwcs = false;
+  std::string segments_source;
   std::vector<SegmentLom> segments;
   SubspaceAnalysis pwcs;
   SubspaceAnalysis time_varying;
@@ -94,6 +98,27 @@ struct ObservabilityReport {
 
 StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
                                                    const ObservabilityOptions& options);
+
+// A flight given as states (a recorded flight: its ground truth or an
+// estimate), as the analyses see it: the first state, the camera epochs with
+// their states and the landmarks each sees (indices into landmarks_n), and
+// the change points of its PWCS segments. The time-varying TOM comes from
+// the states (Phi between them, time_varying_observability.h), the PWCS model
+// from the states between the change points (pwcs_model.h).
+struct ObservedFlight {
+  std::string name;
+  std::string camera;
+  std::string source;
+  StateEpoch first;
+  std::vector<StateEpoch> epochs;
+  std::vector<int> landmark_ids;
+  std::vector<Eigen::Vector3d> landmarks_n;
+  Eigen::Vector3d g_n = GravityNav(9.81);
+  std::vector<TimeNs> segment_boundaries;
+  std::string segments_source;
+};
+
+StatusOr<ObservabilityReport> AnalyzeObservability(const ObservedFlight& flight, const ObservabilityOptions& options);
 
 }  // namespace obslam
 

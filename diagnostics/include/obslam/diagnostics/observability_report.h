@@ -4,12 +4,13 @@
 // Text and JSON forms of an ObservabilityReport.
 //
 // JSON keys (the contract of DESIGN.md, plus detail):
-//   {"scenario", "states", "landmarks", "never_seen", "camera", "epochs", "observations",
+//   {"scenario", "source" (recorded flights), "states", "landmarks", "never_seen", "camera",
+//    "epochs", "observations",
 //    "options": {"sign", "transition", "relative_tolerance", "angle_tolerance_rad"},
-//    "pwcs": {"rank", "nullity", "gap", "method", "rows", "singular_values",
+//    "pwcs": {"rank", "weak", "nullity", "gap", "method", "rows", "singular_values",
 //             "null_space": [names], "unexplained": [...], "observable_modes": [...],
 //             "unnamed_observable_dimensions",
-//             "segments": [{"index", "start_s", "duration_s", "specific_force", "seen",
+//             "segments_source", "segments": [{"index", "start_s", "duration_s", "specific_force", "seen",
 //                           "states", "rank", "nullity", "gap", "null_space", ...}]},
 //    "time_varying": {same keys as pwcs but segments},
 //    "gauges": [{"name", "pwcs", "time_varying", "pwcs_angle_rad", "time_varying_angle_rad"}],

@@ -1,0 +1,177 @@
+#include "obslam/diagnostics/observed_flight.h"
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "obslam/core/observation_schedule.h"
+#include "obslam/core/pwcs_segmentation.h"
+#include "obslam/core/segments_trajectory.h"
+#include "obslam/core/text_table.h"
+#include "obslam/core/trajectory_evaluation.h"
+#include "obslam/solver/refine.h"
+
+namespace obslam {
+
+namespace {
+
+// Every landmark id observed or listed, ascending, and its index.
+std::map<int, int> LandmarkIndex(const Dataset& d) {
+  std::set<int> ids;
+  for (const Observation& o : d.observations) ids.insert(o.landmark_id);
+  if (d.landmarks) {
+    for (const LandmarkSpec& lm : *d.landmarks) ids.insert(lm.id);
+  }
+  std::map<int, int> index;
+  for (int id : ids) index.emplace(id, static_cast<int>(index.size()));
+  return index;
+}
+
+// The truth as the flight, when it covers every epoch and knows every
+// observed landmark.
+bool FromTruth(const Dataset& d, const std::map<int, int>& index, ObservedFlight* f) {
+  StatusOr<GroundTruth> truth = GroundTruth::FromDataset(d);
+  if (!truth.ok() || !d.landmarks) return false;
+  std::map<int, Eigen::Vector3d> known;
+  for (const LandmarkSpec& lm : *d.landmarks) known[lm.id] = lm.m_n;
+  if (known.size() != index.size()) return false;
+  const TimeNs t0 = d.imu.front().t_ns;
+  if (!truth.value().Covers(t0)) return false;
+  f->first = {t0, truth.value().At(t0), {}};
+  std::map<TimeNs, std::vector<int>> seen;
+  for (const Observation& o : d.observations) {
+    if (o.t_ns < t0 || o.t_ns > d.imu.back().t_ns) continue;
+    if (!truth.value().Covers(o.t_ns)) return false;
+    seen[o.t_ns].push_back(index.at(o.landmark_id));
+  }
+  for (auto& [t, landmarks] : seen) {
+    std::sort(landmarks.begin(), landmarks.end());
+    f->epochs.push_back({t, truth.value().At(t), landmarks});
+  }
+  for (const auto& [id, l] : index) f->landmarks_n.push_back(known.at(id));
+  f->source = "the ground truth";
+  return true;
+}
+
+// The smoother's estimate as the flight.
+Status FromEstimate(const Dataset& d, const std::map<int, int>& index, const SmootherOptions& smoother,
+                    ObservedFlight* f) {
+  RefineOptions options;
+  options.smoother = smoother;
+  options.covariance = false;
+  StatusOr<RefineResult> refined = Refine(d, options);
+  if (!refined.ok()) return refined.status();
+  if (!refined.value().solve.converged) {
+    return Status::Error("the smoother did not converge (" + refined.value().solve.termination +
+                         "): no estimate to analyse, and no ground truth covering the flight");
+  }
+  const SmootherProblem& p = *refined.value().problem;
+  f->first = {p.keyframe_time(0), p.State(0), {}};
+  std::map<int, std::vector<int>> seen;  // keyframe -> landmark indices
+  for (const SmootherProblem::BodyObservation& o : p.body_observations()) {
+    seen[o.keyframe].push_back(index.at(p.landmark_id(o.landmark)));
+  }
+  for (auto& [k, landmarks] : seen) {
+    std::sort(landmarks.begin(), landmarks.end());
+    landmarks.erase(std::unique(landmarks.begin(), landmarks.end()), landmarks.end());
+    f->epochs.push_back({p.keyframe_time(k), p.State(k), landmarks});
+  }
+  std::map<int, Eigen::Vector3d> estimated;
+  for (int l = 0; l < p.num_landmarks(); ++l) estimated[p.landmark_id(l)] = p.Landmark(l);
+  std::map<int, Eigen::Vector3d> listed;
+  if (d.landmarks) {
+    for (const LandmarkSpec& lm : *d.landmarks) listed[lm.id] = lm.m_n;
+  }
+  for (const auto& [id, l] : index) {
+    const auto e = estimated.find(id);
+    f->landmarks_n.push_back(e != estimated.end() ? e->second : listed.at(id));
+  }
+  f->source = "the smoother's estimate (no ground truth covering every epoch and landmark)";
+  return Status::Ok();
+}
+
+// Change points of the specific force along the flight's states.
+void FindSegments(const Dataset& d, const DatasetFlightOptions& options, ObservedFlight* f) {
+  std::vector<TimeNs> times = {f->first.t_ns};
+  std::vector<Eigen::Matrix3d> C_nb = {f->first.state.C_nb};
+  for (const StateEpoch& e : f->epochs) {
+    if (e.t_ns <= times.back()) continue;
+    times.push_back(e.t_ns);
+    C_nb.push_back(e.state.C_nb);
+  }
+  if (options.segment_s > 0.0) {
+    for (TimeNs t = times.front() + FromSeconds(options.segment_s); t < times.back(); t += FromSeconds(options.segment_s)) {
+      f->segment_boundaries.push_back(t);
+    }
+    f->segments_source = "of " + FormatG(options.segment_s, 3) + " s";
+    return;
+  }
+  SegmentationOptions segmentation;
+  segmentation.sigma = d.config.imu.accel_noise;
+  const std::vector<FoundSegment> found = FindSpecificForceSegments(
+      SpecificForceInNav(d.imu, times, C_nb, d.config.biases.value_or(ImuBiases{})), segmentation);
+  for (std::size_t i = 1; i < found.size(); ++i) f->segment_boundaries.push_back(found[i].start_ns);
+  f->segments_source = "found in the specific force of the IMU log (" + std::to_string(found.size()) + ")";
+}
+
+}  // namespace
+
+StatusOr<ObservedFlight> ObservedFlightOfDataset(const Dataset& d, const std::string& name,
+                                                 const DatasetFlightOptions& options) {
+  if (d.imu.size() < 2) return Status::Error(name + ": imu.csv needs at least 2 samples");
+  if (d.observations.empty()) return Status::Error(name + ": observations.csv has no observations");
+  ObservedFlight f;
+  f.name = name;
+  f.camera = ToString(d.config.camera.model);
+  f.g_n = d.config.gravity_n();
+  const std::map<int, int> index = LandmarkIndex(d);
+  for (const auto& [id, l] : index) f.landmark_ids.push_back(id);
+  if (!FromTruth(d, index, &f)) {
+    f = ObservedFlight{name, f.camera, "", {}, {}, f.landmark_ids, {}, f.g_n, {}, ""};
+    if (Status s = FromEstimate(d, index, options.smoother, &f); !s.ok()) return s;
+  }
+  if (f.epochs.empty()) return Status::Error(name + ": no observation inside the IMU log");
+  FindSegments(d, options, &f);
+  return f;
+}
+
+StatusOr<ObservedFlight> ObservedFlightOfScenario(const Scenario& scenario) {
+  StatusOr<std::unique_ptr<Trajectory>> trajectory_or = MakeTrajectory(scenario);
+  if (!trajectory_or.ok()) return trajectory_or.status();
+  const Trajectory& trajectory = *trajectory_or.value();
+  StatusOr<ObservationSchedule> schedule = BuildObservationSchedule(scenario, trajectory);
+  if (!schedule.ok()) return schedule.status();
+  ObservedFlight f;
+  f.name = scenario.name;
+  f.camera = ToString(scenario.camera.model);
+  f.source = "the scenario's trajectory";
+  f.g_n = trajectory.gravity_n();
+  f.first = {trajectory.start_ns(), trajectory.Sample(trajectory.start_ns()).state, {}};
+  for (const CameraEpoch& e : schedule.value().epochs) {
+    if (!e.landmarks.empty()) f.epochs.push_back({e.t_ns, trajectory.Sample(e.t_ns).state, e.landmarks});
+  }
+  for (const LandmarkSpec& lm : scenario.landmarks) {
+    f.landmark_ids.push_back(lm.id);
+    f.landmarks_n.push_back(lm.m_n);
+  }
+  if (const auto* segments = dynamic_cast<const SegmentsTrajectory*>(&trajectory)) {
+    for (std::size_t j = 1; j < scenario.trajectory.segments.size(); ++j) {
+      f.segment_boundaries.push_back(segments->segment_start_ns(static_cast<int>(j)));
+    }
+    f.segments_source = "the scenario's segments";
+    return f;
+  }
+  std::vector<SpecificForceSample> samples;
+  const TimeNs step = FromSeconds(1.0 / scenario.imu.rate_hz);
+  for (TimeNs t = trajectory.start_ns(); t <= trajectory.end_ns(); t += step) {
+    samples.push_back({t, trajectory.Sample(t).f_n});
+  }
+  SegmentationOptions segmentation;
+  segmentation.sigma = scenario.imu.accel_noise;
+  const std::vector<FoundSegment> found = FindSpecificForceSegments(samples, segmentation);
+  for (std::size_t i = 1; i < found.size(); ++i) f.segment_boundaries.push_back(found[i].start_ns);
+  f.segments_source = "found in the specific force of the trajectory (" + std::to_string(found.size()) + ")";
+  return f;
+}
+
+}  // namespace obslam

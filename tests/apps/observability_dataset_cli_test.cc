@@ -1,0 +1,46 @@
+// `obslam observability --dataset DIR` and `--over_time DIR` end to end.
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+namespace obslam {
+namespace {
+
+using testing::ReadAll;
+using testing::RunObslam;
+
+TEST(ObservabilityDatasetCli, RecordedFlightGetsBothAnalysesAndTheirHistory) {
+  const std::string dir = testing::FreshTempDir("obs_dataset");
+  ASSERT_EQ(RunObslam("simulate --scenario paper-case-2 --out " + dir + "/data --quiet", "obsd_sim").exit_code, 0);
+  const auto r = RunObslam("observability --dataset " + dir + "/data --format json", "obsd_json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["source"], "the ground truth");
+  EXPECT_EQ(j["time_varying"]["nullity"], 4);
+  EXPECT_EQ(j["pwcs"]["nullity"], 3);
+  EXPECT_EQ(j["pwcs"]["segments"].size(), 2u);
+  EXPECT_NE(j["pwcs"]["segments_source"].get<std::string>().find("found"), std::string::npos);
+
+  const auto t = RunObslam("observability --dataset " + dir + "/data --over_time " + dir + "/history", "obsd_time");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("yaw (time_varying): never below half its prior"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("yaw (pwcs): below half its prior from t = 50"), std::string::npos) << t.out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/history/observability_over_time.csv"));
+  EXPECT_NE(ReadAll(dir + "/history/observability_over_time.csv").find("time_varying,yaw,"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ObservabilityDatasetCli, ScenarioOrDatasetExactlyOne) {
+  EXPECT_EQ(RunObslam("observability", "obsd_none").exit_code, 2);
+  EXPECT_EQ(RunObslam("observability --scenario paper-case-1 --dataset x", "obsd_both").exit_code, 2);
+  const auto missing = RunObslam("observability --dataset /nonexistent/obslam", "obsd_missing");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("/nonexistent/obslam"), std::string::npos) << missing.err;
+}
+
+}  // namespace
+}  // namespace obslam

@@ -1,0 +1,97 @@
+// The observability analyses of flights given as states: a dataset folder's
+// (ground truth or the smoother's estimate), a pose-file scenario's; and the
+// observability over time.
+
+#include "obslam/diagnostics/observed_flight.h"
+
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/simulation.h"
+#include "obslam/diagnostics/observability_over_time.h"
+#include "obslam/diagnostics/subspace.h"
+#include "smoother_fixtures.h"
+
+namespace obslam {
+namespace {
+
+ObservabilityOptions Options() { return {}; }
+
+TEST(ObservedFlight, DatasetFromGroundTruthAgreesWithTheScenario) {
+  const Scenario s = LoadScenario("paper-case-2").value();
+  const Dataset d = SimulateDataset(s, {}).value().dataset;
+  const ObservedFlight f = ObservedFlightOfDataset(d, "case-2", {}).value();
+  EXPECT_EQ(f.source, "the ground truth");
+  const ObservabilityReport from_data = AnalyzeObservability(f, Options()).value();
+  const ObservabilityReport from_scenario = AnalyzeObservability(s, Options()).value();
+  EXPECT_EQ(from_data.time_varying.rank.nullity(), 4);
+  EXPECT_LT(MaxPrincipalAngle(from_data.time_varying.rank.null_space, from_scenario.time_varying.rank.null_space), 1e-6);
+  ASSERT_TRUE(from_data.has_pwcs);
+  // The two 50 s segments, found in the IMU log's specific force.
+  ASSERT_EQ(from_data.segments.size(), 2u);
+  EXPECT_NEAR(from_data.segments[1].start_s, 50.0, 0.05);
+  EXPECT_EQ(from_data.pwcs.rank.nullity(), from_scenario.pwcs.rank.nullity());
+  EXPECT_LT(MaxPrincipalAngle(from_data.pwcs.rank.null_space, from_scenario.pwcs.rank.null_space), 1e-6);
+  EXPECT_EQ(from_data.time_varying.null_space.count(), from_data.time_varying.rank.nullity());
+  EXPECT_EQ(from_data.pwcs.null_space.count(), from_data.pwcs.rank.nullity());
+}
+
+TEST(ObservedFlight, DatasetWithoutGroundTruthUsesTheSmoothersEstimate) {
+  Scenario s = testing::Shortened("paper-case-2", 5.0);
+  Dataset d = SimulateDataset(s, {}).value().dataset;
+  d.groundtruth.reset();
+  d.groundtruth_states.reset();
+  DatasetFlightOptions o;
+  o.smoother.progress = false;
+  const ObservedFlight f = ObservedFlightOfDataset(d, "case-2-short", o).value();
+  EXPECT_NE(f.source.find("estimate"), std::string::npos);
+  const ObservabilityReport r = AnalyzeObservability(f, Options()).value();
+  EXPECT_EQ(r.time_varying.rank.nullity(), 4);
+  EXPECT_EQ(r.time_varying.null_space.Text(), "translation_x, translation_y, translation_z, yaw");
+}
+
+TEST(ObservedFlight, PoseFileScenarioGetsPwcsSegmentsFromItsSpecificForce) {
+  const Scenario s = testing::TurningFlight(12.0, 5, "observed_flight");
+  const ObservabilityReport r = AnalyzeObservability(s, Options()).value();
+  ASSERT_TRUE(r.has_pwcs);
+  EXPECT_GT(r.segments.size(), 1u);
+  EXPECT_NE(r.segments_source.find("found"), std::string::npos);
+  EXPECT_EQ(r.time_varying.rank.nullity(), 4);
+  EXPECT_EQ(r.pwcs.null_space.count(), r.pwcs.rank.nullity());
+}
+
+TEST(ObservabilityOverTime, YawStaysAtItsPriorAlongTheTrueTrajectoryAndFallsWithFrozenGeometry) {
+  const Scenario s = LoadScenario("paper-case-2").value();
+  const ObservedFlight f = ObservedFlightOfScenario(s).value();
+  OverTimeOptions o;
+  o.prior_attitude_rad = 0.3;
+  o.prior_position_m = 1.0;
+  o.prior_landmark_m = 1e4;  // a landmark prior of 100 m would give yaw some information through landmark 2
+  const ObservabilityOverTime over = ComputeObservabilityOverTime(f, o);
+  const auto rows = [&](const char* analysis, const char* direction) {
+    std::vector<OverTimeRow> out;
+    std::copy_if(over.rows.begin(), over.rows.end(), std::back_inserter(out),
+                 [&](const OverTimeRow& r) { return r.analysis == analysis && r.direction == direction; });
+    return out;
+  };
+  const std::vector<OverTimeRow> yaw_tv = rows("time_varying", "yaw");
+  const std::vector<OverTimeRow> yaw_pwcs = rows("pwcs", "yaw");
+  ASSERT_GT(yaw_tv.size(), 50u);
+  for (const OverTimeRow& r : yaw_tv) EXPECT_NEAR(r.std, 0.3, 1e-3) << "t = " << r.t_s;
+  for (const OverTimeRow& r : yaw_pwcs) {
+    if (r.t_s < 49.9) {
+      EXPECT_NEAR(r.std, 0.3, 1e-3) << "t = " << r.t_s;
+    } else if (r.t_s > 51.0) {
+      EXPECT_LT(r.std, 0.03) << "t = " << r.t_s;
+    }
+  }
+  // Roll is observable from the start; the positions never.
+  EXPECT_LT(rows("time_varying", "roll").back().std, 1e-3);
+  for (const OverTimeRow& r : rows("time_varying", "position_x")) EXPECT_GT(r.std, 0.99);
+  EXPECT_NE(OverTimeCsv(over).find("#t [s],analysis,direction,std,unit\n"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace obslam
