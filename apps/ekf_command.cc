@@ -35,6 +35,7 @@ int RunEkf() {
   StatusOr<EkfResult> result = RunEkf(dataset.value(), options);
   if (!result.ok()) return Fail(result.status().message());
   const EkfResult& r = result.value();
+  for (const std::string& w : r.warnings) std::cerr << "ekf: warning: " << w << "\n";
   if (Status s = WriteEstimateFolder(FLAGS_out, r.estimate, r.Summary().dump(2) + "\n"); !s.ok()) {
     return Fail(s.message());
   }

@@ -25,6 +25,7 @@ int RunRefine() {
   StatusOr<RefineResult> result = Refine(dataset.value(), options);
   if (!result.ok()) return Fail(result.status().message());
   const RefineResult& r = result.value();
+  for (const std::string& w : r.warnings) std::cerr << "refine: warning: " << w << "\n";
   if (!r.solve.converged) {
     return Fail("the solve did not converge (" + r.solve.termination + "); nothing written to " + FLAGS_out);
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include <Eigen/Geometry>
@@ -120,6 +121,27 @@ TrajectoryRmse ComputeRmse(const std::vector<TimeNs>& times, const std::vector<N
   r.velocity_mps = std::sqrt(sv / n);
   r.attitude_deg = std::sqrt(sa / n);
   return r;
+}
+
+RmseEvaluation EvaluateRmse(const std::vector<TimeNs>& times, const std::vector<NavState>& estimate,
+                            const GroundTruth& truth, bool align) {
+  RmseEvaluation out;
+  if (times.empty()) return out;
+  const TrajectoryRmse r = ComputeRmse(times, estimate, truth, align);
+  char span[160];
+  std::snprintf(span, sizeof(span), "the ground truth covers %.3f-%.3f s, the estimate %.3f-%.3f s",
+                ToSeconds(truth.start_ns()), ToSeconds(truth.end_ns()), ToSeconds(times.front()),
+                ToSeconds(times.back()));
+  if (r.samples == 0) {
+    out.note = std::string("no RMSE: no time of the estimate is covered by the ground truth (") + span + ")";
+    return out;
+  }
+  if (r.samples < static_cast<int>(times.size())) {
+    out.note = "RMSE over " + std::to_string(r.samples) + " of " + std::to_string(times.size()) +
+               " estimate times: " + span;
+  }
+  out.rmse = r;
+  return out;
 }
 
 std::optional<double> LandmarkRmse(const std::vector<LandmarkSpec>& estimate, const std::vector<LandmarkSpec>& truth,

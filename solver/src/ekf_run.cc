@@ -54,8 +54,11 @@ nlohmann::ordered_json EkfResult::Summary() const {
   j["mean_nis"] = nis_count > 0 ? nlohmann::ordered_json(nis_sum / nis_count) : nlohmann::ordered_json(nullptr);
   j["nis_gate"] = std::isfinite(gate) ? nlohmann::ordered_json(gate) : nlohmann::ordered_json(nullptr);
   j["times_s"] = {{"propagation", propagation_s}, {"update", update_s}};
+  if (!rmse_note.empty()) j["rmse_note"] = rmse_note;
+  j["warnings"] = warnings;
   if (rmse) {
-    j["rmse"] = {{"position_m", rmse->position_m},
+    j["rmse"] = {{"samples", rmse->samples},
+                 {"position_m", rmse->position_m},
                  {"velocity_mps", rmse->velocity_mps},
                  {"attitude_deg", rmse->attitude_deg}};
     if (landmark_rmse_m) j["rmse"]["landmark_m"] = *landmark_rmse_m;
@@ -170,9 +173,21 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     r.estimate.landmark_covariances.push_back(l.covariance);
   }
   if (truth && !simulate_covariance) {
-    r.rmse = ComputeRmse(r.estimate.t_ns, r.estimate.states, *truth, /*align=*/false);
-    if (dataset.landmarks) r.landmark_rmse_m = LandmarkRmse(r.estimate.landmarks, *dataset.landmarks, std::nullopt);
+    const RmseEvaluation e = EvaluateRmse(r.estimate.t_ns, r.estimate.states, *truth, /*align=*/false);
+    r.rmse = e.rmse;
+    r.rmse_note = e.note;
+    if (r.rmse && dataset.landmarks) {
+      r.landmark_rmse_m = LandmarkRmse(r.estimate.landmarks, *dataset.landmarks, std::nullopt);
+    }
   }
+  if (r.dropped > 0) {
+    r.warnings.push_back(std::to_string(r.dropped) + " observations outside the IMU log were left out");
+  }
+  if (r.observations > 0 && 2 * r.rejected > r.observations) {
+    r.warnings.push_back("the gate rejected " + std::to_string(r.rejected) + " of " + std::to_string(r.observations) +
+                         " observations: the filter has most likely lost lock (its estimate is the INS alone)");
+  }
+  if (!r.rmse_note.empty()) r.warnings.push_back(r.rmse_note);
   r.wall_time_s = Since(start);
   return r;
 }

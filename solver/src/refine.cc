@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace obslam {
 
@@ -38,10 +39,25 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
       t.push_back(p.keyframe_time(k));
       x.push_back(p.State(k));
     }
-    r.rmse = ComputeRmse(t, x, truth.value(), p.gauge() == GaugeMode::kFree);
-    if (dataset.landmarks) r.landmark_rmse_m = LandmarkRmse(r.Estimate().landmarks, *dataset.landmarks, r.rmse->alignment);
+    const RmseEvaluation e = EvaluateRmse(t, x, truth.value(), p.gauge() == GaugeMode::kFree);
+    r.rmse = e.rmse;
+    r.rmse_note = e.note;
+    if (r.rmse && dataset.landmarks) {
+      r.landmark_rmse_m = LandmarkRmse(r.Estimate().landmarks, *dataset.landmarks, r.rmse->alignment);
+    }
   }
   r.evaluation_s = Since(evaluation_start);
+  const SmootherProblem& p = *r.problem;
+  if (p.dropped_observations() > 0) {
+    char text[200];
+    std::snprintf(text, sizeof(text),
+                  "%d observations and position fixes outside the IMU log (%.3f-%.3f s) were left out, from %.3f "
+                  "to %.3f s",
+                  p.dropped_observations(), ToSeconds(dataset.imu.front().t_ns), ToSeconds(dataset.imu.back().t_ns),
+                  ToSeconds(p.dropped_from()), ToSeconds(p.dropped_to()));
+    r.warnings.push_back(text);
+  }
+  if (!r.rmse_note.empty()) r.warnings.push_back(r.rmse_note);
   r.wall_time_s = Since(start);
   return r;
 }
@@ -94,8 +110,11 @@ nlohmann::ordered_json RefineResult::Summary() const {
                   {"evaluation", solve.evaluation_s},
                   {"linear_solver", solve.linear_solver_s},
                   {"covariance", covariances ? covariances->seconds : 0.0}};
+  if (!rmse_note.empty()) j["rmse_note"] = rmse_note;
+  j["warnings"] = warnings;
   if (rmse) {
-    j["rmse"] = {{"position_m", rmse->position_m},
+    j["rmse"] = {{"samples", rmse->samples},
+                 {"position_m", rmse->position_m},
                  {"velocity_mps", rmse->velocity_mps},
                  {"attitude_deg", rmse->attitude_deg},
                  {"aligned_4dof", rmse->alignment.has_value()}};

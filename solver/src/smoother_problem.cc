@@ -1,6 +1,7 @@
 #include "obslam/solver/smoother_problem.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -219,6 +220,12 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   p->states_.reserve(static_cast<std::size_t>(K));
   for (TimeNs t : p->times_) p->states_.push_back(ToBlock(StateAt(ins, d.imu, t, g_n, b0)));
   p->states_.front() = ToBlock(c.initial);
+  for (std::size_t k = 0; k < p->states_.size(); ++k) {
+    if (!std::all_of(p->states_[k].begin(), p->states_[k].end(), [](double x) { return std::isfinite(x); })) {
+      return Status::Error("imu.csv: the strapdown INS from dataset.yaml's initial state reaches a non-finite state "
+                           "by t = " + std::to_string(p->times_[k]) + " ns: check the readings before it");
+    }
+  }
   const std::size_t bias_blocks = p->bias_mode_ == BiasMode::kRandomWalk ? static_cast<std::size_t>(K) : 1;
   SmootherProblem::BiasBlock b0_block;
   Eigen::Map<Eigen::Matrix<double, 6, 1>>(b0_block.data()) << b0.accel, b0.gyro;
@@ -245,7 +252,7 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
     auto factor = std::make_unique<ImuFactor>(ImuPreintegration::Between(d.imu, ti, tj, b0, noise, hint), g_n);
     if (!factor->ok()) {
       return Status::Error("imu.csv: the IMU factor between the keyframes at t = " + std::to_string(ti) + " and " +
-                           std::to_string(tj) + " ns has no usable covariance (check the IMU noise and timestamps)");
+                           std::to_string(tj) + " ns has no usable covariance (check the IMU noise, and the timestamps and readings there)");
     }
     p->AddFactor(FactorKind::kImu, factor.release(), nullptr,
                  {p->state_block(k), p->state_block(k + 1), p->bias_block(k)});
@@ -316,7 +323,38 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
                  new LandmarkFactor(c.camera.model, o.z, sigma), MakeLoss(options),
                  {p->state_block(k), p->landmark_block(it->second)});
   }
+  if (Status s = p->CheckFinite(); !s.ok()) return s;
   return p;
+}
+
+Status SmootherProblem::CheckFinite() const {
+  for (FactorKind kind : kAllFactorKinds) {
+    for (ceres::ResidualBlockId id : factors(kind)) {
+      const ceres::CostFunction* cost = problem_->GetCostFunctionForResidualBlock(id);
+      std::vector<double> r(static_cast<std::size_t>(cost->num_residuals()));
+      double value = 0.0;
+      const bool evaluated = problem_->EvaluateResidualBlock(id, false, &value, r.data(), nullptr);
+      bool finite = evaluated;
+      for (double x : r) finite = finite && std::isfinite(x);
+      if (finite) continue;
+      // Name the factor by its keyframe time and landmark.
+      std::vector<double*> blocks;
+      problem_->GetParameterBlocksForResidualBlock(id, &blocks);
+      std::string where;
+      for (double* b : blocks) {
+        if (const int k = KeyframeOf(b); k >= 0) {
+          where += (where.empty() ? "" : ", ") + std::string("keyframe at t = ") + std::to_string(times_[static_cast<std::size_t>(k)]) + " ns";
+        } else if (const int l = LandmarkOf(b); l >= 0) {
+          where += (where.empty() ? "" : ", ") + std::string("landmark ") + std::to_string(landmark_id(l));
+        }
+      }
+      return Status::Error("dataset: " + ToString(kind) + " (" + where + ") " +
+                           (evaluated ? "evaluate to a non-finite residual" : "cannot be evaluated") +
+                           " at the initial estimate: check the readings of imu.csv and observations.csv there "
+                           "and dataset.yaml's initial state");
+    }
+  }
+  return Status::Ok();
 }
 
 }  // namespace obslam

@@ -154,5 +154,27 @@ TEST(BatchSmoother, RefusesDatasetsItCannotWeigh) {
   EXPECT_TRUE(SmootherProblem::Build(sim.dataset, options).ok());
 }
 
+TEST(BatchSmoother, NonFiniteValuesAreNamedBeforeCeresMeetsThem) {
+  // Every observation of landmark 1 is (0, 0, 0): the landmark starts on the
+  // vehicle, where the measurement has no Jacobian.
+  SimulatedDataset sim = ExactDataset("paper-case-2");
+  for (Observation& o : sim.dataset.observations) {
+    if (o.landmark_id == 1) o.z.setZero();
+  }
+  const auto at_vehicle = SmootherProblem::Build(sim.dataset, {});
+  ASSERT_FALSE(at_vehicle.ok());
+  EXPECT_NE(at_vehicle.status().message().find("landmark 1"), std::string::npos) << at_vehicle.status().message();
+  EXPECT_NE(at_vehicle.status().message().find("keyframe at t = "), std::string::npos);
+  // An absurd IMU reading: the INS leaves the doubles.
+  sim = ExactDataset("paper-case-2");
+  sim.dataset.imu[500].f_b.z() = 1e300;
+  const auto diverged = SmootherProblem::Build(sim.dataset, {});
+  ASSERT_FALSE(diverged.ok());
+  // Named by the file and the interval after the reading (the INS, or the
+  // IMU factor's covariance, overflows there).
+  EXPECT_NE(diverged.status().message().find("imu.csv"), std::string::npos) << diverged.status().message();
+  EXPECT_NE(diverged.status().message().find("5040000000"), std::string::npos) << diverged.status().message();
+}
+
 }  // namespace
 }  // namespace obslam

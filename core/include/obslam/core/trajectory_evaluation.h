@@ -17,6 +17,7 @@
 //   t = mean(b) - R mean(a);  p' = R p + t, v' = R v, C' = R C.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -37,6 +38,8 @@ class GroundTruth {
   explicit GroundTruth(std::vector<GroundTruthState> states, bool has_biases = true);
 
   bool Covers(TimeNs t) const { return t >= states_.front().t_ns && t <= states_.back().t_ns; }
+  TimeNs start_ns() const { return states_.front().t_ns; }
+  TimeNs end_ns() const { return states_.back().t_ns; }
   NavState At(TimeNs t) const;       // t covered
   ImuBiases BiasesAt(TimeNs t) const;
   bool has_biases() const { return has_biases_; }
@@ -60,6 +63,17 @@ struct TrajectoryRmse {
 // RMSE at the times the truth covers (times outside are skipped).
 TrajectoryRmse ComputeRmse(const std::vector<TimeNs>& times, const std::vector<NavState>& estimate,
                            const GroundTruth& truth, bool align);
+
+// The RMSE when the truth covers some of the estimate's times, else none; the
+// note says why not, or over which part when the truth covers only part
+// ("RMSE over 120 of 500 keyframes: the ground truth covers 0.0-12.0 s of
+// 0.0-50.0 s"), empty when it covers them all.
+struct RmseEvaluation {
+  std::optional<TrajectoryRmse> rmse;
+  std::string note;
+};
+RmseEvaluation EvaluateRmse(const std::vector<TimeNs>& times, const std::vector<NavState>& estimate,
+                            const GroundTruth& truth, bool align);
 
 // RMSE [m] of the estimated landmarks that are not surveyed against the true
 // ones with the same id (after `alignment` when given); empty when none match.

@@ -47,6 +47,10 @@ struct EkfResult {
   double update_s = 0.0;
   double wall_time_s = 0.0;
   std::optional<TrajectoryRmse> rmse;
+  std::string rmse_note;  // trajectory_evaluation.h's EvaluateRmse
+  // What the user must hear even with --quiet: observations left out, most
+  // of them rejected (the filter lost), RMSE over part of the flight.
+  std::vector<std::string> warnings;
   std::optional<double> landmark_rmse_m;
 
   std::string EstimatorName() const;

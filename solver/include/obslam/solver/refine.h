@@ -12,9 +12,10 @@
 // parameters, residuals, gauge, biases, linear_solver, covariance_gauge
 // (and covariance_shift, covariance_note when marginal_covariance.h shifted),
 // times_s {build, initialization, solve, evaluation, linear_solver,
-// covariance}, and with ground truth rmse {position_m, velocity_mps,
+// covariance}, and with ground truth rmse {samples, position_m, velocity_mps,
 // attitude_deg, landmark_m, aligned_4dof} (aligned by position and yaw when
-// the gauge is free).
+// the gauge is free) and rmse_note when the truth does not cover every
+// keyframe (no rmse at all when it covers none), and warnings [...].
 
 #include <memory>
 #include <optional>
@@ -43,6 +44,10 @@ struct RefineResult {
   std::optional<MarginalCovariances> covariances;
   std::string covariance_error;  // why covariances are missing, if they are
   std::optional<TrajectoryRmse> rmse;
+  std::string rmse_note;  // trajectory_evaluation.h's EvaluateRmse
+  // What the user must hear even with --quiet: data left out, RMSE over part
+  // of the flight (summary.json: warnings).
+  std::vector<std::string> warnings;
   std::optional<double> landmark_rmse_m;
   double build_s = 0.0;
   double evaluation_s = 0.0;

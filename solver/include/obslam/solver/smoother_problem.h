@@ -118,6 +118,10 @@ class SmootherProblem {
   int LandmarkOf(const double* block) const;
   // Index of the bias block `block` (random walk: its keyframe), or -1.
   int BiasOf(const double* block) const;
+  // Fails, naming the first factor (kind, keyframe time, landmark), when a
+  // residual is not finite at the current values (Build checks the initial
+  // estimate, so that Ceres never meets a non-finite value).
+  Status CheckFinite() const;
 
  private:
   SmootherProblem() = default;
