@@ -7,6 +7,7 @@
 #include "obslam/core/pwcs_model.h"
 #include "obslam/core/pwcs_segmentation.h"
 #include "obslam/core/segments_trajectory.h"
+#include "obslam/core/text_table.h"
 #include "obslam/core/trajectory.h"
 #include "obslam/diagnostics/dense_tom.h"
 #include "obslam/diagnostics/landmark_eliminated_tom.h"
@@ -161,6 +162,16 @@ void FillGauges(const std::vector<GaugeDirection>& dictionary, const StateLayout
     if (!g.always_reported && row.pwcs_observable && row.time_varying_observable) continue;
     if (row.pwcs_observable != row.time_varying_observable) report->disagreements.push_back(Disagreement(row));
     report->gauges.push_back(row);
+  }
+  // Subspaces are called equal only under kSubspacesAgreeRad.
+  const bool same = report->pwcs.rank.nullity() == report->time_varying.rank.nullity() &&
+                    report->null_space_angle_rad < kSubspacesAgreeRad;
+  if (report->has_pwcs && !same && report->disagreements.empty()) {
+    report->disagreements.push_back("the null spaces differ (nullity " + std::to_string(report->pwcs.rank.nullity()) +
+                                    " vs " + std::to_string(report->time_varying.rank.nullity()) +
+                                    ", largest principal angle " + FormatG(report->null_space_angle_rad, 2) +
+                                    " rad, agreement needs under " + FormatG(kSubspacesAgreeRad, 1) +
+                                    ") in directions the dictionary does not name");
   }
 }
 

@@ -55,12 +55,10 @@
 #include "obslam/core/status.h"
 #include "obslam/diagnostics/gauge_directions.h"
 #include "obslam/diagnostics/jacobian_null_space.h"
+#include "obslam/diagnostics/observability_analysis.h"
 #include "obslam/solver/smoother_problem.h"
 
 namespace obslam {
-
-// Two subspaces agree when their largest principal angle is under this [rad].
-inline constexpr double kSubspacesAgreeRad = 1e-6;
 
 struct GaugeOptions {
   NullSpaceOptions null_space;

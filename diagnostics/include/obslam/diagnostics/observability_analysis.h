@@ -26,6 +26,10 @@
 
 namespace obslam {
 
+// Two null spaces agree when their dimensions are equal and their largest
+// principal angle is under this [rad].
+inline constexpr double kSubspacesAgreeRad = 1e-6;
+
 // How a TOM's rank and null space are computed.
 enum class TomMethod {
   kAuto,        // dense when the stacked matrix is small (<= 4e6 entries).
