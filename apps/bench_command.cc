@@ -9,6 +9,7 @@
 #include "obslam/benchmarks/figures.h"
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/file_io.h"
+#include "obslam/core/output_folder.h"
 
 namespace obslam::apps {
 
@@ -46,11 +47,15 @@ int RunBench() {
   if (FLAGS_seed < 0) return UsageError("--seed must be non-negative");
   options.seed = static_cast<std::uint64_t>(FLAGS_seed);
   options.monte_carlo_options.runs = FLAGS_runs;
+  std::vector<std::string> inputs;
   if (!FLAGS_scenario.empty()) {
     StatusOr<Scenario> s = LoadScenario(FLAGS_scenario);
     if (!s.ok()) return Fail(s.status().message());
+    inputs = ScenarioInputs(FLAGS_scenario, s.value());
     options.monte_carlo_scenario = std::move(s).value();
   }
+  StatusOr<OutputFolder> folder = PrepareOutFolder("bench", "obslam-bench", inputs);
+  if (!folder.ok()) return Fail(folder.status().message());
   if (!FLAGS_quiet) {
     options.progress = [](const std::string& line) { std::cerr << "bench: " << line << "\n"; };
     options.monte_carlo_options.progress = [](int done, int total) {
@@ -64,9 +69,9 @@ int RunBench() {
   if (!result.ok()) return Fail(result.status().message());
   const benchmarks::BenchSuiteResult& r = result.value();
 
-  const std::string out = FLAGS_out.empty() ? "obslam-bench" : FLAGS_out;
+  const std::string out = folder.value().dir();
   std::string figures;
-  const Status written = ReplaceFolder(out, "summary.json", [&](const std::string& dir) {
+  const Status written = folder.value().Commit([&](const std::string& dir) {
     if (Status s = benchmarks::WriteBenchCsv(dir, r); !s.ok()) return s;
     if (Status s = benchmarks::DrawFigures(dir, out, &figures); !s.ok()) return s;
     return WriteFileAtomically(dir + "/summary.json", r.Summary().dump(2) + "\n");

@@ -30,9 +30,10 @@ const std::vector<Command>& Commands() {
        "  landmarks.csv     true landmarks\n"
        "Noise values of 0 give exact data; the same seed gives the same files. With a\n"
        "`euroc` trajectory and an `imu` file, imu.csv is the real log (real IMU,\n"
-       "simulated landmarks). DIR is replaced as a whole, and only if it is empty or a\n"
-       "dataset folder; nothing is left half-written.",
-       {"scenario", "out", "seed", "exact_initial", "quiet"}, &RunSimulate},
+       "simulated landmarks). DIR is replaced only if it is new, empty or written by\n"
+       "obslam simulate (obslam-output.txt), never if it holds the scenario's files;\n"
+       "files simulate did not write are never deleted (--overwrite keeps them).",
+       {"scenario", "out", "overwrite", "seed", "exact_initial", "quiet"}, &RunSimulate},
       {"refine", "batch smoother: refine the trajectory and map of a dataset (Ceres)",
        "obslam refine --dataset DIR --out DIR [--gauge prior|fixed|free]",
        "Estimates the nav state (position, velocity, attitude) at every camera epoch,\n"
@@ -45,8 +46,9 @@ const std::vector<Command>& Commands() {
        "  landmarks_std.csv   standard deviations of the landmarks\n"
        "  summary.json        iterations, cost, termination, times, RMSE against the\n"
        "                      ground truth when the dataset has it\n"
-       "A solve that fails or does not converge exits with status 1 and writes nothing.",
-       {"dataset", "out", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations",
+       "A solve that fails or does not converge exits with status 1 and writes nothing.\n"
+       "DIR is replaced only if refine wrote it, never if it holds the dataset.",
+       {"dataset", "out", "overwrite", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations",
         "covariance", "quiet"},
        &RunRefine},
       {"ekf", "error-state EKF over a dataset (standard, FEJ, invariant, or covariance simulation)",
@@ -66,7 +68,7 @@ const std::vector<Command>& Commands() {
        "Figs. 3-9 and whose trajectory is the truth). The filter needs\n"
        "dataset.yaml's prior on the first state and does not estimate IMU biases\n"
        "(dataset.yaml's biases are removed).",
-       {"dataset", "out", "variant", "landmark_init", "nis_gate", "sign", "frozen_geometry_s", "landmark_window_s",
+       {"dataset", "out", "overwrite", "variant", "landmark_init", "nis_gate", "sign", "frozen_geometry_s", "landmark_window_s",
         "quiet"},
        &RunEkf},
       {"gauge", "null space of the stacked Jacobian, its match with the TOM, and the gauge table",
@@ -94,7 +96,7 @@ const std::vector<Command>& Commands() {
       {"bench", "batch smoother against the EKF: the paper's figures, Monte Carlo, timing vs map size",
        "obslam bench [--out DIR] [--runs N] [--parts paper,monte_carlo,map_size] [--scenario FILE]",
        "Benchmarks the batch smoother against the EKF and the FEJ-EKF and writes DIR\n"
-       "(default ./obslam-bench, replaced as a whole):\n"
+       "(default ./obslam-bench; replaced only if bench wrote it):\n"
        "  paper: the paper's Section-6 flight (seeded noisy readings, true start):\n"
        "    standard deviations over time of position, velocity, roll, pitch, yaw,\n"
        "    feature 1, feature 2, feature 2 relative to the vehicle and between the\n"
@@ -111,11 +113,11 @@ const std::vector<Command>& Commands() {
        "    on one flight: timing_vs_map_size.csv (the EKF needs ~2 minutes at 1000);\n"
        "figures/*.png drawn from the CSV files by plot_figures.py (python3-matplotlib),\n"
        "and summary.json (\"estimators\": ekf, fej_ekf, batch with RMSE and NEES).",
-       {"out", "runs", "parts", "map_sizes", "scenario", "seed", "quiet"}, &RunBench},
+       {"out", "overwrite", "runs", "parts", "map_sizes", "scenario", "seed", "quiet"}, &RunBench},
       {"demo", "the paper's Section-6 scenario end to end: observability, estimators, gauges, figures",
        "obslam demo [--out DIR] [--runs N]",
        "Runs the whole story on the paper's scenarios and writes DIR (default\n"
-       "./obslam-demo, replaced as a whole):\n"
+       "./obslam-demo; replaced only if demo wrote it):\n"
        "  observability/  PWCS and time-varying TOM of the Table-1 cases and the\n"
        "                  Section-6 scenario, and where they disagree (yaw)\n"
        "  dataset/        the simulated Section-6 flight (obslam simulate's folder)\n"
@@ -130,7 +132,7 @@ const std::vector<Command>& Commands() {
        "                  batch} with RMSE and NEES, paper, gauge\n"
        "and prints the summary tables. `obslam bench` adds the timing against map\n"
        "size and 50 Monte-Carlo runs.",
-       {"out", "runs", "quiet"}, &RunDemo},
+       {"out", "overwrite", "runs", "quiet"}, &RunDemo},
   };
   return kCommands;
 }
@@ -147,6 +149,20 @@ StatusOr<Dataset> ReadDatasetOfFlags(const std::string& command) {
     for (const std::string& w : warnings) std::cerr << command << ": warning: " << w << "\n";
   }
   return dataset;
+}
+
+StatusOr<OutputFolder> PrepareOutFolder(const std::string& command, const std::string& default_dir,
+                                        const std::vector<std::string>& inputs) {
+  OutputFolderOptions options;
+  options.command = command;
+  options.overwrite = FLAGS_overwrite;
+  options.inputs = inputs;
+  options.notice = [command](const std::string& note) { std::cerr << command << ": note: " << note << "\n"; };
+  return OutputFolder::Prepare(FLAGS_out.empty() ? default_dir : FLAGS_out, std::move(options));
+}
+
+std::vector<std::string> ScenarioInputs(const std::string& path_or_name, const Scenario& scenario) {
+  return {path_or_name, scenario.trajectory.pose_file, scenario.trajectory.imu_file};
 }
 
 void AddRmseRows(const std::optional<TrajectoryRmse>& rmse, const std::optional<double>& landmark_rmse_m,

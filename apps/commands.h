@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "obslam/core/dataset.h"
+#include "obslam/core/output_folder.h"
+#include "obslam/core/scenario.h"
 #include "obslam/core/status.h"
 #include "obslam/core/text_table.h"
 #include "obslam/core/trajectory_evaluation.h"
@@ -41,6 +43,13 @@ int UsageError(const std::string& message);  // prints it and a hint, returns 2
 // The dataset folder of --dataset, its readers' warnings printed on stderr
 // as "<command>: warning: ..." unless --quiet.
 StatusOr<Dataset> ReadDatasetOfFlags(const std::string& command);
+// The output folder of --out (or `default_dir` when --out is not given),
+// checked before the command's work (output_folder.h) with --overwrite; its
+// recovery notices printed on stderr as "<command>: note: ...".
+StatusOr<OutputFolder> PrepareOutFolder(const std::string& command, const std::string& default_dir,
+                                        const std::vector<std::string>& inputs);
+// The files a scenario reads (itself, if a file, and its pose and IMU files).
+std::vector<std::string> ScenarioInputs(const std::string& path_or_name, const Scenario& scenario);
 // The RMSE rows of refine's and ekf's tables.
 void AddRmseRows(const std::optional<TrajectoryRmse>& rmse, const std::optional<double>& landmark_rmse_m,
                  TextTable* table);

@@ -67,7 +67,6 @@ Status Observability(const std::string& dir, nlohmann::ordered_json* summary, st
 }  // namespace
 
 int RunDemo() {
-  const std::string out = FLAGS_out.empty() ? "obslam-demo" : FLAGS_out;
   const auto progress = [](const std::string& line) {
     if (!FLAGS_quiet) std::cerr << "demo: " << line << "\n";
   };
@@ -87,10 +86,14 @@ int RunDemo() {
     };
   }
 
+  StatusOr<OutputFolder> folder = PrepareOutFolder("demo", "obslam-demo", {});
+  if (!folder.ok()) return Fail(folder.status().message());
+  const std::string out = folder.value().dir();
+
   nlohmann::ordered_json summary;
   std::string observability_table, gauge_line, figures;
   std::optional<benchmarks::BenchSuiteResult> suite;
-  const Status written = ReplaceFolder(out, "summary.json", [&](const std::string& dir) -> Status {
+  const Status written = folder.value().Commit([&](const std::string& dir) -> Status {
     progress("observability of the paper's scenarios (PWCS and time-varying TOM)");
     if (Status s = Observability(dir + "/observability", &summary["observability"], &observability_table); !s.ok()) {
       return s;

@@ -29,13 +29,15 @@ int RunEkf() {
   options.frozen_geometry_s = FLAGS_frozen_geometry_s;
   if (!(FLAGS_landmark_window_s >= 0.0)) return UsageError("--landmark_window_s must not be negative");
   options.landmark_window_s = FLAGS_landmark_window_s;
+  StatusOr<OutputFolder> out = PrepareOutFolder("ekf", "", {FLAGS_dataset});
+  if (!out.ok()) return Fail(out.status().message());
 
   StatusOr<Dataset> dataset = ReadDatasetOfFlags("ekf");
   if (!dataset.ok()) return Fail(dataset.status().message());
   StatusOr<EkfResult> result = RunEkf(dataset.value(), options);
   if (!result.ok()) return Fail(result.status().message());
   const EkfResult& r = result.value();
-  if (Status s = WriteEstimateFolder(FLAGS_out, r.estimate, r.Summary().dump(2) + "\n"); !s.ok()) {
+  if (Status s = WriteEstimateFolder(&out.value(), r.estimate, r.Summary().dump(2) + "\n"); !s.ok()) {
     return Fail(s.message());
   }
 

@@ -14,6 +14,8 @@ DEFINE_double(rank_tol, 1e-9,
               "relative rank tolerance: singular values above rank_tol * sigma_1 of the "
               "column-scaled matrix count");
 DEFINE_string(out, "", "output directory");
+DEFINE_bool(overwrite, false,
+            "write --out even if it holds files this command did not write, keeping them (never deletes them)");
 DEFINE_bool(quiet, false, "no progress output on stderr");
 DEFINE_int64(seed, 1, "random seed: the same seed reproduces the same data bit for bit");
 DEFINE_bool(exact_initial, false,

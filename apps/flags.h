@@ -13,6 +13,7 @@ DECLARE_string(transition);
 DECLARE_string(method);
 DECLARE_double(rank_tol);
 DECLARE_string(out);
+DECLARE_bool(overwrite);
 DECLARE_bool(quiet);
 DECLARE_int64(seed);
 DECLARE_bool(exact_initial);

@@ -19,6 +19,8 @@ int RunRefine() {
   std::string error;
   if (!SmootherOptionsFromFlags(&options.smoother, &error)) return UsageError(error);
   options.covariance = FLAGS_covariance;
+  StatusOr<OutputFolder> out = PrepareOutFolder("refine", "", {FLAGS_dataset});
+  if (!out.ok()) return Fail(out.status().message());
 
   StatusOr<Dataset> dataset = ReadDatasetOfFlags("refine");
   if (!dataset.ok()) return Fail(dataset.status().message());
@@ -28,7 +30,7 @@ int RunRefine() {
   if (!r.solve.converged) {
     return Fail("the solve did not converge (" + r.solve.termination + "); nothing written to " + FLAGS_out);
   }
-  if (Status s = WriteEstimateFolder(FLAGS_out, r.Estimate(), r.Summary().dump(2) + "\n"); !s.ok()) {
+  if (Status s = WriteEstimateFolder(&out.value(), r.Estimate(), r.Summary().dump(2) + "\n"); !s.ok()) {
     return Fail(s.message());
   }
 

@@ -15,6 +15,8 @@ int RunSimulate() {
   if (FLAGS_seed < 0) return UsageError("--seed must not be negative");
   StatusOr<Scenario> scenario = LoadScenario(FLAGS_scenario);
   if (!scenario.ok()) return Fail(scenario.status().message());
+  StatusOr<OutputFolder> out = PrepareOutFolder(kDatasetCommand, "", ScenarioInputs(FLAGS_scenario, scenario.value()));
+  if (!out.ok()) return Fail(out.status().message());
 
   SimulationOptions options;
   options.seed = static_cast<std::uint64_t>(FLAGS_seed);
@@ -24,7 +26,7 @@ int RunSimulate() {
   if (!simulated.ok()) return Fail(simulated.status().message());
   const Dataset& d = simulated.value().dataset;
   if (!FLAGS_quiet) std::cerr << "simulate: writing " << FLAGS_out << "\n";
-  if (Status s = WriteDataset(FLAGS_out, d); !s.ok()) return Fail(s.message());
+  if (Status s = WriteDataset(&out.value(), d); !s.ok()) return Fail(s.message());
 
   const double duration = ToSeconds(d.imu.back().t_ns - d.imu.front().t_ns);
   std::printf("wrote %s: %zu IMU samples (%.1f s), %zu observations of %zu landmarks (%s), ground truth\n",

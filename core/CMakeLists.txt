@@ -23,14 +23,18 @@ obslam_add_library(
     src/dataset_yaml.cc
     src/euroc_groundtruth.cc
     src/file_io.cc
+    src/file_lock.cc
     src/imu_csv.cc
     src/imu_simulator.cc
     src/ins_error_model.cc
     src/landmarks_csv.cc
     src/observation_schedule.cc
     src/observations_csv.cc
+    src/output_folder.cc
+    src/output_marker.cc
     src/position_fixes_csv.cc
     src/pwcs_model.cc
+    src/regular_file.cc
     src/scenario.cc
     src/scenario_loader.cc
     src/segments_trajectory.cc

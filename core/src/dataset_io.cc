@@ -4,14 +4,12 @@
 #include "obslam/core/dataset_io.h"
 
 #include <filesystem>
-#include <random>
 #include <set>
 #include <system_error>
 
 #include <glog/logging.h>
 
 #include "obslam/core/euroc_groundtruth.h"
-#include "obslam/core/file_io.h"
 #include "obslam/core/imu_csv.h"
 #include "obslam/core/landmarks_csv.h"
 #include "obslam/core/observations_csv.h"
@@ -40,7 +38,9 @@ Status Missing(const std::string& path) {
                        "landmarks.csv and position_fixes.csv)");
 }
 
-Status WriteFiles(const std::string& d, const Dataset& dataset) {
+}  // namespace
+
+Status WriteDatasetFiles(const std::string& d, const Dataset& dataset) {
   Status s = WriteDatasetConfig(InDir(d, kDatasetConfigFile), dataset.config);
   if (s.ok()) s = WriteImuCsv(InDir(d, kImuFile), dataset.imu);
   if (s.ok()) {
@@ -59,8 +59,6 @@ Status WriteFiles(const std::string& d, const Dataset& dataset) {
   }
   return s;
 }
-
-}  // namespace
 
 StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* warnings) {
   std::error_code ec;
@@ -116,9 +114,15 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
   return dataset;
 }
 
+Status WriteDataset(OutputFolder* folder, const Dataset& dataset) {
+  return folder->Commit([&dataset](const std::string& staging) { return WriteDatasetFiles(staging, dataset); });
+}
+
 Status WriteDataset(const std::string& dir, const Dataset& dataset) {
-  return ReplaceFolder(dir, kDatasetConfigFile,
-                       [&dataset](const std::string& staging) { return WriteFiles(staging, dataset); });
+  OutputFolderOptions options;
+  options.command = kDatasetCommand;
+  return WriteOutputFolder(dir, options,
+                           [&dataset](const std::string& staging) { return WriteDatasetFiles(staging, dataset); });
 }
 
 }  // namespace obslam

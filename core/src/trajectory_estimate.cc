@@ -44,8 +44,8 @@ std::string LandmarkStd(const TrajectoryEstimate& e) {
 
 }  // namespace
 
-Status WriteEstimateFolder(const std::string& dir, const TrajectoryEstimate& e, const std::string& summary_json) {
-  return ReplaceFolder(dir, kSummaryFile, [&](const std::string& staging) {
+Status WriteEstimateFolder(OutputFolder* folder, const TrajectoryEstimate& e, const std::string& summary_json) {
+  return folder->Commit([&](const std::string& staging) {
     const auto in = [&staging](const char* name) { return (std::filesystem::path(staging) / name).string(); };
     std::vector<StampedPose> poses;
     for (std::size_t k = 0; k < e.states.size(); ++k) {

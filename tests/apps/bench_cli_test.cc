@@ -76,6 +76,16 @@ TEST(DemoCli, RunsTheWholeStory) {
     EXPECT_TRUE(std::filesystem::exists(base + ".txt")) << base;
   }
   EXPECT_EQ(j["gauge"]["jacobian"]["nullity"], 4);
+  // Its dataset is an input of refine: refine must not replace the folder
+  // that holds it (issue 11, finding 3), nor may a demo folder be replaced by
+  // another command.
+  const auto inside = RunObslam("refine --quiet --dataset " + dir + "/out/dataset --out " + dir + "/out", "demo_in");
+  EXPECT_EQ(inside.exit_code, 1);
+  EXPECT_NE(inside.err.find("holds the input"), std::string::npos) << inside.err;
+  const auto other = RunObslam("bench --quiet --parts paper --out " + dir + "/out", "demo_bench");
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_NE(other.err.find("holds the output of `obslam demo`, not of `obslam bench`"), std::string::npos) << other.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/dataset/imu.csv"));
   // Run again over the same folder: it is replaced, not refused, and no
   // temporary folder is left behind.
   EXPECT_EQ(RunObslam("demo --runs 2 --quiet --out " + dir + "/out", "demo_rerun").exit_code, 0);

@@ -12,6 +12,7 @@ obslam_add_test(
     ins_error_model_test.cc
     io_fuzz_test.cc
     observation_schedule_test.cc
+    output_folder_test.cc
     pose_file_scenario_test.cc
     pose_files_test.cc
     scenario_loader_test.cc

@@ -349,8 +349,9 @@ TEST(DatasetFolder, RoundTripOfEveryFileIsExact) {
     const Dataset d = SmallDataset(model);
     ASSERT_TRUE(WriteDataset(dir.File("ds"), d).ok());
     EXPECT_EQ(Listing(dir.File("ds")),
-              std::vector<std::string>({"dataset.yaml", "groundtruth.csv", "groundtruth.tum",
-                                        "imu.csv", "landmarks.csv", "observations.csv", "position_fixes.csv"}));
+              std::vector<std::string>({"dataset.yaml", "groundtruth.csv", "groundtruth.tum", "imu.csv",
+                                        "landmarks.csv", "observations.csv", "obslam-output.txt",
+                                        "position_fixes.csv"}));
     const StatusOr<Dataset> read = ReadDataset(dir.File("ds"));
     ASSERT_TRUE(read.ok()) << read.status().message();
     ExpectSameDataset(read.value(), d);
@@ -369,7 +370,7 @@ TEST(DatasetFolder, RoundTripOfEveryFileIsExact) {
   minimal.position_fixes.clear();
   ASSERT_TRUE(WriteDataset(dir.File("a/b/minimal"), minimal).ok());
   EXPECT_EQ(Listing(dir.File("a/b/minimal")),
-            std::vector<std::string>({"dataset.yaml", "imu.csv", "observations.csv"}));
+            std::vector<std::string>({"dataset.yaml", "imu.csv", "observations.csv", "obslam-output.txt"}));
   ExpectSameDataset(ReadDataset(dir.File("a/b/minimal")).value(), minimal);
 }
 
@@ -420,27 +421,35 @@ TEST(DatasetFolder, ReportsImuGapsAsWarnings) {
       << warnings[0];
 }
 
-TEST(DatasetFolder, WriteReplacesADatasetFolderAndNothingElse) {
+TEST(DatasetFolder, WriteReplacesOnlyADatasetFolderItWrote) {
   ScratchDir dir;
   const Dataset d = SmallDataset(CameraModel::kRangeBearingElevation);
   const std::string ds = dir.File("ds");
   ASSERT_TRUE(WriteDataset(ds, d).ok());
-  WriteText(ds + "/notes.txt", "old");
-  ASSERT_TRUE(WriteDataset(ds, d).ok());  // replaced as a whole
-  EXPECT_FALSE(fs::exists(ds + "/notes.txt"));
+  ASSERT_TRUE(WriteDataset(ds, d).ok());  // its own output: replaced
   EXPECT_EQ(Listing(dir.path()), std::vector<std::string>({"ds"}));  // no temporary siblings
+  WriteText(ds + "/notes.txt", "mine");
+  const Status kept = WriteDataset(ds, d);  // a file it did not write: refused
+  EXPECT_NE(kept.message().find("notes.txt"), std::string::npos) << kept.message();
+  EXPECT_EQ(ReadText(ds + "/notes.txt"), "mine");
 
   fs::create_directory(dir.File("empty"));
   EXPECT_TRUE(WriteDataset(dir.File("empty"), d).ok());
 
+  // A hand-written dataset.yaml next to a user's logs does not make the folder
+  // obslam's (the README tells users to write one).
   fs::create_directory(dir.File("home"));
+  WriteText(dir.File("home/dataset.yaml"), "gravity: 9.81\n");
   WriteText(dir.File("home/thesis.tex"), "precious");
   const Status refused = WriteDataset(dir.File("home"), d);
-  EXPECT_EQ(refused.message(),
-            dir.File("home") +
-                ": exists and is not a folder obslam wrote (no dataset.yaml); not replacing it");
+  EXPECT_EQ(refused.message().rfind(dir.File("home") + ": not replacing it: it is not an output folder of "
+                                                       "`obslam simulate` (no obslam-output.txt) and holds "
+                                                       "dataset.yaml, thesis.tex;",
+                                    0),
+            0u)
+      << refused.message();
   EXPECT_EQ(ReadText(dir.File("home/thesis.tex")), "precious");
-  EXPECT_EQ(Listing(dir.File("home")), std::vector<std::string>({"thesis.tex"}));
+  EXPECT_EQ(Listing(dir.File("home")), std::vector<std::string>({"dataset.yaml", "thesis.tex"}));
 
   WriteText(dir.File("file"), "x");
   EXPECT_EQ(WriteDataset(dir.File("file"), d).message(),
@@ -450,8 +459,7 @@ TEST(DatasetFolder, WriteReplacesADatasetFolderAndNothingElse) {
   // Failed writes leave nothing behind: a name too long for the temporary
   // sibling (NAME_MAX is 255), a parent that is a file.
   const Status too_long = WriteDataset(dir.File(std::string(250, 'n')), d);
-  EXPECT_NE(too_long.message().find(": cannot create the temporary folder"), std::string::npos)
-      << too_long.message();
+  EXPECT_NE(too_long.message().find("File name too long"), std::string::npos) << too_long.message();
   EXPECT_FALSE(WriteDataset(dir.File("ds/imu.csv/x"), d).ok());
   EXPECT_EQ(Listing(dir.path()), std::vector<std::string>({"ds", "empty", "file", "home"}));
   EXPECT_TRUE(ReadDataset(ds).ok());

@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "obslam/core/dataset.h"
+#include "obslam/core/output_folder.h"
 #include "obslam/core/status.h"
 
 namespace obslam {
@@ -77,13 +78,16 @@ Status WriteDatasetConfig(const std::string& path, const DatasetConfig& config);
 // `warnings` if given.
 StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* warnings = nullptr);
 
-// Writes a dataset folder, leaving no partial output: every file goes into a
-// new temporary sibling directory (".NAME.tmp-*"), which then replaces `dir`.
-// An existing `dir` is first renamed aside (".NAME.old-*"), then deleted once
-// the new folder is in place. An existing `dir` is replaced only if it is
-// empty or is a dataset folder (holds dataset.yaml), so that a mistyped path
-// never deletes unrelated files; its other contents are replaced as a whole.
+// Writes a dataset folder as the output of `obslam simulate`
+// (output_folder.h: no partial output; an existing `dir` is replaced only if
+// simulate wrote it, and nothing simulate did not write is deleted).
 Status WriteDataset(const std::string& dir, const Dataset& dataset);
+Status WriteDataset(OutputFolder* folder, const Dataset& dataset);
+// The files of the dataset into the existing folder `dir`.
+Status WriteDatasetFiles(const std::string& dir, const Dataset& dataset);
+
+// The command name of the dataset folders WriteDataset writes.
+inline constexpr char kDatasetCommand[] = "simulate";
 
 }  // namespace obslam
 

@@ -9,9 +9,9 @@
 //                      dv_x..z [m/s], psi_x..z [rad] (psi: the nav-frame attitude
 //                      error, psi_z the yaw error), from the marginal covariances
 //   landmarks_std.csv  per landmark: #id, sigma_x, sigma_y, sigma_z [m]
-//   summary.json       the estimator's report (written last: its presence marks
-//                      a complete folder)
-// The folder is replaced as a whole (file_io.h's ReplaceFolder), never left
+//   summary.json       the estimator's report
+//   obslam-output.txt  the marker of the output folder (output_folder.h)
+// The folder is replaced as a whole (output_folder.h), never left
 // half-written.
 
 #include <string>
@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 
 #include "obslam/core/nav_state.h"
+#include "obslam/core/output_folder.h"
 #include "obslam/core/scenario.h"
 #include "obslam/core/status.h"
 #include "obslam/core/time.h"
@@ -37,7 +38,8 @@ struct TrajectoryEstimate {
 
 inline constexpr char kSummaryFile[] = "summary.json";
 
-Status WriteEstimateFolder(const std::string& dir, const TrajectoryEstimate& estimate,
+// Writes the files above into `folder` (prepared by the estimator's command).
+Status WriteEstimateFolder(OutputFolder* folder, const TrajectoryEstimate& estimate,
                            const std::string& summary_json);
 
 }  // namespace obslam
