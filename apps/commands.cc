@@ -4,6 +4,7 @@
 
 #include "flags.h"
 #include "obslam/core/dataset_io.h"
+#include "obslam/core/message_text.h"
 
 namespace obslam::apps {
 
@@ -138,7 +139,7 @@ const std::vector<Command>& Commands() {
 }
 
 int Fail(const std::string& message) {
-  std::cerr << "obslam: " << message << "\n";
+  std::cerr << "obslam: " << EscapeForMessage(message, /*keep_newlines=*/true) << "\n";
   return 1;
 }
 
@@ -146,7 +147,7 @@ StatusOr<Dataset> ReadDatasetOfFlags(const std::string& command) {
   std::vector<std::string> warnings;
   StatusOr<Dataset> dataset = ReadDataset(FLAGS_dataset, &warnings);
   if (dataset.ok() && !FLAGS_quiet) {
-    for (const std::string& w : warnings) std::cerr << command << ": warning: " << w << "\n";
+    for (const std::string& w : warnings) std::cerr << command << ": warning: " << EscapeForMessage(w) << "\n";
   }
   return dataset;
 }
@@ -157,7 +158,7 @@ StatusOr<OutputFolder> PrepareOutFolder(const std::string& command, const std::s
   options.command = command;
   options.overwrite = FLAGS_overwrite;
   options.inputs = inputs;
-  options.notice = [command](const std::string& note) { std::cerr << command << ": note: " << note << "\n"; };
+  options.notice = [command](const std::string& note) { std::cerr << command << ": note: " << EscapeForMessage(note) << "\n"; };
   return OutputFolder::Prepare(FLAGS_out.empty() ? default_dir : FLAGS_out, std::move(options));
 }
 
@@ -175,7 +176,7 @@ void AddRmseRows(const std::optional<TrajectoryRmse>& rmse, const std::optional<
 }
 
 int UsageError(const std::string& message) {
-  std::cerr << "obslam: " << message << "\n(see 'obslam help')\n";
+  std::cerr << "obslam: " << EscapeForMessage(message, /*keep_newlines=*/true) << "\n(see 'obslam help')\n";
   return 2;
 }
 

@@ -28,6 +28,7 @@ obslam_add_library(
     src/imu_simulator.cc
     src/ins_error_model.cc
     src/landmarks_csv.cc
+    src/message_text.cc
     src/observation_schedule.cc
     src/observations_csv.cc
     src/output_folder.cc

@@ -4,10 +4,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <system_error>
+
+#include "obslam/core/message_text.h"
 
 namespace obslam::internal {
 
@@ -32,38 +32,85 @@ std::string_view Trim(std::string_view s) {
 
 CsvReader::CsvReader(std::string path, FieldSeparator separator, std::vector<std::string> columns)
     : path_(std::move(path)), separator_(separator), columns_(std::move(columns)) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path_, ec)) FailFile("is a directory, not a file");
-  std::ifstream in(path_, std::ios::binary);
-  if (!in) FailFile("cannot open file");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) FailFile("cannot read file");
-  if (static_cast<std::size_t>(size) > kMaxCsvBytes) FailFile("file larger than 2 GiB");
-  in.seekg(0, std::ios::beg);
-  buffer_.reset(new char[static_cast<std::size_t>(size)]);
-  in.read(buffer_.get(), size);
-  if (!in) FailFile("cannot read file");
-  text_ = std::string_view(buffer_.get(), static_cast<std::size_t>(size));
-  if (text_.substr(0, kByteOrderMark.size()) == kByteOrderMark) {
+  StatusOr<InputFile> file = InputFile::Open(path_);
+  if (!file.ok()) throw CsvError(file.status().message());
+  file_ = std::move(file).value();
+  if (file_.size() > kMaxCsvBytes) {
+    FailFile(ByteSizeText(file_.size()) + ", larger than the " + ByteSizeText(kMaxCsvBytes) +
+             " obslam reads in one file");
+  }
+  chunk_capacity_ = static_cast<std::size_t>(std::min<std::uint64_t>(file_.size() + 1, kCsvChunkBytes));
+  chunk_.reset(new char[chunk_capacity_]);
+  fields_.reserve(columns_.size() + 1);
+  if (FillChunk() && std::string_view(chunk_.get(), chunk_size_).substr(0, kByteOrderMark.size()) == kByteOrderMark) {
     pos_ = kByteOrderMark.size();
   }
-  fields_.reserve(columns_.size() + 1);
+  std::string_view first;
+  if (ReadLine(&first)) {
+    first_line_ = std::string(first);
+    first_line_pending_ = true;
+  }
+}
+
+bool CsvReader::FillChunk() {
+  if (at_end_) return false;
+  StatusOr<std::size_t> got = file_.Read(chunk_.get(), chunk_capacity_);
+  if (!got.ok()) throw CsvError(got.status().message());
+  chunk_size_ = got.value();
+  pos_ = 0;
+  at_end_ = chunk_size_ == 0;
+  return !at_end_;
+}
+
+bool CsvReader::ReadLine(std::string_view* text) {
+  long_line_.clear();
+  bool spanning = false;   // the line is being gathered in long_line_
+  bool too_long = false;
+  while (true) {
+    if (pos_ >= chunk_size_ && !FillChunk()) {
+      if (!spanning) return false;
+      *text = long_line_;  // the last line, without a line ending
+      break;
+    }
+    const char* begin = chunk_.get() + pos_;
+    const std::size_t remaining = chunk_size_ - pos_;
+    const char* newline = static_cast<const char*>(std::memchr(begin, '\n', remaining));
+    const std::size_t length = newline != nullptr ? static_cast<std::size_t>(newline - begin) : remaining;
+    pos_ += newline != nullptr ? length + 1 : length;
+    if (newline != nullptr && !spanning) {
+      *text = std::string_view(begin, length);
+      break;
+    }
+    if (long_line_.size() + length > kMaxCsvLineBytes) too_long = true;
+    if (too_long || std::memchr(begin, '\0', length) != nullptr) {
+      *text = std::string_view(begin, length);  // rejected below
+      break;
+    }
+    long_line_.append(begin, length);
+    spanning = true;
+    if (newline != nullptr) {
+      *text = long_line_;
+      break;
+    }
+  }
+  ++line_;
+  if (std::memchr(text->data(), '\0', text->size()) != nullptr) {
+    FailLine("holds a NUL byte: a binary file, not text");
+  }
+  if (too_long || text->size() > kMaxCsvLineBytes) {
+    FailLine("longer than " + ByteSizeText(kMaxCsvLineBytes) + ": not a line of a text file");
+  }
+  if (!text->empty() && text->back() == '\r') text->remove_suffix(1);
+  return true;
 }
 
 bool CsvReader::NextLine(std::string_view* text) {
-  if (pos_ >= text_.size()) return false;
-  const char* begin = text_.data() + pos_;
-  const std::size_t remaining = text_.size() - pos_;
-  const void* newline = std::memchr(begin, '\n', remaining);
-  const std::size_t length =
-      newline != nullptr ? static_cast<std::size_t>(static_cast<const char*>(newline) - begin)
-                         : remaining;
-  pos_ += newline != nullptr ? length + 1 : length;
-  ++line_;
-  *text = std::string_view(begin, length);
-  if (!text->empty() && text->back() == '\r') text->remove_suffix(1);
-  return true;
+  if (first_line_pending_) {
+    first_line_pending_ = false;
+    *text = first_line_;
+    return true;
+  }
+  return ReadLine(text);
 }
 
 void CsvReader::Split(std::string_view text, FieldSeparator separator,
@@ -95,9 +142,7 @@ std::string CsvReader::HeaderText() const {
 }
 
 bool CsvReader::FirstLineIsHeader(const std::vector<std::string>& columns) const {
-  std::string_view first = text_.substr(pos_, text_.find('\n', pos_) - pos_);
-  if (!first.empty() && first.back() == '\r') first.remove_suffix(1);
-  first = Trim(first);
+  const std::string_view first = Trim(first_line_);
   if (first.empty() || first.front() != '#') return false;
   std::vector<std::string_view> names;
   Split(first.substr(1), FieldSeparator::kComma, &names);
@@ -109,13 +154,12 @@ bool CsvReader::FirstLineIsHeader(const std::vector<std::string>& columns) const
 }
 
 void CsvReader::ReadHeader() {
-  if (text_.find_first_not_of(" \t\r\n", pos_) == std::string_view::npos) {
-    FailFile("empty file; expected the header line '" + HeaderText() + "'");
-  }
   std::string_view first;
-  NextLine(&first);
-  first = Trim(first);
-  if (first.empty() || first.front() != '#') {
+  do {  // blank lines before the header are skipped
+    if (!NextLine(&first)) FailFile("empty file; expected the header line '" + HeaderText() + "'");
+    first = Trim(first);
+  } while (first.empty());
+  if (first.front() != '#') {
     FailLine("missing header line; expected '" + HeaderText() + "', got " + Quote(first));
   }
   std::vector<std::string_view> names;
@@ -132,11 +176,9 @@ void CsvReader::ReadHeader() {
 }
 
 std::size_t CsvReader::RowsToReserve() const {
-  const std::string_view rest = text_.substr(pos_);
-  const auto lines = static_cast<std::size_t>(std::count(rest.begin(), rest.end(), '\n')) + 1;
-  // A row holds at least one character per column and a separator between.
-  const std::size_t min_row_bytes = 2 * columns_.size();
-  return std::min({lines, rest.size() / min_row_bytes + 1, kMaxReservedRows});
+  // A row of ours holds about 8 characters or more per column.
+  const std::uint64_t estimate = file_.size() / (8 * columns_.size()) + 1;
+  return static_cast<std::size_t>(std::min<std::uint64_t>(estimate, kMaxReservedRows));
 }
 
 bool CsvReader::NextRow() {
@@ -202,10 +244,7 @@ void CsvReader::FailFile(const std::string& message) const {
   throw CsvError(path_ + ": " + message);
 }
 
-std::string CsvReader::Quote(std::string_view text) {
-  if (text.size() <= kMaxQuotedChars) return "'" + std::string(text) + "'";
-  return "'" + std::string(text.substr(0, kMaxQuotedChars)) + "...'";
-}
+std::string CsvReader::Quote(std::string_view text) { return QuoteForMessage(text, kMaxQuotedChars); }
 
 void NormalizeQuaternion(const CsvReader& csv, std::size_t first_column, double q[4]) {
   const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);

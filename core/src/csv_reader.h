@@ -6,9 +6,12 @@
 // a message that names the file, the line and the column, and writing numbers
 // so that they read back exactly.
 //
-// Reading: the whole file is read in one call, then walked line by line
-// (1-based line numbers, "\n" or "\r\n" endings, an optional UTF-8 byte-order
-// mark). Fields are split on ',' (kComma) or on runs of spaces and tabs
+// Reading: the file (a regular file; a FIFO, a device or a directory is
+// refused, regular_file.h) is streamed in chunks of kCsvChunkBytes and walked
+// line by line (1-based line numbers, "\n" or "\r\n" endings, an optional
+// UTF-8 byte-order mark), so memory holds one chunk and one line, not the
+// file. A line longer than kMaxCsvLineBytes, or one holding a NUL byte, is
+// an error (a binary file, not text). Fields are split on ',' (kComma) or on runs of spaces and tabs
 // (kWhitespace, TUM), and trimmed of spaces and tabs. Numbers are parsed with
 // std::from_chars: the whole field must be the number (no trailing text),
 // doubles must be finite. Blank lines are skipped; with kWhitespace, lines
@@ -34,6 +37,8 @@
 #include <string_view>
 #include <vector>
 
+#include "regular_file.h"
+
 namespace obslam::internal {
 
 class CsvError : public std::runtime_error {
@@ -43,16 +48,19 @@ class CsvError : public std::runtime_error {
 
 enum class FieldSeparator { kComma, kWhitespace };
 
-// Files larger than this are refused before they are read.
-inline constexpr std::size_t kMaxCsvBytes = std::size_t{1} << 31;
+// Files larger than this are refused before they are read: 2 GiB of IMU rows
+// are 25 million samples, 1.4 GB in memory.
+inline constexpr std::uint64_t kMaxCsvBytes = std::uint64_t{1} << 31;
 inline constexpr std::size_t kMaxReservedRows = std::size_t{1} << 22;
+inline constexpr std::size_t kCsvChunkBytes = std::size_t{1} << 20;
+inline constexpr std::size_t kMaxCsvLineBytes = std::size_t{1} << 16;
 
 class CsvReader {
  public:
-  // Reads the file `path`. `columns` are the names of the columns, in order,
+  // Opens the file `path`. `columns` are the names of the columns, in order,
   // without the header's leading '#'; they appear in messages and, for
   // kComma files, must be the header. Throws CsvError if the file cannot be
-  // read or is larger than kMaxCsvBytes.
+  // read, is not a regular file or is larger than kMaxCsvBytes.
   CsvReader(std::string path, FieldSeparator separator, std::vector<std::string> columns);
 
   const std::string& path() const { return path_; }
@@ -69,8 +77,8 @@ class CsvReader {
   bool NextRow();
   // 1-based number of the current line.
   std::int64_t line() const { return line_; }
-  // How many rows to reserve room for: the lines not yet read that are long
-  // enough to be a row, at most kMaxReservedRows (vectors grow beyond).
+  // How many rows to reserve room for: an estimate from the file's size, at
+  // most kMaxReservedRows (vectors grow beyond).
   std::size_t RowsToReserve() const;
 
   // The fields of the current row, by 0-based column index (messages count
@@ -84,12 +92,17 @@ class CsvReader {
   [[noreturn]] void FailLine(const std::string& message) const;
   [[noreturn]] void FailFile(const std::string& message) const;
 
-  // "'text'", cut after a few dozen characters, for messages.
+  // "'text'", escaped and cut after a few dozen characters, for messages
+  // (message_text.h).
   static std::string Quote(std::string_view text);
 
  private:
-  // The next line of the file (without its ending), or false at the end.
+  // The next line of the file (without its ending), or false at the end; the
+  // view is valid until the next call.
   bool NextLine(std::string_view* text);
+  // Reads the next line from the file into `text`.
+  bool ReadLine(std::string_view* text);
+  bool FillChunk();
   void Split(std::string_view text, FieldSeparator separator,
              std::vector<std::string_view>* fields) const;
   std::string HeaderText() const;
@@ -97,9 +110,16 @@ class CsvReader {
   std::string path_;
   FieldSeparator separator_;
   std::vector<std::string> columns_;
-  std::unique_ptr<char[]> buffer_;  // the file, not zero-filled first
-  std::string_view text_;
-  std::size_t pos_ = 0;
+  InputFile file_;
+  std::unique_ptr<char[]> chunk_;  // not zero-filled first
+  std::size_t chunk_capacity_ = 0; // kCsvChunkBytes, or less for a small file
+  std::size_t chunk_size_ = 0;     // bytes of chunk_ holding data
+  std::size_t pos_ = 0;            // next unread byte of chunk_
+  bool at_end_ = false;            // the file is read to its end
+  std::string long_line_;          // a line that spans chunks
+  std::string first_line_;         // line 1, read ahead (FirstLineIsHeader)
+  bool first_line_pending_ = false;
+  bool first_line_read_ = false;
   std::int64_t line_ = 0;
   std::vector<std::string_view> fields_;
 };

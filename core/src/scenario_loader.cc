@@ -5,6 +5,7 @@
 #include <set>
 
 #include "obslam/core/gaussian_noise.h"
+#include "obslam/core/message_text.h"
 
 #include "sensor_yaml.h"
 #include "yaml_fields.h"
@@ -18,6 +19,7 @@ using internal::YamlFields;
 // Limits that keep every later stage finite and within memory.
 constexpr double kMaxDurationS = 1e6;
 constexpr std::size_t kMaxLandmarks = 1'000'000;
+constexpr std::size_t kMaxNameBytes = 100;
 
 std::string Resolve(const std::string& directory, const std::string& path) {
   if (path.empty() || path[0] == '/' || directory.empty()) return path;
@@ -75,7 +77,7 @@ void LoadTrajectory(const YamlFields& y, const YAML::Node& node, Scenario* s) {
     s->trajectory.kind = name == "tum" ? TrajectorySpec::Kind::kTum : TrajectorySpec::Kind::kEuroc;
     LoadPoseFileTrajectory(y, node, s);
   } else {
-    y.Fail(kind, "trajectory.kind", "unknown kind '" + name + "' (known: segments, tum, euroc)");
+    y.Fail(kind, "trajectory.kind", "unknown kind " + QuoteForMessage(name) + " (known: segments, tum, euroc)");
   }
 }
 
@@ -161,7 +163,13 @@ Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& so
   Scenario s;
   s.source = source;
   s.directory = directory;
-  s.name = YamlFields::Has(root, "name") ? y.String(root["name"], "name") : source;
+  s.name = source;
+  if (YamlFields::Has(root, "name")) {
+    s.name = y.String(root["name"], "name");
+    if (s.name.size() > kMaxNameBytes || EscapeForMessage(s.name) != s.name) {
+      y.Fail(root["name"], "name", "must be printable text of at most 100 bytes, got " + QuoteForMessage(s.name));
+    }
+  }
   if (YamlFields::Has(root, "gravity")) s.gravity = y.Positive(root["gravity"], "gravity");
   LoadTrajectory(y, y.Required(root, "", "trajectory"), &s);
   if (s.trajectory.kind == TrajectorySpec::Kind::kSegments) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "csv_reader.h"
+#include "obslam/core/message_text.h"
 #include "obslam/core/so3.h"
 
 namespace obslam::internal {
@@ -64,8 +65,8 @@ CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node) {
   const YAML::Node model = y.Required(node, "camera", "model");
   if (!FromString(y.String(model, "camera.model"), &c.model)) {
     y.Fail(model, "camera.model",
-           "unknown model '" + model.Scalar() +
-               "' (known: range_bearing_elevation, relative_position)");
+           "unknown model " + QuoteForMessage(model.Scalar()) +
+               " (known: range_bearing_elevation, relative_position)");
   }
   if (c.model == CameraModel::kRangeBearingElevation) {
     y.CheckKeys(node, "camera",

@@ -1,18 +1,22 @@
 #include "yaml_fields.h"
 
 #include <cmath>
-#include <fstream>
 #include <set>
 #include <sstream>
+
+#include "obslam/core/message_text.h"
+#include "regular_file.h"
 
 namespace obslam::internal {
 
 namespace {
 constexpr std::size_t kMaxYamlBytes = 16u << 20;
 constexpr int kMaxFlowDepth = 64;
+// Keys are short names; an unknown key is shown cut to this length.
+constexpr std::size_t kMaxKeyBytes = 40;
 
 std::string Describe(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsScalar()) return QuoteForMessage(node.Scalar());
   if (node.IsSequence()) return "a list";
   if (node.IsMap()) return "a map";
   return "nothing";
@@ -50,19 +54,7 @@ bool NestingWithinLimit(const std::string& text) {
 }  // namespace
 
 StatusOr<std::string> ReadTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::Error(path + ": cannot open file");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) return Status::Error(path + ": cannot read file");
-  if (static_cast<std::size_t>(size) > kMaxYamlBytes) {
-    return Status::Error(path + ": file larger than 16 MiB");
-  }
-  in.seekg(0, std::ios::beg);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), size);
-  if (!in) return Status::Error(path + ": cannot read file");
-  return text;
+  return ReadRegularFile(path, kMaxYamlBytes);
 }
 
 StatusOr<YAML::Node> ParseYaml(const std::string& text, const std::string& source) {
@@ -107,7 +99,7 @@ void YamlFields::CheckKeys(const YAML::Node& map, const std::string& path,
   std::set<std::string> seen;
   for (const auto& kv : map) {
     if (!kv.first.IsScalar()) Fail(kv.first, path, "keys must be plain names");
-    const std::string key = kv.first.Scalar();
+    const std::string key = EscapeForMessage(kv.first.Scalar().substr(0, kMaxKeyBytes));
     bool known = false;
     for (const char* a : allowed) known = known || key == a;
     if (!known) {
@@ -143,20 +135,20 @@ double YamlFields::Double(const YAML::Node& node, const std::string& path) const
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != s.size()) Fail(node, path, "expected a number, got '" + s + "'");
-  if (!std::isfinite(value)) Fail(node, path, "must be finite, got '" + s + "'");
+  if (used == 0 || used != s.size()) Fail(node, path, "expected a number, got " + QuoteForMessage(s));
+  if (!std::isfinite(value)) Fail(node, path, "must be finite, got " + QuoteForMessage(s));
   return value;
 }
 
 double YamlFields::Positive(const YAML::Node& node, const std::string& path) const {
   const double v = Double(node, path);
-  if (!(v > 0.0)) Fail(node, path, "must be positive, got " + node.Scalar());
+  if (!(v > 0.0)) Fail(node, path, "must be positive, got " + CutForMessage(node.Scalar()));
   return v;
 }
 
 double YamlFields::NonNegative(const YAML::Node& node, const std::string& path) const {
   const double v = Double(node, path);
-  if (v < 0.0) Fail(node, path, "must not be negative, got " + node.Scalar());
+  if (v < 0.0) Fail(node, path, "must not be negative, got " + CutForMessage(node.Scalar()));
   return v;
 }
 
@@ -170,7 +162,7 @@ int YamlFields::Int(const YAML::Node& node, const std::string& path) const {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != s.size()) Fail(node, path, "expected an integer, got '" + s + "'");
+  if (used == 0 || used != s.size()) Fail(node, path, "expected an integer, got " + QuoteForMessage(s));
   if (value < -2147483647LL || value > 2147483647LL) Fail(node, path, "integer out of range");
   return static_cast<int>(value);
 }

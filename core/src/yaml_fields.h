@@ -26,7 +26,7 @@ class YamlFieldError : public std::runtime_error {
 // deeper than 64 levels, more than 16 MiB). Returns the root or an error.
 StatusOr<YAML::Node> ParseYaml(const std::string& text, const std::string& source);
 
-// Reads a whole text file of at most 16 MiB.
+// Reads a whole regular file of at most 16 MiB (regular_file.h).
 StatusOr<std::string> ReadTextFile(const std::string& path);
 
 class YamlFields {

@@ -9,6 +9,7 @@ obslam_add_test(
     dataset_io_test.cc
     gaussian_noise_test.cc
     imu_simulator_test.cc
+    input_files_test.cc
     ins_error_model_test.cc
     io_fuzz_test.cc
     observation_schedule_test.cc

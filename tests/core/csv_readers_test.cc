@@ -123,7 +123,7 @@ TEST(ImuCsv, BadFilesNameFileLineAndColumn) {
   ExpectRejected(cases, dir.File("imu.csv"),
                  [](const std::string& p) { return ReadImuCsv(p).status(); });
   const Status missing = ReadImuCsv(dir.File("none.csv")).status();
-  EXPECT_EQ(missing.message(), dir.File("none.csv") + ": cannot open file");
+  EXPECT_EQ(missing.message(), dir.File("none.csv") + ": cannot open: No such file or directory");
   EXPECT_EQ(ReadImuCsv(dir.path()).status().message(), dir.path() + ": is a directory, not a file");
 }
 

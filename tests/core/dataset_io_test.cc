@@ -252,7 +252,7 @@ TEST(DatasetConfig, BadFilesNameFileLineColumnAndKey) {
   testing::ExpectRejected(cases, path,
                           [](const std::string& p) { return ReadDatasetConfig(p).status(); });
   EXPECT_EQ(ReadDatasetConfig(dir.File("none.yaml")).status().message(),
-            dir.File("none.yaml") + ": cannot open file");
+            dir.File("none.yaml") + ": cannot open: No such file or directory");
 }
 
 Dataset SmallDataset(CameraModel model) {
