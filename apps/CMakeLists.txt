@@ -3,6 +3,7 @@ add_executable(obslam
   commands.cc
   demo_command.cc
   ekf_command.cc
+  flag_parser.cc
   flags.cc
   gauge_command.cc
   main.cc

@@ -28,7 +28,6 @@ int RunBench() {
       return UsageError("--parts: unknown part '" + part + "' (paper, monte_carlo, map_size)");
     }
   }
-  if (FLAGS_runs < 2) return UsageError("--runs must be at least 2");
   options.map_size_options.landmarks.clear();
   std::stringstream sizes(FLAGS_map_sizes);
   for (std::string size; std::getline(sizes, size, ',');) {
@@ -44,7 +43,6 @@ int RunBench() {
     }
     options.map_size_options.landmarks.push_back(value);
   }
-  if (FLAGS_seed < 0) return UsageError("--seed must be non-negative");
   options.seed = static_cast<std::uint64_t>(FLAGS_seed);
   options.monte_carlo_options.runs = FLAGS_runs;
   std::vector<std::string> inputs;

@@ -76,7 +76,6 @@ int RunDemo() {
   // 25 runs keep the demo well under a minute; `obslam bench` defaults to 50.
   const bool runs_given = !gflags::GetCommandLineFlagInfoOrDie("runs").is_default;
   options.monte_carlo_options.runs = runs_given ? FLAGS_runs : 25;
-  if (options.monte_carlo_options.runs < 2) return UsageError("--runs must be at least 2");
   options.progress = progress;
   if (!FLAGS_quiet) {
     options.monte_carlo_options.progress = [](int done, int total) {

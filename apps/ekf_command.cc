@@ -22,12 +22,8 @@ int RunEkf() {
   if (!FromString(FLAGS_sign, &options.sign)) {
     return UsageError("--sign must be consistent or paper, got '" + FLAGS_sign + "'");
   }
-  if (!(FLAGS_nis_gate >= 0.0 && FLAGS_nis_gate < 1.0)) {
-    return UsageError("--nis_gate must be a probability in [0, 1), got " + std::to_string(FLAGS_nis_gate));
-  }
   options.nis_gate_probability = FLAGS_nis_gate;
   options.frozen_geometry_s = FLAGS_frozen_geometry_s;
-  if (!(FLAGS_landmark_window_s >= 0.0)) return UsageError("--landmark_window_s must not be negative");
   options.landmark_window_s = FLAGS_landmark_window_s;
   StatusOr<OutputFolder> out = PrepareOutFolder("ekf", "", {FLAGS_dataset});
   if (!out.ok()) return Fail(out.status().message());

@@ -59,3 +59,22 @@ DEFINE_string(map_sizes, "2,5,10,20,50,100,200,500,1000",
 DEFINE_double(landmark_window_s, 0.0,
               "EKF: marginalise a landmark out of the state once it has not been seen for this long [s], keeping "
               "the state to the landmarks in view (0: keep every landmark, EKF-SLAM)");
+
+namespace obslam::apps {
+
+const std::vector<FlagRange>& FlagRanges() {
+  // Times are bounded by the longest flight a scenario may describe (1e6 s).
+  static const std::vector<FlagRange> kRanges = {
+      {"rank_tol", 0.0, 1.0, true, true, "", "a tolerance relative to the largest singular value"},
+      {"seed", 0.0, 9.2e18, false, false, "", "a seed is a non-negative integer"},
+      {"max_iterations", 1.0, 1e6, false, false, "", "Levenberg-Marquardt iterations"},
+      {"pwcs_segment_s", 0.0, 1e6, true, false, "s", "the length of a PWCS segment"},
+      {"nis_gate", 0.0, 1.0, false, true, "", "a chi-square probability; 0 turns the gate off"},
+      {"frozen_geometry_s", 0.0, 1e6, false, false, "s", "a segment length; 0 is the true r(t)"},
+      {"landmark_window_s", 0.0, 1e6, false, false, "s", "a time since the last observation; 0 keeps every landmark"},
+      {"runs", 2.0, 10000.0, false, false, "", "Monte-Carlo runs"},
+  };
+  return kRanges;
+}
+
+}  // namespace obslam::apps

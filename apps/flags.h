@@ -4,7 +4,26 @@
 // Command-line flags of the obslam subcommands (defined once in flags.cc;
 // each command lists the ones it accepts in commands.cc).
 
+#include <vector>
+
 #include <gflags/gflags.h>
+
+namespace obslam::apps {
+
+// The range of a numeric flag, checked when the flag is parsed
+// (flag_parser.h). An open end excludes its bound.
+struct FlagRange {
+  const char* name;
+  double min;
+  double max;
+  bool min_open;
+  bool max_open;
+  const char* unit;     // "s", or ""
+  const char* meaning;  // why the range, for the message
+};
+const std::vector<FlagRange>& FlagRanges();
+
+}  // namespace obslam::apps
 
 DECLARE_string(scenario);
 DECLARE_string(format);

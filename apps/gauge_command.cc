@@ -19,8 +19,6 @@ int RunGauge() {
   if (FLAGS_at != "solution" && FLAGS_at != "initial") {
     return UsageError("--at must be solution or initial, got '" + FLAGS_at + "'");
   }
-  if (!(FLAGS_pwcs_segment_s > 0.0)) return UsageError("--pwcs_segment_s must be positive");
-  if (!(FLAGS_rank_tol > 0.0 && FLAGS_rank_tol < 1.0)) return UsageError("--rank_tol must lie in (0, 1)");
   GaugeOptions options;
   if (FLAGS_null_space == "dense") {
     options.null_space.method = NullSpaceMethod::kDense;

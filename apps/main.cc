@@ -9,6 +9,8 @@
 #include <glog/logging.h>
 
 #include "commands.h"
+#include "flag_parser.h"
+#include "flags.h"
 
 namespace obslam::apps {
 namespace {
@@ -40,29 +42,15 @@ void PrintCommandHelp(const Command& c) {
   for (const char* name : c.flags) {
     gflags::CommandLineFlagInfo info;
     if (!gflags::GetCommandLineFlagInfo(name, &info)) continue;
-    std::cout << "  --" << info.name << "  (" << info.type << ", default \"" << info.default_value
+    std::string range;
+    for (const FlagRange& r : FlagRanges()) {
+      if (info.name != r.name) continue;
+      range = std::string(", ") + (r.min_open ? "(" : "[") + RangeNumberText(r.min) + ", " + RangeNumberText(r.max) +
+              (r.max_open ? ")" : "]") + (r.unit[0] != '\0' ? " " : "") + r.unit;
+    }
+    std::cout << "  --" << info.name << "  (" << info.type << range << ", default \"" << info.default_value
               << "\")\n      " << info.description << "\n";
   }
-}
-
-// The flag name of "--name=value", "-name", "--noname" (bool), or "" if `arg`
-// is not a flag.
-std::string FlagName(const std::string& arg) {
-  if (arg.size() < 2 || arg[0] != '-') return "";
-  std::string name = arg.substr(arg[1] == '-' ? 2 : 1);
-  return name.substr(0, name.find('='));
-}
-
-bool Accepts(const Command& c, const std::string& name) {
-  for (const char* f : c.flags) {
-    if (name == f) return true;
-    gflags::CommandLineFlagInfo info;
-    if (name == std::string("no") + f && gflags::GetCommandLineFlagInfo(f, &info) &&
-        info.type == "bool") {
-      return true;
-    }
-  }
-  return false;
 }
 
 int Main(int argc, char** argv) {
@@ -84,23 +72,12 @@ int Main(int argc, char** argv) {
   const Command* command = FindCommand(name);
   if (command == nullptr) return UsageError("unknown command '" + name + "'");
 
-  std::vector<char*> args = {argv[0]};
-  for (int i = 2; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h" || arg == "-help") {
-      PrintCommandHelp(*command);
-      return 0;
-    }
-    const std::string flag = FlagName(arg);
-    if (!flag.empty() && !Accepts(*command, flag)) {
-      return UsageError("obslam " + name + " has no flag --" + flag);
-    }
-    args.push_back(argv[i]);
+  const ParsedArguments parsed = ParseCommandArguments(*command, argc, argv, 2);
+  if (parsed.help) {
+    PrintCommandHelp(*command);
+    return 0;
   }
-  int n = static_cast<int>(args.size());
-  char** p = args.data();
-  gflags::ParseCommandLineFlags(&n, &p, /*remove_flags=*/true);
-  if (n > 1) return UsageError(std::string("unexpected argument '") + p[1] + "'");
+  if (!parsed.error.empty()) return UsageError(parsed.error);
   return command->run();
 }
 

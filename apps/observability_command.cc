@@ -23,9 +23,6 @@ int RunObservability() {
   if (!FromString(FLAGS_method, &options.method)) {
     return UsageError("--method must be auto, dense or eliminated, got '" + FLAGS_method + "'");
   }
-  if (!(FLAGS_rank_tol > 0.0 && FLAGS_rank_tol < 1.0)) {
-    return UsageError("--rank_tol must lie in (0, 1)");
-  }
   options.rank.relative_tolerance = FLAGS_rank_tol;
 
   StatusOr<Scenario> scenario = LoadScenario(FLAGS_scenario);

@@ -12,7 +12,6 @@ namespace obslam::apps {
 int RunSimulate() {
   if (FLAGS_scenario.empty()) return UsageError("simulate needs --scenario FILE");
   if (FLAGS_out.empty()) return UsageError("simulate needs --out DIR");
-  if (FLAGS_seed < 0) return UsageError("--seed must not be negative");
   StatusOr<Scenario> scenario = LoadScenario(FLAGS_scenario);
   if (!scenario.ok()) return Fail(scenario.status().message());
   StatusOr<OutputFolder> out = PrepareOutFolder(kDatasetCommand, "", ScenarioInputs(FLAGS_scenario, scenario.value()));

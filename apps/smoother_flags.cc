@@ -22,10 +22,6 @@ bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
     *error = "--robust_loss must be none, huber or cauchy";
     return false;
   }
-  if (FLAGS_max_iterations < 1) {
-    *error = "--max_iterations must be positive";
-    return false;
-  }
   o->robust_loss = FLAGS_robust_loss;
   o->landmark_prior = FLAGS_landmark_prior;
   o->max_iterations = FLAGS_max_iterations;
