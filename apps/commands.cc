@@ -145,8 +145,8 @@ int Fail(const std::string& message) {
 
 StatusOr<Dataset> ReadDatasetOfFlags(const std::string& command) {
   std::vector<std::string> warnings;
-  StatusOr<Dataset> dataset = ReadDataset(FLAGS_dataset, &warnings);
-  if (dataset.ok() && !FLAGS_quiet) {
+  StatusOr<Dataset> dataset = ReadDataset(FLAGS_dataset, &warnings, DatasetUse::kEstimation);
+  if (dataset.ok()) {
     for (const std::string& w : warnings) std::cerr << command << ": warning: " << EscapeForMessage(w) << "\n";
   }
   return dataset;

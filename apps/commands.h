@@ -40,8 +40,9 @@ int RunBench();
 // Shared helpers for commands.
 int Fail(const std::string& message);       // prints "obslam: message", returns 1
 int UsageError(const std::string& message);  // prints it and a hint, returns 2
-// The dataset folder of --dataset, its readers' warnings printed on stderr
-// as "<command>: warning: ..." unless --quiet.
+// The dataset folder of --dataset, read for estimation (positive noise
+// values, at least one observation), its readers' warnings printed on stderr
+// as "<command>: warning: ..." (--quiet silences progress, not warnings).
 StatusOr<Dataset> ReadDatasetOfFlags(const std::string& command);
 // The output folder of --out (or `default_dir` when --out is not given),
 // checked before the command's work (output_folder.h) with --overwrite; its

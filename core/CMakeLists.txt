@@ -33,6 +33,7 @@ obslam_add_library(
     src/observations_csv.cc
     src/output_folder.cc
     src/output_marker.cc
+    src/plausible_ranges.cc
     src/position_fixes_csv.cc
     src/pwcs_model.cc
     src/regular_file.cc

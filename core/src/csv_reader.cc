@@ -232,6 +232,21 @@ double CsvReader::Double(std::size_t column) const {
   return value;
 }
 
+double CsvReader::DoubleIn(std::size_t column, const PlausibleRange& range) const {
+  const double v = Double(column);
+  if (!range.Contains(v)) FailColumn(column, range.Outside(v));
+  return v;
+}
+
+std::int64_t CsvReader::Timestamp(std::size_t column) const {
+  const std::int64_t t = Int64(column);
+  if (t < 0) FailColumn(column, "timestamps must not be negative");
+  if (t > plausible::kMaxTimestampNs) {
+    FailColumn(column, "timestamp " + Quote(fields_[column]) + " after 2^62 ns (the year 2116)");
+  }
+  return t;
+}
+
 void CsvReader::FailColumn(std::size_t column, const std::string& message) const {
   FailLine("column " + std::to_string(column + 1) + " (" + columns_[column] + "): " + message);
 }

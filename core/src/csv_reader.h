@@ -37,6 +37,7 @@
 #include <string_view>
 #include <vector>
 
+#include "obslam/core/plausible_ranges.h"
 #include "regular_file.h"
 
 namespace obslam::internal {
@@ -87,6 +88,10 @@ class CsvReader {
   std::int64_t Int64(std::size_t column) const;
   int Int(std::size_t column) const;
   double Double(std::size_t column) const;  // finite
+  // A number within `range` (plausible_ranges.h).
+  double DoubleIn(std::size_t column, const PlausibleRange& range) const;
+  // A timestamp [ns] in [0, plausible::kMaxTimestampNs].
+  std::int64_t Timestamp(std::size_t column) const;
 
   [[noreturn]] void FailColumn(std::size_t column, const std::string& message) const;
   [[noreturn]] void FailLine(const std::string& message) const;

@@ -3,6 +3,8 @@
 
 #include "obslam/core/dataset_io.h"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <system_error>
@@ -38,6 +40,27 @@ Status Missing(const std::string& path) {
                        "landmarks.csv and position_fixes.csv)");
 }
 
+std::string Hz(double hz) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g Hz", hz);
+  return text;
+}
+
+// A warning when imu.rate_hz and the log's median interval disagree.
+void CheckImuRate(const DatasetConfig& config, const std::string& imu_path, const std::vector<ImuSample>& imu,
+                  std::vector<std::string>* warnings) {
+  const double median_s = ToSeconds(MedianInterval(imu));
+  const double ratio = config.imu.rate_hz * median_s;
+  if (std::abs(ratio - 1.0) <= kImuRateTolerance) return;
+  char interval[32];
+  std::snprintf(interval, sizeof(interval), "%.6g s", median_s);
+  warnings->push_back((config.imu_rate_source.empty() ? std::string("dataset.yaml") : config.imu_rate_source) +
+                      ": imu.rate_hz: " + Hz(config.imu.rate_hz) + ", but the median sample interval of " + imu_path +
+                      " is " + interval + " (" + Hz(1.0 / median_s) +
+                      "); they disagree by more than 1%: imu.rate_hz and the per-sample noise values describe the "
+                      "log's rate, so check both");
+}
+
 }  // namespace
 
 Status WriteDatasetFiles(const std::string& d, const Dataset& dataset) {
@@ -60,7 +83,7 @@ Status WriteDatasetFiles(const std::string& d, const Dataset& dataset) {
   return s;
 }
 
-StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* warnings) {
+StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* warnings, DatasetUse use) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return Status::Error(dir + ": not a directory");
   const std::string config_path = InDir(dir, kDatasetConfigFile);
@@ -75,13 +98,14 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
   }
 
   Dataset dataset;
-  StatusOr<DatasetConfig> config = ReadDatasetConfig(config_path);
+  StatusOr<DatasetConfig> config = ReadDatasetConfig(config_path, use);
   if (!config.ok()) return config.status();
   dataset.config = std::move(config).value();
 
   StatusOr<std::vector<ImuSample>> imu = ReadImuCsv(imu_path, warnings);
   if (!imu.ok()) return imu.status();
   dataset.imu = std::move(imu).value();
+  if (warnings != nullptr) CheckImuRate(dataset.config, imu_path, dataset.imu, warnings);
 
   std::set<int> landmark_ids;
   if (Exists(landmarks_path)) {
@@ -95,6 +119,10 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
       observations_path, dataset.config.camera.model, dataset.landmarks ? &landmark_ids : nullptr);
   if (!observations.ok()) return observations.status();
   dataset.observations = std::move(observations).value();
+  if (use == DatasetUse::kEstimation && dataset.observations.empty()) {
+    return Status::Error(observations_path +
+                         ":1: no observations after the header; refine, ekf and gauge need landmark observations");
+  }
 
   if (Exists(fixes_path)) {
     StatusOr<std::vector<PositionFix>> fixes = ReadPositionFixesCsv(fixes_path);

@@ -23,24 +23,34 @@ constexpr char kPreamble[] =
 ImuBiases ParseBiases(const YamlFields& y, const YAML::Node& node) {
   y.CheckKeys(node, "biases", {"accel", "gyro_deg_s"});
   ImuBiases b;
-  if (YamlFields::Has(node, "accel")) b.accel = y.Vector3(node["accel"], "biases.accel");
+  if (YamlFields::Has(node, "accel")) b.accel = y.Vector3InRange(node["accel"], "biases.accel", plausible::kAccelBias);
   if (YamlFields::Has(node, "gyro_deg_s")) {
-    b.gyro = y.Vector3(node["gyro_deg_s"], "biases.gyro_deg_s") * kDegToRad;
+    b.gyro = y.Vector3InRange(node["gyro_deg_s"], "biases.gyro_deg_s", plausible::kGyroBiasDeg) * kDegToRad;
   }
   return b;
 }
 
-DatasetConfig Parse(const YamlFields& y, const YAML::Node& root) {
+std::string Location(const std::string& source, const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.is_null()) return source;
+  return source + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+DatasetConfig Parse(const YamlFields& y, const YAML::Node& root, const std::string& source, DatasetUse use) {
+  const internal::NoiseUse noise =
+      use == DatasetUse::kEstimation ? internal::NoiseUse::kEstimation : internal::NoiseUse::kSimulation;
   y.CheckKeys(root, "",
               {"gravity", "imu", "camera", "initial", "prior", "landmark_prior_var", "biases"});
   DatasetConfig c;
-  if (YamlFields::Has(root, "gravity")) c.gravity = y.Positive(root["gravity"], "gravity");
+  if (YamlFields::Has(root, "gravity")) c.gravity = y.InRange(root["gravity"], "gravity", plausible::kGravity);
   c.initial = internal::ParseInitial(y, y.Required(root, "", "initial"));
-  c.imu = internal::ParseImu(y, y.Required(root, "", "imu"), /*with_true_biases=*/false);
-  c.camera = internal::ParseCamera(y, y.Required(root, "", "camera"));
+  const YAML::Node imu = y.Required(root, "", "imu");
+  c.imu = internal::ParseImu(y, imu, /*with_true_biases=*/false, noise);
+  c.imu_rate_source = Location(source, imu["rate_hz"]);
+  c.camera = internal::ParseCamera(y, y.Required(root, "", "camera"), noise);
   if (YamlFields::Has(root, "prior")) c.prior = internal::ParsePrior(y, root["prior"]);
   if (YamlFields::Has(root, "landmark_prior_var")) {
-    c.landmark_prior_var = y.Positive(root["landmark_prior_var"], "landmark_prior_var");
+    c.landmark_prior_var = y.InRange(root["landmark_prior_var"], "landmark_prior_var", plausible::kLandmarkPriorVar);
   }
   if (YamlFields::Has(root, "biases")) c.biases = ParseBiases(y, root["biases"]);
   return c;
@@ -48,14 +58,14 @@ DatasetConfig Parse(const YamlFields& y, const YAML::Node& root) {
 
 }  // namespace
 
-StatusOr<DatasetConfig> ParseDatasetConfig(const std::string& yaml_text,
-                                           const std::string& source) {
+StatusOr<DatasetConfig> ParseDatasetConfig(const std::string& yaml_text, const std::string& source,
+                                           DatasetUse use) {
   StatusOr<YAML::Node> root = internal::ParseYaml(yaml_text, source);
   if (!root.ok()) return root.status();
   const YamlFields fields(source);
   try {
     if (!root.value().IsMap()) fields.Fail(root.value(), "", "expected a map of dataset keys");
-    return Parse(fields, root.value());
+    return Parse(fields, root.value(), source, use);
   } catch (const internal::YamlFieldError& e) {
     return Status::Error(e.what());
   } catch (const YAML::Exception& e) {
@@ -63,10 +73,10 @@ StatusOr<DatasetConfig> ParseDatasetConfig(const std::string& yaml_text,
   }
 }
 
-StatusOr<DatasetConfig> ReadDatasetConfig(const std::string& path) {
+StatusOr<DatasetConfig> ReadDatasetConfig(const std::string& path, DatasetUse use) {
   StatusOr<std::string> text = internal::ReadTextFile(path);
   if (!text.ok()) return text.status();
-  return ParseDatasetConfig(text.value(), path);
+  return ParseDatasetConfig(text.value(), path, use);
 }
 
 std::string DatasetConfigYaml(const DatasetConfig& config) {

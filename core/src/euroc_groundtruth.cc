@@ -33,8 +33,8 @@ const std::vector<std::string>& Columns() {
 }
 // clang-format on
 
-Eigen::Vector3d Vector(const CsvReader& csv, std::size_t first) {
-  return {csv.Double(first), csv.Double(first + 1), csv.Double(first + 2)};
+Eigen::Vector3d Vector(const CsvReader& csv, std::size_t first, const PlausibleRange& range) {
+  return {csv.DoubleIn(first, range), csv.DoubleIn(first + 1, range), csv.DoubleIn(first + 2, range)};
 }
 
 std::vector<GroundTruthState> Read(const std::string& path) {
@@ -45,20 +45,19 @@ std::vector<GroundTruthState> Read(const std::string& path) {
   std::int64_t previous_line = 0;
   while (csv.NextRow()) {
     GroundTruthState s;
-    s.t_ns = csv.Int64(kTime);
-    if (s.t_ns < 0) csv.FailColumn(kTime, "timestamps must not be negative");
+    s.t_ns = csv.Timestamp(kTime);
     if (!states.empty() && s.t_ns <= states.back().t_ns) {
       csv.FailColumn(kTime, std::string(s.t_ns == states.back().t_ns ? "repeats" : "is before") +
                                 " the timestamp on line " + std::to_string(previous_line) +
                                 "; timestamps must be strictly increasing");
     }
-    s.p_n = Vector(csv, kPx);
+    s.p_n = Vector(csv, kPx, plausible::kPosition);
     double q[4] = {csv.Double(kQw), csv.Double(kQx), csv.Double(kQy), csv.Double(kQz)};
     internal::NormalizeQuaternion(csv, kQw, q);
     s.q_nb = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
-    s.v_n = Vector(csv, kVx);
-    s.biases.gyro = Vector(csv, kGyroBiasX);
-    s.biases.accel = Vector(csv, kAccelBiasX);
+    s.v_n = Vector(csv, kVx, plausible::kVelocity);
+    s.biases.gyro = Vector(csv, kGyroBiasX, plausible::kGyroBias);
+    s.biases.accel = Vector(csv, kAccelBiasX, plausible::kAccelBias);
     states.push_back(s);
     previous_line = csv.line();
   }

@@ -35,21 +35,14 @@ std::string Seconds(std::uint64_t ns) {
 // Warnings for intervals longer than kImuGapFactor times the median.
 void ReportGaps(const std::string& path, const std::vector<ImuSample>& samples,
                 const std::vector<std::int64_t>& lines, std::vector<std::string>* warnings) {
-  // Timestamps are non-negative and increasing, so differences fit.
-  std::vector<std::uint64_t> intervals(samples.size() - 1);
-  for (std::size_t k = 0; k + 1 < samples.size(); ++k) {
-    intervals[k] = static_cast<std::uint64_t>(samples[k + 1].t_ns - samples[k].t_ns);
-  }
-  std::vector<std::uint64_t> sorted = intervals;
-  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
-  std::nth_element(sorted.begin(), middle, sorted.end());
-  const double median = static_cast<double>(*middle);
+  const double median = static_cast<double>(MedianInterval(samples));
   std::size_t gaps = 0;
-  for (std::size_t k = 0; k < intervals.size(); ++k) {
-    if (!(static_cast<double>(intervals[k]) > kImuGapFactor * median)) continue;
+  for (std::size_t k = 0; k + 1 < samples.size(); ++k) {
+    const auto interval = static_cast<std::uint64_t>(samples[k + 1].t_ns - samples[k].t_ns);
+    if (!(static_cast<double>(interval) > kImuGapFactor * median)) continue;
     if (++gaps > kMaxGapWarnings) continue;
     warnings->push_back(path + ":" + std::to_string(lines[k + 1]) + ": gap of " +
-                        Seconds(intervals[k]) + " since the sample on line " +
+                        Seconds(interval) + " since the sample on line " +
                         std::to_string(lines[k]) + " (median interval " +
                         Seconds(static_cast<std::uint64_t>(median)) + ")");
   }
@@ -69,15 +62,16 @@ std::vector<ImuSample> Read(const std::string& path, std::vector<std::string>* w
   lines.reserve(rows);
   while (csv.NextRow()) {
     ImuSample s;
-    s.t_ns = csv.Int64(kTime);
-    if (s.t_ns < 0) csv.FailColumn(kTime, "timestamps must not be negative");
+    s.t_ns = csv.Timestamp(kTime);
     if (!samples.empty() && s.t_ns <= samples.back().t_ns) {
       csv.FailColumn(kTime, std::string(s.t_ns == samples.back().t_ns ? "repeats" : "is before") +
                                 " the timestamp on line " + std::to_string(lines.back()) +
                                 "; timestamps must be strictly increasing");
     }
-    s.omega_b = {csv.Double(kOmegaX), csv.Double(kOmegaY), csv.Double(kOmegaZ)};
-    s.f_b = {csv.Double(kForceX), csv.Double(kForceY), csv.Double(kForceZ)};
+    for (int i = 0; i < 3; ++i) {
+      s.omega_b[i] = csv.DoubleIn(kOmegaX + i, plausible::kAngularRate);
+      s.f_b[i] = csv.DoubleIn(kForceX + i, plausible::kSpecificForce);
+    }
     samples.push_back(s);
     lines.push_back(csv.line());
   }
@@ -89,6 +83,15 @@ std::vector<ImuSample> Read(const std::string& path, std::vector<std::string>* w
 }
 
 }  // namespace
+
+TimeNs MedianInterval(const std::vector<ImuSample>& samples) {
+  // Timestamps are non-negative and increasing, so differences fit.
+  std::vector<TimeNs> intervals(samples.size() - 1);
+  for (std::size_t k = 0; k + 1 < samples.size(); ++k) intervals[k] = samples[k + 1].t_ns - samples[k].t_ns;
+  const auto middle = intervals.begin() + static_cast<std::ptrdiff_t>(intervals.size() / 2);
+  std::nth_element(intervals.begin(), middle, intervals.end());
+  return *middle;
+}
 
 StatusOr<std::vector<ImuSample>> ReadImuCsv(const std::string& path,
                                             std::vector<std::string>* warnings) {

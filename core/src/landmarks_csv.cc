@@ -35,7 +35,7 @@ std::vector<LandmarkSpec> Read(const std::string& path) {
       csv.FailColumn(kId, "duplicate landmark id " + std::to_string(lm.id) + " (first on line " +
                               std::to_string(it->second) + ")");
     }
-    lm.m_n = {csv.Double(kX), csv.Double(kY), csv.Double(kZ)};
+    for (int i = 0; i < 3; ++i) lm.m_n[i] = csv.DoubleIn(kX + i, plausible::kPosition);
     const std::string_view known = csv.Field(kKnown);
     if (known != "0" && known != "1") {
       csv.FailColumn(kKnown, "expected 0 or 1, got " + CsvReader::Quote(known));

@@ -31,10 +31,16 @@ CameraModel Other(CameraModel model) {
 }
 
 void CheckRanges(const CsvReader& csv, CameraModel model, const Eigen::Vector3d& z) {
-  if (model != CameraModel::kRangeBearingElevation) return;
+  if (model != CameraModel::kRangeBearingElevation) {
+    for (int i = 0; i < 3; ++i) {
+      if (!plausible::kPosition.Contains(z[i])) csv.FailColumn(kZ0 + i, plausible::kPosition.Outside(z[i]));
+    }
+    return;
+  }
   if (z[0] < 0.0) {
     csv.FailColumn(kZ0, "range must not be negative, got " + CsvReader::Quote(csv.Field(kZ0)));
   }
+  if (!plausible::kRange.Contains(z[0])) csv.FailColumn(kZ0, plausible::kRange.Outside(z[0]));
   if (z[1] < -kPi || z[1] > kPi) {
     csv.FailColumn(kZ1, "bearing must be in [-pi, pi], got " + CsvReader::Quote(csv.Field(kZ1)));
   }
@@ -61,8 +67,7 @@ std::vector<Observation> Read(const std::string& path, CameraModel model,
   std::int64_t previous_line = 0;
   while (csv.NextRow()) {
     Observation o;
-    o.t_ns = csv.Int64(kTime);
-    if (o.t_ns < 0) csv.FailColumn(kTime, "timestamps must not be negative");
+    o.t_ns = csv.Timestamp(kTime);
     if (!observations.empty() && o.t_ns < observations.back().t_ns) {
       csv.FailColumn(kTime, "is before the timestamp on line " + std::to_string(previous_line) +
                                 "; rows must be in time order");

@@ -27,16 +27,16 @@ std::vector<PositionFix> Read(const std::string& path) {
   std::int64_t previous_line = 0;
   while (csv.NextRow()) {
     PositionFix f;
-    f.t_ns = csv.Int64(kTime);
-    if (f.t_ns < 0) csv.FailColumn(kTime, "timestamps must not be negative");
+    f.t_ns = csv.Timestamp(kTime);
     if (!fixes.empty() && f.t_ns <= fixes.back().t_ns) {
       csv.FailColumn(kTime, std::string(f.t_ns == fixes.back().t_ns ? "duplicates" : "is before") +
                                 " the timestamp on line " + std::to_string(previous_line) +
                                 "; timestamps must be strictly increasing");
     }
-    f.p_n = {csv.Double(kX), csv.Double(kY), csv.Double(kZ)};
+    for (int i = 0; i < 3; ++i) f.p_n[i] = csv.DoubleIn(kX + i, plausible::kPosition);
     f.sigma = csv.Double(kSigma);
     if (!(f.sigma > 0.0)) csv.FailColumn(kSigma, "must be > 0, got " + CsvReader::Quote(csv.Field(kSigma)));
+    if (!plausible::kPositionSigma.Contains(f.sigma)) csv.FailColumn(kSigma, plausible::kPositionSigma.Outside(f.sigma));
     fixes.push_back(f);
     previous_line = csv.line();
   }

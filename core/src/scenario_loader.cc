@@ -39,10 +39,50 @@ void LoadSegments(const YamlFields& y, const YAML::Node& node, Scenario* s) {
     const YAML::Node duration = y.Required(segments[i], path, "duration");
     seg.duration_s = y.Positive(duration, path + ".duration");
     if (seg.duration_s < 1e-6) y.Fail(duration, path + ".duration", "shorter than 1 microsecond");
-    seg.f_n = y.Vector3(y.Required(segments[i], path, "specific_force"), path + ".specific_force");
+    seg.f_n = y.Vector3InRange(y.Required(segments[i], path, "specific_force"), path + ".specific_force",
+                               plausible::kSpecificForce);
     total += seg.duration_s;
     if (total > kMaxDurationS) y.Fail(duration, path + ".duration", "total duration above 1e6 s");
     s->trajectory.segments.push_back(seg);
+  }
+}
+
+// The flight a segments trajectory describes stays within the plausible
+// positions and velocities: per segment the nav-frame acceleration
+// a = f_n + g_n is constant, so each axis of v(t) is extreme at the segment's
+// ends and each axis of p(t) there or at its vertex t = -v_i / a_i.
+void CheckSegmentsFlight(const YamlFields& y, const YAML::Node& segments, const Scenario& s) {
+  Eigen::Vector3d p = s.initial.p_n;
+  Eigen::Vector3d v = s.initial.v_n;
+  double start = 0.0;
+  for (std::size_t i = 0; i < s.trajectory.segments.size(); ++i) {
+    const SpecificForceSegment& seg = s.trajectory.segments[i];
+    const Eigen::Vector3d a = seg.f_n + s.gravity_n();
+    const std::string path = YamlFields::Index("trajectory.segments", i);
+    for (int axis = 0; axis < 3; ++axis) {
+      std::vector<double> times = {seg.duration_s};
+      if (a[axis] != 0.0 && -v[axis] / a[axis] > 0.0 && -v[axis] / a[axis] < seg.duration_s) {
+        times.push_back(-v[axis] / a[axis]);
+      }
+      for (double t : times) {
+        const double position = p[axis] + v[axis] * t + 0.5 * a[axis] * t * t;
+        const double velocity = v[axis] + a[axis] * t;
+        const char* name[] = {"x", "y", "z"};
+        const auto at = [&](const char* quantity) {
+          return std::string("the flight reaches ") + quantity + " " + name[axis] + " at t = " +
+                 internal::YamlNumber(start + t) + " s: ";
+        };
+        if (!plausible::kPosition.Contains(position)) {
+          y.Fail(segments[i], path, at("position") + plausible::kPosition.Outside(position));
+        }
+        if (!plausible::kVelocity.Contains(velocity)) {
+          y.Fail(segments[i], path, at("velocity") + plausible::kVelocity.Outside(velocity));
+        }
+      }
+    }
+    p += v * seg.duration_s + 0.5 * a * seg.duration_s * seg.duration_s;
+    v += a * seg.duration_s;
+    start += seg.duration_s;
   }
 }
 
@@ -59,7 +99,7 @@ void LoadPoseFileTrajectory(const YamlFields& y, const YAML::Node& node, Scenari
       t.imu_file = Resolve(s->directory, y.String(node["imu"], "trajectory.imu"));
     }
   }
-  if (YamlFields::Has(node, "start_s")) t.start_s = y.NonNegative(node["start_s"], "trajectory.start_s");
+  if (YamlFields::Has(node, "start_s")) t.start_s = y.InRange(node["start_s"], "trajectory.start_s", plausible::kTimeOffset);
   if (YamlFields::Has(node, "duration_s")) {
     t.duration_s = y.Positive(node["duration_s"], "trajectory.duration_s");
     if (t.duration_s > kMaxDurationS) y.Fail(node["duration_s"], "trajectory.duration_s", "above 1e6 s");
@@ -92,8 +132,10 @@ void LoadRandomLandmarks(const YamlFields& y, const YAML::Node& node, Scenario* 
   if (count < 1 || static_cast<std::size_t>(count) > kMaxLandmarks) {
     y.Fail(count_node, "landmarks.random.count", "must lie in [1, 1e6]");
   }
-  const Eigen::Vector3d lo = y.Vector3(y.Required(r, "landmarks.random", "min"), "landmarks.random.min");
-  const Eigen::Vector3d hi = y.Vector3(y.Required(r, "landmarks.random", "max"), "landmarks.random.max");
+  const Eigen::Vector3d lo =
+      y.Vector3InRange(y.Required(r, "landmarks.random", "min"), "landmarks.random.min", plausible::kPosition);
+  const Eigen::Vector3d hi =
+      y.Vector3InRange(y.Required(r, "landmarks.random", "max"), "landmarks.random.max", plausible::kPosition);
   if (!(hi.array() >= lo.array()).all()) y.Fail(r["max"], "landmarks.random.max", "below min");
   int seed = 1;
   if (YamlFields::Has(r, "seed")) seed = y.Int(r["seed"], "landmarks.random.seed");
@@ -121,7 +163,7 @@ void LoadLandmarks(const YamlFields& y, const YAML::Node& node, Scenario* s) {
     lm.id = y.Int(id, path + ".id");
     if (lm.id < 0) y.Fail(id, path + ".id", "must not be negative");
     if (!ids.insert(lm.id).second) y.Fail(id, path + ".id", "duplicate landmark id");
-    lm.m_n = y.Vector3(y.Required(node[i], path, "position"), path + ".position");
+    lm.m_n = y.Vector3InRange(y.Required(node[i], path, "position"), path + ".position", plausible::kPosition);
     if (YamlFields::Has(node[i], "known")) lm.known = y.Bool(node[i]["known"], path + ".known");
     s->landmarks.push_back(lm);
   }
@@ -170,10 +212,11 @@ Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& so
       y.Fail(root["name"], "name", "must be printable text of at most 100 bytes, got " + QuoteForMessage(s.name));
     }
   }
-  if (YamlFields::Has(root, "gravity")) s.gravity = y.Positive(root["gravity"], "gravity");
+  if (YamlFields::Has(root, "gravity")) s.gravity = y.InRange(root["gravity"], "gravity", plausible::kGravity);
   LoadTrajectory(y, y.Required(root, "", "trajectory"), &s);
   if (s.trajectory.kind == TrajectorySpec::Kind::kSegments) {
     s.initial = internal::ParseInitial(y, y.Required(root, "", "initial"));
+    CheckSegmentsFlight(y, root["trajectory"]["segments"], s);
   } else if (YamlFields::Has(root, "initial")) {
     y.Fail(root["initial"], "initial", "not allowed: the initial state comes from the pose file");
   }
@@ -192,14 +235,14 @@ Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& so
   }
   if (YamlFields::Has(root, "prior")) s.prior = internal::ParsePrior(y, root["prior"]);
   if (YamlFields::Has(root, "landmark_prior_var")) {
-    s.landmark_prior_var = y.Positive(root["landmark_prior_var"], "landmark_prior_var");
+    s.landmark_prior_var = y.InRange(root["landmark_prior_var"], "landmark_prior_var", plausible::kLandmarkPriorVar);
   }
   if (YamlFields::Has(root, "gps")) {
     const YAML::Node& gps = root["gps"];
     y.CheckKeys(gps, "gps", {"rate_hz", "noise"});
     PositionFixSpec spec;
-    spec.rate_hz = y.Positive(y.Required(gps, "gps", "rate_hz"), "gps.rate_hz");
-    spec.noise = y.Positive(y.Required(gps, "gps", "noise"), "gps.noise");
+    spec.rate_hz = y.InRange(y.Required(gps, "gps", "rate_hz"), "gps.rate_hz", plausible::kGpsRate);
+    spec.noise = y.InRange(y.Required(gps, "gps", "noise"), "gps.noise", plausible::kPositionSigma);
     s.gps = spec;
   }
   return s;

@@ -11,20 +11,39 @@
 
 namespace obslam::internal {
 
+namespace {
+
+using namespace plausible;
+
+// A noise value: in `range`; for estimation, at least kMinEstimationNoise.
+double Noise(const YamlFields& y, const YAML::Node& node, const std::string& path, const PlausibleRange& range,
+             NoiseUse use) {
+  const double v = y.InRange(node, path, range);
+  if (use == NoiseUse::kEstimation && v < kMinEstimationNoise) {
+    y.Fail(node, path,
+           "must be positive for estimation, got " + YamlNumber(v) +
+               " (refine, ekf and gauge weight measurements by 1 / noise; 0 means exact simulated data, "
+               "for simulate only)");
+  }
+  return v;
+}
+
+}  // namespace
+
 NavState ParseInitial(const YamlFields& y, const YAML::Node& node) {
   y.CheckKeys(node, "initial", {"position", "velocity", "attitude_rpy_deg"});
   NavState x;
-  x.p_n = y.Vector3(y.Required(node, "initial", "position"), "initial.position");
-  x.v_n = y.Vector3(y.Required(node, "initial", "velocity"), "initial.velocity");
+  x.p_n = y.Vector3InRange(y.Required(node, "initial", "position"), "initial.position", kPosition);
+  x.v_n = y.Vector3InRange(y.Required(node, "initial", "velocity"), "initial.velocity", kVelocity);
   Eigen::Vector3d rpy_deg = Eigen::Vector3d::Zero();
   if (YamlFields::Has(node, "attitude_rpy_deg")) {
-    rpy_deg = y.Vector3(node["attitude_rpy_deg"], "initial.attitude_rpy_deg");
+    rpy_deg = y.Vector3InRange(node["attitude_rpy_deg"], "initial.attitude_rpy_deg", kAttitudeDeg);
   }
   x.C_nb = RotationFromRpy(rpy_deg * kDegToRad);
   return x;
 }
 
-ImuSpec ParseImu(const YamlFields& y, const YAML::Node& node, bool with_true_biases) {
+ImuSpec ParseImu(const YamlFields& y, const YAML::Node& node, bool with_true_biases, NoiseUse use) {
   if (with_true_biases) {
     y.CheckKeys(node, "imu",
                 {"rate_hz", "accel_noise", "gyro_noise_deg_s", "accel_bias_random_walk",
@@ -35,31 +54,29 @@ ImuSpec ParseImu(const YamlFields& y, const YAML::Node& node, bool with_true_bia
                  "gyro_bias_random_walk_deg_s"});
   }
   ImuSpec imu;
-  const YAML::Node rate = y.Required(node, "imu", "rate_hz");
-  imu.rate_hz = y.Positive(rate, "imu.rate_hz");
-  if (imu.rate_hz > kMaxRateHz) y.Fail(rate, "imu.rate_hz", "above 10 kHz");
-  imu.accel_noise = y.NonNegative(y.Required(node, "imu", "accel_noise"), "imu.accel_noise");
+  imu.rate_hz = y.InRange(y.Required(node, "imu", "rate_hz"), "imu.rate_hz", kImuRate);
+  imu.accel_noise = Noise(y, y.Required(node, "imu", "accel_noise"), "imu.accel_noise", kAccelNoise, use);
   imu.gyro_noise =
-      y.NonNegative(y.Required(node, "imu", "gyro_noise_deg_s"), "imu.gyro_noise_deg_s") * kDegToRad;
+      Noise(y, y.Required(node, "imu", "gyro_noise_deg_s"), "imu.gyro_noise_deg_s", kGyroNoiseDeg, use) * kDegToRad;
   if (YamlFields::Has(node, "accel_bias_random_walk")) {
     imu.accel_bias_random_walk =
-        y.NonNegative(node["accel_bias_random_walk"], "imu.accel_bias_random_walk");
+        y.InRange(node["accel_bias_random_walk"], "imu.accel_bias_random_walk", kAccelRandomWalk);
   }
   if (YamlFields::Has(node, "gyro_bias_random_walk_deg_s")) {
     imu.gyro_bias_random_walk =
-        y.NonNegative(node["gyro_bias_random_walk_deg_s"], "imu.gyro_bias_random_walk_deg_s") *
+        y.InRange(node["gyro_bias_random_walk_deg_s"], "imu.gyro_bias_random_walk_deg_s", kGyroRandomWalkDeg) *
         kDegToRad;
   }
   if (with_true_biases && YamlFields::Has(node, "accel_bias")) {
-    imu.bias.accel = y.Vector3(node["accel_bias"], "imu.accel_bias");
+    imu.bias.accel = y.Vector3InRange(node["accel_bias"], "imu.accel_bias", kAccelBias);
   }
   if (with_true_biases && YamlFields::Has(node, "gyro_bias_deg_s")) {
-    imu.bias.gyro = y.Vector3(node["gyro_bias_deg_s"], "imu.gyro_bias_deg_s") * kDegToRad;
+    imu.bias.gyro = y.Vector3InRange(node["gyro_bias_deg_s"], "imu.gyro_bias_deg_s", kGyroBiasDeg) * kDegToRad;
   }
   return imu;
 }
 
-CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node) {
+CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node, NoiseUse use) {
   y.RequireMap(node, "camera");
   CameraSpec c;
   const YAML::Node model = y.Required(node, "camera", "model");
@@ -72,22 +89,20 @@ CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node) {
     y.CheckKeys(node, "camera",
                 {"model", "rate_hz", "fov_half_angle_deg", "mount_axis", "range_noise",
                  "bearing_noise_deg", "elevation_noise_deg"});
-    c.range_noise = y.NonNegative(y.Required(node, "camera", "range_noise"), "camera.range_noise");
+    c.range_noise = Noise(y, y.Required(node, "camera", "range_noise"), "camera.range_noise", kDistanceNoise, use);
     c.bearing_noise_rad =
-        y.NonNegative(y.Required(node, "camera", "bearing_noise_deg"), "camera.bearing_noise_deg") *
+        Noise(y, y.Required(node, "camera", "bearing_noise_deg"), "camera.bearing_noise_deg", kAngleNoiseDeg, use) *
         kDegToRad;
-    c.elevation_noise_rad = y.NonNegative(y.Required(node, "camera", "elevation_noise_deg"),
-                                          "camera.elevation_noise_deg") *
+    c.elevation_noise_rad = Noise(y, y.Required(node, "camera", "elevation_noise_deg"),
+                                  "camera.elevation_noise_deg", kAngleNoiseDeg, use) *
                             kDegToRad;
   } else {
     y.CheckKeys(node, "camera",
                 {"model", "rate_hz", "fov_half_angle_deg", "mount_axis", "position_noise"});
     c.position_noise =
-        y.NonNegative(y.Required(node, "camera", "position_noise"), "camera.position_noise");
+        Noise(y, y.Required(node, "camera", "position_noise"), "camera.position_noise", kDistanceNoise, use);
   }
-  const YAML::Node rate = y.Required(node, "camera", "rate_hz");
-  c.rate_hz = y.Positive(rate, "camera.rate_hz");
-  if (c.rate_hz > kMaxRateHz) y.Fail(rate, "camera.rate_hz", "above 10 kHz");
+  c.rate_hz = y.InRange(y.Required(node, "camera", "rate_hz"), "camera.rate_hz", kCameraRate);
   if (YamlFields::Has(node, "fov_half_angle_deg")) {
     const YAML::Node fov = node["fov_half_angle_deg"];
     const double deg = y.Positive(fov, "camera.fov_half_angle_deg");
@@ -95,7 +110,7 @@ CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node) {
     c.fov_half_angle_rad = deg * kDegToRad;
   }
   if (YamlFields::Has(node, "mount_axis")) {
-    const Eigen::Vector3d axis = y.Vector3(node["mount_axis"], "camera.mount_axis");
+    const Eigen::Vector3d axis = y.Vector3InRange(node["mount_axis"], "camera.mount_axis", kMountAxis);
     if (!(axis.norm() > 1e-9)) y.Fail(node["mount_axis"], "camera.mount_axis", "must be nonzero");
     c.mount_axis_b = axis.normalized();
   }
@@ -105,9 +120,9 @@ CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node) {
 PriorSpec ParsePrior(const YamlFields& y, const YAML::Node& node) {
   y.CheckKeys(node, "prior", {"position_var", "velocity_var", "attitude_var"});
   PriorSpec p;
-  p.position_var = y.Positive(y.Required(node, "prior", "position_var"), "prior.position_var");
-  p.velocity_var = y.Positive(y.Required(node, "prior", "velocity_var"), "prior.velocity_var");
-  p.attitude_var = y.Positive(y.Required(node, "prior", "attitude_var"), "prior.attitude_var");
+  p.position_var = y.InRange(y.Required(node, "prior", "position_var"), "prior.position_var", kPositionVar);
+  p.velocity_var = y.InRange(y.Required(node, "prior", "velocity_var"), "prior.velocity_var", kVelocityVar);
+  p.attitude_var = y.InRange(y.Required(node, "prior", "attitude_var"), "prior.attitude_var", kAttitudeVar);
   return p;
 }
 

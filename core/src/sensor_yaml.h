@@ -24,14 +24,18 @@
 
 namespace obslam::internal {
 
-inline constexpr double kMaxRateHz = 1e4;
-
+// Every value must lie in its plausible range (plausible_ranges.h).
 NavState ParseInitial(const YamlFields& y, const YAML::Node& node);
 
-// with_true_biases: accept accel_bias / gyro_bias_deg_s (scenario files).
-ImuSpec ParseImu(const YamlFields& y, const YAML::Node& node, bool with_true_biases);
+// What noise values are read for: a simulation (0 gives exact data) or the
+// estimators (a noise must be at least plausible::kMinEstimationNoise).
+enum class NoiseUse { kSimulation, kEstimation };
 
-CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node);
+// with_true_biases: accept accel_bias / gyro_bias_deg_s (scenario files).
+ImuSpec ParseImu(const YamlFields& y, const YAML::Node& node, bool with_true_biases,
+                 NoiseUse use = NoiseUse::kSimulation);
+
+CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node, NoiseUse use = NoiseUse::kSimulation);
 
 PriorSpec ParsePrior(const YamlFields& y, const YAML::Node& node);
 

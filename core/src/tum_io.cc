@@ -14,8 +14,8 @@ using internal::CsvReader;
 
 constexpr std::size_t kNanosecondDigits = 9;
 // Largest whole number of seconds whose nanoseconds (plus a rounding carry)
-// fit in an int64.
-constexpr std::int64_t kMaxSeconds = 9'223'372'035;
+// stay within plausible::kMaxTimestampNs (2^62 ns).
+constexpr std::int64_t kMaxSeconds = 4'611'686'017;
 constexpr std::size_t kBytesPerLine = 160;
 constexpr char kHeaderComment[] = "# timestamp tx ty tz qx qy qz qw\n";
 
@@ -38,7 +38,7 @@ bool AllDigits(std::string_view s) {
 TimeNs ParseTime(const CsvReader& csv) {
   const std::string_view s = csv.Field(kTime);
   const auto fail_range = [&csv, s]() {
-    csv.FailColumn(kTime, "time out of range (at most 9223372035 s), got " + CsvReader::Quote(s));
+    csv.FailColumn(kTime, "time out of range (at most 4611686017 s, 2^62 ns), got " + CsvReader::Quote(s));
   };
   if (s.find_first_of("eE") != std::string_view::npos) {
     const double seconds = csv.Double(kTime);
@@ -78,7 +78,7 @@ std::vector<StampedPose> Read(const std::string& path) {
                                 " the timestamp on line " + std::to_string(previous_line) +
                                 "; timestamps must be strictly increasing");
     }
-    pose.p_n = {csv.Double(kX), csv.Double(kY), csv.Double(kZ)};
+    for (int i = 0; i < 3; ++i) pose.p_n[i] = csv.DoubleIn(kX + i, plausible::kPosition);
     double q[4] = {csv.Double(kQx), csv.Double(kQy), csv.Double(kQz), csv.Double(kQw)};
     internal::NormalizeQuaternion(csv, kQx, q);
     pose.q_nb = Eigen::Quaterniond(q[3], q[0], q[1], q[2]);

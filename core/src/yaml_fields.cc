@@ -190,4 +190,19 @@ Eigen::Vector3d YamlFields::Vector3(const YAML::Node& node, const std::string& p
   return v;
 }
 
+double YamlFields::InRange(const YAML::Node& node, const std::string& path, const PlausibleRange& range) const {
+  const double v = range.min > 0.0 ? Positive(node, path) : range.min == 0.0 ? NonNegative(node, path) : Double(node, path);
+  if (!range.Contains(v)) Fail(node, path, range.Outside(v));
+  return v;
+}
+
+Eigen::Vector3d YamlFields::Vector3InRange(const YAML::Node& node, const std::string& path,
+                                           const PlausibleRange& range) const {
+  const Eigen::Vector3d v = Vector3(node, path);
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!range.Contains(v[static_cast<int>(i)])) Fail(node[i], Index(path, i), range.Outside(v[static_cast<int>(i)]));
+  }
+  return v;
+}
+
 }  // namespace obslam::internal

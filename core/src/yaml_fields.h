@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
+#include "obslam/core/plausible_ranges.h"
 #include "obslam/core/status.h"
 
 namespace obslam::internal {
@@ -53,6 +54,12 @@ class YamlFields {
   bool Bool(const YAML::Node& node, const std::string& path) const;
   std::string String(const YAML::Node& node, const std::string& path) const;
   Eigen::Vector3d Vector3(const YAML::Node& node, const std::string& path) const;
+  // A number, or each of 3 numbers, within `range` (plausible_ranges.h); a
+  // range of positive (non-negative) values first says "must be positive"
+  // ("must not be negative").
+  double InRange(const YAML::Node& node, const std::string& path, const PlausibleRange& range) const;
+  Eigen::Vector3d Vector3InRange(const YAML::Node& node, const std::string& path,
+                                 const PlausibleRange& range) const;
 
   static std::string Join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;

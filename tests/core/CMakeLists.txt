@@ -14,6 +14,7 @@ obslam_add_test(
     io_fuzz_test.cc
     observation_schedule_test.cc
     output_folder_test.cc
+    plausible_ranges_test.cc
     pose_file_scenario_test.cc
     pose_files_test.cc
     scenario_loader_test.cc

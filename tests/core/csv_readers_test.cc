@@ -36,7 +36,7 @@ TEST(ImuCsv, RoundTripIsExactAndTextIsAFixedPoint) {
   std::mt19937 rng(1);
   const std::vector<TimeNs> times = RandomTimes(&rng, 500, 1403715523912140000);
   std::vector<ImuSample> samples;
-  for (TimeNs t : times) samples.push_back({t, RandomVector(&rng), RandomVector(&rng)});
+  for (TimeNs t : times) samples.push_back({t, RandomVector(&rng, 100.0), RandomVector(&rng, 1e3)});
   ASSERT_TRUE(WriteImuCsv(dir.File("imu.csv"), samples).ok());
   const std::vector<ImuSample> read = ReadImuCsv(dir.File("imu.csv")).value();
   ASSERT_EQ(read.size(), samples.size());
@@ -134,7 +134,7 @@ std::vector<Observation> RandomObservations(CameraModel model, std::mt19937* rng
   for (int epoch = 0; epoch < 100; ++epoch) {
     t += 1 + static_cast<TimeNs>((*rng)() % 40'000'000);
     for (int id = 0; id < 1 + epoch % 4; ++id) {
-      Observation o{t, id * 7, RandomVector(rng)};
+      Observation o{t, id * 7, RandomVector(rng, 1e7)};
       if (model == CameraModel::kRangeBearingElevation) {
         o.z = {std::abs(o.z[0]), (2.0 * unit(*rng) - 1.0) * kPi, (unit(*rng) - 0.5) * kPi};
       }
@@ -143,7 +143,7 @@ std::vector<Observation> RandomObservations(CameraModel model, std::mt19937* rng
   }
   if (model == CameraModel::kRangeBearingElevation) {  // the edges are valid
     obs.push_back({t + 1, 0, {0.0, kPi, kPi / 2.0}});
-    obs.push_back({t + 1, 7, {1e300, -kPi, -kPi / 2.0}});
+    obs.push_back({t + 1, 7, {1e7, -kPi, -kPi / 2.0}});
   }
   return obs;
 }
@@ -228,7 +228,7 @@ TEST(LandmarksCsv, RoundTripAndBadFiles) {
   ScratchDir dir;
   std::mt19937 rng(3);
   std::vector<LandmarkSpec> landmarks;
-  for (int i = 0; i < 50; ++i) landmarks.push_back({3 * i + 1, RandomVector(&rng), i % 3 == 0});
+  for (int i = 0; i < 50; ++i) landmarks.push_back({3 * i + 1, RandomVector(&rng, 1e7), i % 3 == 0});
   ASSERT_TRUE(WriteLandmarksCsv(dir.File("lm.csv"), landmarks).ok());
   const std::vector<LandmarkSpec> read = ReadLandmarksCsv(dir.File("lm.csv")).value();
   ASSERT_EQ(read.size(), landmarks.size());
@@ -260,7 +260,7 @@ TEST(PositionFixesCsv, RoundTripAndBadFiles) {
   std::mt19937 rng(5);
   std::vector<PositionFix> fixes;
   const std::vector<TimeNs> times = RandomTimes(&rng, 40, 1'000'000'000);
-  for (TimeNs t : times) fixes.push_back({t, RandomVector(&rng), 0.1 + std::abs(RandomDouble(&rng))});
+  for (TimeNs t : times) fixes.push_back({t, RandomVector(&rng, 1e7), 0.1 + std::abs(RandomDouble(&rng))});
   ASSERT_TRUE(WritePositionFixesCsv(dir.File("gps.csv"), fixes).ok());
   const std::vector<PositionFix> read = ReadPositionFixesCsv(dir.File("gps.csv")).value();
   ASSERT_EQ(read.size(), fixes.size());

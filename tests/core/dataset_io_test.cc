@@ -28,16 +28,17 @@ constexpr double kDegreeTolerance = 1e-15;  // relative, for values the file hol
 constexpr double kAttitudeTolerance = 5e-14;
 constexpr double kMaxPitch = 1.2;  // [rad], keeps the full 12 decimals
 
-// Full-mantissa doubles of many magnitudes that YAML parsing accepts (no
-// subnormals); positive when asked.
-double YamlDouble(std::mt19937* rng, bool positive = false) {
+// Full-mantissa doubles of many magnitudes below max_abs (the plausible
+// range, plausible_ranges.h) that YAML parsing accepts (no subnormals);
+// positive ones at least 1e-12 (the smallest plausible variance).
+double YamlDouble(std::mt19937* rng, double max_abs, bool positive = false) {
   std::uniform_real_distribution<double> mantissa(positive ? 0.1 : -1.0, 1.0);
-  std::uniform_int_distribution<int> exponent(-20, 20);
+  std::uniform_int_distribution<int> exponent(positive ? -11 : -20, static_cast<int>(std::log10(max_abs)));
   return mantissa(*rng) * std::pow(10.0, exponent(*rng));
 }
 
-Eigen::Vector3d YamlVector(std::mt19937* rng) {
-  return {YamlDouble(rng), YamlDouble(rng), YamlDouble(rng)};
+Eigen::Vector3d YamlVector(std::mt19937* rng, double max_abs) {
+  return {YamlDouble(rng, max_abs), YamlDouble(rng, max_abs), YamlDouble(rng, max_abs)};
 }
 
 DatasetConfig RandomConfig(std::mt19937* rng, CameraModel model, bool optional_sections) {
@@ -45,28 +46,28 @@ DatasetConfig RandomConfig(std::mt19937* rng, CameraModel model, bool optional_s
   std::uniform_real_distribution<double> rate(1.0, 1000.0);
   DatasetConfig c;
   c.gravity = 9.80665 + 0.01 * angle(*rng);
-  c.initial.p_n = YamlVector(rng);
-  c.initial.v_n = YamlVector(rng);
+  c.initial.p_n = YamlVector(rng, 1e7);
+  c.initial.v_n = YamlVector(rng, 1e4);
   c.initial.C_nb = RotationFromRpy({angle(*rng), angle(*rng) * kMaxPitch / 3.0, angle(*rng)});
   c.imu.rate_hz = rate(*rng);
-  c.imu.accel_noise = YamlDouble(rng, true);
-  c.imu.gyro_noise = YamlDouble(rng, true);
-  c.imu.accel_bias_random_walk = YamlDouble(rng, true);
-  c.imu.gyro_bias_random_walk = YamlDouble(rng, true);
+  c.imu.accel_noise = YamlDouble(rng, 100.0, true);
+  c.imu.gyro_noise = YamlDouble(rng, 1.0, true);
+  c.imu.accel_bias_random_walk = YamlDouble(rng, 10.0, true);
+  c.imu.gyro_bias_random_walk = YamlDouble(rng, 1.0, true);
   c.camera.model = model;
   c.camera.rate_hz = rate(*rng);
-  c.camera.range_noise = model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, true) : 0.0;
+  c.camera.range_noise = model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, 1e4, true) : 0.0;
   c.camera.bearing_noise_rad =
-      model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, true) : 0.0;
+      model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, 1.0, true) : 0.0;
   c.camera.elevation_noise_rad =
-      model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, true) : 0.0;
-  c.camera.position_noise = model == CameraModel::kRelativePosition ? YamlDouble(rng, true) : 0.0;
+      model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, 1.0, true) : 0.0;
+  c.camera.position_noise = model == CameraModel::kRelativePosition ? YamlDouble(rng, 1e4, true) : 0.0;
   c.camera.mount_axis_b = Eigen::Vector3d(angle(*rng), angle(*rng), angle(*rng)).normalized();
   if (optional_sections) {
     c.camera.fov_half_angle_rad = 0.5 + angle(*rng) / 7.0;
-    c.prior = PriorSpec{YamlDouble(rng, true), YamlDouble(rng, true), YamlDouble(rng, true)};
-    c.landmark_prior_var = YamlDouble(rng, true);
-    c.biases = ImuBiases{YamlVector(rng), YamlVector(rng)};
+    c.prior = PriorSpec{YamlDouble(rng, 1e14, true), YamlDouble(rng, 1e8, true), YamlDouble(rng, 10.0, true)};
+    c.landmark_prior_var = YamlDouble(rng, 1e14, true);
+    c.biases = ImuBiases{YamlVector(rng, 100.0), YamlVector(rng, 1.0)};
   }
   return c;
 }
@@ -259,8 +260,9 @@ Dataset SmallDataset(CameraModel model) {
   std::mt19937 rng(12);
   Dataset d;
   d.config = RandomConfig(&rng, model, true);
+  d.config.imu.rate_hz = 200.0;  // the log's rate (a disagreement is a warning)
   for (int k = 0; k < 50; ++k) {
-    d.imu.push_back({5'000'000 * k, YamlVector(&rng), YamlVector(&rng)});
+    d.imu.push_back({5'000'000 * k, YamlVector(&rng, 100.0), YamlVector(&rng, 1e3)});
   }
   for (int k = 0; k < 10; ++k) {
     for (int id : {2, 5})
@@ -272,11 +274,11 @@ Dataset SmallDataset(CameraModel model) {
       {0, {0, 0, 100}, Eigen::Quaterniond::Identity()},
       {1'000'000'001, {0.1, 0.2, 100}, Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5)}};
   ImuBiases b;
-  b.accel = YamlVector(&rng);
-  b.gyro = YamlVector(&rng);
+  b.accel = YamlVector(&rng, 100.0);
+  b.gyro = YamlVector(&rng, 10.0);
   d.groundtruth_states = std::vector<GroundTruthState>{
       {0, {0, 0, 100}, Eigen::Quaterniond::Identity(), {0, 0.1, 0}, b},
-      {1'000'000'001, {0.1, 0.2, 100}, Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5), YamlVector(&rng), b}};
+      {1'000'000'001, {0.1, 0.2, 100}, Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5), YamlVector(&rng, 1e4), b}};
   return d;
 }
 

@@ -67,27 +67,21 @@ inline std::string ReadText(const std::string& path) {
   return text.str();
 }
 
-// Doubles of every magnitude and sign, with full 17-digit mantissas, plus the
-// values printing gets wrong most easily.
-inline double RandomDouble(std::mt19937* rng) {
-  static const double kSpecial[] = {0.0,
-                                    -0.0,
-                                    1.0,
-                                    0.1,
-                                    1e-300,
-                                    -1.7976931348623157e308,
-                                    5e-324,
-                                    123456789012345680.0,
-                                    2.2250738585072014e-308};
+// Doubles of every magnitude up to max_abs (the readers refuse values outside
+// their plausible ranges, plausible_ranges.h) and both signs, with full
+// 17-digit mantissas, plus the values printing gets wrong most easily.
+inline double RandomDouble(std::mt19937* rng, double max_abs = 10.0) {
+  const double special[] = {0.0, -0.0, 1.0, 0.1, 1e-300, -max_abs, max_abs, 5e-324, 2.2250738585072014e-308,
+                            std::nextafter(max_abs, 0.0)};
   const std::uint32_t pick = (*rng)() % 16;
-  if (pick < std::size(kSpecial)) return kSpecial[pick];
+  if (pick < std::size(special)) return special[pick];
   std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
-  std::uniform_int_distribution<int> exponent(-30, 30);
+  std::uniform_int_distribution<int> exponent(-30, static_cast<int>(std::floor(std::log10(max_abs))));
   return mantissa(*rng) * std::pow(10.0, exponent(*rng));
 }
 
-inline Eigen::Vector3d RandomVector(std::mt19937* rng) {
-  return {RandomDouble(rng), RandomDouble(rng), RandomDouble(rng)};
+inline Eigen::Vector3d RandomVector(std::mt19937* rng, double max_abs = 10.0) {
+  return {RandomDouble(rng, max_abs), RandomDouble(rng, max_abs), RandomDouble(rng, max_abs)};
 }
 
 inline Eigen::Quaterniond RandomRotation(std::mt19937* rng) {

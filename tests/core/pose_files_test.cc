@@ -32,9 +32,9 @@ TEST(Tum, RoundTripIsExact) {
   std::mt19937 rng(4);
   std::vector<StampedPose> poses;
   for (TimeNs t : RandomTimes(&rng, 300, 0))
-    poses.push_back({t, RandomVector(&rng), RandomRotation(&rng)});
+    poses.push_back({t, RandomVector(&rng, 1e7), RandomRotation(&rng)});
   poses.push_back(
-      {9'223'372'035'999'999'999, Eigen::Vector3d(1, 2, 3), Eigen::Quaterniond::Identity()});
+      {4'611'686'017'999'999'999, Eigen::Vector3d(1, 2, 3), Eigen::Quaterniond::Identity()});
   ASSERT_TRUE(WriteTum(dir.File("t.tum"), poses).ok());
   const std::vector<StampedPose> read = ReadTum(dir.File("t.tum")).value();
   ASSERT_EQ(read.size(), poses.size());
@@ -46,7 +46,7 @@ TEST(Tum, RoundTripIsExact) {
   ASSERT_TRUE(WriteTum(dir.File("again.tum"), read).ok());
   EXPECT_EQ(ReadText(dir.File("again.tum")), ReadText(dir.File("t.tum")));
   const std::string text = ReadText(dir.File("t.tum"));
-  EXPECT_NE(text.find("\n9223372035.999999999 1 2 3 0 0 0 1\n"), std::string::npos);
+  EXPECT_NE(text.find("\n4611686017.999999999 1 2 3 0 0 0 1\n"), std::string::npos);
 }
 
 TEST(Tum, TimesConvertExactlyFromText) {
@@ -109,10 +109,10 @@ TEST(EurocGroundTruth, RoundTripIsExact) {
   for (TimeNs t : RandomTimes(&rng, 200, 1403715524922140000)) {
     GroundTruthState s;
     s.t_ns = t;
-    s.p_n = RandomVector(&rng);
+    s.p_n = RandomVector(&rng, 1e7);
     s.q_nb = RandomRotation(&rng);
-    s.v_n = RandomVector(&rng);
-    s.biases = {RandomVector(&rng), RandomVector(&rng)};
+    s.v_n = RandomVector(&rng, 1e4);
+    s.biases = {RandomVector(&rng, 100.0), RandomVector(&rng, 10.0)};
     states.push_back(s);
   }
   ASSERT_TRUE(WriteEurocGroundTruth(dir.File("gt.csv"), states).ok());

@@ -36,6 +36,9 @@ struct DatasetConfig {
   std::optional<PriorSpec> prior;            // absent: free gauge
   std::optional<double> landmark_prior_var;  // [m^2]
   std::optional<ImuBiases> biases;           // initial bias estimate
+  // Where imu.rate_hz was read ("PATH:LINE:COLUMN"), for messages; empty for
+  // a configuration built in code.
+  std::string imu_rate_source;
 
   Eigen::Vector3d gravity_n() const { return GravityNav(gravity); }
 };

@@ -63,9 +63,18 @@ inline constexpr char kGroundTruthStatesFile[] = "groundtruth.csv";
 inline constexpr char kLandmarksFile[] = "landmarks.csv";
 inline constexpr char kPositionFixesFile[] = "position_fixes.csv";
 
-StatusOr<DatasetConfig> ReadDatasetConfig(const std::string& path);
+// What a dataset is read for. The estimators (refine, ekf, gauge) weight
+// measurements by 1 / noise and need observations, so for kEstimation every
+// noise value must be positive (at least plausible::kMinEstimationNoise) and
+// observations.csv must hold at least one row; anything else (kAny: round
+// trips, simulated exact data) accepts noise values of 0 and no observations.
+enum class DatasetUse { kAny, kEstimation };
+
+// Every value must lie in its plausible range (plausible_ranges.h).
+StatusOr<DatasetConfig> ReadDatasetConfig(const std::string& path, DatasetUse use = DatasetUse::kAny);
 // `source` names the text in messages.
-StatusOr<DatasetConfig> ParseDatasetConfig(const std::string& yaml_text, const std::string& source);
+StatusOr<DatasetConfig> ParseDatasetConfig(const std::string& yaml_text, const std::string& source,
+                                           DatasetUse use = DatasetUse::kAny);
 
 // The text of dataset.yaml for `config`: a comment saying what the file is and
 // its units, then the keys above, numbers in the shortest text that reads
@@ -74,9 +83,12 @@ StatusOr<DatasetConfig> ParseDatasetConfig(const std::string& yaml_text, const s
 std::string DatasetConfigYaml(const DatasetConfig& config);
 Status WriteDatasetConfig(const std::string& path, const DatasetConfig& config);
 
-// Reads a dataset folder. Warnings (gaps in the IMU log) are appended to
-// `warnings` if given.
-StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* warnings = nullptr);
+// Reads a dataset folder. Warnings are appended to `warnings` if given: gaps
+// in the IMU log, and an imu.rate_hz that disagrees by more than
+// kImuRateTolerance with the median sample interval of imu.csv.
+StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* warnings = nullptr,
+                              DatasetUse use = DatasetUse::kAny);
+inline constexpr double kImuRateTolerance = 0.01;
 
 // Writes a dataset folder as the output of `obslam simulate`
 // (output_folder.h: no partial output; an existing `dir` is replaced only if

@@ -36,6 +36,9 @@ inline constexpr double kImuGapFactor = 1.5;
 StatusOr<std::vector<ImuSample>> ReadImuCsv(const std::string& path,
                                             std::vector<std::string>* warnings = nullptr);
 
+// The median interval between consecutive samples [ns] (at least 2 samples).
+TimeNs MedianInterval(const std::vector<ImuSample>& samples);
+
 // Writes samples in the format above, every number in the shortest text that
 // reads back exactly. The file is replaced atomically.
 Status WriteImuCsv(const std::string& path, const std::vector<ImuSample>& samples);

@@ -1,0 +1,116 @@
+// Data that used to give silent nonsense or messages without a place: absurd
+// magnitudes, an IMU rate that disagrees with the log, zero noise and an
+// empty observations.csv. Each is refused (or warned about) naming file, line
+// and field, and nothing is written.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+
+namespace obslam {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadAll;
+using testing::RunObslam;
+
+// Replaces the first `from` in the file by `to`.
+void Edit(const std::string& path, const std::string& from, const std::string& to) {
+  std::string text = ReadAll(path);
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from << " in " << path;
+  text.replace(at, from.size(), to);
+  std::ofstream(path) << text;
+}
+
+class BadDataCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::FreshTempDir("bad_data");
+    ASSERT_EQ(RunObslam("simulate --scenario paper-case-2 --quiet --out " + dir_ + "/ds", "bd_sim").exit_code, 0);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  // A copy of the dataset to spoil.
+  std::string Copy(const std::string& name) {
+    const std::string copy = dir_ + "/" + name;
+    fs::copy(dir_ + "/ds", copy, fs::copy_options::recursive);
+    return copy;
+  }
+  std::string dir_;
+};
+
+TEST_F(BadDataCli, AbsurdMagnitudesAreRefusedNamingTheField) {
+  const std::string imu = Copy("imu");
+  Edit(imu + "/imu.csv", "\n0,", "\n0,1e308,0,0,0,0,9.81\n1,");
+  const std::string initial = Copy("initial");
+  Edit(initial + "/dataset.yaml", "position: [", "position: [1e308, 0, 0]  # was [");
+  for (const auto& [ds, expected] : std::vector<std::pair<std::string, std::string>>{
+           {imu, imu + "/imu.csv:2: column 2 (w_RS_S_x [rad s^-1]): 1e308 is outside the plausible range [-100, 100] "
+                       "rad/s of an angular rate"},
+           {initial, initial + "/dataset.yaml:9:14: initial.position[0]: 1e308 is outside the plausible range "
+                               "[-1e7, 1e7] m of a position"}}) {
+    for (const char* command : {"refine", "ekf", "gauge"}) {
+      const std::string out = std::string(command) == "gauge" ? "" : " --out " + dir_ + "/out";
+      const auto r = RunObslam(std::string(command) + " --quiet --dataset " + ds + out, command);
+      EXPECT_EQ(r.exit_code, 1) << command << "\n" << r.err;
+      EXPECT_EQ(r.err, "obslam: " + expected + "\n") << command;
+      EXPECT_FALSE(fs::exists(dir_ + "/out")) << command;
+    }
+  }
+  // A landmark at 1e308 in a scenario.
+  std::ofstream(dir_ + "/far.yaml") << "initial: {position: [0, 0, 100], velocity: [0, 0.1, 0]}\n"
+                                       "trajectory: {kind: segments, segments: [{duration: 50, specific_force: [0, 0, 9.81]}]}\n"
+                                       "landmarks: [{id: 1, position: [1e308, 10, 0]}]\n"
+                                       "visibility: [[1]]\n"
+                                       "imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.1}\n"
+                                       "camera: {model: relative_position, rate_hz: 25, position_noise: 0.1}\n";
+  const auto far = RunObslam("observability --scenario " + dir_ + "/far.yaml", "bd_far");
+  EXPECT_EQ(far.exit_code, 1);
+  EXPECT_EQ(far.err, "obslam: " + dir_ + "/far.yaml:3:32: landmarks[0].position[0]: 1e308 is outside the plausible "
+                                         "range [-1e7, 1e7] m of a position\n");
+  EXPECT_TRUE(far.out.empty());
+}
+
+TEST_F(BadDataCli, ADeclaredImuRateThatDisagreesWithTheLogIsAWarning) {
+  const std::string ds = Copy("rate");
+  Edit(ds + "/dataset.yaml", "rate_hz: 100", "rate_hz: 7");
+  const auto r = RunObslam("ekf --quiet --dataset " + ds + " --out " + dir_ + "/out", "bd_rate");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("ekf: warning: " + ds + "/dataset.yaml:13:12: imu.rate_hz: 7 Hz, but the median sample "
+                       "interval of " + ds + "/imu.csv is 0.01 s (100 Hz); they disagree by more than 1%"),
+            std::string::npos)
+      << r.err;
+  const auto same = RunObslam("ekf --quiet --dataset " + dir_ + "/ds --out " + dir_ + "/out2", "bd_rate_ok");
+  EXPECT_EQ(same.exit_code, 0);
+  EXPECT_TRUE(same.err.empty()) << same.err;
+}
+
+TEST_F(BadDataCli, ZeroNoiseAndNoObservationsNameTheirPlace) {
+  const std::string zero = Copy("zero");
+  Edit(zero + "/dataset.yaml", "accel_noise: 0.01", "accel_noise: 0");
+  const std::string empty = Copy("empty");
+  std::ofstream(empty + "/observations.csv") << "#timestamp [ns],landmark_id,x [m],y [m],z [m]\n";
+  for (const char* command : {"refine", "ekf", "gauge"}) {
+    const std::string out = std::string(command) == "gauge" ? "" : " --out " + dir_ + "/out";
+    const auto z = RunObslam(std::string(command) + " --quiet --dataset " + zero + out, command);
+    EXPECT_EQ(z.exit_code, 1);
+    EXPECT_EQ(z.err.rfind("obslam: " + zero + "/dataset.yaml:14:16: imu.accel_noise: must be positive for estimation, "
+                          "got 0 (refine, ekf and gauge weight measurements by 1 / noise; 0 means exact simulated data, "
+                          "for simulate only)",
+                          0),
+              0u)
+        << z.err;
+    const auto e = RunObslam(std::string(command) + " --quiet --dataset " + empty + out, command);
+    EXPECT_EQ(e.exit_code, 1);
+    EXPECT_EQ(e.err, "obslam: " + empty + "/observations.csv:1: no observations after the header; refine, ekf and "
+                                          "gauge need landmark observations\n");
+    EXPECT_FALSE(fs::exists(dir_ + "/out"));
+  }
+}
+
+}  // namespace
+}  // namespace obslam
