@@ -1,5 +1,6 @@
 // obslam: observability-aware inertial SLAM backend. Dispatches subcommands.
 
+#include <csignal>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -85,6 +86,9 @@ int Main(int argc, char** argv) {
 }  // namespace obslam::apps
 
 int main(int argc, char** argv) {
+  // Past a file-size limit (ulimit -f) write(2) then fails with EFBIG, which
+  // is reported with the file's name, instead of the process being killed.
+  std::signal(SIGXFSZ, SIG_IGN);
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);
   return obslam::apps::Main(argc, argv);

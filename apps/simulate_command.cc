@@ -5,6 +5,7 @@
 #include "flags.h"
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/dataset_io.h"
+#include "obslam/core/file_io.h"
 #include "obslam/core/simulation.h"
 
 namespace obslam::apps {
@@ -21,6 +22,12 @@ int RunSimulate() {
   options.seed = static_cast<std::uint64_t>(FLAGS_seed);
   options.exact_initial = FLAGS_exact_initial;
   if (!FLAGS_quiet) options.progress = [](const std::string& stage) { std::cerr << "simulate: " << stage << "\n"; };
+  options.check_size = [&out](const DatasetSizeEstimate& estimate) {
+    std::vector<std::string> warnings;
+    const Status s = CheckDatasetSize(estimate, AvailableBytes(out.value().dir()), &warnings);
+    for (const std::string& w : warnings) std::cerr << "simulate: warning: " << w << "\n";
+    return s;
+  };
   StatusOr<SimulatedDataset> simulated = SimulateDataset(scenario.value(), options);
   if (!simulated.ok()) return Fail(simulated.status().message());
   const Dataset& d = simulated.value().dataset;

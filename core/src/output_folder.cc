@@ -301,7 +301,14 @@ Status OutputFolder::Commit(const std::function<Status(const std::string& stagin
   };
   if (!staging_lock.ok()) return discard(staging_lock.status());
 
-  if (Status s = write(staging.string()); !s.ok()) return discard(Status::Error(dir_ + ": not written: " + s.message()));
+  if (Status s = write(staging.string()); !s.ok()) {
+    // Name the files as they would have been, not by the temporary folder.
+    std::string why = s.message();
+    for (std::size_t at; (at = why.find(staging.string())) != std::string::npos;) {
+      why.replace(at, staging.string().size(), dir_);
+    }
+    return discard(Status::Error(dir_ + ": not written: " + why));
+  }
   OutputMarker marker = internal::MarkerOfFolder(staging.string(), {kStagingLock, kOutputMarkerFile});
   marker.command = o.command;
   marker.run = run;

@@ -1,6 +1,9 @@
 #include "obslam/core/simulation.h"
 
 #include <cstdio>
+#include <utility>
+
+#include "csv_reader.h"
 
 #include "obslam/core/camera_simulator.h"
 #include "obslam/core/euroc_groundtruth.h"
@@ -83,12 +86,80 @@ StatusOr<SimulatedImu> RealImu(const Scenario& scenario, const Trajectory& traje
   return imu;
 }
 
+// "5.1 GB", "31 MB", "520 kB" (decimal units, two digits or more).
+std::string Gigabytes(std::uint64_t bytes) {
+  const double b = static_cast<double>(bytes);
+  char text[32];
+  const double scale = b >= 1e9 ? 1e-9 : b >= 1e6 ? 1e-6 : 1e-3;
+  const char* unit = b >= 1e9 ? "GB" : b >= 1e6 ? "MB" : "kB";
+  std::snprintf(text, sizeof(text), b * scale >= 100.0 ? "%.0f %s" : "%.2g %s", b * scale, unit);
+  return text;
+}
+
 }  // namespace
+
+std::string DatasetSizeEstimate::Describe() const {
+  char rate[64];
+  std::snprintf(rate, sizeof(rate), "%g Hz over %g s", imu_rate_hz, duration_s);
+  return "about " + Gigabytes(total_bytes) + ": " + std::to_string(imu_rows) + " IMU samples (" + rate +
+         "), each with ground truth in groundtruth.tum and groundtruth.csv, " + std::to_string(observation_rows) +
+         " observations" + (fix_rows > 0 ? ", " + std::to_string(fix_rows) + " position fixes" : "");
+}
+
+DatasetSizeEstimate EstimateDatasetSize(const Scenario& scenario, const Trajectory& trajectory,
+                                        const ObservationSchedule& schedule) {
+  DatasetSizeEstimate e;
+  e.duration_s = ToSeconds(trajectory.end_ns() - trajectory.start_ns());
+  e.imu_rate_hz = scenario.imu.rate_hz;
+  e.imu_rows = static_cast<std::uint64_t>(e.duration_s * e.imu_rate_hz) + 1;
+  e.observation_rows = schedule.num_observations;
+  if (scenario.gps) e.fix_rows = static_cast<std::uint64_t>(e.duration_s * scenario.gps->rate_hz) + 1;
+  const std::pair<const char*, std::uint64_t> files[] = {
+      {"imu.csv", e.imu_rows * kBytesPerImuRow},
+      {"groundtruth.tum", e.imu_rows * kBytesPerTumRow},
+      {"groundtruth.csv", e.imu_rows * kBytesPerGroundTruthRow},
+      {"observations.csv", e.observation_rows * kBytesPerObservationRow},
+      {"position_fixes.csv", e.fix_rows * kBytesPerFixRow}};
+  for (const auto& [name, bytes] : files) {
+    e.total_bytes += bytes;
+    if (bytes > e.largest_file_bytes) {
+      e.largest_file_bytes = bytes;
+      e.largest_file = name;
+    }
+  }
+  e.memory_bytes = e.imu_rows * kMemoryPerImuRow + e.largest_file_bytes;
+  return e;
+}
+
+Status CheckDatasetSize(const DatasetSizeEstimate& e, std::uint64_t free_bytes, std::vector<std::string>* warnings) {
+  const std::string hint = "; lower imu.rate_hz or shorten the flight (the segments' durations, or duration_s)";
+  if (e.largest_file_bytes > internal::kMaxCsvBytes) {
+    return Status::Error("the dataset would be " + e.Describe() + "; " + e.largest_file + " alone about " +
+                         Gigabytes(e.largest_file_bytes) + ", more than the " +
+                         internal::ByteSizeText(internal::kMaxCsvBytes) + " obslam reads in one file" + hint);
+  }
+  if (e.total_bytes > free_bytes) {
+    return Status::Error("the dataset would be " + e.Describe() + ", but only " + Gigabytes(free_bytes) +
+                         " are free where it goes" + hint);
+  }
+  if (e.total_bytes > kLargeDatasetBytes && warnings != nullptr) {
+    warnings->push_back("writing a large dataset, " + e.Describe() + ", with about " + Gigabytes(e.memory_bytes) +
+                        " of memory");
+  }
+  return Status::Ok();
+}
 
 StatusOr<SimulatedDataset> SimulateDataset(const Scenario& scenario, const SimulationOptions& options) {
   StatusOr<std::unique_ptr<Trajectory>> trajectory_or = MakeTrajectory(scenario);
   if (!trajectory_or.ok()) return trajectory_or.status();
   const Trajectory& trajectory = *trajectory_or.value();
+
+  Report(options, "observation schedule");
+  StatusOr<ObservationSchedule> schedule = BuildObservationSchedule(scenario, trajectory);
+  if (!schedule.ok()) return schedule.status();
+  if (options.check_size) {
+    if (Status s = options.check_size(EstimateDatasetSize(scenario, trajectory, schedule.value())); !s.ok()) return s;
+  }
 
   SimulatedDataset out;
   Dataset& d = out.dataset;
@@ -104,9 +175,6 @@ StatusOr<SimulatedDataset> SimulateDataset(const Scenario& scenario, const Simul
   }
   d.imu = imu.samples;
 
-  Report(options, "observation schedule");
-  StatusOr<ObservationSchedule> schedule = BuildObservationSchedule(scenario, trajectory);
-  if (!schedule.ok()) return schedule.status();
   Report(options, std::to_string(schedule.value().num_observations) + " observations");
   d.observations = SimulateObservations(scenario.camera, scenario.landmarks, trajectory,
                                         schedule.value(), SubSeed(options.seed, 1));

@@ -3,6 +3,9 @@
 // empty observations.csv. Each is refused (or warned about) naming file, line
 // and field, and nothing is written.
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -109,6 +112,40 @@ TEST_F(BadDataCli, ZeroNoiseAndNoObservationsNameTheirPlace) {
     EXPECT_EQ(e.err, "obslam: " + empty + "/observations.csv:1: no observations after the header; refine, ekf and "
                                           "gauge need landmark observations\n");
     EXPECT_FALSE(fs::exists(dir_ + "/out"));
+  }
+}
+
+TEST_F(BadDataCli, HugeOutputIsRefusedFirstAndFailedWritesSayWhy) {
+  // Issue 11: 10 kHz for 1,000 s wrote 5.1 GB without a word.
+  std::ofstream(dir_ + "/huge.yaml") << "initial: {position: [0, 0, 100], velocity: [0, 0.1, 0]}\n"
+                                        "trajectory: {kind: segments, segments: [{duration: 1000, specific_force: [0, 0, 9.81]}]}\n"
+                                        "landmarks: [{id: 1, position: [0, 10, 0]}]\n"
+                                        "visibility: [[1]]\n"
+                                        "imu: {rate_hz: 10000, accel_noise: 0.01, gyro_noise_deg_s: 0.1}\n"
+                                        "camera: {model: relative_position, rate_hz: 25, position_noise: 0.1}\n";
+  const auto huge = RunObslam("simulate --quiet --scenario " + dir_ + "/huge.yaml --out " + dir_ + "/out", "bd_huge");
+  EXPECT_EQ(huge.exit_code, 1);
+  EXPECT_EQ(huge.err, "obslam: the dataset would be about 5.1 GB: 10000001 IMU samples (10000 Hz over 1000 s), each "
+                      "with ground truth in groundtruth.tum and groundtruth.csv, 25000 observations; groundtruth.csv "
+                      "alone about 2.4 GB, more than the 2 GiB obslam reads in one file; lower imu.rate_hz or shorten "
+                      "the flight (the segments' durations, or duration_s)\n");
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+  // A write that fails (here past `ulimit -f`; a full disk is the same path)
+  // names the file and the cause, exits 1 (not killed by SIGXFSZ) and leaves
+  // nothing.
+  const auto limited = RunObslam("simulate --quiet --scenario paper-case-2 --out " + dir_ + "/out", "bd_limit");
+  ASSERT_EQ(limited.exit_code, 0);
+  const std::string command = "sh -c 'ulimit -f 100; exec " + std::string(OBSLAM_BINARY_DIR) +
+                              "/obslam simulate --quiet --scenario paper-case-1 --out " + dir_ + "/out' 2>" + dir_ +
+                              "/err";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status)) << "killed";
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_EQ(ReadAll(dir_ + "/err"), "obslam: " + dir_ + "/out: not written: " + dir_ +
+                                        "/out/imu.csv: write failed: File too large\n");
+  EXPECT_NE(ReadAll(dir_ + "/out/observations.csv").find("#timestamp"), std::string::npos) << "the old output is kept";
+  for (const auto& e : fs::directory_iterator(dir_)) {
+    EXPECT_EQ(e.path().filename().string().find(".out."), std::string::npos) << e.path();
   }
 }
 

@@ -22,4 +22,5 @@ obslam_add_test(
     so3_test.cc
     spline_trajectory_test.cc
     strapdown_ins_test.cc
+    write_errors_test.cc
   DEPS obslam_core)

@@ -14,7 +14,9 @@
 //     v_hat = v - dv, C_hat = Exp(psi) C), or the truth itself when the scenario
 //     has no prior or exact_initial is set.
 // The random streams (IMU, camera, initial error, position fixes) are derived from one
-// seed, so a seed reproduces the dataset bit for bit.
+// seed, so a seed reproduces the dataset bit for bit. The size of the output
+// is estimated before any sample is drawn (EstimateDatasetSize), so that a
+// predictably huge dataset is refused or warned about before the work.
 
 #include <cstdint>
 #include <functional>
@@ -22,17 +24,61 @@
 #include <vector>
 
 #include "obslam/core/dataset.h"
+#include "obslam/core/observation_schedule.h"
 #include "obslam/core/scenario.h"
 #include "obslam/core/stamped_pose.h"
 #include "obslam/core/status.h"
 
 namespace obslam {
 
+// The size of the dataset folder a simulation writes, known before any
+// sample is drawn: rows from the duration, the rates and the observation
+// schedule; bytes per row as the writers write full-precision numbers
+// (kBytesPer*), memory as the samples and the largest file's text take it.
+struct DatasetSizeEstimate {
+  double duration_s = 0.0;
+  double imu_rate_hz = 0.0;
+  std::uint64_t imu_rows = 0;  // each with a ground-truth row in 2 files
+  std::uint64_t observation_rows = 0;
+  std::uint64_t fix_rows = 0;
+  std::uint64_t total_bytes = 0;
+  std::uint64_t largest_file_bytes = 0;
+  std::string largest_file;
+  std::uint64_t memory_bytes = 0;
+
+  // "about 5.1 GB: 10000001 IMU samples (10000 Hz over 1000 s), each with
+  // ground truth in groundtruth.tum and groundtruth.csv, 25001 observations".
+  std::string Describe() const;
+};
+inline constexpr std::uint64_t kBytesPerImuRow = 140;
+inline constexpr std::uint64_t kBytesPerTumRow = 130;
+inline constexpr std::uint64_t kBytesPerGroundTruthRow = 240;
+inline constexpr std::uint64_t kBytesPerObservationRow = 80;
+inline constexpr std::uint64_t kBytesPerFixRow = 80;
+// In memory per IMU sample: the sample, its true biases, the ground-truth
+// pose and two copies of the ground-truth state.
+inline constexpr std::uint64_t kMemoryPerImuRow = 440;
+
+// Above this a simulation warns before it starts.
+inline constexpr std::uint64_t kLargeDatasetBytes = std::uint64_t{1} << 30;
+
+DatasetSizeEstimate EstimateDatasetSize(const Scenario& scenario, const Trajectory& trajectory,
+                                        const ObservationSchedule& schedule);
+
+// Refuses a dataset obslam could not read back (a file over the CSV readers'
+// 2 GiB) or that does not fit in `free_bytes`, with a hint; warns (appended
+// to `warnings`) above kLargeDatasetBytes.
+Status CheckDatasetSize(const DatasetSizeEstimate& estimate, std::uint64_t free_bytes,
+                        std::vector<std::string>* warnings);
+
 struct SimulationOptions {
   std::uint64_t seed = 1;
   bool exact_initial = false;
   // Called with a short description of each stage, for progress output.
   std::function<void(const std::string&)> progress;
+  // Called with the size estimate before any sample is drawn; an error stops
+  // the simulation.
+  std::function<Status(const DatasetSizeEstimate&)> check_size;
 };
 
 struct SimulatedDataset {
