@@ -18,6 +18,7 @@ obslam_add_library(
     src/camera_model.cc
     src/camera_simulator.cc
     src/chi_square.cc
+    src/csv_header.cc
     src/csv_reader.cc
     src/dataset_io.cc
     src/dataset_yaml.cc

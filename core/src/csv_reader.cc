@@ -153,6 +153,29 @@ bool CsvReader::FirstLineIsHeader(const std::vector<std::string>& columns) const
   return true;
 }
 
+std::vector<std::string> CsvReader::ReadHeaderNames() {
+  std::string_view first;
+  do {  // blank lines before the header are skipped
+    if (!NextLine(&first)) FailFile("empty file; expected the header line '" + HeaderText() + "'");
+    first = Trim(first);
+  } while (first.empty());
+  std::vector<std::string_view> names;
+  const bool hash = first.front() == '#';
+  Split(hash ? first.substr(1) : first, FieldSeparator::kComma, &names);
+  std::int64_t number = 0;
+  const std::string_view lead = names.front();
+  const bool numeric = !lead.empty() && (std::from_chars(lead.data(), lead.data() + lead.size(), number).ec ==
+                                             std::errc() || lead.front() == '-' || lead.front() == '.');
+  if (!hash && numeric) {
+    FailLine("missing header line; expected '" + HeaderText() + "', got " + Quote(first));
+  }
+  if (names.size() != columns_.size()) {
+    FailLine("header has " + std::to_string(names.size()) + " columns, expected " +
+             std::to_string(columns_.size()) + " ('" + HeaderText() + "')");
+  }
+  return std::vector<std::string>(names.begin(), names.end());
+}
+
 void CsvReader::ReadHeader() {
   std::string_view first;
   do {  // blank lines before the header are skipped

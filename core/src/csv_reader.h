@@ -72,6 +72,10 @@ class CsvReader {
   // Checks that line 1 is the header of columns(); throws on an empty file, a
   // first line that is not a header, or a header naming other columns.
   void ReadHeader();
+  // Reads the header line — '#' then the names, or the names alone when the
+  // first of them is not a number — and returns its names; throws on an empty
+  // file, a first line of data, or a header with another number of columns.
+  std::vector<std::string> ReadHeaderNames();
 
   // Moves to the next data line and splits it into fields; returns false at
   // the end of the file. Throws if the line has the wrong number of fields.

@@ -135,7 +135,7 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
     dataset.groundtruth = std::move(groundtruth).value();
   }
   if (Exists(states_path)) {
-    StatusOr<std::vector<GroundTruthState>> states = ReadEurocGroundTruth(states_path);
+    StatusOr<std::vector<GroundTruthState>> states = ReadEurocGroundTruth(states_path, warnings);
     if (!states.ok()) return states.status();
     dataset.groundtruth_states = std::move(states).value();
   }

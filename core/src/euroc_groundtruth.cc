@@ -1,5 +1,6 @@
 #include "obslam/core/euroc_groundtruth.h"
 
+#include "csv_header.h"
 #include "csv_reader.h"
 #include "obslam/core/file_io.h"
 
@@ -33,13 +34,48 @@ const std::vector<std::string>& Columns() {
 }
 // clang-format on
 
+// The header names other tools write for these columns (csv_header.h):
+// OpenVINS' "#time(ns),px,py,pz,qw,qx,qy,qz,vx,vy,vz,bwx,bwy,bwz,bax,bay,baz".
+const std::vector<internal::ColumnNames>& HeaderVariants() {
+  using internal::Spellings;
+  const std::vector<std::string> p = {"prsr", "p", "pos", "position", "t", ""};
+  const std::vector<std::string> q = {"qrs", "q", "quat", "quaternion", "orientation", "rot", ""};
+  const std::vector<std::string> v = {"vrsr", "v", "vel", "velocity"};
+  const std::vector<std::string> bw = {"bwrss", "bw", "bg", "bgyro", "bgyr", "bomega", "gyrobias", "biasgyro", "biasw"};
+  const std::vector<std::string> ba = {"barss", "ba", "bacc", "baccel", "accbias", "accelbias", "biasacc", "biasa"};
+  const std::vector<std::string> m = {"m"}, mps = {"m/s", "ms^-1"}, rate = {"rad/s", "rads^-1"},
+                                 force = {"m/s^2", "ms^-2", "m/s2"}, none = {};
+  static const std::vector<internal::ColumnNames> kVariants = {
+      {"the timestamp", {"timestamp", "time", "t", "stamp", "ts"}, {"ns"}},
+      {"the position x", Spellings(p, "x"), m},
+      {"the position y", Spellings(p, "y"), m},
+      {"the position z", Spellings(p, "z"), m},
+      {"the quaternion's w", Spellings(q, "w"), none},
+      {"the quaternion's x", Spellings(q, "x"), none},
+      {"the quaternion's y", Spellings(q, "y"), none},
+      {"the quaternion's z", Spellings(q, "z"), none},
+      {"the velocity x", Spellings(v, "x"), mps},
+      {"the velocity y", Spellings(v, "y"), mps},
+      {"the velocity z", Spellings(v, "z"), mps},
+      {"the gyro bias x", Spellings(bw, "x"), rate},
+      {"the gyro bias y", Spellings(bw, "y"), rate},
+      {"the gyro bias z", Spellings(bw, "z"), rate},
+      {"the accelerometer bias x", Spellings(ba, "x"), force},
+      {"the accelerometer bias y", Spellings(ba, "y"), force},
+      {"the accelerometer bias z", Spellings(ba, "z"), force}};
+  return kVariants;
+}
+
 Eigen::Vector3d Vector(const CsvReader& csv, std::size_t first, const PlausibleRange& range) {
   return {csv.DoubleIn(first, range), csv.DoubleIn(first + 1, range), csv.DoubleIn(first + 2, range)};
 }
 
-std::vector<GroundTruthState> Read(const std::string& path) {
+std::vector<GroundTruthState> Read(const std::string& path, std::vector<std::string>* warnings) {
   CsvReader csv(path, internal::FieldSeparator::kComma, Columns());
-  csv.ReadHeader();
+  internal::CheckHeaderVariant(&csv, HeaderVariants(),
+                               "EuRoC's order: timestamp, position x y z, quaternion w x y z, velocity x y z, "
+                               "gyro bias x y z, accelerometer bias x y z",
+                               warnings);
   std::vector<GroundTruthState> states;
   states.reserve(csv.RowsToReserve());
   std::int64_t previous_line = 0;
@@ -74,9 +110,10 @@ void AppendVector(const Eigen::Vector3d& v, std::string* out) {
 
 }  // namespace
 
-StatusOr<std::vector<GroundTruthState>> ReadEurocGroundTruth(const std::string& path) {
+StatusOr<std::vector<GroundTruthState>> ReadEurocGroundTruth(const std::string& path,
+                                                             std::vector<std::string>* warnings) {
   try {
-    return Read(path);
+    return Read(path, warnings);
   } catch (const internal::CsvError& e) {
     return Status::Error(e.what());
   }

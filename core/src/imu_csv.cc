@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "csv_header.h"
 #include "csv_reader.h"
 #include "obslam/core/file_io.h"
 
@@ -24,6 +25,24 @@ const std::vector<std::string>& Columns() {
       "timestamp [ns]",    "w_RS_S_x [rad s^-1]", "w_RS_S_y [rad s^-1]", "w_RS_S_z [rad s^-1]",
       "a_RS_S_x [m s^-2]", "a_RS_S_y [m s^-2]",   "a_RS_S_z [m s^-2]"};
   return kColumns;
+}
+
+// The header names other tools write for these columns (csv_header.h).
+const std::vector<internal::ColumnNames>& HeaderVariants() {
+  using internal::Spellings;
+  const std::vector<std::string> gyro = {"wrss", "w", "omega", "gyro", "gyr", "g", "angularvelocity", "angvel", "wm"};
+  const std::vector<std::string> accel = {"arss", "a", "alpha", "acc", "accel", "am", "linearacceleration", "linacc"};
+  const std::vector<std::string> rate = {"rad/s", "rads^-1"};
+  const std::vector<std::string> force = {"m/s^2", "ms^-2", "m/s2"};
+  static const std::vector<internal::ColumnNames> kVariants = {
+      {"the timestamp", {"timestamp", "time", "t", "stamp", "ts"}, {"ns"}},
+      {"the angular rate x", Spellings(gyro, "x"), rate},
+      {"the angular rate y", Spellings(gyro, "y"), rate},
+      {"the angular rate z", Spellings(gyro, "z"), rate},
+      {"the specific force x", Spellings(accel, "x"), force},
+      {"the specific force y", Spellings(accel, "y"), force},
+      {"the specific force z", Spellings(accel, "z"), force}};
+  return kVariants;
 }
 
 std::string Seconds(std::uint64_t ns) {
@@ -54,7 +73,9 @@ void ReportGaps(const std::string& path, const std::vector<ImuSample>& samples,
 
 std::vector<ImuSample> Read(const std::string& path, std::vector<std::string>* warnings) {
   CsvReader csv(path, internal::FieldSeparator::kComma, Columns());
-  csv.ReadHeader();
+  internal::CheckHeaderVariant(&csv, HeaderVariants(),
+                               "the columns are the timestamp, the angular rate x y z, the specific force x y z",
+                               warnings);
   std::vector<ImuSample> samples;
   std::vector<std::int64_t> lines;
   const std::size_t rows = csv.RowsToReserve();

@@ -115,6 +115,30 @@ TEST_F(BadDataCli, ZeroNoiseAndNoObservationsNameTheirPlace) {
   }
 }
 
+TEST_F(BadDataCli, HeadersOfOtherToolsAreReadAndAnotherOrderRefused) {
+  // Issue 11: OpenVINS' ground-truth header was refused ("header names
+  // 'time(ns)', expected 'timestamp'"); Kalibr's IMU header too.
+  const std::string ds = Copy("headers");
+  std::string gt = ReadAll(ds + "/groundtruth.csv");
+  gt = "#time(ns),px,py,pz,qw,qx,qy,qz,vx,vy,vz,bwx,bwy,bwz,bax,bay,baz" + gt.substr(gt.find('\n'));
+  std::ofstream(ds + "/groundtruth.csv") << gt;
+  std::string imu = ReadAll(ds + "/imu.csv");
+  std::ofstream(ds + "/imu.csv") << "timestamp,omega_x,omega_y,omega_z,alpha_x,alpha_y,alpha_z" + imu.substr(imu.find('\n'));
+  const auto r = RunObslam("ekf --quiet --dataset " + ds + " --out " + dir_ + "/out", "bd_headers");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_NE(r.out.find("RMSE position [m]"), std::string::npos) << r.out;
+  Edit(ds + "/groundtruth.csv", "qw,qx,qy,qz", "qx,qy,qz,qw");
+  const auto order = RunObslam("ekf --quiet --dataset " + ds + " --out " + dir_ + "/out2", "bd_order");
+  EXPECT_EQ(order.exit_code, 1);
+  EXPECT_EQ(order.err.rfind("obslam: " + ds + "/groundtruth.csv:1: column 5 (q_RS_w []): header names 'qx', the "
+                            "quaternion's x; column 5 is the quaternion's w",
+                            0),
+            0u)
+      << order.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/out2"));
+}
+
 TEST_F(BadDataCli, HugeOutputIsRefusedFirstAndFailedWritesSayWhy) {
   // Issue 11: 10 kHz for 1,000 s wrote 5.1 GB without a word.
   std::ofstream(dir_ + "/huge.yaml") << "initial: {position: [0, 0, 100], velocity: [0, 0.1, 0]}\n"

@@ -8,6 +8,7 @@ obslam_add_test(
     csv_readers_test.cc
     dataset_io_test.cc
     gaussian_noise_test.cc
+    header_variants_test.cc
     imu_simulator_test.cc
     input_files_test.cc
     ins_error_model_test.cc

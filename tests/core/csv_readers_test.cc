@@ -89,10 +89,10 @@ TEST(ImuCsv, BadFilesNameFileLineAndColumn) {
       {"", ": ", "empty file; expected the header line '#timestamp [ns],w_RS_S_x"},
       {"  \n\n", ": ", "empty file"},
       {row2 + row2, ":1: ", "missing header line"},
-      {"#timestamp [ns],w_x,w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],a_RS_S_x [m s^-2],"
-       "a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n" +
-           row2,
-       ":1: ", "column 2 (w_RS_S_x [rad s^-1]): header names 'w_x'"},
+      // Specific force before angular rate: another order, refused (header
+      // variants of the same order are accepted, header_variants_test.cc).
+      {"#timestamp [ns],a_x,a_y,a_z,w_x,w_y,w_z\n" + row2, ":1: ",
+       "column 2 (w_RS_S_x [rad s^-1]): header names 'a_x', the specific force x; column 2 is the angular rate x"},
       {"#timestamp [ns],w_RS_S_x [rad s^-1]\n" + row2, ":1: ", "header has 2 columns, expected 7"},
       {header + row2 + "2000,1,2,3,4,5\n", ":3: ", "expected 7 columns, got 6"},
       {header + row2 + "2000,1,2,3,4,5,6,\n", ":3: ", "expected 7 columns, got 8"},

@@ -5,7 +5,10 @@
 // velocity and IMU biases of the body (the IMU, frame S) in the world frame R.
 //
 // The first line is the header, these 17 columns (EuRoC writes a space after
-// each comma; without is accepted too):
+// each comma; without is accepted too; so are other tools' names for the same
+// columns in the same order, such as OpenVINS'
+// "#time(ns),px,py,pz,qw,qx,qy,qz,vx,vy,vz,bwx,bwy,bwz,bax,bay,baz", with
+// stated units checked: csv_header.h):
 //   #timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m],
 //    q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [],
 //    v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1],
@@ -33,7 +36,9 @@
 
 namespace obslam {
 
-StatusOr<std::vector<GroundTruthState>> ReadEurocGroundTruth(const std::string& path);
+// Warnings (header names it cannot place) are appended to `warnings` if given.
+StatusOr<std::vector<GroundTruthState>> ReadEurocGroundTruth(const std::string& path,
+                                                             std::vector<std::string>* warnings = nullptr);
 
 // Writes the states in the format above (header as EuRoC writes it), every
 // number in the shortest text that reads back exactly. The file is replaced

@@ -3,8 +3,10 @@
 
 // IMU logs in EuRoC's ASL format (mav0/imu0/data.csv; a dataset's imu.csv).
 //
-// The first line is the header, exactly these 7 columns (spaces after the
-// commas are accepted):
+// The first line is the header, these 7 columns (spaces after the commas are
+// accepted; so are other tools' names for the same columns in the same order,
+// such as Kalibr's "timestamp,omega_x,omega_y,omega_z,alpha_x,alpha_y,alpha_z"
+// or "#time(ns),wx,wy,wz,ax,ay,az", with stated units checked: csv_header.h):
 //   #timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],
 //    a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]
 // then one sample per line:
