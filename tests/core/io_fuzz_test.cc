@@ -1,7 +1,10 @@
 // Randomised corruption of valid files, per reader: no mutation may crash a
 // reader (the suite runs under AddressSanitizer and UBSan in CI), every
-// rejection names the file first, and whatever is accepted keeps the format's
-// guarantees.
+// rejection names the file first, escapes what it quotes and stays short, and
+// whatever is accepted keeps the format's guarantees — including the
+// plausible ranges (plausible_ranges.h) against absurd numbers and binary
+// bytes (CorruptHarder). Output folders are fuzzed through their marker: no
+// corruption makes a run delete a file it did not write.
 
 #include <cmath>
 #include <set>
@@ -9,20 +12,27 @@
 #include <gtest/gtest.h>
 
 #include "io_test_utils.h"
+#include "test_utils.h"
 #include "obslam/core/dataset_io.h"
 #include "obslam/core/euroc_groundtruth.h"
 #include "obslam/core/imu_csv.h"
+#include "obslam/core/file_io.h"
 #include "obslam/core/landmarks_csv.h"
 #include "obslam/core/observations_csv.h"
+#include "obslam/core/output_folder.h"
+#include "obslam/core/plausible_ranges.h"
 #include "obslam/core/position_fixes_csv.h"
+#include "obslam/core/scenario_loader.h"
 #include "obslam/core/tum_io.h"
 
 namespace obslam {
 namespace {
 
+using testing::CorruptHarder;
 using testing::FuzzReader;
 using testing::ReadText;
 using testing::ScratchDir;
+using testing::WriteText;
 
 constexpr int kTrials = 400;
 
@@ -197,6 +207,121 @@ TEST(FileFuzz, DatasetYaml) {
       });
   EXPECT_GT(accepted, 0);  // edits inside comments are harmless
   EXPECT_LT(accepted, kTrials);
+}
+
+constexpr int kHardTrials = 250;
+
+bool Plausible(const Eigen::Vector3d& v, const PlausibleRange& range) {
+  return range.Contains(v.x()) && range.Contains(v.y()) && range.Contains(v.z());
+}
+
+TEST(FileFuzz, AbsurdNumbersAndBinaryBytesNeverPass) {
+  ScratchDir dir;
+  std::vector<ImuSample> samples;
+  for (int k = 0; k < 12; ++k) samples.push_back({1'000'000 * k + 5, {0.01 * k, -0.02, 0.07}, {0.3, 0.1, 9.81}});
+  ASSERT_TRUE(WriteImuCsv(dir.File("imu_valid.csv"), samples).ok());
+  FuzzReader(ReadText(dir.File("imu_valid.csv")), dir.File("imu.csv"), kHardTrials, 31,
+             [](const std::string& path) {
+               const StatusOr<std::vector<ImuSample>> imu = ReadImuCsv(path);
+               if (!imu.ok()) return imu.status();
+               for (const ImuSample& s : imu.value()) {
+                 EXPECT_TRUE(Plausible(s.omega_b, plausible::kAngularRate)) << s.omega_b.transpose();
+                 EXPECT_TRUE(Plausible(s.f_b, plausible::kSpecificForce)) << s.f_b.transpose();
+                 EXPECT_LE(s.t_ns, plausible::kMaxTimestampNs);
+               }
+               return Status::Ok();
+             },
+             CorruptHarder);
+
+  std::vector<LandmarkSpec> landmarks;
+  for (int i = 0; i < 8; ++i) landmarks.push_back({i, {0.5 * i, 10.0 - i, -1e3 * i}, i % 2 == 0});
+  ASSERT_TRUE(WriteLandmarksCsv(dir.File("lm_valid.csv"), landmarks).ok());
+  FuzzReader(ReadText(dir.File("lm_valid.csv")), dir.File("lm.csv"), kHardTrials, 32,
+             [](const std::string& path) {
+               const StatusOr<std::vector<LandmarkSpec>> read = ReadLandmarksCsv(path);
+               if (!read.ok()) return read.status();
+               for (const LandmarkSpec& lm : read.value()) EXPECT_TRUE(Plausible(lm.m_n, plausible::kPosition));
+               return Status::Ok();
+             },
+             CorruptHarder);
+
+  std::vector<Observation> obs;
+  for (int k = 0; k < 6; ++k) obs.push_back({40'000'000 * k, 1, {100.5 + k, 0.25, -1.25}});
+  ASSERT_TRUE(WriteObservationsCsv(dir.File("obs_valid.csv"), CameraModel::kRangeBearingElevation, obs).ok());
+  FuzzReader(ReadText(dir.File("obs_valid.csv")), dir.File("obs.csv"), kHardTrials, 33,
+             [](const std::string& path) {
+               const StatusOr<std::vector<Observation>> read =
+                   ReadObservationsCsv(path, CameraModel::kRangeBearingElevation);
+               if (!read.ok()) return read.status();
+               for (const Observation& o : read.value()) EXPECT_TRUE(plausible::kRange.Contains(o.z[0])) << o.z[0];
+               return Status::Ok();
+             },
+             CorruptHarder);
+
+  std::vector<GroundTruthState> states(4);
+  for (int k = 0; k < 4; ++k) {
+    states[k].t_ns = 1'000'000 * k;
+    states[k].p_n = {0.5, 2.0, 1.0 + k};
+    states[k].v_n = {-0.1, 0.2, 0.0};
+  }
+  ASSERT_TRUE(WriteEurocGroundTruth(dir.File("gt_valid.csv"), states).ok());
+  FuzzReader(ReadText(dir.File("gt_valid.csv")), dir.File("gt.csv"), kHardTrials, 34,
+             [](const std::string& path) {
+               std::vector<std::string> warnings;
+               const StatusOr<std::vector<GroundTruthState>> read = ReadEurocGroundTruth(path, &warnings);
+               for (const std::string& w : warnings) EXPECT_EQ(EscapeForMessage(w), w);
+               if (!read.ok()) return read.status();
+               for (const GroundTruthState& g : read.value()) {
+                 EXPECT_TRUE(Plausible(g.p_n, plausible::kPosition));
+                 EXPECT_TRUE(Plausible(g.v_n, plausible::kVelocity));
+                 EXPECT_TRUE(Plausible(g.biases.gyro, plausible::kGyroBias));
+               }
+               return Status::Ok();
+             },
+             CorruptHarder);
+
+  const std::string scenario = ReadText(testing::SourcePath("scenarios/paper-section-6.yaml"));
+  FuzzReader(scenario, dir.File("s.yaml"), kHardTrials, 35,
+             [](const std::string& path) {
+               const StatusOr<Scenario> s = LoadScenarioFile(path);
+               if (!s.ok()) return s.status();
+               EXPECT_TRUE(plausible::kImuRate.Contains(s.value().imu.rate_hz));
+               EXPECT_TRUE(plausible::kGravity.Contains(s.value().gravity));
+               for (const LandmarkSpec& lm : s.value().landmarks) EXPECT_TRUE(Plausible(lm.m_n, plausible::kPosition));
+               return Status::Ok();
+             },
+             CorruptHarder);
+}
+
+TEST(FileFuzz, ACorruptedOutputMarkerNeverDeletesAUsersFile) {
+  ScratchDir dir;
+  const std::string out = dir.File("out");
+  const auto write = [](const std::string& staging) {
+    Status s = WriteFileAtomically(staging + "/a.txt", "a");
+    if (s.ok()) s = EnsureDirectory(staging + "/sub");
+    if (s.ok()) s = WriteFileAtomically(staging + "/sub/b.txt", "b");
+    return s;
+  };
+  OutputFolderOptions options;
+  options.command = "refine";
+  std::mt19937 rng(36);
+  for (int trial = 0; trial < 150; ++trial) {
+    std::filesystem::remove_all(out);
+    ASSERT_TRUE(WriteOutputFolder(out, options, write).ok());
+    WriteText(out + "/keep.txt", "mine");
+    WriteText(out + "/sub/keep.txt", "mine too");
+    const std::string marker = out + "/" + kOutputMarkerFile;
+    WriteText(marker, CorruptHarder(ReadText(marker), &rng));
+    options.overwrite = trial % 2 == 0;
+    const Status s = WriteOutputFolder(out, options, write);
+    if (!s.ok()) {
+      EXPECT_EQ(s.message().rfind(out + ": ", 0), 0u) << s.message();
+      EXPECT_EQ(EscapeForMessage(s.message()), s.message());
+    }
+    EXPECT_EQ(ReadText(out + "/keep.txt"), "mine") << trial;
+    EXPECT_EQ(ReadText(out + "/sub/keep.txt"), "mine too") << trial;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) EXPECT_EQ(e.path().filename(), "out");
+  }
 }
 
 }  // namespace

@@ -24,6 +24,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "fuzz_utils.h"
+#include "obslam/core/message_text.h"
 #include "obslam/core/status.h"
 #include "obslam/core/time.h"
 
@@ -97,63 +99,25 @@ inline std::vector<TimeNs> RandomTimes(std::mt19937* rng, std::size_t count, Tim
   return t;
 }
 
-// 1 to 4 random edits of `text`: delete, insert or replace characters,
-// duplicate, swap or delete lines, truncate.
-inline std::string Corrupt(std::string text, std::mt19937* rng) {
-  static const std::string kAlphabet = "0123456789,.-+eE# \n\r\tx#nainf\xff";
-  const int edits = 1 + static_cast<int>((*rng)() % 4);
-  for (int e = 0; e < edits && !text.empty(); ++e) {
-    const std::size_t at = (*rng)() % text.size();
-    const std::size_t line_start =
-        text.rfind('\n', at) == std::string::npos ? 0 : text.rfind('\n', at) + 1;
-    const std::size_t line_end = std::min(text.find('\n', at), text.size());
-    const std::string line = text.substr(line_start, line_end - line_start) + "\n";
-    switch ((*rng)() % 7) {
-      case 0:
-        text.erase(at, 1 + (*rng)() % 6);
-        break;
-      case 1:
-        text.insert(at, 1, kAlphabet[(*rng)() % kAlphabet.size()]);
-        break;
-      case 2:
-        text[at] = kAlphabet[(*rng)() % kAlphabet.size()];
-        break;
-      case 3:
-        text.insert(line_start, line);
-        break;   // duplicate the line
-      case 4: {  // swap the line with the next one
-        const std::size_t next_end = std::min(text.find('\n', line_end + 1), text.size());
-        if (line_end >= text.size()) break;
-        const std::string next = text.substr(line_end + 1, next_end - line_end - 1);
-        text.replace(line_start, next_end - line_start,
-                     next + "\n" + line.substr(0, line.size() - 1));
-        break;
-      }
-      case 5:
-        text.erase(line_start, std::min(line.size(), text.size() - line_start));
-        break;
-      default:
-        text.resize(at);
-        break;  // truncate
-    }
-  }
-  return text;
-}
-
 // Writes `trials` corruptions of `valid` to `path` and reads each with `read`;
-// asserts that every rejection message starts with the path. Returns how many
-// were accepted (`read` checks what it accepts).
+// asserts that every rejection message starts with the path, holds nothing
+// raw from the file and is short. Returns how many were accepted (`read`
+// checks what it accepts).
 inline int FuzzReader(const std::string& valid, const std::string& path, int trials,
-                      std::uint32_t seed, const std::function<Status(const std::string&)>& read) {
+                      std::uint32_t seed, const std::function<Status(const std::string&)>& read,
+                      std::string (*corrupt)(std::string, std::mt19937*) = Corrupt) {
   std::mt19937 rng(seed);
   int accepted = 0;
   for (int trial = 0; trial < trials; ++trial) {
-    WriteText(path, Corrupt(valid, &rng));
+    WriteText(path, corrupt(valid, &rng));
     const Status status = read(path);
     if (status.ok()) {
       ++accepted;
     } else {
+      // Named by the file, nothing raw from the file, nothing long.
       EXPECT_EQ(status.message().rfind(path, 0), 0u) << status.message();
+      EXPECT_EQ(EscapeForMessage(status.message()), status.message());
+      EXPECT_LT(status.message().size(), path.size() + 400) << status.message();
     }
   }
   return accepted;
