@@ -11,6 +11,7 @@
 #include "obslam/core/gaussian_noise.h"
 #include "obslam/core/imu_simulator.h"
 #include "obslam/core/observation_schedule.h"
+#include "obslam/core/plausible_ranges.h"
 #include "obslam/core/so3.h"
 
 namespace obslam {
@@ -96,6 +97,27 @@ std::string Gigabytes(std::uint64_t bytes) {
   return text;
 }
 
+// The IMU readings a trajectory implies must be plausible (imu.csv would be
+// refused when read): poses a nanosecond apart, or in other units, imply
+// absurd rates and forces.
+Status CheckSimulatedImu(const Scenario& scenario, const std::vector<ImuSample>& samples) {
+  const std::string source =
+      scenario.trajectory.kind == TrajectorySpec::Kind::kSegments ? scenario.source : scenario.trajectory.pose_file;
+  for (const ImuSample& s : samples) {
+    for (int i = 0; i < 3; ++i) {
+      const bool rate_ok = plausible::kAngularRate.Contains(s.omega_b[i]);
+      if (rate_ok && plausible::kSpecificForce.Contains(s.f_b[i])) continue;
+      char at[32];
+      std::snprintf(at, sizeof(at), "%.9g s", ToSeconds(s.t_ns - samples.front().t_ns));
+      return Status::Error(source + ": the trajectory implies an IMU reading at t = " + at + " of which " +
+                           (rate_ok ? plausible::kSpecificForce.Outside(s.f_b[i])
+                                    : plausible::kAngularRate.Outside(s.omega_b[i])) +
+                           "; check the pose file's timestamps and units (or the scenario's rates)");
+    }
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 std::string DatasetSizeEstimate::Describe() const {
@@ -167,6 +189,7 @@ StatusOr<SimulatedDataset> SimulateDataset(const Scenario& scenario, const Simul
   if (scenario.trajectory.imu_file.empty()) {
     Report(options, "IMU at " + FormatRate(scenario.imu.rate_hz));
     imu = SimulateImu(trajectory, scenario.imu, SubSeed(options.seed, 0));
+    if (Status s = CheckSimulatedImu(scenario, imu.samples); !s.ok()) return s;
   } else {
     Report(options, "real IMU log " + scenario.trajectory.imu_file);
     StatusOr<SimulatedImu> real = RealImu(scenario, trajectory);

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <vector>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -122,6 +123,49 @@ TEST(OutFolderCli, ARunKilledAtAnyMomentIsRepairedByTheNext) {
     // A note for each repair, naming what was done.
     if (!again.err.empty()) {
       EXPECT_NE(again.err.find("simulate: note: "), std::string::npos) << again.err;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+// Two runs writing one --out at once: both succeed one after the other, or
+// the one that finishes second refuses, saying another process replaced the
+// folder; either way DIR is one complete output and nothing is left beside it.
+TEST(OutFolderCli, ConcurrentWritersLeaveOneCompleteOutput) {
+  const std::string dir = testing::FreshTempDir("out_concurrent");
+  const std::string out = dir + "/out";
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<pid_t> pids;
+    for (int seed : {1, 2}) {
+      const pid_t pid = ::fork();
+      if (pid == 0) {
+        std::freopen("/dev/null", "w", stdout);
+        std::freopen((dir + "/err" + std::to_string(seed)).c_str(), "w", stderr);
+        const std::string binary = std::string(OBSLAM_BINARY_DIR) + "/obslam";
+        ::execl(binary.c_str(), binary.c_str(), "simulate", "--scenario", "paper-case-2", "--quiet", "--seed",
+                std::to_string(seed).c_str(), "--out", out.c_str(), static_cast<char*>(nullptr));
+        ::_exit(127);
+      }
+      pids.push_back(pid);
+    }
+    int failures = 0;
+    for (std::size_t i = 0; i < pids.size(); ++i) {
+      int status = 0;
+      ::waitpid(pids[i], &status, 0);
+      ASSERT_TRUE(WIFEXITED(status));
+      const std::string err = ReadAll(dir + "/err" + std::to_string(i + 1));
+      if (WEXITSTATUS(status) != 0) {
+        ++failures;
+        EXPECT_EQ(WEXITSTATUS(status), 1);
+        EXPECT_NE(err.find("another obslam process (`obslam simulate`, pid "), std::string::npos) << err;
+      }
+    }
+    EXPECT_LE(failures, 1);
+    for (const char* f : {"dataset.yaml", "imu.csv", "observations.csv", "obslam-output.txt"}) {
+      EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+    }
+    for (const auto& e : fs::directory_iterator(dir)) {
+      EXPECT_EQ(e.path().filename().string().rfind(".out", 0), std::string::npos) << e.path();
     }
   }
   fs::remove_all(dir);

@@ -3,6 +3,7 @@
 // is checked against the log; noise values of 0 and an empty observations.csv
 // are refused for estimation, naming where they are.
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "obslam/core/observations_csv.h"
 #include "obslam/core/position_fixes_csv.h"
 #include "obslam/core/scenario_loader.h"
+#include "obslam/core/simulation.h"
 #include "obslam/core/tum_io.h"
 
 namespace obslam {
@@ -156,6 +158,32 @@ TEST(PlausibleRanges, ScenarioFilesRefuseAbsurdMagnitudes) {
       "p.yaml").status();
   EXPECT_EQ(start.message(), "p.yaml:1:47: trajectory.start_s: 1e300 is outside the plausible range [0, 1e6] s of a "
                              "time offset");
+}
+
+TEST(PlausibleRanges, APoseFileThatImpliesAbsurdImuReadingsIsRefused) {
+  // Plausible poses (10 m swings) a millisecond apart, as when times are
+  // written in the wrong unit: 1e5 m/s^2 between them.
+  ScratchDir dir;
+  std::string tum;
+  for (int k = 0; k < 400; ++k) {
+    const double t = 0.001 * k;
+    tum += std::to_string(t) + " " + std::to_string(10.0 * std::sin(100.0 * t)) + " " + std::to_string(t) +
+           " 100 0 0 0 1\n";
+  }
+  WriteText(dir.File("fast.tum"), tum);
+  const std::string yaml =
+      "trajectory: {kind: tum, file: fast.tum}\nlandmarks: [{id: 1, position: [0, 10, 0]}]\n"
+      "imu: {rate_hz: 1000, accel_noise: 0.01, gyro_noise_deg_s: 0.1}\n"
+      "camera: {model: relative_position, rate_hz: 10, fov_half_angle_deg: 60, position_noise: 0.1}\n";
+  const StatusOr<Scenario> scenario = LoadScenarioFromString(yaml, "fast.yaml", dir.path());
+  ASSERT_TRUE(scenario.ok()) << scenario.status().message();
+  const Status s = SimulateDataset(scenario.value(), {}).status();
+  EXPECT_EQ(s.message().rfind(dir.File("fast.tum") + ": the trajectory implies an IMU reading at t = ", 0), 0u)
+      << s.message();
+  EXPECT_NE(s.message().find("is outside the plausible range [-1000, 1000] m/s^2 of a specific force; check the pose "
+                             "file's timestamps and units"),
+            std::string::npos)
+      << s.message();
 }
 
 // A small dataset folder: 100 Hz IMU samples, observations of landmark 1.
