@@ -61,6 +61,38 @@ void CheckImuRate(const DatasetConfig& config, const std::string& imu_path, cons
                       "log's rate, so check both");
 }
 
+// The estimators keyframe at the observation and position-fix times inside
+// the IMU log, (t_first, t_last]: with none there they have nothing to
+// estimate; the times outside are not used (a warning).
+Status CheckTimesInsideImuLog(const Dataset& d, const std::string& observations_path, const std::string& fixes_path,
+                              const std::string& imu_path, DatasetUse use, std::vector<std::string>* warnings) {
+  const TimeNs first = d.imu.front().t_ns;
+  const TimeNs last = d.imu.back().t_ns;
+  std::size_t inside = 0;
+  const auto count = [&](const auto& rows, const std::string& path, const char* what) {
+    std::size_t outside = 0;
+    for (const auto& row : rows) {
+      if (row.t_ns > first && row.t_ns <= last) {
+        ++inside;
+      } else if (row.t_ns != first) {
+        ++outside;
+      }
+    }
+    if (outside > 0 && warnings != nullptr) {
+      warnings->push_back(path + ": " + std::to_string(outside) + " of " + std::to_string(rows.size()) + " " + what +
+                          " lie outside the time of " + imu_path + " and are not used");
+    }
+  };
+  count(d.observations, observations_path, "observations");
+  count(d.position_fixes, fixes_path, "position fixes");
+  if (use != DatasetUse::kEstimation || inside > 0) return Status::Ok();
+  char span[96];
+  std::snprintf(span, sizeof(span), "%.9g s to %.9g s", ToSeconds(first), ToSeconds(last));
+  return Status::Error(observations_path + ": no observation (nor position fix) after the first sample of " +
+                       imu_path + " and up to its last (" + span +
+                       "); refine, ekf and gauge need measurements inside the IMU log");
+}
+
 }  // namespace
 
 Status WriteDatasetFiles(const std::string& d, const Dataset& dataset) {
@@ -128,6 +160,9 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
     StatusOr<std::vector<PositionFix>> fixes = ReadPositionFixesCsv(fixes_path);
     if (!fixes.ok()) return fixes.status();
     dataset.position_fixes = std::move(fixes).value();
+  }
+  if (Status s = CheckTimesInsideImuLog(dataset, observations_path, fixes_path, imu_path, use, warnings); !s.ok()) {
+    return s;
   }
   if (Exists(groundtruth_path)) {
     StatusOr<std::vector<StampedPose>> groundtruth = ReadTum(groundtruth_path);

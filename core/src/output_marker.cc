@@ -108,6 +108,7 @@ StatusOr<std::optional<OutputMarker>> ReadMarker(const std::string& dir) {
     if (!valid) {
     } else if (key == "command") {
       marker.command = value;
+      valid = std::all_of(value.begin(), value.end(), [](char c) { return (c >= 'a' && c <= 'z') || c == '_'; });
     } else if (key == "run") {
       marker.run = value;
       valid = IsHex(value);

@@ -3,7 +3,7 @@
 
 // The marker file of an output folder (output_folder.h), obslam-output.txt:
 //   # comment lines (what the file is)
-//   command refine                  the subcommand that wrote the folder
+//   command refine                  the subcommand that wrote the folder ([a-z_]+)
 //   run 5c1f0e9a7b3d2c41            16 hex digits, one per run
 //   pid 12345                       the writing process
 //   dir figures/                    every folder the run wrote, and every

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include <Eigen/Geometry>
@@ -112,7 +113,10 @@ TrajectoryRmse ComputeRmse(const std::vector<TimeNs>& times, const std::vector<N
   }
   TrajectoryRmse r;
   r.samples = static_cast<int>(est.size());
-  if (est.empty()) return r;
+  if (est.empty()) {  // no error to average: not 0
+    r.position_m = r.velocity_mps = r.attitude_deg = std::numeric_limits<double>::quiet_NaN();
+    return r;
+  }
   if (align) {
     std::vector<Eigen::Vector3d> a, b;
     for (std::size_t k = 0; k < est.size(); ++k) {

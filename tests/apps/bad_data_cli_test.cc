@@ -139,6 +139,21 @@ TEST_F(BadDataCli, HeadersOfOtherToolsAreReadAndAnotherOrderRefused) {
   EXPECT_FALSE(fs::exists(dir_ + "/out2"));
 }
 
+TEST_F(BadDataCli, MeasurementsOnlyOutsideTheImuLogAreRefused) {
+  // The EKF used to run over no epoch and report an RMSE of 0, exit 0.
+  const std::string ds = Copy("late");
+  std::ofstream(ds + "/observations.csv") << "#timestamp [ns],landmark_id,x [m],y [m],z [m]\n"
+                                             "999000000000,1,0,10,-100\n";
+  for (const char* command : {"refine", "ekf"}) {
+    const auto r = RunObslam(std::string(command) + " --quiet --dataset " + ds + " --out " + dir_ + "/out", command);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err, "obslam: " + ds + "/observations.csv: no observation (nor position fix) after the first sample "
+                     "of " + ds + "/imu.csv and up to its last (0 s to 100 s); refine, ekf and gauge need "
+                     "measurements inside the IMU log\n");
+    EXPECT_FALSE(fs::exists(dir_ + "/out"));
+  }
+}
+
 TEST_F(BadDataCli, HugeOutputIsRefusedFirstAndFailedWritesSayWhy) {
   // Issue 11: 10 kHz for 1,000 s wrote 5.1 GB without a word.
   std::ofstream(dir_ + "/huge.yaml") << "initial: {position: [0, 0, 100], velocity: [0, 0.1, 0]}\n"

@@ -409,18 +409,24 @@ TEST(DatasetFolder, ReadErrorsNameTheFile) {
       << s.message();
 }
 
-TEST(DatasetFolder, ReportsImuGapsAsWarnings) {
+TEST(DatasetFolder, ReportsImuGapsAndUnusedMeasurementsAsWarnings) {
   ScratchDir dir;
   Dataset d = SmallDataset(CameraModel::kRelativePosition);
   d.imu.erase(d.imu.begin() + 20);
   ASSERT_TRUE(WriteDataset(dir.File("ds"), d).ok());
   std::vector<std::string> warnings;
   ASSERT_TRUE(ReadDataset(dir.File("ds"), &warnings).ok());
-  ASSERT_EQ(warnings.size(), 1u);
+  ASSERT_EQ(warnings.size(), 3u);
   EXPECT_EQ(warnings[0].rfind(
                 dir.File("ds/imu.csv") + ":22: gap of 0.01 s since the sample on line 21", 0),
             0u)
       << warnings[0];
+  // The IMU log ends at 0.245 s: observations at 0.28 s and later, the fix
+  // at 1 s, are not used.
+  EXPECT_EQ(warnings[1], dir.File("ds/observations.csv") + ": 6 of 20 observations lie outside the time of " +
+                             dir.File("ds/imu.csv") + " and are not used");
+  EXPECT_EQ(warnings[2], dir.File("ds/position_fixes.csv") + ": 1 of 2 position fixes lie outside the time of " +
+                             dir.File("ds/imu.csv") + " and are not used");
 }
 
 TEST(DatasetFolder, WriteReplacesOnlyADatasetFolderItWrote) {

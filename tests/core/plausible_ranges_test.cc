@@ -19,6 +19,7 @@
 #include "obslam/core/position_fixes_csv.h"
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
+#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/core/tum_io.h"
 
 namespace obslam {
@@ -234,6 +235,33 @@ TEST(PlausibleRanges, EstimationNeedsPositiveNoiseAndObservations) {
   EXPECT_EQ(ReadDataset(ds, nullptr, DatasetUse::kEstimation).status().message(),
             ds + "/observations.csv:1: no observations after the header; refine, ekf and gauge need landmark "
                  "observations");
+  // Observations only outside the IMU log (0 to 0.49 s): the EKF ran over no
+  // epoch and reported an RMSE of 0 with exit status 0.
+  WriteFolder(ds, kDatasetYaml, /*observations=*/false);
+  WriteText(ds + "/observations.csv", "#timestamp [ns],landmark_id,x [m],y [m],z [m]\n0,1,0,10,-100\n"
+                                      "900000000,1,0,10,-100\n");
+  std::vector<std::string> warnings;
+  EXPECT_TRUE(ReadDataset(ds, &warnings).ok());
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], ds + "/observations.csv: 1 of 2 observations lie outside the time of " + ds +
+                             "/imu.csv and are not used");
+  EXPECT_EQ(ReadDataset(ds, nullptr, DatasetUse::kEstimation).status().message(),
+            ds + "/observations.csv: no observation (nor position fix) after the first sample of " + ds +
+                "/imu.csv and up to its last (0 s to 0.49 s); refine, ekf and gauge need measurements inside the "
+                "IMU log");
+}
+
+TEST(PlausibleRanges, NoRmseOfNothing) {
+  GroundTruthState g;
+  g.t_ns = 0;
+  const GroundTruth truth({g, [] {
+                             GroundTruthState h;
+                             h.t_ns = 1'000'000'000;
+                             return h;
+                           }()});
+  const TrajectoryRmse r = ComputeRmse({5'000'000'000}, {NavState{}}, truth, false);
+  EXPECT_EQ(r.samples, 0);
+  EXPECT_TRUE(std::isnan(r.position_m) && std::isnan(r.velocity_mps) && std::isnan(r.attitude_deg));
 }
 
 }  // namespace

@@ -65,7 +65,8 @@ struct TrajectoryRmse {
   std::optional<YawTranslation> alignment;  // set when aligned
 };
 
-// RMSE at the times the truth covers (times outside are skipped).
+// RMSE at the times the truth covers (times outside are skipped); NaN, with
+// samples 0, when the truth covers none of them.
 TrajectoryRmse ComputeRmse(const std::vector<TimeNs>& times, const std::vector<NavState>& estimate,
                            const GroundTruth& truth, bool align);
 
