@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "flags.h"
+#include "obslam/core/message_text.h"
 #include "obslam/benchmarks/bench_suite.h"
 #include "obslam/benchmarks/figures.h"
 #include "obslam/core/builtin_scenarios.h"
@@ -25,7 +26,7 @@ int RunBench() {
     } else if (part == "map_size") {
       options.map_size = true;
     } else {
-      return UsageError("--parts: unknown part '" + part + "' (paper, monte_carlo, map_size)");
+      return UsageError("--parts: unknown part " + QuoteForMessage(part) + " (paper, monte_carlo, map_size)");
     }
   }
   options.map_size_options.landmarks.clear();
@@ -39,7 +40,7 @@ int RunBench() {
       used = 0;
     }
     if (used != size.size() || value < 1 || value > 100000) {
-      return UsageError("--map_sizes: '" + size + "' is not a number of landmarks in [1, 100000]");
+      return UsageError("--map_sizes: " + QuoteForMessage(size) + " is not a number of landmarks in [1, 100000]");
     }
     options.map_size_options.landmarks.push_back(value);
   }

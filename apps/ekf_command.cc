@@ -2,6 +2,7 @@
 
 #include "commands.h"
 #include "flags.h"
+#include "obslam/core/message_text.h"
 #include "obslam/core/dataset_io.h"
 #include "obslam/core/text_table.h"
 #include "obslam/solver/ekf_run.h"
@@ -13,14 +14,13 @@ int RunEkf() {
   if (FLAGS_out.empty()) return UsageError("ekf needs --out DIR");
   EkfOptions options;
   if (!FromString(FLAGS_variant, &options.variant)) {
-    return UsageError("--variant must be standard, fej, invariant or truth, got '" + FLAGS_variant + "'");
+    return UsageError("--variant must be standard, fej, invariant or truth, got " + QuoteForMessage(FLAGS_variant));
   }
   if (!FromString(FLAGS_landmark_init, &options.landmark_initialization)) {
-    return UsageError("--landmark_init must be first_observation or augmented_prior, got '" + FLAGS_landmark_init +
-                      "'");
+    return UsageError("--landmark_init must be first_observation or augmented_prior, got " + QuoteForMessage(FLAGS_landmark_init));
   }
   if (!FromString(FLAGS_sign, &options.sign)) {
-    return UsageError("--sign must be consistent or paper, got '" + FLAGS_sign + "'");
+    return UsageError("--sign must be consistent or paper, got " + QuoteForMessage(FLAGS_sign));
   }
   options.nis_gate_probability = FLAGS_nis_gate;
   options.frozen_geometry_s = FLAGS_frozen_geometry_s;

@@ -3,6 +3,7 @@
 
 #include "commands.h"
 #include "flags.h"
+#include "obslam/core/message_text.h"
 #include "obslam/core/dataset_io.h"
 #include "obslam/diagnostics/gauge_analysis.h"
 #include "obslam/diagnostics/gauge_report.h"
@@ -14,10 +15,10 @@ namespace obslam::apps {
 int RunGauge() {
   if (FLAGS_dataset.empty()) return UsageError("gauge needs --dataset DIR");
   if (FLAGS_format != "text" && FLAGS_format != "json") {
-    return UsageError("--format must be text or json, got '" + FLAGS_format + "'");
+    return UsageError("--format must be text or json, got " + QuoteForMessage(FLAGS_format));
   }
   if (FLAGS_at != "solution" && FLAGS_at != "initial") {
-    return UsageError("--at must be solution or initial, got '" + FLAGS_at + "'");
+    return UsageError("--at must be solution or initial, got " + QuoteForMessage(FLAGS_at));
   }
   GaugeOptions options;
   if (FLAGS_null_space == "dense") {
@@ -25,7 +26,7 @@ int RunGauge() {
   } else if (FLAGS_null_space == "sparse") {
     options.null_space.method = NullSpaceMethod::kSparse;
   } else if (FLAGS_null_space != "auto") {
-    return UsageError("--null_space must be auto, dense or sparse, got '" + FLAGS_null_space + "'");
+    return UsageError("--null_space must be auto, dense or sparse, got " + QuoteForMessage(FLAGS_null_space));
   }
   options.null_space.relative_tolerance = FLAGS_rank_tol;
   options.pwcs_segment_s = FLAGS_pwcs_segment_s;

@@ -1,17 +1,18 @@
 #include "smoother_flags.h"
 
 #include "flags.h"
+#include "obslam/core/message_text.h"
 
 namespace obslam::apps {
 
 bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
   if (!FromString(FLAGS_gauge, &o->gauge)) {
-    *error = "--gauge must be prior, fixed or free, got '" + FLAGS_gauge + "'";
+    *error = "--gauge must be prior, fixed or free, got " + QuoteForMessage(FLAGS_gauge);
     return false;
   }
   o->auto_biases = FLAGS_biases == "auto";
   if (!o->auto_biases && !FromString(FLAGS_biases, &o->biases)) {
-    *error = "--biases must be auto, none, constant or random_walk, got '" + FLAGS_biases + "'";
+    *error = "--biases must be auto, none, constant or random_walk, got " + QuoteForMessage(FLAGS_biases);
     return false;
   }
   if (!FromString(FLAGS_linear_solver, &o->linear_solver)) {

@@ -62,6 +62,9 @@ TEST(FlagsCli, BadValuesAreUsageErrorsNamingTheFlag) {
       {"refine" + ds + " extra", "unexpected argument 'extra'"},
       {"refine" + ds + " --seed 3", "obslam refine has no flag --seed (obslam help refine lists its flags)"},
       {"refine" + ds + " --noseed", "obslam refine has no flag --noseed (obslam help refine lists its flags)"},
+      // Long values are cut in messages, binary bytes escaped.
+      {"gauge --dataset " + dir + "/ds --format " + std::string(3000, 'x'),
+       "--format must be text or json, got '" + std::string(40, 'x') + "...'"},
       {"refine" + ds + " \"$(printf -- '--\\033[2Jclear')\"", "obslam refine has no flag --\\x1b[2Jclear (obslam help refine lists its flags)"},
   };
   for (const UsageCase& c : cases) {

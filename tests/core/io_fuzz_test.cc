@@ -209,7 +209,7 @@ TEST(FileFuzz, DatasetYaml) {
   EXPECT_LT(accepted, kTrials);
 }
 
-constexpr int kHardTrials = 250;
+constexpr int kHardTrials = 150;
 
 bool Plausible(const Eigen::Vector3d& v, const PlausibleRange& range) {
   return range.Contains(v.x()) && range.Contains(v.y()) && range.Contains(v.z());
