@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "obslam/core/dataset.h"
+#include "obslam/core/output_folder.h"
+#include "obslam/core/scenario.h"
 #include "obslam/core/status.h"
 #include "obslam/core/text_table.h"
 #include "obslam/core/trajectory_evaluation.h"
@@ -38,9 +40,20 @@ int RunBench();
 // Shared helpers for commands.
 int Fail(const std::string& message);       // prints "obslam: message", returns 1
 int UsageError(const std::string& message);  // prints it and a hint, returns 2
-// The dataset folder of --dataset, its readers' warnings printed on stderr
-// as "<command>: warning: ..." unless --quiet.
+// The dataset folder of --dataset, read for estimation (positive noise
+// values, at least one observation), its readers' warnings printed on stderr
+// as "<command>: warning: ..." (--quiet silences progress, not warnings).
 StatusOr<Dataset> ReadDatasetOfFlags(const std::string& command);
+// The output folder of --out (or `default_dir` when --out is not given),
+// checked before the command's work (output_folder.h) with --overwrite; its
+// recovery notices printed on stderr as "<command>: note: ...".
+StatusOr<OutputFolder> PrepareOutFolder(const std::string& command, const std::string& default_dir,
+                                        const std::vector<std::string>& inputs);
+// The same for an output folder of another flag (observability --over_time).
+StatusOr<OutputFolder> PrepareFolder(const std::string& command, const std::string& dir,
+                                     const std::vector<std::string>& inputs);
+// The files a scenario reads (itself, if a file, and its pose and IMU files).
+std::vector<std::string> ScenarioInputs(const std::string& path_or_name, const Scenario& scenario);
 // The RMSE rows of refine's and ekf's tables.
 void AddRmseRows(const std::optional<TrajectoryRmse>& rmse, const std::optional<double>& landmark_rmse_m,
                  TextTable* table);

@@ -67,7 +67,6 @@ Status Observability(const std::string& dir, nlohmann::ordered_json* summary, st
 }  // namespace
 
 int RunDemo() {
-  const std::string out = FLAGS_out.empty() ? "obslam-demo" : FLAGS_out;
   const auto progress = [](const std::string& line) {
     if (!FLAGS_quiet) std::cerr << "demo: " << line << "\n";
   };
@@ -77,7 +76,6 @@ int RunDemo() {
   // 25 runs keep the demo well under a minute; `obslam bench` defaults to 50.
   const bool runs_given = !gflags::GetCommandLineFlagInfoOrDie("runs").is_default;
   options.monte_carlo_options.runs = runs_given ? FLAGS_runs : 25;
-  if (options.monte_carlo_options.runs < 2) return UsageError("--runs must be at least 2");
   options.progress = progress;
   if (!FLAGS_quiet) {
     options.monte_carlo_options.progress = [](int done, int total) {
@@ -87,10 +85,14 @@ int RunDemo() {
     };
   }
 
+  StatusOr<OutputFolder> folder = PrepareOutFolder("demo", "obslam-demo", {});
+  if (!folder.ok()) return Fail(folder.status().message());
+  const std::string out = folder.value().dir();
+
   nlohmann::ordered_json summary;
   std::string observability_table, gauge_line, figures;
   std::optional<benchmarks::BenchSuiteResult> suite;
-  const Status written = ReplaceFolder(out, "summary.json", [&](const std::string& dir) -> Status {
+  const Status written = folder.value().Commit([&](const std::string& dir) -> Status {
     progress("observability of the paper's scenarios (PWCS and time-varying TOM)");
     if (Status s = Observability(dir + "/observability", &summary["observability"], &observability_table); !s.ok()) {
       return s;

@@ -2,6 +2,7 @@
 
 #include "commands.h"
 #include "flags.h"
+#include "obslam/core/message_text.h"
 #include "obslam/core/dataset_io.h"
 #include "obslam/core/text_table.h"
 #include "obslam/solver/ekf_run.h"
@@ -13,22 +14,19 @@ int RunEkf() {
   if (FLAGS_out.empty()) return UsageError("ekf needs --out DIR");
   EkfOptions options;
   if (!FromString(FLAGS_variant, &options.variant)) {
-    return UsageError("--variant must be standard, fej, invariant or truth, got '" + FLAGS_variant + "'");
+    return UsageError("--variant must be standard, fej, invariant or truth, got " + QuoteForMessage(FLAGS_variant));
   }
   if (!FromString(FLAGS_landmark_init, &options.landmark_initialization)) {
-    return UsageError("--landmark_init must be first_observation or augmented_prior, got '" + FLAGS_landmark_init +
-                      "'");
+    return UsageError("--landmark_init must be first_observation or augmented_prior, got " + QuoteForMessage(FLAGS_landmark_init));
   }
   if (!FromString(FLAGS_sign, &options.sign)) {
-    return UsageError("--sign must be consistent or paper, got '" + FLAGS_sign + "'");
-  }
-  if (!(FLAGS_nis_gate >= 0.0 && FLAGS_nis_gate < 1.0)) {
-    return UsageError("--nis_gate must be a probability in [0, 1), got " + std::to_string(FLAGS_nis_gate));
+    return UsageError("--sign must be consistent or paper, got " + QuoteForMessage(FLAGS_sign));
   }
   options.nis_gate_probability = FLAGS_nis_gate;
   options.frozen_geometry_s = FLAGS_frozen_geometry_s;
-  if (!(FLAGS_landmark_window_s >= 0.0)) return UsageError("--landmark_window_s must not be negative");
   options.landmark_window_s = FLAGS_landmark_window_s;
+  StatusOr<OutputFolder> out = PrepareOutFolder("ekf", "", {FLAGS_dataset});
+  if (!out.ok()) return Fail(out.status().message());
 
   StatusOr<Dataset> dataset = ReadDatasetOfFlags("ekf");
   if (!dataset.ok()) return Fail(dataset.status().message());
@@ -36,7 +34,7 @@ int RunEkf() {
   if (!result.ok()) return Fail(result.status().message());
   const EkfResult& r = result.value();
   for (const std::string& w : r.warnings) std::cerr << "ekf: warning: " << w << "\n";
-  if (Status s = WriteEstimateFolder(FLAGS_out, r.estimate, r.Summary().dump(2) + "\n"); !s.ok()) {
+  if (Status s = WriteEstimateFolder(&out.value(), r.estimate, r.Summary().dump(2) + "\n"); !s.ok()) {
     return Fail(s.message());
   }
 

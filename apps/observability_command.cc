@@ -4,8 +4,10 @@
 #include "commands.h"
 #include "flags.h"
 #include "obslam/benchmarks/figures.h"
+#include "obslam/core/message_text.h"
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/file_io.h"
+#include "obslam/core/output_folder.h"
 #include "obslam/diagnostics/observability_analysis.h"
 #include "obslam/diagnostics/observability_over_time.h"
 #include "obslam/diagnostics/observability_report.h"
@@ -34,10 +36,10 @@ OverTimeOptions OverTimeOf(const CameraSpec& camera, const std::optional<PriorSp
 }
 
 // DIR/observability_over_time.csv, its notes and figure.
-int WriteOverTime(const ObservedFlight& flight, OverTimeOptions o) {
+int WriteOverTime(const ObservedFlight& flight, OverTimeOptions o, OutputFolder* folder) {
   const ObservabilityOverTime over_time = ComputeObservabilityOverTime(flight, o);
   std::string figures;
-  const Status written = ReplaceFolder(FLAGS_over_time, "observability_over_time.csv", [&](const std::string& dir) {
+  const Status written = folder->Commit([&](const std::string& dir) {
     std::string notes;
     for (const std::string& n : over_time.notes) notes += n + "\n";
     if (Status s = WriteFileAtomically(dir + "/observability_over_time.csv", OverTimeCsv(over_time)); !s.ok()) return s;
@@ -58,23 +60,28 @@ int RunObservability() {
     return UsageError("observability needs --scenario FILE or --dataset DIR (one of them)");
   }
   if (FLAGS_format != "text" && FLAGS_format != "json") {
-    return UsageError("--format must be text or json, got '" + FLAGS_format + "'");
+    return UsageError("--format must be text or json, got " + QuoteForMessage(FLAGS_format));
   }
   ObservabilityOptions options;
   if (!FromString(FLAGS_sign, &options.sign)) {
-    return UsageError("--sign must be consistent or paper, got '" + FLAGS_sign + "'");
+    return UsageError("--sign must be consistent or paper, got " + QuoteForMessage(FLAGS_sign));
   }
   if (!FromString(FLAGS_transition, &options.transition)) {
-    return UsageError("--transition must be exact or first_order, got '" + FLAGS_transition + "'");
+    return UsageError("--transition must be exact or first_order, got " + QuoteForMessage(FLAGS_transition));
   }
   if (!FromString(FLAGS_method, &options.method)) {
-    return UsageError("--method must be auto, dense or eliminated, got '" + FLAGS_method + "'");
+    return UsageError("--method must be auto, dense or eliminated, got " + QuoteForMessage(FLAGS_method));
   }
-  if (!(FLAGS_rank_tol > 0.0 && FLAGS_rank_tol < 1.0)) {
-    return UsageError("--rank_tol must lie in (0, 1)");
-  }
-  if (!(FLAGS_pwcs_segment_s >= 0.0)) return UsageError("--pwcs_segment_s must be positive (or 0: found in the data)");
   options.rank.relative_tolerance = FLAGS_rank_tol;
+
+  // The --over_time folder, checked before the work.
+  std::optional<OutputFolder> over_time_folder;
+  if (!FLAGS_over_time.empty()) {
+    StatusOr<OutputFolder> folder = PrepareFolder("observability", FLAGS_over_time,
+                                                  {FLAGS_scenario.empty() ? FLAGS_dataset : FLAGS_scenario});
+    if (!folder.ok()) return Fail(folder.status().message());
+    over_time_folder = std::move(folder).value();
+  }
 
   StatusOr<ObservabilityReport> report = Status::Error("no flight");
   StatusOr<ObservedFlight> flight = Status::Error("no flight");
@@ -108,7 +115,7 @@ int RunObservability() {
   if (FLAGS_over_time.empty()) return 0;
   if (!flight.ok()) return Fail(flight.status().message());
   over_time.sign = options.sign;
-  return WriteOverTime(flight.value(), over_time);
+  return WriteOverTime(flight.value(), over_time, &*over_time_folder);
 }
 
 }  // namespace obslam::apps

@@ -5,6 +5,7 @@
 #include "flags.h"
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/dataset_io.h"
+#include "obslam/core/file_io.h"
 #include "obslam/core/simulation.h"
 
 namespace obslam::apps {
@@ -12,19 +13,26 @@ namespace obslam::apps {
 int RunSimulate() {
   if (FLAGS_scenario.empty()) return UsageError("simulate needs --scenario FILE");
   if (FLAGS_out.empty()) return UsageError("simulate needs --out DIR");
-  if (FLAGS_seed < 0) return UsageError("--seed must not be negative");
   StatusOr<Scenario> scenario = LoadScenario(FLAGS_scenario);
   if (!scenario.ok()) return Fail(scenario.status().message());
+  StatusOr<OutputFolder> out = PrepareOutFolder(kDatasetCommand, "", ScenarioInputs(FLAGS_scenario, scenario.value()));
+  if (!out.ok()) return Fail(out.status().message());
 
   SimulationOptions options;
   options.seed = static_cast<std::uint64_t>(FLAGS_seed);
   options.exact_initial = FLAGS_exact_initial;
   if (!FLAGS_quiet) options.progress = [](const std::string& stage) { std::cerr << "simulate: " << stage << "\n"; };
+  options.check_size = [&out](const DatasetSizeEstimate& estimate) {
+    std::vector<std::string> warnings;
+    const Status s = CheckDatasetSize(estimate, AvailableBytes(out.value().dir()), &warnings);
+    for (const std::string& w : warnings) std::cerr << "simulate: warning: " << w << "\n";
+    return s;
+  };
   StatusOr<SimulatedDataset> simulated = SimulateDataset(scenario.value(), options);
   if (!simulated.ok()) return Fail(simulated.status().message());
   const Dataset& d = simulated.value().dataset;
   if (!FLAGS_quiet) std::cerr << "simulate: writing " << FLAGS_out << "\n";
-  if (Status s = WriteDataset(FLAGS_out, d); !s.ok()) return Fail(s.message());
+  if (Status s = WriteDataset(&out.value(), d); !s.ok()) return Fail(s.message());
 
   const double duration = ToSeconds(d.imu.back().t_ns - d.imu.front().t_ns);
   std::printf("wrote %s: %zu IMU samples (%.1f s), %zu observations of %zu landmarks (%s), ground truth\n",

@@ -3,15 +3,15 @@
 
 #include "obslam/core/dataset_io.h"
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
-#include <random>
 #include <set>
 #include <system_error>
 
 #include <glog/logging.h>
 
 #include "obslam/core/euroc_groundtruth.h"
-#include "obslam/core/file_io.h"
 #include "obslam/core/imu_csv.h"
 #include "obslam/core/landmarks_csv.h"
 #include "obslam/core/observations_csv.h"
@@ -40,7 +40,62 @@ Status Missing(const std::string& path) {
                        "landmarks.csv and position_fixes.csv)");
 }
 
-Status WriteFiles(const std::string& d, const Dataset& dataset) {
+std::string Hz(double hz) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g Hz", hz);
+  return text;
+}
+
+// A warning when imu.rate_hz and the log's median interval disagree.
+void CheckImuRate(const DatasetConfig& config, const std::string& imu_path, const std::vector<ImuSample>& imu,
+                  std::vector<std::string>* warnings) {
+  const double median_s = ToSeconds(MedianInterval(imu));
+  const double ratio = config.imu.rate_hz * median_s;
+  if (std::abs(ratio - 1.0) <= kImuRateTolerance) return;
+  char interval[32];
+  std::snprintf(interval, sizeof(interval), "%.6g s", median_s);
+  warnings->push_back((config.imu_rate_source.empty() ? std::string("dataset.yaml") : config.imu_rate_source) +
+                      ": imu.rate_hz: " + Hz(config.imu.rate_hz) + ", but the median sample interval of " + imu_path +
+                      " is " + interval + " (" + Hz(1.0 / median_s) +
+                      "); they disagree by more than 1%: imu.rate_hz and the per-sample noise values describe the "
+                      "log's rate, so check both");
+}
+
+// The estimators keyframe at the observation and position-fix times inside
+// the IMU log, (t_first, t_last]: with none there they have nothing to
+// estimate; the times outside are not used (a warning).
+Status CheckTimesInsideImuLog(const Dataset& d, const std::string& observations_path, const std::string& fixes_path,
+                              const std::string& imu_path, DatasetUse use, std::vector<std::string>* warnings) {
+  const TimeNs first = d.imu.front().t_ns;
+  const TimeNs last = d.imu.back().t_ns;
+  std::size_t inside = 0;
+  const auto count = [&](const auto& rows, const std::string& path, const char* what) {
+    std::size_t outside = 0;
+    for (const auto& row : rows) {
+      if (row.t_ns > first && row.t_ns <= last) {
+        ++inside;
+      } else if (row.t_ns != first) {
+        ++outside;
+      }
+    }
+    if (outside > 0 && warnings != nullptr) {
+      warnings->push_back(path + ": " + std::to_string(outside) + " of " + std::to_string(rows.size()) + " " + what +
+                          " lie outside the time of " + imu_path + " and are not used");
+    }
+  };
+  count(d.observations, observations_path, "observations");
+  count(d.position_fixes, fixes_path, "position fixes");
+  if (use != DatasetUse::kEstimation || inside > 0) return Status::Ok();
+  char span[96];
+  std::snprintf(span, sizeof(span), "%.9g s to %.9g s", ToSeconds(first), ToSeconds(last));
+  return Status::Error(observations_path + ": no observation (nor position fix) after the first sample of " +
+                       imu_path + " and up to its last (" + span +
+                       "); refine, ekf and gauge need measurements inside the IMU log");
+}
+
+}  // namespace
+
+Status WriteDatasetFiles(const std::string& d, const Dataset& dataset) {
   Status s = WriteDatasetConfig(InDir(d, kDatasetConfigFile), dataset.config);
   if (s.ok()) s = WriteImuCsv(InDir(d, kImuFile), dataset.imu);
   if (s.ok()) {
@@ -60,9 +115,7 @@ Status WriteFiles(const std::string& d, const Dataset& dataset) {
   return s;
 }
 
-}  // namespace
-
-StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* warnings) {
+StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* warnings, DatasetUse use) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return Status::Error(dir + ": not a directory");
   const std::string config_path = InDir(dir, kDatasetConfigFile);
@@ -77,13 +130,14 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
   }
 
   Dataset dataset;
-  StatusOr<DatasetConfig> config = ReadDatasetConfig(config_path);
+  StatusOr<DatasetConfig> config = ReadDatasetConfig(config_path, use);
   if (!config.ok()) return config.status();
   dataset.config = std::move(config).value();
 
   StatusOr<std::vector<ImuSample>> imu = ReadImuCsv(imu_path, warnings);
   if (!imu.ok()) return imu.status();
   dataset.imu = std::move(imu).value();
+  if (warnings != nullptr) CheckImuRate(dataset.config, imu_path, dataset.imu, warnings);
 
   std::set<int> landmark_ids;
   if (Exists(landmarks_path)) {
@@ -97,11 +151,18 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
       observations_path, dataset.config.camera.model, dataset.landmarks ? &landmark_ids : nullptr);
   if (!observations.ok()) return observations.status();
   dataset.observations = std::move(observations).value();
+  if (use == DatasetUse::kEstimation && dataset.observations.empty()) {
+    return Status::Error(observations_path +
+                         ":1: no observations after the header; refine, ekf and gauge need landmark observations");
+  }
 
   if (Exists(fixes_path)) {
     StatusOr<std::vector<PositionFix>> fixes = ReadPositionFixesCsv(fixes_path);
     if (!fixes.ok()) return fixes.status();
     dataset.position_fixes = std::move(fixes).value();
+  }
+  if (Status s = CheckTimesInsideImuLog(dataset, observations_path, fixes_path, imu_path, use, warnings); !s.ok()) {
+    return s;
   }
   if (Exists(groundtruth_path)) {
     StatusOr<std::vector<StampedPose>> groundtruth = ReadTum(groundtruth_path);
@@ -109,16 +170,22 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
     dataset.groundtruth = std::move(groundtruth).value();
   }
   if (Exists(states_path)) {
-    StatusOr<std::vector<GroundTruthState>> states = ReadEurocGroundTruth(states_path);
+    StatusOr<std::vector<GroundTruthState>> states = ReadEurocGroundTruth(states_path, warnings);
     if (!states.ok()) return states.status();
     dataset.groundtruth_states = std::move(states).value();
   }
   return dataset;
 }
 
+Status WriteDataset(OutputFolder* folder, const Dataset& dataset) {
+  return folder->Commit([&dataset](const std::string& staging) { return WriteDatasetFiles(staging, dataset); });
+}
+
 Status WriteDataset(const std::string& dir, const Dataset& dataset) {
-  return ReplaceFolder(dir, kDatasetConfigFile,
-                       [&dataset](const std::string& staging) { return WriteFiles(staging, dataset); });
+  OutputFolderOptions options;
+  options.command = kDatasetCommand;
+  return WriteOutputFolder(dir, options,
+                           [&dataset](const std::string& staging) { return WriteDatasetFiles(staging, dataset); });
 }
 
 }  // namespace obslam

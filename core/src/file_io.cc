@@ -1,113 +1,59 @@
 #include "obslam/core/file_io.h"
 
+#include <fcntl.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <random>
 
-#include <glog/logging.h>
+#include "file_lock.h"
 
 namespace obslam {
 
-Status WriteFileAtomically(const std::string& path, const std::string& contents) {
-  std::random_device rd;
-  const std::string tmp = path + ".tmp" + std::to_string(rd());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Status::Error(path + ": cannot create file");
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      return Status::Error(path + ": write failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return Status::Error(path + ": cannot rename into place: " + ec.message());
-  }
-  return Status::Ok();
-}
-
 namespace {
-namespace fs = std::filesystem;
 
-// Attempts at finding an unused name for a temporary sibling directory.
-constexpr int kMaxNameAttempts = 16;
-
-// An unused path next to `target`: ".NAME<tag>NUMBER".
-fs::path UnusedSibling(const fs::path& target, const std::string& tag) {
-  std::random_device rd;
-  fs::path candidate;
-  for (int attempt = 0; attempt < kMaxNameAttempts; ++attempt) {
-    candidate =
-        target.parent_path() / ("." + target.filename().string() + tag + std::to_string(rd()));
-    std::error_code ec;
-    if (!fs::exists(candidate, ec) && !ec) break;
+// Writes all of `data` to `fd`; false with errno set on failure.
+bool WriteAll(int fd, const std::string& data) {
+  std::size_t written = 0;
+  while (written < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + written, data.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    written += static_cast<std::size_t>(n);
   }
-  return candidate;
-}
-
-// Whether an existing `target` may be replaced: an empty directory or a
-// folder holding `marker`. Returns an error saying why not otherwise.
-Status CheckReplaceable(const fs::path& target, const std::string& dir, const std::string& marker) {
-  std::error_code ec;
-  if (!fs::exists(target, ec)) return Status::Ok();
-  if (!fs::is_directory(target, ec)) return Status::Error(dir + ": exists and is not a directory");
-  if (fs::is_empty(target, ec) || fs::exists(target / marker, ec)) return Status::Ok();
-  return Status::Error(dir + ": exists and is not a folder obslam wrote (no " + marker +
-                       "); not replacing it");
+  return true;
 }
 
 }  // namespace
 
-Status ReplaceFolder(const std::string& dir, const std::string& marker,
-                     const std::function<Status(const std::string& staging)>& write) {
-  std::error_code ec;
-  fs::path target = fs::absolute(dir, ec).lexically_normal();
-  if (!ec && !target.has_filename()) target = target.parent_path();  // "out/" -> "out"
-  if (ec || target.filename().empty() || target.filename() == "..") {
-    return Status::Error(dir + ": not a usable folder path");
+Status WriteFileAtomically(const std::string& path, const std::string& contents) {
+  std::random_device rd;
+  const std::string tmp = path + ".tmp" + std::to_string(rd());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) return Status::Error(internal::ErrnoMessage(path, "cannot create file", errno));
+  // The cause (ENOSPC "No space left on device", EFBIG "File too large",
+  // EDQUOT "Disk quota exceeded", EIO) comes from write(2), or from close(2)
+  // on file systems that report late (NFS).
+  if (!WriteAll(fd, contents)) {
+    const int error = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    return Status::Error(internal::ErrnoMessage(path, "write failed", error));
   }
-  Status status = EnsureDirectory(target.parent_path().string());
-  if (!status.ok()) return status;
-  status = CheckReplaceable(target, dir, marker);
-  if (!status.ok()) return status;
-
-  const fs::path staging = UnusedSibling(target, ".tmp-");
-  if (!fs::create_directory(staging, ec)) {
-    return Status::Error(dir + ": cannot create the temporary folder " + staging.string() +
-                         (ec ? ": " + ec.message() : ""));
+  if (::close(fd) != 0) {
+    const int error = errno;
+    ::unlink(tmp.c_str());
+    return Status::Error(internal::ErrnoMessage(path, "write failed", error));
   }
-  status = write(staging.string());
-  if (!status.ok()) {
-    fs::remove_all(staging, ec);
-    return Status::Error(dir + ": not written: " + status.message());
-  }
-
-  const bool replacing = fs::exists(target, ec);
-  const fs::path old = replacing ? UnusedSibling(target, ".old-") : fs::path();
-  if (replacing) {
-    fs::rename(target, old, ec);
-    if (ec) {
-      const std::string reason = ec.message();
-      fs::remove_all(staging, ec);
-      return Status::Error(dir + ": cannot move the existing folder aside: " + reason);
-    }
-  }
-  fs::rename(staging, target, ec);
-  if (ec) {
-    const std::string reason = ec.message();
-    if (replacing) fs::rename(old, target, ec);
-    fs::remove_all(staging, ec);
-    return Status::Error(dir + ": cannot move the new folder into place: " + reason);
-  }
-  if (replacing) {
-    fs::remove_all(old, ec);
-    LOG_IF(WARNING, ec) << "could not delete the replaced folder " << old << ": "
-                        << ec.message();
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(tmp.c_str());
+    return Status::Error(internal::ErrnoMessage(path, "cannot rename into place", error));
   }
   return Status::Ok();
 }
@@ -119,6 +65,18 @@ Status EnsureDirectory(const std::string& path) {
     return Status::Error(path + ": cannot create directory" + (ec ? ": " + ec.message() : ""));
   }
   return Status::Ok();
+}
+
+std::uint64_t AvailableBytes(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::absolute(path, ec);
+  while (!ec && !p.empty()) {
+    struct statvfs st{};
+    if (::statvfs(p.c_str(), &st) == 0) return static_cast<std::uint64_t>(st.f_bavail) * st.f_frsize;
+    if (p == p.parent_path()) break;
+    p = p.parent_path();
+  }
+  return UINT64_MAX;
 }
 
 }  // namespace obslam

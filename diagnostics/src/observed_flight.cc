@@ -127,7 +127,8 @@ StatusOr<ObservedFlight> ObservedFlightOfDataset(const Dataset& d, const std::st
   const std::map<int, int> index = LandmarkIndex(d);
   for (const auto& [id, l] : index) f.landmark_ids.push_back(id);
   if (!FromTruth(d, index, &f)) {
-    f = ObservedFlight{name, f.camera, "", {}, {}, f.landmark_ids, {}, f.g_n, {}, ""};
+    f.epochs.clear();
+    f.landmarks_n.clear();
     if (Status s = FromEstimate(d, index, options.smoother, &f); !s.ok()) return s;
   }
   if (f.epochs.empty()) return Status::Error(name + ": no observation inside the IMU log");

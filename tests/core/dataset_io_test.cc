@@ -28,16 +28,17 @@ constexpr double kDegreeTolerance = 1e-15;  // relative, for values the file hol
 constexpr double kAttitudeTolerance = 5e-14;
 constexpr double kMaxPitch = 1.2;  // [rad], keeps the full 12 decimals
 
-// Full-mantissa doubles of many magnitudes that YAML parsing accepts (no
-// subnormals); positive when asked.
-double YamlDouble(std::mt19937* rng, bool positive = false) {
+// Full-mantissa doubles of many magnitudes below max_abs (the plausible
+// range, plausible_ranges.h) that YAML parsing accepts (no subnormals);
+// positive ones at least 1e-12 (the smallest plausible variance).
+double YamlDouble(std::mt19937* rng, double max_abs, bool positive = false) {
   std::uniform_real_distribution<double> mantissa(positive ? 0.1 : -1.0, 1.0);
-  std::uniform_int_distribution<int> exponent(-20, 20);
+  std::uniform_int_distribution<int> exponent(positive ? -11 : -20, static_cast<int>(std::log10(max_abs)));
   return mantissa(*rng) * std::pow(10.0, exponent(*rng));
 }
 
-Eigen::Vector3d YamlVector(std::mt19937* rng) {
-  return {YamlDouble(rng), YamlDouble(rng), YamlDouble(rng)};
+Eigen::Vector3d YamlVector(std::mt19937* rng, double max_abs) {
+  return {YamlDouble(rng, max_abs), YamlDouble(rng, max_abs), YamlDouble(rng, max_abs)};
 }
 
 DatasetConfig RandomConfig(std::mt19937* rng, CameraModel model, bool optional_sections) {
@@ -45,28 +46,28 @@ DatasetConfig RandomConfig(std::mt19937* rng, CameraModel model, bool optional_s
   std::uniform_real_distribution<double> rate(1.0, 1000.0);
   DatasetConfig c;
   c.gravity = 9.80665 + 0.01 * angle(*rng);
-  c.initial.p_n = YamlVector(rng);
-  c.initial.v_n = YamlVector(rng);
+  c.initial.p_n = YamlVector(rng, 1e7);
+  c.initial.v_n = YamlVector(rng, 1e4);
   c.initial.C_nb = RotationFromRpy({angle(*rng), angle(*rng) * kMaxPitch / 3.0, angle(*rng)});
   c.imu.rate_hz = rate(*rng);
-  c.imu.accel_noise = YamlDouble(rng, true);
-  c.imu.gyro_noise = YamlDouble(rng, true);
-  c.imu.accel_bias_random_walk = YamlDouble(rng, true);
-  c.imu.gyro_bias_random_walk = YamlDouble(rng, true);
+  c.imu.accel_noise = YamlDouble(rng, 100.0, true);
+  c.imu.gyro_noise = YamlDouble(rng, 1.0, true);
+  c.imu.accel_bias_random_walk = YamlDouble(rng, 10.0, true);
+  c.imu.gyro_bias_random_walk = YamlDouble(rng, 1.0, true);
   c.camera.model = model;
   c.camera.rate_hz = rate(*rng);
-  c.camera.range_noise = model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, true) : 0.0;
+  c.camera.range_noise = model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, 1e4, true) : 0.0;
   c.camera.bearing_noise_rad =
-      model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, true) : 0.0;
+      model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, 1.0, true) : 0.0;
   c.camera.elevation_noise_rad =
-      model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, true) : 0.0;
-  c.camera.position_noise = model == CameraModel::kRelativePosition ? YamlDouble(rng, true) : 0.0;
+      model == CameraModel::kRangeBearingElevation ? YamlDouble(rng, 1.0, true) : 0.0;
+  c.camera.position_noise = model == CameraModel::kRelativePosition ? YamlDouble(rng, 1e4, true) : 0.0;
   c.camera.mount_axis_b = Eigen::Vector3d(angle(*rng), angle(*rng), angle(*rng)).normalized();
   if (optional_sections) {
     c.camera.fov_half_angle_rad = 0.5 + angle(*rng) / 7.0;
-    c.prior = PriorSpec{YamlDouble(rng, true), YamlDouble(rng, true), YamlDouble(rng, true)};
-    c.landmark_prior_var = YamlDouble(rng, true);
-    c.biases = ImuBiases{YamlVector(rng), YamlVector(rng)};
+    c.prior = PriorSpec{YamlDouble(rng, 1e14, true), YamlDouble(rng, 1e8, true), YamlDouble(rng, 10.0, true)};
+    c.landmark_prior_var = YamlDouble(rng, 1e14, true);
+    c.biases = ImuBiases{YamlVector(rng, 100.0), YamlVector(rng, 1.0)};
   }
   return c;
 }
@@ -252,15 +253,16 @@ TEST(DatasetConfig, BadFilesNameFileLineColumnAndKey) {
   testing::ExpectRejected(cases, path,
                           [](const std::string& p) { return ReadDatasetConfig(p).status(); });
   EXPECT_EQ(ReadDatasetConfig(dir.File("none.yaml")).status().message(),
-            dir.File("none.yaml") + ": cannot open file");
+            dir.File("none.yaml") + ": cannot open: No such file or directory");
 }
 
 Dataset SmallDataset(CameraModel model) {
   std::mt19937 rng(12);
   Dataset d;
   d.config = RandomConfig(&rng, model, true);
+  d.config.imu.rate_hz = 200.0;  // the log's rate (a disagreement is a warning)
   for (int k = 0; k < 50; ++k) {
-    d.imu.push_back({5'000'000 * k, YamlVector(&rng), YamlVector(&rng)});
+    d.imu.push_back({5'000'000 * k, YamlVector(&rng, 100.0), YamlVector(&rng, 1e3)});
   }
   for (int k = 0; k < 10; ++k) {
     for (int id : {2, 5})
@@ -272,11 +274,11 @@ Dataset SmallDataset(CameraModel model) {
       {0, {0, 0, 100}, Eigen::Quaterniond::Identity()},
       {1'000'000'001, {0.1, 0.2, 100}, Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5)}};
   ImuBiases b;
-  b.accel = YamlVector(&rng);
-  b.gyro = YamlVector(&rng);
+  b.accel = YamlVector(&rng, 100.0);
+  b.gyro = YamlVector(&rng, 10.0);
   d.groundtruth_states = std::vector<GroundTruthState>{
       {0, {0, 0, 100}, Eigen::Quaterniond::Identity(), {0, 0.1, 0}, b},
-      {1'000'000'001, {0.1, 0.2, 100}, Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5), YamlVector(&rng), b}};
+      {1'000'000'001, {0.1, 0.2, 100}, Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5), YamlVector(&rng, 1e4), b}};
   return d;
 }
 
@@ -349,8 +351,9 @@ TEST(DatasetFolder, RoundTripOfEveryFileIsExact) {
     const Dataset d = SmallDataset(model);
     ASSERT_TRUE(WriteDataset(dir.File("ds"), d).ok());
     EXPECT_EQ(Listing(dir.File("ds")),
-              std::vector<std::string>({"dataset.yaml", "groundtruth.csv", "groundtruth.tum",
-                                        "imu.csv", "landmarks.csv", "observations.csv", "position_fixes.csv"}));
+              std::vector<std::string>({"dataset.yaml", "groundtruth.csv", "groundtruth.tum", "imu.csv",
+                                        "landmarks.csv", "observations.csv", "obslam-output.txt",
+                                        "position_fixes.csv"}));
     const StatusOr<Dataset> read = ReadDataset(dir.File("ds"));
     ASSERT_TRUE(read.ok()) << read.status().message();
     ExpectSameDataset(read.value(), d);
@@ -369,7 +372,7 @@ TEST(DatasetFolder, RoundTripOfEveryFileIsExact) {
   minimal.position_fixes.clear();
   ASSERT_TRUE(WriteDataset(dir.File("a/b/minimal"), minimal).ok());
   EXPECT_EQ(Listing(dir.File("a/b/minimal")),
-            std::vector<std::string>({"dataset.yaml", "imu.csv", "observations.csv"}));
+            std::vector<std::string>({"dataset.yaml", "imu.csv", "observations.csv", "obslam-output.txt"}));
   ExpectSameDataset(ReadDataset(dir.File("a/b/minimal")).value(), minimal);
 }
 
@@ -406,41 +409,55 @@ TEST(DatasetFolder, ReadErrorsNameTheFile) {
       << s.message();
 }
 
-TEST(DatasetFolder, ReportsImuGapsAsWarnings) {
+TEST(DatasetFolder, ReportsImuGapsAndUnusedMeasurementsAsWarnings) {
   ScratchDir dir;
   Dataset d = SmallDataset(CameraModel::kRelativePosition);
   d.imu.erase(d.imu.begin() + 20);
   ASSERT_TRUE(WriteDataset(dir.File("ds"), d).ok());
   std::vector<std::string> warnings;
   ASSERT_TRUE(ReadDataset(dir.File("ds"), &warnings).ok());
-  ASSERT_EQ(warnings.size(), 1u);
+  ASSERT_EQ(warnings.size(), 3u);
   EXPECT_EQ(warnings[0].rfind(
                 dir.File("ds/imu.csv") + ":22: gap of 0.01 s since the sample on line 21", 0),
             0u)
       << warnings[0];
+  // The IMU log ends at 0.245 s: observations at 0.28 s and later, the fix
+  // at 1 s, are not used.
+  EXPECT_EQ(warnings[1], dir.File("ds/observations.csv") + ": 6 of 20 observations lie outside the time of " +
+                             dir.File("ds/imu.csv") + " and are not used");
+  EXPECT_EQ(warnings[2], dir.File("ds/position_fixes.csv") + ": 1 of 2 position fixes lie outside the time of " +
+                             dir.File("ds/imu.csv") + " and are not used");
 }
 
-TEST(DatasetFolder, WriteReplacesADatasetFolderAndNothingElse) {
+TEST(DatasetFolder, WriteReplacesOnlyADatasetFolderItWrote) {
   ScratchDir dir;
   const Dataset d = SmallDataset(CameraModel::kRangeBearingElevation);
   const std::string ds = dir.File("ds");
   ASSERT_TRUE(WriteDataset(ds, d).ok());
-  WriteText(ds + "/notes.txt", "old");
-  ASSERT_TRUE(WriteDataset(ds, d).ok());  // replaced as a whole
-  EXPECT_FALSE(fs::exists(ds + "/notes.txt"));
+  ASSERT_TRUE(WriteDataset(ds, d).ok());  // its own output: replaced
   EXPECT_EQ(Listing(dir.path()), std::vector<std::string>({"ds"}));  // no temporary siblings
+  WriteText(ds + "/notes.txt", "mine");
+  const Status kept = WriteDataset(ds, d);  // a file it did not write: refused
+  EXPECT_NE(kept.message().find("notes.txt"), std::string::npos) << kept.message();
+  EXPECT_EQ(ReadText(ds + "/notes.txt"), "mine");
 
   fs::create_directory(dir.File("empty"));
   EXPECT_TRUE(WriteDataset(dir.File("empty"), d).ok());
 
+  // A hand-written dataset.yaml next to a user's logs does not make the folder
+  // obslam's (the README tells users to write one).
   fs::create_directory(dir.File("home"));
+  WriteText(dir.File("home/dataset.yaml"), "gravity: 9.81\n");
   WriteText(dir.File("home/thesis.tex"), "precious");
   const Status refused = WriteDataset(dir.File("home"), d);
-  EXPECT_EQ(refused.message(),
-            dir.File("home") +
-                ": exists and is not a folder obslam wrote (no dataset.yaml); not replacing it");
+  EXPECT_EQ(refused.message().rfind(dir.File("home") + ": not replacing it: it is not an output folder of "
+                                                       "`obslam simulate` (no obslam-output.txt) and holds "
+                                                       "dataset.yaml, thesis.tex;",
+                                    0),
+            0u)
+      << refused.message();
   EXPECT_EQ(ReadText(dir.File("home/thesis.tex")), "precious");
-  EXPECT_EQ(Listing(dir.File("home")), std::vector<std::string>({"thesis.tex"}));
+  EXPECT_EQ(Listing(dir.File("home")), std::vector<std::string>({"dataset.yaml", "thesis.tex"}));
 
   WriteText(dir.File("file"), "x");
   EXPECT_EQ(WriteDataset(dir.File("file"), d).message(),
@@ -450,8 +467,7 @@ TEST(DatasetFolder, WriteReplacesADatasetFolderAndNothingElse) {
   // Failed writes leave nothing behind: a name too long for the temporary
   // sibling (NAME_MAX is 255), a parent that is a file.
   const Status too_long = WriteDataset(dir.File(std::string(250, 'n')), d);
-  EXPECT_NE(too_long.message().find(": cannot create the temporary folder"), std::string::npos)
-      << too_long.message();
+  EXPECT_NE(too_long.message().find("File name too long"), std::string::npos) << too_long.message();
   EXPECT_FALSE(WriteDataset(dir.File("ds/imu.csv/x"), d).ok());
   EXPECT_EQ(Listing(dir.path()), std::vector<std::string>({"ds", "empty", "file", "home"}));
   EXPECT_TRUE(ReadDataset(ds).ok());

@@ -24,6 +24,8 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "fuzz_utils.h"
+#include "obslam/core/message_text.h"
 #include "obslam/core/status.h"
 #include "obslam/core/time.h"
 
@@ -67,27 +69,21 @@ inline std::string ReadText(const std::string& path) {
   return text.str();
 }
 
-// Doubles of every magnitude and sign, with full 17-digit mantissas, plus the
-// values printing gets wrong most easily.
-inline double RandomDouble(std::mt19937* rng) {
-  static const double kSpecial[] = {0.0,
-                                    -0.0,
-                                    1.0,
-                                    0.1,
-                                    1e-300,
-                                    -1.7976931348623157e308,
-                                    5e-324,
-                                    123456789012345680.0,
-                                    2.2250738585072014e-308};
+// Doubles of every magnitude up to max_abs (the readers refuse values outside
+// their plausible ranges, plausible_ranges.h) and both signs, with full
+// 17-digit mantissas, plus the values printing gets wrong most easily.
+inline double RandomDouble(std::mt19937* rng, double max_abs = 10.0) {
+  const double special[] = {0.0, -0.0, 1.0, 0.1, 1e-300, -max_abs, max_abs, 5e-324, 2.2250738585072014e-308,
+                            std::nextafter(max_abs, 0.0)};
   const std::uint32_t pick = (*rng)() % 16;
-  if (pick < std::size(kSpecial)) return kSpecial[pick];
+  if (pick < std::size(special)) return special[pick];
   std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
-  std::uniform_int_distribution<int> exponent(-30, 30);
+  std::uniform_int_distribution<int> exponent(-30, static_cast<int>(std::floor(std::log10(max_abs))));
   return mantissa(*rng) * std::pow(10.0, exponent(*rng));
 }
 
-inline Eigen::Vector3d RandomVector(std::mt19937* rng) {
-  return {RandomDouble(rng), RandomDouble(rng), RandomDouble(rng)};
+inline Eigen::Vector3d RandomVector(std::mt19937* rng, double max_abs = 10.0) {
+  return {RandomDouble(rng, max_abs), RandomDouble(rng, max_abs), RandomDouble(rng, max_abs)};
 }
 
 inline Eigen::Quaterniond RandomRotation(std::mt19937* rng) {
@@ -103,63 +99,25 @@ inline std::vector<TimeNs> RandomTimes(std::mt19937* rng, std::size_t count, Tim
   return t;
 }
 
-// 1 to 4 random edits of `text`: delete, insert or replace characters,
-// duplicate, swap or delete lines, truncate.
-inline std::string Corrupt(std::string text, std::mt19937* rng) {
-  static const std::string kAlphabet = "0123456789,.-+eE# \n\r\tx#nainf\xff";
-  const int edits = 1 + static_cast<int>((*rng)() % 4);
-  for (int e = 0; e < edits && !text.empty(); ++e) {
-    const std::size_t at = (*rng)() % text.size();
-    const std::size_t line_start =
-        text.rfind('\n', at) == std::string::npos ? 0 : text.rfind('\n', at) + 1;
-    const std::size_t line_end = std::min(text.find('\n', at), text.size());
-    const std::string line = text.substr(line_start, line_end - line_start) + "\n";
-    switch ((*rng)() % 7) {
-      case 0:
-        text.erase(at, 1 + (*rng)() % 6);
-        break;
-      case 1:
-        text.insert(at, 1, kAlphabet[(*rng)() % kAlphabet.size()]);
-        break;
-      case 2:
-        text[at] = kAlphabet[(*rng)() % kAlphabet.size()];
-        break;
-      case 3:
-        text.insert(line_start, line);
-        break;   // duplicate the line
-      case 4: {  // swap the line with the next one
-        const std::size_t next_end = std::min(text.find('\n', line_end + 1), text.size());
-        if (line_end >= text.size()) break;
-        const std::string next = text.substr(line_end + 1, next_end - line_end - 1);
-        text.replace(line_start, next_end - line_start,
-                     next + "\n" + line.substr(0, line.size() - 1));
-        break;
-      }
-      case 5:
-        text.erase(line_start, std::min(line.size(), text.size() - line_start));
-        break;
-      default:
-        text.resize(at);
-        break;  // truncate
-    }
-  }
-  return text;
-}
-
 // Writes `trials` corruptions of `valid` to `path` and reads each with `read`;
-// asserts that every rejection message starts with the path. Returns how many
-// were accepted (`read` checks what it accepts).
+// asserts that every rejection message starts with the path, holds nothing
+// raw from the file and is short. Returns how many were accepted (`read`
+// checks what it accepts).
 inline int FuzzReader(const std::string& valid, const std::string& path, int trials,
-                      std::uint32_t seed, const std::function<Status(const std::string&)>& read) {
+                      std::uint32_t seed, const std::function<Status(const std::string&)>& read,
+                      std::string (*corrupt)(std::string, std::mt19937*) = Corrupt) {
   std::mt19937 rng(seed);
   int accepted = 0;
   for (int trial = 0; trial < trials; ++trial) {
-    WriteText(path, Corrupt(valid, &rng));
+    WriteText(path, corrupt(valid, &rng));
     const Status status = read(path);
     if (status.ok()) {
       ++accepted;
     } else {
+      // Named by the file, nothing raw from the file, nothing long.
       EXPECT_EQ(status.message().rfind(path, 0), 0u) << status.message();
+      EXPECT_EQ(EscapeForMessage(status.message()), status.message());
+      EXPECT_LT(status.message().size(), path.size() + 400) << status.message();
     }
   }
   return accepted;

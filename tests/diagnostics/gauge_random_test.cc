@@ -66,7 +66,9 @@ struct RandomCase {
 RandomCase MakeCase(std::mt19937& rng, int trial) {
   RandomCase c;
   c.scenario = testing::RandomScenario(rng, 0);
-  c.scenario.imu = {100.0, 0.01, 0.002};
+  c.scenario.imu.rate_hz = 100.0;
+  c.scenario.imu.accel_noise = 0.01;
+  c.scenario.imu.gyro_noise = 0.002;
   c.scenario.camera.model = CameraModel::kRelativePosition;
   c.scenario.camera.rate_hz = 4.0;
   c.scenario.camera.position_noise = 0.1;
@@ -133,7 +135,9 @@ TEST(GaugeRandom, DataAndPosedNullSpacesMatchDenseSvdsAndCountsMatchNames) {
     }
     // The data null space is the TOM's at the estimate (with landmarks seen
     // once, the TOM from too few epochs is not the smoother's problem).
-    if (!c.seen_once) EXPECT_TRUE(r.time_varying.agree) << c.text << ": " << r.time_varying.max_principal_angle_rad;
+    if (!c.seen_once) {
+      EXPECT_TRUE(r.time_varying.agree) << c.text << ": " << r.time_varying.max_principal_angle_rad;
+    }
     // The table: a gauge is free exactly when it lies in the posed null space.
     for (const GaugeEntry& e : r.gauges) {
       EXPECT_EQ(e.status == GaugeStatus::kFree, e.free_as_posed > 0) << c.text << ": " << e.name;
@@ -156,7 +160,9 @@ TEST(GaugeRandom, ThreeSegmentFlightWithAPriorIsWellPosed) {
   s.trajectory.segments = {{30.0, {0, 0, 9.81}}, {20.0, {0.3, 0, 9.81}}, {20.0, {0, -0.2, 9.91}}};
   s.landmarks = {{1, {0, 10, 0}, false}, {2, {30, 40, 0}, false}, {3, {60, 30, 10}, false}};
   s.visibility = std::vector<std::vector<int>>{{1}, {1, 2}, {2, 3}};
-  s.imu = {100.0, 0.01, 0.1 * 3.14159265358979 / 180.0};
+  s.imu.rate_hz = 100.0;
+  s.imu.accel_noise = 0.01;
+  s.imu.gyro_noise = 0.1 * 3.14159265358979 / 180.0;
   s.camera.model = CameraModel::kRelativePosition;
   s.camera.rate_hz = 25.0;
   s.camera.position_noise = 0.1;

@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "obslam/core/dataset.h"
+#include "obslam/core/output_folder.h"
 #include "obslam/core/status.h"
 
 namespace obslam {
@@ -62,9 +63,18 @@ inline constexpr char kGroundTruthStatesFile[] = "groundtruth.csv";
 inline constexpr char kLandmarksFile[] = "landmarks.csv";
 inline constexpr char kPositionFixesFile[] = "position_fixes.csv";
 
-StatusOr<DatasetConfig> ReadDatasetConfig(const std::string& path);
+// What a dataset is read for. The estimators (refine, ekf, gauge) weight
+// measurements by 1 / noise and need observations, so for kEstimation every
+// noise value must be positive (at least plausible::kMinEstimationNoise) and
+// observations.csv must hold at least one row; anything else (kAny: round
+// trips, simulated exact data) accepts noise values of 0 and no observations.
+enum class DatasetUse { kAny, kEstimation };
+
+// Every value must lie in its plausible range (plausible_ranges.h).
+StatusOr<DatasetConfig> ReadDatasetConfig(const std::string& path, DatasetUse use = DatasetUse::kAny);
 // `source` names the text in messages.
-StatusOr<DatasetConfig> ParseDatasetConfig(const std::string& yaml_text, const std::string& source);
+StatusOr<DatasetConfig> ParseDatasetConfig(const std::string& yaml_text, const std::string& source,
+                                           DatasetUse use = DatasetUse::kAny);
 
 // The text of dataset.yaml for `config`: a comment saying what the file is and
 // its units, then the keys above, numbers in the shortest text that reads
@@ -73,17 +83,23 @@ StatusOr<DatasetConfig> ParseDatasetConfig(const std::string& yaml_text, const s
 std::string DatasetConfigYaml(const DatasetConfig& config);
 Status WriteDatasetConfig(const std::string& path, const DatasetConfig& config);
 
-// Reads a dataset folder. Warnings (gaps in the IMU log) are appended to
-// `warnings` if given.
-StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* warnings = nullptr);
+// Reads a dataset folder. Warnings are appended to `warnings` if given: gaps
+// in the IMU log, and an imu.rate_hz that disagrees by more than
+// kImuRateTolerance with the median sample interval of imu.csv.
+StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* warnings = nullptr,
+                              DatasetUse use = DatasetUse::kAny);
+inline constexpr double kImuRateTolerance = 0.01;
 
-// Writes a dataset folder, leaving no partial output: every file goes into a
-// new temporary sibling directory (".NAME.tmp-*"), which then replaces `dir`.
-// An existing `dir` is first renamed aside (".NAME.old-*"), then deleted once
-// the new folder is in place. An existing `dir` is replaced only if it is
-// empty or is a dataset folder (holds dataset.yaml), so that a mistyped path
-// never deletes unrelated files; its other contents are replaced as a whole.
+// Writes a dataset folder as the output of `obslam simulate`
+// (output_folder.h: no partial output; an existing `dir` is replaced only if
+// simulate wrote it, and nothing simulate did not write is deleted).
 Status WriteDataset(const std::string& dir, const Dataset& dataset);
+Status WriteDataset(OutputFolder* folder, const Dataset& dataset);
+// The files of the dataset into the existing folder `dir`.
+Status WriteDatasetFiles(const std::string& dir, const Dataset& dataset);
+
+// The command name of the dataset folders WriteDataset writes.
+inline constexpr char kDatasetCommand[] = "simulate";
 
 }  // namespace obslam
 
