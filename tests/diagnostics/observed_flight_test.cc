@@ -93,5 +93,35 @@ TEST(ObservabilityOverTime, YawStaysAtItsPriorAlongTheTrueTrajectoryAndFallsWith
   EXPECT_NE(OverTimeCsv(over).find("#t [s],analysis,direction,std,unit\n"), std::string::npos);
 }
 
+TEST(ObservedFlight, SegmentsThatSeeNothingArePureInsSegments) {
+  // Issue: the LOM of a segment without landmarks crashed the SVD.
+  Scenario s = LoadScenario("paper-case-2").value();
+  s.visibility = std::vector<std::vector<int>>{{1}, {}};
+  const ObservabilityReport one = AnalyzeObservability(s, Options()).value();
+  ASSERT_EQ(one.segments.size(), 2u);
+  EXPECT_EQ(one.segments[1].lom.rows, 0);
+  EXPECT_EQ(one.segments[1].lom.rank.nullity(), 9);
+  EXPECT_EQ(one.segments[1].lom.null_space.count(), 9);
+  s.visibility = std::vector<std::vector<int>>{{}, {}};
+  const ObservabilityReport none = AnalyzeObservability(s, Options()).value();
+  EXPECT_EQ(none.time_varying.rank.nullity(), 15);
+  s.landmarks.clear();
+  s.visibility = std::vector<std::vector<int>>{{}, {}};
+  const ObservabilityReport no_map = AnalyzeObservability(s, Options()).value();
+  EXPECT_EQ(no_map.time_varying.rank.nullity(), 9);
+  EXPECT_EQ(no_map.time_varying.null_space.count(), 9);
+}
+
+TEST(ObservedFlight, EveryBuiltInReportCountsWhatItNames) {
+  for (const char* name : {"paper-case-1", "paper-case-2", "paper-case-3", "paper-case-4", "paper-section-6"}) {
+    const ObservabilityReport r = AnalyzeObservability(LoadScenario(name).value(), Options()).value();
+    EXPECT_EQ(r.time_varying.null_space.count(), r.time_varying.rank.nullity()) << name;
+    EXPECT_EQ(r.pwcs.null_space.count(), r.pwcs.rank.nullity()) << name;
+    for (const SegmentLom& lom : r.segments) {
+      EXPECT_EQ(lom.lom.null_space.count(), lom.lom.rank.nullity()) << name << " segment " << lom.index;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace obslam
