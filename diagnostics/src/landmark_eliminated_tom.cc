@@ -71,6 +71,7 @@ RankResult LandmarkEliminatedTom::Analyze(const RankOptions& options) const {
       continue;
     }
     // R11 dm + R12 x = 0.
+    if (vehicle_nullity == 0) continue;  // (Eigen's triangular solve needs a column)
     const Eigen::Matrix3d R11 = f.R.topLeftCorner<3, 3>();
     const Matrix39d R12 = f.R.topRightCorner<3, 9>();
     N.block(offset, 0, 3, vehicle_nullity) =
@@ -81,7 +82,7 @@ RankResult LandmarkEliminatedTom::Analyze(const RankOptions& options) const {
   const Eigen::MatrixXd Xw = d.asDiagonal() * svd.matrixV().middleCols(decision.rank - decision.weak, decision.weak);
   Eigen::MatrixXd W = Eigen::MatrixXd::Zero(columns(), decision.weak);
   W.topRows<9>() = Xw;
-  for (std::size_t l = 0; l < landmarks_.size(); ++l) {
+  for (std::size_t l = 0; l < landmarks_.size() && decision.weak > 0; ++l) {
     const LandmarkFactor& f = landmarks_[l];
     if (f.blocks == 0) continue;
     const Eigen::Matrix3d R11 = f.R.topLeftCorner<3, 3>();

@@ -27,9 +27,7 @@ using testing::ScratchDir;
 using testing::WriteText;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr char kImuHeader[] =
-    "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
-    "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n";
+using testing::kImuHeader;
 
 TEST(ImuCsv, RoundTripIsExactAndTextIsAFixedPoint) {
   ScratchDir dir;

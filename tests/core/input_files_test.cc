@@ -27,9 +27,7 @@ using testing::ReadText;
 using testing::ScratchDir;
 using testing::WriteText;
 
-constexpr char kImuHeader[] =
-    "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
-    "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n";
+using testing::kImuHeader;
 
 // Every reader on one path: (name, its message).
 std::vector<std::pair<std::string, std::string>> ReadWithEveryReader(const std::string& path) {

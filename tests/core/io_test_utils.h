@@ -31,6 +31,11 @@
 
 namespace obslam::testing {
 
+// The EuRoC ASL header of imu.csv (imu_csv.h).
+inline constexpr char kImuHeader[] =
+    "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+    "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n";
+
 // A fresh directory named after the running test, removed afterwards.
 class ScratchDir {
  public:

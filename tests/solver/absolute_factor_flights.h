@@ -19,7 +19,7 @@
 namespace obslam::testing {
 
 // Three constant-attitude segments whose specific force turns, four
-// landmarks, relative-position camera at 10 Hz; position fixes at 2 Hz;
+// landmarks, relative-position camera at 5 Hz; position fixes at 2 Hz;
 // landmark priors of 100 m (around the first observation from the INS, which
 // drifts by tens of metres with the prior's attitude error).
 inline constexpr char kFlight[] = R"(
@@ -28,9 +28,9 @@ initial: {position: [0, 0, 100], velocity: [1, 2, 0], attitude_rpy_deg: [0, 0, 2
 trajectory:
   kind: segments
   segments:
-    - {duration: 6, specific_force: [0, 0, 9.81]}
-    - {duration: 5, specific_force: [0.3, 0, 9.81]}
-    - {duration: 5, specific_force: [0, -0.2, 9.91]}
+    - {duration: 5, specific_force: [0, 0, 9.81]}
+    - {duration: 4, specific_force: [0.3, 0, 9.81]}
+    - {duration: 4, specific_force: [0, -0.2, 9.91]}
 landmarks:
   - {id: 1, position: [0, 10, 0]}
   - {id: 2, position: [20, 20, 0]}
@@ -38,7 +38,7 @@ landmarks:
   - {id: 4, position: [15, -5, 2]}
 visibility: [[1, 4], [1, 2], [2, 3, 4]]
 imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.1}
-camera: {model: relative_position, rate_hz: 10, position_noise: 0.1}
+camera: {model: relative_position, rate_hz: 5, position_noise: 0.1}
 prior: {position_var: 1, velocity_var: 1, attitude_var: 0.0873}
 landmark_prior_var: 1.0e4
 gps: {rate_hz: 2, noise: 0.5}
