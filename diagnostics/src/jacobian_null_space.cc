@@ -202,20 +202,87 @@ std::string ToString(NullSpaceMethod method) {
   return "?";
 }
 
+namespace {
+
+// J without its all-zero columns, and the kept columns' original indices.
+ceres::CRSMatrix WithoutZeroColumns(const ceres::CRSMatrix& J, std::vector<int>* kept, std::vector<int>* zero) {
+  std::vector<char> used(static_cast<std::size_t>(J.num_cols), 0);
+  for (std::size_t i = 0; i < J.values.size(); ++i) {
+    if (J.values[i] != 0.0) used[static_cast<std::size_t>(J.cols[i])] = 1;
+  }
+  std::vector<int> index(static_cast<std::size_t>(J.num_cols), -1);
+  for (int c = 0; c < J.num_cols; ++c) {
+    if (used[static_cast<std::size_t>(c)]) {
+      index[static_cast<std::size_t>(c)] = static_cast<int>(kept->size());
+      kept->push_back(c);
+    } else {
+      zero->push_back(c);
+    }
+  }
+  ceres::CRSMatrix R;
+  R.num_rows = J.num_rows;
+  R.num_cols = static_cast<int>(kept->size());
+  R.rows.assign(1, 0);
+  for (int r = 0; r < J.num_rows; ++r) {
+    for (int i = J.rows[static_cast<std::size_t>(r)]; i < J.rows[static_cast<std::size_t>(r) + 1]; ++i) {
+      const int c = index[static_cast<std::size_t>(J.cols[static_cast<std::size_t>(i)])];
+      if (c < 0) continue;
+      R.cols.push_back(c);
+      R.values.push_back(J.values[static_cast<std::size_t>(i)]);
+    }
+    R.rows.push_back(static_cast<int>(R.cols.size()));
+  }
+  return R;
+}
+
+// Rows of X (kept columns) placed back among all n columns.
+Eigen::MatrixXd Scatter(const Eigen::MatrixXd& X, const std::vector<int>& kept, int n) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(n, X.cols());
+  for (std::size_t i = 0; i < kept.size(); ++i) out.row(kept[i]) = X.row(static_cast<Eigen::Index>(i));
+  return out;
+}
+
+}  // namespace
+
 StatusOr<JacobianNullSpace> ComputeJacobianNullSpace(const ceres::CRSMatrix& J, const NullSpaceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  // All-zero columns (a landmark nothing observes) are null directions known
+  // in closed form: deflated before any factorisation or iteration.
+  std::vector<int> kept, zero;
+  const ceres::CRSMatrix Jr = WithoutZeroColumns(J, &kept, &zero);
   NullSpaceMethod method = options.method;
   if (method == NullSpaceMethod::kAuto) {
-    const double entries = static_cast<double>(J.num_rows) * J.num_cols;
-    method = J.num_cols <= options.dense_max_columns && entries <= options.dense_max_entries ? NullSpaceMethod::kDense
-                                                                                            : NullSpaceMethod::kSparse;
+    const double entries = static_cast<double>(Jr.num_rows) * Jr.num_cols;
+    method = Jr.num_cols <= options.dense_max_columns && entries <= options.dense_max_entries
+                 ? NullSpaceMethod::kDense
+                 : NullSpaceMethod::kSparse;
   }
-  StatusOr<JacobianNullSpace> out = method == NullSpaceMethod::kDense ? StatusOr<JacobianNullSpace>(Dense(J, options))
-                                                                     : Sparse(J, options);
-  if (!out.ok()) return out;
-  JacobianNullSpace result = std::move(out).value();
+  JacobianNullSpace result;
+  if (Jr.num_cols > 0) {
+    StatusOr<JacobianNullSpace> out =
+        method == NullSpaceMethod::kDense ? StatusOr<JacobianNullSpace>(Dense(Jr, options)) : Sparse(Jr, options);
+    if (!out.ok()) return out;
+    result = std::move(out).value();
+  } else {
+    result.method = method;
+    result.basis = Eigen::MatrixXd(0, 0);
+    result.weak = Eigen::MatrixXd(0, 0);
+    result.gap = std::numeric_limits<double>::infinity();
+  }
+  const int n = J.num_cols;
+  const Eigen::Index z = static_cast<Eigen::Index>(zero.size());
+  Eigen::MatrixXd basis(n, result.basis.cols() + z);
+  basis << Scatter(result.basis, kept, n), Eigen::MatrixXd::Zero(n, z);
+  for (Eigen::Index i = 0; i < z; ++i) basis(zero[static_cast<std::size_t>(i)], result.basis.cols() + i) = 1.0;
+  result.basis = std::move(basis);
+  result.weak = Scatter(result.weak, kept, n);
+  Eigen::VectorXd smallest(z + result.smallest_singular_values.size());
+  smallest << Eigen::VectorXd::Zero(z), result.smallest_singular_values;
+  result.smallest_singular_values = smallest;
+  if (z > 0 && result.basis.cols() == z) result.gap = std::numeric_limits<double>::infinity();
+  result.deflated = static_cast<int>(z);
   result.rows = J.num_rows;
-  result.columns = J.num_cols;
+  result.columns = n;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

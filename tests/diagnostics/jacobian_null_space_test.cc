@@ -3,6 +3,7 @@
 
 #include "obslam/diagnostics/jacobian_null_space.h"
 
+#include <algorithm>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -75,6 +76,30 @@ TEST(JacobianNullSpace, FullRankAndEmptyColumns) {
     const JacobianNullSpace n = ComputeJacobianNullSpace(ToCrs(with_zero), Forced(method)).value();
     ASSERT_EQ(n.nullity(), 1) << ToString(method);
     EXPECT_NEAR(std::abs(n.basis(60, 0)), 1.0, 1e-12) << ToString(method);
+    EXPECT_EQ(n.deflated, 1) << ToString(method);
+  }
+}
+
+TEST(JacobianNullSpace, ZeroColumnsAreDeflatedNextToAPlantedNullSpace) {
+  // Columns 5, 17, 18, 40 empty, between the columns of a planted null space.
+  Eigen::MatrixXd N;
+  const Eigen::MatrixXd A = Planted(150, 56, 3, 9, &N);
+  const std::vector<int> empty = {5, 17, 18, 40};
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(150, 60);
+  Eigen::MatrixXd N_full = Eigen::MatrixXd::Zero(60, 3 + 4);
+  for (int c = 0, a = 0; c < 60; ++c) {
+    if (std::find(empty.begin(), empty.end(), c) != empty.end()) continue;
+    B.col(c) = A.col(a);
+    N_full.row(c).head(3) = N.row(a);
+    ++a;
+  }
+  for (std::size_t i = 0; i < empty.size(); ++i) N_full(empty[i], 3 + static_cast<Eigen::Index>(i)) = 1.0;
+  for (NullSpaceMethod method : {NullSpaceMethod::kDense, NullSpaceMethod::kSparse}) {
+    const JacobianNullSpace n = ComputeJacobianNullSpace(ToCrs(B), Forced(method)).value();
+    ASSERT_EQ(n.nullity(), 7) << ToString(method);
+    EXPECT_EQ(n.deflated, 4) << ToString(method);
+    EXPECT_LT(MaxPrincipalAngle(n.basis, N_full), 1e-9) << ToString(method);
+    EXPECT_EQ(n.smallest_singular_values.head(4).norm(), 0.0) << ToString(method);
   }
 }
 

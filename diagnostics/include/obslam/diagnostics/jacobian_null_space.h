@@ -1,7 +1,9 @@
 #ifndef OBSLAM_DIAGNOSTICS_JACOBIAN_NULL_SPACE_H_
 #define OBSLAM_DIAGNOSTICS_JACOBIAN_NULL_SPACE_H_
 
-// Numerical null space of a sparse Jacobian J (m x n) of any size, with the
+// Numerical null space of a sparse Jacobian J (m x n) of any size. All-zero
+// columns (landmarks nothing observes) are null in closed form: they are
+// taken out first and their unit vectors added to the basis. For the rest, the
 // rank rule of numerical_rank.h: columns scaled to unit norm, J_s = J D, and a
 // direction is null when its singular value is at most
 // relative_tolerance * sigma_max(J_s) and a gap of at least min_gap separates
@@ -82,6 +84,7 @@ struct JacobianNullSpace {
   // one (+inf when that is exactly zero, or none is null).
   double gap = 0.0;
   double max_residual = 0.0;  // max over null vectors of ||J_s n_s|| / sigma_max
+  int deflated = 0;           // all-zero columns, null in closed form
   int iterations = 0;         // sparse path
   double last_change_rad = 0.0;  // sparse path: turn of the null space in the last iteration
   int block = 0;              // sparse path: final block size
