@@ -59,6 +59,8 @@ const std::vector<Command>& Commands() {
        "  landmarks.csv       estimated landmarks\n"
        "  std_over_time.csv   standard deviations of dp, dv, psi per keyframe\n"
        "  landmarks_std.csv   standard deviations of the landmarks\n"
+       "  biases.csv          the estimated IMU biases per keyframe (and their sigmas),\n"
+       "                      when --biases estimates them\n"
        "  summary.json        iterations, cost, termination, times, RMSE against the\n"
        "                      ground truth when the dataset has it\n"
        "A solve that fails or does not converge exits with status 1 and writes nothing.\n"
@@ -72,7 +74,7 @@ const std::vector<Command>& Commands() {
        "dataset: propagation at every IMU sample, updates at every camera epoch\n"
        "(Joseph form, NIS gate), landmarks added when first seen. Writes DIR with the\n"
        "files of `obslam refine` (trajectory.tum, landmarks.csv, std_over_time.csv,\n"
-       "landmarks_std.csv, summary.json), one state per camera epoch: the filter's\n"
+       "landmarks_std.csv, biases.csv, summary.json), one state per camera epoch: the filter's\n"
        "estimate after the epoch's update, so std_over_time.csv holds the filtered,\n"
        "not smoothed, uncertainty. Variants: standard (Jacobians at the current\n"
        "estimates; gains spurious yaw information), fej (first-estimates Jacobians\n"
@@ -81,10 +83,13 @@ const std::vector<Command>& Commands() {
        "initial attitude errors), truth (linearised about the dataset's ground\n"
        "truth: the paper's covariance simulation, whose covariances are those of its\n"
        "Figs. 3-9 and whose trajectory is the truth). The filter needs\n"
-       "dataset.yaml's prior on the first state and does not estimate IMU biases\n"
-       "(dataset.yaml's biases are removed).",
+       "dataset.yaml's prior on the first state. IMU biases (--biases): auto\n"
+       "estimates them as random walks when dataset.yaml gives imu.*_bias_random_walk,\n"
+       "else holds dataset.yaml's `biases`; constant and random_walk estimate them\n"
+       "from `biases` with the bias_prior variances; estimates and sigmas per epoch\n"
+       "in biases.csv.",
        {"dataset", "out", "overwrite", "variant", "landmark_init", "nis_gate", "sign", "frozen_geometry_s", "landmark_window_s",
-        "quiet"},
+        "biases", "quiet"},
        &RunEkf},
       {"gauge", "null space of the stacked Jacobian, its match with the TOM, and the gauge table",
        "obslam gauge --dataset DIR [--gauge prior|fixed|free] [--format text|json]",

@@ -2,9 +2,11 @@
 
 #include "commands.h"
 #include "flags.h"
+#include "smoother_flags.h"
 #include "obslam/core/message_text.h"
 #include "obslam/core/dataset_io.h"
 #include "obslam/core/text_table.h"
+#include "obslam/core/units.h"
 #include "obslam/solver/ekf_run.h"
 
 namespace obslam::apps {
@@ -22,6 +24,7 @@ int RunEkf() {
   if (!FromString(FLAGS_sign, &options.sign)) {
     return UsageError("--sign must be consistent or paper, got " + QuoteForMessage(FLAGS_sign));
   }
+  if (std::string error; !BiasModeFromFlags(&options.auto_biases, &options.biases, &error)) return UsageError(error);
   options.nis_gate_probability = FLAGS_nis_gate;
   options.frozen_geometry_s = FLAGS_frozen_geometry_s;
   options.landmark_window_s = FLAGS_landmark_window_s;
@@ -40,6 +43,14 @@ int RunEkf() {
 
   TextTable table({"", ""});
   table.AddRow({"estimator", r.EstimatorName() + " (landmarks: " + ToString(options.landmark_initialization) + ")"});
+  table.AddRow({"biases", ToString(r.options.biases)});
+  if (!r.estimate.biases.empty()) {
+    const ImuBiases& b = r.estimate.biases.back();
+    const Eigen::Matrix<double, 6, 1> s = r.estimate.bias_covariances.back().diagonal().cwiseSqrt();
+    table.AddRow({"final accel bias [m/s^2]", FormatVector(b.accel, 4) + " +- " + FormatVector(s.head<3>(), 4)});
+    table.AddRow({"final gyro bias [deg/s]",
+                  FormatVector(b.gyro * kRadToDeg, 4) + " +- " + FormatVector(s.tail<3>() * kRadToDeg, 4)});
+  }
   table.AddRow({"epochs, landmarks", std::to_string(r.estimate.t_ns.size()) + ", " +
                                          std::to_string(r.estimate.landmarks.size())});
   table.AddRow({"observations", std::to_string(r.observations) + " (" + std::to_string(r.updates) + " updates, " +

@@ -5,16 +5,21 @@
 
 namespace obslam::apps {
 
+bool BiasModeFromFlags(bool* automatic, BiasMode* mode, std::string* error) {
+  *automatic = FLAGS_biases == "auto";
+  if (!*automatic && !FromString(FLAGS_biases, mode)) {
+    *error = "--biases must be auto, none, constant or random_walk, got " + QuoteForMessage(FLAGS_biases);
+    return false;
+  }
+  return true;
+}
+
 bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
   if (!FromString(FLAGS_gauge, &o->gauge)) {
     *error = "--gauge must be prior, fixed or free, got " + QuoteForMessage(FLAGS_gauge);
     return false;
   }
-  o->auto_biases = FLAGS_biases == "auto";
-  if (!o->auto_biases && !FromString(FLAGS_biases, &o->biases)) {
-    *error = "--biases must be auto, none, constant or random_walk, got " + QuoteForMessage(FLAGS_biases);
-    return false;
-  }
+  if (!BiasModeFromFlags(&o->auto_biases, &o->biases, error)) return false;
   if (!FromString(FLAGS_linear_solver, &o->linear_solver)) {
     *error = "--linear_solver must be auto, sparse_schur or sparse_normal_cholesky";
     return false;

@@ -14,6 +14,9 @@ namespace obslam::apps {
 // False, with a usage message in `error`, on a bad value.
 bool SmootherOptionsFromFlags(SmootherOptions* options, std::string* error);
 
+// --biases, which ekf shares: `automatic` for auto, else the mode named.
+bool BiasModeFromFlags(bool* automatic, BiasMode* mode, std::string* error);
+
 }  // namespace obslam::apps
 
 #endif  // OBSLAM_APPS_SMOOTHER_FLAGS_H_

@@ -27,6 +27,7 @@ obslam_add_library(
     src/file_lock.cc
     src/imu_csv.cc
     src/imu_simulator.cc
+    src/ins_bias_error_model.cc
     src/ins_error_model.cc
     src/landmarks_csv.cc
     src/message_text.cc

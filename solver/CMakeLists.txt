@@ -2,6 +2,7 @@ obslam_add_library(
   NAME obslam_solver
   SOURCES
     src/batch_smoother.cc
+    src/bias_mode.cc
     src/ekf_options.cc
     src/ekf_run.cc
     src/error_state_ekf.cc

@@ -48,7 +48,7 @@ StatusOr<EstimatorSeries> RunFilter(const Dataset& dataset, const EkfOptions& op
   const auto observe = [&](const ErrorStateEkf& ekf) {
     const Eigen::MatrixXd& P = ekf.covariance();
     const int s1 = ekf.SlotOf(o.feature1_id), s2 = ekf.SlotOf(o.feature2_id);
-    const Eigen::Index o1 = 9 + 3 * s1, o2 = 9 + 3 * s2;
+    const Eigen::Index o1 = ekf.LandmarkOffset(s1), o2 = ekf.LandmarkOffset(s2);
     FeatureBlocks f;
     if (s1 >= 0) f.m1 = P.block<3, 3>(o1, o1);
     if (s2 >= 0) {

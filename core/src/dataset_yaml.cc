@@ -40,7 +40,7 @@ DatasetConfig Parse(const YamlFields& y, const YAML::Node& root, const std::stri
   const internal::NoiseUse noise =
       use == DatasetUse::kEstimation ? internal::NoiseUse::kEstimation : internal::NoiseUse::kSimulation;
   y.CheckKeys(root, "",
-              {"gravity", "imu", "camera", "initial", "prior", "landmark_prior_var", "biases"});
+              {"gravity", "imu", "camera", "initial", "prior", "landmark_prior_var", "biases", "bias_prior"});
   DatasetConfig c;
   if (YamlFields::Has(root, "gravity")) c.gravity = y.InRange(root["gravity"], "gravity", plausible::kGravity);
   c.initial = internal::ParseInitial(y, y.Required(root, "", "initial"));
@@ -53,6 +53,7 @@ DatasetConfig Parse(const YamlFields& y, const YAML::Node& root, const std::stri
     c.landmark_prior_var = y.InRange(root["landmark_prior_var"], "landmark_prior_var", plausible::kLandmarkPriorVar);
   }
   if (YamlFields::Has(root, "biases")) c.biases = ParseBiases(y, root["biases"]);
+  if (YamlFields::Has(root, "bias_prior")) c.bias_prior = internal::ParseBiasPrior(y, root["bias_prior"]);
   return c;
 }
 
@@ -95,6 +96,7 @@ std::string DatasetConfigYaml(const DatasetConfig& config) {
     text += "  accel: " + internal::YamlVector(config.biases->accel) + "  # [m/s^2]\n";
     text += "  gyro_deg_s: " + internal::YamlDegreesVector(config.biases->gyro) + "  # [deg/s]\n";
   }
+  if (config.bias_prior) internal::EmitBiasPrior(*config.bias_prior, &text);
   return text;
 }
 

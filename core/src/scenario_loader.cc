@@ -201,7 +201,7 @@ Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& so
               const std::string& directory) {
   y.CheckKeys(root, "",
               {"name", "gravity", "initial", "trajectory", "landmarks", "visibility", "imu",
-               "camera", "prior", "landmark_prior_var", "gps"});
+               "camera", "prior", "landmark_prior_var", "bias_prior", "gps"});
   Scenario s;
   s.source = source;
   s.directory = directory;
@@ -237,6 +237,7 @@ Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& so
   if (YamlFields::Has(root, "landmark_prior_var")) {
     s.landmark_prior_var = y.InRange(root["landmark_prior_var"], "landmark_prior_var", plausible::kLandmarkPriorVar);
   }
+  if (YamlFields::Has(root, "bias_prior")) s.bias_prior = internal::ParseBiasPrior(y, root["bias_prior"]);
   if (YamlFields::Has(root, "gps")) {
     const YAML::Node& gps = root["gps"];
     y.CheckKeys(gps, "gps", {"rate_hz", "noise"});

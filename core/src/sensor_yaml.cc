@@ -126,6 +126,16 @@ PriorSpec ParsePrior(const YamlFields& y, const YAML::Node& node) {
   return p;
 }
 
+BiasPriorSpec ParseBiasPrior(const YamlFields& y, const YAML::Node& node) {
+  y.CheckKeys(node, "bias_prior", {"accel_var", "gyro_var"});
+  BiasPriorSpec p;
+  if (YamlFields::Has(node, "accel_var")) {
+    p.accel_var = y.InRange(node["accel_var"], "bias_prior.accel_var", kAccelBiasVar);
+  }
+  if (YamlFields::Has(node, "gyro_var")) p.gyro_var = y.InRange(node["gyro_var"], "bias_prior.gyro_var", kGyroBiasVar);
+  return p;
+}
+
 namespace {
 
 // Rounds through text and radians usually settle in one step; a value that
@@ -272,6 +282,12 @@ void EmitPrior(const PriorSpec& prior, std::string* out) {
   Line("position_var", YamlNumber(prior.position_var), "[m^2]", out);
   Line("velocity_var", YamlNumber(prior.velocity_var), "[(m/s)^2]", out);
   Line("attitude_var", YamlNumber(prior.attitude_var), "[rad^2]", out);
+}
+
+void EmitBiasPrior(const BiasPriorSpec& prior, std::string* out) {
+  out->append("bias_prior:  # variances of the initial bias estimate, per axis\n");
+  Line("accel_var", YamlNumber(prior.accel_var), "[(m/s^2)^2]", out);
+  Line("gyro_var", YamlNumber(prior.gyro_var), "[(rad/s)^2]", out);
 }
 
 }  // namespace obslam::internal

@@ -38,6 +38,7 @@ ImuSpec ParseImu(const YamlFields& y, const YAML::Node& node, bool with_true_bia
 CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node, NoiseUse use = NoiseUse::kSimulation);
 
 PriorSpec ParsePrior(const YamlFields& y, const YAML::Node& node);
+BiasPriorSpec ParseBiasPrior(const YamlFields& y, const YAML::Node& node);
 
 // Emitters, one per section, that the parsers above read back. Each appends
 // "section:\n" and one block-style line per field, "  key: value  # unit".
@@ -59,6 +60,7 @@ void EmitImu(const ImuSpec& imu, bool with_true_biases, std::string* out);
 // The noise fields of the camera's model only; fov_half_angle_deg if set.
 void EmitCamera(const CameraSpec& camera, std::string* out);
 void EmitPrior(const PriorSpec& prior, std::string* out);
+void EmitBiasPrior(const BiasPriorSpec& prior, std::string* out);
 
 // Values as the emitters write them: a number, "[x, y, z]", and the degree
 // text (described above) of an angle or a rate given in radians.

@@ -228,6 +228,7 @@ StatusOr<SimulatedDataset> SimulateDataset(const Scenario& scenario, const Simul
   c.camera = scenario.camera;
   c.prior = scenario.prior;
   c.landmark_prior_var = scenario.landmark_prior_var;
+  c.bias_prior = scenario.bias_prior;
   const NavState x0 = trajectory.Sample(trajectory.start_ns()).state;
   c.initial = scenario.prior && !options.exact_initial
                   ? InitialEstimate(x0, *scenario.prior, SubSeed(options.seed, 2))

@@ -52,4 +52,9 @@ std::string FormatF(double value, int decimals) {
   return buf;
 }
 
+std::string FormatVector(const Eigen::Vector3d& v, int significant) {
+  return "[" + FormatG(v.x(), significant) + ", " + FormatG(v.y(), significant) + ", " + FormatG(v.z(), significant) +
+         "]";
+}
+
 }  // namespace obslam

@@ -42,6 +42,33 @@ std::string LandmarkStd(const TrajectoryEstimate& e) {
   return out;
 }
 
+std::string BiasesOverTime(const TrajectoryEstimate& e) {
+  const bool with_std = !e.bias_covariances.empty();
+  std::string out =
+      "#timestamp [ns],b_a_x [m s^-2],b_a_y [m s^-2],b_a_z [m s^-2],b_g_x [rad s^-1],b_g_y [rad s^-1],"
+      "b_g_z [rad s^-1]";
+  if (with_std) {
+    out += ",sigma_b_a_x [m s^-2],sigma_b_a_y [m s^-2],sigma_b_a_z [m s^-2],sigma_b_g_x [rad s^-1],"
+           "sigma_b_g_y [rad s^-1],sigma_b_g_z [rad s^-1]";
+  }
+  out += '\n';
+  for (std::size_t k = 0; k < e.biases.size(); ++k) {
+    internal::AppendInteger(e.t_ns[k], &out);
+    Eigen::Matrix<double, 6, 1> b;
+    b << e.biases[k].accel, e.biases[k].gyro;
+    for (int i = 0; i < 6; ++i) {
+      out += ',';
+      internal::AppendNumber(b(i), &out);
+    }
+    for (int i = 0; with_std && i < 6; ++i) {
+      out += ',';
+      internal::AppendNumber(std::sqrt(std::max(0.0, e.bias_covariances[k](i, i))), &out);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
 }  // namespace
 
 Status WriteEstimateFolder(OutputFolder* folder, const TrajectoryEstimate& e, const std::string& summary_json) {
@@ -55,6 +82,7 @@ Status WriteEstimateFolder(OutputFolder* folder, const TrajectoryEstimate& e, co
     if (s.ok()) s = WriteLandmarksCsv(in("landmarks.csv"), e.landmarks);
     if (s.ok() && !e.covariances.empty()) s = WriteFileAtomically(in("std_over_time.csv"), StdOverTime(e));
     if (s.ok() && !e.landmark_covariances.empty()) s = WriteFileAtomically(in("landmarks_std.csv"), LandmarkStd(e));
+    if (s.ok() && !e.biases.empty()) s = WriteFileAtomically(in("biases.csv"), BiasesOverTime(e));
     if (s.ok()) s = WriteFileAtomically(in(kSummaryFile), summary_json);
     return s;
   });

@@ -43,6 +43,7 @@ nlohmann::ordered_json EkfResult::Summary() const {
   j["wall_time_s"] = wall_time_s;
   j["variant"] = ToString(options.variant);
   j["landmark_initialization"] = ToString(options.landmark_initialization);
+  j["biases"] = ToString(options.biases);
   j["epochs"] = estimate.t_ns.size();
   j["landmarks"] = estimate.landmarks.size();
   j["observations"] = observations;
@@ -56,6 +57,24 @@ nlohmann::ordered_json EkfResult::Summary() const {
   j["times_s"] = {{"propagation", propagation_s}, {"update", update_s}};
   if (!rmse_note.empty()) j["rmse_note"] = rmse_note;
   j["warnings"] = warnings;
+  if (!estimate.biases.empty()) {
+    const ImuBiases& b = estimate.biases.back();
+    const Eigen::Matrix<double, 6, 1> sigma = estimate.bias_covariances.back().diagonal().cwiseSqrt();
+    const auto array = [](const Eigen::Vector3d& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); };
+    nlohmann::ordered_json f = {{"accel", array(b.accel)},
+                                {"gyro", array(b.gyro)},
+                                {"accel_sigma", array(sigma.head<3>())},
+                                {"gyro_sigma", array(sigma.tail<3>())}};
+    if (true_final_biases) {
+      f["true_accel"] = array(true_final_biases->accel);
+      f["true_gyro"] = array(true_final_biases->gyro);
+      Eigen::Matrix<double, 6, 1> e;
+      e << b.accel - true_final_biases->accel, b.gyro - true_final_biases->gyro;
+      const Eigen::Matrix<double, 6, 1> z = e.cwiseQuotient(sigma);
+      f["error_sigmas"] = std::vector<double>(z.data(), z.data() + 6);
+    }
+    j["final_biases"] = f;
+  }
   if (rmse) {
     j["rmse"] = {{"samples", rmse->samples},
                  {"position_m", rmse->position_m},
@@ -85,9 +104,15 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     return Status::Error("frozen geometry needs the covariance simulation (variant truth) and a positive length");
   }
 
+  EkfOptions resolved = options;
+  StatusOr<BiasMode> biases = ResolveBiasMode(options.auto_biases, options.biases, c.imu);
+  if (!biases.ok()) return biases.status();
+  resolved.auto_biases = false;
+  resolved.biases = biases.value();
+
   const TimeNs t0 = dataset.imu.front().t_ns;
   if (simulate_covariance && !truth->Covers(t0)) return Status::Error("ground truth does not cover the first IMU sample");
-  ErrorStateEkf ekf(c, options, t0, simulate_covariance ? truth->At(t0) : c.initial, PriorCovariance(*c.prior));
+  ErrorStateEkf ekf(c, resolved, t0, simulate_covariance ? truth->At(t0) : c.initial, PriorCovariance(*c.prior));
   if (dataset.landmarks) {
     for (const LandmarkSpec& l : *dataset.landmarks) {
       if (l.known) ekf.SetKnownLandmark(l.id, l.m_n);
@@ -96,7 +121,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   }
 
   EkfResult r;
-  r.options = options;
+  r.options = resolved;
   r.gate = ekf.gate();
   const std::vector<Observation>& obs = dataset.observations;
   std::size_t j = 0;
@@ -158,6 +183,10 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
       r.estimate.t_ns.push_back(te);
       r.estimate.states.push_back(ekf.state());
       r.estimate.covariances.push_back(ekf.covariance().topLeftCorner<9, 9>());
+      if (ekf.estimates_biases()) {
+        r.estimate.biases.push_back(ekf.biases());
+        r.estimate.bias_covariances.push_back(ekf.covariance().block<6, 6>(kAccelBias, kAccelBias));
+      }
       if (observer) observer(ekf);
     }
     if (!last && !propagate(dataset.imu[k], t_end)) return TruthCoverageError(t_end);
@@ -165,8 +194,8 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   r.dropped += static_cast<int>(obs.size() - j);
 
   for (int l = 0; l < ekf.num_landmarks(); ++l) {
-    retired[ekf.landmark_id(l)] = {ekf.landmark_id(l), ekf.landmark(l),
-                                   ekf.covariance().block<3, 3>(9 + 3 * l, 9 + 3 * l)};
+    const int o = ekf.LandmarkOffset(l);
+    retired[ekf.landmark_id(l)] = {ekf.landmark_id(l), ekf.landmark(l), ekf.covariance().block<3, 3>(o, o)};
   }
   for (const auto& [id, l] : retired) {
     r.estimate.landmarks.push_back({id, l.m_n, false});
@@ -176,6 +205,9 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     const RmseEvaluation e = EvaluateRmse(r.estimate.t_ns, r.estimate.states, *truth, /*align=*/false);
     r.rmse = e.rmse;
     r.rmse_note = e.note;
+    if (!r.estimate.biases.empty() && truth->has_biases() && truth->Covers(r.estimate.t_ns.back())) {
+      r.true_final_biases = truth->BiasesAt(r.estimate.t_ns.back());
+    }
     if (r.rmse && dataset.landmarks) {
       r.landmark_rmse_m = LandmarkRmse(r.estimate.landmarks, *dataset.landmarks, std::nullopt);
     }

@@ -17,8 +17,18 @@ namespace obslam {
 
 ErrorStateEkf::ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
                              const Eigen::Matrix<double, 9, 9>& P0)
-    : config_(config), options_(options), g_n_(config.gravity_n()), t_(t0), x_(x0), P_(P0) {
+    : config_(config), options_(options), g_n_(config.gravity_n()), t_(t0), x_(x0), b_(config.initial_biases()) {
   R_ = MeasurementSigma(config.camera).cwiseAbs2().asDiagonal();
+  if (options.biases == BiasMode::kNone) {
+    P_ = P0;
+  } else {
+    vehicle_dim_ = kBiasedVehicleErrorDim;
+    const BiasPriorSpec bias_prior = config.bias_prior_or_default();
+    P_ = Eigen::MatrixXd::Zero(kBiasedVehicleErrorDim, kBiasedVehicleErrorDim);
+    P_.topLeftCorner<9, 9>() = P0;
+    P_.block<3, 3>(kAccelBias, kAccelBias).diagonal().setConstant(bias_prior.accel_var);
+    P_.block<3, 3>(kGyroBias, kGyroBias).diagonal().setConstant(bias_prior.gyro_var);
+  }
   gate_ = options.nis_gate_probability > 0.0 && options.variant != EkfVariant::kTruth
               ? ChiSquareQuantile(options.nis_gate_probability, 3.0)
               : std::numeric_limits<double>::infinity();
@@ -33,7 +43,7 @@ int ErrorStateEkf::SlotOf(int id) const {
 ErrorStateEkf::RetiredLandmark ErrorStateEkf::Marginalize(int slot) {
   CHECK(slot >= 0 && slot < num_landmarks()) << slot;
   const std::size_t s = static_cast<std::size_t>(slot);
-  const Eigen::Index o = 9 + 3 * slot;
+  const Eigen::Index o = LandmarkOffset(slot);
   RetiredLandmark r{ids_[s], m_[s], P_.block<3, 3>(o, o)};
   const Eigen::Index n = P_.rows();
   const Eigen::Index tail = n - o - 3;
@@ -57,25 +67,35 @@ void ErrorStateEkf::Propagate(const ImuSample& sample, double dt) {
     to = *truth_end_;
     truth_end_.reset();
   } else {
-    const ImuBiases b = config_.biases.value_or(ImuBiases{});
-    to = ImuStep(from, sample.omega_b - b.gyro, sample.f_b - b.accel, dt, g_n_);
+    to = ImuStep(from, sample.omega_b - b_.gyro, sample.f_b - b_.accel, dt, g_n_);
   }
-  const Matrix9d Phi = ErrorTransitionAlong(from.p_n, from.v_n, to.p_n, to.v_n, dt, g_n_);
+  const int nv = vehicle_dim_;
+  Eigen::MatrixXd Phi;
+  if (estimates_biases()) {
+    Phi = BiasedErrorTransitionAlong(from, to, dt, g_n_);
+  } else {
+    Phi = ErrorTransitionAlong(from.p_n, from.v_n, to.p_n, to.v_n, dt, g_n_);
+  }
 
   const double sa2 = config_.imu.accel_noise * config_.imu.accel_noise;
   const double sg2 = config_.imu.gyro_noise * config_.imu.gyro_noise;
-  Matrix9d Q = Matrix9d::Zero();
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(nv, nv);
   Q.block<3, 3>(kPos, kPos).diagonal().setConstant(sa2 * std::pow(dt, 4) / 4.0);
   Q.block<3, 3>(kPos, kVel).diagonal().setConstant(sa2 * std::pow(dt, 3) / 2.0);
   Q.block<3, 3>(kVel, kPos).diagonal().setConstant(sa2 * std::pow(dt, 3) / 2.0);
   Q.block<3, 3>(kVel, kVel).diagonal().setConstant(sa2 * dt * dt);
   Q.block<3, 3>(kAtt, kAtt).diagonal().setConstant(sg2 * dt * dt);
+  if (options_.biases == BiasMode::kRandomWalk) {
+    const double wa = config_.imu.accel_bias_random_walk, wg = config_.imu.gyro_bias_random_walk;
+    Q.block<3, 3>(kAccelBias, kAccelBias).diagonal().setConstant(wa * wa * dt);
+    Q.block<3, 3>(kGyroBias, kGyroBias).diagonal().setConstant(wg * wg * dt);
+  }
 
   const Eigen::Index n = P_.rows();
-  P_.topLeftCorner<9, 9>() = Phi * P_.topLeftCorner<9, 9>() * Phi.transpose() + Q;
-  if (n > 9) {
-    P_.topRightCorner(9, n - 9) = Phi * P_.topRightCorner(9, n - 9);
-    P_.bottomLeftCorner(n - 9, 9) = P_.topRightCorner(9, n - 9).transpose();
+  P_.topLeftCorner(nv, nv) = Phi * P_.topLeftCorner(nv, nv) * Phi.transpose() + Q;
+  if (n > nv) {
+    P_.topRightCorner(nv, n - nv) = Phi * P_.topRightCorner(nv, n - nv);
+    P_.bottomLeftCorner(n - nv, nv) = P_.topRightCorner(nv, n - nv).transpose();
   }
   x_ = to;
   if (options_.variant == EkfVariant::kTruth) truth_ = to;
@@ -160,7 +180,7 @@ bool ErrorStateEkf::UpdateOne(int slot, const Eigen::Vector3d& z, const Lineariz
     H.vehicle.col(kAtt + 2) = sign * H.landmark * Eigen::Vector3d::UnitZ().cross(r_null);
   }
   const bool known = slot < 0;
-  const Eigen::Index o = 9 + 3 * slot;
+  const Eigen::Index o = LandmarkOffset(slot);
   // P H^T from the column blocks H touches (a surveyed landmark has none).
   Eigen::MatrixXd PHt = P_.leftCols(9) * H.vehicle.transpose();
   if (!known) PHt.noalias() += P_.middleCols(o, 3) * H.landmark.transpose();
@@ -202,7 +222,14 @@ void ErrorStateEkf::Inject(const Eigen::VectorXd& dx) {
   x_.p_n += dx.segment<3>(kPos);
   x_.v_n += dx.segment<3>(kVel);
   x_.C_nb = Exp(-Eigen::Vector3d(dx.segment<3>(kAtt))) * x_.C_nb;
-  for (std::size_t l = 0; l < m_.size(); ++l) m_[l] += dx.segment<3>(9 + 3 * static_cast<Eigen::Index>(l));
+  InjectBiases(dx);
+  for (std::size_t l = 0; l < m_.size(); ++l) m_[l] += dx.segment<3>(LandmarkOffset(static_cast<int>(l)));
+}
+
+void ErrorStateEkf::InjectBiases(const Eigen::VectorXd& dx) {
+  if (!estimates_biases()) return;
+  b_.accel += dx.segment<3>(kAccelBias);
+  b_.gyro += dx.segment<3>(kGyroBias);
 }
 
 void ErrorStateEkf::InjectInvariant(const Eigen::VectorXd& dx) {
@@ -223,8 +250,9 @@ void ErrorStateEkf::InjectInvariant(const Eigen::VectorXd& dx) {
   x_.p_n = p;
   x_.v_n = v;
   x_.C_nb = R * x_.C_nb;
+  InjectBiases(dx);  // outside the group: additive, and T is the identity on them
   for (std::size_t l = 0; l < m_.size(); ++l) {
-    const Eigen::Index o = 9 + 3 * static_cast<Eigen::Index>(l);
+    const Eigen::Index o = LandmarkOffset(static_cast<int>(l));
     const Eigen::Vector3d m = retract(m_[l], dx.segment<3>(o));
     W.middleRows<3>(o) = Skew(m - m_[l]);
     m_[l] = m;

@@ -70,9 +70,18 @@ TrajectoryEstimate RefineResult::Estimate() const {
     e.states.push_back(p.State(k));
   }
   for (int l = 0; l < p.num_landmarks(); ++l) e.landmarks.push_back({p.landmark_id(l), p.Landmark(l), p.landmark_known(l)});
+  if (p.bias_mode() != BiasMode::kNone) {
+    for (int k = 0; k < p.num_keyframes(); ++k) e.biases.push_back(p.Biases(k));
+  }
   if (covariances) {
     e.covariances = covariances->states;
     e.landmark_covariances = covariances->landmarks;
+    if (p.bias_mode() != BiasMode::kNone) {
+      const bool per_keyframe = p.bias_mode() == BiasMode::kRandomWalk;
+      for (int k = 0; k < p.num_keyframes(); ++k) {
+        e.bias_covariances.push_back(covariances->biases[per_keyframe ? static_cast<std::size_t>(k) : 0]);
+      }
+    }
   }
   return e;
 }

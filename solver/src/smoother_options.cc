@@ -7,16 +7,12 @@ namespace obslam {
 namespace {
 constexpr std::pair<GaugeMode, const char*> kGauges[] = {
     {GaugeMode::kPrior, "prior"}, {GaugeMode::kFixed, "fixed"}, {GaugeMode::kFree, "free"}};
-constexpr std::pair<BiasMode, const char*> kBiases[] = {
-    {BiasMode::kNone, "none"}, {BiasMode::kConstant, "constant"}, {BiasMode::kRandomWalk, "random_walk"}};
 constexpr std::pair<LinearSolver, const char*> kSolvers[] = {
     {LinearSolver::kAuto, "auto"}, {LinearSolver::kSparseSchur, "sparse_schur"}, {LinearSolver::kSparseNormalCholesky, "sparse_normal_cholesky"}};
 }  // namespace
 
 std::string ToString(GaugeMode mode) { return EnumName(mode, kGauges); }
 bool FromString(std::string_view text, GaugeMode* mode) { return LookupEnumName(text, kGauges, mode); }
-std::string ToString(BiasMode mode) { return EnumName(mode, kBiases); }
-bool FromString(std::string_view text, BiasMode* mode) { return LookupEnumName(text, kBiases, mode); }
 std::string ToString(LinearSolver solver) { return EnumName(solver, kSolvers); }
 bool FromString(std::string_view text, LinearSolver* solver) { return LookupEnumName(text, kSolvers, solver); }
 

@@ -174,17 +174,9 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   p->gauge_ = options.gauge;
   p->camera_model_ = c.camera.model;
   p->gravity_ = c.gravity;
-  p->bias_mode_ = options.biases;
-  if (options.auto_biases) {
-    p->bias_mode_ = c.imu.accel_bias_random_walk > 0.0 && c.imu.gyro_bias_random_walk > 0.0
-                        ? BiasMode::kRandomWalk
-                        : BiasMode::kNone;
-  }
-  if (p->bias_mode_ == BiasMode::kRandomWalk &&
-      !(c.imu.accel_bias_random_walk > 0.0 && c.imu.gyro_bias_random_walk > 0.0)) {
-    return Status::Error("dataset.yaml: the random-walk bias model needs imu.accel_bias_random_walk and "
-                         "imu.gyro_bias_random_walk_deg_s");
-  }
+  StatusOr<BiasMode> biases = ResolveBiasMode(options.auto_biases, options.biases, c.imu);
+  if (!biases.ok()) return biases.status();
+  p->bias_mode_ = biases.value();
 
   // Keyframes: the first IMU sample and the camera epochs inside the log,
   // then the position fixes farther than an IMU period from all of them.
@@ -265,7 +257,9 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   }
   if (p->bias_mode_ != BiasMode::kNone) {
     p->AddFactor(FactorKind::kBiasPrior,
-                 new BiasPriorFactor(b0, options.accel_bias_prior_sigma, options.gyro_bias_prior_sigma), nullptr,
+                 new BiasPriorFactor(b0, std::sqrt(c.bias_prior_or_default().accel_var),
+                                     std::sqrt(c.bias_prior_or_default().gyro_var)),
+                 nullptr,
                  {p->bias_block(0)});
   }
   if (p->gauge_ == GaugeMode::kPrior) {

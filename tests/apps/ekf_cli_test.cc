@@ -1,5 +1,6 @@
 // End-to-end tests of `obslam ekf`.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -59,6 +60,10 @@ TEST(EkfCli, BadInputExitsNonZeroAndWritesNothing) {
   EXPECT_EQ(RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --variant kalman", "ekfb_v").exit_code, 2);
   EXPECT_EQ(RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --nis_gate 1.5", "ekfb_g").exit_code, 2);
   EXPECT_EQ(RunObslam("ekf --dataset " + dir + "/data", "ekfb_out").exit_code, 2);
+  EXPECT_EQ(RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --biases drifting", "ekfb_b").exit_code, 2);
+  const auto walk = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --biases random_walk", "ekfb_rw");
+  EXPECT_EQ(walk.exit_code, 1);
+  EXPECT_NE(walk.err.find("imu.accel_bias_random_walk"), std::string::npos) << walk.err;
   const auto frozen = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --frozen_geometry_s 10", "ekfb_f");
   EXPECT_EQ(frozen.exit_code, 1);
   EXPECT_NE(frozen.err.find("truth"), std::string::npos) << frozen.err;
@@ -68,6 +73,32 @@ TEST(EkfCli, BadInputExitsNonZeroAndWritesNothing) {
   EXPECT_EQ(no_prior.exit_code, 1);
   EXPECT_NE(no_prior.err.find("prior"), std::string::npos) << no_prior.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/o"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EkfCli, EstimatedBiasesAreWrittenPerEpochWithTheirSigmas) {
+  const std::string dir = testing::FreshTempDir("ekf_biases");
+  ASSERT_EQ(RunObslam("simulate --scenario paper-section-6 --exact_initial --out " + dir + "/data --quiet", "ekfbi_sim")
+                .exit_code,
+            0);
+  const auto held = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/held --quiet", "ekfbi_held");
+  ASSERT_EQ(held.exit_code, 0) << held.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/held/biases.csv")) << "auto: no random walks, biases held";
+  const auto r = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --biases constant", "ekfbi_c");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("final gyro bias [deg/s]"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(ReadAll(dir + "/o/summary.json"));
+  EXPECT_EQ(j["biases"], "constant");
+  ASSERT_TRUE(j.contains("final_biases"));
+  EXPECT_EQ(j["final_biases"]["error_sigmas"].size(), 6u);  // groundtruth.csv has the true biases
+  std::ifstream csv(dir + "/o/biases.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("#timestamp [ns],b_a_x [m s^-2]", 0), 0u) << header;
+  int rows = 0, columns = 0;
+  for (std::string line; std::getline(csv, line); ++rows) columns = 1 + static_cast<int>(std::count(line.begin(), line.end(), ','));
+  EXPECT_EQ(rows, j["epochs"].get<int>());
+  EXPECT_EQ(columns, 13);
   std::filesystem::remove_all(dir);
 }
 

@@ -11,6 +11,7 @@ obslam_add_test(
     header_variants_test.cc
     imu_simulator_test.cc
     input_files_test.cc
+    ins_bias_error_model_test.cc
     ins_error_model_test.cc
     io_fuzz_test.cc
     observation_schedule_test.cc

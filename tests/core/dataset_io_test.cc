@@ -68,6 +68,7 @@ DatasetConfig RandomConfig(std::mt19937* rng, CameraModel model, bool optional_s
     c.prior = PriorSpec{YamlDouble(rng, 1e14, true), YamlDouble(rng, 1e8, true), YamlDouble(rng, 10.0, true)};
     c.landmark_prior_var = YamlDouble(rng, 1e14, true);
     c.biases = ImuBiases{YamlVector(rng, 100.0), YamlVector(rng, 1.0)};
+    c.bias_prior = BiasPriorSpec{YamlDouble(rng, 1e4, true), YamlDouble(rng, 10.0, true)};
   }
   return c;
 }
@@ -113,6 +114,11 @@ void ExpectSameConfig(const DatasetConfig& a, const DatasetConfig& b) {
     EXPECT_EQ(a.biases->accel, b.biases->accel);
     for (int i = 0; i < 3; ++i)
       ExpectNearRelative(a.biases->gyro[i], b.biases->gyro[i], "biases.gyro");
+  }
+  ASSERT_EQ(a.bias_prior.has_value(), b.bias_prior.has_value());
+  if (a.bias_prior) {
+    EXPECT_EQ(a.bias_prior->accel_var, b.bias_prior->accel_var);
+    EXPECT_EQ(a.bias_prior->gyro_var, b.bias_prior->gyro_var);
   }
 }
 

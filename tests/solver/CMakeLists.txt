@@ -2,6 +2,7 @@ obslam_add_test(
   NAME obslam_solver_tests
   SOURCES
     batch_smoother_test.cc
+    error_state_ekf_biases_test.cc
     error_state_ekf_test.cc
     factor_jacobians_test.cc
     imu_preintegration_test.cc

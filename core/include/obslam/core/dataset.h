@@ -36,11 +36,14 @@ struct DatasetConfig {
   std::optional<PriorSpec> prior;            // absent: free gauge
   std::optional<double> landmark_prior_var;  // [m^2]
   std::optional<ImuBiases> biases;           // initial bias estimate
+  std::optional<BiasPriorSpec> bias_prior;   // its variances; absent: the defaults
   // Where imu.rate_hz was read ("PATH:LINE:COLUMN"), for messages; empty for
   // a configuration built in code.
   std::string imu_rate_source;
 
   Eigen::Vector3d gravity_n() const { return GravityNav(gravity); }
+  ImuBiases initial_biases() const { return biases.value_or(ImuBiases{}); }
+  BiasPriorSpec bias_prior_or_default() const { return bias_prior.value_or(BiasPriorSpec{}); }
 };
 
 struct Dataset {

@@ -42,6 +42,9 @@
 //   biases:                       # optional initial bias estimate, default 0
 //     accel: [0, 0, 0]            # [m/s^2]
 //     gyro_deg_s: [0, 0, 0]       # [deg/s]
+//   bias_prior:                   # optional variances of that estimate, per axis
+//     accel_var: 0.25             # [(m/s^2)^2], default 0.25 (0.5 m/s^2)
+//     gyro_var: 0.0025            # [(rad/s)^2], default 0.0025 (2.9 deg/s)
 // Unknown keys are errors. Errors name the file, line, column and key:
 // "run/dataset.yaml:7:14: imu.rate_hz: must be positive, got -3"; errors in
 // the other files name the file, line and column (see their headers).

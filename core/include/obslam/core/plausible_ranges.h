@@ -61,6 +61,8 @@ inline constexpr PlausibleRange kPositionSigma{1e-6, 1e6, "m", "a position-fix s
 inline constexpr PlausibleRange kPositionVar{1e-12, 1e14, "m^2", "a position variance"};
 inline constexpr PlausibleRange kVelocityVar{1e-12, 1e8, "(m/s)^2", "a velocity variance"};
 inline constexpr PlausibleRange kAttitudeVar{1e-12, 10.0, "rad^2", "an attitude variance"};
+inline constexpr PlausibleRange kAccelBiasVar{1e-16, 1e4, "(m/s^2)^2", "an accelerometer bias variance"};
+inline constexpr PlausibleRange kGyroBiasVar{1e-20, 10.0, "(rad/s)^2", "a gyro bias variance"};
 inline constexpr PlausibleRange kLandmarkPriorVar{1e-12, 1e14, "m^2", "a landmark prior variance"};
 // Times: offsets into a pose file [s].
 inline constexpr PlausibleRange kTimeOffset{0.0, 1e6, "s", "a time offset"};

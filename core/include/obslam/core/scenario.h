@@ -69,6 +69,15 @@ struct PriorSpec {
   double attitude_var = 0.0;  // [rad^2]
 };
 
+// Prior variances of the initial bias estimate, per axis, for the estimators
+// that estimate biases. The defaults bound a consumer MEMS IMU's turn-on
+// bias (0.5 m/s^2 and 0.05 rad/s = 2.9 deg/s, 1 sigma); a tactical-grade
+// IMU's datasheet gives smaller ones.
+struct BiasPriorSpec {
+  double accel_var = 0.25;   // [(m/s^2)^2]
+  double gyro_var = 0.0025;  // [(rad/s)^2]
+};
+
 struct TrajectorySpec {
   enum class Kind {
     kSegments,  // piecewise-constant specific force from `initial`
@@ -99,6 +108,7 @@ struct Scenario {
   CameraSpec camera;
   std::optional<PriorSpec> prior;             // absent: free gauge.
   std::optional<double> landmark_prior_var;   // [m^2]
+  std::optional<BiasPriorSpec> bias_prior;    // absent: BiasPriorSpec's defaults
   std::optional<PositionFixSpec> gps;         // absent: no position fixes.
 
   Eigen::Vector3d gravity_n() const { return GravityNav(gravity); }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace obslam {
 
 class TextTable {
@@ -24,6 +26,8 @@ class TextTable {
 // printf-style "%.*g" / "%.*f" formatting without iostream state.
 std::string FormatG(double value, int significant = 3);
 std::string FormatF(double value, int decimals = 2);
+// "[x, y, z]" with FormatG.
+std::string FormatVector(const Eigen::Vector3d& v, int significant = 3);
 
 }  // namespace obslam
 

@@ -9,6 +9,9 @@
 //                      dv_x..z [m/s], psi_x..z [rad] (psi: the nav-frame attitude
 //                      error, psi_z the yaw error), from the marginal covariances
 //   landmarks_std.csv  per landmark: #id, sigma_x, sigma_y, sigma_z [m]
+//   biases.csv         when biases were estimated, per state: #timestamp [ns],
+//                      b_a x..z [m/s^2], b_g x..z [rad/s] (measured = true +
+//                      bias), then their sigmas when computed
 //   summary.json       the estimator's report
 //   obslam-output.txt  the marker of the output folder (output_folder.h)
 // The folder is replaced as a whole (output_folder.h), never left
@@ -19,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include "obslam/core/imu_sample.h"
 #include "obslam/core/nav_state.h"
 #include "obslam/core/output_folder.h"
 #include "obslam/core/scenario.h"
@@ -34,6 +38,10 @@ struct TrajectoryEstimate {
   std::vector<Eigen::Matrix<double, 9, 9>> covariances;
   std::vector<LandmarkSpec> landmarks;
   std::vector<Eigen::Matrix3d> landmark_covariances;  // empty when not computed
+  // Per state, when biases were estimated (else empty); covariance of
+  // (db_a, db_g), empty when not computed.
+  std::vector<ImuBiases> biases;
+  std::vector<Eigen::Matrix<double, 6, 6>> bias_covariances;
 };
 
 inline constexpr char kSummaryFile[] = "summary.json";

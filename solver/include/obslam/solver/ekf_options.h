@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "obslam/core/ins_error_model.h"
+#include "obslam/solver/bias_mode.h"
 
 namespace obslam {
 
@@ -42,6 +43,10 @@ bool FromString(std::string_view text, LandmarkInitialization* init);
 
 struct EkfOptions {
   EkfVariant variant = EkfVariant::kStandard;
+  // IMU bias states (error_state_ekf.h); auto_biases: bias_mode.h's rule
+  // (random walk when dataset.yaml gives both random walks), like refine.
+  bool auto_biases = true;
+  BiasMode biases = BiasMode::kNone;
   LandmarkInitialization landmark_initialization = LandmarkInitialization::kFirstObservation;
   // U_m of kAugmentedPrior when dataset.yaml has no landmark_prior_var [m^2].
   double landmark_prior_var = 1e9;

@@ -11,10 +11,13 @@
 // summary.json keys (those of refine's where they apply): estimator ("ekf",
 // "fej_ekf" or "ekf_truth"), wall_time_s, variant, landmark_initialization,
 // epochs, landmarks, observations, updates, rejected, dropped_observations,
-// initialized,
+// initialized, biases (none, constant or random_walk),
 // mean_nis (over accepted updates; 3 for a consistent filter), nis_gate,
 // times_s {propagation, update}, and with ground truth rmse {position_m,
-// velocity_mps, attitude_deg, landmark_m}.
+// velocity_mps, attitude_deg, landmark_m}. With biases estimated,
+// final_biases {accel [m/s^2], gyro [rad/s], accel_sigma, gyro_sigma, and
+// with groundtruth.csv's biases true_accel, true_gyro, error_sigmas (the six
+// errors over their sigmas)}.
 
 #include <functional>
 #include <optional>
@@ -52,6 +55,9 @@ struct EkfResult {
   // of them rejected (the filter lost), RMSE over part of the flight.
   std::vector<std::string> warnings;
   std::optional<double> landmark_rmse_m;
+  // The ground truth's biases at the last epoch (groundtruth.csv), when
+  // biases were estimated.
+  std::optional<ImuBiases> true_final_biases;
 
   std::string EstimatorName() const;
   nlohmann::ordered_json Summary() const;

@@ -3,18 +3,31 @@
 
 // Error-state EKF on the strapdown INS (inertial SLAM with landmarks).
 //
-// Nominal state: the INS (p, v, C) propagated by imu_integration.h's step, and
-// the landmark estimates m_l. Error state and covariance P over
-//   dx = (dp, dv, psi, dm_1, ..., dm_L),   C = Exp(-psi) C_hat,
-// the error state of ins_error_model.h; landmarks are appended as they are
-// first seen.
+// Nominal state: the INS (p, v, C) propagated by imu_integration.h's step,
+// the IMU bias estimates b_hat = (b_a, b_g) when estimated, and the landmark
+// estimates m_l. Error state and covariance P over
+//   dx = (dp, dv, psi, [db_a, db_g,] dm_1, ..., dm_L),   C = Exp(-psi) C_hat,
+// the error state of ins_error_model.h (biases: ins_bias_error_model.h, with
+// db = b - b_hat); the vehicle block has vehicle_dim() = 9 or 15 rows and
+// landmarks are appended as they are first seen.
+//
+// Biases (EkfOptions::biases, bias_mode.h): kNone removes dataset.yaml's
+// `biases` from the readings and never changes them; kConstant and
+// kRandomWalk estimate them from that start with dataset.yaml's bias_prior
+// variances, and kRandomWalk adds the random walks' process noise. The
+// invariant variant treats them as the "imperfect" right-invariant EKF does
+// (Barrau & Bonnabel 2017, Sec. VI; Hartley et al. 2020): the bias error
+// stays outside the group, is corrected additively, and its coupling to the
+// invariant error is carried by the transition's bias columns.
 //
 // Propagation over each IMU sample (held over [t_k, t_k + dt)):
 //   P_vv <- Phi P_vv Phi^T + Q,  P_vm <- Phi P_vm,
 // with Phi the exact transition along the nominal step (ErrorTransitionAlong,
-// e^{F dt} for the step's mean specific force) and Q the sample's white noise
-// (per-sample sigmas s_a, s_g): Q_pp = s_a^2 dt^4 / 4, Q_pv = s_a^2 dt^3 / 2,
-// Q_vv = s_a^2 dt^2, Q_psipsi = s_g^2 dt^2.
+// e^{F dt} for the step's mean specific force; BiasedErrorTransitionAlong with
+// biases) and Q the sample's white noise (per-sample sigmas s_a, s_g):
+// Q_pp = s_a^2 dt^4 / 4, Q_pv = s_a^2 dt^3 / 2, Q_vv = s_a^2 dt^2,
+// Q_psipsi = s_g^2 dt^2, and with random-walk biases Q_bb = w^2 dt (w per
+// sqrt(s), imu.*_bias_random_walk).
 //
 // Update with one observation z of landmark l (camera_model.h): innovation
 // nu = z - h(x_hat, m_hat) (bearing wrapped), H from
@@ -72,6 +85,7 @@
 #include <Eigen/Core>
 
 #include "obslam/core/dataset.h"
+#include "obslam/core/ins_bias_error_model.h"
 #include "obslam/core/observation.h"
 #include "obslam/solver/ekf_options.h"
 
@@ -79,8 +93,10 @@ namespace obslam {
 
 class ErrorStateEkf {
  public:
-  // The filter at time t0 with the state x0 and vehicle covariance P0
-  // (9 x 9, (dp, dv, psi)).
+  // The filter at time t0 with the state x0 and covariance P0 of (dp, dv,
+  // psi); estimated biases start at dataset.yaml's `biases` with its
+  // bias_prior variances, uncorrelated. options.biases is taken as it is
+  // (RunEkf resolves auto_biases first).
   ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
                 const Eigen::Matrix<double, 9, 9>& P0);
 
@@ -102,7 +118,7 @@ class ErrorStateEkf {
   void SetFrozenPosition(const Eigen::Vector3d& p_n) { frozen_p_ = p_n; }
 
   // Propagates over [t(), t() + dt) with one IMU sample (raw readings; the
-  // configured biases are removed). kTruth needs SetTruthStep first.
+  // bias estimates are removed). kTruth needs SetTruthStep first.
   void Propagate(const ImuSample& sample, double dt);
 
   struct EpochStats {
@@ -118,13 +134,21 @@ class ErrorStateEkf {
   // The NIS gate (chi-square quantile, 3 dof); +inf when off.
   double gate() const { return gate_; }
   const NavState& state() const { return x_; }
-  // The full covariance, (dp, dv, psi, dm_1, ...) in the order landmarks were added.
+  // The bias estimates (dataset.yaml's, constant, when not estimated).
+  const ImuBiases& biases() const { return b_; }
+  bool estimates_biases() const { return vehicle_dim_ == kBiasedVehicleErrorDim; }
+  // 9, or 15 with biases.
+  int vehicle_dim() const { return vehicle_dim_; }
+  // The full covariance, (dp, dv, psi, [db_a, db_g,] dm_1, ...) in the order
+  // landmarks were added.
   const Eigen::MatrixXd& covariance() const { return P_; }
   int num_landmarks() const { return static_cast<int>(ids_.size()); }
   int landmark_id(int slot) const { return ids_[static_cast<std::size_t>(slot)]; }
   Eigen::Vector3d landmark(int slot) const { return m_[static_cast<std::size_t>(slot)]; }
-  // Slot of landmark `id`, -1 if not in the state; its columns are 9 + 3 slot.
+  // Slot of landmark `id`, -1 if not in the state.
   int SlotOf(int id) const;
+  // First row and column of landmark `slot` in covariance().
+  int LandmarkOffset(int slot) const { return vehicle_dim_ + 3 * slot; }
 
   // Marginalises landmark `slot` out of the state (deletes its rows and
   // columns: the marginal of the others is unchanged), returning its last
@@ -155,6 +179,7 @@ class ErrorStateEkf {
   // slot -1: the surveyed landmark at lin.m_n.
   bool UpdateOne(int slot, const Eigen::Vector3d& z, const Linearization& lin, EpochStats* stats);
   void Inject(const Eigen::VectorXd& dx);
+  void InjectBiases(const Eigen::VectorXd& dx);
   // kInvariant: the right-invariant correction and reset (header comment).
   void InjectInvariant(const Eigen::VectorXd& dx);
 
@@ -163,8 +188,10 @@ class ErrorStateEkf {
   Eigen::Vector3d g_n_;
   Eigen::Matrix3d R_;  // measurement covariance
   double gate_ = 0.0;  // NIS threshold, +inf when off
+  int vehicle_dim_ = kVehicleErrorDim;
   TimeNs t_ = 0;
   NavState x_;
+  ImuBiases b_;
   Eigen::MatrixXd P_;
   std::vector<int> ids_;
   std::vector<Eigen::Vector3d> m_, m_first_;

@@ -6,6 +6,8 @@
 #include <string>
 #include <string_view>
 
+#include "obslam/solver/bias_mode.h"
+
 namespace obslam {
 
 // How the 4-DoF gauge (translation x, y, z and yaw) of inertial SLAM is handled
@@ -19,14 +21,6 @@ enum class GaugeMode {
 std::string ToString(GaugeMode mode);
 bool FromString(std::string_view text, GaugeMode* mode);
 
-// How the IMU biases are modelled.
-enum class BiasMode {
-  kNone,        // held at dataset.yaml's estimate (zero if absent)
-  kConstant,    // one bias block for the whole flight
-  kRandomWalk,  // one block per keyframe, linked by the random-walk factor
-};
-std::string ToString(BiasMode mode);
-bool FromString(std::string_view text, BiasMode* mode);
 
 // Ceres linear solver for the Levenberg-Marquardt steps.
 enum class LinearSolver {
@@ -47,14 +41,11 @@ bool FromString(std::string_view text, LinearSolver* solver);
 
 struct SmootherOptions {
   GaugeMode gauge = GaugeMode::kPrior;
-  // Bias model; kAuto picks kRandomWalk when dataset.yaml gives a bias random
-  // walk, kNone otherwise.
+  // Bias model (bias_mode.h; kConstant: one bias block for the flight,
+  // kRandomWalk: one per keyframe linked by the random-walk factor, both with
+  // dataset.yaml's bias_prior on the first); auto_biases: ResolveBiasMode's rule.
   bool auto_biases = true;
   BiasMode biases = BiasMode::kNone;
-  // Prior on the first bias block (kConstant, kRandomWalk), around
-  // dataset.yaml's estimate: sigma per axis.
-  double accel_bias_prior_sigma = 0.5;   // [m/s^2]
-  double gyro_bias_prior_sigma = 0.05;   // [rad/s]
   // Prior on every landmark, around its first-observation estimate, with
   // dataset.yaml's landmark_prior_var (the paper's 1e9 m^2): off by default.
   bool landmark_prior = false;
