@@ -89,7 +89,7 @@ const std::vector<Command>& Commands() {
        "from `biases` with the bias_prior variances; estimates and sigmas per epoch\n"
        "in biases.csv.",
        {"dataset", "out", "overwrite", "variant", "landmark_init", "nis_gate", "sign", "frozen_geometry_s", "landmark_window_s",
-        "biases", "quiet"},
+        "biases", "update", "quiet"},
        &RunEkf},
       {"gauge", "null space of the stacked Jacobian, its match with the TOM, and the gauge table",
        "obslam gauge --dataset DIR [--gauge prior|fixed|free] [--format text|json]",

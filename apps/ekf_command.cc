@@ -25,6 +25,9 @@ int RunEkf() {
     return UsageError("--sign must be consistent or paper, got " + QuoteForMessage(FLAGS_sign));
   }
   if (std::string error; !BiasModeFromFlags(&options.auto_biases, &options.biases, &error)) return UsageError(error);
+  if (!FromString(FLAGS_update, &options.update)) {
+    return UsageError("--update must be iterated, stacked or sequential, got " + QuoteForMessage(FLAGS_update));
+  }
   options.nis_gate_probability = FLAGS_nis_gate;
   options.frozen_geometry_s = FLAGS_frozen_geometry_s;
   options.landmark_window_s = FLAGS_landmark_window_s;

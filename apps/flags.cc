@@ -49,6 +49,9 @@ DEFINE_string(variant, "standard",
 DEFINE_string(landmark_init, "first_observation",
               "how the EKF adds a landmark: first_observation (from the measurement, with its covariance) or "
               "augmented_prior (the paper's eq. 17 with dataset.yaml's landmark_prior_var, default 1e9 m^2)");
+DEFINE_string(update, "iterated",
+              "EKF update of a camera epoch: iterated (all observations at once, relinearised until the step "
+              "settles), stacked (all at once, one linearisation) or sequential (one after the other)");
 DEFINE_double(nis_gate, 0.9999,
               "EKF innovation gate: reject observations whose NIS exceeds this chi-square(3) probability "
               "(0: no gate)");

@@ -51,6 +51,7 @@ DECLARE_string(null_space);
 DECLARE_string(variant);
 DECLARE_string(landmark_init);
 DECLARE_double(nis_gate);
+DECLARE_string(update);
 DECLARE_double(frozen_geometry_s);
 DECLARE_double(landmark_window_s);
 DECLARE_int32(runs);

@@ -11,8 +11,12 @@ constexpr std::pair<EkfVariant, const char*> kVariants[] = {
 constexpr std::pair<LandmarkInitialization, const char*> kInitializations[] = {
     {LandmarkInitialization::kFirstObservation, "first_observation"},
     {LandmarkInitialization::kAugmentedPrior, "augmented_prior"}};
+constexpr std::pair<EkfUpdate, const char*> kUpdates[] = {
+    {EkfUpdate::kSequential, "sequential"}, {EkfUpdate::kStacked, "stacked"}, {EkfUpdate::kIterated, "iterated"}};
 }  // namespace
 
+std::string ToString(EkfUpdate update) { return EnumName(update, kUpdates); }
+bool FromString(std::string_view text, EkfUpdate* update) { return LookupEnumName(text, kUpdates, update); }
 std::string ToString(EkfVariant variant) { return EnumName(variant, kVariants); }
 bool FromString(std::string_view text, EkfVariant* variant) { return LookupEnumName(text, kVariants, variant); }
 std::string ToString(LandmarkInitialization init) { return EnumName(init, kInitializations); }

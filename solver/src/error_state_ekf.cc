@@ -15,6 +15,25 @@
 
 namespace obslam {
 
+namespace {
+
+// The iterated update stops once no component of its step changes by more
+// than this [m, m/s, rad, m/s^2, rad/s].
+constexpr double kIterationSettled = 1e-9;
+
+// Joseph form with gain K (n x q), P H^T and S, expanded:
+// P - K (H P) - (P H^T) K^T + K S K^T = P - K A^T - A K^T with
+// A = P H^T - K S / 2: one rank-2q product, of which only the lower triangle
+// is computed (half the flops) and then mirrored.
+void JosephUpdate(const Eigen::MatrixXd& K, const Eigen::MatrixXd& PHt, const Eigen::MatrixXd& S, Eigen::MatrixXd* P) {
+  const Eigen::MatrixXd A = PHt - 0.5 * K * S;
+  P->triangularView<Eigen::Lower>() -= K * A.transpose();
+  P->triangularView<Eigen::Lower>() -= A * K.transpose();
+  P->triangularView<Eigen::StrictlyUpper>() = P->transpose();
+}
+
+}  // namespace
+
 ErrorStateEkf::ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
                              const Eigen::Matrix<double, 9, 9>& P0)
     : config_(config), options_(options), g_n_(config.gravity_n()), t_(t0), x_(x0), b_(config.initial_biases()) {
@@ -102,24 +121,46 @@ void ErrorStateEkf::Propagate(const ImuSample& sample, double dt) {
   t_ += FromSeconds(dt);
 }
 
-ErrorStateEkf::Linearization ErrorStateEkf::LinearizationFor(int slot, const NavState& epoch_prior) const {
+ErrorStateEkf::Linearization ErrorStateEkf::LinearizationFor(const EpochObservation& o, const NavState& epoch_prior,
+                                                             const Estimate& at) const {
   Linearization lin;
   if (options_.variant == EkfVariant::kTruth) {
-    lin = {frozen_p_.value_or(truth_->p_n), truth_->C_nb, Eigen::Vector3d::Zero(), std::nullopt};
+    lin = {frozen_p_.value_or(truth_->p_n), truth_->C_nb, o.m_known, std::nullopt};
   } else {
-    lin = {x_.p_n, x_.C_nb, Eigen::Vector3d::Zero(), std::nullopt};
+    lin = {at.x.p_n, at.x.C_nb, o.m_known, std::nullopt};
   }
-  if (slot < 0) return lin;
-  const std::size_t s = static_cast<std::size_t>(slot);
+  if (o.slot < 0) return lin;
+  const std::size_t s = static_cast<std::size_t>(o.slot);
   if (options_.variant == EkfVariant::kTruth) {
     const auto it = true_landmarks_.find(ids_[s]);
     CHECK(it != true_landmarks_.end()) << "covariance simulation: no true position of landmark " << ids_[s];
     lin.m_n = it->second;
   } else {
-    lin.m_n = m_[s];
+    lin.m_n = at.m[s];
   }
   if (options_.variant == EkfVariant::kFej) lin.null_reference = NullReference{epoch_prior.p_n, m_first_[s]};
   return lin;
+}
+
+bool ErrorStateEkf::JacobianAt(const Linearization& lin, MeasurementJacobian* H) const {
+  if (!ErrorStateMeasurementJacobian(config_.camera.model, lin.p_n, lin.C_nb, lin.m_n, options_.sign, H)) return false;
+  if (lin.null_reference) {
+    // H N_yaw = 0 with N_yaw = [u x p; u x v; -u; u x m_first] (u up, p the
+    // prediction) holds iff the psi_z column is A (u x r_null), A = H_landmark,
+    // r_null = m_first - p, for the consistent sign (-A (u x r_null) for the
+    // paper's); H N_translation = 0 holds for any H of this form.
+    const double sign = options_.sign == AttitudeSign::kConsistent ? 1.0 : -1.0;
+    const Eigen::Vector3d r_null = lin.null_reference->m_n - lin.null_reference->p_n;
+    H->vehicle.col(kAtt + 2) = sign * H->landmark * Eigen::Vector3d::UnitZ().cross(r_null);
+  }
+  return true;
+}
+
+Eigen::Vector3d ErrorStateEkf::Residual(const EpochObservation& o, const Estimate& at) const {
+  if (options_.variant == EkfVariant::kTruth) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d m = o.slot < 0 ? o.m_known : at.m[static_cast<std::size_t>(o.slot)];
+  const Eigen::Vector3d y_b = at.x.C_nb.transpose() * (m - at.x.p_n);
+  return MeasurementResidual(config_.camera.model, o.z, PredictMeasurement(config_.camera.model, y_b));
 }
 
 void ErrorStateEkf::AddLandmark(int id, const Eigen::Vector3d& y_measured_b, const NavState& epoch_prior) {
@@ -129,7 +170,7 @@ void ErrorStateEkf::AddLandmark(int id, const Eigen::Vector3d& y_measured_b, con
   Eigen::Vector3d y_b = y_measured_b;
   if (options_.variant == EkfVariant::kTruth) {
     m = true_landmarks_.at(id);
-    r = m - LinearizationFor(-1, epoch_prior).p_n;
+    r = m - frozen_p_.value_or(truth_->p_n);
     y_b = truth_->C_nb.transpose() * r;
     m_first = m;
   } else {
@@ -164,134 +205,273 @@ void ErrorStateEkf::AddLandmark(int id, const Eigen::Vector3d& y_measured_b, con
   m_first_.push_back(m_first);
 }
 
-bool ErrorStateEkf::UpdateOne(int slot, const Eigen::Vector3d& z, const Linearization& lin, EpochStats* stats) {
+void ErrorStateEkf::UpdateOne(const EpochObservation& o, const NavState& epoch_prior, EpochStats* stats) {
+  const Estimate at = Current();
   MeasurementJacobian H;
-  if (!ErrorStateMeasurementJacobian(config_.camera.model, lin.p_n, lin.C_nb, lin.m_n, options_.sign, &H)) {
+  if (!JacobianAt(LinearizationFor(o, epoch_prior, at), &H)) {
     ++stats->rejected;
-    return false;
+    return;
   }
-  if (lin.null_reference) {
-    // H N_yaw = 0 with N_yaw = [u x p; u x v; -u; u x m_first] (u up, p the
-    // prediction) holds iff the psi_z column is A (u x r_null), A = H_landmark,
-    // r_null = m_first - p, for the consistent sign (-A (u x r_null) for the
-    // paper's); H N_translation = 0 holds for any H of this form.
-    const double sign = options_.sign == AttitudeSign::kConsistent ? 1.0 : -1.0;
-    const Eigen::Vector3d r_null = lin.null_reference->m_n - lin.null_reference->p_n;
-    H.vehicle.col(kAtt + 2) = sign * H.landmark * Eigen::Vector3d::UnitZ().cross(r_null);
-  }
-  const bool known = slot < 0;
-  const Eigen::Index o = LandmarkOffset(slot);
+  const bool known = o.slot < 0;
+  const Eigen::Index o_l = LandmarkOffset(o.slot);
   // P H^T from the column blocks H touches (a surveyed landmark has none).
   Eigen::MatrixXd PHt = P_.leftCols(9) * H.vehicle.transpose();
-  if (!known) PHt.noalias() += P_.middleCols(o, 3) * H.landmark.transpose();
+  if (!known) PHt.noalias() += P_.middleCols(o_l, 3) * H.landmark.transpose();
   Eigen::Matrix3d S = H.vehicle * PHt.topRows(9) + R_;
-  if (!known) S.noalias() += H.landmark * PHt.middleRows(o, 3);
+  if (!known) S.noalias() += H.landmark * PHt.middleRows(o_l, 3);
   const Eigen::LDLT<Eigen::Matrix3d> S_ldlt(S);
-  Eigen::Vector3d nu = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d nu = Residual(o, at);
   if (options_.variant != EkfVariant::kTruth) {
-    const Eigen::Vector3d m = known ? lin.m_n : m_[static_cast<std::size_t>(slot)];
-    const Eigen::Vector3d y_b = x_.C_nb.transpose() * (m - x_.p_n);
-    nu = MeasurementResidual(config_.camera.model, z, PredictMeasurement(config_.camera.model, y_b));
     const double nis = nu.dot(S_ldlt.solve(nu));
     if (!(nis <= gate_)) {
       ++stats->rejected;
-      return false;
+      return;
     }
     stats->nis_sum += nis;
   }
   const Eigen::MatrixXd K = S_ldlt.solve(PHt.transpose()).transpose();  // n x 3
-  // Joseph form, expanded: P - K (H P) - (P H^T) K^T + K S K^T
-  // = P - K A^T - A K^T with A = P H^T - K S / 2: one rank-6 product (one
-  // pass over P). Update symmetrises P once per epoch.
-  const Eigen::Index n = P_.rows();
-  const Eigen::MatrixXd A = PHt - 0.5 * K * S;
-  Eigen::Matrix<double, Eigen::Dynamic, 6> U(n, 6), V(n, 6);
-  U << K, A;
-  V << A, K;
-  P_.noalias() -= U * V.transpose();
-  if (options_.variant == EkfVariant::kInvariant) {
-    InjectInvariant(K * nu);
-  } else if (options_.variant != EkfVariant::kTruth) {
-    Inject(K * nu);
-  }
+  JosephUpdate(K, PHt, S, &P_);
+  if (options_.variant != EkfVariant::kTruth) MoveTo(Retracted(K * nu, GroupRetraction()));
   ++stats->updates;
+}
+
+bool ErrorStateEkf::Linearize(const std::vector<EpochObservation>& obs, const NavState& epoch_prior,
+                              const Estimate& at, const Eigen::VectorXd& dx, EpochLinearization* lin,
+                              std::size_t* unusable) const {
+  const Eigen::Index a = static_cast<Eigen::Index>(obs.size()), n = P_.rows();
+  lin->PHt.resize(n, 3 * a);
+  lin->S.resize(3 * a, 3 * a);
+  lin->r.resize(3 * a);
+  lin->Hdx.resize(3 * a);
+  std::vector<MeasurementJacobian> H(obs.size());
+  for (std::size_t j = 0; j < obs.size(); ++j) {
+    const Eigen::Index row = 3 * static_cast<Eigen::Index>(j);
+    if (!JacobianAt(LinearizationFor(obs[j], epoch_prior, at), &H[j])) {
+      *unusable = j;
+      return false;
+    }
+    if (GroupRetraction()) {
+      // The iterate at = Exp(T(x) dx) x moves by the group: an error dx' at
+      // it is the error T(at)^-1 T(x) dx' = (I + W E_psi^T) dx' at x, with
+      // W = [(a_at - a_x) x] per block (header comment), so H takes
+      // H_p [(p_at - p) x] + H_m [(m_at - m) x] into its psi columns.
+      H[j].vehicle.middleCols<3>(kAtt) += H[j].vehicle.middleCols<3>(kPos) * Skew(at.x.p_n - x_.p_n);
+      if (obs[j].slot >= 0) {
+        const std::size_t l = static_cast<std::size_t>(obs[j].slot);
+        H[j].vehicle.middleCols<3>(kAtt) += H[j].landmark * Skew(at.m[l] - m_[l]);
+      }
+    }
+    lin->r.segment<3>(row) = Residual(obs[j], at);
+    lin->Hdx.segment<3>(row) = H[j].vehicle * dx.head<9>();
+    lin->PHt.middleCols<3>(row) = P_.leftCols(9) * H[j].vehicle.transpose();
+    if (obs[j].slot >= 0) {
+      const Eigen::Index o_l = LandmarkOffset(obs[j].slot);
+      lin->Hdx.segment<3>(row) += H[j].landmark * dx.segment<3>(o_l);
+      lin->PHt.middleCols<3>(row).noalias() += P_.middleCols(o_l, 3) * H[j].landmark.transpose();
+    }
+  }
+  for (std::size_t j = 0; j < obs.size(); ++j) {
+    const Eigen::Index row = 3 * static_cast<Eigen::Index>(j);
+    lin->S.middleRows<3>(row) = H[j].vehicle * lin->PHt.topRows(9);
+    if (obs[j].slot >= 0) {
+      lin->S.middleRows<3>(row).noalias() += H[j].landmark * lin->PHt.middleRows(LandmarkOffset(obs[j].slot), 3);
+    }
+    lin->S.block<3, 3>(row, row) += R_;
+  }
+  lin->S_ldlt.compute(lin->S);
+  // The step dx+ = P H^T w, w = S^-1 (r + H dx); its residuals
+  // r + H dx - H dx+ = R w.
+  lin->w = lin->S_ldlt.solve(lin->r + lin->Hdx);
   return true;
 }
 
-void ErrorStateEkf::Inject(const Eigen::VectorXd& dx) {
-  x_.p_n += dx.segment<3>(kPos);
-  x_.v_n += dx.segment<3>(kVel);
-  x_.C_nb = Exp(-Eigen::Vector3d(dx.segment<3>(kAtt))) * x_.C_nb;
-  InjectBiases(dx);
-  for (std::size_t l = 0; l < m_.size(); ++l) m_[l] += dx.segment<3>(LandmarkOffset(static_cast<int>(l)));
+double ErrorStateEkf::MapCost(const std::vector<EpochObservation>& obs, const Estimate& at,
+                              const EpochLinearization& lin) const {
+  // Measurement terms at `at`, and the prior's dx^T P^-1 dx = w^T H P H^T w
+  // for the step dx = P H^T w that led there.
+  const Eigen::Matrix3d R_inv = R_.inverse();
+  double cost = 0.0;
+  for (std::size_t j = 0; j < obs.size(); ++j) {
+    const Eigen::Vector3d r = Residual(obs[j], at);
+    cost += r.dot(R_inv * r);
+    const Eigen::Vector3d w_j = lin.w.segment<3>(3 * static_cast<Eigen::Index>(j));
+    cost -= w_j.dot(R_ * w_j);
+  }
+  return cost + lin.w.dot(lin.S * lin.w);
 }
 
-void ErrorStateEkf::InjectBiases(const Eigen::VectorXd& dx) {
-  if (!estimates_biases()) return;
-  b_.accel += dx.segment<3>(kAccelBias);
-  b_.gyro += dx.segment<3>(kGyroBias);
+void ErrorStateEkf::UpdateStacked(std::vector<EpochObservation> obs, const NavState& epoch_prior, EpochStats* stats) {
+  const bool truth = options_.variant == EkfVariant::kTruth;
+  const int max_iterations =
+      truth || options_.update != EkfUpdate::kIterated ? 1 : std::max(1, options_.max_update_iterations);
+  const Estimate prior = Current();
+  while (!obs.empty()) {
+    const Eigen::Index a = static_cast<Eigen::Index>(obs.size());
+    // Gauss-Newton on the epoch's MAP cost from the prediction; an iterate
+    // that raises the cost ends the iteration at the one before.
+    EpochLinearization lin, candidate;  // the accepted and the next linearisation
+    Eigen::VectorXd dx = Eigen::VectorXd::Zero(P_.rows());
+    Eigen::VectorXd innovation_nis(a);  // at the prediction
+    Estimate at = prior;
+    std::size_t unusable = 0;
+    bool usable = true;
+    double cost = std::numeric_limits<double>::infinity();
+    for (int iteration = 0; iteration < max_iterations; ++iteration) {
+      if (!Linearize(obs, epoch_prior, at, dx, &candidate, &unusable)) {
+        usable = iteration > 0;  // keep the last good iterate
+        break;
+      }
+      if (iteration == 0) {
+        for (Eigen::Index j = 0; j < a; ++j) {
+          const Eigen::Vector3d nu = candidate.r.segment<3>(3 * j);
+          innovation_nis[j] = nu.dot(candidate.S.block<3, 3>(3 * j, 3 * j).ldlt().solve(nu));
+        }
+      }
+      const Eigen::VectorXd next = candidate.PHt * candidate.w;
+      if (truth) {
+        std::swap(lin, candidate);
+        break;
+      }
+      Estimate moved = Retracted(next, GroupRetraction());
+      const double moved_cost = MapCost(obs, moved, candidate);
+      if (iteration > 0 && !(moved_cost < cost)) break;
+      const double change = (next - dx).cwiseAbs().maxCoeff();
+      std::swap(lin, candidate);
+      dx = next;
+      at = std::move(moved);
+      cost = moved_cost;
+      if (change <= kIterationSettled) break;
+    }
+    if (!usable) {  // where the sensor model has no Jacobian (range 0)
+      ++stats->rejected;
+      obs.erase(obs.begin() + static_cast<std::ptrdiff_t>(unusable));
+      continue;
+    }
+    if (!truth && std::isfinite(gate_)) {
+      const std::ptrdiff_t worst = WorstAboveGate(lin);
+      if (worst >= 0) {
+        ++stats->rejected;
+        obs.erase(obs.begin() + worst);
+        continue;
+      }
+    }
+    if (!truth) stats->nis_sum += innovation_nis.sum();
+    const Eigen::MatrixXd K = lin.S_ldlt.solve(lin.PHt.transpose()).transpose();  // n x 3a
+    JosephUpdate(K, lin.PHt, lin.S, &P_);
+    if (!truth) MoveTo(std::move(at));
+    stats->updates += static_cast<int>(a);
+    return;
+  }
 }
 
-void ErrorStateEkf::InjectInvariant(const Eigen::VectorXd& dx) {
-  // xi = T(x) dx: xi_psi = -psi, xi_a = da - [a x] psi for a = v, p, m_l.
+std::ptrdiff_t ErrorStateEkf::WorstAboveGate(const EpochLinearization& lin) const {
+  // Each residual after the step, e_j = R w_j, against its covariance
+  // R (S^-1)_jj R: the NIS of observation j against the estimate from the
+  // prior and all the others (the innovation's NIS when it is alone).
+  const Eigen::Index q = lin.S.rows();
+  std::ptrdiff_t worst = -1;
+  double worst_nis = gate_;
+  for (Eigen::Index row = 0; row < q; row += 3) {
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(q, 3);
+    E.middleRows<3>(row).setIdentity();
+    const Eigen::Matrix3d S_inv_jj = lin.S_ldlt.solve(E).middleRows<3>(row);
+    const Eigen::Vector3d w_j = lin.w.segment<3>(row);
+    // e^T (R S_jj^-1 R)^-1 e with e = R w: w^T ((S^-1)_jj)^-1 w.
+    const double nis = w_j.dot(S_inv_jj.ldlt().solve(w_j));
+    if (!(nis <= worst_nis)) {
+      worst = row / 3;
+      worst_nis = std::isfinite(nis) ? nis : std::numeric_limits<double>::infinity();
+    }
+  }
+  return worst;
+}
+
+ErrorStateEkf::Estimate ErrorStateEkf::Retracted(const Eigen::VectorXd& dx, bool group) const {
+  Estimate e = Current();
+  if (estimates_biases()) {
+    e.b.accel += dx.segment<3>(kAccelBias);
+    e.b.gyro += dx.segment<3>(kGyroBias);
+  }
   const Eigen::Vector3d psi = dx.segment<3>(kAtt);
+  if (!group) {
+    e.x.p_n += dx.segment<3>(kPos);
+    e.x.v_n += dx.segment<3>(kVel);
+    e.x.C_nb = Exp(-psi) * x_.C_nb;
+    for (std::size_t l = 0; l < m_.size(); ++l) e.m[l] += dx.segment<3>(LandmarkOffset(static_cast<int>(l)));
+    return e;
+  }
+  // xi = T(x) dx: xi_theta = -psi, xi_a = da - [a x] psi for a = v, p, m_l;
+  // C+ = Exp(xi_theta) C, a+ = Exp(xi_theta) a + J_l(xi_theta) xi_a.
   const Eigen::Vector3d xi_theta = -psi;
   const Eigen::Matrix3d R = Exp(xi_theta);
   const Eigen::Matrix3d Jl = RightJacobian(-xi_theta);  // left Jacobian of SO(3)
   const auto retract = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& da) -> Eigen::Vector3d {
     return R * a + Jl * (da - a.cross(psi));
   };
-  const Eigen::Index n = P_.rows();
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, 3);  // [(a+ - a) x] per block
-  const Eigen::Vector3d p = retract(x_.p_n, dx.segment<3>(kPos));
-  const Eigen::Vector3d v = retract(x_.v_n, dx.segment<3>(kVel));
-  W.middleRows<3>(kPos) = Skew(p - x_.p_n);
-  W.middleRows<3>(kVel) = Skew(v - x_.v_n);
-  x_.p_n = p;
-  x_.v_n = v;
-  x_.C_nb = R * x_.C_nb;
-  InjectBiases(dx);  // outside the group: additive, and T is the identity on them
+  e.x.p_n = retract(x_.p_n, dx.segment<3>(kPos));
+  e.x.v_n = retract(x_.v_n, dx.segment<3>(kVel));
+  e.x.C_nb = R * x_.C_nb;
   for (std::size_t l = 0; l < m_.size(); ++l) {
-    const Eigen::Index o = LandmarkOffset(static_cast<int>(l));
-    const Eigen::Vector3d m = retract(m_[l], dx.segment<3>(o));
-    W.middleRows<3>(o) = Skew(m - m_[l]);
-    m_[l] = m;
+    e.m[l] = retract(m_[l], dx.segment<3>(LandmarkOffset(static_cast<int>(l))));
   }
-  // The covariance of xi is kept (the right-invariant EKF's reset); in dx
-  // coordinates at the new estimate that is P <- T P T^T with
-  // T = T(x+)^-1 T(x) = I + W E_psi^T.
-  const Eigen::MatrixXd P_psi = P_.middleRows<3>(kAtt);  // 3 x n
-  const Eigen::Matrix3d P_psipsi = P_.block<3, 3>(kAtt, kAtt);
-  // T P T^T = P + W P_psi + P_psi^T W^T + W P_psipsi W^T, as one product.
-  Eigen::Matrix<double, Eigen::Dynamic, 6> U(n, 6), V(n, 6);
-  U << W, P_psi.transpose() + 0.5 * W * P_psipsi;
-  V << P_psi.transpose() + 0.5 * W * P_psipsi, W;
-  P_.noalias() += U * V.transpose();
+  return e;
+}
+
+void ErrorStateEkf::MoveTo(Estimate next) {
+  if (options_.variant == EkfVariant::kInvariant) {
+    // The covariance of xi is kept (the right-invariant EKF's reset); in dx
+    // coordinates at the new estimate that is P <- T P T^T with
+    // T = T(x+)^-1 T(x) = I + W E_psi^T, W = [(a+ - a) x] per block (zero
+    // for the biases, which are outside the group).
+    const Eigen::Index n = P_.rows();
+    Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, 3);
+    W.middleRows<3>(kPos) = Skew(next.x.p_n - x_.p_n);
+    W.middleRows<3>(kVel) = Skew(next.x.v_n - x_.v_n);
+    for (std::size_t l = 0; l < m_.size(); ++l) {
+      W.middleRows<3>(LandmarkOffset(static_cast<int>(l))) = Skew(next.m[l] - m_[l]);
+    }
+    const Eigen::MatrixXd P_psi = P_.middleRows<3>(kAtt);  // 3 x n
+    const Eigen::Matrix3d P_psipsi = P_.block<3, 3>(kAtt, kAtt);
+    // T P T^T = P + W P_psi + P_psi^T W^T + W P_psipsi W^T, as one product.
+    Eigen::Matrix<double, Eigen::Dynamic, 6> U(n, 6), V(n, 6);
+    U << W, P_psi.transpose() + 0.5 * W * P_psipsi;
+    V << P_psi.transpose() + 0.5 * W * P_psipsi, W;
+    P_.noalias() += U * V.transpose();
+  }
+  x_ = next.x;
+  b_ = next.b;
+  m_ = std::move(next.m);
 }
 
 ErrorStateEkf::EpochStats ErrorStateEkf::Update(const std::vector<Observation>& observations) {
   EpochStats stats;
   const NavState prior = x_;
+  std::vector<EpochObservation> epoch;
   for (const Observation& o : observations) {
-    const auto known = known_landmarks_.find(o.landmark_id);
-    if (known != known_landmarks_.end()) {
-      Linearization lin = LinearizationFor(-1, prior);
-      lin.m_n = known->second;
-      UpdateOne(-1, o.z, lin, &stats);
-      continue;
+    EpochObservation e;
+    e.z = o.z;
+    if (const auto known = known_landmarks_.find(o.landmark_id); known != known_landmarks_.end()) {
+      e.m_known = known->second;
+    } else {
+      e.slot = SlotOf(o.landmark_id);
+      if (e.slot < 0) {
+        AddLandmark(o.landmark_id, BodyVectorFromMeasurement(config_.camera.model, o.z), prior);
+        e.slot = SlotOf(o.landmark_id);
+        ++stats.initialized;
+        // The first observation initialised the landmark; only the paper's
+        // augmented prior uses it again as a measurement.
+        if (options_.landmark_initialization == LandmarkInitialization::kFirstObservation) continue;
+      }
     }
-    int slot = SlotOf(o.landmark_id);
-    const bool is_new = slot < 0;
-    if (is_new) {
-      AddLandmark(o.landmark_id, BodyVectorFromMeasurement(config_.camera.model, o.z), prior);
-      slot = SlotOf(o.landmark_id);
-      ++stats.initialized;
-      // The first observation initialised the landmark; only the paper's
-      // augmented prior uses it again as a measurement.
-      if (options_.landmark_initialization == LandmarkInitialization::kFirstObservation) continue;
+    // The sequential update takes each observation before the next landmark
+    // enters the state, as EKF-SLAM does.
+    if (options_.update == EkfUpdate::kSequential) {
+      UpdateOne(e, prior, &stats);
+    } else {
+      epoch.push_back(e);
     }
-    UpdateOne(slot, o.z, LinearizationFor(slot, prior), &stats);
   }
+  if (!epoch.empty()) UpdateStacked(std::move(epoch), prior, &stats);
   if (options_.variant == EkfVariant::kFej) {
     // T = [I 0 [dp x]; 0 I [dv x]; 0 0 I]: P <- T P T^T on the vehicle rows and columns.
     Matrix9d T = Matrix9d::Identity();
@@ -308,3 +488,5 @@ ErrorStateEkf::EpochStats ErrorStateEkf::Update(const std::vector<Observation>& 
 }
 
 }  // namespace obslam
+
+

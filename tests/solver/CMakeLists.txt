@@ -3,6 +3,7 @@ obslam_add_test(
   SOURCES
     batch_smoother_test.cc
     error_state_ekf_biases_test.cc
+    ekf_gate_test.cc
     error_state_ekf_test.cc
     factor_jacobians_test.cc
     imu_preintegration_test.cc

@@ -41,6 +41,23 @@ enum class LandmarkInitialization {
 std::string ToString(LandmarkInitialization init);
 bool FromString(std::string_view text, LandmarkInitialization* init);
 
+// How the observations of one camera epoch update the filter. Measured
+// against each other by benchmarks/ekf_gating (README: "The EKF's update and
+// gate").
+enum class EkfUpdate {
+  kSequential,  // one observation after the other, each gated on its own NIS
+                // after the updates before it: the textbook EKF-SLAM update.
+                // After one update at a badly linearised point (a large
+                // attitude error) the covariance is already small, so the
+                // next observations fail the gate and the filter starves.
+  kStacked,     // all at once, gated afterwards (below); one linearisation
+  kIterated,    // all at once, relinearised at the updated estimate until
+                // the step settles (the iterated EKF, Bell & Cathey 1993:
+                // Gauss-Newton on the epoch's MAP cost), gated afterwards
+};
+std::string ToString(EkfUpdate update);
+bool FromString(std::string_view text, EkfUpdate* update);
+
 struct EkfOptions {
   EkfVariant variant = EkfVariant::kStandard;
   // IMU bias states (error_state_ekf.h); auto_biases: bias_mode.h's rule
@@ -54,8 +71,16 @@ struct EkfOptions {
   // kTruth only: freeze the geometry r = m - p at the start of segments of
   // this length [s], as the paper's PWCS model does (0: the true r(t)).
   double frozen_geometry_s = 0.0;
-  // Observations whose innovation's NIS exceeds the chi-square quantile of
-  // this probability (3 degrees of freedom) are rejected; 0 disables the gate.
+  EkfUpdate update = EkfUpdate::kIterated;
+  int max_update_iterations = 10;  // kIterated
+  // Observations whose NIS exceeds the chi-square quantile of this
+  // probability (3 degrees of freedom) are rejected; 0 disables the gate.
+  // kSequential: the innovation's NIS before the observation's update.
+  // kStacked, kIterated: the NIS of each observation's residual after the
+  // epoch's update, against its covariance R S^-1 R (the innovation's NIS
+  // when the epoch has one observation); the worst one failing is left out
+  // and the update repeated without it. A badly linearised prior then fails
+  // nobody, an outlier still fails.
   double nis_gate_probability = 0.9999;
   // Marginalise a landmark out of the state once it has not been observed
   // for this long [s], keeping the state (and the O(n^2) update) to the

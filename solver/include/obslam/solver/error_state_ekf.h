@@ -29,14 +29,20 @@
 // Q_psipsi = s_g^2 dt^2, and with random-walk biases Q_bb = w^2 dt (w per
 // sqrt(s), imu.*_bias_random_walk).
 //
-// Update with one observation z of landmark l (camera_model.h): innovation
-// nu = z - h(x_hat, m_hat) (bearing wrapped), H from
+// Update with the observations z_j of one epoch (camera_model.h; new
+// landmarks first enter the state from their first observation at the
+// prediction): residuals r_j = z_j - h(x, m) (bearing wrapped) and H_j from
 // ErrorStateMeasurementJacobian at the variant's linearisation point,
-// S = H P H^T + R, gate NIS = nu^T S^-1 nu, K = P H^T S^-1, and the Joseph form
+// stacked (EkfOptions::update; kSequential takes them one at a time),
+// S = H P H^T + R, K = P H^T S^-1, and the step dx = K r. kIterated
+// relinearises at x_i = x (+) dx_i (the variant's retraction) and takes
+//   dx_{i+1} = K_i (r_i + H_i dx_i)
+// until it settles. The Joseph form at the last linearisation,
 //   P <- (I - K H) P (I - K H)^T + K R K^T
 //      = P - K H P - P H^T K^T + K S K^T     (the same for any K; O(n^2)),
-// symmetrised after each epoch; then dx = K nu is injected (p += dp, v += dv,
-// C <- Exp(-psi) C, m += dm; kInvariant: below).
+// is symmetrised after each epoch; then dx is injected (p += dp, v += dv,
+// C <- Exp(-psi) C, b += db, m += dm; kInvariant: below). The gate is
+// EkfOptions::nis_gate_probability's.
 //
 // kFej keeps the 4 unobservable directions of the true system (translation,
 // and yaw N = [u x p; u x v; -u; u x m_first], u up) unobservable, as
@@ -82,8 +88,10 @@
 #include <unordered_map>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "obslam/core/camera_model.h"
 #include "obslam/core/dataset.h"
 #include "obslam/core/ins_bias_error_model.h"
 #include "obslam/core/observation.h"
@@ -161,6 +169,19 @@ class ErrorStateEkf {
   RetiredLandmark Marginalize(int slot);
 
  private:
+  // What the filter estimates besides P.
+  struct Estimate {
+    NavState x;
+    ImuBiases b;
+    std::vector<Eigen::Vector3d> m;  // by slot
+  };
+  // One observation of an epoch: of landmark `slot`, or of the surveyed
+  // landmark m_known (slot -1).
+  struct EpochObservation {
+    int slot = -1;
+    Eigen::Vector3d z = Eigen::Vector3d::Zero();
+    Eigen::Vector3d m_known = Eigen::Vector3d::Zero();
+  };
   struct NullReference {
     Eigen::Vector3d p_n;  // the vehicle's prediction
     Eigen::Vector3d m_n;  // the landmark's first estimate
@@ -172,16 +193,45 @@ class ErrorStateEkf {
     // kFej: where the gauge directions H must annihilate are taken.
     std::optional<NullReference> null_reference;
   };
-  // The variant's linearisation point for landmark `slot` (-1: the vehicle
-  // only, m_n left zero).
-  Linearization LinearizationFor(int slot, const NavState& epoch_prior) const;
+  // The variant's linearisation point for observation `o` at the estimate
+  // `at` (kTruth: at the truth).
+  Linearization LinearizationFor(const EpochObservation& o, const NavState& epoch_prior, const Estimate& at) const;
+  // H at `lin` (kFej: its yaw column from the null reference); false where
+  // the sensor model has no Jacobian.
+  bool JacobianAt(const Linearization& lin, MeasurementJacobian* H) const;
+  // z - h at the estimate `at`.
+  Eigen::Vector3d Residual(const EpochObservation& o, const Estimate& at) const;
   void AddLandmark(int id, const Eigen::Vector3d& y_measured_b, const NavState& epoch_prior);
-  // slot -1: the surveyed landmark at lin.m_n.
-  bool UpdateOne(int slot, const Eigen::Vector3d& z, const Linearization& lin, EpochStats* stats);
-  void Inject(const Eigen::VectorXd& dx);
-  void InjectBiases(const Eigen::VectorXd& dx);
-  // kInvariant: the right-invariant correction and reset (header comment).
-  void InjectInvariant(const Eigen::VectorXd& dx);
+  void UpdateOne(const EpochObservation& o, const NavState& epoch_prior, EpochStats* stats);
+  // The stacked observations linearised at `at`, the iterate dx from the
+  // prediction: P H^T, S = H P H^T + R, r = z - h(at), H dx, and
+  // w = S^-1 (r + H dx), so that the next iterate is P H^T w.
+  struct EpochLinearization {
+    Eigen::MatrixXd PHt, S;
+    Eigen::LDLT<Eigen::MatrixXd> S_ldlt;
+    Eigen::VectorXd r, Hdx, w;
+  };
+  // False, with the observation in `unusable`, where the sensor model has
+  // no Jacobian.
+  bool Linearize(const std::vector<EpochObservation>& observations, const NavState& epoch_prior, const Estimate& at,
+                 const Eigen::VectorXd& dx, EpochLinearization* lin, std::size_t* unusable) const;
+  // The epoch's MAP cost at `at`, reached by lin's step.
+  double MapCost(const std::vector<EpochObservation>& observations, const Estimate& at,
+                 const EpochLinearization& lin) const;
+  // The observation whose residual after lin's step fails the gate by most,
+  // or -1 (EkfOptions::nis_gate_probability).
+  std::ptrdiff_t WorstAboveGate(const EpochLinearization& lin) const;
+  void UpdateStacked(std::vector<EpochObservation> observations, const NavState& epoch_prior, EpochStats* stats);
+  Estimate Current() const { return {x_, b_, m_}; }
+  // The estimate moved by dx: with `group`, the right-invariant error's
+  // retraction (header comment), else the error state's (p + dp, ...,
+  // Exp(-psi) C).
+  Estimate Retracted(const Eigen::VectorXd& dx, bool group) const;
+  bool GroupRetraction() const { return options_.variant == EkfVariant::kInvariant; }
+  // Moves the estimate to `next`; kInvariant also carries P through the
+  // reset T = T(next)^-1 T(current) (which maps N(current) to N(next) for any
+  // next).
+  void MoveTo(Estimate next);
 
   DatasetConfig config_;
   EkfOptions options_;
