@@ -38,6 +38,8 @@ int RunEkf();
 int RunBench();
 
 // Shared helpers for commands.
+// `obslam ekf`: the filter was lost (its outputs are written all the same).
+inline constexpr int kExitFilterLost = 3;
 int Fail(const std::string& message);       // prints "obslam: message", returns 1
 int UsageError(const std::string& message);  // prints it and a hint, returns 2
 // The dataset folder of --dataset, read for estimation (positive noise

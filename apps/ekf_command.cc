@@ -62,11 +62,12 @@ int RunEkf() {
   if (r.updates > 0 && options.variant != EkfVariant::kTruth) {
     table.AddRow({"mean NIS", FormatF(r.nis_sum / r.updates, 3) + " (3 when consistent)"});
   }
+  table.AddRow({"lost", r.lost ? "at " + FormatF(r.lost->at_s, 2) + " s" : "no"});
   table.AddRow({"wall time [s]", FormatF(r.wall_time_s, 3) + " (propagation " + FormatF(r.propagation_s, 3) +
                                      ", update " + FormatF(r.update_s, 3) + ")"});
   AddRmseRows(r.rmse, r.landmark_rmse_m, &table);
   std::cout << "EKF " << FLAGS_dataset << " -> " << FLAGS_out << "\n" << table.Render();
-  return 0;
+  return r.lost ? kExitFilterLost : 0;
 }
 
 }  // namespace obslam::apps

@@ -29,6 +29,7 @@ function(obslam_add_benchmark name)
 endfunction()
 
 obslam_add_benchmark(dataset_io dataset_io.cc)
+obslam_add_benchmark(ekf_gating ekf_gating.cc)
 obslam_add_benchmark(null_space_scale null_space_scale.cc)
 obslam_add_benchmark(observability_scale observability_scale.cc)
 obslam_add_benchmark(smoother_scale smoother_scale.cc)
@@ -38,6 +39,7 @@ if(OBSLAM_BUILD_TESTS)
   add_test(NAME BenchmarkSmoke.observability_scale
            COMMAND observability_scale --runs=1 --duration_s=30 --landmarks=30 --compare_max_s=20)
   add_test(NAME BenchmarkSmoke.dataset_io COMMAND dataset_io --runs=1 --duration_s=20 --landmarks=20)
+  add_test(NAME BenchmarkSmoke.ekf_gating COMMAND ekf_gating --runs=2)
   add_test(NAME BenchmarkSmoke.smoother_scale COMMAND smoother_scale --runs=1 --quick)
   add_test(NAME BenchmarkSmoke.null_space_scale
            COMMAND null_space_scale --runs=1 --duration_s=30 --landmarks=50 --compare_s=10)

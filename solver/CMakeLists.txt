@@ -6,6 +6,7 @@ obslam_add_library(
     src/ekf_options.cc
     src/ekf_run.cc
     src/error_state_ekf.cc
+    src/filter_divergence.cc
     src/filter_initialization.cc
     src/factor_kind.cc
     src/gauge_transformed_cost.cc

@@ -34,7 +34,7 @@ struct RunSeries {
   std::vector<Eigen::Vector4d> nees;
   std::vector<Eigen::Vector3d> squared_error;
   double wall_time_s = 0.0;
-  bool lost = false;  // a filter whose gate rejected most observations
+  bool lost = false;  // the filter was lost (filter_divergence.h)
 };
 
 struct RunResult {
@@ -87,7 +87,7 @@ RunResult RunOnce(const Scenario& scenario, std::uint64_t seed, int smoother_thr
       continue;
     }
     result.series[e].wall_time_s = r.value().wall_time_s;
-    result.series[e].lost = 2 * r.value().rejected > r.value().observations;
+    result.series[e].lost = r.value().lost.has_value();
     Evaluate(est.t_ns, est.states, est.covariances, truth, &result.series[e]);
   }
   RefineOptions options;
@@ -189,8 +189,8 @@ std::string FormatMonteCarloTable(const MonteCarloResult& r) {
   return table.Render() + "NEES: time average of the " + std::to_string(r.runs) +
          "-run average (in brackets: share of epochs inside the 95% bounds,\n[" + FormatG(r.bounds3.lower, 3) +
          ", " + FormatG(r.bounds3.upper, 3) + "] for 3 dof, [" + FormatG(r.bounds1.lower, 3) + ", " +
-         FormatG(r.bounds1.upper, 3) + "] for yaw). lost: runs in which the NIS gate rejected most\n"
-         "observations (the filter diverged). time: median per run.\n";
+         FormatG(r.bounds1.upper, 3) + "] for yaw). lost: runs in which the filter was lost (more than half\n"
+         "of 10 s of observations rejected, or their NIS far outside its bounds). time: median per run.\n";
 }
 
 StatusOr<MonteCarloResult> RunMonteCarlo(const Scenario& scenario, const MonteCarloOptions& options) {

@@ -54,6 +54,8 @@ nlohmann::ordered_json EkfResult::Summary() const {
   const int nis_count = options.variant == EkfVariant::kTruth ? 0 : updates;
   j["mean_nis"] = nis_count > 0 ? nlohmann::ordered_json(nis_sum / nis_count) : nlohmann::ordered_json(nullptr);
   j["nis_gate"] = std::isfinite(gate) ? nlohmann::ordered_json(gate) : nlohmann::ordered_json(nullptr);
+  j["update"] = ToString(options.update);
+  j["lost"] = lost ? nlohmann::ordered_json{{"at_s", lost->at_s}, {"why", lost->why}} : nlohmann::ordered_json(nullptr);
   j["times_s"] = {{"propagation", propagation_s}, {"update", update_s}};
   if (!rmse_note.empty()) j["rmse_note"] = rmse_note;
   j["warnings"] = warnings;
@@ -140,6 +142,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     return true;
   };
   std::vector<Observation> epoch;
+  FilterDivergenceMonitor divergence(t0);
   std::unordered_map<int, TimeNs> last_seen;
   std::map<int, ErrorStateEkf::RetiredLandmark> retired;  // by id
   for (std::size_t k = 0; k < dataset.imu.size(); ++k) {
@@ -180,6 +183,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
       r.rejected += s.rejected;
       r.initialized += s.initialized;
       r.nis_sum += s.nis_sum;
+      if (!simulate_covariance) divergence.AddEpoch(te, s.updates + s.rejected, s.rejected, s.nis_sum);
       r.estimate.t_ns.push_back(te);
       r.estimate.states.push_back(ekf.state());
       r.estimate.covariances.push_back(ekf.covariance().topLeftCorner<9, 9>());
@@ -215,10 +219,8 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   if (r.dropped > 0) {
     r.warnings.push_back(std::to_string(r.dropped) + " observations outside the IMU log were left out");
   }
-  if (r.observations > 0 && 2 * r.rejected > r.observations) {
-    r.warnings.push_back("the gate rejected " + std::to_string(r.rejected) + " of " + std::to_string(r.observations) +
-                         " observations: the filter has most likely lost lock (its estimate is the INS alone)");
-  }
+  r.lost = divergence.lost();
+  if (r.lost) r.warnings.push_back("lost at " + std::to_string(r.lost->at_s) + " s: " + r.lost->why);
   if (!r.rmse_note.empty()) r.warnings.push_back(r.rmse_note);
   r.wall_time_s = Since(start);
   return r;

@@ -311,7 +311,6 @@ void ErrorStateEkf::UpdateStacked(std::vector<EpochObservation> obs, const NavSt
     // that raises the cost ends the iteration at the one before.
     EpochLinearization lin, candidate;  // the accepted and the next linearisation
     Eigen::VectorXd dx = Eigen::VectorXd::Zero(P_.rows());
-    Eigen::VectorXd innovation_nis(a);  // at the prediction
     Estimate at = prior;
     std::size_t unusable = 0;
     bool usable = true;
@@ -320,12 +319,6 @@ void ErrorStateEkf::UpdateStacked(std::vector<EpochObservation> obs, const NavSt
       if (!Linearize(obs, epoch_prior, at, dx, &candidate, &unusable)) {
         usable = iteration > 0;  // keep the last good iterate
         break;
-      }
-      if (iteration == 0) {
-        for (Eigen::Index j = 0; j < a; ++j) {
-          const Eigen::Vector3d nu = candidate.r.segment<3>(3 * j);
-          innovation_nis[j] = nu.dot(candidate.S.block<3, 3>(3 * j, 3 * j).ldlt().solve(nu));
-        }
       }
       const Eigen::VectorXd next = candidate.PHt * candidate.w;
       if (truth) {
@@ -347,15 +340,17 @@ void ErrorStateEkf::UpdateStacked(std::vector<EpochObservation> obs, const NavSt
       obs.erase(obs.begin() + static_cast<std::ptrdiff_t>(unusable));
       continue;
     }
-    if (!truth && std::isfinite(gate_)) {
-      const std::ptrdiff_t worst = WorstAboveGate(lin);
-      if (worst >= 0) {
+    if (!truth) {
+      const Eigen::VectorXd nis = ResidualNis(lin);
+      Eigen::Index worst = 0;
+      const double worst_nis = nis.maxCoeff(&worst);
+      if (!(worst_nis <= gate_)) {
         ++stats->rejected;
         obs.erase(obs.begin() + worst);
         continue;
       }
+      stats->nis_sum += nis.sum();
     }
-    if (!truth) stats->nis_sum += innovation_nis.sum();
     const Eigen::MatrixXd K = lin.S_ldlt.solve(lin.PHt.transpose()).transpose();  // n x 3a
     JosephUpdate(K, lin.PHt, lin.S, &P_);
     if (!truth) MoveTo(std::move(at));
@@ -364,26 +359,21 @@ void ErrorStateEkf::UpdateStacked(std::vector<EpochObservation> obs, const NavSt
   }
 }
 
-std::ptrdiff_t ErrorStateEkf::WorstAboveGate(const EpochLinearization& lin) const {
+Eigen::VectorXd ErrorStateEkf::ResidualNis(const EpochLinearization& lin) const {
   // Each residual after the step, e_j = R w_j, against its covariance
-  // R (S^-1)_jj R: the NIS of observation j against the estimate from the
-  // prior and all the others (the innovation's NIS when it is alone).
+  // R (S^-1)_jj R: e^T (R (S^-1)_jj R)^-1 e = w_j^T ((S^-1)_jj)^-1 w_j, the
+  // NIS of observation j against the estimate from the prior and all the
+  // others (the innovation's NIS when it is alone).
   const Eigen::Index q = lin.S.rows();
-  std::ptrdiff_t worst = -1;
-  double worst_nis = gate_;
+  Eigen::VectorXd nis(q / 3);
   for (Eigen::Index row = 0; row < q; row += 3) {
     Eigen::MatrixXd E = Eigen::MatrixXd::Zero(q, 3);
     E.middleRows<3>(row).setIdentity();
     const Eigen::Matrix3d S_inv_jj = lin.S_ldlt.solve(E).middleRows<3>(row);
     const Eigen::Vector3d w_j = lin.w.segment<3>(row);
-    // e^T (R S_jj^-1 R)^-1 e with e = R w: w^T ((S^-1)_jj)^-1 w.
-    const double nis = w_j.dot(S_inv_jj.ldlt().solve(w_j));
-    if (!(nis <= worst_nis)) {
-      worst = row / 3;
-      worst_nis = std::isfinite(nis) ? nis : std::numeric_limits<double>::infinity();
-    }
+    nis[row / 3] = w_j.dot(S_inv_jj.ldlt().solve(w_j));
   }
-  return worst;
+  return nis;
 }
 
 ErrorStateEkf::Estimate ErrorStateEkf::Retracted(const Eigen::VectorXd& dx, bool group) const {

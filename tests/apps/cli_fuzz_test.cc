@@ -155,11 +155,14 @@ class CliFuzz : public ::testing::Test {
     }
     SCOPED_TRACE("obslam" + shown + "\nstderr: " + r.err);
     EXPECT_FALSE(r.signaled);
-    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1 || r.exit_code == 2) << r.exit_code;
+    // 3: `obslam ekf`'s filter was lost (commands.h's kExitFilterLost), said on stderr.
+    const bool lost = command == "ekf" && r.exit_code == 3;
+    EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1 || r.exit_code == 2 || lost) << r.exit_code;
+    if (lost) EXPECT_NE(r.err.find("the filter is lost"), std::string::npos);
     for (const char* crash : {"Check failed", "terminate called", "Assertion", "runtime error", "Sanitizer"}) {
       EXPECT_EQ(r.err.find(crash), std::string::npos) << crash;
     }
-    if (r.exit_code != 0) {
+    if (r.exit_code != 0 && !lost) {
       EXPECT_EQ(r.err.rfind("obslam: ", 0), 0u);
       const bool names_something = r.err.find(dir) != std::string::npos || r.err.find(*root_) != std::string::npos ||
                                    r.err.find("--") != std::string::npos || r.err.find("argument") != std::string::npos ||

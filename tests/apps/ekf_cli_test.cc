@@ -84,7 +84,10 @@ TEST(EkfCli, EstimatedBiasesAreWrittenPerEpochWithTheirSigmas) {
   const auto held = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/held --quiet", "ekfbi_held");
   ASSERT_EQ(held.exit_code, 0) << held.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/held/biases.csv")) << "auto: no random walks, biases held";
-  const auto r = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --biases constant", "ekfbi_c");
+  // The invariant EKF: the standard one and FEJ are lost on this flight with
+  // biases estimated (issue 12, open).
+  const auto r = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --biases constant --variant invariant",
+                           "ekfbi_c");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("final gyro bias [deg/s]"), std::string::npos) << r.out;
   const auto j = nlohmann::json::parse(ReadAll(dir + "/o/summary.json"));

@@ -83,7 +83,7 @@ TEST(FlagsCli, ValuesAfterASpaceAndBoolFormsAreAccepted) {
                              "flags_sim");
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   EXPECT_NE(sim.err.find("simulate: writing"), std::string::npos) << sim.err;
-  const auto r = RunObslam("ekf --dataset " + dir + "/ds --out " + dir + "/e --nis_gate 0.5 --landmark_window_s 2.5 "
+  const auto r = RunObslam("ekf --dataset " + dir + "/ds --out " + dir + "/e --nis_gate 0.999 --landmark_window_s 2.5 "
                            "-quiet --variant=fej",
                            "flags_ekf");
   EXPECT_EQ(r.exit_code, 0) << r.err;

@@ -37,7 +37,7 @@ std::map<std::string, std::string> Snapshot(const std::string& dir) {
 
 TEST(OutFolderCli, NeverReplacesTheInput) {
   const std::string dir = testing::FreshTempDir("out_input");
-  ASSERT_EQ(RunObslam("simulate --scenario paper-case-2 --quiet --out " + dir + "/d", "oi_sim").exit_code, 0);
+  ASSERT_EQ(RunObslam("simulate --scenario paper-case-2 --exact_initial --quiet --out " + dir + "/d", "oi_sim").exit_code, 0);
   const auto before = Snapshot(dir);
   for (const char* command : {"refine", "ekf"}) {
     for (const char* extra : {"", " --overwrite"}) {
@@ -82,7 +82,7 @@ TEST(OutFolderCli, SimulateKeepsAUsersLogsNextToAHandWrittenDatasetYaml) {
       << o.err;
   EXPECT_EQ(Snapshot(dir), before);
   // A folder of another command is not simulate's to replace.
-  ASSERT_EQ(RunObslam("simulate --scenario paper-case-2 --quiet --out " + dir + "/ds", "ol_ds").exit_code, 0);
+  ASSERT_EQ(RunObslam("simulate --scenario paper-case-2 --exact_initial --quiet --out " + dir + "/ds", "ol_ds").exit_code, 0);
   ASSERT_EQ(RunObslam("ekf --dataset " + dir + "/ds --out " + dir + "/e --quiet", "ol_ekf").exit_code, 0);
   const auto e = RunObslam("simulate --scenario paper-case-2 --quiet --out " + dir + "/e", "ol_e");
   EXPECT_EQ(e.exit_code, 1);

@@ -33,7 +33,9 @@ std::string Simulated(const std::string& tag, const std::string& flags = "") {
 }
 
 TEST(SilentResultsCli, GroundTruthThatCoversNoKeyframeGivesNoRmse) {
-  const std::string dir = Simulated("norms");
+  // From the true initial state: with the paper's 17 deg prior the standard
+  // EKF is often lost (exit status 3), which is not this test's subject.
+  const std::string dir = Simulated("norms", "--exact_initial");
   // Shift the ground truth by 1000 s.
   EditLines(dir + "/data/groundtruth.csv", [](const std::string& l) {
     const std::size_t c = l.find(',');
@@ -81,23 +83,28 @@ TEST(SilentResultsCli, ObservationsAfterTheImuLogAreReported) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(SilentResultsCli, AFilterThatRejectsMostObservationsSaysSo) {
+TEST(SilentResultsCli, ALostFilterSaysSoWithItsOwnExitStatus) {
   const std::string dir = Simulated("lost");
   // Gravity wrong by half: the INS falls away and the gate rejects the rest.
   EditLines(dir + "/data/dataset.yaml", [](const std::string& l) {
     return l.rfind("gravity:", 0) == 0 ? std::string("gravity: 4.9") : l;
   });
   const auto r = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/out --quiet", "lost_ekf");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("lost lock"), std::string::npos) << r.err;
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("the filter is lost"), std::string::npos) << r.err;
+  // The outputs are written: a lost filter is a benchmark result.
   const auto j = nlohmann::json::parse(ReadAll(dir + "/out/summary.json"));
+  ASSERT_TRUE(j["lost"].is_object()) << j.dump();
+  EXPECT_GT(j["lost"]["at_s"].get<double>(), 0.0);
+  EXPECT_LE(j["lost"]["at_s"].get<double>(), 100.0);
+  EXPECT_NE(j["lost"]["why"].get<std::string>().find("the filter is lost"), std::string::npos);
   ASSERT_FALSE(j["warnings"].empty());
-  // And a filter that keeps lock (from the true initial state: with the
-  // paper's 17 deg prior the standard EKF does lose it) says nothing of the kind.
+  // And a filter that keeps lock says nothing of the kind.
   const std::string good = Simulated("not_lost", "--exact_initial");
   const auto g = RunObslam("ekf --dataset " + good + "/data --out " + good + "/out --quiet", "notlost_ekf");
   ASSERT_EQ(g.exit_code, 0) << g.err;
-  EXPECT_EQ(g.err.find("lost lock"), std::string::npos) << g.err;
+  EXPECT_EQ(g.err.find("lost"), std::string::npos) << g.err;
+  EXPECT_TRUE(nlohmann::json::parse(ReadAll(good + "/out/summary.json"))["lost"].is_null());
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(good);
 }

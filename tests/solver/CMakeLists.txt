@@ -5,6 +5,7 @@ obslam_add_test(
     error_state_ekf_biases_test.cc
     ekf_gate_test.cc
     error_state_ekf_test.cc
+    filter_divergence_test.cc
     factor_jacobians_test.cc
     imu_preintegration_test.cc
     marginal_covariance_test.cc

@@ -18,9 +18,9 @@
 //                              nees_attitude, nees_yaw, rmse_position [m],
 //                              rmse_velocity [m/s], rmse_attitude [deg]
 //   monte_carlo_bounds.csv     dof, runs, lower, upper (95%)
-//   monte_carlo_table.csv      estimator, runs, lost runs (the gate rejected
-//                              most observations), rmse (3), time-averaged
-//                              nees (4), median wall time [s]
+//   monte_carlo_table.csv      estimator, runs, lost runs (filter_divergence.h),
+//                              rmse (3), time-averaged nees (4), median wall
+//                              time [s]
 
 #include <cstdint>
 #include <functional>
@@ -50,7 +50,7 @@ struct MonteCarloEstimator {
   std::vector<Eigen::Vector4d> nees;  // position, velocity, attitude, yaw
   std::vector<Eigen::Vector3d> rmse;  // position [m], velocity [m/s], attitude [deg]
   std::vector<double> wall_time_s;    // per run
-  int lost_runs = 0;  // filter runs whose NIS gate rejected most observations
+  int lost_runs = 0;  // filter runs judged lost (filter_divergence.h)
 
   Eigen::Vector4d MeanNees() const;  // over epochs
   // Share of the epochs whose average NEES lies inside the 95% interval.

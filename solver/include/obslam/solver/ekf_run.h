@@ -12,7 +12,9 @@
 // "fej_ekf" or "ekf_truth"), wall_time_s, variant, landmark_initialization,
 // epochs, landmarks, observations, updates, rejected, dropped_observations,
 // initialized, biases (none, constant or random_walk),
-// mean_nis (over accepted updates; 3 for a consistent filter), nis_gate,
+// update, mean_nis (over accepted updates; 3 for a consistent filter), nis_gate,
+// lost ({at_s, why} when filter_divergence.h judged the filter lost, else
+// null),
 // times_s {propagation, update}, and with ground truth rmse {position_m,
 // velocity_mps, attitude_deg, landmark_m}. With biases estimated,
 // final_biases {accel [m/s^2], gyro [rad/s], accel_sigma, gyro_sigma, and
@@ -31,6 +33,7 @@
 #include "obslam/core/trajectory_estimate.h"
 #include "obslam/core/trajectory_evaluation.h"
 #include "obslam/solver/error_state_ekf.h"
+#include "obslam/solver/filter_divergence.h"
 
 namespace obslam {
 
@@ -55,6 +58,10 @@ struct EkfResult {
   // of them rejected (the filter lost), RMSE over part of the flight.
   std::vector<std::string> warnings;
   std::optional<double> landmark_rmse_m;
+  // Set when the filter was judged lost (filter_divergence.h); the run
+  // goes on to the end and its outputs are written: a lost filter is a
+  // benchmark result.
+  std::optional<LostFilter> lost;
   // The ground truth's biases at the last epoch (groundtruth.csv), when
   // biases were estimated.
   std::optional<ImuBiases> true_final_biases;

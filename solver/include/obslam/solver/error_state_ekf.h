@@ -218,9 +218,9 @@ class ErrorStateEkf {
   // The epoch's MAP cost at `at`, reached by lin's step.
   double MapCost(const std::vector<EpochObservation>& observations, const Estimate& at,
                  const EpochLinearization& lin) const;
-  // The observation whose residual after lin's step fails the gate by most,
-  // or -1 (EkfOptions::nis_gate_probability).
-  std::ptrdiff_t WorstAboveGate(const EpochLinearization& lin) const;
+  // Per observation, the NIS of its residual after lin's step (what the gate
+  // tests, EkfOptions::nis_gate_probability, and what mean_nis averages).
+  Eigen::VectorXd ResidualNis(const EpochLinearization& lin) const;
   void UpdateStacked(std::vector<EpochObservation> observations, const NavState& epoch_prior, EpochStats* stats);
   Estimate Current() const { return {x_, b_, m_}; }
   // The estimate moved by dx: with `group`, the right-invariant error's
