@@ -138,11 +138,15 @@ def monte_carlo_figures(d, out):
             bounds[int(row["dof"])] = (number(row["lower"]), number(row["upper"]), int(row["runs"]))
     panels = [("nees_position", "position (3 dof)", 3), ("nees_velocity", "velocity (3 dof)", 3),
               ("nees_attitude", "attitude (3 dof)", 3), ("nees_yaw", "yaw alone (1 dof)", 1)]
-    fig, axes = plt.subplots(4, 1, figsize=(8, 11), sharex=True)
+    if any(math.isfinite(number(r.get("nees_bias", "nan"))) for rows in g.values() for r in rows):
+        panels.append(("nees_bias", "IMU biases (6 dof)", 6))
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.75 * len(panels)), sharex=True)
     for ax, (column, title, dof) in zip(axes, panels):
         for name, rows in g.items():
-            ax.plot([number(r["t [s]"]) for r in rows], [number(r[column]) for r in rows],
-                    **STYLE.get(name, {"label": name}))
+            values = [number(r.get(column, "nan")) for r in rows]
+            if not any(math.isfinite(v) for v in values):
+                continue
+            ax.plot([number(r["t [s]"]) for r in rows], values, **STYLE.get(name, {"label": name}))
         if dof in bounds:
             lo, hi, runs = bounds[dof]
             ax.axhline(lo, color="0.4", linewidth=0.8, linestyle="--", label="95%% bounds (%d runs)" % runs)

@@ -88,7 +88,8 @@ nlohmann::ordered_json BenchSuiteResult::Summary() const {
                         {"runs", monte_carlo->runs},
                         {"bounds_95",
                          {{"dof3", {monte_carlo->bounds3.lower, monte_carlo->bounds3.upper}},
-                          {"dof1", {monte_carlo->bounds1.lower, monte_carlo->bounds1.upper}}}}};
+                          {"dof1", {monte_carlo->bounds1.lower, monte_carlo->bounds1.upper}},
+                          {"dof6", {monte_carlo->bounds6.lower, monte_carlo->bounds6.upper}}}}};
   }
   if (paper) {
     for (const EstimatorSeries& s : paper->estimators) {

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -31,7 +32,7 @@ constexpr int kEstimators = kNumFilters + 1;  // the filters, then the batch smo
 struct RunSeries {
   bool ok = false;
   std::string error;
-  std::vector<Eigen::Vector4d> nees;
+  std::vector<NeesVector> nees;
   std::vector<Eigen::Vector3d> squared_error;
   double wall_time_s = 0.0;
   bool lost = false;  // the filter was lost (filter_divergence.h)
@@ -43,17 +44,27 @@ struct RunResult {
   std::string error;  // the simulation failed
 };
 
+// `biases`/`bias_covariances`: per epoch, or empty when not estimated.
 void Evaluate(const std::vector<TimeNs>& t_ns, const std::vector<NavState>& states,
-              const std::vector<Eigen::Matrix<double, 9, 9>>& covariances, const GroundTruth& truth, RunSeries* out) {
+              const std::vector<Eigen::Matrix<double, 9, 9>>& covariances, const std::vector<ImuBiases>& biases,
+              const std::vector<Eigen::Matrix<double, 6, 6>>& bias_covariances, const GroundTruth& truth,
+              RunSeries* out) {
   for (std::size_t k = 0; k < t_ns.size(); ++k) {
     const Eigen::Matrix<double, 9, 1> e = NavErrorState(truth.At(t_ns[k]), states[k]);
     const Eigen::Matrix<double, 9, 9>& P = covariances[k];
-    Eigen::Vector4d nees;
+    NeesVector nees;
     for (int b = 0; b < 3; ++b) {
       const Eigen::Vector3d eb = e.segment<3>(3 * b);
       nees[b] = eb.dot(P.block<3, 3>(3 * b, 3 * b).ldlt().solve(eb));
     }
     nees[3] = e[8] * e[8] / P(8, 8);
+    nees[kNeesBias] = std::numeric_limits<double>::quiet_NaN();
+    if (!biases.empty()) {
+      const ImuBiases b = truth.BiasesAt(t_ns[k]);
+      Eigen::Matrix<double, 6, 1> eb;
+      eb << biases[k].accel - b.accel, biases[k].gyro - b.gyro;
+      nees[kNeesBias] = eb.dot(bias_covariances[k].ldlt().solve(eb));
+    }
     out->nees.push_back(nees);
     out->squared_error.push_back(
         {e.head<3>().squaredNorm(), e.segment<3>(3).squaredNorm(), std::pow(e.tail<3>().norm() * kRadToDeg, 2)});
@@ -88,7 +99,7 @@ RunResult RunOnce(const Scenario& scenario, std::uint64_t seed, int smoother_thr
     }
     result.series[e].wall_time_s = r.value().wall_time_s;
     result.series[e].lost = r.value().lost.has_value();
-    Evaluate(est.t_ns, est.states, est.covariances, truth, &result.series[e]);
+    Evaluate(est.t_ns, est.states, est.covariances, est.biases, est.bias_covariances, truth, &result.series[e]);
   }
   RefineOptions options;
   options.smoother.progress = false;
@@ -105,41 +116,50 @@ RunResult RunOnce(const Scenario& scenario, std::uint64_t seed, int smoother_thr
     const RefineResult& r = refined.value();
     std::unordered_map<TimeNs, int> keyframe_of;
     for (int k = 0; k < r.problem->num_keyframes(); ++k) keyframe_of[r.problem->keyframe_time(k)] = k;
+    const TrajectoryEstimate estimate = r.Estimate();
     std::vector<NavState> states;
     std::vector<Eigen::Matrix<double, 9, 9>> covariances;
+    std::vector<ImuBiases> biases;
+    std::vector<Eigen::Matrix<double, 6, 6>> bias_covariances;
     for (TimeNs t : result.t_ns) {
       const auto it = keyframe_of.find(t);
       if (it == keyframe_of.end()) {
         batch.error = "no keyframe at a filter epoch";
         return result;
       }
-      states.push_back(r.problem->State(it->second));
-      covariances.push_back(r.covariances->states[static_cast<std::size_t>(it->second)]);
+      const std::size_t k = static_cast<std::size_t>(it->second);
+      states.push_back(estimate.states[k]);
+      covariances.push_back(estimate.covariances[k]);
+      if (!estimate.bias_covariances.empty()) {
+        biases.push_back(estimate.biases[k]);
+        bias_covariances.push_back(estimate.bias_covariances[k]);
+      }
     }
     batch.wall_time_s = r.wall_time_s;
-    Evaluate(result.t_ns, states, covariances, truth, &batch);
+    Evaluate(result.t_ns, states, covariances, biases, bias_covariances, truth, &batch);
   }
   return result;
 }
 
 }  // namespace
 
-Eigen::Vector4d MonteCarloEstimator::MeanNees() const {
-  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
-  for (const Eigen::Vector4d& n : nees) sum += n;
-  return nees.empty() ? sum : Eigen::Vector4d(sum / static_cast<double>(nees.size()));
+NeesVector MonteCarloEstimator::MeanNees() const {
+  NeesVector sum = NeesVector::Zero();
+  for (const NeesVector& n : nees) sum += n;
+  return nees.empty() ? sum : NeesVector(sum / static_cast<double>(nees.size()));
 }
 
-Eigen::Vector4d MonteCarloEstimator::FractionInside(const ChiSquareInterval& bounds3,
-                                                    const ChiSquareInterval& bounds1) const {
-  Eigen::Vector4d inside = Eigen::Vector4d::Zero();
-  for (const Eigen::Vector4d& n : nees) {
-    for (int i = 0; i < 4; ++i) {
-      const ChiSquareInterval& b = i < 3 ? bounds3 : bounds1;
+NeesVector MonteCarloEstimator::FractionInside(const ChiSquareInterval& bounds3, const ChiSquareInterval& bounds1,
+                                               const ChiSquareInterval& bounds6) const {
+  NeesVector inside = NeesVector::Zero();
+  for (const NeesVector& n : nees) {
+    for (int i = 0; i < 5; ++i) {
+      const ChiSquareInterval& b = i < 3 ? bounds3 : (i == 3 ? bounds1 : bounds6);
       inside[i] += n[i] >= b.lower && n[i] <= b.upper ? 1.0 : 0.0;
     }
   }
-  return nees.empty() ? inside : Eigen::Vector4d(inside / static_cast<double>(nees.size()));
+  if (!EstimatesBiases()) inside[kNeesBias] = std::numeric_limits<double>::quiet_NaN();
+  return nees.empty() ? inside : NeesVector(inside / static_cast<double>(nees.size()));
 }
 
 Eigen::Vector3d MonteCarloEstimator::OverallRmse() const {
@@ -159,37 +179,50 @@ nlohmann::ordered_json MonteCarloResult::EstimatorsJson() const {
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const MonteCarloEstimator& e : estimators) {
     const Eigen::Vector3d rmse = e.OverallRmse();
-    const Eigen::Vector4d nees = e.MeanNees();
-    const Eigen::Vector4d inside = e.FractionInside(bounds3, bounds1);
+    const NeesVector nees = e.MeanNees();
+    const NeesVector inside = e.FractionInside(bounds3, bounds1, bounds6);
+    nlohmann::ordered_json n = nlohmann::ordered_json::object(), in = nlohmann::ordered_json::object();
+    for (int i = 0; i < (e.EstimatesBiases() ? 5 : 4); ++i) {
+      n[kNeesNames[i]] = nees[i];
+      in[kNeesNames[i]] = inside[i];
+    }
     j[e.name] = {{"wall_time_s", e.MedianWallTime()},
                  {"runs", e.wall_time_s.size()},
                  {"lost_runs", e.lost_runs},
                  {"rmse", {{"position_m", rmse[0]}, {"velocity_mps", rmse[1]}, {"attitude_deg", rmse[2]}}},
-                 {"nees", {{"position", nees[0]}, {"velocity", nees[1]}, {"attitude", nees[2]}, {"yaw", nees[3]}}},
-                 {"nees_inside_95",
-                  {{"position", inside[0]}, {"velocity", inside[1]}, {"attitude", inside[2]}, {"yaw", inside[3]}}}};
+                 {"nees", n},
+                 {"nees_inside_95", in}};
   }
   return j;
 }
 
 std::string FormatMonteCarloTable(const MonteCarloResult& r) {
-  TextTable table(
-      {"estimator", "RMSE p [m]", "v [m/s]", "att [deg]", "NEES p", "v", "att", "yaw", "lost", "time [s]"});
+  bool biases = false;
+  for (const MonteCarloEstimator& e : r.estimators) biases = biases || e.EstimatesBiases();
+  std::vector<std::string> header = {"estimator", "RMSE p [m]", "v [m/s]", "att [deg]", "NEES p", "v", "att", "yaw"};
+  if (biases) header.push_back("bias");
+  header.insert(header.end(), {"lost", "time [s]"});
+  TextTable table(header);
   const auto nees = [](double value, double inside) {
+    if (!std::isfinite(inside)) return std::string("-");
     return FormatG(value, 3) + " (" + FormatF(100.0 * inside, 0) + "%)";
   };
   for (const MonteCarloEstimator& e : r.estimators) {
     const Eigen::Vector3d rmse = e.OverallRmse();
-    const Eigen::Vector4d n = e.MeanNees();
-    const Eigen::Vector4d in = e.FractionInside(r.bounds3, r.bounds1);
-    table.AddRow({e.name, FormatG(rmse[0], 3), FormatG(rmse[1], 3), FormatG(rmse[2], 3), nees(n[0], in[0]),
-                  nees(n[1], in[1]), nees(n[2], in[2]), nees(n[3], in[3]), std::to_string(e.lost_runs),
-                  FormatF(e.MedianWallTime(), 3)});
+    const NeesVector n = e.MeanNees();
+    const NeesVector in = e.FractionInside(r.bounds3, r.bounds1, r.bounds6);
+    std::vector<std::string> row = {e.name,           FormatG(rmse[0], 3), FormatG(rmse[1], 3), FormatG(rmse[2], 3),
+                                    nees(n[0], in[0]), nees(n[1], in[1]),  nees(n[2], in[2]),  nees(n[3], in[3])};
+    if (biases) row.push_back(nees(n[kNeesBias], in[kNeesBias]));
+    row.insert(row.end(), {std::to_string(e.lost_runs), FormatF(e.MedianWallTime(), 3)});
+    table.AddRow(row);
   }
   return table.Render() + "NEES: time average of the " + std::to_string(r.runs) +
          "-run average (in brackets: share of epochs inside the 95% bounds,\n[" + FormatG(r.bounds3.lower, 3) +
          ", " + FormatG(r.bounds3.upper, 3) + "] for 3 dof, [" + FormatG(r.bounds1.lower, 3) + ", " +
-         FormatG(r.bounds1.upper, 3) + "] for yaw). lost: runs in which the filter was lost (more than half\n"
+         FormatG(r.bounds1.upper, 3) + "] for yaw" +
+         (biases ? ", [" + FormatG(r.bounds6.lower, 3) + ", " + FormatG(r.bounds6.upper, 3) + "] for the biases" : "") +
+         "). lost: runs in which the filter was lost (more than half\n"
          "of 10 s of observations rejected, or their NIS far outside its bounds). time: median per run.\n";
 }
 
@@ -219,6 +252,7 @@ StatusOr<MonteCarloResult> RunMonteCarlo(const Scenario& scenario, const MonteCa
   out.runs = options.runs;
   out.bounds3 = MeanChiSquareInterval(3, options.runs);
   out.bounds1 = MeanChiSquareInterval(1, options.runs);
+  out.bounds6 = MeanChiSquareInterval(6, options.runs);
   for (const RunResult& r : runs) {
     if (!r.error.empty()) return Status::Error("simulation: " + r.error);
   }
@@ -227,7 +261,7 @@ StatusOr<MonteCarloResult> RunMonteCarlo(const Scenario& scenario, const MonteCa
     MonteCarloEstimator est;
     est.name = kNames[e];
     const std::size_t n = out.t_ns.size();
-    std::vector<Eigen::Vector4d> nees(n, Eigen::Vector4d::Zero());
+    std::vector<NeesVector> nees(n, NeesVector::Zero());
     std::vector<Eigen::Vector3d> sq(n, Eigen::Vector3d::Zero());
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const RunSeries& s = runs[i].series[e];
@@ -253,12 +287,12 @@ StatusOr<MonteCarloResult> RunMonteCarlo(const Scenario& scenario, const MonteCa
 Status WriteMonteCarloCsv(const std::string& dir, const MonteCarloResult& r) {
   std::ostringstream over_time;
   over_time.precision(8);
-  over_time << "#t [s],estimator,nees_position,nees_velocity,nees_attitude,nees_yaw,rmse_position [m],"
+  over_time << "#t [s],estimator,nees_position,nees_velocity,nees_attitude,nees_yaw,nees_bias,rmse_position [m],"
                "rmse_velocity [m/s],rmse_attitude [deg]\n";
   for (const MonteCarloEstimator& e : r.estimators) {
     for (std::size_t k = 0; k < r.t_ns.size(); ++k) {
-      over_time << ToSeconds(r.t_ns[k]) << ',' << e.name;
-      for (int i = 0; i < 4; ++i) over_time << ',' << e.nees[k][i];
+      over_time << ToSeconds(r.t_ns[k] - r.t_ns.front()) << ',' << e.name;
+      for (int i = 0; i < 5; ++i) over_time << ',' << e.nees[k][i];
       for (int i = 0; i < 3; ++i) over_time << ',' << e.rmse[k][i];
       over_time << '\n';
     }
@@ -268,17 +302,18 @@ Status WriteMonteCarloCsv(const std::string& dir, const MonteCarloResult& r) {
   bounds.precision(10);
   bounds << "#dof,runs,lower,upper\n"
          << 3 << ',' << r.runs << ',' << r.bounds3.lower << ',' << r.bounds3.upper << '\n'
-         << 1 << ',' << r.runs << ',' << r.bounds1.lower << ',' << r.bounds1.upper << '\n';
+         << 1 << ',' << r.runs << ',' << r.bounds1.lower << ',' << r.bounds1.upper << '\n'
+         << 6 << ',' << r.runs << ',' << r.bounds6.lower << ',' << r.bounds6.upper << '\n';
   if (Status s = WriteFileAtomically(dir + "/monte_carlo_bounds.csv", bounds.str()); !s.ok()) return s;
   std::ostringstream table;
   table.precision(6);
   table << "#estimator,runs,lost_runs,rmse_position [m],rmse_velocity [m/s],rmse_attitude [deg],nees_position,"
-           "nees_velocity,nees_attitude,nees_yaw,wall_time_median [s]\n";
+           "nees_velocity,nees_attitude,nees_yaw,nees_bias,wall_time_median [s]\n";
   for (const MonteCarloEstimator& e : r.estimators) {
     const Eigen::Vector3d rmse = e.OverallRmse();
-    const Eigen::Vector4d nees = e.MeanNees();
+    const NeesVector nees = e.MeanNees();
     table << e.name << ',' << e.wall_time_s.size() << ',' << e.lost_runs << ',' << rmse[0] << ',' << rmse[1] << ',' << rmse[2];
-    for (int i = 0; i < 4; ++i) table << ',' << nees[i];
+    for (int i = 0; i < 5; ++i) table << ',' << nees[i];
     table << ',' << e.MedianWallTime() << '\n';
   }
   return WriteFileAtomically(dir + "/monte_carlo_table.csv", table.str());

@@ -50,6 +50,7 @@ nlohmann::ordered_json EkfResult::Summary() const {
   j["updates"] = updates;
   j["rejected"] = rejected;
   j["dropped_observations"] = dropped;
+  j["skipped_observations"] = skipped;
   j["initialized"] = initialized;
   const int nis_count = options.variant == EkfVariant::kTruth ? 0 : updates;
   j["mean_nis"] = nis_count > 0 ? nlohmann::ordered_json(nis_sum / nis_count) : nlohmann::ordered_json(nullptr);
@@ -143,6 +144,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   };
   std::vector<Observation> epoch;
   FilterDivergenceMonitor divergence(t0);
+  std::optional<TimeNs> last_update;
   std::unordered_map<int, TimeNs> last_seen;
   std::map<int, ErrorStateEkf::RetiredLandmark> retired;  // by id
   for (std::size_t k = 0; k < dataset.imu.size(); ++k) {
@@ -165,7 +167,12 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
           }
         }
       }
-      const ErrorStateEkf::EpochStats s = ekf.Update(epoch);
+      // Epochs closer than min_update_interval_s to the last update are
+      // propagated through, their observations skipped.
+      const bool skip = last_update && te - *last_update < FromSeconds(options.min_update_interval_s);
+      if (!skip) last_update = te;
+      if (skip) r.skipped += static_cast<int>(epoch.size());
+      const ErrorStateEkf::EpochStats s = skip ? ErrorStateEkf::EpochStats{} : ekf.Update(epoch);
       if (options.landmark_window_s > 0.0) {
         for (const Observation& o : epoch) last_seen[o.landmark_id] = te;
         const TimeNs window = FromSeconds(options.landmark_window_s);
@@ -178,7 +185,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
         }
       }
       r.update_s += Since(t);
-      r.observations += static_cast<int>(epoch.size());
+      r.observations += skip ? 0 : static_cast<int>(epoch.size());
       r.updates += s.updates;
       r.rejected += s.rejected;
       r.initialized += s.initialized;
@@ -215,6 +222,10 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     if (r.rmse && dataset.landmarks) {
       r.landmark_rmse_m = LandmarkRmse(r.estimate.landmarks, *dataset.landmarks, std::nullopt);
     }
+  }
+  if (r.skipped > 0) {
+    r.warnings.push_back(std::to_string(r.skipped) + " observations were skipped (updates at most every " +
+                         std::to_string(options.min_update_interval_s) + " s)");
   }
   if (r.dropped > 0) {
     r.warnings.push_back(std::to_string(r.dropped) + " observations outside the IMU log were left out");

@@ -10,6 +10,21 @@ namespace obslam::internal {
 
 namespace {
 constexpr double kLandmarkWindowS = 1.0;
+// The forward pass uses at most this many observations per second, in whole
+// epochs: dense visual-inertial data (the EuRoC example: 39 per epoch at
+// 20 Hz) is updated every ~0.2 s (measured: the pass 2.1 -> 0.6 s, the same 3
+// iterations after it), sparse data (the paper's 1.5 per epoch) at every
+// epoch (at 5 Hz the invariant EKF with a constant bias loses the paper's
+// flight from a 17-degree prior draw).
+constexpr double kObservationsPerSecond = 200.0;
+
+double ObservationsPerEpoch(const std::vector<Observation>& observations) {
+  std::size_t epochs = 0;
+  for (std::size_t i = 0; i < observations.size(); ++i) {
+    epochs += i == 0 || observations[i].t_ns != observations[i - 1].t_ns ? 1 : 0;
+  }
+  return epochs == 0 ? 0.0 : static_cast<double>(observations.size()) / static_cast<double>(epochs);
+}
 constexpr double kMaxRejectedShare = 0.05;
 constexpr double kMaxMeanNis = 10.0;
 }  // namespace
@@ -20,13 +35,12 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
     *note = "no prior on the first state";
     return false;
   }
-  if (p->bias_mode() != BiasMode::kNone) {
-    *note = "the filter does not estimate IMU biases";
-    return false;
-  }
   EkfOptions options;
   options.variant = EkfVariant::kInvariant;
+  options.auto_biases = false;
+  options.biases = p->bias_mode();
   options.landmark_window_s = kLandmarkWindowS;
+  options.min_update_interval_s = ObservationsPerEpoch(d.observations) / kObservationsPerSecond;
   StatusOr<EkfResult> run = RunEkf(d, options);
   if (!run.ok()) {
     *note = run.status().message();
@@ -53,6 +67,20 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
   for (int k = 1; k < p->num_keyframes(); ++k) {
     const NavStateBlock b = ToBlock(r.estimate.states[at[static_cast<std::size_t>(k)]]);
     std::copy(b.begin(), b.end(), p->state_block(k));
+  }
+  // Biases: per keyframe as filtered (random walk; x_0's block takes x_1's),
+  // or the filter's last estimate, which has seen the whole flight (constant).
+  const auto set_biases = [](const ImuBiases& b, double* block) {
+    std::copy(b.accel.data(), b.accel.data() + 3, block);
+    std::copy(b.gyro.data(), b.gyro.data() + 3, block + 3);
+  };
+  const int last = p->num_keyframes() - 1;
+  if (p->bias_mode() == BiasMode::kRandomWalk && last >= 1) {
+    for (int k = 0; k <= last; ++k) {
+      set_biases(r.estimate.biases[at[static_cast<std::size_t>(std::max(k, 1))]], p->bias_block(k));
+    }
+  } else if (p->bias_mode() == BiasMode::kConstant && !r.estimate.biases.empty()) {
+    set_biases(r.estimate.biases.back(), p->bias_block(0));
   }
   // The filter does not smooth back to x_0: take it from x_1 through the
   // first IMU factor, inverted exactly, so that the start is consistent with

@@ -35,11 +35,11 @@ TEST(MonteCarlo, StandardEkfYawLeavesTheBoundsInvariantAndSmootherStayInside) {
   const MonteCarloResult r = ShortRun(30);
   ASSERT_EQ(r.estimators.size(), 4u);
   EXPECT_NEAR(r.bounds1.lower, ChiSquareQuantile(0.025, 30) / 30, 1e-12);
-  const Eigen::Vector4d ekf = Find(r, "ekf").MeanNees();
-  const Eigen::Vector4d invariant = Find(r, "invariant_ekf").MeanNees();
-  const Eigen::Vector4d batch = Find(r, "batch").MeanNees();
+  const NeesVector ekf = Find(r, "ekf").MeanNees();
+  const NeesVector invariant = Find(r, "invariant_ekf").MeanNees();
+  const NeesVector batch = Find(r, "batch").MeanNees();
   EXPECT_GT(ekf[3], 5.0 * r.bounds1.upper);
-  for (const Eigen::Vector4d& n : {invariant, batch}) {
+  for (const NeesVector& n : {invariant, batch}) {
     EXPECT_GT(n[3], r.bounds1.lower);
     EXPECT_LT(n[3], r.bounds1.upper);
     EXPECT_LT(n[2], r.bounds3.upper);  // attitude
@@ -48,7 +48,9 @@ TEST(MonteCarlo, StandardEkfYawLeavesTheBoundsInvariantAndSmootherStayInside) {
     EXPECT_GT(batch[i], r.bounds3.lower) << i;
     EXPECT_LT(batch[i], r.bounds3.upper) << i;
   }
-  EXPECT_GT(Find(r, "batch").FractionInside(r.bounds3, r.bounds1)[3], 0.9);
+  EXPECT_GT(Find(r, "batch").FractionInside(r.bounds3, r.bounds1, r.bounds6)[3], 0.9);
+  // The paper's flight has no biases: none estimated, no bias NEES.
+  for (const MonteCarloEstimator& e : r.estimators) EXPECT_FALSE(e.EstimatesBiases()) << e.name;
   EXPECT_EQ(Find(r, "invariant_ekf").lost_runs, 0);
   // The smoother is the most accurate in velocity.
   EXPECT_LT(Find(r, "batch").OverallRmse()[1], Find(r, "ekf").OverallRmse()[1]);
@@ -68,7 +70,7 @@ TEST(MonteCarlo, TableFileMatchesTheResult) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    ASSERT_EQ(f.size(), 11u) << line;
+    ASSERT_EQ(f.size(), 12u) << line;
     const MonteCarloEstimator& e = Find(r, f[0]);
     EXPECT_EQ(std::stoi(f[1]), 4);
     EXPECT_NEAR(std::stod(f[3]), e.OverallRmse()[0], 1e-5 * e.OverallRmse()[0]);

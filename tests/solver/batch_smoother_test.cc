@@ -130,12 +130,18 @@ TEST(BatchSmoother, FilterAndWindowInitialisationReachTheSameOptimum) {
   for (int k = 0; k < a->num_keyframes(); k += 250) {
     EXPECT_LT((a->State(k).p_n - b->State(k).p_n).norm(), 1e-2) << k;  // the stopping rule; sigma_p >= 1 m
   }
-  // With biases to estimate the filter does not apply.
+  // With a constant bias to estimate the filter initialises it too (the
+  // windows did not converge here). The flight's biases are zero, so the
+  // larger model, whose b = 0 costs nothing more, ends at most a hair lower.
   SmootherOptions with_biases = filter;
   with_biases.auto_biases = false;
   with_biases.biases = BiasMode::kConstant;
   auto c = SmootherProblem::Build(d, with_biases).value();
-  EXPECT_EQ(Solve(with_biases, c.get()).initialization, "windows");
+  const SolveReport rc = Solve(with_biases, c.get());
+  ASSERT_TRUE(rc.converged) << rc.termination;
+  EXPECT_EQ(rc.initialization, "filter");
+  EXPECT_LE(rc.final_cost, ra.final_cost * (1.0 + 1e-6));
+  EXPECT_GT(rc.final_cost, 0.99 * ra.final_cost);
 }
 
 TEST(BatchSmoother, RefusesDatasetsItCannotWeigh) {

@@ -8,20 +8,24 @@
 // with the truth at every camera epoch:
 //   NEES of position, velocity and attitude (3 dof each: e^T P^-1 e with e the
 //   error state of trajectory_evaluation.h's NavErrorState and P the block of
-//   the estimator's covariance) and of yaw alone (psi_z, 1 dof);
+//   the estimator's covariance), of yaw alone (psi_z, 1 dof) and, when the
+//   estimator estimates IMU biases, of the biases (6 dof: b_hat - b_true);
 //   squared errors for the RMSE over runs (position, velocity, attitude angle).
 // The averages over N runs of a consistent estimator lie in the 95% interval
 // of chi2(N d) / N (chi_square.h) at each epoch.
 //
 // Files (WriteMonteCarloCsv):
-//   monte_carlo_over_time.csv  t [s], estimator, nees_position, nees_velocity,
-//                              nees_attitude, nees_yaw, rmse_position [m],
+//   monte_carlo_over_time.csv  t [s] (from the first camera epoch),
+//                              estimator, nees_position, nees_velocity,
+//                              nees_attitude, nees_yaw, nees_bias (nan when
+//                              biases are not estimated), rmse_position [m],
 //                              rmse_velocity [m/s], rmse_attitude [deg]
-//   monte_carlo_bounds.csv     dof, runs, lower, upper (95%)
+//   monte_carlo_bounds.csv     dof (3, 1, 6), runs, lower, upper (95%)
 //   monte_carlo_table.csv      estimator, runs, lost runs (filter_divergence.h),
-//                              rmse (3), time-averaged nees (4), median wall
+//                              rmse (3), time-averaged nees (5), median wall
 //                              time [s]
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -44,17 +48,25 @@ struct MonteCarloOptions {
   std::function<void(int done, int total)> progress;
 };
 
+// Average NEES of position, velocity, attitude (3 dof each), yaw (1) and the
+// IMU biases (6; NaN when not estimated).
+using NeesVector = Eigen::Matrix<double, 5, 1>;
+inline constexpr int kNeesBias = 4;
+inline constexpr const char* kNeesNames[] = {"position", "velocity", "attitude", "yaw", "bias"};
+
 struct MonteCarloEstimator {
   std::string name;  // "ekf", "fej_ekf", "invariant_ekf", "batch"
   // Per epoch, averaged over the runs.
-  std::vector<Eigen::Vector4d> nees;  // position, velocity, attitude, yaw
+  std::vector<NeesVector> nees;
   std::vector<Eigen::Vector3d> rmse;  // position [m], velocity [m/s], attitude [deg]
   std::vector<double> wall_time_s;    // per run
   int lost_runs = 0;  // filter runs judged lost (filter_divergence.h)
 
-  Eigen::Vector4d MeanNees() const;  // over epochs
-  // Share of the epochs whose average NEES lies inside the 95% interval.
-  Eigen::Vector4d FractionInside(const ChiSquareInterval& bounds3, const ChiSquareInterval& bounds1) const;
+  NeesVector MeanNees() const;  // over epochs
+  // Share of the epochs whose average NEES lies inside its 95% interval.
+  NeesVector FractionInside(const ChiSquareInterval& bounds3, const ChiSquareInterval& bounds1,
+                            const ChiSquareInterval& bounds6) const;
+  bool EstimatesBiases() const { return !nees.empty() && std::isfinite(nees.front()[kNeesBias]); }
   Eigen::Vector3d OverallRmse() const;
   double MedianWallTime() const;
 };
@@ -64,10 +76,10 @@ struct MonteCarloResult {
   int runs = 0;
   std::vector<TimeNs> t_ns;  // the camera epochs
   std::vector<MonteCarloEstimator> estimators;
-  ChiSquareInterval bounds3, bounds1;  // 95%, for the averages of 3- and 1-dof NEES
+  ChiSquareInterval bounds3, bounds1, bounds6;  // 95%, for the averages of 3-, 1- and 6-dof NEES
 
   // summary.json's "estimators": {name: {wall_time_s, runs, lost_runs, rmse {position_m,
-// velocity_mps, attitude_deg}, nees {position, velocity, attitude, yaw},
+// velocity_mps, attitude_deg}, nees {position, velocity, attitude, yaw[, bias]},
 // nees_inside_95 {...}}} (time averages of the run averages).
   nlohmann::ordered_json EstimatorsJson() const;
 };

@@ -87,6 +87,11 @@ struct EkfOptions {
   // landmarks in view; 0 keeps every landmark (EKF-SLAM). A landmark seen
   // again after that enters the state anew.
   double landmark_window_s = 0.0;
+  // Update at most this often [s]: epochs closer to the last update are
+  // propagated through and their observations skipped (counted); 0 uses
+  // every epoch. The smoother's initialisation uses it to bound the cost of
+  // dense visual-inertial data (O(n^2) per update, n the state).
+  double min_update_interval_s = 0.0;
 };
 
 }  // namespace obslam

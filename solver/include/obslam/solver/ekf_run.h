@@ -10,7 +10,8 @@
 //
 // summary.json keys (those of refine's where they apply): estimator ("ekf",
 // "fej_ekf" or "ekf_truth"), wall_time_s, variant, landmark_initialization,
-// epochs, landmarks, observations, updates, rejected, dropped_observations,
+// epochs, landmarks, observations (those used), updates, rejected,
+// dropped_observations, skipped_observations,
 // initialized, biases (none, constant or random_walk),
 // update, mean_nis (over accepted updates; 3 for a consistent filter), nis_gate,
 // lost ({at_s, why} when filter_divergence.h judged the filter lost, else
@@ -46,6 +47,7 @@ struct EkfResult {
   int updates = 0;
   int rejected = 0;
   int dropped = 0;  // outside the IMU log
+  int skipped = 0;  // in epochs within min_update_interval_s of the last update
   int initialized = 0;
   double nis_sum = 0.0;
   double gate = 0.0;

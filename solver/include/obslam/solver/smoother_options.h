@@ -62,8 +62,8 @@ struct SmootherOptions {
   // Ceres' per-iteration line on stderr.
   bool progress = true;
   // When the initial estimate is poor, start from a forward pass of the
-  // invariant EKF (filter_initialization), or where it does not apply
-  // (biases estimated, no prior, or the filter inconsistent), align the tilt
+  // invariant EKF with the same bias model (filter_initialization), or where
+  // it does not apply (no prior, or the filter inconsistent), align the tilt
   // with the first observations and solve growing windows from the start
   // first (batch_smoother.h): initial_window_s, then window_growth times longer.
   bool progressive_initialization = true;
