@@ -67,6 +67,16 @@ TEST(EkfCli, BadInputExitsNonZeroAndWritesNothing) {
   const auto frozen = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --frozen_geometry_s 10", "ekfb_f");
   EXPECT_EQ(frozen.exit_code, 1);
   EXPECT_NE(frozen.err.find("truth"), std::string::npos) << frozen.err;
+  {
+    // The covariance simulation with an observed landmark landmarks.csv lacks.
+    const std::string landmarks = ReadAll(dir + "/data/landmarks.csv");
+    std::ofstream(dir + "/data/landmarks.csv") << landmarks.substr(0, landmarks.find('\n') + 1);  // the header only
+    const auto truth = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o --variant truth", "ekfb_lm");
+    EXPECT_EQ(truth.exit_code, 1) << truth.err;
+    EXPECT_NE(truth.err.find("observations.csv:2: column 2 (landmark_id): unknown landmark id"), std::string::npos)
+        << truth.err;
+    std::ofstream(dir + "/data/landmarks.csv") << landmarks;
+  }
   std::string yaml = ReadAll(dir + "/data/dataset.yaml");
   std::ofstream(dir + "/data/dataset.yaml") << yaml.substr(0, yaml.find("prior:"));
   const auto no_prior = RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/o", "ekfb_prior");
