@@ -16,17 +16,19 @@ namespace obslam::apps {
 
 int RunBench() {
   benchmarks::BenchSuiteOptions options;
-  options.paper = options.monte_carlo = options.map_size = false;
+  options.paper = options.monte_carlo = options.large_prior = options.map_size = false;
   std::stringstream parts(FLAGS_parts);
   for (std::string part; std::getline(parts, part, ',');) {
     if (part == "paper") {
       options.paper = true;
     } else if (part == "monte_carlo") {
       options.monte_carlo = true;
+    } else if (part == "large_prior") {
+      options.large_prior = true;
     } else if (part == "map_size") {
       options.map_size = true;
     } else {
-      return UsageError("--parts: unknown part " + QuoteForMessage(part) + " (paper, monte_carlo, map_size)");
+      return UsageError("--parts: unknown part " + QuoteForMessage(part) + " (paper, monte_carlo, large_prior, map_size)");
     }
   }
   options.map_size_options.landmarks.clear();

@@ -6,6 +6,7 @@ usage: python3 plot_figures.py DIR
 Reads whichever of these DIR holds and writes PNG files into DIR/figures/:
   paper_std.csv, paper_trajectories.csv   the paper's Section-6 figures (Figs. 2-9)
   monte_carlo_over_time.csv, monte_carlo_bounds.csv   NEES and RMSE over time
+  large_prior_monte_carlo_*.csv           the same for large initial attitude errors
   timing_vs_map_size.csv                  wall time against the number of landmarks
   smoother_scaling.csv                    benchmarks/smoother_scale --csv: the smoother
                                           against flight length and landmark count
@@ -126,13 +127,13 @@ def paper_figures(d, out):
         save(fig, out, "fig2_trajectories.png")
 
 
-def monte_carlo_figures(d, out):
-    path = os.path.join(d, "monte_carlo_over_time.csv")
+def monte_carlo_figures(d, out, prefix=""):
+    path = os.path.join(d, prefix + "monte_carlo_over_time.csv")
     if not os.path.exists(path):
         return
     g = by_key(read(path), "estimator")
     bounds = {}
-    bpath = os.path.join(d, "monte_carlo_bounds.csv")
+    bpath = os.path.join(d, prefix + "monte_carlo_bounds.csv")
     if os.path.exists(bpath):
         for row in read(bpath):
             bounds[int(row["dof"])] = (number(row["lower"]), number(row["upper"]), int(row["runs"]))
@@ -157,8 +158,8 @@ def monte_carlo_figures(d, out):
         ax.grid(True, alpha=0.3, which="both")
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("time [s]")
-    fig.suptitle("Monte Carlo: average NEES over time")
-    save(fig, out, "monte_carlo_nees.png")
+    fig.suptitle("Monte Carlo: average NEES over time" + (" (%s)" % prefix.rstrip("_") if prefix else ""))
+    save(fig, out, prefix + "monte_carlo_nees.png")
 
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
     for ax, (column, label) in zip(axes, [("rmse_position [m]", "position [m]"),
@@ -171,8 +172,8 @@ def monte_carlo_figures(d, out):
         ax.grid(True, alpha=0.3)
     axes[0].legend(fontsize=8)
     axes[-1].set_xlabel("time [s]")
-    fig.suptitle("Monte Carlo: RMSE over time")
-    save(fig, out, "monte_carlo_rmse.png")
+    fig.suptitle("Monte Carlo: RMSE over time" + (" (%s)" % prefix.rstrip("_") if prefix else ""))
+    save(fig, out, prefix + "monte_carlo_rmse.png")
 
 
 def timing_figure(d, out):
@@ -259,6 +260,7 @@ def main():
     os.makedirs(out, exist_ok=True)
     paper_figures(d, out)
     monte_carlo_figures(d, out)
+    monte_carlo_figures(d, out, "large_prior_")
     timing_figure(d, out)
     smoother_scaling_figure(d, out)
     observability_over_time_figure(d, out)

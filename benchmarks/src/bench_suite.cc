@@ -71,6 +71,16 @@ StatusOr<BenchSuiteResult> RunBenchSuite(const BenchSuiteOptions& o) {
     if (!result.ok()) return result.status();
     r.monte_carlo = std::move(result).value();
   }
+  if (o.large_prior) {
+    StatusOr<Scenario> s = LoadScenario("large-attitude-error");
+    if (!s.ok()) return s.status();
+    MonteCarloOptions mc = o.monte_carlo_options;
+    mc.first_seed = o.seed;
+    progress("Monte Carlo: " + std::to_string(mc.runs) + " runs of " + s.value().name);
+    StatusOr<MonteCarloResult> result = RunMonteCarlo(s.value(), mc);
+    if (!result.ok()) return result.status();
+    r.large_prior = std::move(result).value();
+  }
   if (o.map_size) {
     progress("timing against map size");
     StatusOr<std::vector<MapSizePoint>> points = TimeAgainstMapSize(o.map_size_options);
@@ -90,6 +100,11 @@ nlohmann::ordered_json BenchSuiteResult::Summary() const {
                          {{"dof3", {monte_carlo->bounds3.lower, monte_carlo->bounds3.upper}},
                           {"dof1", {monte_carlo->bounds1.lower, monte_carlo->bounds1.upper}},
                           {"dof6", {monte_carlo->bounds6.lower, monte_carlo->bounds6.upper}}}}};
+  }
+  if (large_prior) {
+    j["large_prior"] = {{"scenario", large_prior->scenario},
+                        {"runs", large_prior->runs},
+                        {"estimators", large_prior->EstimatorsJson()}};
   }
   if (paper) {
     for (const EstimatorSeries& s : paper->estimators) {
@@ -113,6 +128,7 @@ std::string BenchSuiteResult::Text() const {
   std::string out;
   if (paper) out += "Paper scenario (Section 6), at the last epoch:\n" + PaperTable(*paper);
   if (monte_carlo) out += "\nMonte Carlo, " + monte_carlo->scenario + ":\n" + FormatMonteCarloTable(*monte_carlo);
+  if (large_prior) out += "\nMonte Carlo, " + large_prior->scenario + ":\n" + FormatMonteCarloTable(*large_prior);
   if (map_size) {
     TextTable table({"landmarks", "observations", "EKF state", "EKF [s]", "batch [s]"});
     for (const MapSizePoint& p : *map_size) {
@@ -130,6 +146,9 @@ Status WriteBenchCsv(const std::string& dir, const BenchSuiteResult& r) {
   }
   if (r.monte_carlo) {
     if (Status s = WriteMonteCarloCsv(dir, *r.monte_carlo); !s.ok()) return s;
+  }
+  if (r.large_prior) {
+    if (Status s = WriteMonteCarloCsv(dir, *r.large_prior, "large_prior_"); !s.ok()) return s;
   }
   if (r.map_size) {
     if (Status s = WriteMapSizeCsv(dir, *r.map_size); !s.ok()) return s;

@@ -284,7 +284,7 @@ StatusOr<MonteCarloResult> RunMonteCarlo(const Scenario& scenario, const MonteCa
   return out;
 }
 
-Status WriteMonteCarloCsv(const std::string& dir, const MonteCarloResult& r) {
+Status WriteMonteCarloCsv(const std::string& dir, const MonteCarloResult& r, const std::string& prefix) {
   std::ostringstream over_time;
   over_time.precision(8);
   over_time << "#t [s],estimator,nees_position,nees_velocity,nees_attitude,nees_yaw,nees_bias,rmse_position [m],"
@@ -297,14 +297,14 @@ Status WriteMonteCarloCsv(const std::string& dir, const MonteCarloResult& r) {
       over_time << '\n';
     }
   }
-  if (Status s = WriteFileAtomically(dir + "/monte_carlo_over_time.csv", over_time.str()); !s.ok()) return s;
+  if (Status s = WriteFileAtomically(dir + "/" + prefix + "monte_carlo_over_time.csv", over_time.str()); !s.ok()) return s;
   std::ostringstream bounds;
   bounds.precision(10);
   bounds << "#dof,runs,lower,upper\n"
          << 3 << ',' << r.runs << ',' << r.bounds3.lower << ',' << r.bounds3.upper << '\n'
          << 1 << ',' << r.runs << ',' << r.bounds1.lower << ',' << r.bounds1.upper << '\n'
          << 6 << ',' << r.runs << ',' << r.bounds6.lower << ',' << r.bounds6.upper << '\n';
-  if (Status s = WriteFileAtomically(dir + "/monte_carlo_bounds.csv", bounds.str()); !s.ok()) return s;
+  if (Status s = WriteFileAtomically(dir + "/" + prefix + "monte_carlo_bounds.csv", bounds.str()); !s.ok()) return s;
   std::ostringstream table;
   table.precision(6);
   table << "#estimator,runs,lost_runs,rmse_position [m],rmse_velocity [m/s],rmse_attitude [deg],nees_position,"
@@ -316,7 +316,7 @@ Status WriteMonteCarloCsv(const std::string& dir, const MonteCarloResult& r) {
     for (int i = 0; i < 5; ++i) table << ',' << nees[i];
     table << ',' << e.MedianWallTime() << '\n';
   }
-  return WriteFileAtomically(dir + "/monte_carlo_table.csv", table.str());
+  return WriteFileAtomically(dir + "/" + prefix + "monte_carlo_table.csv", table.str());
 }
 
 }  // namespace obslam::benchmarks

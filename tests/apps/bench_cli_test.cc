@@ -25,18 +25,23 @@ void ExpectEstimatorEntries(const nlohmann::json& j) {
 
 TEST(BenchCli, WritesTheCsvFilesAndSummary) {
   const std::string dir = testing::FreshTempDir("bench");
-  const auto r = RunObslam("bench --parts paper,monte_carlo,map_size --runs 3 --map_sizes 2,5 --quiet --out " + dir +
+  const auto r = RunObslam("bench --parts paper,monte_carlo,large_prior,map_size --runs 3 --map_sizes 2,5 --quiet --out " + dir +
                                "/out",
                            "bench_run");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Monte Carlo"), std::string::npos) << r.out;
   for (const char* f : {"paper_std.csv", "paper_trajectories.csv", "monte_carlo_over_time.csv", "monte_carlo_bounds.csv",
-                        "monte_carlo_table.csv", "timing_vs_map_size.csv", "plot_figures.py", "summary.json"}) {
+                        "monte_carlo_table.csv", "large_prior_monte_carlo_table.csv", "timing_vs_map_size.csv",
+                        "plot_figures.py", "summary.json"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + f)) << f;
   }
   const auto j = nlohmann::json::parse(ReadAll(dir + "/out/summary.json"));
   ExpectEstimatorEntries(j);
   EXPECT_EQ(j["monte_carlo"]["runs"], 3);
+  EXPECT_EQ(j["large_prior"]["scenario"], "large-attitude-error");
+  for (const char* e : {"ekf", "fej_ekf", "invariant_ekf", "batch"}) {
+    EXPECT_EQ(j["large_prior"]["estimators"][e]["lost_runs"], 0) << e;
+  }
   EXPECT_EQ(j["map_size"].size(), 2u);
   EXPECT_TRUE(j["paper"].contains("covariance_simulation_pwcs"));
   std::filesystem::remove_all(dir);

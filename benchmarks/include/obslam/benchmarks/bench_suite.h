@@ -3,8 +3,10 @@
 
 // The batch-vs-EKF benchmark of `obslam bench` (and the estimator part of
 // `obslam demo`): the paper's Section-6 figures (paper_reproduction.h), the
-// Monte Carlo (monte_carlo.h) and the timing against map size
-// (map_size_timing.h), with their CSV files, figures and summary.json.
+// Monte Carlo (monte_carlo.h), the Monte Carlo of large initial attitude
+// errors (the built-in large-attitude-error: three surveyed landmarks, a
+// 15 deg prior; its files prefixed large_prior_) and the timing against map
+// size (map_size_timing.h), with their CSV files, figures and summary.json.
 //
 // Two departures from the paper's numbers, both because its attitude prior,
 // 0.0873 rad^2 per axis (17 deg 1-sigma; 0.0873 rad is 5 deg, perhaps what
@@ -24,7 +26,8 @@
 //
 // summary.json: "estimators" {ekf, fej_ekf, batch}: Monte-Carlo averages
 // (monte_carlo.h's EstimatorsJson); "monte_carlo" {scenario, runs,
-// bounds_95 {dof3, dof1}}; "paper" {name: {summary (the estimator's own),
+// bounds_95 {dof3, dof1, dof6}}; "large_prior" {scenario, runs, estimators};
+// "paper" {name: {summary (the estimator's own),
 // final_std {position_m, velocity_mps, roll_deg, pitch_deg, yaw_deg}}};
 // "map_size" [{landmarks, observations, ekf_state, ekf_s, batch_s}].
 
@@ -51,6 +54,7 @@ Scenario MonteCarloPaperScenario();
 struct BenchSuiteOptions {
   bool paper = true;
   bool monte_carlo = true;
+  bool large_prior = true;
   bool map_size = true;
   std::uint64_t seed = 1;  // of the figures' dataset and the first Monte-Carlo run
   MonteCarloOptions monte_carlo_options;
@@ -63,6 +67,7 @@ struct BenchSuiteResult {
   std::optional<Dataset> paper_dataset;
   std::optional<PaperReproduction> paper;
   std::optional<MonteCarloResult> monte_carlo;
+  std::optional<MonteCarloResult> large_prior;
   std::optional<std::vector<MapSizePoint>> map_size;
 
   nlohmann::ordered_json Summary() const;

@@ -90,7 +90,8 @@ std::string FormatMonteCarloTable(const MonteCarloResult& result);
 
 StatusOr<MonteCarloResult> RunMonteCarlo(const Scenario& scenario, const MonteCarloOptions& options);
 
-Status WriteMonteCarloCsv(const std::string& dir, const MonteCarloResult& result);
+// `prefix` precedes each file name (bench_suite.h's second Monte Carlo).
+Status WriteMonteCarloCsv(const std::string& dir, const MonteCarloResult& result, const std::string& prefix = "");
 
 }  // namespace obslam::benchmarks
 
