@@ -309,32 +309,38 @@ void ErrorStateEkf::UpdateStacked(std::vector<EpochObservation> obs, const NavSt
     const Eigen::Index a = static_cast<Eigen::Index>(obs.size());
     // Gauss-Newton on the epoch's MAP cost from the prediction; an iterate
     // that raises the cost ends the iteration at the one before.
-    EpochLinearization lin, candidate;  // the accepted and the next linearisation
+    // The accepted linearisation and the next one, in turn (never copied:
+    // an LDLT is not copyable before it has factored something).
+    EpochLinearization linearizations[2];
+    int accepted = 0, next_slot = 0;
     Eigen::VectorXd dx = Eigen::VectorXd::Zero(P_.rows());
     Estimate at = prior;
     std::size_t unusable = 0;
     bool usable = true;
     double cost = std::numeric_limits<double>::infinity();
     for (int iteration = 0; iteration < max_iterations; ++iteration) {
+      EpochLinearization& candidate = linearizations[next_slot];
       if (!Linearize(obs, epoch_prior, at, dx, &candidate, &unusable)) {
         usable = iteration > 0;  // keep the last good iterate
         break;
       }
       const Eigen::VectorXd next = candidate.PHt * candidate.w;
       if (truth) {
-        std::swap(lin, candidate);
+        accepted = next_slot;
         break;
       }
       Estimate moved = Retracted(next, GroupRetraction());
       const double moved_cost = MapCost(obs, moved, candidate);
       if (iteration > 0 && !(moved_cost < cost)) break;
       const double change = (next - dx).cwiseAbs().maxCoeff();
-      std::swap(lin, candidate);
+      accepted = next_slot;
+      next_slot = 1 - next_slot;
       dx = next;
       at = std::move(moved);
       cost = moved_cost;
       if (change <= kIterationSettled) break;
     }
+    const EpochLinearization& lin = linearizations[accepted];
     if (!usable) {  // where the sensor model has no Jacobian (range 0)
       ++stats->rejected;
       obs.erase(obs.begin() + static_cast<std::ptrdiff_t>(unusable));
