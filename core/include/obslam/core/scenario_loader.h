@@ -30,6 +30,7 @@
 //   # or camera: {model: relative_position, rate_hz: 25, position_noise: 0.1, ...}
 //   prior: {position_var: 1, velocity_var: 1, attitude_var: 0.0873}  # optional
 //   landmark_prior_var: 1.0e9             # optional [m^2]
+//   bias_prior: {accel_var: 0.25, gyro_var: 0.0025}  # optional, into dataset.yaml
 //   gps: {rate_hz: 1, noise: 0.5}         # optional: simulated position fixes, noise [m] > 0
 //
 // IMU and camera noise values are per-sample standard deviations at the

@@ -13,7 +13,8 @@
 // epochs, landmarks, observations (those used), updates, rejected,
 // dropped_observations, skipped_observations,
 // initialized, biases (none, constant or random_walk),
-// update, mean_nis (over accepted updates; 3 for a consistent filter), nis_gate,
+// update, mean_nis (of the accepted observations, the statistic the gate
+// tests: ekf_options.h's nis_gate_probability; 3 for a consistent filter), nis_gate,
 // lost ({at_s, why} when filter_divergence.h judged the filter lost, else
 // null),
 // times_s {propagation, update}, and with ground truth rmse {position_m,
