@@ -339,6 +339,8 @@ void ErrorStateEkf::UpdateStacked(std::vector<EpochObservation> obs, const NavSt
       at = std::move(moved);
       cost = moved_cost;
       if (change <= kIterationSettled) break;
+      // The first step's quadratic model predicted the cost r^T S^-1 r.
+      if (iteration == 0 && moved_cost - candidate.r.dot(candidate.w) <= options_.relinearization_cost) break;
     }
     const EpochLinearization& lin = linearizations[accepted];
     if (!usable) {  // where the sensor model has no Jacobian (range 0)

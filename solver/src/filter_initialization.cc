@@ -41,6 +41,7 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
   options.biases = p->bias_mode();
   options.landmark_window_s = kLandmarkWindowS;
   options.min_update_interval_s = ObservationsPerEpoch(d.observations) / kObservationsPerSecond;
+  options.relinearization_cost = -1.0;  // every epoch (ekf_options.h)
   StatusOr<EkfResult> run = RunEkf(d, options);
   if (!run.ok()) {
     *note = run.status().message();

@@ -73,6 +73,14 @@ struct EkfOptions {
   double frozen_geometry_s = 0.0;
   EkfUpdate update = EkfUpdate::kIterated;
   int max_update_iterations = 10;  // kIterated
+  // kIterated relinearises only when the cost after the first step exceeds
+  // the step's quadratic prediction by more than this; the default is the
+  // 0.95 quantile of chi2(1), a linearisation error the data can tell from
+  // noise. Relinearising every epoch (-1) measured worse on the paper's
+  // flight, whose bearing of a landmark almost below is far from linear (the
+  // invariant EKF's Monte-Carlo velocity NEES 7.8 against 4.8), and better
+  // as the smoother's initialisation with a constant bias there.
+  double relinearization_cost = 3.84;
   // Observations whose NIS exceeds the chi-square quantile of this
   // probability (3 degrees of freedom) are rejected; 0 disables the gate.
   // kSequential: the innovation's NIS before the observation's update.
