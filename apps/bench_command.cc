@@ -9,8 +9,8 @@
 #include "commands.h"
 #include "flags.h"
 #include "obslam/core/message_text.h"
-#include "obslam/benchmarks/bench_suite.h"
-#include "obslam/benchmarks/figures.h"
+#include "obslam/evaluation/bench_suite.h"
+#include "obslam/evaluation/figures.h"
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/file_io.h"
 #include "obslam/core/output_folder.h"
@@ -18,7 +18,7 @@
 namespace obslam::apps {
 
 int RunBench() {
-  benchmarks::BenchSuiteOptions options;
+  evaluation::BenchSuiteOptions options;
   options.paper = options.monte_carlo = options.large_prior = options.map_size = false;
   bool real_imu = false;
   std::stringstream parts(FLAGS_parts);
@@ -96,15 +96,15 @@ int RunBench() {
     };
     options.map_size_options.progress = [](const std::string& line) { std::cerr << "bench: " << line << "\n"; };
   }
-  StatusOr<benchmarks::BenchSuiteResult> result = benchmarks::RunBenchSuite(options);
+  StatusOr<evaluation::BenchSuiteResult> result = evaluation::RunBenchSuite(options);
   if (!result.ok()) return Fail(result.status().message());
-  const benchmarks::BenchSuiteResult& r = result.value();
+  const evaluation::BenchSuiteResult& r = result.value();
 
   const std::string out = folder.value().dir();
   std::string figures;
   const Status written = folder.value().Commit([&](const std::string& dir) {
-    if (Status s = benchmarks::WriteBenchCsv(dir, r); !s.ok()) return s;
-    if (Status s = benchmarks::DrawFigures(dir, out, &figures); !s.ok()) return s;
+    if (Status s = evaluation::WriteBenchCsv(dir, r); !s.ok()) return s;
+    if (Status s = evaluation::DrawFigures(dir, out, &figures); !s.ok()) return s;
     return WriteFileAtomically(dir + "/summary.json", r.Summary().dump(2) + "\n");
   });
   if (!written.ok()) return Fail(written.message());

@@ -6,8 +6,8 @@
 
 #include "commands.h"
 #include "flags.h"
-#include "obslam/benchmarks/bench_suite.h"
-#include "obslam/benchmarks/figures.h"
+#include "obslam/evaluation/bench_suite.h"
+#include "obslam/evaluation/figures.h"
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/dataset_io.h"
 #include "obslam/core/file_io.h"
@@ -71,7 +71,7 @@ int RunDemo() {
     if (!FLAGS_quiet) std::cerr << "demo: " << line << "\n";
   };
 
-  benchmarks::BenchSuiteOptions options;
+  evaluation::BenchSuiteOptions options;
   options.map_size = false;
   // 25 runs keep the demo well under a minute; `obslam bench` defaults to 50.
   const bool runs_given = !gflags::GetCommandLineFlagInfoOrDie("runs").is_default;
@@ -91,18 +91,18 @@ int RunDemo() {
 
   nlohmann::ordered_json summary;
   std::string observability_table, gauge_line, figures;
-  std::optional<benchmarks::BenchSuiteResult> suite;
+  std::optional<evaluation::BenchSuiteResult> suite;
   const Status written = folder.value().Commit([&](const std::string& dir) -> Status {
     progress("observability of the paper's scenarios (PWCS and time-varying TOM)");
     if (Status s = Observability(dir + "/observability", &summary["observability"], &observability_table); !s.ok()) {
       return s;
     }
-    StatusOr<benchmarks::BenchSuiteResult> result = benchmarks::RunBenchSuite(options);
+    StatusOr<evaluation::BenchSuiteResult> result = evaluation::RunBenchSuite(options);
     if (!result.ok()) return result.status();
     suite = std::move(result).value();
     const Dataset& dataset = *suite->paper_dataset;
     if (Status s = WriteDataset(dir + "/dataset", dataset); !s.ok()) return s;
-    if (Status s = benchmarks::WriteBenchCsv(dir, *suite); !s.ok()) return s;
+    if (Status s = evaluation::WriteBenchCsv(dir, *suite); !s.ok()) return s;
 
     progress("gauge report of the smoother's problem");
     SmootherOptions smoother;
@@ -118,7 +118,7 @@ int RunDemo() {
     gauge_line = GaugeSummaryLine(problem.value().get());
 
     progress("figures");
-    if (Status s = benchmarks::DrawFigures(dir, out, &figures); !s.ok()) return s;
+    if (Status s = evaluation::DrawFigures(dir, out, &figures); !s.ok()) return s;
     const nlohmann::ordered_json suite_summary = suite->Summary();
     for (auto it = suite_summary.begin(); it != suite_summary.end(); ++it) summary[it.key()] = it.value();
     summary["gauge"] = {{"jacobian", gauge_json["jacobian"]},

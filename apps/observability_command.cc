@@ -3,7 +3,7 @@
 
 #include "commands.h"
 #include "flags.h"
-#include "obslam/benchmarks/figures.h"
+#include "obslam/evaluation/figures.h"
 #include "obslam/core/message_text.h"
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/file_io.h"
@@ -44,7 +44,7 @@ int WriteOverTime(const ObservedFlight& flight, OverTimeOptions o, OutputFolder*
     for (const std::string& n : over_time.notes) notes += n + "\n";
     if (Status s = WriteFileAtomically(dir + "/observability_over_time.csv", OverTimeCsv(over_time)); !s.ok()) return s;
     if (Status s = WriteFileAtomically(dir + "/observability_over_time.txt", notes); !s.ok()) return s;
-    return benchmarks::DrawFigures(dir, FLAGS_over_time, &figures);
+    return evaluation::DrawFigures(dir, FLAGS_over_time, &figures);
   });
   if (!written.ok()) return Fail(written.message());
   std::cout << "\nObservability over time (" << FLAGS_over_time << "/observability_over_time.csv; " << figures

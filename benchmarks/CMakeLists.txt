@@ -1,31 +1,10 @@
-# The benchmark library (the paper's figures, Monte Carlo, timing against map
-# size; driven by `obslam bench` and `obslam demo`) and the benchmark
-# programs: each prints its figures (medians of several runs).
-
-# plot_figures.py compiled in as a string.
-set(OBSLAM_PLOT_SCRIPT_FILE ${CMAKE_CURRENT_SOURCE_DIR}/plot_figures.py)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${OBSLAM_PLOT_SCRIPT_FILE})
-file(READ ${OBSLAM_PLOT_SCRIPT_FILE} OBSLAM_PLOT_SCRIPT)
-configure_file(src/plot_script.cc.in ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cc @ONLY)
-
-obslam_add_library(
-  NAME obslam_benchmarks
-  SOURCES
-    ${CMAKE_CURRENT_BINARY_DIR}/plot_script.cc
-    src/bench_suite.cc
-    src/figures.cc
-    src/map_size_timing.cc
-    src/monte_carlo.cc
-    src/paper_reproduction.cc
-  DEPS obslam_solver Threads::Threads nlohmann_json::nlohmann_json)
-
-if(NOT OBSLAM_BUILD_BENCHMARKS)
-  return()
-endif()
+# The benchmark programs: each prints its figures (medians of several runs).
+# Built with OBSLAM_BUILD_BENCHMARKS; what they share with `obslam bench` is in
+# evaluation/.
 
 function(obslam_add_benchmark name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE obslam_benchmarks obslam_diagnostics obslam_solver gflags obslam_options)
+  target_link_libraries(${name} PRIVATE obslam_evaluation obslam_diagnostics obslam_solver gflags obslam_options)
 endfunction()
 
 obslam_add_benchmark(dataset_io dataset_io.cc)

@@ -10,8 +10,8 @@
 
 #include <gflags/gflags.h>
 
-#include "obslam/benchmarks/benchmark_flights.h"
-#include "obslam/benchmarks/benchmark_utils.h"
+#include "obslam/evaluation/benchmark_flights.h"
+#include "obslam/evaluation/benchmark_utils.h"
 #include "obslam/core/dataset_io.h"
 #include "obslam/core/simulation.h"
 
@@ -20,7 +20,7 @@ DEFINE_double(duration_s, 1000.0, "flight duration [s]");
 DEFINE_int32(landmarks, 1000, "number of landmarks");
 DEFINE_string(dir, "", "dataset folder to write (default: a temporary directory, removed after)");
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 namespace {
 
 struct PhaseResult {
@@ -47,11 +47,11 @@ double FolderMb(const std::string& dir) {
 }
 
 }  // namespace
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
 int main(int argc, char** argv) {
   using namespace obslam;
-  using namespace obslam::benchmarks;
+  using namespace obslam::evaluation;
   gflags::ParseCommandLineFlags(&argc, &argv, true);
   const bool temporary = FLAGS_dir.empty();
   const std::string dir =

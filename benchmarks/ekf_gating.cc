@@ -36,7 +36,7 @@ DEFINE_int32(runs, 50, "Monte-Carlo runs (seeds 1..runs)");
 DEFINE_string(scenario, "large-attitude-error", "a built-in scenario name or a scenario file");
 DEFINE_int32(threads, 2, "runs in parallel");
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 namespace {
 
 struct Policy {
@@ -147,9 +147,9 @@ int Main() {
 }
 
 }  // namespace
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
 int main(int argc, char** argv) {
   gflags::ParseCommandLineFlags(&argc, &argv, true);
-  return obslam::benchmarks::Main();
+  return obslam::evaluation::Main();
 }

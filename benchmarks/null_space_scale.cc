@@ -13,8 +13,8 @@
 
 #include <gflags/gflags.h>
 
-#include "obslam/benchmarks/benchmark_flights.h"
-#include "obslam/benchmarks/benchmark_utils.h"
+#include "obslam/evaluation/benchmark_flights.h"
+#include "obslam/evaluation/benchmark_utils.h"
 #include "obslam/core/simulation.h"
 #include "obslam/diagnostics/gauge_analysis.h"
 #include "obslam/diagnostics/jacobian_null_space.h"
@@ -27,7 +27,7 @@ DEFINE_double(duration_s, 600.0, "flight length [s]");
 DEFINE_int32(landmarks, 1000, "number of landmarks");
 DEFINE_double(compare_s, 20.0, "flight length [s] of the sparse-vs-dense comparison");
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 namespace {
 
 std::unique_ptr<SmootherProblem> Solved(double duration_s, int landmarks, double* solve_s) {
@@ -86,9 +86,9 @@ int Run() {
 }
 
 }  // namespace
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
 int main(int argc, char** argv) {
   gflags::ParseCommandLineFlags(&argc, &argv, true);
-  return obslam::benchmarks::Run();
+  return obslam::evaluation::Run();
 }

@@ -11,8 +11,8 @@
 
 #include <gflags/gflags.h>
 
-#include "obslam/benchmarks/benchmark_flights.h"
-#include "obslam/benchmarks/benchmark_utils.h"
+#include "obslam/evaluation/benchmark_flights.h"
+#include "obslam/evaluation/benchmark_utils.h"
 #include "obslam/core/observation_schedule.h"
 #include "obslam/diagnostics/observability_analysis.h"
 #include "obslam/diagnostics/subspace.h"
@@ -22,7 +22,7 @@ DEFINE_double(duration_s, 1000.0, "flight duration [s]");
 DEFINE_int32(landmarks, 1000, "number of landmarks");
 DEFINE_double(compare_max_s, 120.0, "longest small flight of the dense-vs-eliminated comparison [s]");
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 namespace {
 
 // The flight of benchmark_flights.h with a 25 Hz camera; IMU unused here.
@@ -88,11 +88,11 @@ void FastAgainstDense() {
 }
 
 }  // namespace
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
 int main(int argc, char** argv) {
   gflags::ParseCommandLineFlags(&argc, &argv, true);
-  obslam::benchmarks::LargeFlight();
-  obslam::benchmarks::FastAgainstDense();
+  obslam::evaluation::LargeFlight();
+  obslam::evaluation::FastAgainstDense();
   return 0;
 }

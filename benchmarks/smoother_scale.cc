@@ -25,8 +25,8 @@
 #include <ceres/covariance.h>
 #include <gflags/gflags.h>
 
-#include "obslam/benchmarks/benchmark_flights.h"
-#include "obslam/benchmarks/benchmark_utils.h"
+#include "obslam/evaluation/benchmark_flights.h"
+#include "obslam/evaluation/benchmark_utils.h"
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/simulation.h"
 #include "obslam/solver/refine.h"
@@ -38,7 +38,7 @@ DEFINE_double(length, 0.0,
               "measure only the scaling sweep's flight of this length [s] (landmark density of the 600 s flight)");
 DEFINE_bool(progress, false, "print the solver's per-iteration lines (timings then include printing)");
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 namespace {
 
 struct Timing {
@@ -160,11 +160,11 @@ std::pair<int, Timing> MeasureLength(double L) {
 }
 
 }  // namespace
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
 int main(int argc, char** argv) {
   using namespace obslam;
-  using namespace obslam::benchmarks;
+  using namespace obslam::evaluation;
   gflags::ParseCommandLineFlags(&argc, &argv, true);
 
   if (FLAGS_length > 0.0) {

@@ -17,7 +17,7 @@ endfunction()
 add_subdirectory(core)
 add_subdirectory(solver)
 add_subdirectory(diagnostics)
-add_subdirectory(benchmarks)
+add_subdirectory(evaluation)
 add_subdirectory(apps)
 
 # The installed package as a consumer uses it: cmake --install into a fresh

@@ -1,5 +1,5 @@
-#ifndef OBSLAM_BENCHMARKS_BENCHMARK_FLIGHTS_H_
-#define OBSLAM_BENCHMARKS_BENCHMARK_FLIGHTS_H_
+#ifndef OBSLAM_EVALUATION_BENCHMARK_FLIGHTS_H_
+#define OBSLAM_EVALUATION_BENCHMARK_FLIGHTS_H_
 
 // Synthetic flights shared by the benchmark programs.
 
@@ -11,7 +11,7 @@
 #include "obslam/core/scenario.h"
 #include "obslam/core/units.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 // Level flight east at 7 m/s, 100 m up, weaving north and south (segments of
 // 10 s with lateral specific force +-0.2 m/s^2 in the pattern + - - +), a
@@ -77,6 +77,6 @@ inline Scenario CorridorFlight(double duration_s, int num_landmarks, double came
   return s;
 }
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
-#endif  // OBSLAM_BENCHMARKS_BENCHMARK_FLIGHTS_H_
+#endif  // OBSLAM_EVALUATION_BENCHMARK_FLIGHTS_H_

@@ -2,7 +2,7 @@
 // show (the standard EKF's yaw NEES leaves the bounds; the invariant EKF and
 // the smoother stay inside), and its files.
 
-#include "obslam/benchmarks/monte_carlo.h"
+#include "obslam/evaluation/monte_carlo.h"
 
 #include <filesystem>
 #include <fstream>
@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "obslam/benchmarks/bench_suite.h"
+#include "obslam/evaluation/bench_suite.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 namespace {
 
 const MonteCarloEstimator& Find(const MonteCarloResult& r, const std::string& name) {
@@ -92,4 +92,4 @@ TEST(MonteCarlo, RejectsAScenarioWithoutPrior) {
 }
 
 }  // namespace
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation

@@ -1,5 +1,5 @@
-#ifndef OBSLAM_BENCHMARKS_MAP_SIZE_TIMING_H_
-#define OBSLAM_BENCHMARKS_MAP_SIZE_TIMING_H_
+#ifndef OBSLAM_EVALUATION_MAP_SIZE_TIMING_H_
+#define OBSLAM_EVALUATION_MAP_SIZE_TIMING_H_
 
 // Wall time of the EKF and of the batch smoother (solve and marginal
 // covariances) against the size of the map, on one flight: the corridor
@@ -17,7 +17,7 @@
 
 #include "obslam/core/status.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 struct MapSizeOptions {
   std::vector<int> landmarks = {2, 5, 10, 20, 50, 100, 200, 500, 1000};
@@ -41,6 +41,6 @@ StatusOr<std::vector<MapSizePoint>> TimeAgainstMapSize(const MapSizeOptions& opt
 
 Status WriteMapSizeCsv(const std::string& dir, const std::vector<MapSizePoint>& points);
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
-#endif  // OBSLAM_BENCHMARKS_MAP_SIZE_TIMING_H_
+#endif  // OBSLAM_EVALUATION_MAP_SIZE_TIMING_H_

@@ -1,4 +1,4 @@
-#include "obslam/benchmarks/figures.h"
+#include "obslam/evaluation/figures.h"
 
 #include <sys/wait.h>
 
@@ -9,7 +9,7 @@
 
 #include "obslam/core/file_io.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 namespace {
 // Quotes for /bin/sh.
@@ -56,4 +56,4 @@ Status DrawFigures(const std::string& dir, const std::string& final_dir, std::st
   return Status::Ok();
 }
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation

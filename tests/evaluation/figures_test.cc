@@ -1,17 +1,17 @@
 // The figure script draws every figure from the CSV files of a benchmark run.
 
-#include "obslam/benchmarks/figures.h"
+#include "obslam/evaluation/figures.h"
 
 #include <cstdlib>
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
-#include "obslam/benchmarks/map_size_timing.h"
-#include "obslam/benchmarks/paper_reproduction.h"
+#include "obslam/evaluation/map_size_timing.h"
+#include "obslam/evaluation/paper_reproduction.h"
 #include "paper_flights.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 namespace {
 
 TEST(Figures, DrawsThePaperFiguresAndTheTimingCurve) {
@@ -39,4 +39,4 @@ TEST(Figures, DrawsThePaperFiguresAndTheTimingCurve) {
 }
 
 }  // namespace
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation

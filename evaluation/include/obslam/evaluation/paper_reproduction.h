@@ -1,5 +1,5 @@
-#ifndef OBSLAM_BENCHMARKS_PAPER_REPRODUCTION_H_
-#define OBSLAM_BENCHMARKS_PAPER_REPRODUCTION_H_
+#ifndef OBSLAM_EVALUATION_PAPER_REPRODUCTION_H_
+#define OBSLAM_EVALUATION_PAPER_REPRODUCTION_H_
 
 // The paper's Section-6 figures (Figs. 2-9) for several estimators on one
 // dataset: the covariance simulation (the EKF linearised about the truth, what
@@ -32,7 +32,7 @@
 #include "obslam/core/status.h"
 #include "obslam/core/time.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 struct EpochUncertainty {
   Eigen::Matrix<double, 9, 1> vehicle_std;  // dp (3), dv (3), roll, pitch, yaw
@@ -68,6 +68,6 @@ StatusOr<PaperReproduction> ReproducePaperFigures(const Dataset& dataset, const 
 
 Status WritePaperCsv(const std::string& dir, const PaperReproduction& reproduction);
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
-#endif  // OBSLAM_BENCHMARKS_PAPER_REPRODUCTION_H_
+#endif  // OBSLAM_EVALUATION_PAPER_REPRODUCTION_H_

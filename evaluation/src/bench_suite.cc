@@ -1,4 +1,4 @@
-#include "obslam/benchmarks/bench_suite.h"
+#include "obslam/evaluation/bench_suite.h"
 
 #include <cmath>
 
@@ -7,7 +7,7 @@
 #include "obslam/core/text_table.h"
 #include "obslam/core/units.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 namespace {
 
@@ -168,4 +168,4 @@ Status WriteBenchCsv(const std::string& dir, const BenchSuiteResult& r) {
   return Status::Ok();
 }
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation

@@ -1,5 +1,5 @@
-#ifndef OBSLAM_BENCHMARKS_BENCH_SUITE_H_
-#define OBSLAM_BENCHMARKS_BENCH_SUITE_H_
+#ifndef OBSLAM_EVALUATION_BENCH_SUITE_H_
+#define OBSLAM_EVALUATION_BENCH_SUITE_H_
 
 // The batch-vs-EKF benchmark of `obslam bench` (and the estimator part of
 // `obslam demo`): the paper's Section-6 figures (paper_reproduction.h), the
@@ -44,14 +44,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "obslam/benchmarks/map_size_timing.h"
-#include "obslam/benchmarks/monte_carlo.h"
-#include "obslam/benchmarks/paper_reproduction.h"
+#include "obslam/evaluation/map_size_timing.h"
+#include "obslam/evaluation/monte_carlo.h"
+#include "obslam/evaluation/paper_reproduction.h"
 #include "obslam/core/dataset.h"
 #include "obslam/core/scenario.h"
 #include "obslam/core/status.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 // paper-section-6 with the attitude prior of the Monte Carlo (above).
 Scenario MonteCarloPaperScenario();
@@ -89,6 +89,6 @@ StatusOr<BenchSuiteResult> RunBenchSuite(const BenchSuiteOptions& options);
 // The CSV files of the parts that ran.
 Status WriteBenchCsv(const std::string& dir, const BenchSuiteResult& result);
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
-#endif  // OBSLAM_BENCHMARKS_BENCH_SUITE_H_
+#endif  // OBSLAM_EVALUATION_BENCH_SUITE_H_

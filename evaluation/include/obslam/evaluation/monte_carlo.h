@@ -1,5 +1,5 @@
-#ifndef OBSLAM_BENCHMARKS_MONTE_CARLO_H_
-#define OBSLAM_BENCHMARKS_MONTE_CARLO_H_
+#ifndef OBSLAM_EVALUATION_MONTE_CARLO_H_
+#define OBSLAM_EVALUATION_MONTE_CARLO_H_
 
 // Monte-Carlo consistency of the estimators (EKF, FEJ-EKF, invariant EKF,
 // batch smoother) on
@@ -39,7 +39,7 @@
 #include "obslam/core/status.h"
 #include "obslam/core/time.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 struct MonteCarloOptions {
   int runs = 50;
@@ -93,6 +93,6 @@ StatusOr<MonteCarloResult> RunMonteCarlo(const Scenario& scenario, const MonteCa
 // `prefix` precedes each file name (bench_suite.h's second Monte Carlo).
 Status WriteMonteCarloCsv(const std::string& dir, const MonteCarloResult& result, const std::string& prefix = "");
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
-#endif  // OBSLAM_BENCHMARKS_MONTE_CARLO_H_
+#endif  // OBSLAM_EVALUATION_MONTE_CARLO_H_

@@ -1,7 +1,7 @@
 // The paper's figures: the smoother's relative uncertainties (through its
 // cross-covariances) against the filter's joint covariance, and the CSV files.
 
-#include "obslam/benchmarks/paper_reproduction.h"
+#include "obslam/evaluation/paper_reproduction.h"
 
 #include <cmath>
 #include <filesystem>
@@ -13,7 +13,7 @@
 
 #include "paper_flights.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 namespace {
 
 const EstimatorSeries& Find(const PaperReproduction& r, const std::string& name) {
@@ -88,4 +88,4 @@ TEST(PaperReproduction, CsvFilesHoldEverySeries) {
 }
 
 }  // namespace
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation

@@ -1,15 +1,15 @@
-#include "obslam/benchmarks/map_size_timing.h"
+#include "obslam/evaluation/map_size_timing.h"
 
 #include <sstream>
 
-#include "obslam/benchmarks/benchmark_flights.h"
-#include "obslam/benchmarks/benchmark_utils.h"
+#include "obslam/evaluation/benchmark_flights.h"
+#include "obslam/evaluation/benchmark_utils.h"
 #include "obslam/core/file_io.h"
 #include "obslam/core/simulation.h"
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/refine.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 StatusOr<std::vector<MapSizePoint>> TimeAgainstMapSize(const MapSizeOptions& options) {
   std::vector<MapSizePoint> points;
@@ -65,4 +65,4 @@ Status WriteMapSizeCsv(const std::string& dir, const std::vector<MapSizePoint>& 
   return WriteFileAtomically(dir + "/timing_vs_map_size.csv", csv.str());
 }
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation

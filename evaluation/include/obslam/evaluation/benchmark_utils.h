@@ -1,5 +1,5 @@
-#ifndef OBSLAM_BENCHMARKS_BENCHMARK_UTILS_H_
-#define OBSLAM_BENCHMARKS_BENCHMARK_UTILS_H_
+#ifndef OBSLAM_EVALUATION_BENCHMARK_UTILS_H_
+#define OBSLAM_EVALUATION_BENCHMARK_UTILS_H_
 
 // Timing and memory figures for the benchmark programs: medians of repeated
 // runs (the machines are shared and noisy) and the process's peak resident set.
@@ -17,7 +17,7 @@
 #include <type_traits>
 #include <vector>
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 // Median wall time [s] of up to `runs` calls of f, stopping early once the
 // calls so far took `budget_s` in total (at least one call).
@@ -78,6 +78,6 @@ auto InChildProcess(const F& f) -> std::optional<decltype(f())> {
   return r;
 }
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
-#endif  // OBSLAM_BENCHMARKS_BENCHMARK_UTILS_H_
+#endif  // OBSLAM_EVALUATION_BENCHMARK_UTILS_H_

@@ -1,7 +1,7 @@
-#ifndef OBSLAM_BENCHMARKS_FIGURES_H_
-#define OBSLAM_BENCHMARKS_FIGURES_H_
+#ifndef OBSLAM_EVALUATION_FIGURES_H_
+#define OBSLAM_EVALUATION_FIGURES_H_
 
-// The figures of `obslam bench` and `obslam demo`: benchmarks/plot_figures.py
+// The figures of `obslam bench` and `obslam demo`: evaluation/plot_figures.py
 // (compiled in) is written next to the CSV files and run with python3 and
 // matplotlib (/usr/bin/python3 first, where Debian's python3-matplotlib is),
 // drawing DIR/figures/*.png. Without python3 or matplotlib the figures are
@@ -11,7 +11,7 @@
 
 #include "obslam/core/status.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 // The text of plot_figures.py.
 const std::string& PlotScript();
@@ -21,6 +21,6 @@ const std::string& PlotScript();
 // when DIR is a staging folder); an error only when the script itself fails.
 Status DrawFigures(const std::string& dir, const std::string& final_dir, std::string* note);
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
 
-#endif  // OBSLAM_BENCHMARKS_FIGURES_H_
+#endif  // OBSLAM_EVALUATION_FIGURES_H_

@@ -1,4 +1,4 @@
-#include "obslam/benchmarks/monte_carlo.h"
+#include "obslam/evaluation/monte_carlo.h"
 
 #include <algorithm>
 #include <atomic>
@@ -19,7 +19,7 @@
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/refine.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 namespace {
 
@@ -319,4 +319,4 @@ Status WriteMonteCarloCsv(const std::string& dir, const MonteCarloResult& r, con
   return WriteFileAtomically(dir + "/" + prefix + "monte_carlo_table.csv", table.str());
 }
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation

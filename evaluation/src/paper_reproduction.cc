@@ -1,4 +1,4 @@
-#include "obslam/benchmarks/paper_reproduction.h"
+#include "obslam/evaluation/paper_reproduction.h"
 
 #include <cmath>
 #include <limits>
@@ -13,7 +13,7 @@
 #include "obslam/solver/marginal_covariance.h"
 #include "obslam/solver/refine.h"
 
-namespace obslam::benchmarks {
+namespace obslam::evaluation {
 
 namespace {
 
@@ -190,4 +190,4 @@ Status WritePaperCsv(const std::string& dir, const PaperReproduction& r) {
   return WriteFileAtomically(dir + "/paper_trajectories.csv", traj.str());
 }
 
-}  // namespace obslam::benchmarks
+}  // namespace obslam::evaluation
