@@ -15,6 +15,7 @@ obslam_add_library(
     src/observability_over_time.cc
     src/observability_report.cc
     src/observable_modes.cc
+    src/problem_gauges.cc
     src/problem_jacobian.cc
     src/pwcs_observability.cc
     src/shifted_qr.cc

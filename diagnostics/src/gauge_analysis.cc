@@ -193,18 +193,6 @@ std::vector<GaugeEntry> ClassifyGauges(const std::vector<GaugeDirection>& dictio
 
 }  // namespace
 
-std::string ToString(GaugeStatus status) {
-  switch (status) {
-    case GaugeStatus::kFree:
-      return "free";
-    case GaugeStatus::kFixed:
-      return "fixed";
-    case GaugeStatus::kWeaklyFixed:
-      return "weakly_fixed";
-  }
-  return "?";
-}
-
 StatusOr<GaugeReport> AnalyzeGauges(SmootherProblem* p, const GaugeOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   GaugeReport report;

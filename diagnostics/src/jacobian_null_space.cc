@@ -1,5 +1,6 @@
 #include "obslam/diagnostics/jacobian_null_space.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -223,12 +224,17 @@ ceres::CRSMatrix WithoutZeroColumns(const ceres::CRSMatrix& J, std::vector<int>*
   R.num_rows = J.num_rows;
   R.num_cols = static_cast<int>(kept->size());
   R.rows.assign(1, 0);
+  std::vector<std::pair<int, double>> row;
   for (int r = 0; r < J.num_rows; ++r) {
+    row.clear();
     for (int i = J.rows[static_cast<std::size_t>(r)]; i < J.rows[static_cast<std::size_t>(r) + 1]; ++i) {
       const int c = index[static_cast<std::size_t>(J.cols[static_cast<std::size_t>(i)])];
-      if (c < 0) continue;
+      if (c >= 0) row.emplace_back(c, J.values[static_cast<std::size_t>(i)]);
+    }
+    std::sort(row.begin(), row.end());  // Eigen's compressed rows are sorted; a CRSMatrix's need not be
+    for (const auto& [c, v] : row) {
       R.cols.push_back(c);
-      R.values.push_back(J.values[static_cast<std::size_t>(i)]);
+      R.values.push_back(v);
     }
     R.rows.push_back(static_cast<int>(R.cols.size()));
   }
@@ -246,6 +252,9 @@ Eigen::MatrixXd Scatter(const Eigen::MatrixXd& X, const std::vector<int>& kept, 
 
 StatusOr<JacobianNullSpace> ComputeJacobianNullSpace(const ceres::CRSMatrix& J, const NullSpaceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  for (double v : J.values) {
+    if (!std::isfinite(v)) return Status::Error("the Jacobian has non-finite entries");
+  }
   // All-zero columns (a landmark nothing observes) are null directions known
   // in closed form: deflated before any factorisation or iteration.
   std::vector<int> kept, zero;

@@ -79,10 +79,32 @@ RankResult ComputeNumericalRank(const Eigen::MatrixXd& Q, const RankOptions& opt
   } else {
     R = Qs;
   }
-  // Divide and conquer (Jacobi below 16 columns): both are backward stable.
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeFullV);
+  // Divide and conquer (Jacobi below 16 columns), checked: Eigen 3.4.0's
+  // divide and conquer returns NaN, or right singular vectors v_i with
+  // |R v_i| far from sigma_i, on some matrices with several exact zero
+  // singular values (seen on 54-column pose-and-landmark Jacobians). When
+  // any | |R v_i| - sigma_i | exceeds 1e-10 sigma_max, one-sided Jacobi
+  // (slower, accurate) decides instead.
+  Eigen::VectorXd sigma;
+  Eigen::MatrixXd V;
+  {
+    const Eigen::BDCSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeFullV);
+    sigma = svd.singularValues();
+    V = svd.matrixV();
+  }
+  const auto consistent = [&R](const Eigen::VectorXd& s, const Eigen::MatrixXd& W) {
+    if (!s.allFinite() || !W.allFinite()) return false;
+    const Eigen::VectorXd norms = (R * W.leftCols(s.size())).colwise().norm();
+    const double top = s.size() > 0 ? s[0] : 0.0;
+    return ((norms - s).cwiseAbs().array() <= 1e-10 * top).all();
+  };
+  if (!consistent(sigma, V)) {
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeFullV);
+    sigma = svd.singularValues();
+    V = svd.matrixV();
+  }
   Eigen::VectorXd s = Eigen::VectorXd::Zero(Q.cols());
-  s.head(svd.singularValues().size()) = svd.singularValues();
+  s.head(sigma.size()) = sigma;
   result.singular_values = s;
 
   const RankDecision decision = DecideRank(s, options);
@@ -90,9 +112,9 @@ RankResult ComputeNumericalRank(const Eigen::MatrixXd& Q, const RankOptions& opt
   result.weak = decision.weak;
   result.tolerance = decision.tolerance;
   result.gap = decision.gap;
-  const Eigen::MatrixXd V_null = svd.matrixV().rightCols(result.nullity());
+  const Eigen::MatrixXd V_null = V.rightCols(result.nullity());
   result.null_space = OrthonormalBasis(d.asDiagonal() * V_null);
-  const Eigen::MatrixXd V_weak = svd.matrixV().middleCols(result.rank - result.weak, result.weak);
+  const Eigen::MatrixXd V_weak = V.middleCols(result.rank - result.weak, result.weak);
   result.weak_space = (d.asDiagonal() * V_weak).colwise().normalized();
   return result;
 }

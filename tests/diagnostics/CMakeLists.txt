@@ -12,6 +12,7 @@ obslam_add_test(
     observability_properties_test.cc
     observable_modes_test.cc
     observed_flight_test.cc
+    problem_gauges_test.cc
     pwcs_observability_test.cc
     subspace_test.cc
     time_varying_observability_test.cc

@@ -4,6 +4,7 @@
 #include "obslam/diagnostics/jacobian_null_space.h"
 
 #include <algorithm>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -61,6 +62,27 @@ TEST(JacobianNullSpace, PlantedNullSpaceIsFoundByBothPaths) {
     EXPECT_LT(n.max_residual, 1e-12) << ToString(method);
     EXPECT_GT(n.gap, 1e3) << ToString(method);
   }
+}
+
+// Column indices of a row in any order (Evaluate with a custom block
+// order), and non-finite entries an error, not a NaN basis.
+TEST(JacobianNullSpace, UnsortedRowsAndNonFiniteEntries) {
+  Eigen::MatrixXd N;
+  const Eigen::MatrixXd A = Planted(80, 30, 3, 11, &N);
+  ceres::CRSMatrix J = ToCrs(A);
+  for (int r = 0; r < J.num_rows; ++r) {
+    std::reverse(J.cols.begin() + J.rows[r], J.cols.begin() + J.rows[r + 1]);
+    std::reverse(J.values.begin() + J.rows[r], J.values.begin() + J.rows[r + 1]);
+  }
+  for (NullSpaceMethod method : {NullSpaceMethod::kDense, NullSpaceMethod::kSparse}) {
+    const JacobianNullSpace n = ComputeJacobianNullSpace(J, Forced(method)).value();
+    EXPECT_EQ(n.nullity(), 3) << ToString(method);
+    EXPECT_LT(MaxPrincipalAngle(n.basis, N), 1e-9) << ToString(method);
+  }
+  J.values[7] = std::numeric_limits<double>::quiet_NaN();
+  const StatusOr<JacobianNullSpace> bad = ComputeJacobianNullSpace(J);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().message(), "the Jacobian has non-finite entries");
 }
 
 TEST(JacobianNullSpace, FullRankAndEmptyColumns) {

@@ -54,6 +54,7 @@
 #include "obslam/core/scenario.h"
 #include "obslam/core/status.h"
 #include "obslam/diagnostics/gauge_directions.h"
+#include "obslam/diagnostics/gauge_status.h"
 #include "obslam/diagnostics/jacobian_null_space.h"
 #include "obslam/diagnostics/observability_analysis.h"
 #include "obslam/solver/smoother_problem.h"
@@ -76,9 +77,6 @@ struct GaugeOptions {
   // reported as such.
   std::vector<LandmarkSpec> unobserved_landmarks;
 };
-
-enum class GaugeStatus { kFree, kFixed, kWeaklyFixed };
-std::string ToString(GaugeStatus status);
 
 struct GaugeEntry {
   std::string name;

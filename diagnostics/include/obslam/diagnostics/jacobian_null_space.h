@@ -1,7 +1,9 @@
 #ifndef OBSLAM_DIAGNOSTICS_JACOBIAN_NULL_SPACE_H_
 #define OBSLAM_DIAGNOSTICS_JACOBIAN_NULL_SPACE_H_
 
-// Numerical null space of a sparse Jacobian J (m x n) of any size. All-zero
+// Numerical null space of a sparse Jacobian J (m x n) of any size, in CRS form
+// (the column indices of a row in any order, as ceres::Problem::Evaluate
+// gives them for a custom order of parameter blocks). All-zero
 // columns (landmarks nothing observes) are null in closed form: they are
 // taken out first and their unit vectors added to the basis. For the rest, the
 // rank rule of numerical_rank.h: columns scaled to unit norm, J_s = J D, and a
