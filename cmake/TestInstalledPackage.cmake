@@ -17,4 +17,5 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${build} -DCMAKE_PREF
     -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS=${SANITIZE_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${SANITIZE_FLAGS}")
 run(${CMAKE_COMMAND} --build ${build})
 run(${build}/paper_flight)
+run(${build}/own_problem_gauges)
 file(REMOVE_RECURSE ${WORK_DIR})
