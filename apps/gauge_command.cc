@@ -1,13 +1,11 @@
 #include <iostream>
-#include <set>
 
 #include "commands.h"
 #include "flags.h"
 #include "obslam/core/message_text.h"
 #include "obslam/core/dataset_io.h"
-#include "obslam/diagnostics/gauge_analysis.h"
+#include "obslam/diagnostics/dataset_gauges.h"
 #include "obslam/diagnostics/gauge_report.h"
-#include "obslam/solver/batch_smoother.h"
 #include "smoother_flags.h"
 
 namespace obslam::apps {
@@ -17,7 +15,8 @@ int RunGauge() {
   if (FLAGS_format != "text" && FLAGS_format != "json") {
     return UsageError("--format must be text or json, got " + QuoteForMessage(FLAGS_format));
   }
-  if (FLAGS_at != "solution" && FLAGS_at != "initial") {
+  Linearization at = Linearization::kSolution;
+  if (!FromString(FLAGS_at, &at)) {
     return UsageError("--at must be solution or initial, got " + QuoteForMessage(FLAGS_at));
   }
   GaugeOptions options;
@@ -36,22 +35,7 @@ int RunGauge() {
 
   StatusOr<Dataset> dataset = ReadDatasetOfFlags("gauge");
   if (!dataset.ok()) return Fail(dataset.status().message());
-  StatusOr<std::unique_ptr<SmootherProblem>> problem = SmootherProblem::Build(dataset.value(), smoother);
-  if (!problem.ok()) return Fail(problem.status().message());
-  SmootherProblem* p = problem.value().get();
-  if (FLAGS_at == "solution") {
-    const SolveReport solve = Solve(smoother, p);
-    if (!solve.converged) return Fail("the solve did not converge (" + solve.termination + ")");
-  }
-  // Landmarks of the map that nothing observes are free; list them.
-  if (dataset.value().landmarks) {
-    std::set<int> in_problem;
-    for (int l = 0; l < p->num_landmarks(); ++l) in_problem.insert(p->landmark_id(l));
-    for (const LandmarkSpec& lm : *dataset.value().landmarks) {
-      if (!lm.known && in_problem.count(lm.id) == 0) options.unobserved_landmarks.push_back(lm);
-    }
-  }
-  StatusOr<GaugeReport> report = AnalyzeGauges(p, options);
+  StatusOr<GaugeReport> report = AnalyzeDatasetGauges(dataset.value(), smoother, options, at);
   if (!report.ok()) return Fail(report.status().message());
   if (FLAGS_format == "json") {
     nlohmann::ordered_json j = GaugeJson(report.value());

@@ -2,6 +2,7 @@ obslam_add_library(
   NAME obslam_diagnostics
   SOURCES
     src/observed_flight.cc
+    src/dataset_gauges.cc
     src/dense_tom.cc
     src/gauge_analysis.cc
     src/gauge_coordinates.cc

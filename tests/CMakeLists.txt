@@ -14,19 +14,35 @@ function(obslam_add_test)
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# A sanitizer build's Python module needs the ASan runtime loaded before the
+# interpreter's libraries (tests/python, the installed-package test).
+if(OBSLAM_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE OBSLAM_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(solver)
 add_subdirectory(diagnostics)
 add_subdirectory(evaluation)
 add_subdirectory(apps)
+add_subdirectory(python)
 
 # The installed package as a consumer uses it: cmake --install into a fresh
 # prefix, examples/consumer built against it and run.
 if(OBSLAM_SANITIZE)
   set(OBSLAM_CONSUMER_SANITIZE_FLAGS "-fsanitize=address,undefined")
 endif()
+set(OBSLAM_INSTALLED_PYTHON_ARGS)
+if(TARGET obslam_python)
+  set(OBSLAM_INSTALLED_PYTHON_ARGS -DPYTHON=${Python_EXECUTABLE} -DPYTHON_DIR=${OBSLAM_PYTHON_INSTALL_DIR})
+  if(OBSLAM_SANITIZE)
+    list(APPEND OBSLAM_INSTALLED_PYTHON_ARGS -DPRELOAD=${OBSLAM_ASAN_RUNTIME})
+  endif()
+endif()
 add_test(NAME InstalledPackage.AConsumerProjectBuildsAndRuns
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/installed-package-test "-DSANITIZE_FLAGS=${OBSLAM_CONSUMER_SANITIZE_FLAGS}"
+                 ${OBSLAM_INSTALLED_PYTHON_ARGS}
                  -P ${PROJECT_SOURCE_DIR}/cmake/TestInstalledPackage.cmake)
 set_tests_properties(InstalledPackage.AConsumerProjectBuildsAndRuns PROPERTIES TIMEOUT 900)

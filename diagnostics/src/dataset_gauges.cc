@@ -1,0 +1,43 @@
+#include "obslam/diagnostics/dataset_gauges.h"
+
+#include <memory>
+#include <set>
+
+#include "obslam/solver/batch_smoother.h"
+#include "obslam/solver/smoother_problem.h"
+
+namespace obslam {
+
+std::string ToString(Linearization at) { return at == Linearization::kSolution ? "solution" : "initial"; }
+
+bool FromString(std::string_view text, Linearization* at) {
+  if (text == "solution") {
+    *at = Linearization::kSolution;
+  } else if (text == "initial") {
+    *at = Linearization::kInitial;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+StatusOr<GaugeReport> AnalyzeDatasetGauges(const Dataset& dataset, const SmootherOptions& smoother,
+                                           GaugeOptions options, Linearization at) {
+  StatusOr<std::unique_ptr<SmootherProblem>> problem = SmootherProblem::Build(dataset, smoother);
+  if (!problem.ok()) return problem.status();
+  SmootherProblem* p = problem.value().get();
+  if (at == Linearization::kSolution) {
+    const SolveReport solve = Solve(smoother, p);
+    if (!solve.converged) return Status::Error("the solve did not converge (" + solve.termination + ")");
+  }
+  if (dataset.landmarks) {
+    std::set<int> in_problem;
+    for (int l = 0; l < p->num_landmarks(); ++l) in_problem.insert(p->landmark_id(l));
+    for (const LandmarkSpec& lm : *dataset.landmarks) {
+      if (!lm.known && in_problem.count(lm.id) == 0) options.unobserved_landmarks.push_back(lm);
+    }
+  }
+  return AnalyzeGauges(p, options);
+}
+
+}  // namespace obslam

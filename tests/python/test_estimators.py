@@ -1,0 +1,50 @@
+"""The smoother and the EKFs from Python: arrays that are the estimate the
+summary describes (RMSE recomputed from them), covariances that are
+covariances, and option errors."""
+import numpy as np
+import pytest
+
+import obslam
+
+
+def position_rmse(result, truth):
+    """RMSE of result's positions against the truth at the same times [m]."""
+    index = np.searchsorted(truth["t"], result["t"])
+    assert np.allclose(truth["t"][index], result["t"], atol=1e-9)
+    error = result["position"] - truth["position"][index]
+    return float(np.sqrt(np.mean(np.sum(error ** 2, axis=1))))
+
+
+def check_covariances(cov, n):
+    assert cov.shape == (n, 9, 9)
+    np.testing.assert_allclose(cov, np.transpose(cov, (0, 2, 1)), atol=1e-12 * np.abs(cov).max())
+    assert np.all(np.linalg.eigvalsh(cov).min(axis=1) > -1e-9 * np.abs(cov).max())
+
+
+def test_refine_returns_the_estimate_its_summary_evaluates(paper):
+    r = obslam.refine(paper)
+    summary = r["summary"]
+    assert summary["estimator"] == "batch" and summary["converged"]
+    n = summary["keyframes"]
+    assert r["position"].shape == (n, 3) and r["velocity"].shape == (n, 3) and r["attitude"].shape == (n, 4)
+    check_covariances(r["covariance"], n)
+    assert r["landmarks"]["position"].shape == (summary["landmarks"], 3)
+    assert abs(position_rmse(r, paper.truth) - summary["rmse"]["position_m"]) < 1e-6
+
+
+def test_every_ekf_variant_runs_and_says_whether_it_was_lost(paper):
+    for variant in ("standard", "fej", "invariant"):
+        r = obslam.ekf(paper, variant=variant)
+        assert r["lost"] is False, variant
+        assert r["summary"]["estimator"].endswith("ekf"), r["summary"]["estimator"]
+        check_covariances(r["covariance"], r["t"].size)
+        assert abs(position_rmse(r, paper.truth) - r["summary"]["rmse"]["position_m"]) < 1e-6, variant
+
+
+def test_bad_option_values_are_value_errors(paper):
+    with pytest.raises(ValueError, match="gauge must be prior, fixed or free, got 'loose'"):
+        obslam.refine(paper, gauge="loose")
+    with pytest.raises(ValueError, match="variant must be standard, fej, invariant or truth"):
+        obslam.ekf(paper, variant="ukf")
+    with pytest.raises(ValueError, match="max_iterations must be positive"):
+        obslam.refine(paper, max_iterations=0)
