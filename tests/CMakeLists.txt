@@ -15,10 +15,15 @@ function(obslam_add_test)
 endfunction()
 
 # A sanitizer build's Python module needs the ASan runtime loaded before the
-# interpreter's libraries (tests/python, the installed-package test).
+# interpreter's libraries, and libstdc++ with it (ASan intercepts __cxa_throw
+# and must find the real one at start-up; python3 does not link libstdc++):
+# LD_PRELOAD for tests/python and the installed-package test.
 if(OBSLAM_SANITIZE)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
-                  OUTPUT_VARIABLE OBSLAM_ASAN_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+                  OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE stdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(OBSLAM_SANITIZER_PRELOAD "${asan}:${stdcxx}")
 endif()
 
 add_subdirectory(core)
@@ -37,7 +42,7 @@ set(OBSLAM_INSTALLED_PYTHON_ARGS)
 if(TARGET obslam_python)
   set(OBSLAM_INSTALLED_PYTHON_ARGS -DPYTHON=${Python_EXECUTABLE} -DPYTHON_DIR=${OBSLAM_PYTHON_INSTALL_DIR})
   if(OBSLAM_SANITIZE)
-    list(APPEND OBSLAM_INSTALLED_PYTHON_ARGS -DPRELOAD=${OBSLAM_ASAN_RUNTIME})
+    list(APPEND OBSLAM_INSTALLED_PYTHON_ARGS -DPRELOAD=${OBSLAM_SANITIZER_PRELOAD})
   endif()
 endif()
 add_test(NAME InstalledPackage.AConsumerProjectBuildsAndRuns
