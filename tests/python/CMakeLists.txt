@@ -10,6 +10,7 @@ if(OBSLAM_SANITIZE)
 endif()
 foreach(file test_dataset test_estimators test_analyses)
   add_test(NAME Python.${file}
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/${file}.py)
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   --basetemp=${CMAKE_CURRENT_BINARY_DIR}/${file}-tmp ${CMAKE_CURRENT_SOURCE_DIR}/${file}.py)
   set_tests_properties(Python.${file} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 900)
 endforeach()
