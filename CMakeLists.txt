@@ -24,6 +24,7 @@ find_package(glog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(LAPACK REQUIRED)
 if(OBSLAM_BUILD_PYTHON)
   # Debian's interpreter, for which install-deps installs numpy and pytest,
   # unless -DPython_EXECUTABLE=... says otherwise (a pyenv python3 first on

@@ -10,6 +10,7 @@ obslam_add_library(
     src/gauge_report.cc
     src/gauge_tom_comparison.cc
     src/jacobian_null_space.cc
+    src/lapack_svd.cc
     src/landmark_eliminated_tom.cc
     src/numerical_rank.cc
     src/observability_analysis.cc
@@ -25,5 +26,5 @@ obslam_add_library(
     src/time_varying_observability.cc
   DEPS obslam_core obslam_solver nlohmann_json::nlohmann_json)
 # SuiteSparseQR for the null space of large Jacobians
-# (cmake/ObslamSuiteSparse.cmake).
-target_link_libraries(obslam_diagnostics PRIVATE obslam::spqr)
+# (cmake/ObslamSuiteSparse.cmake), LAPACK for dense SVDs (src/lapack_svd.h).
+target_link_libraries(obslam_diagnostics PRIVATE obslam::spqr LAPACK::LAPACK)

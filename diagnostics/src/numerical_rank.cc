@@ -5,6 +5,8 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include "lapack_svd.h"
+
 namespace obslam {
 
 Eigen::VectorXd UnitColumnScales(const Eigen::MatrixXd& Q) {
@@ -79,26 +81,18 @@ RankResult ComputeNumericalRank(const Eigen::MatrixXd& Q, const RankOptions& opt
   } else {
     R = Qs;
   }
-  // Divide and conquer (Jacobi below 16 columns), checked: Eigen 3.4.0's
-  // divide and conquer returns NaN, or right singular vectors v_i with
-  // |R v_i| far from sigma_i, on some matrices with several exact zero
-  // singular values (seen on 54-column pose-and-landmark Jacobians). When
-  // any | |R v_i| - sigma_i | exceeds 1e-10 sigma_max, one-sided Jacobi
-  // (slower, accurate) decides instead.
+  // LAPACK's SVD (lapack_svd.h), checked: when a singular pair does not
+  // hold, | |R v_i| - sigma_i | > 1e-10 sigma_max, or LAPACK fails, one-sided
+  // Jacobi (slower, accurate) decides instead.
   Eigen::VectorXd sigma;
   Eigen::MatrixXd V;
-  {
-    const Eigen::BDCSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeFullV);
-    sigma = svd.singularValues();
-    V = svd.matrixV();
-  }
   const auto consistent = [&R](const Eigen::VectorXd& s, const Eigen::MatrixXd& W) {
     if (!s.allFinite() || !W.allFinite()) return false;
     const Eigen::VectorXd norms = (R * W.leftCols(s.size())).colwise().norm();
     const double top = s.size() > 0 ? s[0] : 0.0;
     return ((norms - s).cwiseAbs().array() <= 1e-10 * top).all();
   };
-  if (!consistent(sigma, V)) {
+  if (!internal::LapackSvd(R, &sigma, &V) || !consistent(sigma, V)) {
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeFullV);
     sigma = svd.singularValues();
     V = svd.matrixV();

@@ -156,7 +156,8 @@ TEST(JacobianNullSpace, WideJacobianFewerRowsThanTheBlock) {
 TEST(JacobianNullSpace, DirectionUnderTheToleranceWithoutAGapIsWeak) {
   // Scaled singular values 1, ..., then 5e-10 (under the 1e-9 tolerance) with
   // 2e-9 above it: no gap of 1e3 separates it, so it is weak, not null; an
-  // exact null direction below it is null across a gap of 5e-10 / 0.
+  // exact null direction below it is null across the gap from 5e-10 to
+  // rounding.
   const int n = 40;
   std::mt19937 rng(3);
   std::normal_distribution<double> g(0.0, 1.0);
@@ -179,7 +180,8 @@ TEST(JacobianNullSpace, DirectionUnderTheToleranceWithoutAGapIsWeak) {
   EXPECT_GT(AngleToSubspace(r.weak.col(0), r.basis), 1.0);
   EXPECT_LT(AngleToSubspace(V.col(n - 2), r.weak), 1e-2);
   EXPECT_GT(r.weak_singular_values[0], 0.0);
-  EXPECT_TRUE(std::isinf(r.gap));
+  // 5e-10 over the exact null direction's rounding-level singular value.
+  EXPECT_GT(r.gap, 1e5);
 }
 
 }  // namespace
