@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(obslam VERSION 0.1.0 LANGUAGES CXX)
 
 # One project, one library target per module; dependencies point one way:
-# core <- solver <- diagnostics <- evaluation <- apps / benchmarks.
+# core <- solver <- diagnostics <- report <- evaluation <- apps / benchmarks / python.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -53,6 +53,7 @@ endif()
 add_subdirectory(core)
 add_subdirectory(solver)
 add_subdirectory(diagnostics)
+add_subdirectory(report)
 add_subdirectory(evaluation)
 if(OBSLAM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

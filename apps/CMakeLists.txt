@@ -11,6 +11,6 @@ add_executable(obslam
   refine_command.cc
   simulate_command.cc
   smoother_flags.cc)
-target_link_libraries(obslam PRIVATE obslam_evaluation obslam_diagnostics obslam_solver gflags obslam_options)
+target_link_libraries(obslam PRIVATE obslam_evaluation obslam_report obslam_diagnostics obslam_solver gflags obslam_options)
 # The executable lands at build/obslam.
 set_target_properties(obslam PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

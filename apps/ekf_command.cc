@@ -7,6 +7,7 @@
 #include "obslam/core/dataset_io.h"
 #include "obslam/core/text_table.h"
 #include "obslam/core/units.h"
+#include "obslam/report/estimator_summary.h"
 #include "obslam/solver/ekf_run.h"
 
 namespace obslam::apps {
@@ -43,7 +44,7 @@ int RunEkf() {
   if (!result.ok()) return Fail(result.status().message());
   const EkfResult& r = result.value();
   for (const std::string& w : r.warnings) std::cerr << "ekf: warning: " << w << "\n";
-  if (Status s = WriteEstimateFolder(&out.value(), r.estimate, r.Summary().dump(2) + "\n"); !s.ok()) {
+  if (Status s = WriteEstimateFolder(&out.value(), r.estimate, EkfSummaryJson(r).dump(2) + "\n"); !s.ok()) {
     return Fail(s.message());
   }
 

@@ -6,6 +6,7 @@
 #include "obslam/core/dataset_io.h"
 #include "obslam/core/text_table.h"
 #include "obslam/diagnostics/gauge_analysis.h"
+#include "obslam/report/estimator_summary.h"
 #include "obslam/solver/refine.h"
 #include "smoother_flags.h"
 
@@ -31,7 +32,7 @@ int RunRefine() {
   if (!r.solve.converged) {
     return Fail("the solve did not converge (" + r.solve.termination + "); nothing written to " + FLAGS_out);
   }
-  if (Status s = WriteEstimateFolder(&out.value(), r.Estimate(), r.Summary().dump(2) + "\n"); !s.ok()) {
+  if (Status s = WriteEstimateFolder(&out.value(), r.Estimate(), RefineSummaryJson(r).dump(2) + "\n"); !s.ok()) {
     return Fail(s.message());
   }
 

@@ -24,11 +24,10 @@ bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
     *error = "--linear_solver must be auto, sparse_schur or sparse_normal_cholesky";
     return false;
   }
-  if (FLAGS_robust_loss != "none" && FLAGS_robust_loss != "huber" && FLAGS_robust_loss != "cauchy") {
-    *error = "--robust_loss must be none, huber or cauchy";
+  if (!FromString(FLAGS_robust_loss, &o->robust_loss)) {
+    *error = "--robust_loss must be none, huber or cauchy, got " + QuoteForMessage(FLAGS_robust_loss);
     return false;
   }
-  o->robust_loss = FLAGS_robust_loss;
   o->landmark_prior = FLAGS_landmark_prior;
   o->max_iterations = FLAGS_max_iterations;
   o->progress = !FLAGS_quiet;

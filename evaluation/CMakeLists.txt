@@ -18,4 +18,4 @@ obslam_add_library(
     src/map_size_timing.cc
     src/monte_carlo.cc
     src/paper_reproduction.cc
-  DEPS obslam_solver Threads::Threads nlohmann_json::nlohmann_json)
+  DEPS obslam_report obslam_solver Threads::Threads nlohmann_json::nlohmann_json)

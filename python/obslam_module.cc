@@ -24,6 +24,7 @@
 #include "obslam/diagnostics/observability_analysis.h"
 #include "obslam/diagnostics/observability_report.h"
 #include "obslam/diagnostics/observed_flight.h"
+#include "obslam/report/estimator_summary.h"
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/refine.h"
 
@@ -181,9 +182,11 @@ void PyWrite(const Dataset& dataset, const std::string& dir, bool overwrite) {
   if (Status s = WriteDataset(&folder, dataset); !s.ok()) Raise(s.message());
 }
 
-SmootherOptions Smoother(const std::string& gauge, const std::string& biases, int max_iterations) {
+SmootherOptions Smoother(const std::string& gauge, const std::string& biases, int max_iterations,
+                         const std::string& robust_loss = "none") {
   SmootherOptions o;
   o.gauge = Parse<GaugeMode>("gauge", gauge, "prior, fixed or free");
+  o.robust_loss = Parse<RobustLoss>("robust_loss", robust_loss, "none, huber or cauchy");
   o.auto_biases = biases == "auto";
   if (!o.auto_biases) o.biases = Parse<BiasMode>("biases", biases, "auto, none, constant or random_walk");
   if (max_iterations < 1) throw py::value_error("max_iterations must be positive");
@@ -218,9 +221,9 @@ py::dict PyObservability(const std::optional<std::string>& scenario, const Datas
 }
 
 py::dict PyRefine(const Dataset& dataset, const std::string& gauge, const std::string& biases, int max_iterations,
-                bool covariance) {
+                  bool covariance, const std::string& robust_loss) {
   RefineOptions options;
-  options.smoother = Smoother(gauge, biases, max_iterations);
+  options.smoother = Smoother(gauge, biases, max_iterations, robust_loss);
   options.covariance = covariance;
   RefineResult r = [&] {
     py::gil_scoped_release release;
@@ -228,7 +231,7 @@ py::dict PyRefine(const Dataset& dataset, const std::string& gauge, const std::s
   }();
   Warn(r.warnings);
   if (!r.solve.converged) Raise("the solve did not converge (" + r.solve.termination + ")");
-  return EstimateDict(r.Estimate(), r.Summary());
+  return EstimateDict(r.Estimate(), RefineSummaryJson(r));
 }
 
 py::dict PyEkf(const Dataset& dataset, const std::string& variant, const std::string& biases,
@@ -244,7 +247,7 @@ py::dict PyEkf(const Dataset& dataset, const std::string& variant, const std::st
     return Take(RunEkf(dataset, options));
   }();
   Warn(r.warnings);
-  py::dict d = EstimateDict(r.estimate, r.Summary());
+  py::dict d = EstimateDict(r.estimate, EkfSummaryJson(r));
   d["lost"] = r.lost.has_value();
   return d;
 }
@@ -329,7 +332,7 @@ PYBIND11_MODULE(obslam, m) {
       }, py::arg("scenario") = py::none(), py::arg("dataset") = nullptr, py::arg("sign") = "consistent",
         "The PWCS and time-varying observability analyses of a scenario or a dataset (obslam observability).");
   m.def("refine", &PyRefine, py::arg("dataset"), py::arg("gauge") = "prior", py::arg("biases") = "auto",
-        py::arg("max_iterations") = 100, py::arg("covariance") = true,
+        py::arg("max_iterations") = 100, py::arg("covariance") = true, py::arg("robust_loss") = "none",
         "The batch smoother over a dataset (obslam refine): trajectory, covariances, map and summary.");
   m.def("ekf", &PyEkf, py::arg("dataset"), py::arg("variant") = "standard", py::arg("biases") = "auto",
         py::arg("alignment") = "auto", py::arg("update") = "iterated",

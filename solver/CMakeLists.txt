@@ -25,6 +25,6 @@ obslam_add_library(
     src/smoother_problem.cc
     src/sparse_normal_cholesky.cc
     src/solve_form.cc
-  DEPS obslam_core Ceres::ceres nlohmann_json::nlohmann_json)
+  DEPS obslam_core Ceres::ceres)
 # CHOLMOD for the marginal covariances (cmake/ObslamSuiteSparse.cmake).
 target_link_libraries(obslam_solver PRIVATE obslam::cholmod)

@@ -9,6 +9,7 @@
 #include "obslam/core/so3.h"
 #include "obslam/core/strapdown_ins.h"
 #include "obslam/core/trajectory_evaluation.h"
+#include "obslam/report/estimator_summary.h"
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/marginal_covariance.h"
 #include "obslam/solver/refine.h"
@@ -62,7 +63,7 @@ StatusOr<EstimatorSeries> RunFilter(const Dataset& dataset, const EkfOptions& op
   if (!r.ok()) return r.status();
   series.t_ns = r.value().estimate.t_ns;
   series.states = r.value().estimate.states;
-  series.summary = r.value().Summary();
+  series.summary = EkfSummaryJson(r.value());
   return series;
 }
 
@@ -104,7 +105,7 @@ StatusOr<EstimatorSeries> RunBatch(const Dataset& dataset, const PaperReproducti
   }
   r.wall_time_s += c.seconds;
   r.covariances = std::move(cov).value();
-  series.summary = r.Summary();
+  series.summary = RefineSummaryJson(r);
   return series;
 }
 

@@ -142,13 +142,14 @@ double MeanCost(SmootherProblem* p) {
 SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   const auto start = std::chrono::steady_clock::now();
   SolveReport r;
-  if (options.progressive_initialization && MeanCost(p) > kWellInitializedMeanCost) {
+  if (options.initialization != SmootherInitialization::kNone && MeanCost(p) > kWellInitializedMeanCost) {
     std::string note = "filter initialisation off";
-    r.initialization =
-        options.filter_initialization && internal::InitializeFromFilter(p, &note) ? "filter" : "windows";
-    if (options.progress) std::fprintf(stderr, "refine: %s%s\n", r.initialization == "filter" ? "" : "windows: ", note.c_str());
+    const bool filtered =
+        options.initialization == SmootherInitialization::kFilter && internal::InitializeFromFilter(p, &note);
+    r.initialization = filtered ? SmootherInitialization::kFilter : SmootherInitialization::kWindows;
+    if (options.progress) std::fprintf(stderr, "refine: %s%s\n", filtered ? "" : "windows: ", note.c_str());
   }
-  if (r.initialization == "windows") {
+  if (r.initialization == SmootherInitialization::kWindows) {
     r.aligned = internal::AlignWithLandmarks(p, kAlignmentWindowS);
     if (options.progress) {
       std::fprintf(stderr, "refine: %s\n", r.aligned ? "tilt and velocity aligned with the first landmark observations"

@@ -65,61 +65,6 @@ std::string EkfResult::EstimatorName() const {
   return "ekf";
 }
 
-nlohmann::ordered_json EkfResult::Summary() const {
-  nlohmann::ordered_json j;
-  j["estimator"] = EstimatorName();
-  j["wall_time_s"] = wall_time_s;
-  j["variant"] = ToString(options.variant);
-  j["landmark_initialization"] = ToString(options.landmark_initialization);
-  j["biases"] = ToString(options.biases);
-  j["epochs"] = estimate.t_ns.size();
-  j["landmarks"] = estimate.landmarks.size();
-  j["observations"] = observations;
-  j["updates"] = updates;
-  j["rejected"] = rejected;
-  j["dropped_observations"] = dropped;
-  j["skipped_observations"] = skipped;
-  j["initialized"] = initialized;
-  const int nis_count = options.variant == EkfVariant::kTruth ? 0 : updates;
-  j["mean_nis"] = nis_count > 0 ? nlohmann::ordered_json(nis_sum / nis_count) : nlohmann::ordered_json(nullptr);
-  j["nis_gate"] = std::isfinite(gate) ? nlohmann::ordered_json(gate) : nlohmann::ordered_json(nullptr);
-  j["update"] = ToString(options.update);
-  j["alignment"] = alignment ? nlohmann::ordered_json{{"window_s", alignment->window_s},
-                                                      {"observations", alignment->observations},
-                                                      {"tilt_sigma_deg", alignment->tilt_sigma_deg}}
-                             : nlohmann::ordered_json(nullptr);
-  j["lost"] = lost ? nlohmann::ordered_json{{"at_s", lost->at_s}, {"why", lost->why}} : nlohmann::ordered_json(nullptr);
-  j["times_s"] = {{"propagation", propagation_s}, {"update", update_s}};
-  if (!rmse_note.empty()) j["rmse_note"] = rmse_note;
-  j["warnings"] = warnings;
-  if (!estimate.biases.empty()) {
-    const ImuBiases& b = estimate.biases.back();
-    const Eigen::Matrix<double, 6, 1> sigma = estimate.bias_covariances.back().diagonal().cwiseSqrt();
-    const auto array = [](const Eigen::Vector3d& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); };
-    nlohmann::ordered_json f = {{"accel", array(b.accel)},
-                                {"gyro", array(b.gyro)},
-                                {"accel_sigma", array(sigma.head<3>())},
-                                {"gyro_sigma", array(sigma.tail<3>())}};
-    if (true_final_biases) {
-      f["true_accel"] = array(true_final_biases->accel);
-      f["true_gyro"] = array(true_final_biases->gyro);
-      Eigen::Matrix<double, 6, 1> e;
-      e << b.accel - true_final_biases->accel, b.gyro - true_final_biases->gyro;
-      const Eigen::Matrix<double, 6, 1> z = e.cwiseQuotient(sigma);
-      f["error_sigmas"] = std::vector<double>(z.data(), z.data() + 6);
-    }
-    j["final_biases"] = f;
-  }
-  if (rmse) {
-    j["rmse"] = {{"samples", rmse->samples},
-                 {"position_m", rmse->position_m},
-                 {"velocity_mps", rmse->velocity_mps},
-                 {"attitude_deg", rmse->attitude_deg}};
-    if (landmark_rmse_m) j["rmse"]["landmark_m"] = *landmark_rmse_m;
-  }
-  return j;
-}
-
 StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, const EkfObserver& observer) {
   const auto start = Clock::now();
   const DatasetConfig& c = dataset.config;

@@ -54,8 +54,8 @@ std::unique_ptr<LinearErrorStateProblem> LinearErrorStateProblem::Build(const Pw
     const Matrix9d Phi = ErrorTransition(seg.f_n, seg.duration_s / n, TransitionOrder::kExact);
     for (int i = 0; i < n; ++i) epochs.push_back({static_cast<int>(j), Phi, i == 0 || i == n / 2 || i == n - 1});
   }
-  p->states_.assign(epochs.size() + 1, {});
-  p->landmarks_.assign(model.landmarks_n.size(), {});
+  p->states_ = BlockArray<std::array<double, 9>>(epochs.size() + 1, {});
+  p->landmarks_ = BlockArray<std::array<double, 3>>(model.landmarks_n.size(), {});
   p->problem_ = std::make_unique<ceres::Problem>();
   ceres::Problem& problem = *p->problem_;
   for (auto& x : p->states_) problem.AddParameterBlock(x.data(), 9);

@@ -20,8 +20,14 @@ namespace obslam {
 namespace {
 
 ceres::LossFunction* MakeLoss(const SmootherOptions& options) {
-  if (options.robust_loss == "huber") return new ceres::HuberLoss(options.robust_scale);
-  if (options.robust_loss == "cauchy") return new ceres::CauchyLoss(options.robust_scale);
+  switch (options.robust_loss) {
+    case RobustLoss::kHuber:
+      return new ceres::HuberLoss(options.robust_scale);
+    case RobustLoss::kCauchy:
+      return new ceres::CauchyLoss(options.robust_scale);
+    case RobustLoss::kNone:
+      break;
+  }
   return nullptr;
 }
 
@@ -49,9 +55,6 @@ Status CheckInputs(const Dataset& d, const SmootherOptions& options) {
   }
   if (options.landmark_prior && !c.landmark_prior_var) {
     return Status::Error("dataset.yaml has no landmark_prior_var for the landmark prior");
-  }
-  if (options.robust_loss != "none" && options.robust_loss != "huber" && options.robust_loss != "cauchy") {
-    return Status::Error("robust loss must be none, huber or cauchy, got '" + options.robust_loss + "'");
   }
   return Status::Ok();
 }
@@ -209,8 +212,8 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   const ImuBiases b0 = c.biases.value_or(ImuBiases{});
   const Eigen::Vector3d g_n = c.gravity_n();
   const InsTrajectory ins = Mechanize(c.initial, d.imu, g_n, b0);
-  p->states_.reserve(static_cast<std::size_t>(K));
-  for (TimeNs t : p->times_) p->states_.push_back(ToBlock(StateAt(ins, d.imu, t, g_n, b0)));
+  p->states_ = BlockArray<NavStateBlock>(static_cast<std::size_t>(K), NavStateBlock{});
+  for (std::size_t k = 0; k < p->states_.size(); ++k) p->states_[k] = ToBlock(StateAt(ins, d.imu, p->times_[k], g_n, b0));
   p->states_.front() = ToBlock(c.initial);
   for (std::size_t k = 0; k < p->states_.size(); ++k) {
     if (!std::all_of(p->states_[k].begin(), p->states_[k].end(), [](double x) { return std::isfinite(x); })) {
@@ -221,7 +224,7 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   const std::size_t bias_blocks = p->bias_mode_ == BiasMode::kRandomWalk ? static_cast<std::size_t>(K) : 1;
   SmootherProblem::BiasBlock b0_block;
   Eigen::Map<Eigen::Matrix<double, 6, 1>>(b0_block.data()) << b0.accel, b0.gyro;
-  p->biases_.assign(bias_blocks, b0_block);
+  p->biases_ = BlockArray<SmootherProblem::BiasBlock>(bias_blocks, b0_block);
 
   ceres::Problem::Options problem_options;
   p->problem_ = std::make_unique<ceres::Problem>(problem_options);
@@ -284,9 +287,11 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
     }
   }
   std::map<int, int> index_of;
-  std::set<int> observed;
-  for (const Observation& o : d.observations) observed.insert(o.landmark_id);
-  p->landmarks_.reserve(observed.size());  // stable block addresses
+  std::set<int> observed;  // inside the IMU log
+  for (const Observation& o : d.observations) {
+    if (inside(o.t_ns)) observed.insert(o.landmark_id);
+  }
+  p->landmarks_ = BlockArray<Eigen::Vector3d>(observed.size(), Eigen::Vector3d::Zero());
   const Eigen::Vector3d sigma = MeasurementSigma(c.camera);
   for (const Observation& o : d.observations) {
     if (!inside(o.t_ns)) continue;
@@ -296,19 +301,20 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
       const NavState x = p->State(k);
       const auto s = surveyed.find(o.landmark_id);
       const bool known = s != surveyed.end();
-      p->landmarks_.push_back(known ? s->second
-                                    : Eigen::Vector3d(x.p_n + x.C_nb * BodyVectorFromMeasurement(c.camera.model, o.z)));
+      const int l = static_cast<int>(index_of.size());
+      p->landmarks_[static_cast<std::size_t>(l)] =
+          known ? s->second : Eigen::Vector3d(x.p_n + x.C_nb * BodyVectorFromMeasurement(c.camera.model, o.z));
       p->landmark_ids_.push_back(o.landmark_id);
       p->known_.push_back(known);
       p->first_keyframe_.push_back(k);
       p->first_z_.push_back(o.z);
-      it = index_of.emplace(o.landmark_id, p->num_landmarks() - 1).first;
+      it = index_of.emplace(o.landmark_id, l).first;
       double* m = p->landmark_block(it->second);
       problem.AddParameterBlock(m, 3);
       if (known) {
         problem.SetParameterBlockConstant(m);
       } else if (options.landmark_prior) {
-        p->AddFactor(FactorKind::kLandmarkPrior, new LandmarkPriorFactor(p->landmarks_.back(), *c.landmark_prior_var),
+        p->AddFactor(FactorKind::kLandmarkPrior, new LandmarkPriorFactor(p->Landmark(it->second), *c.landmark_prior_var),
                      nullptr, {m});
       }
     }

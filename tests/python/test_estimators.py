@@ -46,5 +46,7 @@ def test_bad_option_values_are_value_errors(paper):
         obslam.refine(paper, gauge="loose")
     with pytest.raises(ValueError, match="variant must be standard, fej, invariant or truth"):
         obslam.ekf(paper, variant="ukf")
+    with pytest.raises(ValueError, match="robust_loss must be none, huber or cauchy, got 'tukey'"):
+        obslam.refine(paper, robust_loss="tukey")
     with pytest.raises(ValueError, match="max_iterations must be positive"):
         obslam.refine(paper, max_iterations=0)

@@ -117,14 +117,14 @@ TEST(BatchSmoother, FilterAndWindowInitialisationReachTheSameOptimum) {
   SmootherOptions filter;
   filter.progress = false;
   SmootherOptions windows = filter;
-  windows.filter_initialization = false;
+  windows.initialization = SmootherInitialization::kWindows;
   auto a = SmootherProblem::Build(d, filter).value();
   auto b = SmootherProblem::Build(d, windows).value();
   const SolveReport ra = Solve(filter, a.get());
   const SolveReport rb = Solve(windows, b.get());
   ASSERT_TRUE(ra.converged && rb.converged);
-  EXPECT_EQ(ra.initialization, "filter");
-  EXPECT_EQ(rb.initialization, "windows");
+  EXPECT_EQ(ra.initialization, SmootherInitialization::kFilter);
+  EXPECT_EQ(rb.initialization, SmootherInitialization::kWindows);
   EXPECT_NEAR(ra.final_cost, rb.final_cost, 1e-6 * rb.final_cost);
   EXPECT_LT(ra.iterations + ra.initialization_iterations, rb.iterations + rb.initialization_iterations);
   for (int k = 0; k < a->num_keyframes(); k += 250) {
@@ -139,7 +139,7 @@ TEST(BatchSmoother, FilterAndWindowInitialisationReachTheSameOptimum) {
   auto c = SmootherProblem::Build(d, with_biases).value();
   const SolveReport rc = Solve(with_biases, c.get());
   ASSERT_TRUE(rc.converged) << rc.termination;
-  EXPECT_EQ(rc.initialization, "filter");
+  EXPECT_EQ(rc.initialization, SmootherInitialization::kFilter);
   EXPECT_LE(rc.final_cost, ra.final_cost * (1.0 + 1e-6));
   EXPECT_GT(rc.final_cost, 0.99 * ra.final_cost);
 }

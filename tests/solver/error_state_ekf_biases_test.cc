@@ -107,9 +107,6 @@ TEST(ErrorStateEkfBiases, ATurningFlightsBiasesAreFoundWithinTheFiltersSigmas) {
     EXPECT_LE(r.rejected, 1e-3 * r.observations) << ToString(v);
     EXPECT_LT(r.rmse->position_m, 0.25 * blind.rmse->position_m) << ToString(v);
   }
-  const nlohmann::ordered_json summary = RunEkf(d, EkfOptions{}).value().Summary();
-  EXPECT_EQ(summary["biases"], "random_walk");
-  EXPECT_EQ(summary["final_biases"]["error_sigmas"].size(), 6u);
 }
 
 TEST(ErrorStateEkfBiases, AnExplicitRandomWalkNeedsTheRandomWalks) {

@@ -35,10 +35,10 @@ struct SolveReport {
   double total_s = 0.0;
   double initialization_s = 0.0;
   int initialization_iterations = 0;
-  // How the initial estimate was improved before the solve: "none" (the
-  // INS was close enough), "filter" (filter_initialization.h) or "windows"
-  // (alignment and growing windows).
-  std::string initialization = "none";
+  // How the initial estimate was improved before the solve: kNone when it
+  // was close enough (or the options said so), else kFilter
+  // (filter_initialization.h) or kWindows (alignment and growing windows).
+  SmootherInitialization initialization = SmootherInitialization::kNone;
   bool aligned = false;  // tilt and velocity aligned with the landmarks first
   double evaluation_s = 0.0;
   double linear_solver_s = 0.0;

@@ -8,29 +8,12 @@
 // update. The covariance simulation (kTruth) needs the dataset's ground truth
 // (groundtruth.csv and landmarks.csv) and records the truth as its "estimate".
 //
-// summary.json keys (those of refine's where they apply): estimator ("ekf",
-// "fej_ekf" or "ekf_truth"), wall_time_s, variant, landmark_initialization,
-// epochs, landmarks, observations (those used), updates, rejected,
-// dropped_observations, skipped_observations,
-// initialized, biases (none, constant or random_walk),
-// update, alignment (null, or {window_s, observations, tilt_sigma_deg}
-// when the start was aligned: ekf_options.h's StartAlignment; observations:
-// those in the start, not used again), mean_nis (of the accepted observations, the statistic the gate
-// tests: ekf_options.h's nis_gate_probability; 3 for a consistent filter), nis_gate,
-// lost ({at_s, why} when filter_divergence.h judged the filter lost, else
-// null),
-// times_s {propagation, update}, and with ground truth rmse {position_m,
-// velocity_mps, attitude_deg, landmark_m}. With biases estimated,
-// final_biases {accel [m/s^2], gyro [rad/s], accel_sigma, gyro_sigma, and
-// with groundtruth.csv's biases true_accel, true_gyro, error_sigmas (the six
-// errors over their sigmas)}.
+// Its report as summary.json is report/estimator_summary.h's.
 
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "obslam/core/dataset.h"
 #include "obslam/core/status.h"
@@ -81,7 +64,6 @@ struct EkfResult {
   std::optional<ImuBiases> true_final_biases;
 
   std::string EstimatorName() const;
-  nlohmann::ordered_json Summary() const;
 };
 
 // Called after every epoch's update, for quantities beyond the recorded ones

@@ -28,6 +28,7 @@
 
 #include "obslam/core/ins_error_model.h"
 #include "obslam/core/pwcs_model.h"
+#include "obslam/solver/block_array.h"
 
 namespace obslam {
 
@@ -45,8 +46,8 @@ class LinearErrorStateProblem {
  private:
   LinearErrorStateProblem() = default;
   std::unique_ptr<ceres::Problem> problem_;
-  std::vector<std::array<double, 9>> states_;
-  std::vector<std::array<double, 3>> landmarks_;
+  BlockArray<std::array<double, 9>> states_;  // Ceres points into both
+  BlockArray<std::array<double, 3>> landmarks_;
 };
 
 }  // namespace obslam

@@ -2,26 +2,13 @@
 #define OBSLAM_SOLVER_REFINE_H_
 
 // Offline trajectory refinement of a dataset, end to end: build the
-// smoother's problem, solve it, compute the marginal covariances, evaluate
-// against the ground truth when the dataset has it, and describe it all in a
-// summary (the JSON of `obslam refine`'s summary.json).
-//
-// summary.json keys: estimator ("batch"), wall_time_s, converged, termination,
-// iterations, initialization (none, filter or windows),
-// initialization_iterations, initial_cost, final_cost, keyframes, landmarks, observations,
-// parameters, residuals, gauge, biases, linear_solver, covariance_gauge
-// (and covariance_shift, covariance_note when marginal_covariance.h shifted),
-// times_s {build, initialization, solve, evaluation, linear_solver,
-// covariance}, and with ground truth rmse {samples, position_m, velocity_mps,
-// attitude_deg, landmark_m, aligned_4dof} (aligned by position and yaw when
-// the gauge is free) and rmse_note when the truth does not cover every
-// keyframe (no rmse at all when it covers none), and warnings [...].
+// smoother's problem, solve it, compute the marginal covariances, and evaluate
+// against the ground truth when the dataset has it. Its report as summary.json
+// is report/estimator_summary.h's.
 
 #include <memory>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "obslam/core/dataset.h"
 #include "obslam/core/status.h"
@@ -54,7 +41,6 @@ struct RefineResult {
   double wall_time_s = 0.0;
 
   TrajectoryEstimate Estimate() const;
-  nlohmann::ordered_json Summary() const;
 };
 
 // Fails on input the smoother cannot use; a solve that does not converge is

@@ -39,6 +39,23 @@ enum class LinearSolver {
 std::string ToString(LinearSolver solver);
 bool FromString(std::string_view text, LinearSolver* solver);
 
+// Robust loss on the landmark observations, with its scale in units of the
+// whitened residual (sigma): ceres::HuberLoss, ceres::CauchyLoss.
+enum class RobustLoss { kNone, kHuber, kCauchy };
+std::string ToString(RobustLoss loss);
+bool FromString(std::string_view text, RobustLoss* loss);
+
+// How a poor initial estimate is improved before the solve (batch_smoother.h):
+enum class SmootherInitialization {
+  kNone,     // not at all: the solve starts from the dataset's estimate
+  kWindows,  // the tilt aligned with the first observations, then growing windows
+  kFilter,   // a forward pass of the invariant EKF with the same bias model;
+             // the windows where it does not apply (no prior, or the filter
+             // inconsistent)
+};
+std::string ToString(SmootherInitialization initialization);
+bool FromString(std::string_view text, SmootherInitialization* initialization);
+
 struct SmootherOptions {
   GaugeMode gauge = GaugeMode::kPrior;
   // Bias model (bias_mode.h; kConstant: one bias block for the flight,
@@ -49,10 +66,8 @@ struct SmootherOptions {
   // Prior on every landmark, around its first-observation estimate, with
   // dataset.yaml's landmark_prior_var (the paper's 1e9 m^2): off by default.
   bool landmark_prior = false;
-  // Robust loss on the landmark observations: "none", "huber" or "cauchy",
-  // with its scale in units of the whitened residual (sigma).
-  std::string robust_loss = "none";
-  double robust_scale = 3.0;
+  RobustLoss robust_loss = RobustLoss::kNone;
+  double robust_scale = 3.0;  // [sigma]
   LinearSolver linear_solver = LinearSolver::kAuto;
   int max_iterations = 100;
   int num_threads = 2;
@@ -61,13 +76,9 @@ struct SmootherOptions {
   double parameter_tolerance = 1e-10;  // |dx| / (|x| + tolerance)
   // Ceres' per-iteration line on stderr.
   bool progress = true;
-  // When the initial estimate is poor, start from a forward pass of the
-  // invariant EKF with the same bias model (filter_initialization), or where
-  // it does not apply (no prior, or the filter inconsistent), align the tilt
-  // with the first observations and solve growing windows from the start
-  // first (batch_smoother.h): initial_window_s, then window_growth times longer.
-  bool progressive_initialization = true;
-  bool filter_initialization = true;
+  // Applied when the initial estimate is poor; the growing windows start at
+  // initial_window_s and grow window_growth times longer.
+  SmootherInitialization initialization = SmootherInitialization::kFilter;
   double initial_window_s = 4.0;
   double window_growth = 4.0;
 };

@@ -36,6 +36,7 @@
 #include "obslam/core/camera_model.h"
 #include "obslam/core/dataset.h"
 #include "obslam/core/status.h"
+#include "obslam/solver/block_array.h"
 #include "obslam/solver/factor_kind.h"
 #include "obslam/solver/imu_preintegration.h"
 #include "obslam/solver/nav_state_block.h"
@@ -139,11 +140,12 @@ class SmootherProblem {
   double gravity_ = 9.81;
   BiasMode bias_mode_ = BiasMode::kNone;
   std::vector<TimeNs> times_;
-  std::vector<NavStateBlock> states_;
-  std::vector<BiasBlock> biases_;
+  // The blocks Ceres points into (block_array.h: addresses fixed).
+  BlockArray<NavStateBlock> states_;
+  BlockArray<BiasBlock> biases_;
+  BlockArray<Eigen::Vector3d> landmarks_;
   std::vector<int> landmark_ids_;
   std::vector<bool> known_;
-  std::vector<Eigen::Vector3d> landmarks_;
   std::vector<int> first_keyframe_;
   std::vector<Eigen::Vector3d> first_z_;
   std::vector<BodyObservation> body_observations_;

@@ -1,0 +1,6 @@
+# The estimators' reports as JSON (summary.json): built above solver/, for
+# the command line, evaluation/ and the Python module. Internal: not installed.
+obslam_add_library(
+  NAME obslam_report
+  SOURCES src/estimator_summary.cc
+  DEPS obslam_solver nlohmann_json::nlohmann_json)

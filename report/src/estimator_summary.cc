@@ -1,0 +1,109 @@
+#include "obslam/report/estimator_summary.h"
+
+#include <cmath>
+#include <vector>
+
+namespace obslam {
+
+nlohmann::ordered_json RefineSummaryJson(const RefineResult& r) {
+  const SmootherProblem& p = *r.problem;
+  nlohmann::ordered_json j;
+  j["estimator"] = "batch";
+  j["wall_time_s"] = r.wall_time_s;
+  j["converged"] = r.solve.converged;
+  j["termination"] = r.solve.termination;
+  j["iterations"] = r.solve.iterations;
+  j["initialization"] = ToString(r.solve.initialization);
+  j["initialization_iterations"] = r.solve.initialization_iterations;
+  j["initial_cost"] = r.solve.initial_cost;
+  j["final_cost"] = r.solve.final_cost;
+  j["keyframes"] = p.num_keyframes();
+  j["landmarks"] = p.num_landmarks();
+  j["observations"] = p.num_observations();
+  j["dropped_observations"] = p.dropped_observations();
+  j["parameters"] = r.solve.parameters;
+  j["residuals"] = r.solve.residuals;
+  j["gauge"] = ToString(p.gauge());
+  j["biases"] = ToString(p.bias_mode());
+  j["linear_solver"] = r.solve.linear_solver;
+  j["covariance_gauge"] = r.covariances ? nlohmann::ordered_json(r.covariances->gauge) : nlohmann::ordered_json(nullptr);
+  if (r.covariances && r.covariances->shift > 0.0) {
+    j["covariance_shift"] = r.covariances->shift;
+    j["covariance_note"] = r.covariances->note;
+  }
+  if (!r.covariance_error.empty()) j["covariance_error"] = r.covariance_error;
+  j["times_s"] = {{"build", r.build_s},
+                  {"initialization", r.solve.initialization_s},
+                  {"solve", r.solve.total_s - r.solve.initialization_s},
+                  {"evaluation", r.solve.evaluation_s},
+                  {"linear_solver", r.solve.linear_solver_s},
+                  {"covariance", r.covariances ? r.covariances->seconds : 0.0}};
+  if (!r.rmse_note.empty()) j["rmse_note"] = r.rmse_note;
+  j["warnings"] = r.warnings;
+  if (r.rmse) {
+    j["rmse"] = {{"samples", r.rmse->samples},
+                 {"position_m", r.rmse->position_m},
+                 {"velocity_mps", r.rmse->velocity_mps},
+                 {"attitude_deg", r.rmse->attitude_deg},
+                 {"aligned_4dof", r.rmse->alignment.has_value()}};
+    if (r.landmark_rmse_m) j["rmse"]["landmark_m"] = *r.landmark_rmse_m;
+  }
+  return j;
+}
+
+nlohmann::ordered_json EkfSummaryJson(const EkfResult& r) {
+  nlohmann::ordered_json j;
+  j["estimator"] = r.EstimatorName();
+  j["wall_time_s"] = r.wall_time_s;
+  j["variant"] = ToString(r.options.variant);
+  j["landmark_initialization"] = ToString(r.options.landmark_initialization);
+  j["biases"] = ToString(r.options.biases);
+  j["epochs"] = r.estimate.t_ns.size();
+  j["landmarks"] = r.estimate.landmarks.size();
+  j["observations"] = r.observations;
+  j["updates"] = r.updates;
+  j["rejected"] = r.rejected;
+  j["dropped_observations"] = r.dropped;
+  j["skipped_observations"] = r.skipped;
+  j["initialized"] = r.initialized;
+  const int nis_count = r.options.variant == EkfVariant::kTruth ? 0 : r.updates;
+  j["mean_nis"] = nis_count > 0 ? nlohmann::ordered_json(r.nis_sum / nis_count) : nlohmann::ordered_json(nullptr);
+  j["nis_gate"] = std::isfinite(r.gate) ? nlohmann::ordered_json(r.gate) : nlohmann::ordered_json(nullptr);
+  j["update"] = ToString(r.options.update);
+  j["alignment"] = r.alignment ? nlohmann::ordered_json{{"window_s", r.alignment->window_s},
+                                                      {"observations", r.alignment->observations},
+                                                      {"tilt_sigma_deg", r.alignment->tilt_sigma_deg}}
+                             : nlohmann::ordered_json(nullptr);
+  j["lost"] = r.lost ? nlohmann::ordered_json{{"at_s", r.lost->at_s}, {"why", r.lost->why}} : nlohmann::ordered_json(nullptr);
+  j["times_s"] = {{"propagation", r.propagation_s}, {"update", r.update_s}};
+  if (!r.rmse_note.empty()) j["rmse_note"] = r.rmse_note;
+  j["warnings"] = r.warnings;
+  if (!r.estimate.biases.empty()) {
+    const ImuBiases& b = r.estimate.biases.back();
+    const Eigen::Matrix<double, 6, 1> sigma = r.estimate.bias_covariances.back().diagonal().cwiseSqrt();
+    const auto array = [](const Eigen::Vector3d& v) { return nlohmann::ordered_json::array({v.x(), v.y(), v.z()}); };
+    nlohmann::ordered_json f = {{"accel", array(b.accel)},
+                                {"gyro", array(b.gyro)},
+                                {"accel_sigma", array(sigma.head<3>())},
+                                {"gyro_sigma", array(sigma.tail<3>())}};
+    if (r.true_final_biases) {
+      f["true_accel"] = array(r.true_final_biases->accel);
+      f["true_gyro"] = array(r.true_final_biases->gyro);
+      Eigen::Matrix<double, 6, 1> e;
+      e << b.accel - r.true_final_biases->accel, b.gyro - r.true_final_biases->gyro;
+      const Eigen::Matrix<double, 6, 1> z = e.cwiseQuotient(sigma);
+      f["error_sigmas"] = std::vector<double>(z.data(), z.data() + 6);
+    }
+    j["final_biases"] = f;
+  }
+  if (r.rmse) {
+    j["rmse"] = {{"samples", r.rmse->samples},
+                 {"position_m", r.rmse->position_m},
+                 {"velocity_mps", r.rmse->velocity_mps},
+                 {"attitude_deg", r.rmse->attitude_deg}};
+    if (r.landmark_rmse_m) j["rmse"]["landmark_m"] = *r.landmark_rmse_m;
+  }
+  return j;
+}
+
+}  // namespace obslam
