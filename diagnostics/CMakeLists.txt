@@ -24,6 +24,7 @@ obslam_add_library(
     src/state_layout.cc
     src/subspace.cc
     src/time_varying_observability.cc
+    src/world_motions.cc
   DEPS obslam_core obslam_solver nlohmann_json::nlohmann_json)
 # SuiteSparseQR for the null space of large Jacobians
 # (cmake/ObslamSuiteSparse.cmake), LAPACK for dense SVDs (src/lapack_svd.h).
