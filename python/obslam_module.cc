@@ -182,13 +182,18 @@ void PyWrite(const Dataset& dataset, const std::string& dir, bool overwrite) {
   if (Status s = WriteDataset(&folder, dataset); !s.ok()) Raise(s.message());
 }
 
+// "auto" or a BiasMode, as --biases.
+void ParseBiases(const std::string& text, bool* automatic, BiasMode* mode) {
+  *automatic = text == "auto";
+  if (!*automatic) *mode = Parse<BiasMode>("biases", text, "auto, none, constant or random_walk");
+}
+
 SmootherOptions Smoother(const std::string& gauge, const std::string& biases, int max_iterations,
                          const std::string& robust_loss = "none") {
   SmootherOptions o;
   o.gauge = Parse<GaugeMode>("gauge", gauge, "prior, fixed or free");
   o.robust_loss = Parse<RobustLoss>("robust_loss", robust_loss, "none, huber or cauchy");
-  o.auto_biases = biases == "auto";
-  if (!o.auto_biases) o.biases = Parse<BiasMode>("biases", biases, "auto, none, constant or random_walk");
+  ParseBiases(biases, &o.auto_biases, &o.biases);
   if (max_iterations < 1) throw py::value_error("max_iterations must be positive");
   o.max_iterations = max_iterations;
   o.progress = false;
@@ -238,8 +243,7 @@ py::dict PyEkf(const Dataset& dataset, const std::string& variant, const std::st
              const std::string& alignment, const std::string& update) {
   EkfOptions options;
   options.variant = Parse<EkfVariant>("variant", variant, "standard, fej, invariant or truth");
-  options.auto_biases = biases == "auto";
-  if (!options.auto_biases) options.biases = Parse<BiasMode>("biases", biases, "auto, none, constant or random_walk");
+  ParseBiases(biases, &options.auto_biases, &options.biases);
   options.alignment = Parse<StartAlignment>("alignment", alignment, "auto, on or off");
   options.update = Parse<EkfUpdate>("update", update, "iterated, stacked or sequential");
   EkfResult r = [&] {

@@ -3,23 +3,19 @@
 #include <memory>
 #include <set>
 
+#include "obslam/core/enum_names.h"
 #include "obslam/solver/batch_smoother.h"
 #include "obslam/solver/smoother_problem.h"
 
 namespace obslam {
 
-std::string ToString(Linearization at) { return at == Linearization::kSolution ? "solution" : "initial"; }
+namespace {
+constexpr std::pair<Linearization, const char*> kLinearizations[] = {{Linearization::kSolution, "solution"},
+                                                                     {Linearization::kInitial, "initial"}};
+}  // namespace
 
-bool FromString(std::string_view text, Linearization* at) {
-  if (text == "solution") {
-    *at = Linearization::kSolution;
-  } else if (text == "initial") {
-    *at = Linearization::kInitial;
-  } else {
-    return false;
-  }
-  return true;
-}
+std::string ToString(Linearization at) { return EnumName(at, kLinearizations); }
+bool FromString(std::string_view text, Linearization* at) { return LookupEnumName(text, kLinearizations, at); }
 
 StatusOr<GaugeReport> AnalyzeDatasetGauges(const Dataset& dataset, const SmootherOptions& smoother,
                                            GaugeOptions options, Linearization at) {

@@ -11,6 +11,7 @@
 #include <ceres/manifold.h>
 #include <Eigen/SVD>
 
+#include "gauge_coordinates.h"
 #include "obslam/diagnostics/subspace.h"
 #include "world_motions.h"
 
@@ -18,6 +19,7 @@ namespace obslam {
 
 namespace {
 
+using internal::Multiply;
 using internal::RoleSize;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -176,16 +178,6 @@ StatusOr<std::vector<GroupJacobian>> GroupJacobians(ceres::Problem* posed, const
     out.push_back(std::move(gj));
   }
   return out;
-}
-
-Eigen::VectorXd Multiply(const ceres::CRSMatrix& J, const Eigen::VectorXd& x) {
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(J.num_rows);
-  for (int r = 0; r < J.num_rows; ++r) {
-    for (int k = J.rows[static_cast<std::size_t>(r)]; k < J.rows[static_cast<std::size_t>(r) + 1]; ++k) {
-      y[r] += J.values[static_cast<std::size_t>(k)] * x[J.cols[static_cast<std::size_t>(k)]];
-    }
-  }
-  return y;
 }
 
 // The variable columns of the stacked group Jacobians in tangent coordinates.

@@ -218,32 +218,34 @@ ProblemGaugeReport Analyze(UserProblem* p, const ProblemGaugeSpec& spec) {
 
 const char* const kRigid[6] = {"translation_x", "translation_y", "translation_z", "roll", "pitch", "yaw"};
 
-// Every storage and direction: relative positions see no rigid motion of the
-// world, and the metric measurements fix the scale. The six rigid candidates
-// span the null space exactly (directions, not only the count).
+// Every storage and direction, on three random flights (seeds 1, 12, 23):
+// relative positions see no rigid motion of the world, and the metric
+// measurements fix the scale. The six rigid candidates span the null space exactly (directions,
+// not only the count).
 TEST(ProblemGauges, RelativePositionsLeaveTheSixRigidMotionsFreeInEveryConvention) {
-  for (RotationStorage storage :
-       {RotationStorage::kQuaternionWxyz, RotationStorage::kQuaternionXyzw, RotationStorage::kAngleAxis}) {
-    for (RotationDirection direction : {RotationDirection::kBodyToWorld, RotationDirection::kWorldToBody}) {
-      SCOPED_TRACE(static_cast<int>(storage) * 2 + static_cast<int>(direction));
-      Flight f;
-      f.storage = storage;
-      f.direction = direction;
-      UserProblem p(f);
-      const ProblemGaugeReport r = Analyze(&p, p.Spec());
-      EXPECT_EQ(r.null_space.nullity(), 6);
-      for (const char* name : kRigid) {
-        EXPECT_EQ(Entry(r, name).status, GaugeStatus::kFree) << name;
-        EXPECT_LT(Entry(r, name).angle_to_null_space_rad, 1e-8) << name;
-      }
-      const ProblemGaugeEntry& scale = Entry(r, "scale");
-      EXPECT_EQ(scale.status, GaugeStatus::kFixed);
-      EXPECT_EQ(scale.fixed_by, std::vector<std::string>{"landmark observations"});
-      EXPECT_GT(scale.angle_to_null_space_rad, 0.1);
-      EXPECT_LT(r.max_principal_angle_rad, 1e-8);
-      EXPECT_TRUE(r.unexplained.empty());
-      EXPECT_TRUE(r.warnings.empty());
+  const RotationStorage storages[] = {RotationStorage::kQuaternionWxyz, RotationStorage::kQuaternionXyzw,
+                                      RotationStorage::kAngleAxis};
+  const RotationDirection directions[] = {RotationDirection::kBodyToWorld, RotationDirection::kWorldToBody};
+  for (int c = 0; c < 3 * 3 * 2; ++c) {
+    Flight f;
+    f.seed = 1u + 11u * static_cast<unsigned>(c / 6);
+    f.storage = storages[(c / 2) % 3];
+    f.direction = directions[c % 2];
+    SCOPED_TRACE(c);
+    UserProblem p(f);
+    const ProblemGaugeReport r = Analyze(&p, p.Spec());
+    EXPECT_EQ(r.null_space.nullity(), 6);
+    for (const char* name : kRigid) {
+      EXPECT_EQ(Entry(r, name).status, GaugeStatus::kFree) << name;
+      EXPECT_LT(Entry(r, name).angle_to_null_space_rad, 1e-8) << name;
     }
+    const ProblemGaugeEntry& scale = Entry(r, "scale");
+    EXPECT_EQ(scale.status, GaugeStatus::kFixed);
+    EXPECT_EQ(scale.fixed_by, std::vector<std::string>{"landmark observations"});
+    EXPECT_GT(scale.angle_to_null_space_rad, 0.1);
+    EXPECT_LT(r.max_principal_angle_rad, 1e-8);
+    EXPECT_TRUE(r.unexplained.empty());
+    EXPECT_TRUE(r.warnings.empty());
   }
 }
 
