@@ -204,13 +204,13 @@ std::vector<std::string> ScenarioInputs(const std::string& path_or_name, const S
   return {path_or_name, scenario.trajectory.pose_file, scenario.trajectory.imu_file};
 }
 
-void AddRmseRows(const std::optional<TrajectoryRmse>& rmse, const std::optional<double>& landmark_rmse_m,
-                 TextTable* table) {
+void AddRmseRows(const TruthEvaluation& truth, TextTable* table) {
+  const std::optional<TrajectoryRmse>& rmse = truth.rmse;
   if (!rmse) return;
   table->AddRow({"RMSE position [m]", FormatG(rmse->position_m, 4) + (rmse->alignment ? " (4-DoF aligned)" : "")});
   table->AddRow({"RMSE velocity [m/s]", FormatG(rmse->velocity_mps, 4)});
   table->AddRow({"RMSE attitude [deg]", FormatG(rmse->attitude_deg, 4)});
-  if (landmark_rmse_m) table->AddRow({"RMSE landmarks [m]", FormatG(*landmark_rmse_m, 4)});
+  if (truth.landmark_rmse_m) table->AddRow({"RMSE landmarks [m]", FormatG(*truth.landmark_rmse_m, 4)});
 }
 
 int UsageError(const std::string& message) {

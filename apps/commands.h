@@ -57,8 +57,7 @@ StatusOr<OutputFolder> PrepareFolder(const std::string& command, const std::stri
 // The files a scenario reads (itself, if a file, and its pose and IMU files).
 std::vector<std::string> ScenarioInputs(const std::string& path_or_name, const Scenario& scenario);
 // The RMSE rows of refine's and ekf's tables.
-void AddRmseRows(const std::optional<TrajectoryRmse>& rmse, const std::optional<double>& landmark_rmse_m,
-                 TextTable* table);
+void AddRmseRows(const TruthEvaluation& truth, TextTable* table);
 
 }  // namespace obslam::apps
 

@@ -8,6 +8,7 @@
 #include "obslam/core/text_table.h"
 #include "obslam/core/units.h"
 #include "obslam/report/estimator_summary.h"
+#include "obslam/report/truth_evaluation.h"
 #include "obslam/solver/ekf_run.h"
 
 namespace obslam::apps {
@@ -43,8 +44,10 @@ int RunEkf() {
   StatusOr<EkfResult> result = RunEkf(dataset.value(), options);
   if (!result.ok()) return Fail(result.status().message());
   const EkfResult& r = result.value();
-  for (const std::string& w : r.warnings) std::cerr << "ekf: warning: " << w << "\n";
-  if (Status s = WriteEstimateFolder(&out.value(), r.estimate, EkfSummaryJson(r).dump(2) + "\n"); !s.ok()) {
+  const TruthEvaluation truth = EvaluateAgainstTruth(dataset.value(), r);
+  const nlohmann::ordered_json summary = EkfSummaryJson(r, truth);
+  for (const auto& w : summary["warnings"]) std::cerr << "ekf: warning: " << w.get<std::string>() << "\n";
+  if (Status s = WriteEstimateFolder(&out.value(), r.estimate, summary.dump(2) + "\n"); !s.ok()) {
     return Fail(s.message());
   }
 
@@ -74,7 +77,7 @@ int RunEkf() {
   table.AddRow({"lost", r.lost ? "at " + FormatF(r.lost->at_s, 2) + " s" : "no"});
   table.AddRow({"wall time [s]", FormatF(r.wall_time_s, 3) + " (propagation " + FormatF(r.propagation_s, 3) +
                                      ", update " + FormatF(r.update_s, 3) + ")"});
-  AddRmseRows(r.rmse, r.landmark_rmse_m, &table);
+  AddRmseRows(truth, &table);
   std::cout << "EKF " << FLAGS_dataset << " -> " << FLAGS_out << "\n" << table.Render();
   return r.lost ? kExitFilterLost : 0;
 }

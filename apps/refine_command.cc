@@ -7,6 +7,7 @@
 #include "obslam/core/text_table.h"
 #include "obslam/diagnostics/gauge_analysis.h"
 #include "obslam/report/estimator_summary.h"
+#include "obslam/report/truth_evaluation.h"
 #include "obslam/solver/refine.h"
 #include "smoother_flags.h"
 
@@ -28,11 +29,13 @@ int RunRefine() {
   StatusOr<RefineResult> result = Refine(dataset.value(), options);
   if (!result.ok()) return Fail(result.status().message());
   const RefineResult& r = result.value();
-  for (const std::string& w : r.warnings) std::cerr << "refine: warning: " << w << "\n";
+  const TruthEvaluation truth = EvaluateAgainstTruth(dataset.value(), r);
+  const nlohmann::ordered_json summary = RefineSummaryJson(r, truth);
+  for (const auto& w : summary["warnings"]) std::cerr << "refine: warning: " << w.get<std::string>() << "\n";
   if (!r.solve.converged) {
     return Fail("the solve did not converge (" + r.solve.termination + "); nothing written to " + FLAGS_out);
   }
-  if (Status s = WriteEstimateFolder(&out.value(), r.Estimate(), RefineSummaryJson(r).dump(2) + "\n"); !s.ok()) {
+  if (Status s = WriteEstimateFolder(&out.value(), r.Estimate(), summary.dump(2) + "\n"); !s.ok()) {
     return Fail(s.message());
   }
 
@@ -55,7 +58,7 @@ int RunRefine() {
                                     "lower bounds (summary.json: covariance_note)"});
   }
   if (!r.covariance_error.empty()) table.AddRow({"covariance", "not computed: " + r.covariance_error});
-  AddRmseRows(r.rmse, r.landmark_rmse_m, &table);
+  AddRmseRows(truth, &table);
   std::cout << "Refined " << FLAGS_dataset << " -> " << FLAGS_out << "\n" << table.Render();
   return 0;
 }

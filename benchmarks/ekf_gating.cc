@@ -30,6 +30,7 @@
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
 #include "obslam/core/text_table.h"
+#include "obslam/report/truth_evaluation.h"
 #include "obslam/solver/ekf_run.h"
 
 DEFINE_int32(runs, 50, "Monte-Carlo runs (seeds 1..runs)");
@@ -90,11 +91,13 @@ int Main() {
           options.alignment = p.alignment;
           StatusOr<EkfResult> r = RunEkf(sim.value().dataset, options);
           Outcome& out = outcomes[static_cast<std::size_t>(run * kConfigs + c++)];
-          if (!r.ok() || !r.value().rmse) continue;
+          if (!r.ok()) continue;
+          const TruthEvaluation truth = EvaluateAgainstTruth(sim.value().dataset, r.value());
+          if (!truth.rmse) continue;
           out.ok = true;
           out.lost = r.value().lost.has_value();
-          out.position_m = r.value().rmse->position_m;
-          out.attitude_deg = r.value().rmse->attitude_deg;
+          out.position_m = truth.rmse->position_m;
+          out.attitude_deg = truth.rmse->attitude_deg;
           out.rejected_share = static_cast<double>(r.value().rejected) / std::max(1, r.value().observations);
           out.wall_s = r.value().wall_time_s;
         }

@@ -29,6 +29,7 @@
 #include "obslam/evaluation/benchmark_utils.h"
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/simulation.h"
+#include "obslam/report/truth_evaluation.h"
 #include "obslam/solver/refine.h"
 
 DEFINE_int32(runs, 3, "timed runs per configuration (the median is reported)");
@@ -80,7 +81,8 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance) {
         t.per_iteration_s = (x.solve.total_s - x.solve.initialization_s) / std::max(1, x.solve.iterations);
         t.evaluation_s = x.solve.evaluation_s / std::max(1, x.solve.iterations);
         t.linear_s = x.solve.linear_solver_s / std::max(1, x.solve.iterations);
-        t.rmse_m = x.rmse ? x.rmse->position_m : -1.0;
+        const TruthEvaluation truth = EvaluateAgainstTruth(d, x);
+        t.rmse_m = truth.rmse ? truth.rmse->position_m : -1.0;
         t.keyframes = x.problem->num_keyframes();
         t.observations = x.problem->num_observations();
         std::snprintf(t.solver, sizeof(t.solver), "%s", x.solve.linear_solver.c_str());

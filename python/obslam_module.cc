@@ -25,6 +25,7 @@
 #include "obslam/diagnostics/observability_report.h"
 #include "obslam/diagnostics/observed_flight.h"
 #include "obslam/report/estimator_summary.h"
+#include "obslam/report/truth_evaluation.h"
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/refine.h"
 
@@ -234,9 +235,10 @@ py::dict PyRefine(const Dataset& dataset, const std::string& gauge, const std::s
     py::gil_scoped_release release;
     return Take(obslam::Refine(dataset, options));
   }();
-  Warn(r.warnings);
+  const nlohmann::ordered_json summary = RefineSummaryJson(r, EvaluateAgainstTruth(dataset, r));
+  Warn(summary["warnings"].get<std::vector<std::string>>());
   if (!r.solve.converged) Raise("the solve did not converge (" + r.solve.termination + ")");
-  return EstimateDict(r.Estimate(), RefineSummaryJson(r));
+  return EstimateDict(r.Estimate(), summary);
 }
 
 py::dict PyEkf(const Dataset& dataset, const std::string& variant, const std::string& biases,
@@ -250,8 +252,9 @@ py::dict PyEkf(const Dataset& dataset, const std::string& variant, const std::st
     py::gil_scoped_release release;
     return Take(RunEkf(dataset, options));
   }();
-  Warn(r.warnings);
-  py::dict d = EstimateDict(r.estimate, EkfSummaryJson(r));
+  const nlohmann::ordered_json summary = EkfSummaryJson(r, EvaluateAgainstTruth(dataset, r));
+  Warn(summary["warnings"].get<std::vector<std::string>>());
+  py::dict d = EstimateDict(r.estimate, summary);
   d["lost"] = r.lost.has_value();
   return d;
 }

@@ -39,8 +39,7 @@ StatusOr<GroundTruth> GroundTruth::FromDataset(const Dataset& d) {
   return GroundTruth(std::move(states), false);
 }
 
-NavState GroundTruth::At(TimeNs t) const {
-  CHECK(Covers(t)) << "time " << t << " ns outside the ground truth";
+GroundTruth::Bracket GroundTruth::BracketOf(TimeNs t) const {
   const auto it = std::upper_bound(states_.begin(), states_.end(), t,
                                    [](TimeNs x, const GroundTruthState& s) { return x < s.t_ns; });
   const std::size_t j = std::min<std::size_t>(static_cast<std::size_t>(it - states_.begin()), states_.size() - 1);
@@ -48,6 +47,12 @@ NavState GroundTruth::At(TimeNs t) const {
   const GroundTruthState& a = states_[i];
   const GroundTruthState& b = states_[j];
   const double w = b.t_ns == a.t_ns ? 0.0 : static_cast<double>(t - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
+  return {a, b, w};
+}
+
+NavState GroundTruth::At(TimeNs t) const {
+  CHECK(Covers(t)) << "time " << t << " ns outside the ground truth";
+  const auto [a, b, w] = BracketOf(t);
   NavState x;
   x.p_n = (1.0 - w) * a.p_n + w * b.p_n;
   x.v_n = (1.0 - w) * a.v_n + w * b.v_n;
@@ -57,9 +62,12 @@ NavState GroundTruth::At(TimeNs t) const {
 }
 
 ImuBiases GroundTruth::BiasesAt(TimeNs t) const {
-  const auto it = std::upper_bound(states_.begin(), states_.end(), t,
-                                   [](TimeNs x, const GroundTruthState& s) { return x < s.t_ns; });
-  return it == states_.begin() ? states_.front().biases : std::prev(it)->biases;
+  CHECK(Covers(t)) << "time " << t << " ns outside the ground truth";
+  const auto [a, b, w] = BracketOf(t);
+  ImuBiases x;
+  x.accel = (1.0 - w) * a.biases.accel + w * b.biases.accel;
+  x.gyro = (1.0 - w) * a.biases.gyro + w * b.biases.gyro;
+  return x;
 }
 
 YawTranslation AlignPositionAndYaw(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
@@ -163,6 +171,21 @@ std::optional<double> LandmarkRmse(const std::vector<LandmarkSpec>& estimate, co
   }
   if (n == 0) return std::nullopt;
   return std::sqrt(sum / n);
+}
+
+TruthEvaluation EvaluateAgainstTruth(const Dataset& dataset, const TrajectoryEstimate& estimate, bool align) {
+  TruthEvaluation e;
+  const StatusOr<GroundTruth> truth = GroundTruth::FromDataset(dataset);
+  if (!truth.ok() || estimate.t_ns.empty()) return e;
+  RmseEvaluation rmse = EvaluateRmse(estimate.t_ns, estimate.states, truth.value(), align);
+  e.rmse = rmse.rmse;
+  e.note = std::move(rmse.note);
+  if (e.rmse && dataset.landmarks) e.landmark_rmse_m = LandmarkRmse(estimate.landmarks, *dataset.landmarks, e.rmse->alignment);
+  const TimeNs last = estimate.t_ns.back();
+  if (!estimate.biases.empty() && truth.value().has_biases() && truth.value().Covers(last)) {
+    e.true_final_biases = truth.value().BiasesAt(last);
+  }
+  return e;
 }
 
 }  // namespace obslam

@@ -10,6 +10,7 @@
 #include "obslam/core/strapdown_ins.h"
 #include "obslam/core/trajectory_evaluation.h"
 #include "obslam/report/estimator_summary.h"
+#include "obslam/report/truth_evaluation.h"
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/marginal_covariance.h"
 #include "obslam/solver/refine.h"
@@ -63,7 +64,7 @@ StatusOr<EstimatorSeries> RunFilter(const Dataset& dataset, const EkfOptions& op
   if (!r.ok()) return r.status();
   series.t_ns = r.value().estimate.t_ns;
   series.states = r.value().estimate.states;
-  series.summary = EkfSummaryJson(r.value());
+  series.summary = EkfSummaryJson(r.value(), EvaluateAgainstTruth(dataset, r.value()));
   return series;
 }
 
@@ -105,7 +106,7 @@ StatusOr<EstimatorSeries> RunBatch(const Dataset& dataset, const PaperReproducti
   }
   r.wall_time_s += c.seconds;
   r.covariances = std::move(cov).value();
-  series.summary = RefineSummaryJson(r);
+  series.summary = RefineSummaryJson(r, EvaluateAgainstTruth(dataset, r));
   return series;
 }
 

@@ -7,6 +7,7 @@
 
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/simulation.h"
+#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/diagnostics/observability_analysis.h"
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/refine.h"
@@ -38,9 +39,12 @@ int main() {
   refine.smoother.progress = false;
   const StatusOr<RefineResult> smoothed = Refine(dataset, refine);
   if (!smoothed.ok()) return Fail(smoothed.status());
-  if (!filtered.value().rmse || !smoothed.value().rmse) return Fail(Status::Error("no ground truth to compare with"));
-  std::printf("position RMSE: invariant EKF %.3f m, smoother %.3f m\n", filtered.value().rmse->position_m,
-              smoothed.value().rmse->position_m);
+  const TruthEvaluation filter_truth = EvaluateAgainstTruth(dataset, filtered.value().estimate, /*align=*/false);
+  const TruthEvaluation smoother_truth = EvaluateAgainstTruth(
+      dataset, smoothed.value().Estimate(), /*align=*/smoothed.value().problem->gauge() == GaugeMode::kFree);
+  if (!filter_truth.rmse || !smoother_truth.rmse) return Fail(Status::Error("no ground truth to compare with"));
+  std::printf("position RMSE: invariant EKF %.3f m, smoother %.3f m\n", filter_truth.rmse->position_m,
+              smoother_truth.rmse->position_m);
 
   const StatusOr<ObservabilityReport> report = AnalyzeObservability(scenario.value(), ObservabilityOptions{});
   if (!report.ok()) return Fail(report.status());

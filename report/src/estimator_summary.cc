@@ -1,11 +1,32 @@
 #include "obslam/report/estimator_summary.h"
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace obslam {
 
-nlohmann::ordered_json RefineSummaryJson(const RefineResult& r) {
+namespace {
+
+// The estimator's warnings, then the evaluation's note (the RMSE over part of
+// the flight, or none).
+std::vector<std::string> Warnings(std::vector<std::string> warnings, const TruthEvaluation& truth) {
+  if (!truth.note.empty()) warnings.push_back(truth.note);
+  return warnings;
+}
+
+nlohmann::ordered_json RmseJson(const TruthEvaluation& truth) {
+  nlohmann::ordered_json j = {{"samples", truth.rmse->samples},
+                              {"position_m", truth.rmse->position_m},
+                              {"velocity_mps", truth.rmse->velocity_mps},
+                              {"attitude_deg", truth.rmse->attitude_deg}};
+  if (truth.landmark_rmse_m) j["landmark_m"] = *truth.landmark_rmse_m;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvaluation& truth) {
   const SmootherProblem& p = *r.problem;
   nlohmann::ordered_json j;
   j["estimator"] = "batch";
@@ -38,20 +59,16 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r) {
                   {"evaluation", r.solve.evaluation_s},
                   {"linear_solver", r.solve.linear_solver_s},
                   {"covariance", r.covariances ? r.covariances->seconds : 0.0}};
-  if (!r.rmse_note.empty()) j["rmse_note"] = r.rmse_note;
-  j["warnings"] = r.warnings;
-  if (r.rmse) {
-    j["rmse"] = {{"samples", r.rmse->samples},
-                 {"position_m", r.rmse->position_m},
-                 {"velocity_mps", r.rmse->velocity_mps},
-                 {"attitude_deg", r.rmse->attitude_deg},
-                 {"aligned_4dof", r.rmse->alignment.has_value()}};
-    if (r.landmark_rmse_m) j["rmse"]["landmark_m"] = *r.landmark_rmse_m;
+  if (!truth.note.empty()) j["rmse_note"] = truth.note;
+  j["warnings"] = Warnings(r.warnings, truth);
+  if (truth.rmse) {
+    j["rmse"] = RmseJson(truth);
+    j["rmse"]["aligned_4dof"] = truth.rmse->alignment.has_value();
   }
   return j;
 }
 
-nlohmann::ordered_json EkfSummaryJson(const EkfResult& r) {
+nlohmann::ordered_json EkfSummaryJson(const EkfResult& r, const TruthEvaluation& truth) {
   nlohmann::ordered_json j;
   j["estimator"] = r.EstimatorName();
   j["wall_time_s"] = r.wall_time_s;
@@ -76,8 +93,8 @@ nlohmann::ordered_json EkfSummaryJson(const EkfResult& r) {
                              : nlohmann::ordered_json(nullptr);
   j["lost"] = r.lost ? nlohmann::ordered_json{{"at_s", r.lost->at_s}, {"why", r.lost->why}} : nlohmann::ordered_json(nullptr);
   j["times_s"] = {{"propagation", r.propagation_s}, {"update", r.update_s}};
-  if (!r.rmse_note.empty()) j["rmse_note"] = r.rmse_note;
-  j["warnings"] = r.warnings;
+  if (!truth.note.empty()) j["rmse_note"] = truth.note;
+  j["warnings"] = Warnings(r.warnings, truth);
   if (!r.estimate.biases.empty()) {
     const ImuBiases& b = r.estimate.biases.back();
     const Eigen::Matrix<double, 6, 1> sigma = r.estimate.bias_covariances.back().diagonal().cwiseSqrt();
@@ -86,23 +103,17 @@ nlohmann::ordered_json EkfSummaryJson(const EkfResult& r) {
                                 {"gyro", array(b.gyro)},
                                 {"accel_sigma", array(sigma.head<3>())},
                                 {"gyro_sigma", array(sigma.tail<3>())}};
-    if (r.true_final_biases) {
-      f["true_accel"] = array(r.true_final_biases->accel);
-      f["true_gyro"] = array(r.true_final_biases->gyro);
+    if (truth.true_final_biases) {
+      f["true_accel"] = array(truth.true_final_biases->accel);
+      f["true_gyro"] = array(truth.true_final_biases->gyro);
       Eigen::Matrix<double, 6, 1> e;
-      e << b.accel - r.true_final_biases->accel, b.gyro - r.true_final_biases->gyro;
+      e << b.accel - truth.true_final_biases->accel, b.gyro - truth.true_final_biases->gyro;
       const Eigen::Matrix<double, 6, 1> z = e.cwiseQuotient(sigma);
       f["error_sigmas"] = std::vector<double>(z.data(), z.data() + 6);
     }
     j["final_biases"] = f;
   }
-  if (r.rmse) {
-    j["rmse"] = {{"samples", r.rmse->samples},
-                 {"position_m", r.rmse->position_m},
-                 {"velocity_mps", r.rmse->velocity_mps},
-                 {"attitude_deg", r.rmse->attitude_deg}};
-    if (r.landmark_rmse_m) j["rmse"]["landmark_m"] = *r.landmark_rmse_m;
-  }
+  if (truth.rmse) j["rmse"] = RmseJson(truth);
   return j;
 }
 

@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "filter_alignment.h"
+#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/core/units.h"
 
 namespace obslam {
@@ -229,17 +230,6 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     r.estimate.landmarks.push_back({id, l.m_n, false});
     r.estimate.landmark_covariances.push_back(l.covariance);
   }
-  if (truth && !simulate_covariance) {
-    const RmseEvaluation e = EvaluateRmse(r.estimate.t_ns, r.estimate.states, *truth, /*align=*/false);
-    r.rmse = e.rmse;
-    r.rmse_note = e.note;
-    if (!r.estimate.biases.empty() && truth->has_biases() && truth->Covers(r.estimate.t_ns.back())) {
-      r.true_final_biases = truth->BiasesAt(r.estimate.t_ns.back());
-    }
-    if (r.rmse && dataset.landmarks) {
-      r.landmark_rmse_m = LandmarkRmse(r.estimate.landmarks, *dataset.landmarks, std::nullopt);
-    }
-  }
   if (r.alignment) {
     r.warnings.push_back("the start was aligned with the " + std::to_string(r.alignment->observations) +
                          " observations of the first " + std::to_string(r.alignment->window_s) +
@@ -258,7 +248,6 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     if (!r.lost) r.lost = overflowed;
   }
   if (r.lost) r.warnings.push_back("lost at " + std::to_string(r.lost->at_s) + " s: " + r.lost->why);
-  if (!r.rmse_note.empty()) r.warnings.push_back(r.rmse_note);
   r.wall_time_s = Since(start);
   return r;
 }

@@ -29,24 +29,6 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
     }
   }
 
-  const auto evaluation_start = std::chrono::steady_clock::now();
-  StatusOr<GroundTruth> truth = GroundTruth::FromDataset(dataset);
-  if (truth.ok()) {
-    const SmootherProblem& p = *r.problem;
-    std::vector<TimeNs> t;
-    std::vector<NavState> x;
-    for (int k = 0; k < p.num_keyframes(); ++k) {
-      t.push_back(p.keyframe_time(k));
-      x.push_back(p.State(k));
-    }
-    const RmseEvaluation e = EvaluateRmse(t, x, truth.value(), p.gauge() == GaugeMode::kFree);
-    r.rmse = e.rmse;
-    r.rmse_note = e.note;
-    if (r.rmse && dataset.landmarks) {
-      r.landmark_rmse_m = LandmarkRmse(r.Estimate().landmarks, *dataset.landmarks, r.rmse->alignment);
-    }
-  }
-  r.evaluation_s = Since(evaluation_start);
   const SmootherProblem& p = *r.problem;
   if (p.dropped_observations() > 0) {
     char text[200];
@@ -57,7 +39,6 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
                   ToSeconds(p.dropped_from()), ToSeconds(p.dropped_to()));
     r.warnings.push_back(text);
   }
-  if (!r.rmse_note.empty()) r.warnings.push_back(r.rmse_note);
   r.wall_time_s = Since(start);
   return r;
 }

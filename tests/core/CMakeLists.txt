@@ -25,5 +25,6 @@ obslam_add_test(
     so3_test.cc
     spline_trajectory_test.cc
     strapdown_ins_test.cc
+    trajectory_evaluation_test.cc
     write_errors_test.cc
   DEPS obslam_core)

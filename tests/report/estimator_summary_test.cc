@@ -23,14 +23,19 @@ TEST(EstimatorSummary, EkfSummaryOfAResultBuiltByHand) {
   Eigen::Matrix<double, 6, 1> sigma;
   sigma << 0.1, 0.2, 0.3, 1e-3, 1e-3, 2e-3;
   r.estimate.bias_covariances.assign(2, Eigen::Matrix<double, 6, 6>(sigma.cwiseAbs2().asDiagonal()));
-  r.true_final_biases = ImuBiases{};
   r.observations = 10;
   r.updates = 4;
   r.nis_sum = 12.0;
   r.gate = std::numeric_limits<double>::infinity();
   r.lost = LostFilter{2.5, "NIS"};
+  r.warnings = {"lost at 2.5 s: NIS"};
+  TruthEvaluation truth;
+  truth.true_final_biases = ImuBiases{};
+  truth.note = "RMSE over 1 of 2 estimate times";
+  truth.rmse = TrajectoryRmse{0.5, 0.25, 1.5, 1, std::nullopt};
+  truth.landmark_rmse_m = 2.0;
 
-  const nlohmann::ordered_json j = EkfSummaryJson(r);
+  const nlohmann::ordered_json j = EkfSummaryJson(r, truth);
   EXPECT_EQ(j["estimator"], "fej_ekf");
   EXPECT_EQ(j["biases"], "random_walk");
   EXPECT_EQ(j["epochs"], 2);
@@ -43,7 +48,21 @@ TEST(EstimatorSummary, EkfSummaryOfAResultBuiltByHand) {
   const double expected[6] = {1.0, -1.0, 1.0, 1.0, 2.0, -1.5};
   ASSERT_EQ(z.size(), 6u);
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(z[static_cast<std::size_t>(i)], expected[i], 1e-12) << i;
-  EXPECT_FALSE(j.contains("rmse"));
+  EXPECT_DOUBLE_EQ(j["rmse"]["position_m"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["rmse"]["velocity_mps"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(j["rmse"]["attitude_deg"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(j["rmse"]["landmark_m"].get<double>(), 2.0);
+  EXPECT_EQ(j["rmse"]["samples"], 1);
+  // The evaluation's note ends the estimator's warnings.
+  EXPECT_EQ(j["rmse_note"], truth.note);
+  EXPECT_EQ(j["warnings"], nlohmann::ordered_json::array({"lost at 2.5 s: NIS", truth.note}));
+
+  // Without ground truth: no rmse, no note, the bias errors not computed.
+  const nlohmann::ordered_json blind = EkfSummaryJson(r, TruthEvaluation{});
+  EXPECT_FALSE(blind.contains("rmse"));
+  EXPECT_FALSE(blind.contains("rmse_note"));
+  EXPECT_FALSE(blind["final_biases"].contains("error_sigmas"));
+  EXPECT_EQ(blind["warnings"].size(), 1u);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/simulation.h"
+#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/solver/ekf_run.h"
 
 namespace obslam {
@@ -15,6 +16,10 @@ Dataset LargeAttitudeError(std::uint64_t seed) {
   SimulationOptions o;
   o.seed = seed;
   return SimulateDataset(LoadScenario("large-attitude-error").value(), o).value().dataset;
+}
+
+TrajectoryRmse Rmse(const Dataset& d, const EkfResult& r) {
+  return EvaluateAgainstTruth(d, r.estimate, /*align=*/false).rmse.value();
 }
 
 EkfResult RunFilter(const Dataset& d, EkfVariant variant, EkfUpdate update) {
@@ -33,11 +38,11 @@ TEST(EkfGate, TheIteratedUpdateKeepsLockWhereTheSequentialGateStarved) {
   for (EkfVariant v : {EkfVariant::kStandard, EkfVariant::kFej, EkfVariant::kInvariant}) {
     const EkfResult sequential = RunFilter(d, v, EkfUpdate::kSequential);
     EXPECT_GT(2 * sequential.rejected, sequential.observations) << ToString(v);
-    EXPECT_GT(sequential.rmse->position_m, 10.0) << ToString(v);
+    EXPECT_GT(Rmse(d, sequential).position_m, 10.0) << ToString(v);
     const EkfResult iterated = RunFilter(d, v, EkfUpdate::kIterated);
     EXPECT_EQ(iterated.rejected, 0) << ToString(v);
-    EXPECT_LT(iterated.rmse->position_m, 0.25) << ToString(v);
-    EXPECT_LT(iterated.rmse->attitude_deg, 1.2) << ToString(v);
+    EXPECT_LT(Rmse(d, iterated).position_m, 0.25) << ToString(v);
+    EXPECT_LT(Rmse(d, iterated).attitude_deg, 1.2) << ToString(v);
   }
 }
 

@@ -35,7 +35,7 @@ TEST(EkfRun, AFilterToldTheWrongGravityIsLostTheSameFilterToldTheRightOneIsNot) 
     o.variant = v;
     const EkfResult good = RunEkf(right, o).value();
     EXPECT_FALSE(good.lost.has_value()) << ToString(v) << ": " << good.lost->why;
-    EXPECT_LT(good.rmse->position_m, 0.25) << ToString(v);
+    EXPECT_LT(EvaluateAgainstTruth(right, good.estimate, /*align=*/false).rmse.value().position_m, 0.25) << ToString(v);
     const EkfResult bad = RunEkf(wrong, o).value();
     ASSERT_TRUE(bad.lost.has_value()) << ToString(v);
     EXPECT_LT(bad.lost->at_s, 20.0) << ToString(v);

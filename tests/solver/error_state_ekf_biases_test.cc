@@ -10,6 +10,7 @@
 #include "imu_step_error.h"
 #include "obslam/core/chi_square.h"
 #include "obslam/core/ins_bias_error_model.h"
+#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/solver/ekf_run.h"
 #include "test_utils.h"
 
@@ -85,17 +86,19 @@ TEST(ErrorStateEkfBiases, ATurningFlightsBiasesAreFoundWithinTheFiltersSigmas) {
   none.auto_biases = false;
   none.biases = BiasMode::kNone;
   const EkfResult blind = RunEkf(d, none).value();
+  const double blind_rmse_m = EvaluateAgainstTruth(d, blind.estimate, /*align=*/false).rmse.value().position_m;
   const double nees_bound = ChiSquareQuantile(0.999, 6.0);
   for (EkfVariant v : {EkfVariant::kStandard, EkfVariant::kFej, EkfVariant::kInvariant}) {
     EkfOptions o;
     o.variant = v;  // auto: dataset.yaml has random walks
     const EkfResult r = RunEkf(d, o).value();
     EXPECT_EQ(r.options.biases, BiasMode::kRandomWalk) << ToString(v);
-    ASSERT_TRUE(r.true_final_biases.has_value());
+    const TruthEvaluation truth = EvaluateAgainstTruth(d, r.estimate, /*align=*/false);
+    ASSERT_TRUE(truth.true_final_biases.has_value());
     ASSERT_EQ(r.estimate.biases.size(), r.estimate.t_ns.size());
     Eigen::Matrix<double, 6, 1> e;
-    e << r.estimate.biases.back().accel - r.true_final_biases->accel,
-        r.estimate.biases.back().gyro - r.true_final_biases->gyro;
+    e << r.estimate.biases.back().accel - truth.true_final_biases->accel,
+        r.estimate.biases.back().gyro - truth.true_final_biases->gyro;
     const double nees = e.dot(r.estimate.bias_covariances.back().ldlt().solve(e));
     EXPECT_LT(nees, nees_bound) << ToString(v) << ": bias error " << e.transpose();
     // The biases were learnt, not held by their prior: sigmas well under it.
@@ -105,7 +108,7 @@ TEST(ErrorStateEkfBiases, ATurningFlightsBiasesAreFoundWithinTheFiltersSigmas) {
     EXPECT_NEAR(r.nis_sum / r.updates, 3.0, 0.3) << ToString(v);
     // A gate at 0.9999 rejects one in 1e4 consistent innovations.
     EXPECT_LE(r.rejected, 1e-3 * r.observations) << ToString(v);
-    EXPECT_LT(r.rmse->position_m, 0.25 * blind.rmse->position_m) << ToString(v);
+    EXPECT_LT(truth.rmse.value().position_m, 0.25 * blind_rmse_m) << ToString(v);
   }
 }
 

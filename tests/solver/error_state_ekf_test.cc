@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
+#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/refine.h"
 #include "paper_flights.h"
@@ -62,8 +63,6 @@ TEST(ErrorStateEkf, CovarianceSimulationKeepsYawUnobservableFrozenGeometryDoesNo
   EXPECT_LE(YawStd(tv), PriorYawStd(d));
   // Frozen r gives the spurious yaw information of the PWCS analysis.
   EXPECT_LT(YawStd(pwcs), 0.5 * PriorYawStd(d));
-  // The covariance simulation reports the truth as its trajectory.
-  EXPECT_FALSE(tv.rmse.has_value());
 }
 
 TEST(ErrorStateEkf, FejAndInvariantKeepTheYawGaugeTheStandardEkfLosesIt) {
@@ -89,7 +88,7 @@ TEST(ErrorStateEkf, FejAndInvariantKeepTheYawGaugeTheStandardEkfLosesIt) {
     // The bearing of a landmark almost below is far from linear; the
     // iterated update, which relinearises there, measured 0.21 m/s (the
     // one-shot update 0.15).
-    EXPECT_LT(r.rmse->velocity_mps, 0.3) << ToString(v);
+    EXPECT_LT(EvaluateAgainstTruth(d, r.estimate, /*align=*/false).rmse.value().velocity_mps, 0.3) << ToString(v);
   }
 }
 
@@ -195,7 +194,7 @@ TEST(ErrorStateEkf, InvariantConvergesFromADrawOfThePapersAttitudePrior) {
     // Measured 3.09 (stacked) and 3.21 (iterated): the nadir bearing's
     // nonlinearity, not a lost filter (that is a mean NIS of 1e2 and more).
     EXPECT_NEAR(r.nis_sum / r.updates, 3.0, 0.3) << ToString(update);
-    EXPECT_LT(r.rmse->position_m, 10.0) << ToString(update);
+    EXPECT_LT(EvaluateAgainstTruth(d, r.estimate, /*align=*/false).rmse.value().position_m, 10.0) << ToString(update);
     EXPECT_GT(YawStd(r), 0.85 * PriorYawStd(d)) << ToString(update);
   }
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include "obslam/core/chi_square.h"
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
+#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/core/so3.h"
 #include "obslam/core/strapdown_ins.h"
 #include "obslam/solver/refine.h"
@@ -91,9 +93,10 @@ TEST(SmootherConsistency, BeatsTheInsAloneTenfoldOnThePapersScenario) {
   const InsTrajectory ins = Mechanize(sim.dataset.config.initial, sim.dataset.imu, GravityNav(9.81));
   std::vector<TimeNs> t(ins.t_ns.begin(), ins.t_ns.end());
   const TrajectoryRmse ins_rmse = ComputeRmse(t, ins.states, GroundTruth::FromDataset(sim.dataset).value(), false);
-  std::printf("paper Section 6: position RMSE smoother %.2f m, INS alone %.0f m\n", r.rmse->position_m,
+  const TrajectoryRmse rmse = EvaluateAgainstTruth(sim.dataset, r.Estimate(), /*align=*/false).rmse.value();
+  std::printf("paper Section 6: position RMSE smoother %.2f m, INS alone %.0f m\n", rmse.position_m,
               ins_rmse.position_m);
-  EXPECT_LT(10.0 * r.rmse->position_m, ins_rmse.position_m);
+  EXPECT_LT(10.0 * rmse.position_m, ins_rmse.position_m);
 }
 
 TEST(SmootherConsistency, RealEurocImuWithSimulatedLandmarks) {
@@ -108,10 +111,11 @@ TEST(SmootherConsistency, RealEurocImuWithSimulatedLandmarks) {
   const RefineResult r = Refine(sim.dataset, options).value();
   ASSERT_TRUE(r.solve.converged) << r.solve.termination;
   EXPECT_EQ(r.problem->bias_mode(), BiasMode::kRandomWalk);  // estimated, not taken from the truth
-  ASSERT_TRUE(r.rmse.has_value());
+  const std::optional<TrajectoryRmse> rmse = EvaluateAgainstTruth(sim.dataset, r.Estimate(), /*align=*/false).rmse;
+  ASSERT_TRUE(rmse.has_value());
   std::printf("EuRoC V1_02, real IMU, biases estimated: position RMSE %.3f m, attitude %.2f deg\n",
-              r.rmse->position_m, r.rmse->attitude_deg);
-  EXPECT_LT(r.rmse->position_m, 0.05);
+              rmse->position_m, rmse->attitude_deg);
+  EXPECT_LT(rmse->position_m, 0.05);
   // The estimated gyro bias approaches EuRoC's own estimate.
   const GroundTruth truth = GroundTruth::FromDataset(sim.dataset).value();
   const int mid = r.problem->num_keyframes() / 2;

@@ -4,8 +4,8 @@
 // Accuracy of an estimated trajectory against ground truth.
 //
 // GroundTruth interpolates the dataset's truth at any time it covers: linear in
-// position and velocity, geodesic in attitude, between the two bracketing
-// samples. Velocity comes from groundtruth.csv; with only groundtruth.tum it is
+// position, velocity and IMU biases, geodesic in attitude, between the two
+// bracketing samples. Velocity comes from groundtruth.csv; with only groundtruth.tum it is
 // the central difference of the positions.
 //
 // Errors: position |p - p_true| [m], velocity |v - v_true| [m/s], attitude the
@@ -26,6 +26,7 @@
 #include "obslam/core/nav_state.h"
 #include "obslam/core/stamped_pose.h"
 #include "obslam/core/status.h"
+#include "obslam/core/trajectory_estimate.h"
 #include "obslam/core/yaw_translation.h"
 
 namespace obslam {
@@ -40,11 +41,20 @@ class GroundTruth {
   bool Covers(TimeNs t) const { return t >= states_.front().t_ns && t <= states_.back().t_ns; }
   TimeNs start_ns() const { return states_.front().t_ns; }
   TimeNs end_ns() const { return states_.back().t_ns; }
-  NavState At(TimeNs t) const;       // t covered
-  ImuBiases BiasesAt(TimeNs t) const;
+  NavState At(TimeNs t) const;         // t covered
+  ImuBiases BiasesAt(TimeNs t) const;  // t covered
   bool has_biases() const { return has_biases_; }
 
  private:
+  // The samples a, b with a.t_ns <= t <= b.t_ns, and t's weight w in [0, 1]
+  // from a to b.
+  struct Bracket {
+    const GroundTruthState& a;
+    const GroundTruthState& b;
+    double w;
+  };
+  Bracket BracketOf(TimeNs t) const;
+
   std::vector<GroundTruthState> states_;
   bool has_biases_ = true;
 };
@@ -85,6 +95,19 @@ Eigen::Matrix<double, 9, 1> NavErrorState(const NavState& truth, const NavState&
 
 std::optional<double> LandmarkRmse(const std::vector<LandmarkSpec>& estimate, const std::vector<LandmarkSpec>& truth,
                                    const std::optional<YawTranslation>& alignment);
+
+// An estimate against the dataset's ground truth: the RMSE and its note
+// (EvaluateRmse), the landmark RMSE after the same alignment (LandmarkRmse),
+// and the true biases at the estimate's last time when the estimate has biases
+// and groundtruth.csv has them there. All empty when the dataset has no ground
+// truth.
+struct TruthEvaluation {
+  std::optional<TrajectoryRmse> rmse;
+  std::string note;
+  std::optional<double> landmark_rmse_m;
+  std::optional<ImuBiases> true_final_biases;
+};
+TruthEvaluation EvaluateAgainstTruth(const Dataset& dataset, const TrajectoryEstimate& estimate, bool align);
 
 }  // namespace obslam
 

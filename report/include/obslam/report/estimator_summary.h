@@ -4,7 +4,9 @@
 // summary.json of `obslam refine` and `obslam ekf`, as JSON: the estimators
 // (solver/refine.h, solver/ekf_run.h) return plain result structs; their
 // reports for the command line, the benchmarks and the Python module are
-// built here.
+// built here, with their evaluation against the ground truth
+// (truth_evaluation.h; empty without ground truth). The evaluation's note
+// (the RMSE over part of the flight, or none) ends the warnings.
 //
 // refine's keys: estimator ("batch"), wall_time_s, converged, termination,
 // iterations, initialization (none, filter or windows),
@@ -36,13 +38,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/refine.h"
 
 namespace obslam {
 
-nlohmann::ordered_json RefineSummaryJson(const RefineResult& r);
-nlohmann::ordered_json EkfSummaryJson(const EkfResult& r);
+nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvaluation& truth);
+nlohmann::ordered_json EkfSummaryJson(const EkfResult& r, const TruthEvaluation& truth);
 
 }  // namespace obslam
 

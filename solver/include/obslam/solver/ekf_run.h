@@ -8,7 +8,8 @@
 // update. The covariance simulation (kTruth) needs the dataset's ground truth
 // (groundtruth.csv and landmarks.csv) and records the truth as its "estimate".
 //
-// Its report as summary.json is report/estimator_summary.h's.
+// Its evaluation against the ground truth is core/trajectory_evaluation.h's
+// EvaluateAgainstTruth (report/truth_evaluation.h chooses its options). Its report as summary.json is report/estimator_summary.h's.
 
 #include <functional>
 #include <optional>
@@ -18,7 +19,6 @@
 #include "obslam/core/dataset.h"
 #include "obslam/core/status.h"
 #include "obslam/core/trajectory_estimate.h"
-#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/solver/error_state_ekf.h"
 #include "obslam/solver/filter_divergence.h"
 
@@ -47,21 +47,15 @@ struct EkfResult {
   double propagation_s = 0.0;
   double update_s = 0.0;
   double wall_time_s = 0.0;
-  std::optional<TrajectoryRmse> rmse;
-  std::string rmse_note;  // trajectory_evaluation.h's EvaluateRmse
   // What the user must hear even with --quiet: observations left out, most
-  // of them rejected (the filter lost), RMSE over part of the flight.
+  // of them rejected (the filter lost).
   std::vector<std::string> warnings;
-  std::optional<double> landmark_rmse_m;
   // Set when the filter was judged lost (filter_divergence.h); the run
   // goes on to the end and its outputs are written: a lost filter is a
   // benchmark result. An estimate or vehicle covariance that stops being
   // finite is lost too, and ends the run at the epoch before (an error if
   // that is the first).
   std::optional<LostFilter> lost;
-  // The ground truth's biases at the last epoch (groundtruth.csv), when
-  // biases were estimated.
-  std::optional<ImuBiases> true_final_biases;
 
   std::string EstimatorName() const;
 };

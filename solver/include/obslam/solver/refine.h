@@ -2,18 +2,18 @@
 #define OBSLAM_SOLVER_REFINE_H_
 
 // Offline trajectory refinement of a dataset, end to end: build the
-// smoother's problem, solve it, compute the marginal covariances, and evaluate
-// against the ground truth when the dataset has it. Its report as summary.json
-// is report/estimator_summary.h's.
+// smoother's problem, solve it, and compute the marginal covariances. Its
+// evaluation against the ground truth is core/trajectory_evaluation.h's
+// EvaluateAgainstTruth, its report as summary.json report/estimator_summary.h's.
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "obslam/core/dataset.h"
 #include "obslam/core/status.h"
 #include "obslam/core/trajectory_estimate.h"
-#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/solver/batch_smoother.h"
 #include "obslam/solver/marginal_covariance.h"
 #include "obslam/solver/smoother_problem.h"
@@ -30,14 +30,10 @@ struct RefineResult {
   SolveReport solve;
   std::optional<MarginalCovariances> covariances;
   std::string covariance_error;  // why covariances are missing, if they are
-  std::optional<TrajectoryRmse> rmse;
-  std::string rmse_note;  // trajectory_evaluation.h's EvaluateRmse
-  // What the user must hear even with --quiet: data left out, RMSE over part
-  // of the flight (summary.json: warnings).
+  // What the user must hear even with --quiet: data left out (summary.json:
+  // warnings).
   std::vector<std::string> warnings;
-  std::optional<double> landmark_rmse_m;
   double build_s = 0.0;
-  double evaluation_s = 0.0;
   double wall_time_s = 0.0;
 
   TrajectoryEstimate Estimate() const;
