@@ -26,7 +26,7 @@ int RunEkf() {
   if (!FromString(FLAGS_sign, &options.sign)) {
     return UsageError("--sign must be consistent or paper, got " + QuoteForMessage(FLAGS_sign));
   }
-  if (std::string error; !BiasModeFromFlags(&options.auto_biases, &options.biases, &error)) return UsageError(error);
+  if (std::string error; !BiasModeFromFlags(&options.biases, &error)) return UsageError(error);
   if (!FromString(FLAGS_update, &options.update)) {
     return UsageError("--update must be iterated, stacked or sequential, got " + QuoteForMessage(FLAGS_update));
   }
@@ -53,7 +53,7 @@ int RunEkf() {
 
   TextTable table({"", ""});
   table.AddRow({"estimator", r.EstimatorName() + " (landmarks: " + ToString(options.landmark_initialization) + ")"});
-  table.AddRow({"biases", ToString(r.options.biases)});
+  table.AddRow({"biases", ToString(r.options.biases.value_or(BiasMode::kNone))});
   if (!r.estimate.biases.empty()) {
     const ImuBiases& b = r.estimate.biases.back();
     const Eigen::Matrix<double, 6, 1> s = r.estimate.bias_covariances.back().diagonal().cwiseSqrt();

@@ -5,9 +5,10 @@
 
 namespace obslam::apps {
 
-bool BiasModeFromFlags(bool* automatic, BiasMode* mode, std::string* error) {
-  *automatic = FLAGS_biases == "auto";
-  if (!*automatic && !FromString(FLAGS_biases, mode)) {
+bool BiasModeFromFlags(std::optional<BiasMode>* mode, std::string* error) {
+  mode->reset();
+  if (FLAGS_biases == "auto") return true;
+  if (!FromString(FLAGS_biases, &mode->emplace())) {
     *error = "--biases must be auto, none, constant or random_walk, got " + QuoteForMessage(FLAGS_biases);
     return false;
   }
@@ -19,7 +20,7 @@ bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
     *error = "--gauge must be prior, fixed or free, got " + QuoteForMessage(FLAGS_gauge);
     return false;
   }
-  if (!BiasModeFromFlags(&o->auto_biases, &o->biases, error)) return false;
+  if (!BiasModeFromFlags(&o->biases, error)) return false;
   if (!FromString(FLAGS_linear_solver, &o->linear_solver)) {
     *error = "--linear_solver must be auto, sparse_schur or sparse_normal_cholesky";
     return false;

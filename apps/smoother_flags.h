@@ -5,6 +5,7 @@
 // (--gauge, --biases, --linear_solver, --robust_loss, --landmark_prior,
 // --max_iterations, --quiet).
 
+#include <optional>
 #include <string>
 
 #include "obslam/solver/smoother_options.h"
@@ -15,7 +16,7 @@ namespace obslam::apps {
 bool SmootherOptionsFromFlags(SmootherOptions* options, std::string* error);
 
 // --biases, which ekf shares: `automatic` for auto, else the mode named.
-bool BiasModeFromFlags(bool* automatic, BiasMode* mode, std::string* error);
+bool BiasModeFromFlags(std::optional<BiasMode>* mode, std::string* error);
 
 }  // namespace obslam::apps
 

@@ -184,9 +184,9 @@ void PyWrite(const Dataset& dataset, const std::string& dir, bool overwrite) {
 }
 
 // "auto" or a BiasMode, as --biases.
-void ParseBiases(const std::string& text, bool* automatic, BiasMode* mode) {
-  *automatic = text == "auto";
-  if (!*automatic) *mode = Parse<BiasMode>("biases", text, "auto, none, constant or random_walk");
+std::optional<BiasMode> ParseBiases(const std::string& text) {
+  if (text == "auto") return std::nullopt;
+  return Parse<BiasMode>("biases", text, "auto, none, constant or random_walk");
 }
 
 SmootherOptions Smoother(const std::string& gauge, const std::string& biases, int max_iterations,
@@ -194,7 +194,7 @@ SmootherOptions Smoother(const std::string& gauge, const std::string& biases, in
   SmootherOptions o;
   o.gauge = Parse<GaugeMode>("gauge", gauge, "prior, fixed or free");
   o.robust_loss = Parse<RobustLoss>("robust_loss", robust_loss, "none, huber or cauchy");
-  ParseBiases(biases, &o.auto_biases, &o.biases);
+  o.biases = ParseBiases(biases);
   if (max_iterations < 1) throw py::value_error("max_iterations must be positive");
   o.max_iterations = max_iterations;
   o.progress = false;
@@ -245,7 +245,7 @@ py::dict PyEkf(const Dataset& dataset, const std::string& variant, const std::st
              const std::string& alignment, const std::string& update) {
   EkfOptions options;
   options.variant = Parse<EkfVariant>("variant", variant, "standard, fej, invariant or truth");
-  ParseBiases(biases, &options.auto_biases, &options.biases);
+  options.biases = ParseBiases(biases);
   options.alignment = Parse<StartAlignment>("alignment", alignment, "auto, on or off");
   options.update = Parse<EkfUpdate>("update", update, "iterated, stacked or sequential");
   EkfResult r = [&] {

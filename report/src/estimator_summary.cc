@@ -74,7 +74,7 @@ nlohmann::ordered_json EkfSummaryJson(const EkfResult& r, const TruthEvaluation&
   j["wall_time_s"] = r.wall_time_s;
   j["variant"] = ToString(r.options.variant);
   j["landmark_initialization"] = ToString(r.options.landmark_initialization);
-  j["biases"] = ToString(r.options.biases);
+  j["biases"] = ToString(r.options.biases.value_or(BiasMode::kNone));
   j["epochs"] = r.estimate.t_ns.size();
   j["landmarks"] = r.estimate.landmarks.size();
   j["observations"] = r.observations;

@@ -86,9 +86,8 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   }
 
   EkfOptions resolved = options;
-  StatusOr<BiasMode> biases = ResolveBiasMode(options.auto_biases, options.biases, c.imu);
+  StatusOr<BiasMode> biases = ResolveBiasMode(options.biases, c.imu);
   if (!biases.ok()) return biases.status();
-  resolved.auto_biases = false;
   resolved.biases = biases.value();
 
   const TimeNs t0 = dataset.imu.front().t_ns;

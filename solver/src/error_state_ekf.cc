@@ -38,7 +38,7 @@ ErrorStateEkf::ErrorStateEkf(const DatasetConfig& config, const EkfOptions& opti
                              const Eigen::Matrix<double, 9, 9>& P0)
     : config_(config), options_(options), g_n_(config.gravity_n()), t_(t0), x_(x0), b_(config.initial_biases()) {
   R_ = MeasurementSigma(config.camera).cwiseAbs2().asDiagonal();
-  if (options.biases == BiasMode::kNone) {
+  if (options.biases.value_or(BiasMode::kNone) == BiasMode::kNone) {
     P_ = P0;
   } else {
     vehicle_dim_ = kBiasedVehicleErrorDim;

@@ -37,7 +37,6 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
   }
   EkfOptions options;
   options.variant = EkfVariant::kInvariant;
-  options.auto_biases = false;
   options.biases = p->bias_mode();
   options.landmark_window_s = kLandmarkWindowS;
   options.min_update_interval_s = ObservationsPerEpoch(d.observations) / kObservationsPerSecond;

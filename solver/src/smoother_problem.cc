@@ -177,7 +177,7 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   p->gauge_ = options.gauge;
   p->camera_model_ = c.camera.model;
   p->gravity_ = c.gravity;
-  StatusOr<BiasMode> biases = ResolveBiasMode(options.auto_biases, options.biases, c.imu);
+  StatusOr<BiasMode> biases = ResolveBiasMode(options.biases, c.imu);
   if (!biases.ok()) return biases.status();
   p->bias_mode_ = biases.value();
 

@@ -134,7 +134,6 @@ TEST(BatchSmoother, FilterAndWindowInitialisationReachTheSameOptimum) {
   // windows did not converge here). The flight's biases are zero, so the
   // larger model, whose b = 0 costs nothing more, ends at most a hair lower.
   SmootherOptions with_biases = filter;
-  with_biases.auto_biases = false;
   with_biases.biases = BiasMode::kConstant;
   auto c = SmootherProblem::Build(d, with_biases).value();
   const SolveReport rc = Solve(with_biases, c.get());

@@ -83,7 +83,6 @@ TEST(ErrorStateEkfBiases, ATurningFlightsBiasesAreFoundWithinTheFiltersSigmas) {
   const Dataset d = testing::BiasedFlight(/*seed=*/3).value();
   EkfOptions none;
   none.variant = EkfVariant::kInvariant;
-  none.auto_biases = false;
   none.biases = BiasMode::kNone;
   const EkfResult blind = RunEkf(d, none).value();
   const double blind_rmse_m = EvaluateAgainstTruth(d, blind.estimate, /*align=*/false).rmse.value().position_m;
@@ -116,7 +115,6 @@ TEST(ErrorStateEkfBiases, AnExplicitRandomWalkNeedsTheRandomWalks) {
   Dataset d = testing::BiasedFlight(/*seed=*/4).value();
   d.config.imu.gyro_bias_random_walk = 0.0;
   EkfOptions o;
-  o.auto_biases = false;
   o.biases = BiasMode::kRandomWalk;
   const StatusOr<EkfResult> r = RunEkf(d, o);
   ASSERT_FALSE(r.ok());

@@ -54,7 +54,6 @@ std::unique_ptr<SmootherProblem> SolvedShortFlight(GaugeMode gauge, BiasMode bia
   SmootherOptions options;
   options.progress = false;
   options.gauge = gauge;
-  options.auto_biases = false;
   options.biases = biases;
   std::unique_ptr<SmootherProblem> p = SmootherProblem::Build(sim.dataset, options).value();
   EXPECT_TRUE(Solve(options, p.get()).converged);

@@ -4,6 +4,7 @@
 // How an estimator (the batch smoother, the EKF) models the IMU biases, and
 // the one rule that resolves `--biases auto`.
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -20,10 +21,10 @@ enum class BiasMode {
 std::string ToString(BiasMode mode);
 bool FromString(std::string_view text, BiasMode* mode);
 
-// `automatic`: kRandomWalk when the IMU model has both bias random walks,
-// else kNone. An explicit kRandomWalk without them is an error naming the
-// dataset.yaml keys.
-StatusOr<BiasMode> ResolveBiasMode(bool automatic, BiasMode requested, const ImuSpec& imu);
+// The requested mode; none requested (`--biases auto`): kRandomWalk when the
+// IMU model has both bias random walks, else kNone. A requested kRandomWalk
+// without them is an error naming the dataset.yaml keys.
+StatusOr<BiasMode> ResolveBiasMode(const std::optional<BiasMode>& requested, const ImuSpec& imu);
 
 }  // namespace obslam
 

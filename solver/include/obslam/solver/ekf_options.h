@@ -4,6 +4,7 @@
 // Options of the error-state EKF (error_state_ekf.h), and the variants it
 // names.
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -84,10 +85,9 @@ constexpr double kAutoAlignAttitudeSigmaDeg = 5.0;
 
 struct EkfOptions {
   EkfVariant variant = EkfVariant::kStandard;
-  // IMU bias states (error_state_ekf.h); auto_biases: bias_mode.h's rule
-  // (random walk when dataset.yaml gives both random walks), like refine.
-  bool auto_biases = true;
-  BiasMode biases = BiasMode::kNone;
+  // IMU bias states (error_state_ekf.h); empty: bias_mode.h's rule (random
+  // walk when dataset.yaml gives both random walks), like refine.
+  std::optional<BiasMode> biases;
   LandmarkInitialization landmark_initialization = LandmarkInitialization::kFirstObservation;
   // U_m of kAugmentedPrior when dataset.yaml has no landmark_prior_var [m^2].
   double landmark_prior_var = 1e9;

@@ -106,8 +106,8 @@ class ErrorStateEkf {
  public:
   // The filter at time t0 with the state x0 and covariance P0 of (dp, dv,
   // psi); estimated biases start at dataset.yaml's `biases` with its
-  // bias_prior variances, uncorrelated. options.biases is taken as it is
-  // (RunEkf resolves auto_biases first).
+  // bias_prior variances, uncorrelated. options.biases is taken as it is,
+  // empty as kNone (RunEkf resolves an empty one by bias_mode.h's rule first).
   ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
                 const Eigen::Matrix<double, 9, 9>& P0);
 

@@ -3,6 +3,7 @@
 
 // Options of the batch smoother, and the conventions they name.
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -60,9 +61,8 @@ struct SmootherOptions {
   GaugeMode gauge = GaugeMode::kPrior;
   // Bias model (bias_mode.h; kConstant: one bias block for the flight,
   // kRandomWalk: one per keyframe linked by the random-walk factor, both with
-  // dataset.yaml's bias_prior on the first); auto_biases: ResolveBiasMode's rule.
-  bool auto_biases = true;
-  BiasMode biases = BiasMode::kNone;
+  // dataset.yaml's bias_prior on the first); empty: ResolveBiasMode's rule.
+  std::optional<BiasMode> biases;
   // Prior on every landmark, around its first-observation estimate, with
   // dataset.yaml's landmark_prior_var (the paper's 1e9 m^2): off by default.
   bool landmark_prior = false;
