@@ -73,6 +73,12 @@ int RunObservability() {
     return UsageError("--method must be auto, dense or eliminated, got " + QuoteForMessage(FLAGS_method));
   }
   options.rank.relative_tolerance = FLAGS_rank_tol;
+  std::optional<BiasMode> biases;
+  if (std::string error; !BiasModeFromFlags(&biases, &error)) return UsageError(error);
+  options.biases = biases == BiasMode::kConstant || biases == BiasMode::kRandomWalk;
+  if (options.biases && options.sign == AttitudeSign::kPaper) {
+    return UsageError("--biases " + FLAGS_biases + " has the consistent attitude sign only (not --sign paper)");
+  }
 
   // The --over_time folder, checked before the work.
   std::optional<OutputFolder> over_time_folder;

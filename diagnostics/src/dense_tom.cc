@@ -4,29 +4,33 @@
 
 namespace obslam {
 
-void DenseTom::AddVehicleRows(const MatrixX9d& A) {
+template <int V>
+void BasicDenseTom<V>::AddVehicleRows(const VehicleRows& A) {
   blocks_.push_back({A, -1});
   rows_ += static_cast<int>(A.rows());
 }
 
-void DenseTom::AddLandmarkRows(int landmark, const Matrix39d& A) {
+template <int V>
+void BasicDenseTom<V>::AddLandmarkRows(int landmark, const LandmarkRows& A) {
   CHECK(landmark >= 0 && landmark < num_landmarks_) << "landmark index " << landmark;
   blocks_.push_back({A, landmark});
   rows_ += 3;
 }
 
-Eigen::MatrixXd DenseTom::Matrix() const {
+template <int V>
+Eigen::MatrixXd BasicDenseTom<V>::Matrix() const {
   Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(rows_, columns());
   int row = 0;
   for (const Block& b : blocks_) {
     const auto k = static_cast<int>(b.A.rows());
-    Q.block(row, 0, k, kVehicleErrorDim) = b.A;
-    if (b.landmark >= 0) {
-      Q.block(row, LandmarkErrorOffset(b.landmark), 3, 3).setIdentity();
-    }
+    Q.block(row, 0, k, V) = b.A;
+    if (b.landmark >= 0) Q.block(row, V + 3 * b.landmark, 3, 3).setIdentity();
     row += k;
   }
   return Q;
 }
+
+template class BasicDenseTom<kVehicleErrorDim>;
+template class BasicDenseTom<kBiasedVehicleErrorDim>;
 
 }  // namespace obslam

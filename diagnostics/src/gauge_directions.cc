@@ -5,6 +5,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
+#include <glog/logging.h>
+
+#include "obslam/core/ins_bias_error_model.h"
 
 #include "obslam/core/yaw_translation.h"
 #include "obslam/diagnostics/numerical_rank.h"
@@ -30,7 +33,8 @@ std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout, const Nav
   const auto add = [&](std::string name, const Eigen::Matrix<double, 9, 1>& x0, const char* unit) {
     GaugeDirection g;
     g.name = std::move(name);
-    g.x0 = x0;
+    g.x0 = Eigen::VectorXd::Zero(layout.vehicle_dim());
+    g.x0.head<9>() = x0;
     g.unit = unit;
     g.always_reported = g.unit != "m/s";
     dictionary.push_back(std::move(g));
@@ -58,9 +62,36 @@ std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout, const Nav
   return dictionary;
 }
 
+std::vector<GaugeDirection> BiasDirections(const NavState& first_state, const Eigen::Vector3d& g_n) {
+  std::vector<GaugeDirection> entries;
+  const Eigen::Matrix<double, 9, 6> T = WorldMotionTangent(first_state);
+  const auto add = [&](std::string name, const Eigen::Matrix<double, 15, 1>& x0, const char* unit, bool always) {
+    GaugeDirection g;
+    g.name = std::move(name);
+    g.x0 = x0;
+    g.unit = unit;
+    g.always_reported = always;
+    entries.push_back(std::move(g));
+  };
+  const char* const tilts[2] = {"roll_accel_bias", "pitch_accel_bias"};
+  for (int i = 0; i < 2; ++i) {
+    Eigen::Matrix<double, 15, 1> x0 = Eigen::Matrix<double, 15, 1>::Zero();
+    x0.head<9>() = T.col(3 + i);
+    x0.segment<3>(kAccelBias) = first_state.C_nb.transpose() * g_n.cross(Eigen::Vector3d::Unit(i));
+    add(tilts[i], x0, "rad", true);
+  }
+  const char* const axes[6] = {"accel_bias_x", "accel_bias_y", "accel_bias_z", "gyro_bias_x", "gyro_bias_y", "gyro_bias_z"};
+  for (int i = 0; i < 6; ++i) {
+    Eigen::Matrix<double, 15, 1> x0 = Eigen::Matrix<double, 15, 1>::Zero();
+    x0[kAccelBias + i] = 1.0;
+    add(axes[i], x0, i < 3 ? "m/s^2" : "rad/s", false);
+  }
+  return entries;
+}
+
 NullSpaceColumns NullSpaceColumns::Of(const StateLayout& layout) {
   NullSpaceColumns c;
-  c.first_state.resize(9);
+  c.first_state.resize(static_cast<std::size_t>(layout.vehicle_dim()));
   std::iota(c.first_state.begin(), c.first_state.end(), layout.VehicleOffset(0));
   c.name = [layout](int column) { return layout.ColumnName(column); };
   return c;
@@ -92,8 +123,10 @@ GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& n
     }
     return m;
   }
-  Eigen::MatrixXd N0(9, null_space.cols());
-  for (int i = 0; i < 9; ++i) N0.row(i) = null_space.row(columns.first_state[static_cast<std::size_t>(i)]);
+  const auto dim = static_cast<int>(columns.first_state.size());
+  CHECK_EQ(dim, gauge.x0.size()) << gauge.name << ": a dictionary entry of another state layout";
+  Eigen::MatrixXd N0(dim, null_space.cols());
+  for (int i = 0; i < dim; ++i) N0.row(i) = null_space.row(columns.first_state[static_cast<std::size_t>(i)]);
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(N0, Eigen::ComputeThinU | Eigen::ComputeThinV);
   Eigen::Index r = 0;
   while (r < svd.singularValues().size() && svd.singularValues()[r] > kTouchesFirstState) ++r;

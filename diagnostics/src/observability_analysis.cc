@@ -34,8 +34,9 @@ SubspaceAnalysis Describe(RankResult rank, TomMethod method, int rows, const Sta
   return a;
 }
 
-// Rank and null space of the TOM whose rows `generate` streams into a sink.
-template <typename Generate>
+// Rank and null space of the TOM whose rows `generate` streams into a sink
+// (V = 9 vehicle columns, or 15 with the bias errors).
+template <int V = kVehicleErrorDim, typename Generate>
 SubspaceAnalysis AnalyzeTom(const Generate& generate, double rows, const StateLayout& layout,
                             const std::vector<GaugeDirection>& dictionary,
                             const ObservabilityOptions& options) {
@@ -44,17 +45,17 @@ SubspaceAnalysis AnalyzeTom(const Generate& generate, double rows, const StateLa
     method = rows * layout.columns() <= kMaxDenseEntries ? TomMethod::kDense : TomMethod::kEliminated;
   }
   if (method == TomMethod::kDense) {
-    DenseTom tom(layout.num_landmarks());
+    BasicDenseTom<V> tom(layout.num_landmarks());
     generate(&tom);
     return Describe(ComputeNumericalRank(tom.Matrix(), options.rank), method, tom.rows(), layout,
                     dictionary, options);
   }
-  LandmarkEliminatedTom tom(layout.num_landmarks());
+  BasicLandmarkEliminatedTom<V> tom(layout.num_landmarks());
   generate(&tom);
   return Describe(tom.Analyze(options.rank), method, tom.rows(), layout, dictionary, options);
 }
 
-std::string Status(bool observable) { return observable ? "observable" : "unobservable"; }
+std::string Observability(bool observable) { return observable ? "observable" : "unobservable"; }
 
 std::string Disagreement(const GaugeRow& g) {
   if (g.name == "yaw" && g.pwcs_observable && !g.time_varying_observable) {
@@ -66,8 +67,8 @@ std::string Disagreement(const GaugeRow& g) {
            "Trust the time-varying result; only absolute information (a position fix, a known "
            "landmark, a heading sensor) fixes yaw.";
   }
-  return g.name + ": PWCS says " + Status(g.pwcs_observable) + ", the time-varying TOM says " +
-         Status(g.time_varying_observable) + ".";
+  return g.name + ": PWCS says " + Observability(g.pwcs_observable) + ", the time-varying TOM says " +
+         Observability(g.time_varying_observable) + ".";
 }
 
 }  // namespace
@@ -175,6 +176,26 @@ void FillGauges(const std::vector<GaugeDirection>& dictionary, const StateLayout
   }
 }
 
+// The analysis with bias errors: `generate` streams the biased rows.
+template <typename Generate>
+void AnalyzeBiases(const Generate& generate, const StateLayout& layout, const NavState& x0, const Eigen::Vector3d& g_n,
+                   const ObservabilityOptions& options, ObservabilityReport* report) {
+  StateLayout biased = layout;
+  biased.biases = true;
+  std::vector<GaugeDirection> dictionary = GaugeDictionary(biased, x0);
+  for (GaugeDirection& g : BiasDirections(x0, g_n)) dictionary.push_back(std::move(g));
+  report->has_biases = true;
+  report->biased = AnalyzeTom<kBiasedVehicleErrorDim>(generate, 3.0 * static_cast<double>(report->observations),
+                                                      biased, dictionary, options);
+  const NullSpaceColumns columns = NullSpaceColumns::Of(biased);
+  for (const GaugeDirection& g : dictionary) {
+    const GaugeMembership m = Membership(g, report->biased.rank.null_space, columns, options.angle_tolerance_rad);
+    // (Landmarks never seen are in the null space line; biases change nothing for them.)
+    if (g.is_landmark() || (!g.always_reported && !m.unobservable(g))) continue;
+    report->bias_directions.push_back({g.name, !m.unobservable(g), m.max_angle_rad});
+  }
+}
+
 // The segment start times [s, from t0] of a model.
 std::vector<double> SegmentStarts(const PwcsModel& model) {
   std::vector<double> starts;
@@ -212,9 +233,17 @@ StatesAtEpochs Stack(const StateEpoch& first, const std::vector<StateEpoch>& epo
 
 }  // namespace
 
+Status CheckBiasOptions(const ObservabilityOptions& options) {
+  if (options.biases && options.sign == AttitudeSign::kPaper) {
+    return Status::Error("the analysis with IMU biases has the consistent attitude sign only (--sign consistent)");
+  }
+  return Status::Ok();
+}
+
 StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
                                                    const ObservabilityOptions& options) {
   const auto start_time = std::chrono::steady_clock::now();
+  if (Status s = CheckBiasOptions(options); !s.ok()) return s;
   StatusOr<std::unique_ptr<Trajectory>> trajectory_or = MakeTrajectory(scenario);
   if (!trajectory_or.ok()) return trajectory_or.status();
   const Trajectory& trajectory = *trajectory_or.value();
@@ -246,6 +275,13 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
         AppendTimeVaryingTomRows(trajectory, landmarks_n, schedule, options.sign, sink);
       },
       3.0 * static_cast<double>(schedule.num_observations), layout, dictionary, options);
+  if (options.biases) {
+    AnalyzeBiases(
+        [&](BiasedTomRows* sink) {
+          AppendBiasedTimeVaryingTomRows(trajectory, landmarks_n, schedule, scenario.imu.rate_hz, sink);
+        },
+        layout, x0, trajectory.gravity_n(), options, &report);
+  }
 
   // PWCS: the flight's own segments, or those found in its specific force.
   if (const auto* segments = dynamic_cast<const SegmentsTrajectory*>(&trajectory)) {
@@ -285,6 +321,7 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
 StatusOr<ObservabilityReport> AnalyzeObservability(const ObservedFlight& flight, const ObservabilityOptions& options) {
   const auto start_time = std::chrono::steady_clock::now();
   if (flight.epochs.empty()) return Status::Error(flight.name + ": no camera epoch to analyse");
+  if (Status s = CheckBiasOptions(options); !s.ok()) return s;
   ObservabilityReport report;
   report.scenario = flight.name;
   report.camera = flight.camera;
@@ -305,6 +342,13 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const ObservedFlight& flight,
         AppendTimeVaryingTomRows(flight.first, flight.epochs, flight.landmarks_n, flight.g_n, options.sign, sink);
       },
       3.0 * static_cast<double>(report.observations), layout, dictionary, options);
+  if (options.biases) {
+    AnalyzeBiases(
+        [&](BiasedTomRows* sink) {
+          AppendBiasedTimeVaryingTomRows(flight.first, flight.epochs, flight.landmarks_n, flight.g_n, sink);
+        },
+        layout, flight.first.state, flight.g_n, options, &report);
+  }
   const StatesAtEpochs s = Stack(flight.first, flight.epochs);
   if (s.times.size() >= 2) {
     const PwcsModel pwcs =

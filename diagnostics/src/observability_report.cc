@@ -54,6 +54,22 @@ nlohmann::ordered_json SubspaceJson(const SubspaceAnalysis& a) {
   return j;
 }
 
+// The analysis with constant bias errors, when asked for.
+std::string BiasText(const ObservabilityReport& r) {
+  if (!r.has_biases) return "";
+  const SubspaceAnalysis& a = r.biased;
+  std::string out = "\nWith constant IMU biases (time-varying TOM over dp, dv, psi, dba, dbg, dm): rank " +
+                    std::to_string(a.rank.rank) + " of " + std::to_string(a.rank.columns) + ", nullity " +
+                    std::to_string(a.rank.nullity()) + ", gap " + Gap(a.rank.gap) +
+                    (a.rank.weak > 0 ? ", weak " + std::to_string(a.rank.weak) : "") + ", " + ToString(a.method) +
+                    "\n  null space:       " + NullSpaceText(a) + "\n  observable modes: " + ModesText(a) + "\n";
+  TextTable directions({"direction", "with biases", "angle to the null space [rad]"});
+  for (const BiasDirectionRow& d : r.bias_directions) {
+    directions.AddRow({d.name, d.observable ? "observable" : "unobservable", FormatG(d.angle_rad, 2)});
+  }
+  return out + directions.Render();
+}
+
 }  // namespace
 
 std::string FormatObservabilityText(const ObservabilityReport& r) {
@@ -82,7 +98,7 @@ std::string FormatObservabilityText(const ObservabilityReport& r) {
            " rows\n  null space:       " + NullSpaceText(r.time_varying) +
            "\n  observable modes: " + ModesText(r.time_varying) +
            "\n(no PWCS analysis: the flight has a single epoch)\n";
-    return out;
+    return out + BiasText(r);
   }
   out += "PWCS local observability per segment (r frozen at the segment start; segments: " + r.segments_source +
          ")\n";
@@ -129,7 +145,7 @@ std::string FormatObservabilityText(const ObservabilityReport& r) {
            FormatG(r.null_space_angle_rad, 2) + " rad)\n";
   }
   for (const std::string& d : r.disagreements) out += "  " + d + "\n";
-  return out;
+  return out + BiasText(r);
 }
 
 nlohmann::ordered_json ObservabilityJson(const ObservabilityReport& r) {
@@ -174,6 +190,17 @@ nlohmann::ordered_json ObservabilityJson(const ObservabilityReport& r) {
   j["gauges"] = gauges;
   if (r.has_pwcs) j["null_space_max_principal_angle_rad"] = r.null_space_angle_rad;
   j["disagreements"] = r.disagreements;
+  if (r.has_biases) {
+    nlohmann::ordered_json biased = SubspaceJson(r.biased);
+    nlohmann::ordered_json directions = nlohmann::ordered_json::array();
+    for (const BiasDirectionRow& d : r.bias_directions) {
+      directions.push_back({{"name", d.name},
+                            {"time_varying", d.observable ? "observable" : "unobservable"},
+                            {"angle_rad", d.angle_rad}});
+    }
+    biased["directions"] = directions;
+    j["with_biases"] = biased;
+  }
   j["elapsed_s"] = r.elapsed_s;
   return j;
 }

@@ -87,7 +87,8 @@ ObservableModes NameObservableModes(const StateLayout& layout, const Eigen::Matr
   const bool large = layout.num_landmarks() > kMaxLandmarksForComponents;
   // Blocks, in the candidate order of the header comment.
   std::vector<Functional> blocks;
-  for (int b = 0; b < 3; ++b) {
+  const int vehicle_blocks = layout.vehicle_dim() / 3;
+  for (int b = 0; b < vehicle_blocks; ++b) {
     blocks.push_back({layout.VehicleBlockName(0, b), BlockRows(n, 3 * b, -1)});
   }
   if (!large) {
@@ -130,8 +131,10 @@ ObservableModes NameObservableModes(const StateLayout& layout, const Eigen::Matr
 
   // Components completed by one vehicle component: c + alpha e, alpha from
   // (c + alpha e)^T N = 0 in least squares.
-  std::vector<Functional> vehicle;  // psi first: yaw is the usual coupling.
-  for (int b : {2, 1, 0}) {
+  std::vector<Functional> vehicle;  // psi first: yaw is the usual coupling; then the biases.
+  std::vector<int> completion = {2, 1, 0};
+  for (int b = 3; b < vehicle_blocks; ++b) completion.push_back(b);
+  for (int b : completion) {
     for (int a = 0; a < 3; ++a) {
       vehicle.push_back({layout.VehicleBlockName(0, b) + "_" + kAxis[a], blocks[b].C.row(a)});
     }

@@ -8,7 +8,7 @@
 namespace obslam {
 
 namespace {
-constexpr const char* kBlockNames[3] = {"dp", "dv", "psi"};
+constexpr const char* kBlockNames[5] = {"dp", "dv", "psi", "dba", "dbg"};
 constexpr const char* kAxisNames[3] = {"x", "y", "z"};
 
 std::string FormatCoefficient(double c) {
@@ -24,9 +24,10 @@ std::string StateLayout::VehicleBlockName(int k, int block) const {
 }
 
 std::string StateLayout::ColumnName(int column) const {
-  const int vehicle_columns = 9 * vehicle_states;
+  const int dim = vehicle_dim();
+  const int vehicle_columns = dim * vehicle_states;
   if (column < vehicle_columns) {
-    return VehicleBlockName(column / 9, (column % 9) / 3) + "_" + kAxisNames[column % 3];
+    return VehicleBlockName(column / dim, (column % dim) / 3) + "_" + kAxisNames[column % 3];
   }
   const int l = (column - vehicle_columns) / 3;
   return LandmarkName(l) + "_" + kAxisNames[(column - vehicle_columns) % 3];

@@ -79,5 +79,39 @@ TEST(ObservabilityCli, PaperSignOptionChangesTheTimeVaryingAnswer) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["time_varying"]["rank"], 12);
 }
 
+TEST(ObservabilityCli, WithConstantBiasesTheTiltBiasPairsOfAConstantAttitudeFlightAreNamed) {
+  const auto r = RunObslam("observability --scenario paper-case-2 --format json --biases constant", "biases");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // The bias-free answer is unchanged; the analysis with biases adds its own.
+  EXPECT_EQ(j["time_varying"]["nullity"], 4);
+  EXPECT_EQ(j["with_biases"]["states"], 21);
+  EXPECT_EQ(j["with_biases"]["nullity"], 6);
+  EXPECT_EQ(j["with_biases"]["null_space"], nlohmann::json({"translation_x", "translation_y", "translation_z", "yaw",
+                                                             "roll_accel_bias", "pitch_accel_bias"}));
+  for (const auto& d : j["with_biases"]["directions"]) {
+    if (d["name"] == "roll" || d["name"] == "pitch") {
+      EXPECT_EQ(d["time_varying"], "observable") << d;
+    }
+    if (d["name"] == "pitch_accel_bias") {
+      EXPECT_LT(d["angle_rad"].get<double>(), 1e-6) << d;
+    }
+  }
+  const auto text = RunObslam("observability --scenario paper-case-2 --biases constant", "biases_text");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("With constant IMU biases"), std::string::npos) << text.out;
+  // Without --biases no such section.
+  EXPECT_FALSE(nlohmann::json::parse(RunObslam("observability --scenario paper-case-2 --format json", "nobiases").out)
+                   .contains("with_biases"));
+}
+
+TEST(ObservabilityCli, BiasesWithThePaperSignOrAnUnknownModelAreUsageErrors) {
+  const auto paper = RunObslam("observability --scenario paper-case-2 --biases constant --sign paper", "bias_sign");
+  EXPECT_EQ(paper.exit_code, 2);
+  EXPECT_NE(paper.err.find("consistent"), std::string::npos) << paper.err;
+  EXPECT_TRUE(paper.out.empty()) << paper.out;
+  EXPECT_EQ(RunObslam("observability --scenario paper-case-2 --biases sometimes", "bias_bad").exit_code, 2);
+}
+
 }  // namespace
 }  // namespace obslam

@@ -1,5 +1,6 @@
 // `obslam observability --dataset DIR` and `--over_time DIR` end to end.
 
+#include <algorithm>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -24,6 +25,16 @@ TEST(ObservabilityDatasetCli, RecordedFlightGetsBothAnalysesAndTheirHistory) {
   EXPECT_EQ(j["pwcs"]["nullity"], 3);
   EXPECT_EQ(j["pwcs"]["segments"].size(), 2u);
   EXPECT_NE(j["pwcs"]["segments_source"].get<std::string>().find("found"), std::string::npos);
+
+  // With constant biases, along the recorded states (camera-rate steps): the
+  // flight holds its attitude, so the tilt/bias pairs are free.
+  const auto b = RunObslam("observability --dataset " + dir + "/data --format json --biases constant", "obsd_bias");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(jb["with_biases"]["nullity"], 6);
+  const auto& null = jb["with_biases"]["null_space"];
+  EXPECT_NE(std::find(null.begin(), null.end(), "roll_accel_bias"), null.end()) << null;
+  EXPECT_NE(std::find(null.begin(), null.end(), "pitch_accel_bias"), null.end()) << null;
 
   const auto t = RunObslam("observability --dataset " + dir + "/data --over_time " + dir + "/history", "obsd_time");
   ASSERT_EQ(t.exit_code, 0) << t.err;

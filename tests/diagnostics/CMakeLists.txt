@@ -1,6 +1,7 @@
 obslam_add_test(
   NAME obslam_diagnostics_tests
   SOURCES
+    biased_observability_test.cc
     gauge_analysis_test.cc
     gauge_directions_test.cc
     gauge_random_test.cc

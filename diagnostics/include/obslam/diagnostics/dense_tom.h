@@ -1,9 +1,9 @@
 #ifndef OBSLAM_DIAGNOSTICS_DENSE_TOM_H_
 #define OBSLAM_DIAGNOSTICS_DENSE_TOM_H_
 
-// The stacked TOM as one dense matrix, (rows) x (9 + 3 L), in the column order
-// (dp, dv, psi, dm_1, ..., dm_L). For small problems and as the reference the
-// landmark-eliminated path is tested against.
+// The stacked TOM as one dense matrix, (rows) x (V + 3 L), in the column order
+// (x0, dm_1, ..., dm_L) of tom_rows.h. For small problems and as the reference
+// the landmark-eliminated path is tested against.
 
 #include <vector>
 
@@ -13,26 +13,33 @@
 
 namespace obslam {
 
-class DenseTom final : public TomRows {
+template <int kVehicleDim>
+class BasicDenseTom final : public BasicTomRows<kVehicleDim> {
  public:
-  explicit DenseTom(int num_landmarks) : num_landmarks_(num_landmarks) {}
+  using typename BasicTomRows<kVehicleDim>::VehicleRows;
+  using typename BasicTomRows<kVehicleDim>::LandmarkRows;
 
-  void AddVehicleRows(const MatrixX9d& A) override;
-  void AddLandmarkRows(int landmark, const Matrix39d& A) override;
+  explicit BasicDenseTom(int num_landmarks) : num_landmarks_(num_landmarks) {}
+
+  void AddVehicleRows(const VehicleRows& A) override;
+  void AddLandmarkRows(int landmark, const LandmarkRows& A) override;
 
   int rows() const { return rows_; }
-  int columns() const { return kVehicleErrorDim + 3 * num_landmarks_; }
+  int columns() const { return kVehicleDim + 3 * num_landmarks_; }
   Eigen::MatrixXd Matrix() const;
 
  private:
   struct Block {
-    MatrixX9d A;
+    VehicleRows A;
     int landmark;  // -1 for vehicle rows.
   };
   int num_landmarks_;
   int rows_ = 0;
   std::vector<Block> blocks_;
 };
+
+using DenseTom = BasicDenseTom<kVehicleErrorDim>;
+using BiasedDenseTom = BasicDenseTom<kBiasedVehicleErrorDim>;
 
 }  // namespace obslam
 

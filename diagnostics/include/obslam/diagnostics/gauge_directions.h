@@ -11,6 +11,23 @@
 //                       about up, nav x, nav y through the origin; psi = -a
 //                       because C = Exp(-psi) C_hat)
 //   velocity_x/y/z      dv = e                       (1 m/s)
+// With bias errors in the state (StateLayout::biases), x0 = (dp, dv, psi,
+// db_a, db_g) of ins_bias_error_model.h: the entries above have no bias part,
+// and BiasDirections adds
+//   roll_accel_bias,    the world tilted by 1 rad about nav x (nav y), as
+//   pitch_accel_bias    roll (pitch) above, with the constant accelerometer
+//                       bias that hides the tilted gravity from the IMU:
+//                       db_a = C0^T (g_n x a), C0 the first attitude, so
+//                       for a level start with g_n = (0, 0, -g):
+//                       roll_accel_bias: psi_x = -1, db_a = C0^T (0, -g, 0);
+//                       pitch_accel_bias: psi_y = -1, db_a = C0^T (g, 0, 0).
+//                       (Rotating the world by a turns the true specific
+//                       force in the body to f_b - C^T (g_n x a): a constant
+//                       bias change cancels it exactly while C stays C0, so
+//                       these are null directions of flights at constant
+//                       attitude, and observable once the attitude changes.)
+//   accel_bias_x/y/z    db_a = e                     (1 m/s^2)
+//   gyro_bias_x/y/z     db_g = e                     (1 rad/s)
 // A null space N (of a TOM or a stacked Jacobian, orthonormal columns) holds
 // such an entry when x0 lies in the span of N's first-state rows N_0: some
 // null direction changes the first state exactly that way, the rest of the
@@ -39,13 +56,14 @@
 namespace obslam {
 
 struct GaugeDirection {
-  std::string name;  // translation_x, ..., velocity_z, landmark_<id>
-  Eigen::Matrix<double, 9, 1> x0 = Eigen::Matrix<double, 9, 1>::Zero();  // vehicle entries
-  std::string unit;  // of the unit change: "m", "rad", "m/s"
+  std::string name;  // translation_x, ..., velocity_z, roll_accel_bias, ..., landmark_<id>
+  Eigen::VectorXd x0;  // vehicle entries: 9 coordinates, or 15 with biases
+  std::string unit;  // of the unit change: "m", "rad", "m/s", "m/s^2", "rad/s"
   int landmark = -1;  // landmark entries: the landmark's index,
   int offset = -1;    // and the first column of its dm.
   // Reported in gauge tables even when observable (translations, yaw, roll,
-  // pitch); velocity and landmark entries only when free.
+  // pitch, the tilt/bias pairs); velocity, bias and landmark entries only
+  // when free.
   bool always_reported = false;
 
   bool is_landmark() const { return landmark >= 0; }
@@ -56,10 +74,14 @@ struct GaugeDirection {
 // per landmark of the layout.
 std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout, const NavState& first_state);
 
+// The entries of a state with bias errors, for gravity vector g_n: the two
+// tilt/bias pairs and the six bias axes (15 coordinates).
+std::vector<GaugeDirection> BiasDirections(const NavState& first_state, const Eigen::Vector3d& g_n);
+
 // Columns of a null space: where the first state's 9 coordinates are, and
 // how to name any column.
 struct NullSpaceColumns {
-  std::vector<int> first_state;  // 9 columns (dp, dv, psi)
+  std::vector<int> first_state;  // 9 columns (dp, dv, psi), 15 with the biases
   ColumnNamer name;
   static NullSpaceColumns Of(const StateLayout& layout);
 };

@@ -5,13 +5,13 @@
 // stream in: cost linear in the number of row blocks, memory O(L), the stacked
 // matrix never held.
 //
-// Landmark l's rows are [A_i | I] in the columns (x0, dm_l). A QR factor of
-// them, kept as one 12 x 12 upper-triangular R_l = [R11 R12; 0 R22] (dm_l
-// columns first), is updated with each block by Householder reflections.
+// Landmark l's rows are [A_i | I] in the columns (x0, dm_l), x0 of V
+// columns (tom_rows.h). A QR factor of them, kept as one (3 + V) x (3 + V)
+// upper-triangular R_l = [R11 R12; 0 R22] (dm_l columns first), is updated with each block by Householder reflections.
 // Eliminating dm_l leaves R22, whose rows span exactly the projection of the
 // A_i that is orthogonal to dm_l (R22^T R22 = sum A_i^T A_i - n_l Abar^T Abar).
 // Stacking every R22 with the vehicle-only rows gives the landmark-free
-// reduced matrix over x0 (9 columns), factored the same way. Then
+// reduced matrix over x0 (V columns), factored the same way. Then
 //   rank(TOM) = rank(reduced) + 3 (number of observed landmarks),
 // and the null space is {(x, dm): x in null(reduced), dm_l = -R11^{-1} R12 x}
 // plus the three axes of every landmark that was never observed.
@@ -29,29 +29,38 @@
 
 namespace obslam {
 
-class LandmarkEliminatedTom final : public TomRows {
+template <int kVehicleDim>
+class BasicLandmarkEliminatedTom final : public BasicTomRows<kVehicleDim> {
  public:
-  explicit LandmarkEliminatedTom(int num_landmarks);
+  using typename BasicTomRows<kVehicleDim>::VehicleRows;
+  using typename BasicTomRows<kVehicleDim>::LandmarkRows;
 
-  void AddVehicleRows(const MatrixX9d& A) override;
-  void AddLandmarkRows(int landmark, const Matrix39d& A) override;
+  explicit BasicLandmarkEliminatedTom(int num_landmarks);
+
+  void AddVehicleRows(const VehicleRows& A) override;
+  void AddLandmarkRows(int landmark, const LandmarkRows& A) override;
 
   int rows() const { return rows_; }
-  int columns() const { return kVehicleErrorDim + 3 * static_cast<int>(landmarks_.size()); }
+  int columns() const { return kVehicleDim + 3 * static_cast<int>(landmarks_.size()); }
   // Rank and null space of the full TOM (see the header comment).
   RankResult Analyze(const RankOptions& options) const;
 
  private:
-  using Matrix12d = Eigen::Matrix<double, 12, 12>;
+  static constexpr int kBlock = 3 + kVehicleDim;
+  using MatrixV = Eigen::Matrix<double, kVehicleDim, kVehicleDim>;
+  using MatrixB = Eigen::Matrix<double, kBlock, kBlock>;
   struct LandmarkFactor {
-    Matrix12d R = Matrix12d::Zero();
+    MatrixB R = MatrixB::Zero();
     int blocks = 0;
   };
   std::vector<LandmarkFactor> landmarks_;
-  Matrix9d R_vehicle_ = Matrix9d::Zero();     // factor of the vehicle-only rows.
-  Eigen::Matrix<double, 9, 1> column_sq_norms_ = Eigen::Matrix<double, 9, 1>::Zero();
+  MatrixV R_vehicle_ = MatrixV::Zero();  // factor of the vehicle-only rows.
+  Eigen::Matrix<double, kVehicleDim, 1> column_sq_norms_ = Eigen::Matrix<double, kVehicleDim, 1>::Zero();
   int rows_ = 0;
 };
+
+using LandmarkEliminatedTom = BasicLandmarkEliminatedTom<kVehicleErrorDim>;
+using BiasedLandmarkEliminatedTom = BasicLandmarkEliminatedTom<kBiasedVehicleErrorDim>;
 
 }  // namespace obslam
 

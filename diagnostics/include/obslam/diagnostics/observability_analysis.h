@@ -45,6 +45,9 @@ struct ObservabilityOptions {
   TomMethod method = TomMethod::kAuto;
   RankOptions rank;
   double angle_tolerance_rad = kGaugeAngleTolerance;  // gauge membership of N.
+  // Also analyse the time-varying TOM with constant IMU bias errors
+  // (time_varying_observability.h's biased rows; consistent sign only).
+  bool biases = false;
 };
 
 // One matrix analysed: rank, null space in gauge terms, observable modes.
@@ -73,6 +76,14 @@ struct GaugeRow {
   double time_varying_angle_rad = 0.0;
 };
 
+// A named direction of the analysis with bias errors (gauge_directions.h's
+// dictionary and BiasDirections): in its null space or not.
+struct BiasDirectionRow {
+  std::string name;
+  bool observable = true;
+  double angle_rad = 0.0;  // largest angle of the direction to the null space.
+};
+
 struct ObservabilityReport {
   std::string scenario;
   std::string camera;
@@ -93,6 +104,14 @@ struct ObservabilityReport {
   SubspaceAnalysis pwcs;
   SubspaceAnalysis time_varying;
   std::vector<GaugeRow> gauges;
+  // With options.biases: the time-varying TOM over (dp, dv, psi, db_a, db_g,
+  // dm...) and its directions (the tilt/bias pairs and translations, yaw,
+  // roll, pitch always; velocity and bias axes when free). At constant
+  // attitude the null space gains roll_accel_bias and pitch_accel_bias; an
+  // attitude change makes them observable.
+  bool has_biases = false;
+  SubspaceAnalysis biased;
+  std::vector<BiasDirectionRow> bias_directions;
   // Largest principal angle between the two null spaces (the smaller one
   // measured inside the larger one).
   double null_space_angle_rad = 0.0;

@@ -14,7 +14,10 @@
 //                           "states", "rank", "nullity", "gap", "null_space", ...}]},
 //    "time_varying": {same keys as pwcs but segments},
 //    "gauges": [{"name", "pwcs", "time_varying", "pwcs_angle_rad", "time_varying_angle_rad"}],
-//    "null_space_max_principal_angle_rad", "disagreements": [...], "elapsed_s"}
+//    "null_space_max_principal_angle_rad", "disagreements": [...],
+//    with --biases constant "with_biases": {same keys as time_varying, "directions":
+//                   [{"name", "time_varying", "angle_rad"}]},
+//    "elapsed_s"}
 // with "pwcs"/"time_varying" gauge values "observable" or "unobservable".
 
 #include <string>

@@ -6,7 +6,7 @@
 // A linear functional c^T dx is observable iff c is orthogonal to the null
 // space N. Named functionals are tried in order and kept when observable and
 // independent of those already kept, until their span reaches the rank:
-//   1. whole blocks: dp, dv, psi, dm_l;
+//   1. whole blocks: dp, dv, psi (dba, dbg with bias errors), dm_l;
 //   2. relative positions: dp - dm_ref, dm_l - dm_ref (ref = the last landmark
 //      that is observed), as in the paper's "dp - dm2, dm1 - dm2"; then dp - dm_l;
 //   3. single components of those (dv_z, psi_x, (dp - dm2)_z, ...);

@@ -3,9 +3,10 @@
 
 // Column layout of an error state with K vehicle states and L landmarks:
 //   (x_0, ..., x_{K-1}, dm_1, ..., dm_L),  x_k = (dp, dv, psi) (ins_error_model.h),
-// with names for reports: "dp_x", "psi_z", "dm2_y" (landmark by id); with
-// several vehicle states the vehicle names carry the index ("x3.dv_y").
-// A TOM or LOM has K = 1.
+// or with `biases` x_k = (dp, dv, psi, db_a, db_g) (ins_bias_error_model.h),
+// with names for reports: "dp_x", "psi_z", "dba_y", "dbg_z", "dm2_y"
+// (landmark by id); with several vehicle states the vehicle names carry the
+// index ("x3.dv_y"). A TOM or LOM has K = 1.
 
 #include <functional>
 #include <string>
@@ -18,14 +19,16 @@ namespace obslam {
 struct StateLayout {
   int vehicle_states = 1;
   std::vector<int> landmark_ids;
+  bool biases = false;
 
-  int columns() const { return 9 * vehicle_states + 3 * num_landmarks(); }
+  int vehicle_dim() const { return biases ? 15 : 9; }
+  int columns() const { return vehicle_dim() * vehicle_states + 3 * num_landmarks(); }
   int num_landmarks() const { return static_cast<int>(landmark_ids.size()); }
-  int VehicleOffset(int k) const { return 9 * k; }
-  int LandmarkOffset(int l) const { return 9 * vehicle_states + 3 * l; }
+  int VehicleOffset(int k) const { return vehicle_dim() * k; }
+  int LandmarkOffset(int l) const { return vehicle_dim() * vehicle_states + 3 * l; }
 
-  // "dp", "dv", "psi" (k = 0 for a single state) or "x3.dp".
-  std::string VehicleBlockName(int k, int block) const;  // block: 0 dp, 1 dv, 2 psi
+  // "dp", "dv", "psi", "dba", "dbg" (k = 0 for a single state) or "x3.dp".
+  std::string VehicleBlockName(int k, int block) const;  // block: 0 dp, 1 dv, 2 psi, 3 dba, 4 dbg
   std::string LandmarkName(int l) const { return "dm" + std::to_string(landmark_ids[l]); }
   std::string ColumnName(int column) const;
 };

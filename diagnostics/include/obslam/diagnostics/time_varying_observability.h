@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 
+#include "obslam/core/ins_bias_error_model.h"
 #include "obslam/core/ins_error_model.h"
 #include "obslam/core/observation_schedule.h"
 #include "obslam/core/trajectory.h"
@@ -45,6 +46,22 @@ struct StateEpoch {
 void AppendTimeVaryingTomRows(const StateEpoch& first, const std::vector<StateEpoch>& epochs,
                               const std::vector<Eigen::Vector3d>& landmarks_n, const Eigen::Vector3d& g_n,
                               AttitudeSign sign, TomRows* sink);
+
+// With constant IMU bias errors in the state, x0 = (dp, dv, psi, db_a, db_g)
+// (ins_bias_error_model.h), the rows are [H(r_kl) Phi_15(t_k, t_0)_{1:9} | I in
+// dm_l], Phi_15 chained over the IMU steps of the trajectory at imu_rate_hz
+// (BiasedErrorTransitionAlong per step; its (dp, dv, psi) block is the exact
+// transition above whatever the step, the bias columns are those of the IMU
+// held over each step, as the IMU factors integrate them). Only the
+// consistent attitude sign: the bias model has no paper-sign variant.
+void AppendBiasedTimeVaryingTomRows(const Trajectory& trajectory, const std::vector<Eigen::Vector3d>& landmarks_n,
+                                    const ObservationSchedule& schedule, double imu_rate_hz, BiasedTomRows* sink);
+// Along a flight given as states, one step per interval between epochs (the
+// bias columns of an IMU held between them: exact in (dp, dv, psi), an
+// approximation of the bias columns at the camera rate).
+void AppendBiasedTimeVaryingTomRows(const StateEpoch& first, const std::vector<StateEpoch>& epochs,
+                                    const std::vector<Eigen::Vector3d>& landmarks_n, const Eigen::Vector3d& g_n,
+                                    BiasedTomRows* sink);
 
 }  // namespace obslam
 

@@ -2,10 +2,12 @@
 #define OBSLAM_DIAGNOSTICS_TOM_ROWS_H_
 
 // The rows of a total observability matrix (TOM) over the state
-//   (x0, dm_1, ..., dm_L),  x0 = (dp, dv, psi) of the vehicle at t0,
+//   (x0, dm_1, ..., dm_L),  x0 the vehicle's error at t0: (dp, dv, psi) of
+//   ins_error_model.h (V = 9), or with the constant bias errors (db_a, db_g)
+//   of ins_bias_error_model.h (V = 15),
 // come in two shapes:
-//   vehicle rows   [A | 0 ... 0]            A: k x 9 (e.g. H F Phi, H F^2 Phi)
-//   landmark rows  [A | 0 .. I_3 .. 0]      A: 3 x 9, identity in landmark l's columns
+//   vehicle rows   [A | 0 ... 0]            A: k x V (e.g. H F Phi, H F^2 Phi)
+//   landmark rows  [A | 0 .. I_3 .. 0]      A: 3 x V, identity in landmark l's columns
 // (the nav-frame relative-position measurement H Phi of landmark l). A
 // TomRows sink receives them one block at a time, so the generator of the
 // rows (PWCS, time-varying) is written once and either assembled densely or
@@ -13,18 +15,26 @@
 
 #include <Eigen/Core>
 
+#include "obslam/core/ins_bias_error_model.h"
 #include "obslam/core/ins_error_model.h"
 
 namespace obslam {
 
-using MatrixX9d = Eigen::Matrix<double, Eigen::Dynamic, 9>;
-
-class TomRows {
+template <int kVehicleDim>
+class BasicTomRows {
  public:
-  virtual ~TomRows() = default;
-  virtual void AddVehicleRows(const MatrixX9d& A) = 0;
-  virtual void AddLandmarkRows(int landmark, const Matrix39d& A) = 0;
+  static constexpr int kVehicleColumns = kVehicleDim;
+  using VehicleRows = Eigen::Matrix<double, Eigen::Dynamic, kVehicleDim>;
+  using LandmarkRows = Eigen::Matrix<double, 3, kVehicleDim>;
+
+  virtual ~BasicTomRows() = default;
+  virtual void AddVehicleRows(const VehicleRows& A) = 0;
+  virtual void AddLandmarkRows(int landmark, const LandmarkRows& A) = 0;
 };
+
+using TomRows = BasicTomRows<kVehicleErrorDim>;
+using BiasedTomRows = BasicTomRows<kBiasedVehicleErrorDim>;
+using MatrixX9d = TomRows::VehicleRows;
 
 }  // namespace obslam
 
