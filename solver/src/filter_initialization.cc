@@ -1,6 +1,7 @@
 #include "filter_initialization.h"
 
 #include <algorithm>
+#include <optional>
 #include <unordered_map>
 
 #include "obslam/solver/ekf_run.h"
@@ -27,6 +28,36 @@ double ObservationsPerEpoch(const std::vector<Observation>& observations) {
 }
 constexpr double kMaxRejectedShare = 0.05;
 constexpr double kMaxMeanNis = 10.0;
+// The invariant EKF first (the best start of the bias-free flights); with
+// bias states on a flight at constant attitude its linearisation gains
+// information along the unobservable tilt/accelerometer-bias pairs and it
+// can lose the flight (measured: paper-case-2 from a prior draw, 1,248 of
+// 3,750 observations rejected) where the FEJ EKF keeps it (14 rejected).
+constexpr EkfVariant kVariantsInOrder[] = {EkfVariant::kInvariant, EkfVariant::kFej};
+
+// The forward pass of one EKF variant, when it stays consistent; else why not.
+std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, BiasMode biases, std::string* why) {
+  EkfOptions options;
+  options.variant = variant;
+  options.biases = biases;
+  options.landmark_window_s = kLandmarkWindowS;
+  options.min_update_interval_s = ObservationsPerEpoch(d.observations) / kObservationsPerSecond;
+  options.relinearization_cost = -1.0;  // every epoch (ekf_options.h)
+  StatusOr<EkfResult> run = RunEkf(d, options);
+  if (!run.ok()) {
+    *why = run.status().message();
+    return std::nullopt;
+  }
+  const EkfResult& r = run.value();
+  const double mean_nis = r.updates > 0 ? r.nis_sum / r.updates : 0.0;
+  if (r.updates == 0 || r.rejected > kMaxRejectedShare * r.observations || mean_nis > kMaxMeanNis) {
+    *why = "the " + ToString(variant) + " EKF was not consistent (" + std::to_string(r.rejected) + " of " +
+           std::to_string(r.observations) + " observations rejected, mean NIS " + std::to_string(mean_nis) + ")";
+    return std::nullopt;
+  }
+  return std::move(run).value();
+}
+
 }  // namespace
 
 bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
@@ -35,24 +66,20 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
     *note = "no prior on the first state";
     return false;
   }
-  EkfOptions options;
-  options.variant = EkfVariant::kInvariant;
-  options.biases = p->bias_mode();
-  options.landmark_window_s = kLandmarkWindowS;
-  options.min_update_interval_s = ObservationsPerEpoch(d.observations) / kObservationsPerSecond;
-  options.relinearization_cost = -1.0;  // every epoch (ekf_options.h)
-  StatusOr<EkfResult> run = RunEkf(d, options);
-  if (!run.ok()) {
-    *note = run.status().message();
+  std::optional<EkfResult> pass;
+  std::string why;
+  for (EkfVariant variant : kVariantsInOrder) {
+    std::string this_why;
+    pass = ConsistentPass(d, variant, p->bias_mode(), &this_why);
+    if (pass) break;
+    why += (why.empty() ? "" : "; ") + this_why;
+  }
+  if (!pass) {
+    *note = why;
     return false;
   }
-  const EkfResult& r = run.value();
-  const double mean_nis = r.updates > 0 ? r.nis_sum / r.updates : 0.0;
-  if (r.updates == 0 || r.rejected > kMaxRejectedShare * r.observations || mean_nis > kMaxMeanNis) {
-    *note = "the filter was not consistent (" + std::to_string(r.rejected) + " of " + std::to_string(r.observations) +
-            " observations rejected, mean NIS " + std::to_string(mean_nis) + ")";
-    return false;
-  }
+  const EkfResult& r = *pass;
+  const double mean_nis = r.nis_sum / r.updates;
   std::unordered_map<TimeNs, std::size_t> epoch;
   for (std::size_t k = 0; k < r.estimate.t_ns.size(); ++k) epoch[r.estimate.t_ns[k]] = k;
   std::vector<std::size_t> at(static_cast<std::size_t>(p->num_keyframes()));
@@ -95,7 +122,7 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
     if (p->landmark_known(l) || it == landmark.end()) continue;
     std::copy(it->second.data(), it->second.data() + 3, p->landmark_block(l));
   }
-  *note = "initialised by the invariant EKF (mean NIS " + std::to_string(mean_nis) + ", " +
+  *note = "initialised by the " + ToString(r.options.variant) + " EKF (mean NIS " + std::to_string(mean_nis) + ", " +
           std::to_string(r.wall_time_s) + " s)";
   return true;
 }

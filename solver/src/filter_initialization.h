@@ -2,7 +2,8 @@
 #define OBSLAM_SOLVER_SRC_FILTER_INITIALIZATION_H_
 
 // The smoother's initial estimate from one forward pass of the invariant EKF
-// (error_state_ekf.h) over the problem's dataset, with landmarks
+// (error_state_ekf.h; the FEJ EKF when the invariant one is not consistent)
+// over the problem's dataset, with the problem's bias model, with landmarks
 // marginalised once out of view for a second (so the pass costs O(landmarks
 // in view^2) per update: 0.15 s for 600 s and 1,000 landmarks): every
 // keyframe takes the filter's estimate at its epoch, every landmark its last
@@ -18,11 +19,10 @@
 
 namespace obslam::internal {
 
-// Used when the dataset has a prior on the first state, no bias blocks are
-// estimated, every keyframe after the first is a camera epoch and the filter
-// stays consistent (its gate rejects at most 5 % of the observations and its
-// mean NIS is below 10). Returns false, changing nothing, otherwise, with the
-// reason in `note`.
+// Used when the dataset has a prior on the first state, every keyframe after
+// the first is a camera epoch and one of the filters stays consistent (its
+// gate rejects at most 5 % of the observations and its mean NIS is below 10).
+// Returns false, changing nothing, otherwise, with the reasons in `note`.
 bool InitializeFromFilter(SmootherProblem* problem, std::string* note);
 
 }  // namespace obslam::internal
