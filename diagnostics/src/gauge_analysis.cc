@@ -10,6 +10,7 @@
 
 #include "gauge_coordinates.h"
 #include "gauge_tom_comparison.h"
+#include "obslam/core/text_table.h"
 #include "obslam/core/yaw_translation.h"
 #include "obslam/diagnostics/numerical_rank.h"
 #include "obslam/diagnostics/problem_jacobian.h"
@@ -153,6 +154,94 @@ void ClassifyFixers(const Eigen::MatrixXd& D, const std::vector<Fixer>& fixers, 
   e->singular_value = weakest > 0.0 && scale > 0.0 ? std::sqrt(weakest) / scale : 0.0;
 }
 
+// Whether a direction g is free in the data: in the column-scaled
+// coordinates of the null space (J_s = J D, g_s = D^{-1} g,
+// jacobian_null_space.h), |J_s g_s| / |g_s| <= 1e-9 |J_s|_F (J_s has unit
+// columns, so |J_s|_F bounds its largest singular value).
+class DataNullTest {
+ public:
+  explicit DataNullTest(const ceres::CRSMatrix& J) : J_(J), scale_(Eigen::VectorXd::Zero(J.num_cols)) {
+    for (std::size_t i = 0; i < J.values.size(); ++i) scale_[J.cols[i]] += std::pow(J.values[i], 2);
+    scale_ = scale_.cwiseSqrt();  // column norms, D^{-1}
+    frobenius_scaled_ = std::sqrt(static_cast<double>((scale_.array() > 0.0).count()));
+  }
+  bool operator()(const Eigen::VectorXd& g) const {
+    const double gs = g.cwiseProduct(scale_).norm();
+    return !(gs > 0.0 && Multiply(J_, g).norm() > 1e-9 * frobenius_scaled_ * gs);
+  }
+
+ private:
+  const ceres::CRSMatrix& J_;
+  Eigen::VectorXd scale_;
+  double frobenius_scaled_ = 0.0;
+};
+
+// The tilt/accelerometer-bias pairs (gauge_directions.h's BiasDirections) as
+// whole-problem directions in data columns: every state and estimated
+// landmark rotated by 1 rad about nav x (nav y) through the first position
+// (so the held first position does not see it), every
+// bias block's accelerometer part moved by C^T (g_n x a), C the attitude of
+// the block's keyframe. Exactly null in the data only at constant attitude;
+// at an estimate they are weakly observable, and what holds them is named:
+//   free          in the data null space and seen by no factor beyond it;
+//   fixed         in it and held by those factors (as the other entries);
+//   weakly_fixed  outside it, but with a standard deviation from the data
+//                 alone, 1 / |J_data t|, above weak_rotation_rad;
+//   fixed         outside it with a smaller one.
+// Outside it, the data come first in fixed_by with their standard deviation
+// alone, then the factors beyond the data that see it; std is that of all
+// together and singular_value |J_data t|.
+std::vector<GaugeEntry> TiltBiasEntries(SmootherProblem* p, const GaugeCoordinates& c, const std::vector<Fixer>& fixers,
+                                        const std::vector<int>& held, const GaugeOptions& options) {
+  std::vector<GaugeEntry> entries;
+  const Eigen::Vector3d g_n = GravityNav(p->gravity());
+  const Eigen::Vector3d p0 = c.states.front().p_n;
+  const DataNullTest in_data_null(c.data.J);
+  const char* const names[2] = {"roll_accel_bias", "pitch_accel_bias"};
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector3d a = Eigen::Vector3d::Unit(i);
+    const Eigen::Vector3d through_p0 = -a.cross(p0);  // the translation that keeps x_0's position
+    Eigen::VectorXd t = Eigen::VectorXd::Zero(c.data.columns);
+    const auto set = [&t](int column, double value) {
+      if (column >= 0) t[column] = value;
+    };
+    for (int k = 0; k < p->num_keyframes(); ++k) {
+      Eigen::Matrix<double, 9, 1> x = WorldMotionTangent(c.states[static_cast<std::size_t>(k)]).col(3 + i);
+      x.head<3>() += through_p0;
+      for (int j = 0; j < 9; ++j) set(c.layout_column[static_cast<std::size_t>(9 * k + j)], x[j]);
+    }
+    for (int l = 0; l < c.layout.num_landmarks(); ++l) {
+      const Eigen::Vector3d m = WorldMotionTangent(c.landmarks_n[static_cast<std::size_t>(l)]).col(3 + i) + through_p0;
+      for (int j = 0; j < 3; ++j) set(c.layout_column[static_cast<std::size_t>(c.layout.LandmarkOffset(l) + j)], m[j]);
+    }
+    for (const JacobianBlock& b : c.data.biases) {
+      if (b.offset < 0) continue;
+      const Eigen::Vector3d db_a = c.states[static_cast<std::size_t>(b.index)].C_nb.transpose() * g_n.cross(a);
+      for (int j = 0; j < 3; ++j) set(b.columns[static_cast<std::size_t>(j)], db_a[j]);
+    }
+    GaugeEntry e;
+    e.name = names[i];
+    e.unit = "rad";
+    ClassifyFixers(t, fixers, held, &e);
+    const double data_information = Multiply(c.data.J, t).norm();
+    if (in_data_null(t)) {
+      e.free_in_data = 1;
+      e.status = e.fixed_by.empty() ? GaugeStatus::kFree : GaugeStatus::kFixed;
+      if (e.fixed_by.empty()) e.std = kInf;
+    } else {
+      const bool weak = 1.0 / data_information > options.weak_rotation_rad;
+      e.status = weak ? GaugeStatus::kWeaklyFixed : GaugeStatus::kFixed;
+      const double prior_information = e.std > 0.0 && std::isfinite(e.std) ? 1.0 / e.std : 0.0;
+      e.fixed_by.insert(e.fixed_by.begin(), std::string("the data (") + (weak ? "weakly: " : "") + "std " +
+                                                FormatG(1.0 / data_information, 3) + " rad alone)");
+      e.std = 1.0 / std::hypot(data_information, prior_information);
+      e.singular_value = data_information;
+    }
+    entries.push_back(std::move(e));
+  }
+  return entries;
+}
+
 std::vector<GaugeEntry> ClassifyGauges(const std::vector<GaugeDirection>& dictionary, const NullSpaceColumns& columns,
                                        const Eigen::MatrixXd& N_data, const PosedNullSpace& posed,
                                        const std::vector<Fixer>& fixers,
@@ -231,6 +320,9 @@ StatusOr<GaugeReport> AnalyzeGauges(SmootherProblem* p, const GaugeOptions& opti
   report.posed_description = DescribeNullSpace(dictionary, report.posed.basis, columns, options.angle_tolerance_rad);
   report.gauges =
       ClassifyGauges(dictionary, columns, report.data.basis, report.posed, fixers, held, options);
+  if (report.bias_blocks > 0) {
+    for (GaugeEntry& e : TiltBiasEntries(p, c, fixers, held, options)) report.gauges.push_back(std::move(e));
+  }
   if (Status s = internal::CompareWithToms(p, c, report.data.basis, options, &report); !s.ok()) return s;
   report.seconds = Seconds(start);
   return report;
@@ -253,20 +345,12 @@ std::string GaugeSummaryLine(SmootherProblem* p) {
     }
   }
   const char* const names[4] = {"translation_x", "translation_y", "translation_z", "yaw"};
-  // A direction g is free in the data when, in the column-scaled coordinates
-  // of the null space (J_s = J D, g_s = D^{-1} g, jacobian_null_space.h),
-  // |J_s g_s| / |g_s| <= 1e-9 |J_s|_F: J_s has unit columns, so |J_s|_F bounds
-  // its largest singular value.
-  Eigen::VectorXd scale = Eigen::VectorXd::Zero(c.data.columns);  // column norms, D^{-1}
-  for (std::size_t i = 0; i < c.data.J.values.size(); ++i) scale[c.data.J.cols[i]] += std::pow(c.data.J.values[i], 2);
-  scale = scale.cwiseSqrt();
-  const double frobenius_scaled = std::sqrt(static_cast<double>((scale.array() > 0.0).count()));
+  const DataNullTest in_data_null(c.data.J);
   std::vector<std::string> free, fixed;
   std::map<std::string, int> fixed_by_count;
   for (int i = 0; i < 4; ++i) {
     const Eigen::VectorXd g = G.col(i);
-    const double gs = g.cwiseProduct(scale).norm();
-    if (gs > 0.0 && Multiply(c.data.J, g).norm() > 1e-9 * frobenius_scaled * gs) continue;  // observable
+    if (!in_data_null(g)) continue;  // observable
     GaugeEntry e;
     ClassifyFixers(g, fixers, held, &e);
     if (e.fixed_by.empty()) {

@@ -188,6 +188,53 @@ TEST(GaugeAnalysis, PwcsTomReportsSpuriousYawAndTheLinearProblemMatchesIt) {
   EXPECT_TRUE(r.linear_model.differences.empty());
 }
 
+// The tilt/accelerometer-bias pairs with a constant bias estimated: at the
+// truth of a noise-free constant-attitude flight the data leave them free and
+// the priors hold them; a turning flight's data fix them.
+TEST(GaugeAnalysis, TheTiltBiasPairsAreHeldByThePriorsAtConstantAttitudeAndByTheDataWhenTheFlightTurns) {
+  const auto with_constant_bias = [](SmootherOptions* o) { o->biases = BiasMode::kConstant; };
+  Scenario level = Shortened("paper-case-2", 5.0);
+  const ImuSpec noisy_imu = level.imu;
+  const CameraSpec noisy_camera = level.camera;
+  level.imu.accel_noise = level.imu.gyro_noise = 0.0;
+  level.camera.position_noise = 0.0;
+  // Noise-free data from the exact initial state, weighed as the noisy sensors: the solution is the truth.
+  SmootherOptions options;
+  options.progress = false;
+  options.biases = BiasMode::kConstant;
+  SimulationOptions exact;
+  exact.exact_initial = true;
+  SimulatedDataset sim = SimulateDataset(level, exact).value();
+  sim.dataset.config.imu = noisy_imu;
+  sim.dataset.config.camera = noisy_camera;
+  auto p = SmootherProblem::Build(sim.dataset, options).value();
+  ASSERT_TRUE(Solve(options, p.get()).converged);
+  const GaugeReport r = AnalyzeGauges(p.get()).value();
+  EXPECT_EQ(r.bias_blocks, 1);
+  for (const char* name : {"roll_accel_bias", "pitch_accel_bias"}) {
+    const GaugeEntry* e = Find(r, name);
+    ASSERT_NE(e, nullptr) << name;
+    EXPECT_EQ(e->free_in_data, 1) << name;
+    EXPECT_EQ(e->status, GaugeStatus::kFixed) << name;
+    EXPECT_TRUE(FixedBy(*e, "the bias prior")) << name;
+    // Held mostly by the bias prior: sigma_b / g = 0.5 / 9.81 rad, less with the attitude prior.
+    EXPECT_LT(e->std, 0.5 / 9.81 * 1.001) << name;
+    EXPECT_GT(e->std, 0.5 / 9.81 * 0.9) << name;
+  }
+
+  BuiltProblem turning = Build(TurningFlight(20.0, 6, "tilt_bias"), GaugeMode::kPrior, true, with_constant_bias);
+  const GaugeReport rt = AnalyzeGauges(turning.problem.get()).value();
+  for (const char* name : {"roll_accel_bias", "pitch_accel_bias"}) {
+    const GaugeEntry* e = Find(rt, name);
+    ASSERT_NE(e, nullptr) << name;
+    EXPECT_EQ(e->free_in_data, 0) << name;
+    EXPECT_EQ(e->status, GaugeStatus::kFixed) << name;
+    ASSERT_FALSE(e->fixed_by.empty());
+    EXPECT_EQ(e->fixed_by.front().rfind("the data (std ", 0), 0u) << e->fixed_by.front();
+    EXPECT_LT(e->std, 0.01) << name;  // the turns fix the tilt far below the bias prior's 0.05 rad
+  }
+}
+
 TEST(GaugeAnalysis, SummaryLineNamesTheSameGauges) {
   BuiltProblem free_gauge = Build(Shortened("paper-case-2", 3.0), GaugeMode::kFree);
   EXPECT_EQ(GaugeSummaryLine(free_gauge.problem.get()), "gauge free: translation_x, translation_y, translation_z, yaw");

@@ -37,6 +37,13 @@
 //                 or when it lies in the posed problem's weak directions;
 //   free          when it lies in the posed null space.
 //
+// With bias blocks, the tilt/accelerometer-bias pairs (gauge_directions.h)
+// follow as roll_accel_bias and pitch_accel_bias, built over every block (the
+// world tilted about the first position, the accelerometer biases moved by
+// C^T (g_n x a)): free, fixed or weakly fixed as above when the data leave
+// them free (constant attitude); otherwise fixed or, with a standard
+// deviation from the data alone above weak_rotation_rad, weakly fixed, the
+// data listed first in fixed_by with that standard deviation.
 // TOM match: the data null space restricted to (x_0, landmarks) against the
 // null space of the time-varying TOM built at the same estimate and keyframe
 // times (time_varying_observability.h, from the keyframe states): they agree

@@ -21,7 +21,10 @@
 //                "singular_value", "std", "unit"}],
 //    "elapsed_s"}
 // status is free, fixed or weakly_fixed; singular_value and std are null where
-// they do not apply (held, observable, free).
+// they do not apply (held, observable, free). With bias blocks the gauges also
+// list roll_accel_bias and pitch_accel_bias (gauge_analysis.cc's
+// TiltBiasEntries: what holds the tilt/accelerometer-bias pairs, the data's
+// own standard deviation first when they see them).
 
 #include <string>
 
