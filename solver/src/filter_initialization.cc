@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 #include <unordered_map>
+#include <vector>
 
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/nav_state_block.h"
@@ -29,10 +30,11 @@ double ObservationsPerEpoch(const std::vector<Observation>& observations) {
 constexpr double kMaxRejectedShare = 0.05;
 constexpr double kMaxMeanNis = 10.0;
 // The invariant EKF first (the best start of the bias-free flights); with
-// bias states on a flight at constant attitude its linearisation gains
-// information along the unobservable tilt/accelerometer-bias pairs and it
-// can lose the flight (measured: paper-case-2 from a prior draw, 1,248 of
-// 3,750 observations rejected) where the FEJ EKF keeps it (14 rejected).
+// bias states on a flight at constant attitude, where the
+// tilt/accelerometer-bias pairs are unobservable, it can lose the flight
+// (measured: paper-case-2 from a prior draw, 1,248 of 3,750 observations
+// rejected) where the FEJ EKF keeps it (14 rejected), and on other draws
+// both lose it while the filters without bias states keep it.
 constexpr EkfVariant kVariantsInOrder[] = {EkfVariant::kInvariant, EkfVariant::kFej};
 
 // The forward pass of one EKF variant, when it stays consistent; else why not.
@@ -51,7 +53,7 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   const EkfResult& r = run.value();
   const double mean_nis = r.updates > 0 ? r.nis_sum / r.updates : 0.0;
   if (r.updates == 0 || r.rejected > kMaxRejectedShare * r.observations || mean_nis > kMaxMeanNis) {
-    *why = "the " + ToString(variant) + " EKF was not consistent (" + std::to_string(r.rejected) + " of " +
+    *why = "the " + ToString(variant) + " EKF (biases " + ToString(biases) + ") was not consistent (" + std::to_string(r.rejected) + " of " +
            std::to_string(r.observations) + " observations rejected, mean NIS " + std::to_string(mean_nis) + ")";
     return std::nullopt;
   }
@@ -68,11 +70,18 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
   }
   std::optional<EkfResult> pass;
   std::string why;
-  for (EkfVariant variant : kVariantsInOrder) {
-    std::string this_why;
-    pass = ConsistentPass(d, variant, p->bias_mode(), &this_why);
+  // The problem's bias model first, then (when it estimates biases) none:
+  // the biases stay at dataset.yaml's estimate for the solve to find.
+  std::vector<BiasMode> models = {p->bias_mode()};
+  if (p->bias_mode() != BiasMode::kNone) models.push_back(BiasMode::kNone);
+  for (BiasMode biases : models) {
+    for (EkfVariant variant : kVariantsInOrder) {
+      std::string this_why;
+      pass = ConsistentPass(d, variant, biases, &this_why);
+      if (pass) break;
+      why += (why.empty() ? "" : "; ") + this_why;
+    }
     if (pass) break;
-    why += (why.empty() ? "" : "; ") + this_why;
   }
   if (!pass) {
     *note = why;
@@ -102,11 +111,13 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
     std::copy(b.gyro.data(), b.gyro.data() + 3, block + 3);
   };
   const int last = p->num_keyframes() - 1;
-  if (p->bias_mode() == BiasMode::kRandomWalk && last >= 1) {
+  if (r.estimate.biases.empty()) {
+    // A pass without bias states: the bias blocks keep dataset.yaml's estimate.
+  } else if (p->bias_mode() == BiasMode::kRandomWalk && last >= 1) {
     for (int k = 0; k <= last; ++k) {
       set_biases(r.estimate.biases[at[static_cast<std::size_t>(std::max(k, 1))]], p->bias_block(k));
     }
-  } else if (p->bias_mode() == BiasMode::kConstant && !r.estimate.biases.empty()) {
+  } else if (p->bias_mode() == BiasMode::kConstant) {
     set_biases(r.estimate.biases.back(), p->bias_block(0));
   }
   // The filter does not smooth back to x_0: take it from x_1 through the
@@ -122,7 +133,8 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
     if (p->landmark_known(l) || it == landmark.end()) continue;
     std::copy(it->second.data(), it->second.data() + 3, p->landmark_block(l));
   }
-  *note = "initialised by the " + ToString(r.options.variant) + " EKF (mean NIS " + std::to_string(mean_nis) + ", " +
+  *note = "initialised by the " + ToString(r.options.variant) + " EKF (biases " +
+          ToString(r.options.biases.value_or(BiasMode::kNone)) + ", mean NIS " + std::to_string(mean_nis) + ", " +
           std::to_string(r.wall_time_s) + " s)";
   return true;
 }

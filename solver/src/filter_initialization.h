@@ -3,7 +3,9 @@
 
 // The smoother's initial estimate from one forward pass of the invariant EKF
 // (error_state_ekf.h; the FEJ EKF when the invariant one is not consistent)
-// over the problem's dataset, with the problem's bias model, with landmarks
+// over the problem's dataset, with the problem's bias model or, when neither
+// stays consistent with it, without bias states (the biases then start at
+// dataset.yaml's estimate), with landmarks
 // marginalised once out of view for a second (so the pass costs O(landmarks
 // in view^2) per update: 0.15 s for 600 s and 1,000 landmarks): every
 // keyframe takes the filter's estimate at its epoch, every landmark its last

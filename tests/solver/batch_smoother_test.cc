@@ -165,6 +165,26 @@ TEST(BatchSmoother, WhereTheInvariantEkfLosesAConstantAttitudeFlightWithBiasesTh
   EXPECT_LT(p->Biases(0).accel.norm(), 0.5);
 }
 
+TEST(BatchSmoother, WhereBothEkfsWithBiasStatesLoseTheFlightTheBiasFreePassInitialises) {
+  // Paper case 2, seed 2: both filters with a bias state lose the flight
+  // (1,421 and 1,985 observations rejected); the growing windows walked 57
+  // degrees along the tilt/accelerometer-bias valley and the solve did not
+  // converge in 100 iterations. The invariant EKF without bias states keeps
+  // the flight, the biases start at dataset.yaml's estimate (measured: 45
+  // iterations, the tilt valley's creep; see the issue notes).
+  SimulationOptions sim_options;
+  sim_options.seed = 2;
+  const Dataset d = SimulateDataset(LoadScenario("paper-case-2").value(), sim_options).value().dataset;
+  SmootherOptions o;
+  o.progress = false;
+  o.biases = BiasMode::kConstant;
+  auto p = SmootherProblem::Build(d, o).value();
+  const SolveReport r = Solve(o, p.get());
+  ASSERT_TRUE(r.converged) << r.termination;
+  EXPECT_EQ(r.initialization, SmootherInitialization::kFilter);
+  EXPECT_LT(p->Biases(0).accel.norm(), 0.5);  // zero in truth, held by the 0.5 m/s^2 prior along the pairs
+}
+
 TEST(BatchSmoother, RefusesDatasetsItCannotWeigh) {
   SimulatedDataset sim = ExactDataset("paper-case-2");
   SmootherOptions options;
