@@ -11,7 +11,7 @@ namespace obslam::apps {
 const std::vector<Command>& Commands() {
   static const std::vector<Command> kCommands = {
       {"observability", "PWCS and time-varying observability analysis of a scenario or a recorded flight",
-       "obslam observability (--scenario FILE | --dataset DIR) [--format text|json] [--over_time DIR]",
+       "obslam observability (--scenario FILE | --dataset DIR) [--format text|json] [--over_time DIR] [--biases constant]",
        "Builds the paper's PWCS local and total observability matrices (r frozen per\n"
        "segment) and the time-varying TOM along the trajectory, computes their\n"
        "numerical rank and null space (column-scaled SVD, or with the landmarks\n"

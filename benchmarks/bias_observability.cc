@@ -1,0 +1,166 @@
+// IMU biases through the analysis and the smoother, on flights at constant
+// attitude (the built-in segment scenarios and random ones): the
+// time-varying TOM with constant bias errors (observability_analysis.h's
+// biases option) and whether its null space is named by the gauges and the
+// tilt/accelerometer-bias pairs only; then `refine` with a constant bias and
+// with a random-walk bias, from the exact initial state and from a draw of
+// the prior, and how many iterations it took (initialisation included).
+// With ../shared/data present, also the EuRoC V1_02 example (a real, rotating
+// trajectory): its TOM with biases, where the pairs are observable.
+//
+//   build/benchmarks/bias_observability [--random=20] [--seed=1]
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gflags/gflags.h>
+
+#include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/scenario_loader.h"
+#include "obslam/core/simulation.h"
+#include "obslam/core/text_table.h"
+#include "obslam/diagnostics/observability_analysis.h"
+#include "obslam/solver/refine.h"
+
+DEFINE_int32(random, 20, "random constant-attitude flights besides the built-in ones");
+DEFINE_int32(seed, 1, "seed of the random flights and of the prior draws");
+DEFINE_string(euroc, "examples/euroc-v1-02.yaml", "the EuRoC example (skipped when its data are absent)");
+DEFINE_string(only, "", "run only the flight of this name (e.g. random-5), printing refine's iterations");
+
+namespace obslam::evaluation {
+namespace {
+
+// 2-4 segments of 10-30 s, specific force within 0.3 m/s^2 of hover, 3-6
+// landmarks under the track, every landmark seen in every segment.
+Scenario RandomFlight(std::mt19937& rng, int index) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Scenario s = LoadScenario("paper-case-2").value();
+  s.name = "random-" + std::to_string(index);
+  s.initial.v_n = {3.0 * u(rng), 3.0 * u(rng), 0.2 * u(rng)};
+  s.trajectory.segments.clear();
+  const int segments = 2 + static_cast<int>(rng() % 3);
+  for (int j = 0; j < segments; ++j) {
+    s.trajectory.segments.push_back({20.0 + 10.0 * u(rng), {0.3 * u(rng), 0.3 * u(rng), 9.81 + 0.1 * u(rng)}});
+  }
+  s.landmarks.clear();
+  const int landmarks = 3 + static_cast<int>(rng() % 4);
+  std::vector<int> ids;
+  for (int l = 0; l < landmarks; ++l) {
+    s.landmarks.push_back({l + 1, {60.0 * u(rng), 60.0 * u(rng), 5.0 * u(rng)}, false});
+    ids.push_back(l + 1);
+  }
+  s.visibility = std::vector<std::vector<int>>(static_cast<std::size_t>(segments), ids);
+  return s;
+}
+
+bool Contains(const std::vector<std::string>& v, const std::string& x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
+
+// "7" (iterations, initialisation included) or "no (100+)".
+std::string RefineIterations(const Scenario& s, bool exact, BiasMode biases, int* failures) {
+  SimulationOptions so;
+  so.seed = static_cast<std::uint64_t>(FLAGS_seed);
+  so.exact_initial = exact;
+  StatusOr<SimulatedDataset> sim = SimulateDataset(s, so);
+  if (!sim.ok()) return "error: " + sim.status().message();
+  Dataset d = sim.value().dataset;
+  if (biases == BiasMode::kRandomWalk) {
+    d.config.imu.accel_bias_random_walk = 1e-3;  // [m/s^2/sqrt(s)]
+    d.config.imu.gyro_bias_random_walk = 1e-5;   // [rad/s/sqrt(s)]
+  }
+  RefineOptions o;
+  o.smoother.progress = !FLAGS_only.empty();
+  o.smoother.biases = biases;
+  o.covariance = false;
+  StatusOr<RefineResult> r = Refine(d, o);
+  if (!r.ok()) {
+    ++*failures;
+    return "error";
+  }
+  const int iterations = r.value().solve.iterations + r.value().solve.initialization_iterations;
+  if (!r.value().solve.converged) {
+    ++*failures;
+    return "no (" + std::to_string(iterations) + ")";
+  }
+  return std::to_string(iterations);
+}
+
+int Main() {
+  std::vector<Scenario> flights;
+  for (const char* name : {"paper-case-1", "paper-case-2", "paper-case-3", "paper-case-4", "paper-section-6"}) {
+    flights.push_back(LoadScenario(name).value());
+  }
+  std::mt19937 rng(static_cast<std::uint32_t>(FLAGS_seed));
+  for (int i = 0; i < FLAGS_random; ++i) flights.push_back(RandomFlight(rng, i + 1));
+
+  TextTable table({"flight", "TOM nullity (with biases)", "tilt/bias pairs free", "constant: exact", "constant: draw",
+                   "random walk: exact", "random walk: draw"});
+  int named = 0, failures = 0, runs = 0;
+  for (const Scenario& s : flights) {
+    if (!FLAGS_only.empty() && s.name != FLAGS_only) continue;
+    ObservabilityOptions options;
+    options.biases = true;
+    StatusOr<ObservabilityReport> r = AnalyzeObservability(s, options);
+    if (!r.ok()) {
+      std::fprintf(stderr, "bias_observability: %s: %s\n", s.name.c_str(), r.status().message().c_str());
+      return 1;
+    }
+    const NullSpaceDescription& null = r.value().biased.null_space;
+    const bool pairs = Contains(null.gauges, "roll_accel_bias") && Contains(null.gauges, "pitch_accel_bias") &&
+                       null.unexplained.empty() && r.value().biased.rank.weak == 0;
+    named += pairs ? 1 : 0;
+    std::vector<std::string> row = {s.name, std::to_string(r.value().biased.rank.nullity()), pairs ? "yes" : "NO"};
+    for (BiasMode biases : {BiasMode::kConstant, BiasMode::kRandomWalk}) {
+      for (bool exact : {true, false}) {
+        row.push_back(RefineIterations(s, exact, biases, &failures));
+        ++runs;
+      }
+    }
+    table.AddRow(row);
+    std::fflush(stdout);
+  }
+  std::printf("IMU biases at constant attitude (seed %d): the TOM with constant bias errors, and refine's iterations "
+              "(initialisation included; 'no' = did not converge in 100)\n%s",
+              FLAGS_seed, table.Render().c_str());
+  std::printf("tilt/accelerometer-bias pairs named free in %d of %zu flights; refine converged in %d of %d runs\n",
+              named, flights.size(), runs - failures, runs);
+
+  if (std::filesystem::exists(FLAGS_euroc)) {
+    StatusOr<Scenario> euroc = LoadScenarioFile(FLAGS_euroc);
+    if (euroc.ok()) {
+      ObservabilityOptions options;
+      options.biases = true;
+      StatusOr<ObservabilityReport> r = AnalyzeObservability(euroc.value(), options);
+      if (r.ok()) {
+        const ObservabilityReport& e = r.value();
+        std::printf("\n%s (real rotating trajectory): TOM with biases nullity %d (%d never-seen landmarks x 3 + %d), "
+                    "null space %s\n",
+                    e.scenario.c_str(), e.biased.rank.nullity(), static_cast<int>(e.never_seen_ids.size()),
+                    e.biased.rank.nullity() - 3 * static_cast<int>(e.never_seen_ids.size()),
+                    Contains(e.biased.null_space.gauges, "roll_accel_bias") ? "with the tilt/bias pairs"
+                                                                            : "without the tilt/bias pairs");
+      } else {
+        std::printf("\n%s: %s\n", FLAGS_euroc.c_str(), r.status().message().c_str());
+      }
+    } else {
+      std::printf("\n%s: skipped (%s)\n", FLAGS_euroc.c_str(), euroc.status().message().c_str());
+    }
+  } else {
+    std::printf("\n%s not found: the EuRoC row is skipped\n", FLAGS_euroc.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace obslam::evaluation
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage("IMU biases at constant attitude: the TOM with bias errors and refine's convergence");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  return obslam::evaluation::Main();
+}
