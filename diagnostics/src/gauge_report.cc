@@ -158,6 +158,7 @@ std::string FormatGaugeText(const GaugeReport& r) {
   out += "  " + DataLine(r.data, r.data_description, r.data_weak);
   out += "  " + PosedLine(r.posed, r.posed_description);
   out += "  " + ComparisonLine("TOM match", r.time_varying);
+  if (r.time_varying_biases.computed) out += "  " + ComparisonLine("TOM match with biases", r.time_varying_biases);
   out += "  " + ComparisonLine("PWCS", r.pwcs);
   out += "  " + ComparisonLine("linear model", r.linear_model);
   out += "\n";
@@ -189,6 +190,7 @@ Json GaugeJson(const GaugeReport& r) {
   j["jacobian"] = DataJson(r.data, r.data_description, r.data_weak);
   j["posed"] = PosedJson(r.posed, r.posed_description, r.posed_seconds);
   if (r.time_varying.computed) j["tom_match"] = ComparisonJson(r.time_varying);
+  if (r.time_varying_biases.computed) j["tom_match_biases"] = ComparisonJson(r.time_varying_biases);
   if (r.pwcs.computed) j["pwcs"] = ComparisonJson(r.pwcs);
   if (r.linear_model.computed) j["linear_model"] = ComparisonJson(r.linear_model);
   Json gauges = Json::array();

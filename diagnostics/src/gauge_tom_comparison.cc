@@ -33,15 +33,20 @@ Eigen::MatrixXd Restrict(const Eigen::MatrixXd& N, const std::vector<int>& rows)
   return svd.matrixU().leftCols(rank);
 }
 
-// Rows (x_0, landmarks) of the data columns, in TOM order.
-std::vector<int> TomRowsOfData(const GaugeCoordinates& c) {
+// Rows (x_0, landmarks) of the data columns, in TOM order; with `bias`, the
+// bias block's six after x_0's nine.
+std::vector<int> TomRowsOfData(const GaugeCoordinates& c, const JacobianBlock* bias = nullptr) {
   std::vector<int> rows(c.layout_column.begin(), c.layout_column.begin() + 9);
+  if (bias != nullptr) rows.insert(rows.end(), bias->columns.begin(), bias->columns.end());
   rows.insert(rows.end(), c.layout_column.begin() + 9 * c.layout.vehicle_states, c.layout_column.end());
   return rows;
 }
 
+// With `biases`, the columns are (x_0, the constant bias block, landmarks) and
+// the dictionary has the bias entries too (gauge_directions.h).
 void Compare(const Eigen::MatrixXd& jacobian, const RankResult& tom, const GaugeCoordinates& c,
-             const GaugeOptions& options, const std::string& tom_name, TomComparison* out) {
+             const GaugeOptions& options, const std::string& tom_name, TomComparison* out, bool biases = false,
+             const Eigen::Vector3d& g_n = Eigen::Vector3d::Zero()) {
   out->computed = true;
   out->jacobian_nullity = static_cast<int>(jacobian.cols());
   out->tom_nullity = tom.nullity();
@@ -51,8 +56,11 @@ void Compare(const Eigen::MatrixXd& jacobian, const RankResult& tom, const Gauge
   out->tom_gap = tom.gap;
   out->max_principal_angle_rad = MaxPrincipalAngle(jacobian, tom.null_space);
   out->agree = out->jacobian_nullity == out->tom_nullity && out->max_principal_angle_rad < kSubspacesAgreeRad;
-  const StateLayout layout{1, c.layout.landmark_ids};
-  const std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, c.states.front());
+  const StateLayout layout{1, c.layout.landmark_ids, biases};
+  std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, c.states.front());
+  if (biases) {
+    for (GaugeDirection& g : BiasDirections(c.states.front(), g_n)) dictionary.push_back(std::move(g));
+  }
   const NullSpaceColumns columns = NullSpaceColumns::Of(layout);
   out->jacobian_description = DescribeNullSpace(dictionary, jacobian, columns, options.angle_tolerance_rad);
   out->tom_description = DescribeNullSpace(dictionary, tom.null_space, columns, options.angle_tolerance_rad);
@@ -151,6 +159,15 @@ Status CompareWithToms(SmootherProblem* p, const GaugeCoordinates& c, const Eige
     Compare(restricted, tom.Analyze(rank), c, options, "time-varying TOM", &report->time_varying);
     report->time_varying.against = "time-varying TOM at the estimate";
     report->time_varying.seconds = Seconds(t);
+    if (p->bias_mode() == BiasMode::kConstant && !c.data.biases.empty() && c.data.biases.front().offset >= 0) {
+      const auto tb = std::chrono::steady_clock::now();
+      BiasedLandmarkEliminatedTom biased(c.layout.num_landmarks());
+      AppendBiasedTimeVaryingTomRows({p->keyframe_time(0), c.states.front(), {}}, epochs, c.landmarks_n, g_n, &biased);
+      Compare(Restrict(N, TomRowsOfData(c, &c.data.biases.front())), biased.Analyze(rank), c, options,
+              "time-varying TOM with biases", &report->time_varying_biases, /*biases=*/true, g_n);
+      report->time_varying_biases.against = "time-varying TOM with constant bias errors at the estimate";
+      report->time_varying_biases.seconds = Seconds(tb);
+    }
   }
   if (!options.compare_pwcs && !options.linear_model) return Status::Ok();
   const auto t = std::chrono::steady_clock::now();

@@ -211,6 +211,12 @@ TEST(GaugeAnalysis, TheTiltBiasPairsAreHeldByThePriorsAtConstantAttitudeAndByThe
   ASSERT_TRUE(Solve(options, p.get()).converged);
   const GaugeReport r = AnalyzeGauges(p.get()).value();
   EXPECT_EQ(r.bias_blocks, 1);
+  // The data null space with the bias block is the TOM's with bias errors.
+  ASSERT_TRUE(r.time_varying_biases.computed);
+  EXPECT_EQ(r.time_varying_biases.jacobian_nullity, 6);
+  EXPECT_EQ(r.time_varying_biases.tom_nullity, 6);
+  EXPECT_LT(r.time_varying_biases.max_principal_angle_rad, kSubspacesAgreeRad);
+  EXPECT_TRUE(r.time_varying_biases.agree);
   for (const char* name : {"roll_accel_bias", "pitch_accel_bias"}) {
     const GaugeEntry* e = Find(r, name);
     ASSERT_NE(e, nullptr) << name;

@@ -163,6 +163,10 @@ struct GaugeReport {
   double min_gap = 0.0;  // of the rank rule
   std::vector<GaugeEntry> gauges;
   TomComparison time_varying, pwcs, linear_model;
+  // With a constant bias block: the data null space restricted to (x_0, b,
+  // landmarks) against the time-varying TOM with constant bias errors at the
+  // estimate (time_varying_observability.h, one step between keyframes).
+  TomComparison time_varying_biases;
   double seconds = 0.0;
 };
 

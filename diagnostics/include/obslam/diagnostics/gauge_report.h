@@ -16,6 +16,7 @@
 //    "tom_match": {"against", "nullity", "rank", "weak", "columns", "gap", "jacobian_nullity",
 //                  "max_principal_angle_rad", "agree", "null_space", "unexplained",
 //                  "jacobian_null_space", "jacobian_unexplained", "differences", "segments"},
+//    "tom_match_biases": {same keys, with a constant bias block},
 //    "pwcs": {same keys as tom_match}, "linear_model": {same keys},
 //    "gauges": [{"name", "status", "fixed_by": [...], "free_in_data", "free_as_posed",
 //                "singular_value", "std", "unit"}],
