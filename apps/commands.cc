@@ -118,7 +118,11 @@ const std::vector<Command>& Commands() {
        "    data, the held first position and yaw, the first-state prior, position\n"
        "    fixes, surveyed landmarks, landmark priors) or weakly_fixed (the implied\n"
        "    standard deviation exceeds 1 km or 1 rad), and in which gauge the\n"
-       "    covariances of `obslam refine` are expressed.",
+       "    covariances of `obslam refine` are expressed;\n"
+       "  - with biases estimated (--biases constant|random_walk), also the\n"
+       "    tilt/accelerometer-bias pairs roll_accel_bias and pitch_accel_bias (free\n"
+       "    at constant attitude: held by the bias prior) and, with a constant bias,\n"
+       "    the match with the time-varying TOM with bias errors.",
        {"dataset", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations", "at",
         "format", "pwcs_segment_s", "null_space", "rank_tol", "quiet"},
        &RunGauge},
