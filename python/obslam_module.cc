@@ -201,12 +201,18 @@ SmootherOptions Smoother(const std::string& gauge, const std::string& biases, in
   return o;
 }
 
-py::dict PyObservability(const std::optional<std::string>& scenario, const Dataset* dataset, const std::string& sign) {
+py::dict PyObservability(const std::optional<std::string>& scenario, const Dataset* dataset, const std::string& sign,
+                         const std::string& biases) {
   if (scenario.has_value() == (dataset != nullptr)) {
     throw py::value_error("observability needs scenario= or dataset= (one of them)");
   }
   ObservabilityOptions options;
   options.sign = Parse<AttitudeSign>("sign", sign, "consistent or paper");
+  const std::optional<BiasMode> bias_mode = ParseBiases(biases);
+  options.biases = bias_mode == BiasMode::kConstant || bias_mode == BiasMode::kRandomWalk;
+  if (options.biases && options.sign == AttitudeSign::kPaper) {
+    throw py::value_error("biases=" + biases + " has the consistent attitude sign only (not sign='paper')");
+  }
   ObservabilityReport report;
   if (scenario) {
     const Scenario s = Take(LoadScenario(*scenario));
@@ -215,6 +221,7 @@ py::dict PyObservability(const std::optional<std::string>& scenario, const Datas
   } else {
     DatasetFlightOptions flight_options;
     flight_options.smoother.progress = false;
+    flight_options.smoother.biases = bias_mode;
     py::gil_scoped_release release;
     const ObservedFlight flight = Take(ObservedFlightOfDataset(*dataset, "dataset", flight_options));
     report = Take(AnalyzeObservability(flight, options));
@@ -223,6 +230,8 @@ py::dict PyObservability(const std::optional<std::string>& scenario, const Datas
   // Orthonormal null-space bases, (columns, nullity): x0 = (dp, dv, psi), then dm per landmark.
   d["time_varying_null_space"] = report.time_varying.rank.null_space;
   if (report.has_pwcs) d["pwcs_null_space"] = report.pwcs.rank.null_space;
+  // With biases: x0 = (dp, dv, psi, db_a, db_g), then dm per landmark.
+  if (report.has_biases) d["with_biases_null_space"] = report.biased.rank.null_space;
   return d;
 }
 
@@ -334,10 +343,12 @@ PYBIND11_MODULE(obslam, m) {
         for (const BuiltinScenario& b : BuiltinScenarios()) names.push_back(b.name);
         return names;
       }, "Names of the built-in scenarios.");
-  m.def("observability", [](std::optional<std::string> scenario, const Dataset* dataset, const std::string& sign) {
-        return PyObservability(scenario, dataset, sign);
-      }, py::arg("scenario") = py::none(), py::arg("dataset") = nullptr, py::arg("sign") = "consistent",
-        "The PWCS and time-varying observability analyses of a scenario or a dataset (obslam observability).");
+  m.def("observability", [](std::optional<std::string> scenario, const Dataset* dataset, const std::string& sign,
+                             const std::string& biases) { return PyObservability(scenario, dataset, sign, biases); },
+        py::arg("scenario") = py::none(), py::arg("dataset") = nullptr, py::arg("sign") = "consistent",
+        py::arg("biases") = "auto",
+        "The PWCS and time-varying observability analyses of a scenario or a dataset (obslam observability); "
+        "biases='constant' or 'random_walk' adds the analysis with constant bias errors ('with_biases').");
   m.def("refine", &PyRefine, py::arg("dataset"), py::arg("gauge") = "prior", py::arg("biases") = "auto",
         py::arg("max_iterations") = 100, py::arg("covariance") = true, py::arg("robust_loss") = "none",
         "The batch smoother over a dataset (obslam refine): trajectory, covariances, map and summary.");

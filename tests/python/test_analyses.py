@@ -41,6 +41,33 @@ def test_scenario_observability_null_spaces_by_direction():
     assert r["time_varying"]["nullity"] == 4 and r["pwcs"]["nullity"] == 3
 
 
+def test_observability_with_biases_holds_the_tilt_bias_pairs():
+    """At constant attitude the world tilted about nav y, with the constant
+    accelerometer bias change C0^T (g x a) that hides it, is a null direction
+    of the TOM with bias errors; the tilt alone is not."""
+    r = obslam.observability(scenario="paper-case-2", biases="constant")
+    n = r["with_biases_null_space"]
+    landmarks = len(r["landmarks"])
+    assert n.shape == (15 + 3 * landmarks, 6)
+    assert "pitch_accel_bias" in r["with_biases"]["null_space"]
+    scenario_p0 = np.array([0.0, 0.0, 100.0])  # paper-case-2's initial state: level, v0 = (0, 0.1, 0)
+    v0 = np.array([0.0, 0.1, 0.0])
+    marks = {1: np.array([0.0, 10.0, 0.0]), 2: np.array([100.0, 20.0, 0.0])}
+    a = np.array([0.0, 1.0, 0.0])
+    g = np.array([0.0, 0.0, -9.81])
+    tilt = np.zeros(15 + 3 * landmarks)
+    tilt[0:3], tilt[3:6], tilt[6:9] = np.cross(a, scenario_p0), np.cross(a, v0), -a
+    for i, lid in enumerate(r["landmarks"]):
+        tilt[15 + 3 * i: 18 + 3 * i] = np.cross(a, marks[lid])
+    alone = tilt.copy()
+    tilt[9:12] = np.cross(g, a)  # C0 = I
+    assert angle_to_span(tilt, n) < 1e-6
+    assert angle_to_span(alone, n) > 1e-3
+    with pytest.raises(ValueError, match="consistent attitude sign"):
+        obslam.observability(scenario="paper-case-2", biases="constant", sign="paper")
+    assert "with_biases" not in obslam.observability(scenario="paper-case-2")
+
+
 def test_dataset_observability_and_errors(paper):
     r = obslam.observability(dataset=paper)
     assert r["time_varying"]["nullity"] == 4
