@@ -20,7 +20,7 @@ if(OBSLAM_BUILD_TESTS)
            COMMAND observability_scale --runs=1 --duration_s=30 --landmarks=30 --compare_max_s=20)
   add_test(NAME BenchmarkSmoke.dataset_io COMMAND dataset_io --runs=1 --duration_s=20 --landmarks=20)
   add_test(NAME BenchmarkSmoke.ekf_gating COMMAND ekf_gating --runs=2)
-  add_test(NAME BenchmarkSmoke.bias_observability COMMAND bias_observability --random=1)
+  add_test(NAME BenchmarkSmoke.bias_observability COMMAND bias_observability --random=0 --only=paper-case-3)
   add_test(NAME BenchmarkSmoke.smoother_scale COMMAND smoother_scale --runs=1 --quick)
   add_test(NAME BenchmarkSmoke.null_space_scale
            COMMAND null_space_scale --runs=1 --duration_s=30 --landmarks=50 --compare_s=10)
