@@ -9,6 +9,7 @@
 // trajectory): its TOM with biases, where the pairs are observable.
 //
 //   build/benchmarks/bias_observability [--random=20] [--seed=1]
+//   build/benchmarks/bias_observability --only=random-5 --write=/tmp/r5   # one flight, its datasets kept
 
 #include <algorithm>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include <gflags/gflags.h>
 
 #include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/dataset_io.h"
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
 #include "obslam/core/text_table.h"
@@ -30,6 +32,8 @@ DEFINE_int32(random, 20, "random constant-attitude flights besides the built-in 
 DEFINE_int32(seed, 1, "seed of the random flights and of the prior draws");
 DEFINE_string(euroc, "examples/euroc-v1-02.yaml", "the EuRoC example (skipped when its data are absent)");
 DEFINE_string(only, "", "run only the flight of this name (e.g. random-5), printing refine's iterations");
+DEFINE_string(write, "", "with --only: also write its four datasets as DIR/{constant,random_walk}_{exact,draw} "
+              "(dataset folders for obslam refine / gauge)");
 
 namespace obslam::evaluation {
 namespace {
@@ -72,6 +76,10 @@ std::string RefineIterations(const Scenario& s, bool exact, BiasMode biases, int
   if (biases == BiasMode::kRandomWalk) {
     d.config.imu.accel_bias_random_walk = 1e-3;  // [m/s^2/sqrt(s)]
     d.config.imu.gyro_bias_random_walk = 1e-5;   // [rad/s/sqrt(s)]
+  }
+  if (!FLAGS_only.empty() && !FLAGS_write.empty()) {
+    const std::string dir = FLAGS_write + "/" + ToString(biases) + (exact ? "_exact" : "_draw");
+    if (Status w = WriteDataset(dir, d); !w.ok()) std::fprintf(stderr, "bias_observability: %s\n", w.message().c_str());
   }
   RefineOptions o;
   o.smoother.progress = !FLAGS_only.empty();
