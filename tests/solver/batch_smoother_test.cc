@@ -143,20 +143,26 @@ TEST(BatchSmoother, FilterAndWindowInitialisationReachTheSameOptimum) {
   EXPECT_GT(rc.final_cost, 0.99 * ra.final_cost);
 }
 
+// Paper case 2 from a draw of its prior (seed), refined with a constant bias.
+SolveReport SolveWithConstantBias(std::uint64_t seed, std::unique_ptr<SmootherProblem>* p) {
+  SimulationOptions sim_options;
+  sim_options.seed = seed;
+  const Dataset d = SimulateDataset(LoadScenario("paper-case-2").value(), sim_options).value().dataset;
+  SmootherOptions o;
+  o.progress = false;
+  o.biases = BiasMode::kConstant;
+  *p = SmootherProblem::Build(d, o).value();
+  return Solve(o, p->get());
+}
+
 TEST(BatchSmoother, WhereTheInvariantEkfLosesAConstantAttitudeFlightWithBiasesTheFejEkfInitialises) {
   // Paper case 2 from a prior draw, a constant bias estimated: at constant
   // attitude the tilt/accelerometer-bias pairs are unobservable, the
   // invariant EKF's pass loses the flight (measured: 1,248 of 3,750
   // observations rejected) and the growing windows left the solve creeping
   // (213 iterations to converge). The FEJ EKF's pass starts it close.
-  SimulationOptions sim_options;
-  sim_options.seed = 1;
-  const Dataset d = SimulateDataset(LoadScenario("paper-case-2").value(), sim_options).value().dataset;
-  SmootherOptions o;
-  o.progress = false;
-  o.biases = BiasMode::kConstant;
-  auto p = SmootherProblem::Build(d, o).value();
-  const SolveReport r = Solve(o, p.get());
+  std::unique_ptr<SmootherProblem> p;
+  const SolveReport r = SolveWithConstantBias(/*seed=*/1, &p);
   ASSERT_TRUE(r.converged) << r.termination;
   EXPECT_EQ(r.initialization, SmootherInitialization::kFilter);
   EXPECT_LE(r.iterations, 10);
@@ -172,14 +178,8 @@ TEST(BatchSmoother, WhereBothEkfsWithBiasStatesLoseTheFlightTheBiasFreePassIniti
   // converge in 100 iterations. The invariant EKF without bias states keeps
   // the flight, the biases start at dataset.yaml's estimate (measured: 45
   // iterations, the tilt valley's creep; see the issue notes).
-  SimulationOptions sim_options;
-  sim_options.seed = 2;
-  const Dataset d = SimulateDataset(LoadScenario("paper-case-2").value(), sim_options).value().dataset;
-  SmootherOptions o;
-  o.progress = false;
-  o.biases = BiasMode::kConstant;
-  auto p = SmootherProblem::Build(d, o).value();
-  const SolveReport r = Solve(o, p.get());
+  std::unique_ptr<SmootherProblem> p;
+  const SolveReport r = SolveWithConstantBias(/*seed=*/2, &p);
   ASSERT_TRUE(r.converged) << r.termination;
   EXPECT_EQ(r.initialization, SmootherInitialization::kFilter);
   EXPECT_LT(p->Biases(0).accel.norm(), 0.5);  // zero in truth, held by the 0.5 m/s^2 prior along the pairs
