@@ -226,8 +226,12 @@ std::vector<GaugeEntry> TiltBiasEntries(SmootherProblem* p, const GaugeCoordinat
     const double data_information = Multiply(c.data.J, t).norm();
     if (in_data_null(t)) {
       e.free_in_data = 1;
-      e.status = e.fixed_by.empty() ? GaugeStatus::kFree : GaugeStatus::kFixed;
-      if (e.fixed_by.empty()) e.std = kInf;
+      if (e.fixed_by.empty()) {
+        e.status = GaugeStatus::kFree;
+        e.std = kInf;
+      } else {
+        e.status = e.std > options.weak_rotation_rad ? GaugeStatus::kWeaklyFixed : GaugeStatus::kFixed;
+      }
     } else {
       const bool weak = 1.0 / data_information > options.weak_rotation_rad;
       e.status = weak ? GaugeStatus::kWeaklyFixed : GaugeStatus::kFixed;
