@@ -9,6 +9,7 @@ obslam_add_library(
     src/filter_divergence.cc
     src/filter_initialization.cc
     src/factor_kind.cc
+    src/gauge_block.cc
     src/gauge_transformed_cost.cc
     src/imu_factor.cc
     src/imu_preintegration.cc

@@ -15,12 +15,11 @@ Eigen::Matrix3d YawTranslation::R() const {
   return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
-NavState YawTranslation::Apply(const NavState& x) const {
-  const Eigen::Matrix3d Rz = R();
+NavState WorldMotion::Apply(const NavState& x) const {
   NavState y;
-  y.p_n = Rz * x.p_n + t_n;
-  y.v_n = Rz * x.v_n;
-  y.C_nb = Rz * x.C_nb;
+  y.p_n = R * x.p_n + t_n;
+  y.v_n = R * x.v_n;
+  y.C_nb = R * x.C_nb;
   return y;
 }
 

@@ -6,7 +6,7 @@
 
 #include <Eigen/QR>
 
-#include "obslam/core/yaw_translation.h"
+#include "obslam/solver/gauge_block.h"
 #include "selected_inverse.h"
 #include "solve_form.h"
 
@@ -50,7 +50,7 @@ Layout MakeLayout(SmootherProblem* p, const SolveForm& form) {
     c.bias.push_back(c.Add(problem, p->bias_block(p->bias_mode() == BiasMode::kRandomWalk ? b : 0), 6));
   }
   if (form.with_gauge_block) {
-    const std::vector<int> g = c.Add(problem, const_cast<double*>(form.gauge), 4);
+    const std::vector<int> g = c.Add(problem, const_cast<double*>(form.gauge), form.gauge_spec.size);
     for (int col : g) {
       if (col >= 0) c.gauge.push_back(col);
     }
@@ -120,7 +120,7 @@ Eigen::MatrixXd Embedded(const SelectedInverse& S, const std::vector<int>& a, co
 // so that, with X = S W,
 //   Cov(a, b) = S_ab + A_a X_b^T + X_a A_b^T + A_a (W^T X) A_b^T.
 // Two steps compose it (solve_form.h):
-//   gauge block   y_a = x_a + B_a P_g delta    (B_a = GaugeTangent at the
+//   gauge block   y_a = x_a + B_a P_g delta    (B_a = GaugeBlockJacobian at the
 //                 solution, P_g = the gauge manifold's PlusJacobian, delta
 //                 g's tangent columns): W_1 = E_delta, A_1,a = B_a P_g;
 //   unfixed gauge z = y - N N^T y with N the orthonormal world directions
@@ -129,22 +129,25 @@ Eigen::MatrixXd Embedded(const SelectedInverse& S, const std::vector<int>& a, co
 //                 them. N^T y = N_c^T x + M delta, M = sum_b N_b^T A_1,b,
 //                 N_c = N on the solve columns, so W = [E_delta, N_c] and
 //                 A_a = [A_1,a - N_a M, -N_a].
+// A bias block's B_a is the tilt's accelerometer-bias shift (gauge_block.h;
+// zero without the tilt), and its N_a = 0: the gauge group leaves biases be.
 // The fixed gauge has neither (A = 0): S is the covariance.
 class GaugeMap {
  public:
   GaugeMap(SmootherProblem* p, const SolveForm& form, const Layout& c, const SelectedInverse& S) {
     const int K = p->num_keyframes();
     const int L = p->num_landmarks();
+    const int n = form.gauge_spec.size;
     std::vector<Eigen::MatrixXd> B_state, B_landmark;
-    for (int k = 0; k < K; ++k) B_state.emplace_back(GaugeTangent(p->State(k)));
+    for (int k = 0; k < K; ++k) B_state.emplace_back(GaugeBlockJacobian(p->State(k), form.gauge, form.gauge_spec));
     for (int l = 0; l < L; ++l) {
-      B_landmark.emplace_back(p->landmark_known(l) ? Eigen::MatrixXd::Zero(3, 4)
-                                                  : Eigen::MatrixXd(GaugeTangent(p->Landmark(l))));
+      B_landmark.emplace_back(p->landmark_known(l) ? Eigen::MatrixXd::Zero(3, n)
+                                                  : GaugeBlockJacobian(p->Landmark(l), form.gauge, form.gauge_spec));
     }
     const int r = static_cast<int>(c.gauge.size());
-    Eigen::MatrixXd P_g = Eigen::MatrixXd::Identity(4, r);
+    Eigen::MatrixXd P_g = Eigen::MatrixXd::Identity(n, r);
     if (form.gauge_manifold) {
-      Eigen::Matrix<double, 4, Eigen::Dynamic, Eigen::RowMajor> V(4, r);
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> V(n, r);
       form.gauge_manifold->PlusJacobian(form.gauge, V.data());
       P_g = V;
     }
@@ -152,7 +155,9 @@ class GaugeMap {
     q_ = r + r0;
     state_A_.assign(static_cast<std::size_t>(K), Eigen::MatrixXd::Zero(9, q_));
     landmark_A_.assign(static_cast<std::size_t>(L), Eigen::MatrixXd::Zero(3, q_));
+    bias_A_ = Eigen::MatrixXd::Zero(6, q_);
     if (q_ == 0) return;
+    if (n == kTiltedGaugeBlockSize) bias_A_.topLeftCorner(3, r) = form.bias_shift.Jacobian(form.gauge) * P_g;
     Eigen::MatrixXd W = Eigen::MatrixXd::Zero(c.columns, q_);
     for (int i = 0; i < r; ++i) W(c.gauge[static_cast<std::size_t>(i)], i) = 1.0;
     for (int k = 0; k < K; ++k) state_A_[static_cast<std::size_t>(k)].leftCols(r) = B_state[static_cast<std::size_t>(k)] * P_g;
@@ -162,7 +167,7 @@ class GaugeMap {
     if (r0 > 0) {
       // N over (states, estimated landmarks) in full coordinates, stacked.
       const int rows = 9 * K + 3 * L;
-      Eigen::MatrixXd G(rows, 4);
+      Eigen::MatrixXd G(rows, n);
       for (int k = 0; k < K; ++k) G.middleRows(9 * k, 9) = B_state[static_cast<std::size_t>(k)];
       for (int l = 0; l < L; ++l) G.middleRows(9 * K + 3 * l, 3) = B_landmark[static_cast<std::size_t>(l)];
       const Eigen::MatrixXd N =
@@ -189,8 +194,10 @@ class GaugeMap {
 
   const Eigen::MatrixXd& StateA(int k) const { return state_A_[static_cast<std::size_t>(k)]; }
   const Eigen::MatrixXd& LandmarkA(int l) const { return landmark_A_[static_cast<std::size_t>(l)]; }
+  // The same for every bias block: the tilt's accelerometer-bias shift.
+  const Eigen::MatrixXd& BiasA() const { return bias_A_; }
   // Cov(a, b) in the covariance gauge from S_ab (solve form), for items with
-  // solve columns cols_a, cols_b and world maps A_a, A_b (zero rows: biases).
+  // solve columns cols_a, cols_b and world maps A_a, A_b.
   Eigen::MatrixXd Map(const Eigen::MatrixXd& S_ab, const std::vector<int>& cols_a, const Eigen::MatrixXd& A_a,
                       const std::vector<int>& cols_b, const Eigen::MatrixXd& A_b) const {
     if (q_ == 0) return S_ab;
@@ -201,6 +208,7 @@ class GaugeMap {
  private:
   int q_ = 0;
   std::vector<Eigen::MatrixXd> state_A_, landmark_A_;
+  Eigen::MatrixXd bias_A_;
   Eigen::MatrixXd X_, WtX_;
 };
 
@@ -279,7 +287,9 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
     const std::vector<int>& cols = c.state[static_cast<std::size_t>(k)];
     out.states.push_back(map.Map(Embedded(S, cols, cols), cols, map.StateA(k), cols, map.StateA(k)));
   }
-  for (const std::vector<int>& cols : c.bias) out.biases.push_back(Embedded(S, cols, cols));
+  for (const std::vector<int>& cols : c.bias) {
+    out.biases.push_back(map.Map(Embedded(S, cols, cols), cols, map.BiasA(), cols, map.BiasA()));
+  }
   for (int l = 0; l < p->num_landmarks(); ++l) {
     const std::vector<int>& cols = c.landmark[static_cast<std::size_t>(l)];
     out.landmarks.push_back(map.Map(Embedded(S, cols, cols), cols, map.LandmarkA(l), cols, map.LandmarkA(l)));

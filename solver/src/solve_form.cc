@@ -1,12 +1,13 @@
 #include "solve_form.h"
 
+#include <array>
 #include <set>
 
 #include <ceres/crs_matrix.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
-#include "obslam/core/yaw_translation.h"
+#include "obslam/solver/gauge_block.h"
 #include "obslam/solver/gauge_transformed_cost.h"
 #include "obslam/solver/nav_state_block.h"
 
@@ -22,28 +23,29 @@ ceres::Problem::Options Borrowing() {
   return o;
 }
 
-// g = g_0 + V delta: the gauge block moving only in span(V) (4 x r, orthonormal).
+// g = g_0 + V delta: the gauge block moving only in span(V) (n x r, orthonormal).
 class GaugeSubspaceManifold final : public ceres::Manifold {
  public:
   explicit GaugeSubspaceManifold(Eigen::MatrixXd V) : V_(std::move(V)) {}
-  int AmbientSize() const override { return 4; }
+  int AmbientSize() const override { return static_cast<int>(V_.rows()); }
   int TangentSize() const override { return static_cast<int>(V_.cols()); }
   bool Plus(const double* x, const double* delta, double* x_plus_delta) const override {
-    Eigen::Map<Eigen::Vector4d> out(x_plus_delta);
-    out = Eigen::Map<const Eigen::Vector4d>(x) + V_ * Eigen::Map<const Eigen::VectorXd>(delta, V_.cols());
+    Eigen::Map<Eigen::VectorXd> out(x_plus_delta, V_.rows());
+    out = Eigen::Map<const Eigen::VectorXd>(x, V_.rows()) + V_ * Eigen::Map<const Eigen::VectorXd>(delta, V_.cols());
     return true;
   }
   bool PlusJacobian(const double*, double* jacobian) const override {
-    Eigen::Map<Eigen::Matrix<double, 4, Eigen::Dynamic, Eigen::RowMajor>>(jacobian, 4, V_.cols()) = V_;
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobian, V_.rows(), V_.cols()) = V_;
     return true;
   }
   bool Minus(const double* y, const double* x, double* y_minus_x) const override {
     Eigen::Map<Eigen::VectorXd> out(y_minus_x, V_.cols());
-    out = V_.transpose() * (Eigen::Map<const Eigen::Vector4d>(y) - Eigen::Map<const Eigen::Vector4d>(x));
+    out = V_.transpose() * (Eigen::Map<const Eigen::VectorXd>(y, V_.rows()) - Eigen::Map<const Eigen::VectorXd>(x, V_.rows()));
     return true;
   }
   bool MinusJacobian(const double*, double* jacobian) const override {
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>(jacobian, V_.cols(), 4) = V_.transpose();
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobian, V_.cols(), V_.rows()) =
+        V_.transpose();
     return true;
   }
 
@@ -65,9 +67,12 @@ bool InWindow(const SmootherProblem& p, const std::vector<double*>& blocks, int 
   return true;
 }
 
-// Splits the gauge block's directions into those the absolute residuals see
-// (returned) and those they do not (form->unfixed_gauge), at the current values.
-Eigen::MatrixXd SeenGauge(const std::vector<ceres::ResidualBlockId>& absolute, SolveForm* form) {
+// Splits the directions of (t, theta) into those the absolute residuals see
+// (returned, 4 x s) and those they do not (4 x (4 - s)), at the current values.
+Eigen::MatrixXd SeenGauge(const std::vector<ceres::ResidualBlockId>& absolute, SolveForm* form,
+                          Eigen::MatrixXd* unseen_basis) {
+  *unseen_basis = Eigen::Matrix4d::Identity();
+  if (absolute.empty()) return Eigen::MatrixXd(4, 0);  // (an empty list would mean all of them)
   ceres::Problem::EvaluateOptions eval;
   eval.residual_blocks = absolute;
   eval.parameter_blocks = {form->gauge};
@@ -77,7 +82,8 @@ Eigen::MatrixXd SeenGauge(const std::vector<ceres::ResidualBlockId>& absolute, S
   for (int r = 0; r < crs.num_rows; ++r) {
     Eigen::Vector4d row = Eigen::Vector4d::Zero();
     for (int i = crs.rows[static_cast<std::size_t>(r)]; i < crs.rows[static_cast<std::size_t>(r) + 1]; ++i) {
-      row[crs.cols[static_cast<std::size_t>(i)]] = crs.values[static_cast<std::size_t>(i)];
+      const int col = crs.cols[static_cast<std::size_t>(i)];
+      if (col < 4) row[col] = crs.values[static_cast<std::size_t>(i)];
     }
     A += row * row.transpose();
   }
@@ -111,8 +117,18 @@ Eigen::MatrixXd SeenGauge(const std::vector<ceres::ResidualBlockId>& absolute, S
     basis = svd.matrixU().leftCols(r);
     seen = svd.matrixU().rightCols(4 - r);
   }
-  form->unfixed_gauge = basis;
+  *unseen_basis = basis;
   return seen;
+}
+
+// [A 0; 0 I]: a basis of (t, theta) directions padded to the gauge block,
+// with the tilt's own directions appended when `with_tilt`.
+Eigen::MatrixXd InGaugeBlock(const Eigen::MatrixXd& A, int gauge_size, bool with_tilt) {
+  const int tilt = gauge_size - 4;
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(gauge_size, A.cols() + (with_tilt ? tilt : 0));
+  out.topLeftCorner(4, A.cols()) = A;
+  if (with_tilt) out.bottomRightCorner(tilt, tilt).setIdentity();
+  return out;
 }
 
 }  // namespace
@@ -122,13 +138,18 @@ SolveForm::SolveForm() : problem(Borrowing()) {}
 void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit) {
   const ceres::Problem& posed = p->problem();
   const bool hold_first = p->gauge() != GaugeMode::kFixed;
+  const bool with_tilt = hold_first && p->bias_mode() != BiasMode::kNone;
+  form->gauge_spec = {with_tilt ? kTiltedGaugeBlockSize : kYawTranslationBlockSize, p->State(0).p_n};
+  form->bias_shift = {p->State(0).C_nb, GravityNav(p->gravity())};
   std::set<double*> added;
   double* first = p->state_block(0);
   const auto add_block = [&](double* b) {
     if (!added.insert(b).second) return;
     const ceres::Manifold* manifold = posed.GetManifold(b);
     if (b == first && hold_first) {
-      form->held_first = std::make_unique<NavStateManifold>(kGaugeHeldDirections);
+      std::array<bool, 9> held = kGaugeHeldDirections;
+      if (with_tilt) held[6] = held[7] = true;  // psi_x, psi_y: the tilt is g's
+      form->held_first = std::make_unique<NavStateManifold>(held);
       manifold = form->held_first.get();
     }
     form->problem.AddParameterBlock(b, posed.ParameterBlockSize(b), const_cast<ceres::Manifold*>(manifold));
@@ -136,7 +157,8 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit) {
   };
   std::vector<ceres::ResidualBlockId> absolute;
   for (FactorKind kind : kAllFactorKinds) {
-    const bool through_gauge = hold_first && IsAbsolute(kind);
+    const bool through_gauge =
+        hold_first && (IsAbsolute(kind) || (with_tilt && (kind == FactorKind::kImu || kind == FactorKind::kBiasPrior)));
     for (ceres::ResidualBlockId id : p->factors(kind)) {
       std::vector<double*> params;
       posed.GetParameterBlocksForResidualBlock(id, &params);
@@ -146,16 +168,17 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit) {
       ceres::LossFunction* loss = const_cast<ceres::LossFunction*>(posed.GetLossFunctionForResidualBlock(id));
       if (through_gauge) {
         if (!form->with_gauge_block) {
-          form->problem.AddParameterBlock(form->gauge, 4);
+          form->problem.AddParameterBlock(form->gauge, form->gauge_spec.size);
           form->with_gauge_block = true;
         }
-        form->wrappers.push_back(std::make_unique<GaugeTransformedCost>(cost, BlockRoles(kind)));
+        form->wrappers.push_back(std::make_unique<GaugeTransformedCost>(cost, BlockRoles(kind), form->gauge_spec,
+                                                                        with_tilt ? &form->bias_shift : nullptr));
         cost = form->wrappers.back().get();
         params.push_back(form->gauge);
       }
       const ceres::ResidualBlockId added_id =
           form->problem.AddResidualBlock(const_cast<ceres::CostFunction*>(cost), loss, params);
-      if (through_gauge) absolute.push_back(added_id);
+      if (through_gauge && IsAbsolute(kind)) absolute.push_back(added_id);
     }
   }
   if (!hold_first) return;
@@ -163,18 +186,21 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit) {
     form->unfixed_gauge = Eigen::Matrix4d::Identity();
     return;
   }
-  const Eigen::MatrixXd seen = SeenGauge(absolute, form);
-  if (seen.cols() == 0) {
+  Eigen::MatrixXd unseen;
+  const Eigen::MatrixXd seen = SeenGauge(absolute, form, &unseen);
+  form->unfixed_gauge = InGaugeBlock(unseen, form->gauge_spec.size, false);
+  const Eigen::MatrixXd free = InGaugeBlock(seen, form->gauge_spec.size, with_tilt);
+  if (free.cols() == 0) {
     form->problem.SetParameterBlockConstant(form->gauge);
-  } else if (seen.cols() < 4) {
-    form->gauge_manifold = std::make_unique<GaugeSubspaceManifold>(seen);
+  } else if (free.cols() < form->gauge_spec.size) {
+    form->gauge_manifold = std::make_unique<GaugeSubspaceManifold>(free);
     form->problem.SetManifold(form->gauge, form->gauge_manifold.get());
   }
 }
 
 void ApplyGauge(SolveForm* form, SmootherProblem* p) {
   if (!form->with_gauge_block) return;
-  const YawTranslation G = YawTranslation::FromBlock(form->gauge);
+  const WorldMotion G = GaugeBlockMotion(form->gauge, form->gauge_spec);
   for (int k = 0; k < p->num_keyframes(); ++k) {
     const NavStateBlock moved = ToBlock(G.Apply(p->State(k)));
     std::copy(moved.begin(), moved.end(), p->state_block(k));
@@ -184,7 +210,13 @@ void ApplyGauge(SolveForm* form, SmootherProblem* p) {
     Eigen::Map<Eigen::Vector3d> m(p->landmark_block(l));
     m = G.Apply(Eigen::Vector3d(m));
   }
-  std::fill(form->gauge, form->gauge + 4, 0.0);
+  if (form->gauge_spec.size == kTiltedGaugeBlockSize) {
+    const Eigen::Vector3d s = form->bias_shift.Shift(form->gauge);
+    for (int b = 0; b < p->num_bias_blocks(); ++b) {
+      Eigen::Map<Eigen::Vector3d>(p->bias_block(p->bias_mode() == BiasMode::kRandomWalk ? b : 0)) += s;
+    }
+  }
+  std::fill(form->gauge, form->gauge + form->gauge_spec.size, 0.0);
 }
 
 }  // namespace obslam::internal

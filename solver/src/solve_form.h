@@ -9,22 +9,29 @@
 // are held only by the prior (information ~1) against IMU factors of
 // information ~1e12, which leaves the normal equations too ill-conditioned to
 // converge or to invert. So, in the prior and free gauges, the first
-// keyframe's kGaugeHeldDirections (position and yaw) are held, and when the
-// problem has absolute factors the gauge becomes the explicit 4-dim block
-// g = (t, theta) that every absolute factor sees, through
-// GaugeTransformedCost, and nothing else does:
+// keyframe's kGaugeHeldDirections (position and yaw) are held, and the world
+// is the shape moved by an explicit gauge block g (gauge_block.h), seen
+// through GaugeTransformedCost by every absolute factor and by nothing else:
 //   x = G(g) x_shape,  r_relative(x) = r_relative(x_shape),
 //   r_absolute(x) = r_absolute(G(g) x_shape),
 // the same problem in other coordinates, with the same optimum. After solving,
 // ApplyGauge moves every state and estimated landmark by G(g).
 //
+// With IMU biases estimated, x_0's roll and pitch are held as well and g has
+// the tilt (size 6), which moves the accelerometer biases too: the IMU
+// factors and the bias prior see g as well (gauge_block.h). At constant
+// attitude the tilt trades against the accelerometer bias, and this way that
+// near-null valley is a plane of the solver's coordinates, seen by the weak
+// priors only, instead of a sphere through every position and the bias.
+//
 // The absolute factors may leave part of the gauge unfixed (one surveyed
-// landmark: yaw about it; one position fix: yaw): the directions of g along
-// which their Jacobian J_g = d r_absolute / d g vanishes (eigenvalues of the
-// column-scaled J_g^T J_g below kUnseenGauge of the largest) are held at g = 0,
-// i.e. at the gauge of the initial estimate, by a manifold on g. Without any
-// absolute factor all four are (the free gauge). `unfixed_gauge` holds their
-// basis in g coordinates; marginal_covariance.h projects them out.
+// landmark: yaw about it; one position fix: yaw): the directions of (t, theta)
+// along which their Jacobian J_g = d r_absolute / d g vanishes (eigenvalues
+// of the column-scaled J_g^T J_g below kUnseenGauge of the largest) are held
+// at g = 0, i.e. at the gauge of the initial estimate, by a manifold on g.
+// Without any absolute factor all four are (the free gauge). The tilt is
+// never held: gravity fixes it. `unfixed_gauge` holds the basis of the held
+// directions in g coordinates; marginal_covariance.h projects them out.
 // The fixed gauge holds x_0's position and yaw in the problem as posed, which
 // is then solved as it is.
 
@@ -36,6 +43,7 @@
 #include <ceres/problem.h>
 #include <Eigen/Core>
 
+#include "obslam/solver/gauge_block.h"
 #include "obslam/solver/nav_state_manifold.h"
 #include "obslam/solver/smoother_problem.h"
 
@@ -50,10 +58,13 @@ struct SolveForm {
   std::vector<std::unique_ptr<ceres::CostFunction>> wrappers;
   std::unique_ptr<NavStateManifold> held_first;    // set when x_0's gauge is held here
   std::unique_ptr<ceres::Manifold> gauge_manifold;  // set when part of g is held
-  double gauge[4] = {0.0, 0.0, 0.0, 0.0};
+  double gauge[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  GaugeBlockSpec gauge_spec;  // size 4, or 6 with the tilt; centre x_0's position
+  TiltBiasShift bias_shift;  // used with the tilt
   bool with_gauge_block = false;
-  // Orthonormal basis (4 x r) of the gauge directions nothing fixes, in g
-  // coordinates (t_x, t_y, t_z, theta); empty in the fixed gauge.
+  // Orthonormal basis (gauge_spec.size x r) of the gauge directions nothing fixes,
+  // in g coordinates (t_x, t_y, t_z, theta[, tau_x, tau_y]); empty in the
+  // fixed gauge.
   Eigen::MatrixXd unfixed_gauge = Eigen::MatrixXd(4, 0);
 
   SolveForm();
@@ -64,8 +75,8 @@ struct SolveForm {
 // progressive initialisation.
 void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit = -1);
 
-// Moves the solution by G(g): every state, every estimated landmark; then
-// resets g to 0.
+// Moves the solution by G(g): every state, every estimated landmark, and
+// with the tilt every bias; then resets g to 0.
 void ApplyGauge(SolveForm* form, SmootherProblem* p);
 
 }  // namespace obslam::internal

@@ -7,6 +7,7 @@ obslam_add_test(
     ekf_run_test.cc
     error_state_ekf_test.cc
     filter_divergence_test.cc
+    gauge_block_test.cc
     factor_jacobians_test.cc
     imu_preintegration_test.cc
     marginal_covariance_test.cc

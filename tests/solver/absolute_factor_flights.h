@@ -55,8 +55,10 @@ enum AbsoluteFactors : unsigned {
 struct AbsoluteFactorCase {
   GaugeMode gauge;
   unsigned absolute;
+  BiasMode biases = BiasMode::kNone;
   std::string Name() const {
     std::string name = ToString(gauge);
+    if (biases != BiasMode::kNone) name += "+biases-" + ToString(biases);
     const std::pair<unsigned, const char*> flags[] = {{kFixesOnEpochs, "fixes"},
                                                       {kFixesOffEpochs, "fixes-off-epoch"},
                                                       {kOneKnownLandmark, "one-known"},
@@ -99,6 +101,18 @@ inline std::vector<AbsoluteFactorCase> AllAbsoluteFactorCases() {
                                kFixesOffEpochs | kOneKnownLandmark | kLandmarkPriors};
   for (GaugeMode gauge : {GaugeMode::kPrior, GaugeMode::kFixed, GaugeMode::kFree}) {
     for (unsigned a : absolute) cases.push_back({gauge, a});
+  }
+  return cases;
+}
+
+// Constant biases estimated: the solve form's tilted gauge block
+// (gauge_block.h) in the gauges that use it, with and without absolute
+// factors.
+inline std::vector<AbsoluteFactorCase> BiasedAbsoluteFactorCases() {
+  std::vector<AbsoluteFactorCase> cases;
+  const unsigned absolute[] = {0u, kFixesOnEpochs, kOneKnownLandmark, kFixesOffEpochs | kOneKnownLandmark | kLandmarkPriors};
+  for (GaugeMode gauge : {GaugeMode::kPrior, GaugeMode::kFree}) {
+    for (unsigned a : absolute) cases.push_back({gauge, a, BiasMode::kConstant});
   }
   return cases;
 }

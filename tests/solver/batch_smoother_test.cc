@@ -159,8 +159,8 @@ TEST(BatchSmoother, WhereTheInvariantEkfLosesAConstantAttitudeFlightWithBiasesTh
   // Paper case 2 from a prior draw, a constant bias estimated: at constant
   // attitude the tilt/accelerometer-bias pairs are unobservable, the
   // invariant EKF's pass loses the flight (measured: 1,248 of 3,750
-  // observations rejected) and the growing windows left the solve creeping
-  // (213 iterations to converge). The FEJ EKF's pass starts it close.
+  // observations rejected). The FEJ EKF's pass starts the solve close
+  // (measured: 5 iterations; from the growing windows 10, after 60 of theirs).
   std::unique_ptr<SmootherProblem> p;
   const SolveReport r = SolveWithConstantBias(/*seed=*/1, &p);
   ASSERT_TRUE(r.converged) << r.termination;
@@ -173,11 +173,11 @@ TEST(BatchSmoother, WhereTheInvariantEkfLosesAConstantAttitudeFlightWithBiasesTh
 
 TEST(BatchSmoother, WhereBothEkfsWithBiasStatesLoseTheFlightTheBiasFreePassInitialises) {
   // Paper case 2, seed 2: both filters with a bias state lose the flight
-  // (1,421 and 1,985 observations rejected); the growing windows walked 57
-  // degrees along the tilt/accelerometer-bias valley and the solve did not
-  // converge in 100 iterations. The invariant EKF without bias states keeps
-  // the flight, the biases start at dataset.yaml's estimate (measured: 45
-  // iterations, the tilt valley's creep; see the issue notes).
+  // (1,421 and 1,985 observations rejected). The invariant EKF without bias
+  // states keeps it, the biases start at dataset.yaml's estimate (measured:
+  // 56 iterations: the first steps land 39 degrees of roll along the
+  // tilt/accelerometer-bias valley, and the attitude's small wander makes the
+  // way back slightly curved; see the notes of issue 14).
   std::unique_ptr<SmootherProblem> p;
   const SolveReport r = SolveWithConstantBias(/*seed=*/2, &p);
   ASSERT_TRUE(r.converged) << r.termination;

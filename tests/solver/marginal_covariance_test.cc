@@ -211,6 +211,7 @@ TEST_P(CovarianceWithAbsoluteFactors, MatchesTheDenseInverseOfTheProblemAsPosed)
   options.smoother.gauge = c.gauge;
   options.smoother.progress = false;
   options.smoother.landmark_prior = (c.absolute & testing::kLandmarkPriors) != 0;
+  options.smoother.biases = c.biases;
   StatusOr<RefineResult> r = Refine(testing::MakeAbsoluteFactorDataset(c.absolute, 5), options);
   ASSERT_TRUE(r.ok()) << r.status().message();
   ASSERT_TRUE(r.value().covariances.has_value()) << r.value().covariance_error;
@@ -241,11 +242,17 @@ TEST_P(CovarianceWithAbsoluteFactors, MatchesTheDenseInverseOfTheProblemAsPosed)
     }
     worst = std::max(worst, RelativeError(m.landmarks[static_cast<std::size_t>(l)], d.cov.block(o, o, 3, 3)));
   }
+  EXPECT_EQ(d.bias_offset >= 0, c.biases != BiasMode::kNone);
+  if (d.bias_offset >= 0) {
+    worst = std::max(worst, RelativeError(m.biases[0], d.cov.block(d.bias_offset, d.bias_offset, 6, 6)));
+  }
   EXPECT_LT(worst, 1e-3) << c.Name() << "; covariance gauge: " << m.gauge;
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryGaugeAndAbsoluteFactor, CovarianceWithAbsoluteFactors,
                          ::testing::ValuesIn(testing::AllAbsoluteFactorCases()), testing::AbsoluteFactorCaseName);
+INSTANTIATE_TEST_SUITE_P(TiltedGaugeBlock, CovarianceWithAbsoluteFactors,
+                         ::testing::ValuesIn(testing::BiasedAbsoluteFactorCases()), testing::AbsoluteFactorCaseName);
 
 }  // namespace
 }  // namespace obslam

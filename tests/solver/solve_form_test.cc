@@ -37,6 +37,7 @@ TEST_P(SolveFormStationarity, RefinesToTheOptimumOfTheProblemAsPosed) {
   options.smoother.gauge = c.gauge;
   options.smoother.progress = false;
   options.smoother.landmark_prior = (c.absolute & kLandmarkPriors) != 0;
+  options.smoother.biases = c.biases;
   StatusOr<RefineResult> refined = Refine(MakeAbsoluteFactorDataset(c.absolute, 3), options);
   ASSERT_TRUE(refined.ok()) << refined.status().message();
   RefineResult& r = refined.value();
@@ -86,6 +87,8 @@ TEST_P(SolveFormStationarity, RefinesToTheOptimumOfTheProblemAsPosed) {
 
 INSTANTIATE_TEST_SUITE_P(EveryGaugeAndAbsoluteFactor, SolveFormStationarity,
                          ::testing::ValuesIn(AllAbsoluteFactorCases()), testing::AbsoluteFactorCaseName);
+INSTANTIATE_TEST_SUITE_P(TiltedGaugeBlock, SolveFormStationarity,
+                         ::testing::ValuesIn(testing::BiasedAbsoluteFactorCases()), testing::AbsoluteFactorCaseName);
 
 }  // namespace
 }  // namespace obslam

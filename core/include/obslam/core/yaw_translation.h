@@ -24,6 +24,18 @@
 
 namespace obslam {
 
+// A rigid motion of the whole world by any rotation R about the origin and a
+// translation t_n [m]: p' = R p + t, v' = R v, C_nb' = R C_nb, m' = R m + t.
+// The gauge group's elements are those with R = Rz(theta); the smoother's
+// solve form also moves by tilts (gauge_block.h).
+struct WorldMotion {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t_n = Eigen::Vector3d::Zero();
+
+  NavState Apply(const NavState& x) const;
+  Eigen::Vector3d Apply(const Eigen::Vector3d& m_n) const { return R * m_n + t_n; }
+};
+
 struct YawTranslation {
   double yaw_rad = 0.0;
   Eigen::Vector3d t_n = Eigen::Vector3d::Zero();
@@ -31,8 +43,9 @@ struct YawTranslation {
   // From the 4-dim gauge block (t_x, t_y, t_z, theta).
   static YawTranslation FromBlock(const double* g) { return {g[3], Eigen::Vector3d(g[0], g[1], g[2])}; }
   Eigen::Matrix3d R() const;
-  NavState Apply(const NavState& x) const;
-  Eigen::Vector3d Apply(const Eigen::Vector3d& m_n) const { return R() * m_n + t_n; }
+  WorldMotion Motion() const { return {R(), t_n}; }
+  NavState Apply(const NavState& x) const { return Motion().Apply(x); }
+  Eigen::Vector3d Apply(const Eigen::Vector3d& m_n) const { return Motion().Apply(m_n); }
 };
 
 // Columns: translation e_x, e_y, e_z, rotation a_x, a_y, a_z (see above).
