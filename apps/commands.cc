@@ -35,7 +35,9 @@ const std::vector<Command>& Commands() {
        "  --over_time DIR  also the standard deviation implied along each gauge and the\n"
        "                   two weakest observable modes as the flight goes on, for both\n"
        "                   analyses: DIR/observability_over_time.csv, .txt (when each\n"
-       "                   became observable) and figures/observability_over_time.png",
+       "                   became observable) and figures/observability_over_time.png;\n"
+       "                   with --biases, the bias axes too (when each bias component\n"
+       "                   became observable)",
        {"scenario", "dataset", "format", "sign", "transition", "method", "rank_tol", "pwcs_segment_s", "over_time",
         "gauge", "biases", "quiet"},
        &RunObservability},

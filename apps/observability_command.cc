@@ -21,8 +21,13 @@ namespace {
 // The whitening noise and the prior of the over-time information, from the
 // flight's camera and prior (observability_over_time.h).
 OverTimeOptions OverTimeOf(const CameraSpec& camera, const std::optional<PriorSpec>& prior,
-                           const std::optional<double>& landmark_prior_var) {
+                           const std::optional<double>& landmark_prior_var, bool biases,
+                           const std::optional<BiasPriorSpec>& bias_prior) {
   OverTimeOptions o;
+  o.biases = biases;
+  const BiasPriorSpec b = bias_prior.value_or(BiasPriorSpec{});
+  o.prior_accel_bias = std::sqrt(b.accel_var);
+  o.prior_gyro_bias = std::sqrt(b.gyro_var);
   o.sign = AttitudeSign::kConsistent;
   const double noise = camera.model == CameraModel::kRelativePosition ? camera.position_noise : camera.range_noise;
   if (noise > 0.0) o.noise = noise;
@@ -97,7 +102,8 @@ int RunObservability() {
     if (!scenario.ok()) return Fail(scenario.status().message());
     report = AnalyzeObservability(scenario.value(), options);
     if (!FLAGS_over_time.empty()) flight = ObservedFlightOfScenario(scenario.value());
-    over_time = OverTimeOf(scenario.value().camera, scenario.value().prior, scenario.value().landmark_prior_var);
+    over_time = OverTimeOf(scenario.value().camera, scenario.value().prior, scenario.value().landmark_prior_var,
+                           options.biases, scenario.value().bias_prior);
   } else {
     DatasetFlightOptions flight_options;
     std::string error;
@@ -109,8 +115,8 @@ int RunObservability() {
     flight = ObservedFlightOfDataset(dataset.value(), FLAGS_dataset, flight_options);
     if (!flight.ok()) return Fail(flight.status().message());
     report = AnalyzeObservability(flight.value(), options);
-    over_time =
-        OverTimeOf(dataset.value().config.camera, dataset.value().config.prior, dataset.value().config.landmark_prior_var);
+    const DatasetConfig& config = dataset.value().config;
+    over_time = OverTimeOf(config.camera, config.prior, config.landmark_prior_var, options.biases, config.bias_prior);
   }
   if (!report.ok()) return Fail(report.status().message());
   if (FLAGS_format == "json") {

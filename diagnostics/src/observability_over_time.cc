@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "obslam/core/ins_bias_error_model.h"
 #include "obslam/core/ins_error_model.h"
 #include "obslam/core/pwcs_model.h"
 #include "obslam/core/text_table.h"
@@ -15,71 +17,114 @@ namespace obslam {
 
 namespace {
 
-using Matrix93d = Eigen::Matrix<double, 9, 3>;
-using Vector9d = Eigen::Matrix<double, 9, 1>;
-
 // The information of whitened rows over (x0, landmarks), landmarks kept as
-// their blocks: I = [A B; B^T D], D block-diagonal.
+// their blocks: I = [A B; B^T D], D block-diagonal; x0 of n = 9 or 15.
 class GrowingInformation {
  public:
-  GrowingInformation(int landmarks, const OverTimeOptions& o)
-      : B_(static_cast<std::size_t>(landmarks), Matrix93d::Zero()),
+  GrowingInformation(int landmarks, const Eigen::VectorXd& prior_std, const OverTimeOptions& o)
+      : B_(static_cast<std::size_t>(landmarks), Eigen::MatrixXd::Zero(prior_std.size(), 3)),
         D_(static_cast<std::size_t>(landmarks), Eigen::Matrix3d::Identity() / (o.prior_landmark_m * o.prior_landmark_m)),
         weight_(1.0 / (o.noise * o.noise)) {
-    Vector9d prior;
-    prior << Eigen::Vector3d::Constant(o.prior_position_m), Eigen::Vector3d::Constant(o.prior_velocity_mps),
-        Eigen::Vector3d::Constant(o.prior_attitude_rad);
-    A_ = prior.cwiseProduct(prior).cwiseInverse().asDiagonal();
+    A_ = prior_std.cwiseProduct(prior_std).cwiseInverse().asDiagonal();
     prior_ = A_;
   }
-  // Rows [H | I] of landmark l.
-  void Add(int l, const Matrix39d& H) {
+  // Rows [H | I] of landmark l (H: 3 x n).
+  void Add(int l, const Eigen::MatrixXd& H) {
     const std::size_t i = static_cast<std::size_t>(l);
     A_ += weight_ * H.transpose() * H;
     B_[i] += weight_ * H.transpose();
     D_[i] += weight_ * Eigen::Matrix3d::Identity();
   }
   // S = A - sum B_l D_l^-1 B_l^T: the information on x0 alone.
-  Matrix9d FirstStateInformation() const {
-    Matrix9d S = A_;
+  Eigen::MatrixXd FirstStateInformation() const {
+    Eigen::MatrixXd S = A_;
     for (std::size_t i = 0; i < B_.size(); ++i) S -= B_[i] * D_[i].inverse() * B_[i].transpose();
     return S;
   }
-  const Matrix9d& prior() const { return prior_; }
+  const Eigen::MatrixXd& prior() const { return prior_; }
 
  private:
-  Matrix9d A_, prior_;
-  std::vector<Matrix93d> B_;
+  Eigen::MatrixXd A_, prior_;
+  std::vector<Eigen::MatrixXd> B_;
   std::vector<Eigen::Matrix3d> D_;
   double weight_;
 };
 
+// The prior standard deviations of x0 (options).
+Eigen::VectorXd PriorStd(const OverTimeOptions& o) {
+  Eigen::VectorXd p(o.biases ? kBiasedVehicleErrorDim : kVehicleErrorDim);
+  p.head<9>() << Eigen::Vector3d::Constant(o.prior_position_m), Eigen::Vector3d::Constant(o.prior_velocity_mps),
+      Eigen::Vector3d::Constant(o.prior_attitude_rad);
+  if (o.biases) p.tail<6>() << Eigen::Vector3d::Constant(o.prior_accel_bias), Eigen::Vector3d::Constant(o.prior_gyro_bias);
+  return p;
+}
+
 struct Direction {
   std::string name;
   std::string unit;
-  Vector9d c;  // unit combination of x0
+  Eigen::VectorXd c;  // unit combination of x0
+  double prior = 0.0;  // its prior standard deviation; 0 for the modes
 };
 
-std::vector<Direction> FirstStateDirections() {
-  const std::pair<const char*, int> components[6] = {{"position_x", 0}, {"position_y", 1}, {"position_z", 2},
-                                                     {"roll", 6},       {"pitch", 7},      {"yaw", 8}};
+std::vector<Direction> FirstStateDirections(const OverTimeOptions& o) {
+  const Eigen::VectorXd prior = PriorStd(o);
+  const std::tuple<const char*, int, const char*> components[12] = {
+      {"position_x", 0, "m"},         {"position_y", 1, "m"},         {"position_z", 2, "m"},
+      {"roll", 6, "rad"},             {"pitch", 7, "rad"},            {"yaw", 8, "rad"},
+      {"accel_bias_x", 9, "m/s^2"},   {"accel_bias_y", 10, "m/s^2"},  {"accel_bias_z", 11, "m/s^2"},
+      {"gyro_bias_x", 12, "rad/s"},   {"gyro_bias_y", 13, "rad/s"},   {"gyro_bias_z", 14, "rad/s"}};
   std::vector<Direction> out;
-  for (const auto& [name, i] : components) out.push_back({name, i < 3 ? "m" : "rad", Vector9d::Unit(i)});
+  for (const auto& [name, i, unit] : components) {
+    if (i >= prior.size()) break;
+    out.push_back({name, unit, Eigen::VectorXd::Unit(prior.size(), i), prior[i]});
+  }
   return out;
 }
+
+// Phi(t_k, t_0) over x0, for k visited in increasing order: the closed form
+// of ins_error_model.h, or with biases the chain of
+// BiasedErrorTransitionAlong between successive epochs (an IMU held between
+// them: exact in (dp, dv, psi), the bias columns at the camera rate).
+class TransitionFromStart {
+ public:
+  TransitionFromStart(const ObservedFlight& f, bool biases)
+      : f_(f), biases_(biases), Phi_(Eigen::MatrixXd::Identity(biases ? kBiasedVehicleErrorDim : kVehicleErrorDim,
+                                                               biases ? kBiasedVehicleErrorDim : kVehicleErrorDim)) {}
+  const Eigen::MatrixXd& At(std::size_t k) {
+    const StateEpoch& e = f_.epochs[k];
+    const NavState& x0 = f_.first.state;
+    if (!biases_) {
+      Phi_ = ErrorTransitionAlong(x0.p_n, x0.v_n, e.state.p_n, e.state.v_n, ToSeconds(e.t_ns - f_.first.t_ns), f_.g_n);
+      return Phi_;
+    }
+    for (; next_ <= k; ++next_) {
+      const StateEpoch& from = next_ == 0 ? f_.first : f_.epochs[next_ - 1];
+      const StateEpoch& to = f_.epochs[next_];
+      const double dt = ToSeconds(to.t_ns - from.t_ns);
+      if (dt > 0.0) Phi_ = BiasedErrorTransitionAlong(from.state, to.state, dt, f_.g_n) * Phi_;
+    }
+    return Phi_;
+  }
+
+ private:
+  const ObservedFlight& f_;
+  bool biases_;
+  Eigen::MatrixXd Phi_;
+  std::size_t next_ = 0;  // the next epoch the chain has not reached
+};
 
 enum class Geometry { kTrue, kFrozen };
 
 // The rows of epoch k: H(r) Phi(t_k, t_0) with r from the true or the frozen
 // geometry (the position at the start of the PWCS segment holding t_k).
-void AddEpoch(const ObservedFlight& f, std::size_t k, Geometry geometry, const std::vector<std::size_t>& segment_of,
-              const std::vector<Eigen::Vector3d>& segment_start_p, AttitudeSign sign, GrowingInformation* info) {
-  const NavState& x0 = f.first.state;
+void AddEpoch(const ObservedFlight& f, std::size_t k, const Eigen::MatrixXd& Phi, Geometry geometry,
+              const std::vector<std::size_t>& segment_of, const std::vector<Eigen::Vector3d>& segment_start_p,
+              AttitudeSign sign, GrowingInformation* info) {
   const StateEpoch& e = f.epochs[k];
-  const Matrix9d Phi = ErrorTransitionAlong(x0.p_n, x0.v_n, e.state.p_n, e.state.v_n, ToSeconds(e.t_ns - f.first.t_ns), f.g_n);
   const Eigen::Vector3d p = geometry == Geometry::kTrue ? e.state.p_n : segment_start_p[segment_of[k]];
   for (int l : e.landmarks) {
-    info->Add(l, RelativePositionJacobianVehicle(f.landmarks_n[static_cast<std::size_t>(l)] - p, sign) * Phi);
+    const Matrix39d H = RelativePositionJacobianVehicle(f.landmarks_n[static_cast<std::size_t>(l)] - p, sign);
+    info->Add(l, H * Phi.topRows<9>());
   }
 }
 
@@ -95,11 +140,12 @@ std::vector<std::size_t> Thin(std::size_t n, int max_points) {
 
 // The weakest observable modes of the whole flight's time-varying information.
 std::vector<Direction> WeakestModes(const ObservedFlight& f, const OverTimeOptions& o) {
-  GrowingInformation all(static_cast<int>(f.landmarks_n.size()), o);
-  for (std::size_t k = 0; k < f.epochs.size(); ++k) AddEpoch(f, k, Geometry::kTrue, {}, {}, o.sign, &all);
-  const Eigen::GeneralizedSelfAdjointEigenSolver<Matrix9d> eig(all.FirstStateInformation(), all.prior());
+  GrowingInformation all(static_cast<int>(f.landmarks_n.size()), PriorStd(o), o);
+  TransitionFromStart Phi(f, o.biases);
+  for (std::size_t k = 0; k < f.epochs.size(); ++k) AddEpoch(f, k, Phi.At(k), Geometry::kTrue, {}, {}, o.sign, &all);
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(all.FirstStateInformation(), all.prior());
   std::vector<Direction> out;
-  for (int i = 0; i < 9 && out.size() < 2; ++i) {
+  for (int i = 0; i < eig.eigenvalues().size() && out.size() < 2; ++i) {
     if (eig.eigenvalues()[i] < 2.0) continue;  // the rows add less than the prior's information
     out.push_back({"weakest_observable_" + std::to_string(out.size() + 1), "1", eig.eigenvectors().col(i).normalized()});
   }
@@ -111,7 +157,7 @@ std::vector<Direction> WeakestModes(const ObservedFlight& f, const OverTimeOptio
 ObservabilityOverTime ComputeObservabilityOverTime(const ObservedFlight& f, const OverTimeOptions& o) {
   ObservabilityOverTime out;
   if (f.epochs.empty()) return out;
-  std::vector<Direction> directions = FirstStateDirections();
+  std::vector<Direction> directions = FirstStateDirections(o);
   for (Direction& d : WeakestModes(f, o)) directions.push_back(std::move(d));
 
   // The PWCS segment of each epoch and the segment start positions.
@@ -129,13 +175,14 @@ ObservabilityOverTime ComputeObservabilityOverTime(const ObservedFlight& f, cons
   const std::vector<std::size_t> sampled = Thin(f.epochs.size(), o.max_points);
   for (const auto& [analysis, geometry] :
        {std::pair<const char*, Geometry>{"time_varying", Geometry::kTrue}, {"pwcs", Geometry::kFrozen}}) {
-    GrowingInformation info(static_cast<int>(f.landmarks_n.size()), o);
+    GrowingInformation info(static_cast<int>(f.landmarks_n.size()), PriorStd(o), o);
+    TransitionFromStart Phi(f, o.biases);
     std::size_t s = 0;
     for (std::size_t k = 0; k < f.epochs.size(); ++k) {
-      AddEpoch(f, k, geometry, segment_of, segment_start_p, o.sign, &info);
+      AddEpoch(f, k, Phi.At(k), geometry, segment_of, segment_start_p, o.sign, &info);
       if (s >= sampled.size() || sampled[s] != k) continue;
       ++s;
-      const Eigen::LDLT<Matrix9d> S(info.FirstStateInformation());
+      const Eigen::LDLT<Eigen::MatrixXd> S(info.FirstStateInformation());
       for (const Direction& d : directions) {
         const double var = d.c.dot(S.solve(d.c));
         out.rows.push_back({ToSeconds(f.epochs[k].t_ns - f.first.t_ns), analysis, d.name, std::sqrt(std::max(0.0, var)),
@@ -146,11 +193,10 @@ ObservabilityOverTime ComputeObservabilityOverTime(const ObservedFlight& f, cons
 
   // When each first-state direction falls below half its prior.
   for (const Direction& d : directions) {
-    if (d.unit == "1") continue;
-    const double prior = d.unit == "m" ? o.prior_position_m : o.prior_attitude_rad;
+    if (d.prior <= 0.0) continue;
     for (const char* analysis : {"time_varying", "pwcs"}) {
       const auto below = std::find_if(out.rows.begin(), out.rows.end(), [&](const OverTimeRow& r) {
-        return r.analysis == analysis && r.direction == d.name && r.std < 0.5 * prior;
+        return r.analysis == analysis && r.direction == d.name && r.std < 0.5 * d.prior;
       });
       out.notes.push_back(d.name + " (" + analysis + "): " +
                           (below == out.rows.end() ? std::string("never below half its prior (unobservable)")

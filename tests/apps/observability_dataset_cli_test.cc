@@ -42,6 +42,16 @@ TEST(ObservabilityDatasetCli, RecordedFlightGetsBothAnalysesAndTheirHistory) {
   EXPECT_NE(t.out.find("yaw (pwcs): below half its prior from t = 50"), std::string::npos) << t.out;
   EXPECT_TRUE(std::filesystem::exists(dir + "/history/observability_over_time.csv"));
   EXPECT_NE(ReadAll(dir + "/history/observability_over_time.csv").find("time_varying,yaw,"), std::string::npos);
+
+  // With biases, the bias axes too: across gravity the accelerometer bias
+  // stays at its prior on this level flight, along gravity it is observed.
+  const auto tb = RunObslam("observability --dataset " + dir + "/data --biases constant --over_time " + dir +
+                                "/history_biases", "obsd_time_biases");
+  ASSERT_EQ(tb.exit_code, 0) << tb.err;
+  EXPECT_NE(tb.out.find("accel_bias_x (time_varying): never below half its prior"), std::string::npos) << tb.out;
+  EXPECT_NE(tb.out.find("accel_bias_z (time_varying): below half its prior from t = "), std::string::npos) << tb.out;
+  EXPECT_NE(ReadAll(dir + "/history_biases/observability_over_time.csv").find("time_varying,gyro_bias_z,"),
+            std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

@@ -27,6 +27,13 @@
 // smallest eigenvalues of at least 2 (the rows add at least the prior's
 // information; below that a direction is held by the priors alone), from the
 // time-varying rows.
+//
+// With `biases`, x0 is (dp, dv, psi, db_a, db_g) of ins_bias_error_model.h,
+// Phi chained between the epochs (BiasedErrorTransitionAlong), the bias
+// prior that of dataset.yaml or the scenario, and the directions include the
+// bias axes: when each accelerometer and gyro bias component becomes
+// observable (at constant attitude the accelerometer bias across gravity
+// never does: it trades against roll and pitch).
 
 #include <string>
 #include <vector>
@@ -43,13 +50,16 @@ struct OverTimeOptions {
   double prior_velocity_mps = 10.0;
   double prior_attitude_rad = 1.0;
   double prior_landmark_m = 1e4;
+  bool biases = false;
+  double prior_accel_bias = 0.5;   // [m/s^2], with biases
+  double prior_gyro_bias = 0.05;   // [rad/s], with biases
   AttitudeSign sign = AttitudeSign::kConsistent;
 };
 
 struct OverTimeRow {
   double t_s = 0.0;       // from the first state
   std::string analysis;   // "time_varying" or "pwcs"
-  std::string direction;  // position_x/y/z, roll, pitch, yaw, weakest_observable_1/2
+  std::string direction;  // position_x/y/z, roll, pitch, yaw, [accel_bias_x/y/z, gyro_bias_x/y/z,] weakest_observable_1/2
   double std = 0.0;
   std::string unit;
 };
