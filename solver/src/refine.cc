@@ -1,14 +1,42 @@
 #include "obslam/solver/refine.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 namespace obslam {
 
 namespace {
 double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+constexpr const char* kBiasComponents[6] = {"b_a_x", "b_a_y", "b_a_z", "b_g_x", "b_g_y", "b_g_z"};
+
+// RefineResult::bias_prior_share, and the warning naming the held components.
+void ReportBiasesHeldByPrior(const SmootherProblem& p, const MarginalCovariances& c, RefineResult* r) {
+  if (p.bias_mode() == BiasMode::kNone || c.biases.empty()) return;
+  const BiasPriorSpec prior = p.dataset().config.bias_prior_or_default();
+  std::array<double, 6> share{};
+  std::string held;
+  for (int i = 0; i < 6; ++i) {
+    const double prior_std = std::sqrt(i < 3 ? prior.accel_var : prior.gyro_var);
+    share[static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, c.biases.front()(i, i))) / prior_std;
+    if (share[static_cast<std::size_t>(i)] >= kHeldByPriorShare) {
+      char item[64];
+      std::snprintf(item, sizeof(item), "%s%s (%.0f%%)", held.empty() ? "" : ", ", kBiasComponents[i],
+                    100.0 * share[static_cast<std::size_t>(i)]);
+      held += item;
+    }
+  }
+  r->bias_prior_share = share;
+  if (!held.empty()) {
+    r->warnings.push_back("held by the bias prior only (their standard deviation, as a share of the prior's): " + held +
+                          "; the data do not observe them (at constant attitude the accelerometer bias across gravity "
+                          "trades against roll and pitch; an attitude change observes it)");
+  }
 }
 }  // namespace
 
@@ -30,6 +58,7 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   }
 
   const SmootherProblem& p = *r.problem;
+  if (r.covariances) ReportBiasesHeldByPrior(p, *r.covariances, &r);
   if (p.dropped_observations() > 0) {
     char text[200];
     std::snprintf(text, sizeof(text),

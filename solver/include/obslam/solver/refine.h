@@ -6,6 +6,7 @@
 // evaluation against the ground truth is core/trajectory_evaluation.h's
 // EvaluateAgainstTruth, its report as summary.json report/estimator_summary.h's.
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,11 +26,22 @@ struct RefineOptions {
   bool covariance = true;
 };
 
+// The share of the prior's standard deviation above which a bias component
+// counts as held by its prior only: the data add less than a quarter of the
+// prior's information (1 / 0.9^2 - 1 = 0.23).
+inline constexpr double kHeldByPriorShare = 0.9;
+
 struct RefineResult {
   std::unique_ptr<SmootherProblem> problem;  // at the solution
   SolveReport solve;
   std::optional<MarginalCovariances> covariances;
   std::string covariance_error;  // why covariances are missing, if they are
+  // With biases estimated and covariances: per component of the first bias
+  // block (b_a x, y, z, b_g x, y, z), its marginal standard deviation over
+  // the bias prior's. Near 1 the data leave the component to its prior (at
+  // constant attitude: b_a across gravity, traded against roll and pitch);
+  // those at or above kHeldByPriorShare are named in `warnings`.
+  std::optional<std::array<double, 6>> bias_prior_share;
   // What the user must hear even with --quiet: data left out (summary.json:
   // warnings).
   std::vector<std::string> warnings;
