@@ -6,12 +6,18 @@
 // with a random-walk bias, from the exact initial state and from a draw of
 // the prior, and how many iterations it took (initialisation included).
 // With ../shared/data present, also the EuRoC V1_02 example (a real, rotating
-// trajectory): its TOM with biases, where the pairs are observable.
+// trajectory): its TOM with biases, where the pairs are observable, and
+// refine's random-walk bias estimates against the reference biases of
+// groundtruth.csv, per component: the largest |error| / sigma over the
+// keyframes and the share within 3 sigma. Twice: with the real IMU log
+// (the reference is then EuRoC's own estimate) and with an IMU simulated
+// along the same trajectory with known biases (--euroc_simulated).
 //
 //   build/benchmarks/bias_observability [--random=20] [--seed=1]
 //   build/benchmarks/bias_observability --only=random-5 --write=/tmp/r5   # one flight, its datasets kept
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -25,12 +31,15 @@
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
 #include "obslam/core/text_table.h"
+#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/diagnostics/observability_analysis.h"
 #include "obslam/solver/refine.h"
 
 DEFINE_int32(random, 20, "random constant-attitude flights besides the built-in ones");
 DEFINE_int32(seed, 1, "seed of the random flights and of the prior draws");
 DEFINE_string(euroc, "examples/euroc-v1-02.yaml", "the EuRoC example (skipped when its data are absent)");
+DEFINE_string(euroc_simulated, "examples/euroc-v1-02-simulated-imu.yaml",
+              "the EuRoC trajectory with a simulated IMU (known biases)");
 DEFINE_string(only, "", "run only the flight of this name (e.g. random-5), printing refine's iterations");
 DEFINE_string(write, "", "with --only: also write its four datasets as DIR/{constant,random_walk}_{exact,draw} "
               "(dataset folders for obslam refine / gauge)");
@@ -98,6 +107,52 @@ std::string RefineIterations(const Scenario& s, bool exact, BiasMode biases, int
   return std::to_string(iterations);
 }
 
+// Refine of the scenario's dataset (its own bias model) against the biases of
+// its ground truth: one row per bias component.
+void BiasesAgainstReference(const std::string& file, TextTable* table) {
+  StatusOr<Scenario> scenario = LoadScenarioFile(file);
+  if (!scenario.ok()) {
+    std::printf("%s: skipped (%s)\n", file.c_str(), scenario.status().message().c_str());
+    return;
+  }
+  StatusOr<SimulatedDataset> sim = SimulateDataset(scenario.value(), {});
+  if (!sim.ok()) {
+    std::printf("%s: %s\n", file.c_str(), sim.status().message().c_str());
+    return;
+  }
+  RefineOptions options;
+  options.smoother.progress = false;
+  StatusOr<RefineResult> r = Refine(sim.value().dataset, options);
+  StatusOr<GroundTruth> truth = GroundTruth::FromDataset(sim.value().dataset);
+  if (!r.ok() || !r.value().solve.converged || !truth.ok() || !truth.value().has_biases()) {
+    std::printf("%s: no bias comparison (%s)\n", file.c_str(),
+                !r.ok() ? r.status().message().c_str() : "not converged, or no reference biases");
+    return;
+  }
+  const TrajectoryEstimate e = r.value().Estimate();
+  if (e.biases.empty() || e.bias_covariances.size() != e.biases.size()) {
+    std::printf("%s: no bias estimates (biases not estimated, or no covariances)\n", file.c_str());
+    return;
+  }
+  const char* names[6] = {"b_a_x", "b_a_y", "b_a_z", "b_g_x", "b_g_y", "b_g_z"};
+  for (int i = 0; i < 6; ++i) {
+    double worst = 0.0;
+    int within = 0, n = 0;
+    for (std::size_t k = 0; k < e.biases.size(); ++k) {
+      if (!truth.value().Covers(e.t_ns[k])) continue;
+      const ImuBiases ref = truth.value().BiasesAt(e.t_ns[k]);
+      const double est = i < 3 ? e.biases[k].accel[i] : e.biases[k].gyro[i - 3];
+      const double tru = i < 3 ? ref.accel[i] : ref.gyro[i - 3];
+      const double z = std::abs(est - tru) / std::sqrt(e.bias_covariances[k](i, i));
+      worst = std::max(worst, z);
+      within += z < 3.0 ? 1 : 0;
+      ++n;
+    }
+    table->AddRow({scenario.value().name, names[i], FormatF(worst, 2),
+                   FormatF(100.0 * within / std::max(1, n), 1) + "%"});
+  }
+}
+
 int Main() {
   std::vector<Scenario> flights;
   for (const char* name : {"paper-case-1", "paper-case-2", "paper-case-3", "paper-case-4", "paper-section-6"}) {
@@ -160,6 +215,13 @@ int Main() {
     }
   } else {
     std::printf("\n%s not found: the EuRoC row is skipped\n", FLAGS_euroc.c_str());
+  }
+  if (std::filesystem::exists(FLAGS_euroc) && std::filesystem::exists(FLAGS_euroc_simulated)) {
+    TextTable biases({"dataset", "bias", "max |error| / sigma", "within 3 sigma"});
+    BiasesAgainstReference(FLAGS_euroc, &biases);
+    BiasesAgainstReference(FLAGS_euroc_simulated, &biases);
+    std::printf("\nrefine's bias estimates (random walk) against groundtruth.csv's, over the keyframes\n%s",
+                biases.Render().c_str());
   }
   return 0;
 }
