@@ -19,8 +19,8 @@ using internal::SolveForm;
 
 // 1. Layout: the solve form's Jacobian columns, block by block (states,
 // biases, gauge, landmarks), and each item's columns in its full tangent
-// (-1 for a held coordinate: x_0's position and yaw, a held bias, a surveyed
-// landmark).
+// (-1 for a held coordinate: x_0's position and yaw, or its whole attitude
+// with a tilted gauge block; a held bias; a surveyed landmark).
 struct Layout {
   std::vector<double*> blocks;
   int columns = 0;
