@@ -134,7 +134,6 @@ void BiasesAgainstReference(const std::string& file, TextTable* table) {
     std::printf("%s: no bias estimates (biases not estimated, or no covariances)\n", file.c_str());
     return;
   }
-  const char* names[6] = {"b_a_x", "b_a_y", "b_a_z", "b_g_x", "b_g_y", "b_g_z"};
   for (int i = 0; i < 6; ++i) {
     double worst = 0.0;
     int within = 0, n = 0;
@@ -148,7 +147,7 @@ void BiasesAgainstReference(const std::string& file, TextTable* table) {
       within += z < 3.0 ? 1 : 0;
       ++n;
     }
-    table->AddRow({scenario.value().name, names[i], FormatF(worst, 2),
+    table->AddRow({scenario.value().name, kBiasComponentNames[static_cast<std::size_t>(i)], FormatF(worst, 2),
                    FormatF(100.0 * within / std::max(1, n), 1) + "%"});
   }
 }

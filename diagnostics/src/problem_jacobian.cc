@@ -102,7 +102,7 @@ ProblemJacobian ExtractJacobian(SmootherProblem* p, const FactorSelection& selec
     add(p->state_block(k), JacobianBlock::Kind::kState, k, "x" + std::to_string(k), 9, &out.states);
   }
   for (int b = 0; b < p->num_bias_blocks(); ++b) {
-    add(p->bias_block(p->bias_mode() == BiasMode::kRandomWalk ? b : 0), JacobianBlock::Kind::kBias, b,
+    add(p->bias_block(b), JacobianBlock::Kind::kBias, b,
         "b" + std::to_string(b), 6, &out.biases);
   }
   for (int l = 0; l < p->num_landmarks(); ++l) {

@@ -54,8 +54,7 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvalu
   }
   if (!r.covariance_error.empty()) j["covariance_error"] = r.covariance_error;
   if (r.bias_prior_share) {
-    const char* names[6] = {"b_a_x", "b_a_y", "b_a_z", "b_g_x", "b_g_y", "b_g_z"};
-    for (std::size_t i = 0; i < 6; ++i) j["bias_prior_share"][names[i]] = (*r.bias_prior_share)[i];
+    for (std::size_t i = 0; i < 6; ++i) j["bias_prior_share"][kBiasComponentNames[i]] = (*r.bias_prior_share)[i];
   }
   j["times_s"] = {{"build", r.build_s},
                   {"initialization", r.solve.initialization_s},

@@ -47,7 +47,7 @@ Layout MakeLayout(SmootherProblem* p, const SolveForm& form) {
   Layout c;
   for (int k = 0; k < p->num_keyframes(); ++k) c.state.push_back(c.Add(problem, p->state_block(k), 9));
   for (int b = 0; b < p->num_bias_blocks(); ++b) {
-    c.bias.push_back(c.Add(problem, p->bias_block(p->bias_mode() == BiasMode::kRandomWalk ? b : 0), 6));
+    c.bias.push_back(c.Add(problem, p->bias_block(b), 6));
   }
   if (form.with_gauge_block) {
     const std::vector<int> g = c.Add(problem, const_cast<double*>(form.gauge), form.gauge_spec.size);

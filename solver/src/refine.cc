@@ -4,38 +4,53 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 namespace obslam {
 
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-constexpr const char* kBiasComponents[6] = {"b_a_x", "b_a_y", "b_a_z", "b_g_x", "b_g_y", "b_g_z"};
+// "b_a_x (97%), b_a_y (97%)": the components whose share is in [low, high).
+std::string ComponentsWithShare(const std::array<double, 6>& share, double low, double high) {
+  std::string out;
+  for (std::size_t i = 0; i < share.size(); ++i) {
+    if (share[i] < low || share[i] >= high) continue;
+    char item[64];
+    std::snprintf(item, sizeof(item), "%s%s (%.0f%%)", out.empty() ? "" : ", ", kBiasComponentNames[i], 100.0 * share[i]);
+    out += item;
+  }
+  return out;
+}
 
-// RefineResult::bias_prior_share, and the warning naming the held components.
+// RefineResult::bias_prior_share, and the warnings naming the components the
+// data leave to the prior, or share with it.
 void ReportBiasesHeldByPrior(const SmootherProblem& p, const MarginalCovariances& c, RefineResult* r) {
   if (p.bias_mode() == BiasMode::kNone || c.biases.empty()) return;
   const BiasPriorSpec prior = p.dataset().config.bias_prior_or_default();
   std::array<double, 6> share{};
-  std::string held;
-  for (int i = 0; i < 6; ++i) {
+  for (std::size_t i = 0; i < share.size(); ++i) {
     const double prior_std = std::sqrt(i < 3 ? prior.accel_var : prior.gyro_var);
-    share[static_cast<std::size_t>(i)] = std::sqrt(std::max(0.0, c.biases.front()(i, i))) / prior_std;
-    if (share[static_cast<std::size_t>(i)] >= kHeldByPriorShare) {
-      char item[64];
-      std::snprintf(item, sizeof(item), "%s%s (%.0f%%)", held.empty() ? "" : ", ", kBiasComponents[i],
-                    100.0 * share[static_cast<std::size_t>(i)]);
-      held += item;
-    }
+    const Eigen::Index j = static_cast<Eigen::Index>(i);
+    share[i] = std::sqrt(std::max(0.0, c.biases.front()(j, j))) / prior_std;
   }
   r->bias_prior_share = share;
+  const std::string held = ComponentsWithShare(share, kHeldByPriorShare, kInf);
   if (!held.empty()) {
     r->warnings.push_back("held by the bias prior only (their standard deviation, as a share of the prior's): " + held +
                           "; the data do not observe them (at constant attitude the accelerometer bias across gravity "
                           "trades against roll and pitch; an attitude change observes it)");
+  }
+  const std::string shared = ComponentsWithShare(share, kObservedShare, kHeldByPriorShare);
+  if (!shared.empty()) {
+    r->warnings.push_back("partly held by the bias prior (standard deviation between 50% and 90% of the prior's, no "
+                          "clear call): " + shared);
   }
 }
 }  // namespace

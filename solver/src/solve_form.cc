@@ -124,9 +124,9 @@ Eigen::MatrixXd SeenGauge(const std::vector<ceres::ResidualBlockId>& absolute, S
 // [A 0; 0 I]: a basis of (t, theta) directions padded to the gauge block,
 // with the tilt's own directions appended when `with_tilt`.
 Eigen::MatrixXd InGaugeBlock(const Eigen::MatrixXd& A, int gauge_size, bool with_tilt) {
-  const int tilt = gauge_size - 4;
+  const int tilt = gauge_size - kYawTranslationBlockSize;
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(gauge_size, A.cols() + (with_tilt ? tilt : 0));
-  out.topLeftCorner(4, A.cols()) = A;
+  out.topLeftCorner(kYawTranslationBlockSize, A.cols()) = A;
   if (with_tilt) out.bottomRightCorner(tilt, tilt).setIdentity();
   return out;
 }
@@ -213,7 +213,7 @@ void ApplyGauge(SolveForm* form, SmootherProblem* p) {
   if (form->gauge_spec.size == kTiltedGaugeBlockSize) {
     const Eigen::Vector3d s = form->bias_shift.Shift(form->gauge);
     for (int b = 0; b < p->num_bias_blocks(); ++b) {
-      Eigen::Map<Eigen::Vector3d>(p->bias_block(p->bias_mode() == BiasMode::kRandomWalk ? b : 0)) += s;
+      Eigen::Map<Eigen::Vector3d>(p->bias_block(b)) += s;
     }
   }
   std::fill(form->gauge, form->gauge + form->gauge_spec.size, 0.0);

@@ -78,7 +78,7 @@ Dense DenseCovariance(SmootherProblem* p, bool pseudo_inverse) {
   if (!p->problem().IsParameterBlockConstant(p->bias_block(0))) {
     d.bias_offset = offset;
     for (int b = 0; b < p->num_bias_blocks(); ++b) {
-      eval.parameter_blocks.push_back(p->bias_block(p->bias_mode() == BiasMode::kRandomWalk ? b : 0));
+      eval.parameter_blocks.push_back(p->bias_block(b));
       offset += 6;
     }
   }

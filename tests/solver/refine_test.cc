@@ -36,6 +36,7 @@ TEST(Refine, NamesTheBiasComponentsHeldByTheirPriorOnly) {
   for (int i = 2; i < 6; ++i) EXPECT_LT(share[static_cast<std::size_t>(i)], 0.1) << i;
   bool named = false;
   for (const std::string& w : r.warnings) {
+    EXPECT_EQ(w.find("partly held"), std::string::npos) << w;  // the shares are clearly apart
     if (w.find("held by the bias prior only") == std::string::npos) continue;
     named = true;
     EXPECT_NE(w.find("b_a_x"), std::string::npos) << w;

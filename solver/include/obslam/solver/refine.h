@@ -28,8 +28,14 @@ struct RefineOptions {
 
 // The share of the prior's standard deviation above which a bias component
 // counts as held by its prior only: the data add less than a quarter of the
-// prior's information (1 / 0.9^2 - 1 = 0.23).
+// prior's information (1 / 0.9^2 - 1 = 0.23). Between kObservedShare and it
+// the data and the prior share the component, which the warning says too.
 inline constexpr double kHeldByPriorShare = 0.9;
+inline constexpr double kObservedShare = 0.5;
+
+// The components of a bias block, in its order [b_a (3), b_g (3)].
+inline constexpr std::array<const char*, 6> kBiasComponentNames = {"b_a_x", "b_a_y", "b_a_z",
+                                                                   "b_g_x", "b_g_y", "b_g_z"};
 
 struct RefineResult {
   std::unique_ptr<SmootherProblem> problem;  // at the solution
@@ -40,7 +46,8 @@ struct RefineResult {
   // block (b_a x, y, z, b_g x, y, z), its marginal standard deviation over
   // the bias prior's. Near 1 the data leave the component to its prior (at
   // constant attitude: b_a across gravity, traded against roll and pitch);
-  // those at or above kHeldByPriorShare are named in `warnings`.
+  // those at or above kHeldByPriorShare are named in `warnings`, and so are
+  // those between kObservedShare and it (no clear call).
   std::optional<std::array<double, 6>> bias_prior_share;
   // What the user must hear even with --quiet: data left out (summary.json:
   // warnings).
