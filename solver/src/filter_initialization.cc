@@ -31,20 +31,31 @@ constexpr double kMaxRejectedShare = 0.05;
 constexpr double kMaxMeanNis = 10.0;
 // The invariant EKF first (the best start of the bias-free flights); with
 // bias states on a flight at constant attitude, where the
-// tilt/accelerometer-bias pairs are unobservable, it can lose the flight
-// (measured: paper-case-2 from a prior draw, 1,248 of 3,750 observations
-// rejected) where the FEJ EKF keeps it (14 rejected), and on other draws
-// both lose it while the filters without bias states keep it.
+// tilt/accelerometer-bias pairs are unobservable, it could lose the flight
+// from a start at the prior's draw (paper-case-2: 1,248 of 3,750
+// observations rejected) where the FEJ EKF kept it (14 rejected), and on
+// other draws both lost it while the filters without bias states kept it.
+// Since their start is aligned (ConsistentPass), bias_observability's flights
+// no longer need the fallbacks; they stay for data the alignment misjudges.
 constexpr EkfVariant kVariantsInOrder[] = {EkfVariant::kInvariant, EkfVariant::kFej};
 
 // The forward pass of one EKF variant, when it stays consistent; else why not.
-std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, BiasMode biases, std::string* why) {
+std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, BiasMode biases, bool aligned_start,
+                                        std::string* why) {
   EkfOptions options;
   options.variant = variant;
   options.biases = biases;
   options.landmark_window_s = kLandmarkWindowS;
   options.min_update_interval_s = ObservationsPerEpoch(d.observations) / kObservationsPerSecond;
   options.relinearization_cost = -1.0;  // every epoch (ekf_options.h)
+  // With biases estimated by the smoother (aligned_start), the start's tilt
+  // aligned with gravity as the first observations show it, the biases at
+  // their prior mean (filter_alignment.h): at constant attitude the filter cannot tell tilt from accelerometer bias,
+  // and from a prior draw 17 degrees off its updates split the gravity error
+  // between them (paper-case-2: a 6 m/s^2 bias against a 0.5 m/s^2 prior),
+  // which the smoother then walks back along that valley (measured on
+  // bias_observability, seed 2: up to 81 iterations, 7 with the alignment).
+  if (aligned_start) options.alignment = StartAlignment::kOn;
   StatusOr<EkfResult> run = RunEkf(d, options);
   if (!run.ok()) {
     *why = run.status().message();
@@ -77,7 +88,7 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
   for (BiasMode biases : models) {
     for (EkfVariant variant : kVariantsInOrder) {
       std::string this_why;
-      pass = ConsistentPass(d, variant, biases, &this_why);
+      pass = ConsistentPass(d, variant, biases, p->bias_mode() != BiasMode::kNone, &this_why);
       if (pass) break;
       why += (why.empty() ? "" : "; ") + this_why;
     }

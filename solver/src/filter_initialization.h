@@ -13,7 +13,9 @@
 // factors see those jumps: the initial cost is large) but is close to the
 // smoothed one everywhere, where the INS prediction of the growing windows
 // (batch_smoother.h) drifts: on the 1,200 s corridor flight the final solve
-// then needs 29 iterations instead of 83 plus 38 initialising.
+// then needs 29 iterations instead of 83 plus 38 initialising. When the
+// smoother estimates biases, the pass starts with the tilt and velocity
+// aligned with its first observations (filter_alignment.h).
 
 #include <string>
 

@@ -155,34 +155,25 @@ SolveReport SolveWithConstantBias(std::uint64_t seed, std::unique_ptr<SmootherPr
   return Solve(o, p->get());
 }
 
-TEST(BatchSmoother, WhereTheInvariantEkfLosesAConstantAttitudeFlightWithBiasesTheFejEkfInitialises) {
-  // Paper case 2 from a prior draw, a constant bias estimated: at constant
-  // attitude the tilt/accelerometer-bias pairs are unobservable, the
-  // invariant EKF's pass loses the flight (measured: 1,248 of 3,750
-  // observations rejected). The FEJ EKF's pass starts the solve close
-  // (measured: 5 iterations; from the growing windows 10, after 60 of theirs).
-  std::unique_ptr<SmootherProblem> p;
-  const SolveReport r = SolveWithConstantBias(/*seed=*/1, &p);
-  ASSERT_TRUE(r.converged) << r.termination;
-  EXPECT_EQ(r.initialization, SmootherInitialization::kFilter);
-  EXPECT_LE(r.iterations, 10);
-  // The flight's biases are zero; held by the bias prior along the pairs, the
-  // estimate stays within a few prior sigmas (0.5 m/s^2) of them.
-  EXPECT_LT(p->Biases(0).accel.norm(), 0.5);
-}
-
-TEST(BatchSmoother, WhereBothEkfsWithBiasStatesLoseTheFlightTheBiasFreePassInitialises) {
-  // Paper case 2, seed 2: both filters with a bias state lose the flight
-  // (1,421 and 1,985 observations rejected). The invariant EKF without bias
-  // states keeps it, the biases start at dataset.yaml's estimate (measured:
-  // 56 iterations: the first steps land 39 degrees of roll along the
-  // tilt/accelerometer-bias valley, and the attitude's small wander makes the
-  // way back slightly curved; see the notes of issue 14).
-  std::unique_ptr<SmootherProblem> p;
-  const SolveReport r = SolveWithConstantBias(/*seed=*/2, &p);
-  ASSERT_TRUE(r.converged) << r.termination;
-  EXPECT_EQ(r.initialization, SmootherInitialization::kFilter);
-  EXPECT_LT(p->Biases(0).accel.norm(), 0.5);  // zero in truth, held by the 0.5 m/s^2 prior along the pairs
+TEST(BatchSmoother, FromPriorDrawsAtConstantAttitudeTheAlignedFilterStartConvergesQuickly) {
+  // Paper case 2 from draws of its prior (17 degrees of attitude sigma), a
+  // constant bias estimated: at constant attitude the tilt/accelerometer-bias
+  // pairs are unobservable. A filter started at the draw splits the gravity
+  // error between tilt and bias (seed 2: both EKFs with bias states lost the
+  // flight, and from the bias-free pass the solve took 56 iterations along
+  // that valley); started with the tilt aligned with gravity, the bias at its
+  // prior mean, it keeps the flight and the solve converges at once
+  // (measured: 7 iterations for seeds 1 and 2).
+  for (std::uint64_t seed : {1, 2, 3}) {
+    std::unique_ptr<SmootherProblem> p;
+    const SolveReport r = SolveWithConstantBias(seed, &p);
+    ASSERT_TRUE(r.converged) << "seed " << seed << ": " << r.termination;
+    EXPECT_EQ(r.initialization, SmootherInitialization::kFilter) << "seed " << seed;
+    EXPECT_LE(r.iterations, 10) << "seed " << seed;
+    // The flight's biases are zero; held by the bias prior along the pairs,
+    // the estimate stays within a prior sigma (0.5 m/s^2) of them.
+    EXPECT_LT(p->Biases(0).accel.norm(), 0.5) << "seed " << seed;
+  }
 }
 
 TEST(BatchSmoother, RefusesDatasetsItCannotWeigh) {
