@@ -15,8 +15,8 @@ Eigen::Vector3d Tilt(const double* g, int size) {
 Eigen::Matrix3d Rz(double theta) { return Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
 
 // (e, a) of WorldMotionTangent per unit of g: 6 x size.
-Eigen::MatrixXd Generators(const double* g, int size) {
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(6, size);
+GaugeJacobian<6> Generators(const double* g, int size) {
+  GaugeJacobian<6> M = GaugeJacobian<6>::Zero(6, size);
   M.topLeftCorner<3, 3>().setIdentity();
   M(5, 3) = 1.0;
   if (size == kTiltedGaugeBlockSize) {
@@ -33,13 +33,13 @@ WorldMotion GaugeBlockMotion(const double* g, const GaugeBlockSpec& spec) {
   return {R, spec.centre + Eigen::Vector3d(g[0], g[1], g[2]) - R * spec.centre};
 }
 
-Eigen::MatrixXd GaugeBlockJacobian(const NavState& moved, const double* g, const GaugeBlockSpec& spec) {
+GaugeJacobian<9> GaugeBlockJacobian(const NavState& moved, const double* g, const GaugeBlockSpec& spec) {
   NavState y = moved;
   y.p_n -= spec.centre + Eigen::Vector3d(g[0], g[1], g[2]);
   return WorldMotionTangent(y) * Generators(g, spec.size);
 }
 
-Eigen::MatrixXd GaugeBlockJacobian(const Eigen::Vector3d& moved_m, const double* g, const GaugeBlockSpec& spec) {
+GaugeJacobian<3> GaugeBlockJacobian(const Eigen::Vector3d& moved_m, const double* g, const GaugeBlockSpec& spec) {
   const Eigen::Vector3d y = moved_m - spec.centre - Eigen::Vector3d(g[0], g[1], g[2]);
   return WorldMotionTangent(y) * Generators(g, spec.size);
 }

@@ -141,7 +141,7 @@ class GaugeMap {
     std::vector<Eigen::MatrixXd> B_state, B_landmark;
     for (int k = 0; k < K; ++k) B_state.emplace_back(GaugeBlockJacobian(p->State(k), form.gauge, form.gauge_spec));
     for (int l = 0; l < L; ++l) {
-      B_landmark.emplace_back(p->landmark_known(l) ? Eigen::MatrixXd::Zero(3, n)
+      B_landmark.emplace_back(p->landmark_known(l) ? GaugeJacobian<3>::Zero(3, n)
                                                   : GaugeBlockJacobian(p->Landmark(l), form.gauge, form.gauge_spec));
     }
     const int r = static_cast<int>(c.gauge.size());

@@ -58,10 +58,14 @@ struct GaugeBlockSpec {
 // The world motion of the block g.
 WorldMotion GaugeBlockMotion(const double* g, const GaugeBlockSpec& spec);
 
+// Rows x size, size <= kTiltedGaugeBlockSize, without heap allocation.
+template <int Rows>
+using GaugeJacobian = Eigen::Matrix<double, Rows, Eigen::Dynamic, Eigen::ColMajor, Rows, kTiltedGaugeBlockSize>;
+
 // d x' / d g (9 x size) and d m' / d g (3 x size) at the moved state x' or
 // estimated landmark m'.
-Eigen::MatrixXd GaugeBlockJacobian(const NavState& moved, const double* g, const GaugeBlockSpec& spec);
-Eigen::MatrixXd GaugeBlockJacobian(const Eigen::Vector3d& moved_m, const double* g, const GaugeBlockSpec& spec);
+GaugeJacobian<9> GaugeBlockJacobian(const NavState& moved, const double* g, const GaugeBlockSpec& spec);
+GaugeJacobian<3> GaugeBlockJacobian(const Eigen::Vector3d& moved_m, const double* g, const GaugeBlockSpec& spec);
 
 // The accelerometer-bias shift s(g) of a tilted gauge block (size 6), above.
 struct TiltBiasShift {
