@@ -4,7 +4,9 @@
 // biases option) and whether its null space is named by the gauges and the
 // tilt/accelerometer-bias pairs only; then `refine` with a constant bias and
 // with a random-walk bias, from the exact initial state and from a draw of
-// the prior, and how many iterations it took (initialisation included).
+// the prior, and how many iterations it took (initialisation included); and
+// whether the pairs become observable when the same flight rotates; and the
+// data Jacobian's null space at the solution against the TOM's.
 // With ../shared/data present, also the EuRoC V1_02 example (a real, rotating
 // trajectory): its TOM with biases, where the pairs are observable, and
 // refine's random-walk bias estimates against the reference biases of
@@ -32,7 +34,10 @@
 #include "obslam/core/simulation.h"
 #include "obslam/core/text_table.h"
 #include "obslam/core/trajectory_evaluation.h"
+#include "obslam/core/so3.h"
+#include "obslam/diagnostics/dataset_gauges.h"
 #include "obslam/diagnostics/observability_analysis.h"
+#include "obslam/diagnostics/observed_flight.h"
 #include "obslam/solver/refine.h"
 
 DEFINE_int32(random, 20, "random constant-attitude flights besides the built-in ones");
@@ -74,14 +79,37 @@ bool Contains(const std::vector<std::string>& v, const std::string& x) {
   return std::find(v.begin(), v.end(), x) != v.end();
 }
 
-// "7" (iterations, initialisation included) or "no (100+)".
-std::string RefineIterations(const Scenario& s, bool exact, BiasMode biases, int* failures) {
+// The TOM with biases of the same positions flown while rocking and turning
+// (roll and pitch within 17 and 11 degrees, a slow yaw): any attitude history
+// goes with the same translational motion, the IMU reading what it must.
+// "yes" when its null space is the four gauges alone (the pairs observable).
+std::string PairsObservableWhenRotating(const Scenario& s) {
+  StatusOr<ObservedFlight> flight = ObservedFlightOfScenario(s);
+  if (!flight.ok()) return "error: " + flight.status().message();
+  ObservedFlight& f = flight.value();
+  for (StateEpoch& e : f.epochs) {
+    const double t = ToSeconds(e.t_ns - f.first.t_ns);
+    e.state.C_nb = RotationFromRpy({0.3 * std::sin(0.4 * t), 0.2 * std::sin(0.3 * t), 0.05 * t});
+  }
+  ObservabilityOptions options;
+  options.biases = true;
+  StatusOr<ObservabilityReport> r = AnalyzeObservability(f, options);
+  if (!r.ok()) return "error: " + r.status().message();
+  const NullSpaceDescription& null = r.value().biased.null_space;
+  const bool observable = r.value().biased.rank.nullity() == 4 && !Contains(null.gauges, "roll_accel_bias") &&
+                          !Contains(null.gauges, "pitch_accel_bias") && null.unexplained.empty() &&
+                          r.value().biased.rank.weak == 0;
+  return (observable ? "yes (nullity " : "NO (nullity ") + std::to_string(r.value().biased.rank.nullity()) + ")";
+}
+
+// The flight's dataset (seed --seed), weighed with the bias model.
+StatusOr<Dataset> FlightDataset(const Scenario& s, bool exact, BiasMode biases) {
   SimulationOptions so;
   so.seed = static_cast<std::uint64_t>(FLAGS_seed);
   so.exact_initial = exact;
   StatusOr<SimulatedDataset> sim = SimulateDataset(s, so);
-  if (!sim.ok()) return "error: " + sim.status().message();
-  Dataset d = sim.value().dataset;
+  if (!sim.ok()) return sim.status();
+  Dataset d = std::move(sim).value().dataset;
   if (biases == BiasMode::kRandomWalk) {
     d.config.imu.accel_bias_random_walk = 1e-3;  // [m/s^2/sqrt(s)]
     d.config.imu.gyro_bias_random_walk = 1e-5;   // [rad/s/sqrt(s)]
@@ -90,6 +118,11 @@ std::string RefineIterations(const Scenario& s, bool exact, BiasMode biases, int
     const std::string dir = FLAGS_write + "/" + ToString(biases) + (exact ? "_exact" : "_draw");
     if (Status w = WriteDataset(dir, d); !w.ok()) std::fprintf(stderr, "bias_observability: %s\n", w.message().c_str());
   }
+  return d;
+}
+
+// "7" (iterations, initialisation included) or "no (100+)".
+std::string RefineIterations(const Dataset& d, BiasMode biases, int* failures) {
   RefineOptions o;
   o.smoother.progress = !FLAGS_only.empty();
   o.smoother.biases = biases;
@@ -105,6 +138,23 @@ std::string RefineIterations(const Scenario& s, bool exact, BiasMode biases, int
     return "no (" + std::to_string(iterations) + ")";
   }
   return std::to_string(iterations);
+}
+
+// The data Jacobian's null space with a constant bias block, at the
+// smoother's solution, against the time-varying TOM's with constant bias
+// errors at the same estimate (gauge_analysis.h): "4 = 4, 3e-12" (the
+// nullities and the largest principal angle [rad]).
+std::string JacobianAgainstTom(const Dataset& d, int* agreed) {
+  SmootherOptions smoother;
+  smoother.progress = false;
+  smoother.biases = BiasMode::kConstant;
+  StatusOr<GaugeReport> g = AnalyzeDatasetGauges(d, smoother, {}, Linearization::kSolution);
+  if (!g.ok()) return "error: " + g.status().message();
+  const TomComparison& c = g.value().time_varying_biases;
+  if (!c.computed) return "not computed";
+  *agreed += c.agree ? 1 : 0;
+  return std::to_string(c.jacobian_nullity) + (c.agree ? " = " : " != ") + std::to_string(c.tom_nullity) + ", " +
+         FormatG(c.max_principal_angle_rad, 2);
 }
 
 // Refine of the scenario's dataset (its own bias model) against the biases of
@@ -160,9 +210,10 @@ int Main() {
   std::mt19937 rng(static_cast<std::uint32_t>(FLAGS_seed));
   for (int i = 0; i < FLAGS_random; ++i) flights.push_back(RandomFlight(rng, i + 1));
 
-  TextTable table({"flight", "TOM nullity (with biases)", "tilt/bias pairs free", "constant: exact", "constant: draw",
-                   "random walk: exact", "random walk: draw"});
-  int named = 0, failures = 0, runs = 0;
+  TextTable table({"flight", "TOM nullity (with biases)", "tilt/bias pairs free", "rotating: pairs observable",
+                   "constant: exact", "constant: draw", "random walk: exact", "random walk: draw",
+                   "Jacobian vs TOM (constant, exact)"});
+  int named = 0, rotating_observed = 0, tom_agreed = 0, failures = 0, runs = 0;
   for (const Scenario& s : flights) {
     if (!FLAGS_only.empty() && s.name != FLAGS_only) continue;
     ObservabilityOptions options;
@@ -176,21 +227,34 @@ int Main() {
     const bool pairs = Contains(null.gauges, "roll_accel_bias") && Contains(null.gauges, "pitch_accel_bias") &&
                        null.unexplained.empty() && r.value().biased.rank.weak == 0;
     named += pairs ? 1 : 0;
-    std::vector<std::string> row = {s.name, std::to_string(r.value().biased.rank.nullity()), pairs ? "yes" : "NO"};
+    const std::string rotating = PairsObservableWhenRotating(s);
+    rotating_observed += rotating.rfind("yes", 0) == 0 ? 1 : 0;
+    std::vector<std::string> row = {s.name, std::to_string(r.value().biased.rank.nullity()), pairs ? "yes" : "NO",
+                                    rotating};
+    std::string against_tom;
     for (BiasMode biases : {BiasMode::kConstant, BiasMode::kRandomWalk}) {
       for (bool exact : {true, false}) {
-        row.push_back(RefineIterations(s, exact, biases, &failures));
+        StatusOr<Dataset> d = FlightDataset(s, exact, biases);
+        if (!d.ok()) {
+          std::fprintf(stderr, "bias_observability: %s: %s\n", s.name.c_str(), d.status().message().c_str());
+          return 1;
+        }
+        row.push_back(RefineIterations(d.value(), biases, &failures));
         ++runs;
+        if (biases == BiasMode::kConstant && exact) against_tom = JacobianAgainstTom(d.value(), &tom_agreed);
       }
     }
+    row.push_back(against_tom);
     table.AddRow(row);
     std::fflush(stdout);
   }
   std::printf("IMU biases at constant attitude (seed %d): the TOM with constant bias errors, and refine's iterations "
               "(initialisation included; 'no' = did not converge in 100)\n%s",
               FLAGS_seed, table.Render().c_str());
-  std::printf("tilt/accelerometer-bias pairs named free in %d of %zu flights; refine converged in %d of %d runs\n",
-              named, flights.size(), runs - failures, runs);
+  std::printf("tilt/accelerometer-bias pairs named free in %d of %zu flights, observable when the same flight "
+              "rotates in %d; refine converged in %d of %d runs; at the solution (constant bias, exact start), the "
+              "data Jacobian's null space agrees with the TOM's with bias errors in %d\n",
+              named, flights.size(), rotating_observed, runs - failures, runs, tom_agreed);
 
   if (std::filesystem::exists(FLAGS_euroc)) {
     StatusOr<Scenario> euroc = LoadScenarioFile(FLAGS_euroc);
