@@ -31,6 +31,9 @@ DEFINE_string(linear_solver, "auto", "Ceres linear solver: auto, sparse_schur or
 DEFINE_string(robust_loss, "none", "robust loss on landmark observations: none, huber or cauchy (scale 3 sigma)");
 DEFINE_bool(landmark_prior, false, "a prior on every landmark with dataset.yaml's landmark_prior_var");
 DEFINE_int32(max_iterations, 100, "maximum Levenberg-Marquardt iterations");
+DEFINE_int32(threads, 2,
+             "threads of the solver's residual and Jacobian evaluation (Ceres num_threads); the results agree "
+             "across thread counts to rounding");
 DEFINE_bool(covariance, true, "compute the marginal covariances (std_over_time.csv, landmarks_std.csv)");
 DEFINE_string(at, "solution",
               "linearisation point of the gauge analysis: solution (after the smoother's solve) or initial "
@@ -87,6 +90,7 @@ const std::vector<FlagRange>& FlagRanges() {
       {"rank_tol", 0.0, 1.0, true, true, "", "a tolerance relative to the largest singular value"},
       {"seed", 0.0, 9.2e18, false, false, "", "a seed is a non-negative integer"},
       {"max_iterations", 1.0, 1e6, false, false, "", "Levenberg-Marquardt iterations"},
+      {"threads", 1.0, 256.0, false, false, "", "threads"},
       {"pwcs_segment_s", 0.0, 1e6, false, false, "s", "the length of a PWCS segment; 0 finds them in the specific force"},
       {"nis_gate", 0.0, 1.0, false, true, "", "a chi-square probability; 0 turns the gate off"},
       {"frozen_geometry_s", 0.0, 1e6, false, false, "s", "a segment length; 0 is the true r(t)"},

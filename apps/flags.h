@@ -43,6 +43,7 @@ DECLARE_string(linear_solver);
 DECLARE_string(robust_loss);
 DECLARE_bool(landmark_prior);
 DECLARE_int32(max_iterations);
+DECLARE_int32(threads);
 DECLARE_bool(covariance);
 DECLARE_string(at);
 DECLARE_double(pwcs_segment_s);

@@ -31,6 +31,7 @@ bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
   }
   o->landmark_prior = FLAGS_landmark_prior;
   o->max_iterations = FLAGS_max_iterations;
+  o->num_threads = FLAGS_threads;
   o->progress = !FLAGS_quiet;
   return true;
 }

@@ -6,7 +6,9 @@
 //      per iteration split into evaluation and linear solve, both Ceres linear
 //      solvers; marginal covariances of every state and landmark < 1.5 s;
 //   3. scaling with the flight's length (fixed landmark density) and with
-//      the number of landmarks, with the log-log slope against length.
+//      the number of landmarks, with the log-log slope against length;
+//   4. 1 against 2 threads (Ceres num_threads) on the flights of 1 and 2:
+//      times, and the final costs' relative difference.
 // Reference (GTSAM batch LM with ImuFactor and BearingRangeFactor on the same
 // shapes, 2 cores): 0.6 s for 100 s/2,501 keyframes/2 landmarks; 2.3 s and 110 MB
 // for 600 s/6,001 keyframes/1,000 landmarks; 5.1 s for twice that; Marginals
@@ -16,6 +18,7 @@
 //   build/benchmarks/smoother_scale --length=1200 [--progress]   (one flight)
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -44,7 +47,7 @@ namespace {
 
 struct Timing {
   double solve_s = 0.0, covariance_s = 0.0, per_iteration_s = 0.0, evaluation_s = 0.0, linear_s = 0.0;
-  double rss_mb = 0.0, rmse_m = 0.0;
+  double rss_mb = 0.0, rmse_m = 0.0, final_cost = 0.0;
   int iterations = 0, keyframes = 0, observations = 0;
   bool ok = false;
   char solver[64] = {};  // POD throughout: the child process sends it through a pipe
@@ -62,13 +65,14 @@ Timing InChild(const std::function<Timing()>& measure) {
 }
 
 // Median of `runs` refinements of the dataset.
-Timing Measure(const Dataset& d, LinearSolver solver, bool covariance) {
+Timing Measure(const Dataset& d, LinearSolver solver, bool covariance, int threads = 2) {
   return InChild([&] {
     std::vector<Timing> all;
     for (int i = 0; i < FLAGS_runs; ++i) {
       RefineOptions o;
       o.smoother.progress = FLAGS_progress;
       o.smoother.linear_solver = solver;
+      o.smoother.num_threads = threads;
       o.covariance = covariance;
       StatusOr<RefineResult> r = Refine(d, o);
       Timing t;
@@ -78,6 +82,7 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance) {
         t.solve_s = x.build_s + x.solve.total_s;
         t.covariance_s = x.covariances ? x.covariances->seconds : 0.0;
         t.iterations = x.solve.iterations + x.solve.initialization_iterations;
+        t.final_cost = x.solve.final_cost;
         t.per_iteration_s = (x.solve.total_s - x.solve.initialization_s) / std::max(1, x.solve.iterations);
         t.evaluation_s = x.solve.evaluation_s / std::max(1, x.solve.iterations);
         t.linear_s = x.solve.linear_solver_s / std::max(1, x.solve.iterations);
@@ -221,6 +226,23 @@ int main(int argc, char** argv) {
                      "," + std::to_string(t.solve_s) + "," + std::to_string(t.covariance_s) + "," + std::to_string(t.rss_mb));
     }
   }
+  std::printf("\n4. threads of the residual and Jacobian evaluation and of the covariances (Ceres num_threads)\n");
+  for (const auto& [name, flight] : {std::pair<const char*, const Dataset*>{"paper-section-6", &paper},
+                                     std::pair<const char*, const Dataset*>{"section 2's flight", &big}}) {
+    const Timing one = Measure(*flight, LinearSolver::kAuto, true, 1);
+    const Timing two = Measure(*flight, LinearSolver::kAuto, true, 2);
+    char label[64];
+    std::snprintf(label, sizeof(label), "%s, 1 thread", name);
+    Print(label, one);
+    std::snprintf(label, sizeof(label), "%s, 2 threads", name);
+    Print(label, two);
+    if (one.ok && two.ok) {
+      std::printf("  %-34s solve %.2fx, covariance %.2fx; final costs differ by %.1e relative, iterations %d and %d\n",
+                  "2 threads against 1", two.solve_s / one.solve_s, two.covariance_s / std::max(1e-9, one.covariance_s),
+                  std::abs(two.final_cost - one.final_cost) / one.final_cost, one.iterations, two.iterations);
+    }
+  }
+
   if (!FLAGS_csv.empty()) {
     std::ofstream out(FLAGS_csv);
     out << "sweep,length_s,landmarks,keyframes,solve_s,covariance_s,peak_rss_mb\n";

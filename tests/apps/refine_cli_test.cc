@@ -44,6 +44,25 @@ TEST(RefineCli, RefinesASimulatedDatasetAndWritesTheOutputs) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(RefineCli, ThreadCountsAgreeToRounding) {
+  const std::string dir = testing::FreshTempDir("refine_threads");
+  ASSERT_EQ(RunObslam("simulate --scenario paper-case-1 --out " + dir + "/data --quiet", "reft_sim").exit_code, 0);
+  nlohmann::json j[2];
+  for (int threads : {1, 2}) {
+    const std::string out = dir + "/out" + std::to_string(threads);
+    const auto r = RunObslam("refine --dataset " + dir + "/data --out " + out + " --threads " +
+                                 std::to_string(threads) + " --covariance=false --quiet",
+                             "reft_run");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    j[threads - 1] = nlohmann::json::parse(ReadAll(out + "/summary.json"));
+  }
+  EXPECT_EQ(j[0]["iterations"], j[1]["iterations"]);
+  const double c1 = j[0]["final_cost"].get<double>(), c2 = j[1]["final_cost"].get<double>();
+  EXPECT_NEAR(c1, c2, 1e-9 * c1);
+  EXPECT_EQ(RunObslam("refine --dataset " + dir + "/data --out " + dir + "/o --threads 0", "reft_zero").exit_code, 2);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(RefineCli, FailuresExitNonZeroAndWriteNothing) {
   const std::string dir = testing::FreshTempDir("refine_bad");
   ASSERT_EQ(RunObslam("simulate --scenario paper-case-2 --out " + dir + "/data --quiet", "refb_sim").exit_code, 0);

@@ -70,7 +70,7 @@ struct SmootherOptions {
   double robust_scale = 3.0;  // [sigma]
   LinearSolver linear_solver = LinearSolver::kAuto;
   int max_iterations = 100;
-  int num_threads = 2;
+  int num_threads = 2;  // of Ceres' residual and Jacobian evaluation, and of the covariances' evaluation
   double function_tolerance = 1e-10;  // |dcost| / cost
   double gradient_tolerance = 1e-12;
   double parameter_tolerance = 1e-10;  // |dx| / (|x| + tolerance)
