@@ -16,6 +16,7 @@
 //
 //   build/benchmarks/smoother_scale [--runs=3] [--csv=scaling.csv] [--quick]
 //   build/benchmarks/smoother_scale --length=1200 [--progress]   (one flight)
+//   build/benchmarks/smoother_scale --threads_only                 (section 4)
 
 #include <chrono>
 #include <algorithm>
@@ -40,6 +41,7 @@ DEFINE_string(csv, "", "write the scaling table to this CSV file");
 DEFINE_bool(quick, false, "small sizes only (a smoke run)");
 DEFINE_double(length, 0.0,
               "measure only the scaling sweep's flight of this length [s] (landmark density of the 600 s flight)");
+DEFINE_bool(threads_only, false, "only section 4 (1 against 2 threads)");
 DEFINE_bool(progress, false, "print the solver's per-iteration lines (timings then include printing)");
 
 namespace obslam::evaluation {
@@ -166,6 +168,26 @@ std::pair<int, Timing> MeasureLength(double L) {
   return {n, t};
 }
 
+// Section 4: the flights of sections 1 and 2 with 1 and with 2 threads.
+void MeasureThreads(const Dataset& paper, const Dataset& big) {
+  std::printf("\n4. threads of the residual and Jacobian evaluation and of the covariances (Ceres num_threads)\n");
+  for (const auto& [name, flight] : {std::pair<const char*, const Dataset*>{"paper-section-6", &paper},
+                                     std::pair<const char*, const Dataset*>{"section 2's flight", &big}}) {
+    const Timing one = Measure(*flight, LinearSolver::kAuto, true, 1);
+    const Timing two = Measure(*flight, LinearSolver::kAuto, true, 2);
+    char label[64];
+    std::snprintf(label, sizeof(label), "%s, 1 thread", name);
+    Print(label, one);
+    std::snprintf(label, sizeof(label), "%s, 2 threads", name);
+    Print(label, two);
+    if (one.ok && two.ok) {
+      std::printf("  %-34s solve %.2fx, covariance %.2fx; final costs differ by %.1e relative, iterations %d and %d\n",
+                  "2 threads against 1", two.solve_s / one.solve_s, two.covariance_s / std::max(1e-9, one.covariance_s),
+                  std::abs(two.final_cost - one.final_cost) / one.final_cost, one.iterations, two.iterations);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace obslam::evaluation
 
@@ -179,15 +201,19 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  std::printf("1. paper Section 6 (target: solve < 0.5 s)\n");
   const Dataset paper = Simulate(LoadScenario("paper-section-6").value());
-  Print("paper-section-6, auto solver", Measure(paper, LinearSolver::kAuto, true));
-
   const double length = FlightLength();
   const int landmarks = FlightLandmarks();
+  const Dataset big = Simulate(CorridorFlight(length, landmarks, 10.0, 1));
+  if (FLAGS_threads_only) {
+    MeasureThreads(paper, big);
+    return 0;
+  }
+  std::printf("1. paper Section 6 (target: solve < 0.5 s)\n");
+  Print("paper-section-6, auto solver", Measure(paper, LinearSolver::kAuto, true));
+
   std::printf("\n2. %.0f s, 10 Hz keyframes, %d landmarks (targets: solve < 2 s, < 200 MB; covariance < 1.5 s)\n",
               length, landmarks);
-  const Dataset big = Simulate(CorridorFlight(length, landmarks, 10.0, 1));
   const Timing schur = Measure(big, LinearSolver::kSparseSchur, true);
   const Timing normal = Measure(big, LinearSolver::kSparseNormalCholesky, false);
   Print("sparse_schur (+ covariance)", schur);
@@ -226,22 +252,7 @@ int main(int argc, char** argv) {
                      "," + std::to_string(t.solve_s) + "," + std::to_string(t.covariance_s) + "," + std::to_string(t.rss_mb));
     }
   }
-  std::printf("\n4. threads of the residual and Jacobian evaluation and of the covariances (Ceres num_threads)\n");
-  for (const auto& [name, flight] : {std::pair<const char*, const Dataset*>{"paper-section-6", &paper},
-                                     std::pair<const char*, const Dataset*>{"section 2's flight", &big}}) {
-    const Timing one = Measure(*flight, LinearSolver::kAuto, true, 1);
-    const Timing two = Measure(*flight, LinearSolver::kAuto, true, 2);
-    char label[64];
-    std::snprintf(label, sizeof(label), "%s, 1 thread", name);
-    Print(label, one);
-    std::snprintf(label, sizeof(label), "%s, 2 threads", name);
-    Print(label, two);
-    if (one.ok && two.ok) {
-      std::printf("  %-34s solve %.2fx, covariance %.2fx; final costs differ by %.1e relative, iterations %d and %d\n",
-                  "2 threads against 1", two.solve_s / one.solve_s, two.covariance_s / std::max(1e-9, one.covariance_s),
-                  std::abs(two.final_cost - one.final_cost) / one.final_cost, one.iterations, two.iterations);
-    }
-  }
+  MeasureThreads(paper, big);
 
   if (!FLAGS_csv.empty()) {
     std::ofstream out(FLAGS_csv);
