@@ -50,11 +50,12 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   options.relinearization_cost = -1.0;  // every epoch (ekf_options.h)
   // With biases estimated by the smoother (aligned_start), the start's tilt
   // aligned with gravity as the first observations show it, the biases at
-  // their prior mean (filter_alignment.h): at constant attitude the filter cannot tell tilt from accelerometer bias,
-  // and from a prior draw 17 degrees off its updates split the gravity error
-  // between them (paper-case-2: a 6 m/s^2 bias against a 0.5 m/s^2 prior),
-  // which the smoother then walks back along that valley (measured on
-  // bias_observability, seed 2: up to 81 iterations, 7 with the alignment).
+  // their prior mean (filter_alignment.h). At constant attitude the filter
+  // cannot tell tilt from accelerometer bias: from a prior draw 17 degrees
+  // off, its updates split the gravity error between them (paper-case-2: a
+  // 6 m/s^2 bias against a 0.5 m/s^2 prior), and the smoother then walks back
+  // along that valley (bias_observability, seed 2: up to 81 iterations; with
+  // the alignment at most 7 but for paper-case-1's yaw-rate bias, 22).
   if (aligned_start) options.alignment = StartAlignment::kOn;
   StatusOr<EkfResult> run = RunEkf(d, options);
   if (!run.ok()) {
