@@ -9,10 +9,14 @@
 //      the number of landmarks, with the log-log slope against length;
 //   4. 1 against 2 threads (Ceres num_threads) on the flights of 1 and 2:
 //      times, and the final costs' relative difference.
-// Reference (GTSAM batch LM with ImuFactor and BearingRangeFactor on the same
-// shapes, 2 cores): 0.6 s for 100 s/2,501 keyframes/2 landmarks; 2.3 s and 110 MB
-// for 600 s/6,001 keyframes/1,000 landmarks; 5.1 s for twice that; Marginals
-// 1.9 s with QR.
+// Reference: GTSAM 4.3's batch LM with ImuFactor on the same dataset folders,
+// side by side on the same 2 cores, started from obslam's initial estimate
+// (from the dead-reckoned INS it did not converge), as measured for issue 13:
+// on section 2's corridor it solves in 0.82 s, obslam in 0.32x that (0.19x on
+// paper Section 6); obslam's covariances take 0.38x (0.45x) of GTSAM's
+// Marginals; GTSAM's peak memory is 109 MB (35 MB), obslam's 167 MB (61 MB).
+// (The figures quoted here before, 2.3 s and 110 MB, were of another problem:
+// 6,001 keyframes with range/bearing factors.)
 //
 //   build/benchmarks/smoother_scale [--runs=3] [--csv=scaling.csv] [--quick]
 //   build/benchmarks/smoother_scale --length=1200 [--progress]   (one flight)
