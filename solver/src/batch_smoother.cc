@@ -145,7 +145,7 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   if (options.initialization != SmootherInitialization::kNone && MeanCost(p) > kWellInitializedMeanCost) {
     std::string note = "filter initialisation off";
     const bool filtered =
-        options.initialization == SmootherInitialization::kFilter && internal::InitializeFromFilter(p, &note);
+        options.initialization == SmootherInitialization::kFilter && internal::InitializeFromFilter(p, &note, &r.warnings);
     r.initialization = filtered ? SmootherInitialization::kFilter : SmootherInitialization::kWindows;
     if (options.progress) std::fprintf(stderr, "refine: %s%s\n", filtered ? "" : "windows: ", note.c_str());
   }

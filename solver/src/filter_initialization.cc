@@ -74,7 +74,7 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
 
 }  // namespace
 
-bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
+bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std::string>* warnings) {
   const Dataset& d = p->dataset();
   if (!d.config.prior) {
     *note = "no prior on the first state";
@@ -144,6 +144,10 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note) {
     const auto it = landmark.find(p->landmark_id(l));
     if (p->landmark_known(l) || it == landmark.end()) continue;
     std::copy(it->second.data(), it->second.data() + 3, p->landmark_block(l));
+  }
+  if (p->bias_mode() != BiasMode::kNone && !r.alignment) {
+    warnings->push_back("the filter initialisation could not align its start with gravity; from the prior, at "
+                        "constant attitude the solve may walk far along the tilt/accelerometer-bias pairs");
   }
   *note = "initialised by the " + ToString(r.options.variant) + " EKF (biases " +
           ToString(r.options.biases.value_or(BiasMode::kNone)) + ", mean NIS " + std::to_string(mean_nis) + ", " +

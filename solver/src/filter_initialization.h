@@ -18,6 +18,7 @@
 // aligned with its first observations (filter_alignment.h).
 
 #include <string>
+#include <vector>
 
 #include "obslam/solver/smoother_problem.h"
 
@@ -27,7 +28,9 @@ namespace obslam::internal {
 // the first is a camera epoch and one of the filters stays consistent (its
 // gate rejects at most 5 % of the observations and its mean NIS is below 10).
 // Returns false, changing nothing, otherwise, with the reasons in `note`.
-bool InitializeFromFilter(SmootherProblem* problem, std::string* note);
+// `warnings` receives what the caller should report: with biases estimated, a
+// start that could not be aligned.
+bool InitializeFromFilter(SmootherProblem* problem, std::string* note, std::vector<std::string>* warnings);
 
 }  // namespace obslam::internal
 

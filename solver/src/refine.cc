@@ -63,6 +63,7 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   r.problem = std::move(built).value();
   r.build_s = Since(start);
   r.solve = Solve(options.smoother, r.problem.get());
+  r.warnings = r.solve.warnings;
   if (options.covariance && r.solve.converged) {
     StatusOr<MarginalCovariances> cov = ComputeMarginalCovariances(r.problem.get(), options.smoother.num_threads);
     if (cov.ok()) {

@@ -13,6 +13,7 @@
 // without its ill-conditioning in the gauge directions.
 
 #include <string>
+#include <vector>
 
 #include "obslam/core/status.h"
 #include "obslam/solver/smoother_options.h"
@@ -40,6 +41,7 @@ struct SolveReport {
   // (filter_initialization.h) or kWindows (alignment and growing windows).
   SmootherInitialization initialization = SmootherInitialization::kNone;
   bool aligned = false;  // tilt and velocity aligned with the landmarks first
+  std::vector<std::string> warnings;  // the initialisation's (the filter's start not aligned, ...)
   double evaluation_s = 0.0;
   double linear_solver_s = 0.0;
   std::string brief;           // Ceres' BriefReport
