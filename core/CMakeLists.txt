@@ -15,6 +15,7 @@ obslam_add_library(
   NAME obslam_core
   SOURCES
     ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cc
+    src/camera_calibration.cc
     src/camera_model.cc
     src/camera_simulator.cc
     src/chi_square.cc
@@ -30,11 +31,13 @@ obslam_add_library(
     src/ins_bias_error_model.cc
     src/ins_error_model.cc
     src/landmarks_csv.cc
+    src/lens_distortion.cc
     src/message_text.cc
     src/observation_schedule.cc
     src/observations_csv.cc
     src/output_folder.cc
     src/output_marker.cc
+    src/pinhole_camera.cc
     src/plausible_ranges.cc
     src/position_fixes_csv.cc
     src/pwcs_model.cc
@@ -50,6 +53,7 @@ obslam_add_library(
     src/strapdown_ins.cc
     src/text_table.cc
     src/trajectory_estimate.cc
+    src/tracks_csv.cc
     src/trajectory_evaluation.cc
     src/tum_io.cc
     src/yaml_fields.cc

@@ -1,6 +1,7 @@
 obslam_add_test(
   NAME obslam_core_tests
   SOURCES
+    camera_calibration_test.cc
     camera_model_test.cc
     camera_simulator_test.cc
     chi_square_test.cc
@@ -13,11 +14,13 @@ obslam_add_test(
     input_files_test.cc
     ins_bias_error_model_test.cc
     ins_error_model_test.cc
+    lens_distortion_test.cc
     io_fuzz_test.cc
     observation_schedule_test.cc
     output_folder_test.cc
     plausible_ranges_test.cc
     pose_file_scenario_test.cc
+    pinhole_camera_test.cc
     pose_files_test.cc
     pwcs_segmentation_test.cc
     scenario_loader_test.cc
@@ -25,6 +28,7 @@ obslam_add_test(
     so3_test.cc
     spline_trajectory_test.cc
     strapdown_ins_test.cc
+    tracks_csv_test.cc
     trajectory_evaluation_test.cc
     write_errors_test.cc
   DEPS obslam_core)
