@@ -35,6 +35,14 @@ int RunSimulate() {
   if (Status s = WriteDataset(&out.value(), d); !s.ok()) return Fail(s.message());
 
   const double duration = ToSeconds(d.imu.back().t_ns - d.imu.front().t_ns);
+  if (d.config.camera.model == CameraModel::kPinhole) {
+    const std::size_t cameras = d.config.camera.pinhole_cameras.size();
+    std::printf("wrote %s: %zu IMU samples (%.1f s), %zu pixel observations of %d tracks (pinhole, %s), "
+                "%zu outlier tracks, ground truth\n",
+                FLAGS_out.c_str(), d.imu.size(), duration, d.pixel_observations.size(), simulated.value().num_tracks,
+                cameras == 1 ? "monocular" : "stereo", simulated.value().outlier_track_ids.size());
+    return 0;
+  }
   std::printf("wrote %s: %zu IMU samples (%.1f s), %zu observations of %zu landmarks (%s), ground truth\n",
               FLAGS_out.c_str(), d.imu.size(), duration, d.observations.size(),
               d.landmarks ? d.landmarks->size() : 0u, ToString(d.config.camera.model).c_str());

@@ -38,6 +38,7 @@ obslam_add_library(
     src/output_folder.cc
     src/output_marker.cc
     src/pinhole_camera.cc
+    src/pixel_track_simulator.cc
     src/plausible_ranges.cc
     src/position_fixes_csv.cc
     src/pwcs_model.cc
@@ -55,6 +56,7 @@ obslam_add_library(
     src/trajectory_estimate.cc
     src/tracks_csv.cc
     src/trajectory_evaluation.cc
+    src/triangulation.cc
     src/tum_io.cc
     src/yaml_fields.cc
     src/yaw_translation.cc

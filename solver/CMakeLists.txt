@@ -21,6 +21,7 @@ obslam_add_library(
     src/nav_state_manifold.cc
     src/prior_factors.cc
     src/refine.cc
+    src/reprojection_factor.cc
     src/smoother_options.cc
     src/selected_inverse.cc
     src/smoother_problem.cc

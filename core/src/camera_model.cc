@@ -16,8 +16,15 @@ double WrapAngle(double a) {
 }  // namespace
 
 std::string ToString(CameraModel model) {
-  return model == CameraModel::kRelativePosition ? "relative_position"
-                                                 : "range_bearing_elevation";
+  switch (model) {
+    case CameraModel::kRelativePosition:
+      return "relative_position";
+    case CameraModel::kRangeBearingElevation:
+      return "range_bearing_elevation";
+    case CameraModel::kPinhole:
+      return "pinhole";
+  }
+  return "relative_position";
 }
 
 bool FromString(std::string_view text, CameraModel* model) {
@@ -25,6 +32,8 @@ bool FromString(std::string_view text, CameraModel* model) {
     *model = CameraModel::kRelativePosition;
   } else if (text == "range_bearing_elevation") {
     *model = CameraModel::kRangeBearingElevation;
+  } else if (text == "pinhole") {
+    *model = CameraModel::kPinhole;
   } else {
     return false;
   }

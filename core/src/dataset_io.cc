@@ -11,11 +11,13 @@
 
 #include <glog/logging.h>
 
+#include "obslam/core/camera_calibration.h"
 #include "obslam/core/euroc_groundtruth.h"
 #include "obslam/core/imu_csv.h"
 #include "obslam/core/landmarks_csv.h"
 #include "obslam/core/observations_csv.h"
 #include "obslam/core/position_fixes_csv.h"
+#include "obslam/core/tracks_csv.h"
 #include "obslam/core/tum_io.h"
 
 namespace obslam {
@@ -36,9 +38,11 @@ bool Exists(const std::string& path) {
 Status Missing(const std::string& path) {
   return Status::Error(path +
                        ": missing; a dataset folder holds dataset.yaml, imu.csv and "
-                       "observations.csv (and optionally groundtruth.tum, groundtruth.csv, "
-                       "landmarks.csv and position_fixes.csv)");
+                       "observations.csv, or tracks.csv for a pinhole camera (and optionally "
+                       "groundtruth.tum, groundtruth.csv, landmarks.csv and position_fixes.csv)");
 }
+
+bool IsPinhole(const DatasetConfig& config) { return config.camera.model == CameraModel::kPinhole; }
 
 std::string Hz(double hz) {
   char text[32];
@@ -84,6 +88,7 @@ Status CheckTimesInsideImuLog(const Dataset& d, const std::string& observations_
     }
   };
   count(d.observations, observations_path, "observations");
+  count(d.pixel_observations, observations_path, "pixel observations");
   count(d.position_fixes, fixes_path, "position fixes");
   if (use != DatasetUse::kEstimation || inside > 0) return Status::Ok();
   char span[96];
@@ -98,7 +103,14 @@ Status CheckTimesInsideImuLog(const Dataset& d, const std::string& observations_
 Status WriteDatasetFiles(const std::string& d, const Dataset& dataset) {
   Status s = WriteDatasetConfig(InDir(d, kDatasetConfigFile), dataset.config);
   if (s.ok()) s = WriteImuCsv(InDir(d, kImuFile), dataset.imu);
-  if (s.ok()) {
+  if (s.ok() && IsPinhole(dataset.config)) {
+    s = WriteTracksCsv(InDir(d, kTracksFile), dataset.pixel_observations);
+    const std::vector<PinholeCamera>& cameras = dataset.config.camera.pinhole_cameras;
+    for (std::size_t i = 0; i < cameras.size() && s.ok(); ++i) {
+      s = WriteEurocCameraYaml(InDir(d, DatasetCameraFile(static_cast<int>(i)).c_str()), cameras[i],
+                               dataset.config.camera.rate_hz);
+    }
+  } else if (s.ok()) {
     s = WriteObservationsCsv(InDir(d, kObservationsFile), dataset.config.camera.model,
                              dataset.observations);
   }
@@ -120,12 +132,11 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
   if (!fs::is_directory(dir, ec)) return Status::Error(dir + ": not a directory");
   const std::string config_path = InDir(dir, kDatasetConfigFile);
   const std::string imu_path = InDir(dir, kImuFile);
-  const std::string observations_path = InDir(dir, kObservationsFile);
   const std::string groundtruth_path = InDir(dir, kGroundTruthFile);
   const std::string states_path = InDir(dir, kGroundTruthStatesFile);
   const std::string landmarks_path = InDir(dir, kLandmarksFile);
   const std::string fixes_path = InDir(dir, kPositionFixesFile);
-  for (const std::string& required : {config_path, imu_path, observations_path}) {
+  for (const std::string& required : {config_path, imu_path}) {
     if (!Exists(required)) return Missing(required);
   }
 
@@ -133,6 +144,14 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
   StatusOr<DatasetConfig> config = ReadDatasetConfig(config_path, use);
   if (!config.ok()) return config.status();
   dataset.config = std::move(config).value();
+  const bool pinhole = IsPinhole(dataset.config);
+  if (pinhole && use == DatasetUse::kEstimation) {
+    return Status::Error(config_path +
+                         ": camera.model: pinhole: this version reads and simulates pixel-track datasets, "
+                         "but refine, ekf, gauge and observability do not estimate from pixel tracks yet");
+  }
+  const std::string observations_path = InDir(dir, pinhole ? kTracksFile : kObservationsFile);
+  if (!Exists(observations_path)) return Missing(observations_path);
 
   StatusOr<std::vector<ImuSample>> imu = ReadImuCsv(imu_path, warnings);
   if (!imu.ok()) return imu.status();
@@ -147,10 +166,18 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
     for (const LandmarkSpec& lm : *dataset.landmarks) landmark_ids.insert(lm.id);
   }
 
-  StatusOr<std::vector<Observation>> observations = ReadObservationsCsv(
-      observations_path, dataset.config.camera.model, dataset.landmarks ? &landmark_ids : nullptr);
-  if (!observations.ok()) return observations.status();
-  dataset.observations = std::move(observations).value();
+  const std::set<int>* known_ids = dataset.landmarks ? &landmark_ids : nullptr;
+  if (pinhole) {
+    StatusOr<std::vector<PixelObservation>> tracks =
+        ReadTracksCsv(observations_path, dataset.config.camera.pinhole_cameras, known_ids);
+    if (!tracks.ok()) return tracks.status();
+    dataset.pixel_observations = std::move(tracks).value();
+  } else {
+    StatusOr<std::vector<Observation>> observations =
+        ReadObservationsCsv(observations_path, dataset.config.camera.model, known_ids);
+    if (!observations.ok()) return observations.status();
+    dataset.observations = std::move(observations).value();
+  }
   if (use == DatasetUse::kEstimation && dataset.observations.empty()) {
     return Status::Error(observations_path +
                          ":1: no observations after the header; refine, ekf and gauge need landmark observations");

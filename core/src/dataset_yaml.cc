@@ -2,6 +2,8 @@
 
 #include "obslam/core/dataset_io.h"
 
+#include <filesystem>
+
 #include "obslam/core/file_io.h"
 #include "sensor_yaml.h"
 #include "yaml_fields.h"
@@ -47,7 +49,8 @@ DatasetConfig Parse(const YamlFields& y, const YAML::Node& root, const std::stri
   const YAML::Node imu = y.Required(root, "", "imu");
   c.imu = internal::ParseImu(y, imu, /*with_true_biases=*/false, noise);
   c.imu_rate_source = Location(source, imu["rate_hz"]);
-  c.camera = internal::ParseCamera(y, y.Required(root, "", "camera"), noise);
+  c.camera = internal::ParseCamera(y, y.Required(root, "", "camera"), noise,
+                                   std::filesystem::path(source).parent_path().string());
   if (YamlFields::Has(root, "prior")) c.prior = internal::ParsePrior(y, root["prior"]);
   if (YamlFields::Has(root, "landmark_prior_var")) {
     c.landmark_prior_var = y.InRange(root["landmark_prior_var"], "landmark_prior_var", plausible::kLandmarkPriorVar);

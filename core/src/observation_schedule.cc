@@ -19,6 +19,16 @@ bool InFieldOfView(const CameraSpec& camera, const Eigen::Vector3d& y_b) {
          InCone(camera.mount_axis_b, std::cos(*camera.fov_half_angle_rad), y_b);
 }
 
+bool InPinholeView(const CameraSpec& camera, std::size_t c, const Eigen::Vector3d& y_b, Eigen::Vector2d* uv) {
+  const PinholeCamera& pinhole = camera.pinhole_cameras[c];
+  const Eigen::Vector3d p_c = pinhole.CameraFromBody(y_b);
+  if (!(p_c.z() >= camera.tracks.min_range && p_c.z() <= camera.tracks.max_range)) return false;
+  Eigen::Vector2d pixel;
+  if (!pinhole.Project(p_c, &pixel) || !pinhole.InImage(pixel)) return false;
+  if (uv != nullptr) *uv = pixel;
+  return true;
+}
+
 StatusOr<ObservationSchedule> BuildObservationSchedule(const Scenario& scenario,
                                                        const Trajectory& trajectory,
                                                        std::size_t max_observations) {
@@ -57,6 +67,17 @@ StatusOr<ObservationSchedule> BuildObservationSchedule(const Scenario& scenario,
     epoch.t_ns = t;
     if (scenario.visibility) {
       epoch.landmarks = per_segment[static_cast<std::size_t>(segments->SegmentAt(t))];
+    } else if (scenario.camera.model == CameraModel::kPinhole) {
+      const NavState x = trajectory.Sample(t).state;
+      for (std::size_t l = 0; l < num_landmarks; ++l) {
+        const Eigen::Vector3d y_b = x.C_nb.transpose() * (scenario.landmarks[l].m_n - x.p_n);
+        for (std::size_t c = 0; c < scenario.camera.pinhole_cameras.size(); ++c) {
+          if (InPinholeView(scenario.camera, c, y_b)) {
+            epoch.landmarks.push_back(static_cast<int>(l));
+            break;
+          }
+        }
+      }
     } else {
       // In the nav frame: axis_b . (C^T r) = (C axis_b) . r, |C^T r| = |r|.
       const NavState x = trajectory.Sample(t).state;

@@ -12,6 +12,7 @@ namespace obslam {
 
 namespace {
 constexpr double kRotationTolerance = 1e-6;
+constexpr double kRoundingTolerance = 1e-14;
 
 std::string Number(double value) {
   char text[32];
@@ -48,7 +49,10 @@ StatusOr<PinholeCamera> PinholeCamera::Create(const PinholeIntrinsics& intrinsic
   camera.distortion_ = distortion;
   camera.width_ = width;
   camera.height_ = height;
-  camera.C_bc_ = Orthonormalize(C_bc);
+  // A rotation orthonormal to rounding is kept as it is, so that a written
+  // calibration reads back bit for bit; larger errors (a file's 9-digit
+  // values) are removed.
+  camera.C_bc_ = orthonormality <= kRoundingTolerance ? C_bc : Orthonormalize(C_bc);
   camera.r_b_ = r_b;
   return camera;
 }

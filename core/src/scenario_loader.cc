@@ -21,11 +21,6 @@ constexpr double kMaxDurationS = 1e6;
 constexpr std::size_t kMaxLandmarks = 1'000'000;
 constexpr std::size_t kMaxNameBytes = 100;
 
-std::string Resolve(const std::string& directory, const std::string& path) {
-  if (path.empty() || path[0] == '/' || directory.empty()) return path;
-  return (std::filesystem::path(directory) / path).string();
-}
-
 void LoadSegments(const YamlFields& y, const YAML::Node& node, Scenario* s) {
   y.CheckKeys(node, "trajectory", {"kind", "segments"});
   const YAML::Node segments = y.Required(node, "trajectory", "segments");
@@ -90,13 +85,13 @@ void LoadPoseFileTrajectory(const YamlFields& y, const YAML::Node& node, Scenari
   TrajectorySpec& t = s->trajectory;
   if (t.kind == TrajectorySpec::Kind::kTum) {
     y.CheckKeys(node, "trajectory", {"kind", "file", "start_s", "duration_s"});
-    t.pose_file = Resolve(s->directory, y.String(y.Required(node, "trajectory", "file"), "trajectory.file"));
+    t.pose_file = internal::ResolvePath(s->directory, y.String(y.Required(node, "trajectory", "file"), "trajectory.file"));
   } else {
     y.CheckKeys(node, "trajectory", {"kind", "groundtruth", "imu", "start_s", "duration_s"});
-    t.pose_file = Resolve(s->directory, y.String(y.Required(node, "trajectory", "groundtruth"),
+    t.pose_file = internal::ResolvePath(s->directory, y.String(y.Required(node, "trajectory", "groundtruth"),
                                                   "trajectory.groundtruth"));
     if (YamlFields::Has(node, "imu")) {
-      t.imu_file = Resolve(s->directory, y.String(node["imu"], "trajectory.imu"));
+      t.imu_file = internal::ResolvePath(s->directory, y.String(node["imu"], "trajectory.imu"));
     }
   }
   if (YamlFields::Has(node, "start_s")) t.start_s = y.InRange(node["start_s"], "trajectory.start_s", plausible::kTimeOffset);
@@ -228,8 +223,12 @@ Scenario Load(const YamlFields& y, const YAML::Node& root, const std::string& so
     LoadVisibility(y, root["visibility"], &s);
   }
   s.imu = internal::ParseImu(y, y.Required(root, "", "imu"), /*with_true_biases=*/true);
-  s.camera = internal::ParseCamera(y, y.Required(root, "", "camera"));
-  if (!s.visibility && !s.camera.fov_half_angle_rad) {
+  s.camera = internal::ParseCamera(y, y.Required(root, "", "camera"), internal::NoiseUse::kSimulation,
+                                   directory, /*with_tracks=*/true);
+  if (s.visibility && s.camera.model == CameraModel::kPinhole) {
+    y.Fail(root["visibility"], "visibility", "not with a pinhole camera: its images say what it sees");
+  }
+  if (!s.visibility && !s.camera.fov_half_angle_rad && s.camera.model != CameraModel::kPinhole) {
     y.Fail(root["camera"], "camera.fov_half_angle_deg",
            "required when the scenario has no visibility schedule");
   }

@@ -1,11 +1,17 @@
 #include "sensor_yaml.h"
 
 #include <algorithm>
+#include <tuple>
+#include <utility>
+#include <vector>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
 
 #include "csv_reader.h"
+#include "obslam/core/camera_calibration.h"
+#include "obslam/core/dataset_io.h"
+#include "pinhole_camera_yaml.h"
 #include "obslam/core/message_text.h"
 #include "obslam/core/so3.h"
 
@@ -76,16 +82,99 @@ ImuSpec ParseImu(const YamlFields& y, const YAML::Node& node, bool with_true_bia
   return imu;
 }
 
-CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node, NoiseUse use) {
+namespace {
+
+// One pinhole camera of camera.cameras: a reference to a calibration file or
+// an inline calibration.
+PinholeCamera ParseCameraEntry(const YamlFields& y, const YAML::Node& entry, const std::string& path,
+                               const std::string& directory) {
+  y.RequireMap(entry, path);
+  const bool euroc = YamlFields::Has(entry, "sensor_yaml");
+  const bool kalibr = YamlFields::Has(entry, "kalibr_yaml");
+  if (!euroc && !kalibr) return ParsePinholeCamera(y, entry, path, CalibrationFormat::kInline);
+  if (euroc) {
+    y.CheckKeys(entry, path, {"sensor_yaml"});
+  } else {
+    y.CheckKeys(entry, path, {"kalibr_yaml", "cam"});
+  }
+  const char* key = euroc ? "sensor_yaml" : "kalibr_yaml";
+  const std::string key_path = YamlFields::Join(path, key);
+  const std::string file = ResolvePath(directory, y.String(entry[key], key_path));
+  StatusOr<PinholeCamera> camera =
+      euroc ? ReadEurocCameraYaml(file)
+            : ReadKalibrCamera(file, y.String(y.Required(entry, path, "cam"), YamlFields::Join(path, "cam")));
+  if (!camera.ok()) y.Fail(entry[key], key_path, camera.status().message());
+  return camera.value();
+}
+
+std::vector<PinholeCamera> ParsePinholeCameras(const YamlFields& y, const YAML::Node& node,
+                                               const std::string& directory) {
+  y.RequireSequence(node, "camera.cameras");
+  if (node.size() < 1 || node.size() > 2) {
+    y.Fail(node, "camera.cameras", "expected one camera (monocular) or two (stereo), got " +
+                                       std::to_string(node.size()));
+  }
+  std::vector<PinholeCamera> cameras;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    cameras.push_back(ParseCameraEntry(y, node[i], YamlFields::Index("camera.cameras", i), directory));
+  }
+  return cameras;
+}
+
+// A pair [low, high] with low <= high, each in `range`.
+std::pair<double, double> Interval(const YamlFields& y, const YAML::Node& node, const std::string& path,
+                                   const PlausibleRange& range) {
+  if (!node.IsSequence() || node.size() != 2) y.Fail(node, path, "expected [low, high]");
+  const double low = y.InRange(node[0], YamlFields::Index(path, 0), range);
+  const double high = y.InRange(node[1], YamlFields::Index(path, 1), range);
+  if (low > high) y.Fail(node, path, "low must not exceed high");
+  return {low, high};
+}
+
+PixelTrackSpec ParseTracks(const YamlFields& y, const YAML::Node& node) {
+  y.CheckKeys(node, "camera.tracks", {"per_frame", "length_s", "outlier_fraction", "range"});
+  PixelTrackSpec t;
+  if (YamlFields::Has(node, "per_frame")) {
+    const YAML::Node n = node["per_frame"];
+    t.per_frame = y.Int(n, "camera.tracks.per_frame");
+    if (t.per_frame < 1 || t.per_frame > kMaxTracksPerFrame) {
+      y.Fail(n, "camera.tracks.per_frame", "must be in [1, " + std::to_string(kMaxTracksPerFrame) + "]");
+    }
+  }
+  if (YamlFields::Has(node, "length_s")) {
+    std::tie(t.min_length_s, t.max_length_s) = Interval(y, node["length_s"], "camera.tracks.length_s", kTrackLength);
+  }
+  if (YamlFields::Has(node, "outlier_fraction")) {
+    t.outlier_fraction = y.InRange(node["outlier_fraction"], "camera.tracks.outlier_fraction", kOutlierFraction);
+  }
+  if (YamlFields::Has(node, "range")) {
+    std::tie(t.min_range, t.max_range) = Interval(y, node["range"], "camera.tracks.range", kViewRange);
+  }
+  return t;
+}
+
+}  // namespace
+
+CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node, NoiseUse use, const std::string& directory,
+                       bool with_tracks) {
   y.RequireMap(node, "camera");
   CameraSpec c;
   const YAML::Node model = y.Required(node, "camera", "model");
   if (!FromString(y.String(model, "camera.model"), &c.model)) {
     y.Fail(model, "camera.model",
            "unknown model " + QuoteForMessage(model.Scalar()) +
-               " (known: range_bearing_elevation, relative_position)");
+               " (known: range_bearing_elevation, relative_position, pinhole)");
   }
-  if (c.model == CameraModel::kRangeBearingElevation) {
+  if (c.model == CameraModel::kPinhole) {
+    if (with_tracks) {
+      y.CheckKeys(node, "camera", {"model", "rate_hz", "pixel_noise", "cameras", "tracks"});
+    } else {
+      y.CheckKeys(node, "camera", {"model", "rate_hz", "pixel_noise", "cameras"});
+    }
+    c.pixel_noise = Noise(y, y.Required(node, "camera", "pixel_noise"), "camera.pixel_noise", kPixelNoise, use);
+    c.pinhole_cameras = ParsePinholeCameras(y, y.Required(node, "camera", "cameras"), directory);
+    if (YamlFields::Has(node, "tracks")) c.tracks = ParseTracks(y, node["tracks"]);
+  } else if (c.model == CameraModel::kRangeBearingElevation) {
     y.CheckKeys(node, "camera",
                 {"model", "rate_hz", "fov_half_angle_deg", "mount_axis", "range_noise",
                  "bearing_noise_deg", "elevation_noise_deg"});
@@ -262,6 +351,14 @@ void EmitCamera(const CameraSpec& camera, std::string* out) {
   out->append("camera:\n");
   Line("model", ToString(camera.model), "", out);
   Line("rate_hz", YamlNumber(camera.rate_hz), "[Hz]", out);
+  if (camera.model == CameraModel::kPinhole) {
+    Line("pixel_noise", YamlNumber(camera.pixel_noise), "[px] per axis, 1 sigma", out);
+    out->append("  cameras:  # calibrations (EuRoC sensor.yaml); index = tracks.csv's camera column\n");
+    for (std::size_t i = 0; i < camera.pinhole_cameras.size(); ++i) {
+      out->append("    - {sensor_yaml: " + DatasetCameraFile(static_cast<int>(i)) + "}\n");
+    }
+    return;
+  }
   if (camera.model == CameraModel::kRangeBearingElevation) {
     Line("range_noise", YamlNumber(camera.range_noise), "[m], 1 sigma", out);
     Line("bearing_noise_deg", YamlDegrees(camera.bearing_noise_rad), "[deg], 1 sigma", out);

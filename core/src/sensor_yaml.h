@@ -11,6 +11,7 @@
 //         accel_bias [m/s^2] and gyro_bias_deg_s [deg/s] (scenario files only: true biases)}
 //   camera: {model, rate_hz, fov_half_angle_deg, mount_axis, and per model
 //            range_noise [m], bearing_noise_deg, elevation_noise_deg | position_noise [m]}
+//         | {model: pinhole, rate_hz, pixel_noise [px], cameras: [...], tracks}
 //   prior: {position_var [m^2], velocity_var [(m/s)^2], attitude_var [rad^2]}
 
 #include <string>
@@ -35,7 +36,12 @@ enum class NoiseUse { kSimulation, kEstimation };
 ImuSpec ParseImu(const YamlFields& y, const YAML::Node& node, bool with_true_biases,
                  NoiseUse use = NoiseUse::kSimulation);
 
-CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node, NoiseUse use = NoiseUse::kSimulation);
+// pinhole cameras: `cameras` entries {sensor_yaml: F}, {kalibr_yaml: F, cam:
+// camN} (F relative to `directory`) or inline calibrations
+// (camera_calibration.h); with_tracks (scenario files) accepts `tracks`:
+//   tracks: {per_frame: 100, length_s: [1, 3], outlier_fraction: 0, range: [0.1, 50]}
+CameraSpec ParseCamera(const YamlFields& y, const YAML::Node& node, NoiseUse use = NoiseUse::kSimulation,
+                       const std::string& directory = "", bool with_tracks = false);
 
 PriorSpec ParsePrior(const YamlFields& y, const YAML::Node& node);
 BiasPriorSpec ParseBiasPrior(const YamlFields& y, const YAML::Node& node);
@@ -57,7 +63,9 @@ BiasPriorSpec ParseBiasPrior(const YamlFields& y, const YAML::Node& node);
 // written out.
 void EmitInitial(const NavState& x, std::string* out);
 void EmitImu(const ImuSpec& imu, bool with_true_biases, std::string* out);
-// The noise fields of the camera's model only; fov_half_angle_deg if set.
+// The noise fields of the camera's model only; fov_half_angle_deg if set. A
+// pinhole camera's calibrations are referenced as DatasetCameraFile(i), which
+// the dataset writer writes next to dataset.yaml.
 void EmitCamera(const CameraSpec& camera, std::string* out);
 void EmitPrior(const PriorSpec& prior, std::string* out);
 void EmitBiasPrior(const BiasPriorSpec& prior, std::string* out);

@@ -11,6 +11,7 @@
 #include "obslam/core/gaussian_noise.h"
 #include "obslam/core/imu_simulator.h"
 #include "obslam/core/observation_schedule.h"
+#include "obslam/core/pixel_track_simulator.h"
 #include "obslam/core/plausible_ranges.h"
 #include "obslam/core/so3.h"
 
@@ -134,13 +135,17 @@ DatasetSizeEstimate EstimateDatasetSize(const Scenario& scenario, const Trajecto
   e.duration_s = ToSeconds(trajectory.end_ns() - trajectory.start_ns());
   e.imu_rate_hz = scenario.imu.rate_hz;
   e.imu_rows = static_cast<std::uint64_t>(e.duration_s * e.imu_rate_hz) + 1;
-  e.observation_rows = schedule.num_observations;
+  // A pinhole camera reports at most its tracks per frame in each camera.
+  const bool pinhole = scenario.camera.model == CameraModel::kPinhole;
+  e.observation_rows = pinhole ? schedule.epochs.size() * static_cast<std::uint64_t>(scenario.camera.tracks.per_frame) *
+                                     scenario.camera.pinhole_cameras.size()
+                               : schedule.num_observations;
   if (scenario.gps) e.fix_rows = static_cast<std::uint64_t>(e.duration_s * scenario.gps->rate_hz) + 1;
   const std::pair<const char*, std::uint64_t> files[] = {
       {"imu.csv", e.imu_rows * kBytesPerImuRow},
       {"groundtruth.tum", e.imu_rows * kBytesPerTumRow},
       {"groundtruth.csv", e.imu_rows * kBytesPerGroundTruthRow},
-      {"observations.csv", e.observation_rows * kBytesPerObservationRow},
+      {pinhole ? "tracks.csv" : "observations.csv", e.observation_rows * kBytesPerObservationRow},
       {"position_fixes.csv", e.fix_rows * kBytesPerFixRow}};
   for (const auto& [name, bytes] : files) {
     e.total_bytes += bytes;
@@ -198,9 +203,18 @@ StatusOr<SimulatedDataset> SimulateDataset(const Scenario& scenario, const Simul
   }
   d.imu = imu.samples;
 
-  Report(options, std::to_string(schedule.value().num_observations) + " observations");
-  d.observations = SimulateObservations(scenario.camera, scenario.landmarks, trajectory,
-                                        schedule.value(), SubSeed(options.seed, 1));
+  if (scenario.camera.model == CameraModel::kPinhole) {
+    Report(options, "pixel tracks");
+    SimulatedTracks tracks = SimulatePixelTracks(scenario.camera, scenario.landmarks, trajectory,
+                                                 schedule.value(), SubSeed(options.seed, 1));
+    d.pixel_observations = std::move(tracks.observations);
+    out.outlier_track_ids = std::move(tracks.outlier_track_ids);
+    out.num_tracks = tracks.num_tracks;
+  } else {
+    Report(options, std::to_string(schedule.value().num_observations) + " observations");
+    d.observations = SimulateObservations(scenario.camera, scenario.landmarks, trajectory,
+                                          schedule.value(), SubSeed(options.seed, 1));
+  }
 
   if (scenario.gps) {
     Report(options, "position fixes at " + FormatRate(scenario.gps->rate_hz));

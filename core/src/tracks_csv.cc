@@ -27,7 +27,8 @@ std::string ImageSize(const PinholeCamera& camera) {
   return std::to_string(camera.width()) + " x " + std::to_string(camera.height()) + " px";
 }
 
-std::vector<PixelObservation> Read(const std::string& path, const std::vector<PinholeCamera>& cameras) {
+std::vector<PixelObservation> Read(const std::string& path, const std::vector<PinholeCamera>& cameras,
+                                   const std::set<int>* known_track_ids) {
   CsvReader csv(path, internal::FieldSeparator::kComma, Columns());
   csv.ReadHeader();
   std::vector<PixelObservation> observations;
@@ -50,6 +51,10 @@ std::vector<PixelObservation> Read(const std::string& path, const std::vector<Pi
     }
     o.track_id = csv.Int(kTrackId);
     if (o.track_id < 0) csv.FailColumn(kTrackId, "track ids must not be negative");
+    if (known_track_ids != nullptr && known_track_ids->count(o.track_id) == 0) {
+      csv.FailColumn(kTrackId, "unknown track id " + std::to_string(o.track_id) +
+                                   " (not in the landmark list)");
+    }
     const std::uint64_t key = (static_cast<std::uint64_t>(o.camera) << 32) |
                               static_cast<std::uint32_t>(o.track_id);
     const auto [it, inserted] = latest.try_emplace(key, o.t_ns, csv.line());
@@ -80,9 +85,10 @@ std::vector<PixelObservation> Read(const std::string& path, const std::vector<Pi
 }  // namespace
 
 StatusOr<std::vector<PixelObservation>> ReadTracksCsv(const std::string& path,
-                                                      const std::vector<PinholeCamera>& cameras) {
+                                                      const std::vector<PinholeCamera>& cameras,
+                                                      const std::set<int>* known_track_ids) {
   try {
-    return Read(path, cameras);
+    return Read(path, cameras, known_track_ids);
   } catch (const internal::CsvError& e) {
     return Status::Error(e.what());
   }

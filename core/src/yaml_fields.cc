@@ -1,6 +1,7 @@
 #include "yaml_fields.h"
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -55,6 +56,11 @@ bool NestingWithinLimit(const std::string& text) {
 
 StatusOr<std::string> ReadTextFile(const std::string& path) {
   return ReadRegularFile(path, kMaxYamlBytes);
+}
+
+std::string ResolvePath(const std::string& directory, const std::string& path) {
+  if (path.empty() || path[0] == '/' || directory.empty()) return path;
+  return (std::filesystem::path(directory) / path).string();
 }
 
 StatusOr<YAML::Node> ParseYaml(const std::string& text, const std::string& source) {

@@ -30,6 +30,10 @@ StatusOr<YAML::Node> ParseYaml(const std::string& text, const std::string& sourc
 // Reads a whole regular file of at most 16 MiB (regular_file.h).
 StatusOr<std::string> ReadTextFile(const std::string& path);
 
+// A path a YAML file names, relative to the file's directory (absolute paths,
+// and any path when the directory is empty, as they are).
+std::string ResolvePath(const std::string& directory, const std::string& path);
+
 class YamlFields {
  public:
   explicit YamlFields(std::string source) : source_(std::move(source)) {}

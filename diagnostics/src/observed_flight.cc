@@ -119,6 +119,9 @@ void FindSegments(const Dataset& d, const DatasetFlightOptions& options, Observe
 StatusOr<ObservedFlight> ObservedFlightOfDataset(const Dataset& d, const std::string& name,
                                                  const DatasetFlightOptions& options) {
   if (d.imu.size() < 2) return Status::Error(name + ": imu.csv needs at least 2 samples");
+  if (d.config.camera.model == CameraModel::kPinhole) {
+    return Status::Error(name + ": camera.model: pinhole: the observability analysis does not take pixel tracks yet");
+  }
   if (d.observations.empty()) return Status::Error(name + ": observations.csv has no observations");
   ObservedFlight f;
   f.name = name;
@@ -137,6 +140,11 @@ StatusOr<ObservedFlight> ObservedFlightOfDataset(const Dataset& d, const std::st
 }
 
 StatusOr<ObservedFlight> ObservedFlightOfScenario(const Scenario& scenario) {
+  if (scenario.camera.model == CameraModel::kPinhole) {
+    return Status::Error(scenario.source +
+                         ": camera.model: pinhole: this version simulates pixel tracks, but the observability "
+                         "analysis does not take bearing-only measurements yet");
+  }
   StatusOr<std::unique_ptr<Trajectory>> trajectory_or = MakeTrajectory(scenario);
   if (!trajectory_or.ok()) return trajectory_or.status();
   const Trajectory& trajectory = *trajectory_or.value();

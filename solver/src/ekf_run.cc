@@ -70,6 +70,9 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   const auto start = Clock::now();
   const DatasetConfig& c = dataset.config;
   if (dataset.imu.size() < 2) return Status::Error("dataset: imu.csv needs at least 2 samples");
+  if (c.camera.model == CameraModel::kPinhole) {
+    return Status::Error("dataset.yaml: camera.model: pinhole: the EKF does not update from pixel tracks yet");
+  }
   if (!c.prior) {
     return Status::Error("dataset.yaml: the EKF needs the initial state's prior (prior: position_var, velocity_var, "
                          "attitude_var); it has no free-gauge mode");

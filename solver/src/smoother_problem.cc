@@ -40,6 +40,9 @@ SmootherProblem::BodyObservation BodyObservationOf(const CameraSpec& camera, int
 
 Status CheckInputs(const Dataset& d, const SmootherOptions& options) {
   if (d.imu.size() < 2) return Status::Error("dataset: imu.csv needs at least 2 samples");
+  if (d.config.camera.model == CameraModel::kPinhole) {
+    return Status::Error("dataset.yaml: camera.model: pinhole: the smoother does not estimate from pixel tracks yet");
+  }
   if (d.observations.empty()) return Status::Error("dataset: observations.csv has no observations");
   const DatasetConfig& c = d.config;
   if (!(c.imu.accel_noise > 0.0) || !(c.imu.gyro_noise > 0.0)) {

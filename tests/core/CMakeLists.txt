@@ -21,6 +21,8 @@ obslam_add_test(
     plausible_ranges_test.cc
     pose_file_scenario_test.cc
     pinhole_camera_test.cc
+    pinhole_dataset_test.cc
+    pixel_track_simulator_test.cc
     pose_files_test.cc
     pwcs_segmentation_test.cc
     scenario_loader_test.cc
@@ -30,5 +32,6 @@ obslam_add_test(
     strapdown_ins_test.cc
     tracks_csv_test.cc
     trajectory_evaluation_test.cc
+    triangulation_test.cc
     write_errors_test.cc
   DEPS obslam_core)

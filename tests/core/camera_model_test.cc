@@ -74,13 +74,13 @@ TEST(CameraModel, ErrorStateJacobianMatchesNumericThroughTheErrorState) {
 }
 
 TEST(CameraModel, NamesRoundTrip) {
-  for (CameraModel m : {CameraModel::kRelativePosition, CameraModel::kRangeBearingElevation}) {
+  for (CameraModel m : {CameraModel::kRelativePosition, CameraModel::kRangeBearingElevation, CameraModel::kPinhole}) {
     CameraModel back;
     ASSERT_TRUE(FromString(ToString(m), &back));
     EXPECT_EQ(back, m);
   }
   CameraModel m;
-  EXPECT_FALSE(FromString("pinhole", &m));
+  EXPECT_FALSE(FromString("fisheye", &m));
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ TEST(ScenarioLoader, BadFilesNameLineColumnAndKey) {
       {"name: test", "name: test\nvisibility: [[1]]", ":2:", "visibility: has 1 entries for 2 segments"},
       {"name: test", "name: test\nspeed: 3", ":2:1:", "speed: unknown key"},
       {"kind: segments", "kind: spline", ":4:", "trajectory.kind: unknown kind 'spline'"},
-      {"model: relative_position", "model: pinhole", ":12:", "camera.model: unknown model 'pinhole'"},
+      {"model: relative_position", "model: omni", ":12:", "camera.model: unknown model 'omni'"},
       {"position_noise: 0.1", "range_noise: 0.1", ":12:", "camera.range_noise: unknown key"},
       {"fov_half_angle_deg: 15, ", "", ":12:", "camera.fov_half_angle_deg: required when"},
       {"imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.1}\n", "", ":1:", "imu: missing required key"},

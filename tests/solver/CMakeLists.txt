@@ -13,6 +13,7 @@ obslam_add_test(
     marginal_covariance_test.cc
     nav_state_manifold_test.cc
     refine_test.cc
+    reprojection_factor_test.cc
     smoother_consistency_test.cc
     solve_form_test.cc
     sparse_normal_cholesky_test.cc

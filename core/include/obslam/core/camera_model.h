@@ -11,6 +11,11 @@
 //       eps  = atan2(y_b.z, sqrt(y_b.x^2 + y_b.y^2)) [rad], in [-pi/2, pi/2]
 // The bearing is undefined on the body z axis (straight above or below); the
 // Jacobian there is reported as singular rather than evaluated.
+//
+//   pinhole: z = raw pixel (u, v) of a calibrated camera (pinhole_camera.h),
+//       2 numbers per camera, kept as PixelObservation (pixel_observation.h).
+// The functions below are those of the 3-vector sensors; they must not be
+// called with kPinhole.
 
 #include <string>
 #include <string_view>
@@ -21,7 +26,7 @@
 
 namespace obslam {
 
-enum class CameraModel { kRelativePosition, kRangeBearingElevation };
+enum class CameraModel { kRelativePosition, kRangeBearingElevation, kPinhole };
 std::string ToString(CameraModel model);
 bool FromString(std::string_view text, CameraModel* model);
 

@@ -7,7 +7,8 @@
 //                      and noise, initial state estimate and its prior,
 //                      landmark prior, optional initial bias estimate
 //   imu.csv            ImuSample rows (EuRoC ASL columns)
-//   observations.csv   Observation rows, in time order
+//   observations.csv   Observation rows, in time order; for a pinhole camera
+//                      tracks.csv: PixelObservation rows
 //   groundtruth.tum    optional: true poses (TUM: t x y z qx qy qz qw)
 //   groundtruth.csv    optional: true states with velocity and IMU biases, in
 //                      EuRoC's state_groundtruth_estimate0 format (a EuRoC
@@ -22,6 +23,7 @@
 #include "obslam/core/imu_sample.h"
 #include "obslam/core/nav_state.h"
 #include "obslam/core/observation.h"
+#include "obslam/core/pixel_observation.h"
 #include "obslam/core/position_fix.h"
 #include "obslam/core/scenario.h"
 #include "obslam/core/stamped_pose.h"
@@ -49,7 +51,8 @@ struct DatasetConfig {
 struct Dataset {
   DatasetConfig config;
   std::vector<ImuSample> imu;
-  std::vector<Observation> observations;
+  std::vector<Observation> observations;             // 3-vector sensors
+  std::vector<PixelObservation> pixel_observations;  // pinhole cameras (tracks.csv)
   std::vector<PositionFix> position_fixes;  // empty when the folder has none
   std::optional<std::vector<StampedPose>> groundtruth;
   std::optional<std::vector<GroundTruthState>> groundtruth_states;

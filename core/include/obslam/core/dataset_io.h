@@ -6,7 +6,9 @@
 // A folder holds
 //   dataset.yaml       required, below
 //   imu.csv            required, imu_csv.h (EuRoC ASL IMU columns)
-//   observations.csv   required, observations_csv.h (header of the camera model)
+//   observations.csv   required, observations_csv.h (header of the camera model);
+//                      for a pinhole camera tracks.csv instead (tracks_csv.h),
+//                      and the calibration files dataset.yaml names
 //   groundtruth.tum    optional, tum_io.h (true poses)
 //   groundtruth.csv    optional, euroc_groundtruth.h (true poses, velocities and
 //                      IMU biases; a EuRoC ground-truth file as it is)
@@ -34,6 +36,14 @@
 //     elevation_noise_deg: 0.1    # [deg], 1 sigma
 //     fov_half_angle_deg: 15      # optional, unused by the estimators
 //     mount_axis: [0, 0, -1]      # optional, body frame
+//   # or a pinhole camera (monocular: one entry; stereo: two), pixel tracks in tracks.csv:
+//   # camera:
+//   #   model: pinhole
+//   #   rate_hz: 20
+//   #   pixel_noise: 1.0            # [px] per axis, 1 sigma
+//   #   cameras:                    # paths relative to dataset.yaml (camera_calibration.h)
+//   #     - {sensor_yaml: cam0_sensor.yaml}
+//   #     - {kalibr_yaml: camchain-imucam.yaml, cam: cam1}
 //   prior:                        # optional (absent: free gauge)
 //     position_var: 1             # [m^2]
 //     velocity_var: 1             # [(m/s)^2]
@@ -65,6 +75,10 @@ inline constexpr char kGroundTruthFile[] = "groundtruth.tum";
 inline constexpr char kGroundTruthStatesFile[] = "groundtruth.csv";
 inline constexpr char kLandmarksFile[] = "landmarks.csv";
 inline constexpr char kPositionFixesFile[] = "position_fixes.csv";
+// Pinhole cameras: tracks.csv instead of observations.csv, and the cameras'
+// calibrations as the dataset writer writes them (EuRoC sensor.yaml).
+inline constexpr char kTracksFile[] = "tracks.csv";
+inline std::string DatasetCameraFile(int index) { return "cam" + std::to_string(index) + "_sensor.yaml"; }
 
 // What a dataset is read for. The estimators (refine, ekf, gauge) weight
 // measurements by 1 / noise and need observations, so for kEstimation every

@@ -9,7 +9,9 @@
 //   - the scenario has an explicit visibility schedule: it is listed for the
 //     segment containing t_k;
 //   - otherwise: y_b = C_nb^T (m_n - p_n) is nonzero and makes an angle of at
-//     most the field-of-view half-angle with the camera's mount axis.
+//     most the field-of-view half-angle with the camera's mount axis;
+//   - for a pinhole camera: y_b is in view of at least one of its cameras
+//     (InPinholeView).
 
 #include <cstddef>
 #include <vector>
@@ -38,6 +40,12 @@ StatusOr<ObservationSchedule> BuildObservationSchedule(const Scenario& scenario,
 
 // Whether a body-frame landmark vector lies in the camera's field of view.
 bool InFieldOfView(const CameraSpec& camera, const Eigen::Vector3d& y_b);
+
+// Whether pinhole camera `c` of `camera` sees the body-frame landmark vector
+// y_b: its depth along the optical axis within camera.tracks' range, and its
+// projection inside the image (then written to uv if given).
+bool InPinholeView(const CameraSpec& camera, std::size_t c, const Eigen::Vector3d& y_b,
+                   Eigen::Vector2d* uv = nullptr);
 
 }  // namespace obslam
 

@@ -21,7 +21,7 @@
 //
 // Invariants (Create checks them): fu, fv > 0 and cu, cv finite; width and
 // height in [1, 65536]; C_bc a rotation (orthonormal to 1e-6, det +1,
-// re-orthonormalised); r_b finite.
+// re-orthonormalised unless orthonormal to 1e-14); r_b finite.
 
 #include <Eigen/Core>
 

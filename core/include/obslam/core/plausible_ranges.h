@@ -56,6 +56,12 @@ inline constexpr PlausibleRange kAccelRandomWalk{0.0, 10.0, "m/s^2/sqrt(s)", "an
 inline constexpr PlausibleRange kGyroRandomWalkDeg{0.0, 100.0, "deg/s/sqrt(s)", "a gyro bias random walk"};
 inline constexpr PlausibleRange kDistanceNoise{0.0, 1e4, "m", "a position or range noise"};
 inline constexpr PlausibleRange kAngleNoiseDeg{0.0, 180.0, "deg", "an angle noise"};
+inline constexpr PlausibleRange kPixelNoise{0.0, 1e3, "px", "a pixel noise"};
+// Simulated feature tracks (scenario.h, PixelTrackSpec).
+inline constexpr PlausibleRange kTrackLength{1e-3, 1e6, "s", "a track length"};
+inline constexpr PlausibleRange kOutlierFraction{0.0, 0.5, "", "an outlier fraction"};
+inline constexpr PlausibleRange kViewRange{0.0, 1e9, "m", "a viewing range"};
+inline constexpr int kMaxTracksPerFrame = 100'000;
 inline constexpr PlausibleRange kPositionSigma{1e-6, 1e6, "m", "a position-fix sigma"};
 // Prior variances of the initial state and the landmarks.
 inline constexpr PlausibleRange kPositionVar{1e-12, 1e14, "m^2", "a position variance"};

@@ -19,6 +19,7 @@
 #include "obslam/core/camera_model.h"
 #include "obslam/core/imu_sample.h"
 #include "obslam/core/nav_state.h"
+#include "obslam/core/pinhole_camera.h"
 #include "obslam/core/position_fix.h"
 #include "obslam/core/segments_trajectory.h"
 #include "obslam/core/status.h"
@@ -49,6 +50,26 @@ struct ImuSpec {
 // per-sample standard deviation at rate_hz.
 inline double PerSampleSigma(double density, double rate_hz) { return density * std::sqrt(rate_hz); }
 
+// How `obslam simulate` tracks landmarks in pinhole images, the way a
+// feature frontend does: at each camera epoch every live track that is still
+// in view continues until it reaches its length, drawn uniformly from
+// [min_length_s, max_length_s]; then new tracks start on landmarks in view
+// that no track has followed yet, in random order, until per_frame tracks are
+// live. A landmark is in view of a camera when it is min_range to max_range
+// in front of it and projects inside its image; a pixel that noise pushes out
+// of the image is not reported. A track id is the landmark's id. An outlier
+// track (outlier_fraction of the tracks started) reports every pixel moved by
+// one constant offset, uniform in direction and 10 to 50 px long, per camera:
+// no static point explains it.
+struct PixelTrackSpec {
+  int per_frame = 100;
+  double min_length_s = 1.0;
+  double max_length_s = 3.0;
+  double outlier_fraction = 0.0;
+  double min_range = 0.1;   // [m], along the optical axis
+  double max_range = 1e9;   // [m], along the optical axis
+};
+
 struct CameraSpec {
   CameraModel model = CameraModel::kRelativePosition;
   double rate_hz = 25.0;
@@ -60,6 +81,12 @@ struct CameraSpec {
   double bearing_noise_rad = 0.0;    // [rad]
   double elevation_noise_rad = 0.0;  // [rad]
   double position_noise = 0.0;       // [m], relative_position only.
+  // pinhole only: the calibrated cameras (one: monocular, two: stereo; the
+  // index is tracks.csv's camera column), the pixel noise [px] per axis, 1
+  // sigma, and how a simulation tracks landmarks.
+  std::vector<PinholeCamera> pinhole_cameras;
+  double pixel_noise = 0.0;
+  PixelTrackSpec tracks;
 };
 
 // Variances of the initial state estimate.

@@ -4,7 +4,8 @@
 // A dataset simulated from a scenario, as `obslam simulate` writes it:
 //   - IMU samples along the true trajectory (imu_simulator.h) at imu.rate_hz;
 //   - landmark observations at the camera epochs (observation_schedule.h,
-//     camera_simulator.h);
+//     camera_simulator.h), or a pinhole camera's pixel tracks
+//     (pixel_track_simulator.h);
 //   - GPS-like position fixes when the scenario has `gps`;
 //   - ground truth at every IMU sample (pose, velocity, true biases) and the
 //     true landmarks;
@@ -84,6 +85,10 @@ struct SimulationOptions {
 struct SimulatedDataset {
   Dataset dataset;
   std::vector<GroundTruthState> truth;  // at every IMU sample
+  // Pinhole cameras: how many tracks were started, and the outlier tracks'
+  // ids (pixel_track_simulator.h).
+  int num_tracks = 0;
+  std::vector<int> outlier_track_ids;
 };
 
 StatusOr<SimulatedDataset> SimulateDataset(const Scenario& scenario, const SimulationOptions& options);

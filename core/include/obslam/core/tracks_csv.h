@@ -21,6 +21,7 @@
 // header with no rows holds no observations. Errors read
 // "tracks.csv:9: column 4 (u [px]): 900.5 is outside the image of camera 0 (752 x 480 px)".
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,11 @@
 
 namespace obslam {
 
+// known_track_ids: if given, the only track ids the file may use (the ids of
+// landmarks.csv).
 StatusOr<std::vector<PixelObservation>> ReadTracksCsv(const std::string& path,
-                                                      const std::vector<PinholeCamera>& cameras);
+                                                      const std::vector<PinholeCamera>& cameras,
+                                                      const std::set<int>* known_track_ids = nullptr);
 
 // Writes the observations, every number in the shortest text that reads back
 // exactly; the file is replaced atomically.
