@@ -145,11 +145,6 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
   if (!config.ok()) return config.status();
   dataset.config = std::move(config).value();
   const bool pinhole = IsPinhole(dataset.config);
-  if (pinhole && use == DatasetUse::kEstimation) {
-    return Status::Error(config_path +
-                         ": camera.model: pinhole: this version reads and simulates pixel-track datasets, "
-                         "but refine, ekf, gauge and observability do not estimate from pixel tracks yet");
-  }
   const std::string observations_path = InDir(dir, pinhole ? kTracksFile : kObservationsFile);
   if (!Exists(observations_path)) return Missing(observations_path);
 
@@ -178,7 +173,10 @@ StatusOr<Dataset> ReadDataset(const std::string& dir, std::vector<std::string>* 
     if (!observations.ok()) return observations.status();
     dataset.observations = std::move(observations).value();
   }
-  if (use == DatasetUse::kEstimation && dataset.observations.empty()) {
+  if (use == DatasetUse::kEstimation && pinhole && dataset.pixel_observations.empty()) {
+    return Status::Error(observations_path + ":1: no pixel observations after the header; refine needs tracks");
+  }
+  if (use == DatasetUse::kEstimation && !pinhole && dataset.observations.empty()) {
     return Status::Error(observations_path +
                          ":1: no observations after the header; refine, ekf and gauge need landmark observations");
   }

@@ -19,6 +19,9 @@ bool FromString(std::string_view text, Linearization* at) { return LookupEnumNam
 
 StatusOr<GaugeReport> AnalyzeDatasetGauges(const Dataset& dataset, const SmootherOptions& smoother,
                                            GaugeOptions options, Linearization at) {
+  if (dataset.config.camera.model == CameraModel::kPinhole) {
+    return Status::Error("dataset.yaml: camera.model: pinhole: the gauge analysis does not take pixel tracks yet");
+  }
   StatusOr<std::unique_ptr<SmootherProblem>> problem = SmootherProblem::Build(dataset, smoother);
   if (!problem.ok()) return problem.status();
   SmootherProblem* p = problem.value().get();

@@ -1,6 +1,7 @@
 #include "obslam/solver/batch_smoother.h"
 
 #include <chrono>
+#include <limits>
 #include <algorithm>
 #include <cstdio>
 #include <vector>
@@ -103,11 +104,28 @@ void SetLinearSolver(const SmootherOptions& options, const SmootherProblem& p, c
 // keeps the total work about twice that of one solve. (Sliding windows with
 // the earlier states held do not work: the held states' errors are carried on
 // by the stiff IMU factors.)
+//
+// Pixel tracks, whose landmarks are triangulated from the prediction, need
+// windows that grow more slowly and more iterations per window (EuRoC V1_02
+// stereo, exact start: growing 4x, the 16 s window's prediction puts
+// landmarks behind the cameras; growing 1.5x from 2 s with 60 iterations, the
+// windows converge).
+constexpr int kWindowIterations = 20;
+constexpr double kPixelWindowGrowth = 1.5;
+constexpr double kPixelInitialWindowS = 2.0;
+constexpr int kPixelWindowIterations = 60;
+constexpr double kPixelMaxWindowStepS = 3.0;
+
 void InitializeInWindows(const SmootherOptions& options, SmootherProblem* p, SolveReport* report) {
   const int K = p->num_keyframes();
   const TimeNs t0 = p->keyframe_time(0);
   int windows = 0;
-  for (double window_s = options.initial_window_s;; window_s *= options.window_growth) {
+  const bool pixels = p->dataset().config.camera.model == CameraModel::kPinhole;
+  const double growth = pixels ? std::min(options.window_growth, kPixelWindowGrowth) : options.window_growth;
+  const double first = pixels ? std::min(options.initial_window_s, kPixelInitialWindowS) : options.initial_window_s;
+  const int iterations = pixels ? kPixelWindowIterations : kWindowIterations;
+  const double max_step_s = pixels ? kPixelMaxWindowStepS : std::numeric_limits<double>::infinity();
+  for (double window_s = first;; window_s = std::min(window_s * growth, window_s + max_step_s)) {
     int end = 0;
     while (end < K && p->keyframe_time(end) <= t0 + FromSeconds(window_s)) ++end;
     if (end >= K) return;
@@ -115,12 +133,22 @@ void InitializeInWindows(const SmootherOptions& options, SmootherProblem* p, Sol
     internal::BuildSolveForm(p, &form, end);
     ceres::Solver::Options o = CeresOptions(options);
     SetLinearSolver(options, *p, form, &o);
-    o.max_num_iterations = 20;
+    o.max_num_iterations = iterations;
     o.function_tolerance = 1e-6;
     ceres::Solver::Summary summary;
     ceres::Solve(o, &form.problem, &summary);
     internal::ApplyGauge(&form, p);
     p->PredictFrom(end - 1);
+    // Tracks the earlier estimate could not triangulate join now.
+    if (pixels && p->untriangulated_tracks() > 0) {
+      const int before = p->num_landmarks();
+      if (Status s = p->Retriangulate(); !s.ok()) {
+        report->warnings.push_back("initialisation: re-triangulating the pixel tracks failed: " + s.message());
+      } else if (options.progress && p->num_landmarks() != before) {
+        std::fprintf(stderr, "refine: %d landmarks triangulated from the estimate (were %d)\n", p->num_landmarks(),
+                     before);
+      }
+    }
     ++windows;
     report->initialization_iterations += static_cast<int>(summary.iterations.size()) - 1;
     if (options.progress) {
@@ -144,8 +172,10 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   SolveReport r;
   if (options.initialization != SmootherInitialization::kNone && MeanCost(p) > kWellInitializedMeanCost) {
     std::string note = "filter initialisation off";
-    const bool filtered =
-        options.initialization == SmootherInitialization::kFilter && internal::InitializeFromFilter(p, &note, &r.warnings);
+    const bool pixels = p->dataset().config.camera.model == CameraModel::kPinhole;
+    if (pixels) note = "the EKF does not take pixel tracks";
+    const bool filtered = options.initialization == SmootherInitialization::kFilter && !pixels &&
+                          internal::InitializeFromFilter(p, &note, &r.warnings);
     r.initialization = filtered ? SmootherInitialization::kFilter : SmootherInitialization::kWindows;
     if (options.progress) std::fprintf(stderr, "refine: %s%s\n", filtered ? "" : "windows: ", note.c_str());
   }

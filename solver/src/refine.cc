@@ -53,6 +53,35 @@ void ReportBiasesHeldByPrior(const SmootherProblem& p, const MarginalCovariances
                           "clear call): " + shared);
   }
 }
+// Pixel tracks that could not be triangulated from the initial trajectory
+// (the strapdown INS drifts within seconds) are triangulated from the
+// solution: the problem is built again with every track the refined
+// trajectory triangulates, and solved from the solution.
+Status RetriangulateFromSolution(const Dataset& dataset, const RefineOptions& options, RefineResult* r) {
+  const SmootherProblem& first = *r->problem;
+  if (dataset.config.camera.model != CameraModel::kPinhole || !r->solve.converged ||
+      first.untriangulated_tracks() == 0) {
+    return Status::Ok();
+  }
+  StatusOr<std::unique_ptr<SmootherProblem>> again = SmootherProblem::Build(dataset, options.smoother, &first);
+  if (!again.ok()) return again.status();
+  if (again.value()->untriangulated_tracks() >= first.untriangulated_tracks()) return Status::Ok();
+  if (options.smoother.progress) {
+    std::fprintf(stderr, "refine: %d of %d tracks triangulated from the initial trajectory, %d from the solution; "
+                 "solving again\n", first.num_landmarks(), first.num_landmarks() + first.untriangulated_tracks(),
+                 again.value()->num_landmarks());
+  }
+  const SolveReport first_solve = r->solve;
+  r->problem = std::move(again).value();
+  r->solve = Solve(options.smoother, r->problem.get());
+  r->solve.iterations += first_solve.iterations;
+  r->solve.initialization_iterations += first_solve.initialization_iterations;
+  r->solve.initialization_s += first_solve.total_s;
+  r->solve.total_s += first_solve.total_s;
+  r->solve.warnings.insert(r->solve.warnings.begin(), first_solve.warnings.begin(), first_solve.warnings.end());
+  return Status::Ok();
+}
+
 }  // namespace
 
 StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& options) {
@@ -63,6 +92,7 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   r.problem = std::move(built).value();
   r.build_s = Since(start);
   r.solve = Solve(options.smoother, r.problem.get());
+  if (Status s = RetriangulateFromSolution(dataset, options, &r); !s.ok()) return s;
   r.warnings = r.solve.warnings;
   if (options.covariance && r.solve.converged) {
     StatusOr<MarginalCovariances> cov = ComputeMarginalCovariances(r.problem.get(), options.smoother.num_threads);
@@ -75,6 +105,13 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
 
   const SmootherProblem& p = *r.problem;
   if (r.covariances) ReportBiasesHeldByPrior(p, *r.covariances, &r);
+  if (p.untriangulated_tracks() > 0 || p.untriangulated_pixels() > 0) {
+    r.warnings.push_back(std::to_string(p.untriangulated_tracks()) + " of " +
+                         std::to_string(p.num_landmarks() + p.untriangulated_tracks()) + " pixel tracks (" +
+                         std::to_string(p.untriangulated_pixels()) +
+                         " pixels) were left out: not triangulated from the trajectory (a single view, parallax "
+                         "below 1 degree, or behind a camera) or outside the lens model");
+  }
   if (p.dropped_observations() > 0) {
     char text[200];
     std::snprintf(text, sizeof(text),

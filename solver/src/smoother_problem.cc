@@ -10,10 +10,12 @@
 
 #include "obslam/core/camera_model.h"
 #include "obslam/core/strapdown_ins.h"
+#include "obslam/core/triangulation.h"
 #include "obslam/solver/imu_factor.h"
 #include "obslam/solver/landmark_factor.h"
 #include "obslam/solver/nav_state_manifold.h"
 #include "obslam/solver/prior_factors.h"
+#include "obslam/solver/reprojection_factor.h"
 
 namespace obslam {
 
@@ -40,16 +42,17 @@ SmootherProblem::BodyObservation BodyObservationOf(const CameraSpec& camera, int
 
 Status CheckInputs(const Dataset& d, const SmootherOptions& options) {
   if (d.imu.size() < 2) return Status::Error("dataset: imu.csv needs at least 2 samples");
-  if (d.config.camera.model == CameraModel::kPinhole) {
-    return Status::Error("dataset.yaml: camera.model: pinhole: the smoother does not estimate from pixel tracks yet");
+  const bool pinhole = d.config.camera.model == CameraModel::kPinhole;
+  if (pinhole ? d.pixel_observations.empty() : d.observations.empty()) {
+    return Status::Error(pinhole ? "dataset: tracks.csv has no pixel observations"
+                                 : "dataset: observations.csv has no observations");
   }
-  if (d.observations.empty()) return Status::Error("dataset: observations.csv has no observations");
   const DatasetConfig& c = d.config;
   if (!(c.imu.accel_noise > 0.0) || !(c.imu.gyro_noise > 0.0)) {
     return Status::Error("dataset.yaml: imu.accel_noise and imu.gyro_noise_deg_s must be positive for the "
                          "smoother (they weigh the IMU factors)");
   }
-  const Eigen::Vector3d sigma = MeasurementSigma(c.camera);
+  const Eigen::Vector3d sigma = pinhole ? Eigen::Vector3d::Constant(c.camera.pixel_noise) : MeasurementSigma(c.camera);
   if (!(sigma.minCoeff() > 0.0)) {
     return Status::Error("dataset.yaml: the camera noise must be positive for the smoother");
   }
@@ -90,6 +93,10 @@ ImuBiases SmootherProblem::Biases(int k) const { return BiasesFromBlock(biases_[
 void SmootherProblem::ReinitializeLandmark(int l) {
   const std::size_t i = static_cast<std::size_t>(l);
   if (known_[i]) return;
+  if (camera_model_ == CameraModel::kPinhole) {
+    if (const std::optional<Eigen::Vector3d> m = Triangulate(pixel_rays_[i])) landmarks_[i] = *m;
+    return;
+  }
   const NavState x = State(first_keyframe_[i]);
   landmarks_[i] = x.p_n + x.C_nb * BodyVectorFromMeasurement(camera_model_, first_z_[i]);
 }
@@ -107,8 +114,12 @@ void SmootherProblem::PredictFrom(int from) {
     const NavStateBlock next = ToBlock(Preintegration(k).Predict(State(k), Biases(k), g_n));
     std::copy(next.begin(), next.end(), state_block(k + 1));
   }
+  // A pixel track reaching past `from` is triangulated again from all its
+  // rays, so that it lies in front of the predicted cameras too.
   for (int l = 0; l < num_landmarks(); ++l) {
-    if (first_keyframe(l) >= from) ReinitializeLandmark(l);
+    const int last = camera_model_ == CameraModel::kPinhole ? pixel_rays_[static_cast<std::size_t>(l)].back().keyframe
+                                                            : first_keyframe(l);
+    if (last >= from) ReinitializeLandmark(l);
   }
 }
 
@@ -172,11 +183,13 @@ const ImuSample& HeldSample(const std::vector<ImuSample>& imu, TimeNs t) {
 
 }  // namespace
 
-StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset& d, const SmootherOptions& options) {
+StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset& d, const SmootherOptions& options,
+                                                                  const SmootherProblem* warm_start) {
   if (Status s = CheckInputs(d, options); !s.ok()) return s;
   const DatasetConfig& c = d.config;
   std::unique_ptr<SmootherProblem> p(new SmootherProblem());
   p->dataset_ = d;
+  p->options_ = options;
   p->gauge_ = options.gauge;
   p->camera_model_ = c.camera.model;
   p->gravity_ = c.gravity;
@@ -191,13 +204,15 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   const TimeNs imu_period = MedianImuInterval(d.imu);
   const auto inside = [&](TimeNs t) { return t >= t_first && t <= t_last; };
   std::vector<TimeNs> times = {t_first};
-  for (const Observation& o : d.observations) {
-    if (inside(o.t_ns)) {
-      times.push_back(o.t_ns);
+  const auto add_time = [&](TimeNs t) {
+    if (inside(t)) {
+      times.push_back(t);
     } else {
-      p->Drop(o.t_ns);
+      p->Drop(t);
     }
-  }
+  };
+  for (const Observation& o : d.observations) add_time(o.t_ns);
+  for (const PixelObservation& o : d.pixel_observations) add_time(o.t_ns);
   const std::vector<TimeNs> camera_epochs = Epochs(times, kSimultaneousNs);
   for (const PositionFix& f : d.position_fixes) {
     if (!inside(f.t_ns)) {
@@ -228,6 +243,13 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   SmootherProblem::BiasBlock b0_block;
   Eigen::Map<Eigen::Matrix<double, 6, 1>>(b0_block.data()) << b0.accel, b0.gyro;
   p->biases_ = BlockArray<SmootherProblem::BiasBlock>(bias_blocks, b0_block);
+  if (warm_start != nullptr) {
+    if (warm_start->states_.size() != p->states_.size() || warm_start->biases_.size() != p->biases_.size()) {
+      return Status::Error("smoother: the warm start has other keyframes or bias blocks than the problem");
+    }
+    std::copy(warm_start->states_.begin(), warm_start->states_.end(), p->states_.begin());
+    std::copy(warm_start->biases_.begin(), warm_start->biases_.end(), p->biases_.begin());
+  }
 
   ceres::Problem::Options problem_options;
   p->problem_ = std::make_unique<ceres::Problem>(problem_options);
@@ -289,6 +311,11 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
       if (lm.known) surveyed[lm.id] = lm.m_n;
     }
   }
+  if (c.camera.model == CameraModel::kPinhole) {
+    p->AddPixelTracks(options, surveyed);
+    if (Status s = p->CheckFinite(); !s.ok()) return s;
+    return p;
+  }
   std::map<int, int> index_of;
   std::set<int> observed;  // inside the IMU log
   for (const Observation& o : d.observations) {
@@ -328,6 +355,103 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   }
   if (Status s = p->CheckFinite(); !s.ok()) return s;
   return p;
+}
+
+Status SmootherProblem::Retriangulate() {
+  StatusOr<std::unique_ptr<SmootherProblem>> fresh = Build(dataset_, options_, this);
+  if (!fresh.ok()) return fresh.status();
+  *this = std::move(*fresh.value());
+  return Status::Ok();
+}
+
+std::optional<Eigen::Vector3d> SmootherProblem::Triangulate(const std::vector<PixelRay>& rays) const {
+  const std::vector<PinholeCamera>& cameras = dataset_.config.camera.pinhole_cameras;
+  std::vector<TriangulationRay> nav_rays;
+  nav_rays.reserve(rays.size());
+  for (const PixelRay& r : rays) {
+    const NavState x = State(r.keyframe);
+    const PinholeCamera& camera = cameras[static_cast<std::size_t>(r.camera)];
+    nav_rays.push_back({x.p_n + x.C_nb * camera.r_b(), x.C_nb * camera.C_bc() * r.ray_c});
+  }
+  const StatusOr<TriangulatedPoint> point = TriangulatePoint(nav_rays);
+  if (!point.ok()) return std::nullopt;
+  // Every pixel's factor must be defined there (in front of its camera, in
+  // its lens model's domain).
+  for (const PixelRay& r : rays) {
+    const NavState x = State(r.keyframe);
+    const PinholeCamera& camera = cameras[static_cast<std::size_t>(r.camera)];
+    Eigen::Vector2d uv;
+    if (!camera.Project(camera.CameraFromBody(x.C_nb.transpose() * (point.value().m_n - x.p_n)), &uv)) {
+      return std::nullopt;
+    }
+  }
+  return point.value().m_n;
+}
+
+void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::map<int, Eigen::Vector3d>& surveyed) {
+  const Dataset& d = dataset_;
+  const CameraSpec& camera = d.config.camera;
+  const TimeNs t_first = d.imu.front().t_ns;
+  const TimeNs t_last = d.imu.back().t_ns;
+  // Each track's pixels inside the IMU log, as rays.
+  std::map<int, std::vector<PixelRay>> tracks;
+  for (const PixelObservation& o : d.pixel_observations) {
+    if (o.t_ns < t_first || o.t_ns > t_last) continue;
+    Eigen::Vector3d ray_c;
+    if (!camera.pinhole_cameras[static_cast<std::size_t>(o.camera)].Unproject(o.uv, &ray_c)) {
+      ++untriangulated_pixels_;
+      continue;
+    }
+    tracks[o.track_id].push_back({static_cast<int>(EpochOf(times_, o.t_ns)), o.camera, ray_c, o.uv});
+  }
+  std::vector<std::pair<int, Eigen::Vector3d>> placed;  // track id, landmark
+  std::vector<std::vector<PixelRay>> placed_rays;
+  for (auto& [id, rays] : tracks) {
+    const auto s = surveyed.find(id);
+    std::optional<Eigen::Vector3d> m = s != surveyed.end() ? std::optional<Eigen::Vector3d>(s->second) : Triangulate(rays);
+    if (!m) {
+      ++untriangulated_tracks_;
+      untriangulated_pixels_ += static_cast<int>(rays.size());
+      continue;
+    }
+    placed.emplace_back(id, *m);
+    placed_rays.push_back(std::move(rays));
+  }
+  landmarks_ = BlockArray<Eigen::Vector3d>(placed.size(), Eigen::Vector3d::Zero());
+  ceres::Problem& problem = *problem_;
+  for (std::size_t l = 0; l < placed.size(); ++l) {
+    const auto& [id, m_n] = placed[l];
+    const bool known = surveyed.count(id) > 0;
+    landmarks_[l] = m_n;
+    landmark_ids_.push_back(id);
+    known_.push_back(known);
+    // The first keyframe with two rays of the track up to it: windows
+    // (solve_form.h) take a landmark from there on, so that it is determined.
+    const std::vector<PixelRay>& rays = placed_rays[l];
+    int determined = rays.back().keyframe;
+    for (std::size_t j = 1; j < rays.size(); ++j) {
+      if (rays[j].keyframe != rays[0].keyframe || rays[j].camera != rays[0].camera) {
+        determined = rays[j].keyframe;
+        break;
+      }
+    }
+    first_keyframe_.push_back(determined);
+    first_z_.push_back(Eigen::Vector3d::Zero());
+    double* m = landmark_block(static_cast<int>(l));
+    problem.AddParameterBlock(m, 3);
+    if (known) {
+      problem.SetParameterBlockConstant(m);
+    } else if (options.landmark_prior) {
+      AddFactor(FactorKind::kLandmarkPrior, new LandmarkPriorFactor(m_n, *d.config.landmark_prior_var), nullptr, {m});
+    }
+    for (const PixelRay& r : placed_rays[l]) {
+      AddFactor(known ? FactorKind::kKnownLandmark : FactorKind::kLandmark,
+                new ReprojectionFactor(camera.pinhole_cameras[static_cast<std::size_t>(r.camera)], r.uv,
+                                       camera.pixel_noise),
+                MakeLoss(options), {state_block(r.keyframe), m});
+    }
+  }
+  pixel_rays_ = std::move(placed_rays);
 }
 
 Status SmootherProblem::CheckFinite() const {

@@ -95,12 +95,16 @@ TEST(PinholeDataset, FolderRoundTripWritesTracksAndCalibrations) {
   }
 }
 
-TEST(PinholeDataset, EstimatorsRefuseItWithAMessageNotACrash) {
+TEST(PinholeDataset, ReadForEstimationNeedsPixelObservations) {
   ScratchDir dir;
-  ASSERT_TRUE(WriteDataset(dir.File("ds"), PinholeDataset()).ok());
-  const Status s = ReadDataset(dir.File("ds"), nullptr, DatasetUse::kEstimation).status();
+  Dataset d = PinholeDataset();
+  ASSERT_TRUE(WriteDataset(dir.File("ds"), d).ok());
+  EXPECT_TRUE(ReadDataset(dir.File("ds"), nullptr, DatasetUse::kEstimation).ok());
+  d.pixel_observations.clear();
+  ASSERT_TRUE(WriteDataset(dir.File("empty"), d).ok());
+  const Status s = ReadDataset(dir.File("empty"), nullptr, DatasetUse::kEstimation).status();
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("dataset.yaml: camera.model: pinhole:"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("tracks.csv:1: no pixel observations"), std::string::npos) << s.message();
 }
 
 TEST(PinholeDataset, BadFilesNameTheFileAndLine) {

@@ -12,6 +12,7 @@ obslam_add_test(
     imu_preintegration_test.cc
     marginal_covariance_test.cc
     nav_state_manifold_test.cc
+    pixel_refine_test.cc
     refine_test.cc
     reprojection_factor_test.cc
     smoother_consistency_test.cc

@@ -24,9 +24,19 @@
 // the gauge a prior on x_0 or the first position and yaw held (x_0 gets a
 // manifold holding kGaugeHeldDirections). Initial values: the strapdown INS
 // from dataset.yaml's estimate, and each landmark at its first observation.
+//
+// Pinhole cameras (pixel tracks): keyframes at the track epochs; a
+// reprojection factor (reprojection_factor.h) per pixel, of kind kLandmark;
+// each track's landmark triangulated (triangulation.h) from the rays of all
+// its pixels at the initial keyframe states. A track that cannot be
+// triangulated — one ray, parallax below 1 degree, behind a camera, or a
+// pixel it would not project to — is left out with its pixels and counted
+// (untriangulated_tracks()); a pixel outside its lens model's domain too.
 
 #include <array>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,7 +61,11 @@ class SmootherProblem {
   // Keyframe times closer than this are one epoch [ns].
   static constexpr TimeNs kSimultaneousNs = 1000;
 
-  static StatusOr<std::unique_ptr<SmootherProblem>> Build(const Dataset& dataset, const SmootherOptions& options);
+  // warm_start: a problem built from the same dataset and options whose
+  // keyframe states and biases are the initial values (instead of the
+  // strapdown INS), e.g. its solution.
+  static StatusOr<std::unique_ptr<SmootherProblem>> Build(const Dataset& dataset, const SmootherOptions& options,
+                                                          const SmootherProblem* warm_start = nullptr);
 
   SmootherProblem(const SmootherProblem&) = delete;
   SmootherProblem& operator=(const SmootherProblem&) = delete;
@@ -102,11 +116,21 @@ class SmootherProblem {
     Eigen::Matrix3d covariance;  // of y_b, from the camera noise
   };
   const std::vector<BodyObservation>& body_observations() const { return body_observations_; }
-  // The keyframe of a landmark's first observation.
+  // The keyframe of a landmark's first observation; for a pixel track, the
+  // first keyframe with two of its rays up to it (from which a window of the
+  // initialisation determines it).
   int first_keyframe(int l) const { return first_keyframe_[static_cast<std::size_t>(l)]; }
   // Re-places an estimated landmark at its first observation as seen from the
-  // current estimate of that keyframe (initialisation).
+  // current estimate of that keyframe, or for a pixel track triangulated
+  // from the current estimates of its keyframes (initialisation).
   void ReinitializeLandmark(int l);
+  // Pinhole cameras: builds the problem again from the current keyframe
+  // states and biases, so that tracks the earlier trajectory could not
+  // triangulate join (initialisation); the landmarks are triangulated anew.
+  Status Retriangulate();
+  // Pinhole cameras: the tracks left out (see above) and their pixels.
+  int untriangulated_tracks() const { return untriangulated_tracks_; }
+  int untriangulated_pixels() const { return untriangulated_pixels_; }
   // Initialisation: the IMU factors' prediction of every keyframe after
   // `from` (biases carried forward), and the landmarks first seen from `from`
   // on re-placed at their first observation.
@@ -126,10 +150,24 @@ class SmootherProblem {
 
  private:
   SmootherProblem() = default;
+  SmootherProblem& operator=(SmootherProblem&&) = default;  // Retriangulate: blocks keep their addresses
   // Adds a residual of `kind` over `blocks` (in BlockRoles(kind)'s order).
   ceres::ResidualBlockId AddFactor(FactorKind kind, ceres::CostFunction* cost, ceres::LossFunction* loss,
                                    const std::vector<double*>& blocks);
   void Drop(TimeNs t);
+  // One pixel of a track: its keyframe, camera and unit ray in the camera
+  // frame (PinholeCamera::Unproject).
+  struct PixelRay {
+    int keyframe;
+    int camera;
+    Eigen::Vector3d ray_c;
+    Eigen::Vector2d uv;
+  };
+  // The triangulated landmark of a track's pixels at the current keyframe
+  // states, if every pixel's factor can be evaluated there.
+  std::optional<Eigen::Vector3d> Triangulate(const std::vector<PixelRay>& rays) const;
+  // The landmarks and reprojection factors of the pixel tracks.
+  void AddPixelTracks(const SmootherOptions& options, const std::map<int, Eigen::Vector3d>& surveyed);
   std::size_t BiasIndex(int k) const {
     return bias_mode_ == BiasMode::kRandomWalk ? static_cast<std::size_t>(k) : 0;
   }
@@ -149,10 +187,14 @@ class SmootherProblem {
   std::vector<int> first_keyframe_;
   std::vector<Eigen::Vector3d> first_z_;
   std::vector<BodyObservation> body_observations_;
+  std::vector<std::vector<PixelRay>> pixel_rays_;  // per landmark, pinhole only
+  int untriangulated_tracks_ = 0;
+  int untriangulated_pixels_ = 0;
   CameraModel camera_model_ = CameraModel::kRelativePosition;
   int dropped_observations_ = 0;
   TimeNs dropped_from_ = 0, dropped_to_ = 0;
   Dataset dataset_;
+  SmootherOptions options_;
 };
 
 }  // namespace obslam

@@ -1,0 +1,118 @@
+// Refine on pixel tracks of pinhole cameras (smoother_problem.h, pinhole):
+// stereo and monocular flights from the exact start and from a prior draw
+// converge to the truth within the noise, at a cost the pixel noise explains.
+
+#include <cmath>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "obslam/core/scenario_loader.h"
+#include "obslam/core/simulation.h"
+#include "obslam/solver/refine.h"
+
+namespace obslam {
+namespace {
+
+// A 12 s flight east, swerving north and climbing (three segments of
+// different specific force, so the accelerometer sees the motion change),
+// through a field of landmarks, seen by forward cameras 10 cm apart
+// (camera z = body x forward, camera x = -body y).
+std::string Scenario(bool stereo, const std::string& pixel_noise) {
+  std::string yaml =
+      "name: pixels\n"
+      "initial: {position: [0, 0, 2], velocity: [1.5, 0, 0]}\n"
+      "trajectory: {kind: segments, segments: [{duration: 4, specific_force: [0, 0.4, 9.81]},"
+      " {duration: 4, specific_force: [0.3, -0.4, 10.1]}, {duration: 4, specific_force: [-0.2, 0, 9.6]}]}\n"
+      "landmarks: {random: {count: 2500, min: [-2, -15, -4], max: [40, 15, 8], seed: 2}}\n"
+      "imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.05}\n"
+      "prior: {position_var: 1.0e-4, velocity_var: 1.0e-4, attitude_var: 1.0e-4}\n"
+      "camera:\n  model: pinhole\n  rate_hz: 10\n  pixel_noise: " + pixel_noise + "\n  cameras:\n"
+      "    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, 0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],\n"
+      "       intrinsics: [400, 400, 319.5, 239.5], distortion_model: radial-tangential,\n"
+      "       distortion_coefficients: [-0.25, 0.06, 0.0005, -0.0003]}\n";
+  if (stereo) {
+    yaml +=
+        "    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, -0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],\n"
+        "       intrinsics: [405, 402, 321, 238], distortion_model: radial-tangential,\n"
+        "       distortion_coefficients: [-0.24, 0.05, -0.0004, 0.0002]}\n";
+  }
+  return yaml + "  tracks: {per_frame: 40, length_s: [1, 3], range: [0.5, 30]}\n";
+}
+
+struct Outcome {
+  RefineResult result;
+  double position_rmse = 0.0;  // [m] over the keyframes
+  double mean_position_nees = 0.0;  // e^T P^-1 e of the keyframe positions, averaged
+  double cost_per_residual = 0.0;
+};
+
+Outcome RefinePixels(bool stereo, bool exact_initial, const std::string& pixel_noise = "1") {
+  const obslam::Scenario s = LoadScenarioFromString(Scenario(stereo, pixel_noise), "pixels.yaml").value();
+  SimulationOptions sim;
+  sim.exact_initial = exact_initial;
+  sim.seed = 3;
+  const SimulatedDataset simulated = SimulateDataset(s, sim).value();
+  RefineOptions options;
+  options.smoother.progress = false;
+  StatusOr<RefineResult> r = Refine(simulated.dataset, options);
+  EXPECT_TRUE(r.ok()) << r.status().message();
+  Outcome out{std::move(r).value()};
+  std::map<TimeNs, Eigen::Vector3d> truth;
+  for (const GroundTruthState& g : simulated.truth) truth[g.t_ns] = g.p_n;
+  const SmootherProblem& p = *out.result.problem;
+  EXPECT_TRUE(out.result.covariances.has_value()) << out.result.covariance_error;
+  double sum = 0.0;
+  double nees = 0.0;
+  for (int k = 0; k < p.num_keyframes(); ++k) {
+    const auto it = truth.find(p.keyframe_time(k));
+    EXPECT_NE(it, truth.end());
+    const Eigen::Vector3d e = p.State(k).p_n - it->second;
+    sum += e.squaredNorm();
+    if (out.result.covariances) {
+      nees += e.dot(out.result.covariances->states[static_cast<std::size_t>(k)].topLeftCorner<3, 3>().ldlt().solve(e));
+    }
+  }
+  out.position_rmse = std::sqrt(sum / p.num_keyframes());
+  out.mean_position_nees = nees / p.num_keyframes();
+  out.cost_per_residual = 2.0 * out.result.solve.final_cost / out.result.solve.residuals;
+
+  return out;
+}
+
+// Converged, with residuals the pixel noise explains, the keyframe
+// positions within their covariance (the mean NEES below chi-square(3)'s
+// 99.9% point: the errors are one drift, strongly correlated over the
+// keyframes), and nearly every track used.
+void ExpectConsistent(const Outcome& o) {
+  ASSERT_TRUE(o.result.solve.converged) << o.result.solve.termination;
+  // Per residual, chi-square is (m - n) / m of 1 (n parameters, m residuals):
+  // 0.92 stereo, 0.81 monocular (3 landmark coordinates on fewer pixels).
+  EXPECT_GT(o.cost_per_residual, 0.75);
+  EXPECT_LT(o.cost_per_residual, 1.05);
+  EXPECT_LT(o.mean_position_nees, 16.3);
+  const SmootherProblem& p = *o.result.problem;
+  EXPECT_LT(p.untriangulated_tracks(), p.num_landmarks() * 15 / 100);
+}
+
+TEST(PixelRefine, StereoFromTheExactStartAndAPriorDraw) {
+  ExpectConsistent(RefinePixels(true, true));
+  ExpectConsistent(RefinePixels(true, false));
+}
+
+TEST(PixelRefine, MonocularFromTheExactStart) { ExpectConsistent(RefinePixels(false, true)); }
+
+// Near-exact pixels: the model (projection, distortion, extrinsics, their
+// Jacobians) is the simulator's, so the estimate meets the truth to what the
+// IMU noise leaves (the monocular scale) — an error in any of them would not.
+TEST(PixelRefine, NearExactPixelsGiveTheTrajectoryToMillimetres) {
+  const Outcome stereo = RefinePixels(true, true, "0.01");
+  ASSERT_TRUE(stereo.result.solve.converged);
+  EXPECT_LT(stereo.position_rmse, 0.003);
+  const Outcome mono = RefinePixels(false, true, "0.01");
+  ASSERT_TRUE(mono.result.solve.converged);
+  EXPECT_LT(mono.position_rmse, 0.03);
+}
+
+}  // namespace
+}  // namespace obslam
