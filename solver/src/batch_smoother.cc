@@ -82,7 +82,8 @@ ceres::Solver::Options CeresOptions(const SmootherOptions& options) {
 
 void SetLinearSolver(const SmootherOptions& options, const SmootherProblem& p, const internal::SolveForm& form,
                      ceres::Solver::Options* o) {
-  if (options.linear_solver == LinearSolver::kSparseSchur) {
+  const bool pixels = p.dataset().config.camera.model == CameraModel::kPinhole;
+  if (options.linear_solver == LinearSolver::kSparseSchur || (options.linear_solver == LinearSolver::kAuto && pixels)) {
     o->linear_solver_type = ceres::SPARSE_SCHUR;
     // Landmarks first (eliminated), then states, biases and the gauge.
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();

@@ -25,8 +25,10 @@ bool FromString(std::string_view text, GaugeMode* mode);
 
 // Ceres linear solver for the Levenberg-Marquardt steps.
 enum class LinearSolver {
-  // The faster one, measured (benchmarks/smoother_scale): sparse normal
-  // Cholesky on every shape tried, 6-8x faster than the Schur complement on the
+  // The faster one, measured: the Schur complement for pixel tracks (short
+  // tracks, each landmark seen from a few keyframes: EuRoC V1_02 stereo
+  // simulated from examples/, 39 vs 57 s), else (benchmarks/smoother_scale)
+  // sparse normal Cholesky on every shape tried, 6-8x faster than the Schur complement on the
   // 600 s / 6,000-keyframe / 1,000-landmark flight (150-210 vs 1,250 ms per
   // iteration; CHOLMOD's AMD ordering of the whole system eliminates each
   // landmark next to the keyframes that see it, while the reduced camera
