@@ -244,6 +244,11 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
                                                    const ObservabilityOptions& options) {
   const auto start_time = std::chrono::steady_clock::now();
   if (Status s = CheckBiasOptions(options); !s.ok()) return s;
+  if (scenario.camera.model == CameraModel::kPinhole) {
+    return Status::Error(scenario.source +
+                         ": camera.model: pinhole: the observability analysis does not take bearing-only "
+                         "measurements yet");
+  }
   StatusOr<std::unique_ptr<Trajectory>> trajectory_or = MakeTrajectory(scenario);
   if (!trajectory_or.ok()) return trajectory_or.status();
   const Trajectory& trajectory = *trajectory_or.value();

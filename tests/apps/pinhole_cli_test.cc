@@ -1,0 +1,80 @@
+// Pixel-track datasets from the command line: simulate writes them, refine
+// estimates from them, and the commands that do not take them yet refuse
+// them with a message, writing nothing.
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+
+namespace obslam {
+namespace {
+
+using testing::ReadAll;
+using testing::RunObslam;
+
+// A 6 s stereo flight through a field of landmarks.
+constexpr char kScenario[] = R"(name: pinhole-cli
+initial: {position: [0, 0, 2], velocity: [1.5, 0, 0]}
+trajectory: {kind: segments, segments: [{duration: 3, specific_force: [0, 0.4, 9.81]},
+                                        {duration: 3, specific_force: [0.3, -0.4, 10.1]}]}
+landmarks: {random: {count: 1500, min: [-2, -12, -4], max: [30, 12, 8], seed: 2}}
+imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.05}
+prior: {position_var: 1.0e-4, velocity_var: 1.0e-4, attitude_var: 1.0e-4}
+camera:
+  model: pinhole
+  rate_hz: 10
+  pixel_noise: 1
+  cameras:
+    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, 0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],
+       intrinsics: [400, 400, 319.5, 239.5], distortion_model: radial-tangential,
+       distortion_coefficients: [-0.25, 0.06, 0.0005, -0.0003]}
+    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, -0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],
+       intrinsics: [405, 402, 321, 238], distortion_model: none}
+  tracks: {per_frame: 30, length_s: [1, 3], outlier_fraction: 0.1, range: [0.5, 30]}
+)";
+
+TEST(PinholeCli, SimulateThenRefineAndTheOtherCommandsRefuse) {
+  const std::string dir = testing::FreshTempDir("pinhole_cli");
+  const std::string scenario = dir + "/pinhole.yaml";
+  std::ofstream(scenario) << kScenario;
+  const auto sim = RunObslam("simulate --scenario " + scenario + " --out " + dir + "/ds --quiet", "pinhole_sim");
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_NE(sim.out.find("pixel observations of"), std::string::npos) << sim.out;
+  EXPECT_NE(sim.out.find("(pinhole, stereo)"), std::string::npos) << sim.out;
+  for (const char* f : {"dataset.yaml", "tracks.csv", "cam0_sensor.yaml", "cam1_sensor.yaml", "landmarks.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/ds/" + f)) << f;
+  }
+  EXPECT_EQ(ReadAll(dir + "/ds/tracks.csv").rfind("#timestamp [ns],camera,track_id,u [px],v [px]\n", 0), 0u);
+
+  const auto refine = RunObslam("refine --dataset " + dir + "/ds --out " + dir + "/refined --quiet", "pinhole_refine");
+  ASSERT_EQ(refine.exit_code, 0) << refine.err;
+  const std::string summary = ReadAll(dir + "/refined/summary.json");
+  EXPECT_NE(summary.find("\"converged\": true"), std::string::npos) << summary;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/refined/trajectory.tum"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/refined/landmarks.csv"));
+
+  const struct {
+    std::string args;
+    std::string out;
+  } refused[] = {
+      {"ekf --dataset " + dir + "/ds --out " + dir + "/ekf", dir + "/ekf"},
+      {"gauge --dataset " + dir + "/ds", ""},
+      {"observability --dataset " + dir + "/ds", ""},
+      {"observability --scenario " + scenario, ""},
+  };
+  for (const auto& c : refused) {
+    const auto r = RunObslam(c.args + " --quiet", "pinhole_refused");
+    EXPECT_NE(r.exit_code, 0) << c.args;
+    EXPECT_NE(r.err.find("camera.model: pinhole"), std::string::npos) << c.args << ": " << r.err;
+    if (!c.out.empty()) {
+      EXPECT_FALSE(std::filesystem::exists(c.out)) << c.out;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace obslam
