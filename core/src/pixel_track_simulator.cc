@@ -13,6 +13,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kMinOutlierOffsetPx = 10.0;
 constexpr double kMaxOutlierOffsetPx = 50.0;
+constexpr std::uint64_t kMismatchStream = 0x9e3779b97f4a7c15ULL;
 
 struct LiveTrack {
   int landmark = 0;  // index into the landmarks
@@ -27,6 +28,10 @@ SimulatedTracks SimulatePixelTracks(const CameraSpec& camera, const std::vector<
                                     const Trajectory& trajectory, const ObservationSchedule& schedule,
                                     std::uint64_t seed) {
   GaussianNoise rng(seed);
+  // Mismatches are drawn from a stream of their own: a dataset with outliers
+  // is the same dataset without them (tracks, lengths, noise) with some
+  // tracks displaced, so the two estimates can be compared pair-wise.
+  GaussianNoise mismatch_rng(seed ^ kMismatchStream);
   const PixelTrackSpec& spec = camera.tracks;
   const std::size_t num_cameras = camera.pinhole_cameras.size();
   std::vector<bool> tracked(landmarks.size(), false);
@@ -60,11 +65,12 @@ SimulatedTracks SimulatePixelTracks(const CameraSpec& camera, const std::vector<
       t.landmark = candidates[i];
       const double length_s = spec.min_length_s + rng.Uniform() * (spec.max_length_s - spec.min_length_s);
       t.end_ns = epoch.t_ns + FromSeconds(length_s);
-      t.outlier = rng.Uniform() < spec.outlier_fraction;
+      t.outlier = mismatch_rng.Uniform() < spec.outlier_fraction;
       if (t.outlier) {
         for (std::size_t c = 0; c < num_cameras; ++c) {
-          const double angle = 2.0 * kPi * rng.Uniform();
-          const double length = kMinOutlierOffsetPx + (kMaxOutlierOffsetPx - kMinOutlierOffsetPx) * rng.Uniform();
+          const double angle = 2.0 * kPi * mismatch_rng.Uniform();
+          const double length =
+              kMinOutlierOffsetPx + (kMaxOutlierOffsetPx - kMinOutlierOffsetPx) * mismatch_rng.Uniform();
           t.offset.emplace_back(length * std::cos(angle), length * std::sin(angle));
         }
         out.outlier_track_ids.push_back(landmarks[static_cast<std::size_t>(t.landmark)].id);

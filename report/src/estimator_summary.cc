@@ -42,6 +42,7 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvalu
   j["landmarks"] = p.num_landmarks();
   j["observations"] = p.num_observations();
   j["dropped_observations"] = p.dropped_observations();
+  if (!r.rejected_track_ids.empty()) j["rejected_tracks"] = r.rejected_track_ids;
   j["parameters"] = r.solve.parameters;
   j["residuals"] = r.solve.residuals;
   j["gauge"] = ToString(p.gauge());

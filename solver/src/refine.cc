@@ -5,7 +5,13 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <set>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "obslam/core/chi_square.h"
 
 namespace obslam {
 
@@ -53,16 +59,28 @@ void ReportBiasesHeldByPrior(const SmootherProblem& p, const MarginalCovariances
                           "clear call): " + shared);
   }
 }
+// Replaces r's problem by `again`, built from the same keyframes, and solves
+// it from there; the reports add up.
+void SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& options, RefineResult* r) {
+  const SolveReport first_solve = r->solve;
+  r->problem = std::move(again);
+  r->solve = Solve(options.smoother, r->problem.get());
+  r->solve.iterations += first_solve.iterations;
+  r->solve.initialization_iterations += first_solve.initialization_iterations;
+  r->solve.initialization_s += first_solve.total_s;
+  r->solve.total_s += first_solve.total_s;
+  r->solve.warnings.insert(r->solve.warnings.begin(), first_solve.warnings.begin(), first_solve.warnings.end());
+}
+
+bool Pixels(const Dataset& dataset) { return dataset.config.camera.model == CameraModel::kPinhole; }
+
 // Pixel tracks that could not be triangulated from the initial trajectory
 // (the strapdown INS drifts within seconds) are triangulated from the
 // solution: the problem is built again with every track the refined
 // trajectory triangulates, and solved from the solution.
 Status RetriangulateFromSolution(const Dataset& dataset, const RefineOptions& options, RefineResult* r) {
   const SmootherProblem& first = *r->problem;
-  if (dataset.config.camera.model != CameraModel::kPinhole || !r->solve.converged ||
-      first.untriangulated_tracks() == 0) {
-    return Status::Ok();
-  }
+  if (!Pixels(dataset) || !r->solve.converged || first.untriangulated_tracks() == 0) return Status::Ok();
   StatusOr<std::unique_ptr<SmootherProblem>> again = SmootherProblem::Build(dataset, options.smoother, &first);
   if (!again.ok()) return again.status();
   if (again.value()->untriangulated_tracks() >= first.untriangulated_tracks()) return Status::Ok();
@@ -71,14 +89,89 @@ Status RetriangulateFromSolution(const Dataset& dataset, const RefineOptions& op
                  "solving again\n", first.num_landmarks(), first.num_landmarks() + first.untriangulated_tracks(),
                  again.value()->num_landmarks());
   }
-  const SolveReport first_solve = r->solve;
-  r->problem = std::move(again).value();
-  r->solve = Solve(options.smoother, r->problem.get());
-  r->solve.iterations += first_solve.iterations;
-  r->solve.initialization_iterations += first_solve.initialization_iterations;
-  r->solve.initialization_s += first_solve.total_s;
-  r->solve.total_s += first_solve.total_s;
-  r->solve.warnings.insert(r->solve.warnings.begin(), first_solve.warnings.begin(), first_solve.warnings.end());
+  SolveAgain(std::move(again).value(), options, r);
+  return Status::Ok();
+}
+
+// The pixel tracks the pixel noise does not explain at the solution — a
+// frontend's mismatches: a track's chi-square, the sum of its whitened
+// squared residuals over its n pixels, above the kOutlierTrackProbability
+// quantile of chi-square(2n - 3) (3 landmark coordinates fitted to them). A
+// consistent track is rejected with probability 1 - kOutlierTrackProbability
+// (3 of EuRoC's 3,000); a track displaced by 10 px at 1 px noise has a
+// chi-square of 100 per pixel.
+constexpr double kOutlierTrackProbability = 0.999;
+
+std::set<int> OutlierTracks(const SmootherProblem& p) {
+  std::map<int, std::pair<double, int>> chi_square;  // landmark index -> (sum |r|^2, pixels)
+  for (FactorKind kind : {FactorKind::kLandmark, FactorKind::kKnownLandmark}) {
+    for (ceres::ResidualBlockId id : p.factors(kind)) {
+      std::vector<double*> blocks;
+      p.problem().GetParameterBlocksForResidualBlock(id, &blocks);
+      double residuals[2];
+      double cost = 0.0;
+      if (!p.problem().EvaluateResidualBlock(id, false, &cost, residuals, nullptr)) continue;
+      auto& [sum, pixels] = chi_square[p.LandmarkOf(blocks[1])];
+      sum += residuals[0] * residuals[0] + residuals[1] * residuals[1];
+      ++pixels;
+    }
+  }
+  std::set<int> outliers;
+  for (const auto& [l, sum_pixels] : chi_square) {
+    const auto [sum, pixels] = sum_pixels;
+    const int dof = std::max(1, 2 * pixels - (p.landmark_known(l) ? 0 : 3));
+    if (sum > ChiSquareQuantile(kOutlierTrackProbability, dof)) outliers.insert(p.landmark_id(l));
+  }
+  return outliers;
+}
+
+// Solves again without the outlier tracks (OutlierTracks), from the
+// solution. Outliers pull the first solution, and with it the residuals of
+// good tracks near them, so the tracks are judged again at each new solution
+// (all of them, triangulated anew from it), up to kOutlierRounds times, until
+// the set no longer changes (EuRoC V1_02 stereo with 5% of its tracks
+// displaced: 166 of 172 rejected, RMSE 3.8 cm against 3.6 cm without them;
+// README).
+constexpr int kOutlierRounds = 3;
+
+Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options, RefineResult* r) {
+  if (!Pixels(dataset) || !r->solve.converged) return Status::Ok();
+  std::set<int> outliers = OutlierTracks(*r->problem);
+  std::set<int> rejected;
+  std::size_t rejected_pixels = 0;
+  for (int round = 0; round < kOutlierRounds && outliers != rejected; ++round) {
+    Dataset kept = dataset;
+    kept.pixel_observations.erase(
+        std::remove_if(kept.pixel_observations.begin(), kept.pixel_observations.end(),
+                       [&](const PixelObservation& o) { return outliers.count(o.track_id) > 0; }),
+        kept.pixel_observations.end());
+    StatusOr<std::unique_ptr<SmootherProblem>> again = SmootherProblem::Build(kept, options.smoother, r->problem.get());
+    if (!again.ok()) {
+      // Some keyframe saw only outlier tracks: keep the solution as it is.
+      r->solve.warnings.push_back(std::to_string(outliers.size()) +
+                                  " pixel tracks are outliers (chi-square above its 99.9% point) but stay in: " +
+                                  again.status().message());
+      break;
+    }
+    if (options.smoother.progress) {
+      std::fprintf(stderr, "refine: %zu tracks judged outliers (%zu pixels); solving without them\n",
+                   outliers.size(), dataset.pixel_observations.size() - kept.pixel_observations.size());
+    }
+    SolveAgain(std::move(again).value(), options, r);
+    rejected = outliers;
+    rejected_pixels = dataset.pixel_observations.size() - kept.pixel_observations.size();
+    if (!r->solve.converged) break;
+    StatusOr<std::unique_ptr<SmootherProblem>> all = SmootherProblem::Build(dataset, options.smoother, r->problem.get());
+    if (!all.ok()) break;
+    outliers = OutlierTracks(*all.value());
+  }
+  if (rejected.empty()) return Status::Ok();
+  r->rejected_track_ids.assign(rejected.begin(), rejected.end());
+  r->solve.warnings.push_back(std::to_string(rejected.size()) + " of " +
+                              std::to_string(r->problem->num_landmarks() + static_cast<int>(rejected.size())) +
+                              " pixel tracks rejected as outliers after convergence (" +
+                              std::to_string(rejected_pixels) +
+                              " pixels; chi-square above its 99.9% point) and the problem solved without them");
   return Status::Ok();
 }
 
@@ -93,6 +186,9 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   r.build_s = Since(start);
   r.solve = Solve(options.smoother, r.problem.get());
   if (Status s = RetriangulateFromSolution(dataset, options, &r); !s.ok()) return s;
+  if (options.reject_outlier_tracks) {
+    if (Status s = RejectOutlierTracks(dataset, options, &r); !s.ok()) return s;
+  }
   r.warnings = r.solve.warnings;
   if (options.covariance && r.solve.converged) {
     StatusOr<MarginalCovariances> cov = ComputeMarginalCovariances(r.problem.get(), options.smoother.num_threads);

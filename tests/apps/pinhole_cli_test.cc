@@ -53,6 +53,9 @@ TEST(PinholeCli, SimulateThenRefineAndTheOtherCommandsRefuse) {
   ASSERT_EQ(refine.exit_code, 0) << refine.err;
   const std::string summary = ReadAll(dir + "/refined/summary.json");
   EXPECT_NE(summary.find("\"converged\": true"), std::string::npos) << summary;
+  // A tenth of the tracks are mismatches, displaced by 10-50 px.
+  EXPECT_NE(summary.find("\"rejected_tracks\": ["), std::string::npos) << summary;
+  EXPECT_NE(refine.err.find("rejected as outliers"), std::string::npos) << refine.err;
   EXPECT_TRUE(std::filesystem::exists(dir + "/refined/trajectory.tum"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/refined/landmarks.csv"));
 

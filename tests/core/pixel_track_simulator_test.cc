@@ -2,6 +2,7 @@
 
 #include <map>
 #include <set>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -137,6 +138,33 @@ TEST(PixelTrackSimulator, OutlierTracksAreOffsetByTenToFiftyPixels) {
       EXPECT_LT((it->second - error).norm(), 1e-9) << "one constant offset per track and camera";
     }
   }
+}
+
+// Outliers displace tracks of the outlier-free dataset and change nothing
+// else, so the two can be compared pair-wise.
+TEST(PixelTrackSimulator, OutliersDisplaceTracksOfTheCleanDatasetAndChangeNothingElse) {
+  const Simulated clean = Simulate(1.0, 0.0, 40, 9);
+  const Simulated mismatched = Simulate(1.0, 0.1, 40, 9);
+  ASSERT_FALSE(mismatched.tracks.outlier_track_ids.empty());
+  EXPECT_EQ(clean.tracks.num_tracks, mismatched.tracks.num_tracks);
+  const std::set<int> outliers(mismatched.tracks.outlier_track_ids.begin(), mismatched.tracks.outlier_track_ids.end());
+  std::map<std::tuple<TimeNs, int, int>, Eigen::Vector2d> clean_pixels;
+  for (const PixelObservation& o : clean.tracks.observations) clean_pixels[{o.t_ns, o.camera, o.track_id}] = o.uv;
+  std::size_t inliers = 0;
+  for (const PixelObservation& o : mismatched.tracks.observations) {
+    const auto it = clean_pixels.find({o.t_ns, o.camera, o.track_id});
+    if (outliers.count(o.track_id) > 0) {
+      // (A displaced pixel may be inside the image where the clean one is not.)
+      if (it != clean_pixels.end()) EXPECT_GE((o.uv - it->second).norm(), 10.0 - 1e-9);
+      continue;
+    }
+    ASSERT_NE(it, clean_pixels.end()) << "an inlier pixel the clean dataset does not have";
+    EXPECT_EQ(o.uv, it->second);
+    ++inliers;
+  }
+  std::size_t clean_inliers = 0;
+  for (const PixelObservation& o : clean.tracks.observations) clean_inliers += outliers.count(o.track_id) == 0;
+  EXPECT_EQ(inliers, clean_inliers);
 }
 
 TEST(PixelTrackSimulator, ASeedReproducesTheTracksBitForBit) {

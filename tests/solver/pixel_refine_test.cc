@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <map>
+#include <set>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -18,7 +20,7 @@ namespace {
 // different specific force, so the accelerometer sees the motion change),
 // through a field of landmarks, seen by forward cameras 10 cm apart
 // (camera z = body x forward, camera x = -body y).
-std::string Scenario(bool stereo, const std::string& pixel_noise) {
+std::string Scenario(bool stereo, const std::string& pixel_noise, const std::string& outlier_fraction) {
   std::string yaml =
       "name: pixels\n"
       "initial: {position: [0, 0, 2], velocity: [1.5, 0, 0]}\n"
@@ -37,27 +39,34 @@ std::string Scenario(bool stereo, const std::string& pixel_noise) {
         "       intrinsics: [405, 402, 321, 238], distortion_model: radial-tangential,\n"
         "       distortion_coefficients: [-0.24, 0.05, -0.0004, 0.0002]}\n";
   }
-  return yaml + "  tracks: {per_frame: 40, length_s: [1, 3], range: [0.5, 30]}\n";
+  return yaml + "  tracks: {per_frame: 40, length_s: [1, 3], range: [0.5, 30], outlier_fraction: " + outlier_fraction +
+         "}\n";
 }
 
 struct Outcome {
+  SimulatedDataset simulated;
   RefineResult result;
   double position_rmse = 0.0;  // [m] over the keyframes
   double mean_position_nees = 0.0;  // e^T P^-1 e of the keyframe positions, averaged
   double cost_per_residual = 0.0;
 };
 
-Outcome RefinePixels(bool stereo, bool exact_initial, const std::string& pixel_noise = "1") {
-  const obslam::Scenario s = LoadScenarioFromString(Scenario(stereo, pixel_noise), "pixels.yaml").value();
+Outcome RefinePixels(bool stereo, bool exact_initial, const std::string& pixel_noise = "1",
+                     const std::string& outlier_fraction = "0", bool reject_outliers = true) {
+  const obslam::Scenario s =
+      LoadScenarioFromString(Scenario(stereo, pixel_noise, outlier_fraction), "pixels.yaml").value();
   SimulationOptions sim;
   sim.exact_initial = exact_initial;
   sim.seed = 3;
-  const SimulatedDataset simulated = SimulateDataset(s, sim).value();
+  Outcome out;
+  out.simulated = SimulateDataset(s, sim).value();
+  const SimulatedDataset& simulated = out.simulated;
   RefineOptions options;
   options.smoother.progress = false;
+  options.reject_outlier_tracks = reject_outliers;
   StatusOr<RefineResult> r = Refine(simulated.dataset, options);
   EXPECT_TRUE(r.ok()) << r.status().message();
-  Outcome out{std::move(r).value()};
+  out.result = std::move(r).value();
   std::map<TimeNs, Eigen::Vector3d> truth;
   for (const GroundTruthState& g : simulated.truth) truth[g.t_ns] = g.p_n;
   const SmootherProblem& p = *out.result.problem;
@@ -108,10 +117,43 @@ TEST(PixelRefine, MonocularFromTheExactStart) { ExpectConsistent(RefinePixels(fa
 TEST(PixelRefine, NearExactPixelsGiveTheTrajectoryToMillimetres) {
   const Outcome stereo = RefinePixels(true, true, "0.01");
   ASSERT_TRUE(stereo.result.solve.converged);
-  EXPECT_LT(stereo.position_rmse, 0.003);
+  // 1.4 and 5.0 mm on two draws of the tracks (what the IMU noise leaves);
+  // 57 mm at 1 px.
+  EXPECT_LT(stereo.position_rmse, 0.01);
   const Outcome mono = RefinePixels(false, true, "0.01");
   ASSERT_TRUE(mono.result.solve.converged);
   EXPECT_LT(mono.position_rmse, 0.03);
+}
+
+// 10% outlier tracks (a constant 10-50 px offset each): after convergence the
+// tracks the pixel noise does not explain are rejected — nearly all of them
+// outliers; the outliers left are those a shifted landmark explains (short
+// tracks, little motion) — the cost is the pixel noise's again, and the
+// estimate is within 20% of the flight's without outliers (the same tracks
+// and noise: pixel_track_simulator.h).
+TEST(PixelRefine, OutlierTracksAreRejectedAfterConvergence) {
+  const Outcome clean = RefinePixels(true, true);
+  const Outcome kept = RefinePixels(true, true, "1", "0.1", /*reject_outliers=*/false);
+  const Outcome rejected = RefinePixels(true, true, "1", "0.1");
+  ASSERT_TRUE(clean.result.solve.converged);
+  ASSERT_TRUE(rejected.result.solve.converged) << rejected.result.solve.termination;
+  const std::set<int> outliers(rejected.simulated.outlier_track_ids.begin(),
+                               rejected.simulated.outlier_track_ids.end());
+  ASSERT_GT(outliers.size(), 20u);
+  const std::vector<int>& rejected_ids = rejected.result.rejected_track_ids;
+  int true_outliers = 0;
+  for (int id : rejected_ids) true_outliers += outliers.count(id) > 0 ? 1 : 0;
+  // Precision: the rejected are outliers (a consistent track has a 1e-3
+  // chance); recall: most outliers go.
+  EXPECT_GE(true_outliers, static_cast<int>(rejected_ids.size()) * 9 / 10);
+  EXPECT_GT(true_outliers, static_cast<int>(outliers.size()) / 2);
+  EXPECT_LT(rejected.position_rmse, 1.2 * clean.position_rmse + 0.005);
+  // The outliers' residuals are what the cost holds without the rejection;
+  // with it the cost is the pixel noise's again (ExpectConsistent).
+  EXPECT_GT(kept.cost_per_residual, 2.0);
+  EXPECT_GT(rejected.cost_per_residual, 0.75);
+  EXPECT_LT(rejected.cost_per_residual, 1.05);
+  EXPECT_LT(rejected.mean_position_nees, 16.3);
 }
 
 }  // namespace

@@ -9,7 +9,8 @@
 //   uv = pi_c(C_bc^T (C_nb^T (m_n - p_n) - r_b)) + N(0, pixel_noise^2 I) (+ the outlier offset),
 // kept when inside the image. Rows in time order, then camera, then track id.
 // Seeded and reproducible bit for bit (gaussian_noise.h); zero noise gives
-// exact pixels.
+// exact pixels. The outliers are drawn apart from the rest: the same seed with
+// another outlier_fraction gives the same tracks and noise, some displaced.
 
 #include <cstdint>
 #include <vector>

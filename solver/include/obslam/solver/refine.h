@@ -24,6 +24,10 @@ namespace obslam {
 struct RefineOptions {
   SmootherOptions smoother;
   bool covariance = true;
+  // Pixel tracks: after convergence, reject the tracks whose residuals the
+  // pixel noise does not explain (chi-square above its 99.9% point) and solve
+  // again without them (refine.cc).
+  bool reject_outlier_tracks = true;
 };
 
 // The share of the prior's standard deviation above which a bias component
@@ -49,6 +53,9 @@ struct RefineResult {
   // those at or above kHeldByPriorShare are named in `warnings`, and so are
   // those between kObservedShare and it (no clear call).
   std::optional<std::array<double, 6>> bias_prior_share;
+  // Pixel tracks rejected as outliers (RefineOptions::reject_outlier_tracks),
+  // ascending.
+  std::vector<int> rejected_track_ids;
   // What the user must hear even with --quiet: data left out (summary.json:
   // warnings).
   std::vector<std::string> warnings;
