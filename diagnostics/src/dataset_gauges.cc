@@ -19,9 +19,6 @@ bool FromString(std::string_view text, Linearization* at) { return LookupEnumNam
 
 StatusOr<GaugeReport> AnalyzeDatasetGauges(const Dataset& dataset, const SmootherOptions& smoother,
                                            GaugeOptions options, Linearization at) {
-  if (dataset.config.camera.model == CameraModel::kPinhole) {
-    return Status::Error("dataset.yaml: camera.model: pinhole: the gauge analysis does not take pixel tracks yet");
-  }
   StatusOr<std::unique_ptr<SmootherProblem>> problem = SmootherProblem::Build(dataset, smoother);
   if (!problem.ok()) return problem.status();
   SmootherProblem* p = problem.value().get();
@@ -29,7 +26,9 @@ StatusOr<GaugeReport> AnalyzeDatasetGauges(const Dataset& dataset, const Smoothe
     const SolveReport solve = Solve(smoother, p);
     if (!solve.converged) return Status::Error("the solve did not converge (" + solve.termination + ")");
   }
-  if (dataset.landmarks) {
+  // (A pixel-track dataset's landmarks.csv is the simulator's map, not the
+  // problem's: the tracks that were not triangulated are reported by refine.)
+  if (dataset.landmarks && dataset.config.camera.model != CameraModel::kPinhole) {
     std::set<int> in_problem;
     for (int l = 0; l < p->num_landmarks(); ++l) in_problem.insert(p->landmark_id(l));
     for (const LandmarkSpec& lm : *dataset.landmarks) {

@@ -124,6 +124,7 @@ PosedNullSpace Posed(const Eigen::MatrixXd& N, const std::vector<Fixer>& fixers,
 double WeakLimit(const GaugeDirection& g, const GaugeOptions& options) {
   if (g.unit == "rad") return options.weak_rotation_rad;
   if (g.unit == "m/s") return options.weak_velocity_mps;
+  if (g.unit == "1") return options.weak_scale;
   return options.weak_translation_m;
 }
 
@@ -176,74 +177,122 @@ class DataNullTest {
   double frobenius_scaled_ = 0.0;
 };
 
-// The tilt/accelerometer-bias pairs (gauge_directions.h's BiasDirections) as
-// whole-problem directions in data columns: every state and estimated
-// landmark rotated by 1 rad about nav x (nav y) through the first position
-// (so the held first position does not see it), every
-// bias block's accelerometer part moved by C^T (g_n x a), C the attitude of
-// the block's keyframe. Exactly null in the data only at constant attitude;
-// at an estimate they are weakly observable, and what holds them is named:
+// An entry given as a whole-problem direction t (data columns, at unit
+// physical scale) rather than by the first state alone: exactly null in the
+// data only on special flights (constant attitude, constant velocity), weakly
+// observable at an estimate, so what holds it is named:
 //   free          in the data null space and seen by no factor beyond it;
 //   fixed         in it and held by those factors (as the other entries);
 //   weakly_fixed  outside it, but with a standard deviation from the data
-//                 alone, 1 / |J_data t|, above weak_rotation_rad;
+//                 alone, 1 / |J_data t|, above weak_limit;
 //   fixed         outside it with a smaller one.
 // Outside it, the data come first in fixed_by with their standard deviation
 // alone, then the factors beyond the data that see it; std is that of all
 // together and singular_value |J_data t|.
+GaugeEntry WholeProblemEntry(std::string name, const char* unit, double weak_limit, const Eigen::VectorXd& t,
+                             const GaugeCoordinates& c, const std::vector<Fixer>& fixers, const std::vector<int>& held) {
+  GaugeEntry e;
+  e.name = std::move(name);
+  e.unit = unit;
+  ClassifyFixers(t, fixers, held, &e);
+  const double data_information = Multiply(c.data.J, t).norm();
+  if (DataNullTest(c.data.J)(t)) {
+    e.free_in_data = 1;
+    if (e.fixed_by.empty()) {
+      e.status = GaugeStatus::kFree;
+      e.std = kInf;
+    } else {
+      e.status = e.std > weak_limit ? GaugeStatus::kWeaklyFixed : GaugeStatus::kFixed;
+    }
+    return e;
+  }
+  const bool weak = 1.0 / data_information > weak_limit;
+  e.status = weak ? GaugeStatus::kWeaklyFixed : GaugeStatus::kFixed;
+  const double prior_information = e.std > 0.0 && std::isfinite(e.std) ? 1.0 / e.std : 0.0;
+  e.fixed_by.insert(e.fixed_by.begin(), std::string("the data (") + (weak ? "weakly: " : "") + "std " +
+                                            FormatG(1.0 / data_information, 3) + (e.unit == "1" ? "" : " ") +
+                                            (e.unit == "1" ? "" : e.unit) + " alone)");
+  e.std = 1.0 / std::hypot(data_information, prior_information);
+  e.singular_value = data_information;
+  return e;
+}
+
+// Sets t's entries of keyframe states (9 per state, (dp, dv, psi)) and
+// landmarks (3 each) from the given functions, in data columns.
+template <typename StateFn, typename LandmarkFn>
+Eigen::VectorXd WholeProblemDirection(const GaugeCoordinates& c, int keyframes, StateFn state, LandmarkFn landmark) {
+  Eigen::VectorXd t = Eigen::VectorXd::Zero(c.data.columns);
+  const auto set = [&t](int column, double value) {
+    if (column >= 0) t[column] = value;
+  };
+  for (int k = 0; k < keyframes; ++k) {
+    const Eigen::Matrix<double, 9, 1> x = state(k);
+    for (int j = 0; j < 9; ++j) set(c.layout_column[static_cast<std::size_t>(9 * k + j)], x[j]);
+  }
+  for (int l = 0; l < c.layout.num_landmarks(); ++l) {
+    const Eigen::Vector3d m = landmark(l);
+    for (int j = 0; j < 3; ++j) set(c.layout_column[static_cast<std::size_t>(c.layout.LandmarkOffset(l) + j)], m[j]);
+  }
+  return t;
+}
+
+// The tilt/accelerometer-bias pairs (gauge_directions.h's BiasDirections):
+// every state and estimated landmark rotated by 1 rad about nav x (nav y)
+// through the first position (so the held first position does not see it),
+// every bias block's accelerometer part moved by C^T (g_n x a), C the
+// attitude of the block's keyframe. Exactly null in the data only at
+// constant attitude.
 std::vector<GaugeEntry> TiltBiasEntries(SmootherProblem* p, const GaugeCoordinates& c, const std::vector<Fixer>& fixers,
                                         const std::vector<int>& held, const GaugeOptions& options) {
   std::vector<GaugeEntry> entries;
   const Eigen::Vector3d g_n = GravityNav(p->gravity());
   const Eigen::Vector3d p0 = c.states.front().p_n;
-  const DataNullTest in_data_null(c.data.J);
   const char* const names[2] = {"roll_accel_bias", "pitch_accel_bias"};
   for (int i = 0; i < 2; ++i) {
     const Eigen::Vector3d a = Eigen::Vector3d::Unit(i);
     const Eigen::Vector3d through_p0 = -a.cross(p0);  // the translation that keeps x_0's position
-    Eigen::VectorXd t = Eigen::VectorXd::Zero(c.data.columns);
-    const auto set = [&t](int column, double value) {
-      if (column >= 0) t[column] = value;
-    };
-    for (int k = 0; k < p->num_keyframes(); ++k) {
-      Eigen::Matrix<double, 9, 1> x = WorldMotionTangent(c.states[static_cast<std::size_t>(k)]).col(3 + i);
-      x.head<3>() += through_p0;
-      for (int j = 0; j < 9; ++j) set(c.layout_column[static_cast<std::size_t>(9 * k + j)], x[j]);
-    }
-    for (int l = 0; l < c.layout.num_landmarks(); ++l) {
-      const Eigen::Vector3d m = WorldMotionTangent(c.landmarks_n[static_cast<std::size_t>(l)]).col(3 + i) + through_p0;
-      for (int j = 0; j < 3; ++j) set(c.layout_column[static_cast<std::size_t>(c.layout.LandmarkOffset(l) + j)], m[j]);
-    }
+    Eigen::VectorXd t = WholeProblemDirection(
+        c, p->num_keyframes(),
+        [&](int k) {
+          Eigen::Matrix<double, 9, 1> x = WorldMotionTangent(c.states[static_cast<std::size_t>(k)]).col(3 + i);
+          x.head<3>() += through_p0;
+          return x;
+        },
+        [&](int l) -> Eigen::Vector3d {
+          return WorldMotionTangent(c.landmarks_n[static_cast<std::size_t>(l)]).col(3 + i) + through_p0;
+        });
     for (const JacobianBlock& b : c.data.biases) {
       if (b.offset < 0) continue;
       const Eigen::Vector3d db_a = c.states[static_cast<std::size_t>(b.index)].C_nb.transpose() * g_n.cross(a);
-      for (int j = 0; j < 3; ++j) set(b.columns[static_cast<std::size_t>(j)], db_a[j]);
-    }
-    GaugeEntry e;
-    e.name = names[i];
-    e.unit = "rad";
-    ClassifyFixers(t, fixers, held, &e);
-    const double data_information = Multiply(c.data.J, t).norm();
-    if (in_data_null(t)) {
-      e.free_in_data = 1;
-      if (e.fixed_by.empty()) {
-        e.status = GaugeStatus::kFree;
-        e.std = kInf;
-      } else {
-        e.status = e.std > options.weak_rotation_rad ? GaugeStatus::kWeaklyFixed : GaugeStatus::kFixed;
+      for (int j = 0; j < 3; ++j) {
+        if (b.columns[static_cast<std::size_t>(j)] >= 0) t[b.columns[static_cast<std::size_t>(j)]] = db_a[j];
       }
-    } else {
-      const bool weak = 1.0 / data_information > options.weak_rotation_rad;
-      e.status = weak ? GaugeStatus::kWeaklyFixed : GaugeStatus::kFixed;
-      const double prior_information = e.std > 0.0 && std::isfinite(e.std) ? 1.0 / e.std : 0.0;
-      e.fixed_by.insert(e.fixed_by.begin(), std::string("the data (") + (weak ? "weakly: " : "") + "std " +
-                                                FormatG(1.0 / data_information, 3) + " rad alone)");
-      e.std = 1.0 / std::hypot(data_information, prior_information);
-      e.singular_value = data_information;
     }
-    entries.push_back(std::move(e));
+    entries.push_back(WholeProblemEntry(names[i], "rad", options.weak_rotation_rad, t, c, fixers, held));
   }
   return entries;
+}
+
+// Pixel tracks: the world scaled about the first camera centre
+// (gauge_directions.h's ScaleDirection) over every block: dp_k = p_k - p_0,
+// dv_k = v_k, psi = 0, dm = m - c_0, biases unchanged. Exactly null in the
+// data of a monocular flight at constant velocity and attitude; at an
+// estimate of such a flight the IMU noise makes it weakly observable.
+GaugeEntry ScaleEntry(SmootherProblem* p, const GaugeCoordinates& c, const std::vector<Fixer>& fixers,
+                      const std::vector<int>& held, const GaugeOptions& options) {
+  const NavState& x0 = c.states.front();
+  const Eigen::Vector3d c0 = x0.p_n + x0.C_nb * p->dataset().config.camera.pinhole_cameras.front().r_b();
+  const Eigen::VectorXd t = WholeProblemDirection(
+      c, p->num_keyframes(),
+      [&](int k) {
+        const NavState& x = c.states[static_cast<std::size_t>(k)];
+        Eigen::Matrix<double, 9, 1> d = Eigen::Matrix<double, 9, 1>::Zero();
+        d.head<3>() = x.p_n - x0.p_n;
+        d.segment<3>(3) = x.v_n;
+        return d;
+      },
+      [&](int l) -> Eigen::Vector3d { return c.landmarks_n[static_cast<std::size_t>(l)] - c0; });
+  return WholeProblemEntry("scale", "1", options.weak_scale, t, c, fixers, held);
 }
 
 std::vector<GaugeEntry> ClassifyGauges(const std::vector<GaugeDirection>& dictionary, const NullSpaceColumns& columns,
@@ -251,9 +300,18 @@ std::vector<GaugeEntry> ClassifyGauges(const std::vector<GaugeDirection>& dictio
                                        const std::vector<Fixer>& fixers,
                                        const std::vector<int>& held, const GaugeOptions& options) {
   std::vector<GaugeEntry> entries;
+  Eigen::MatrixXd named(N_data.rows(), 0);  // the vehicle entries' data null directions so far
   for (const GaugeDirection& g : dictionary) {
     const GaugeMembership in_data = Membership(g, N_data, columns, options.angle_tolerance_rad);
     if (!g.always_reported && in_data.free_dimensions == 0) continue;  // a determined landmark or velocity
+    // A direction an earlier entry names (the velocity along v_0 that scale is).
+    if (!g.is_landmark() && in_data.free_dimensions > 0) {
+      if (WithinSpan(in_data.directions, named, options.angle_tolerance_rad)) continue;
+      Eigen::MatrixXd grown(named.rows(), named.cols() + in_data.directions.cols());
+      grown << named, in_data.directions;
+      named = grown;
+    }
+    if (g.name == "scale") continue;  // ScaleEntry: a whole-problem direction
     GaugeEntry e;
     e.name = g.name;
     e.dimension = g.dimension();
@@ -324,6 +382,7 @@ StatusOr<GaugeReport> AnalyzeGauges(SmootherProblem* p, const GaugeOptions& opti
   report.posed_description = DescribeNullSpace(dictionary, report.posed.basis, columns, options.angle_tolerance_rad);
   report.gauges =
       ClassifyGauges(dictionary, columns, report.data.basis, report.posed, fixers, held, options);
+  if (c.bearing_only) report.gauges.push_back(ScaleEntry(p, c, fixers, held, options));
   if (report.bias_blocks > 0) {
     for (GaugeEntry& e : TiltBiasEntries(p, c, fixers, held, options)) report.gauges.push_back(std::move(e));
   }

@@ -26,6 +26,7 @@ GaugeCoordinates GaugeCoordinates::Of(SmootherProblem* p, const std::vector<Land
   GaugeCoordinates c;
   c.data = ExtractJacobian(p, IsData, /*free_first_state=*/true);
   for (const LandmarkSpec& lm : unobserved) c.data.AddUnobservedLandmark(lm.id);
+  c.bearing_only = p->dataset().config.camera.model == CameraModel::kPinhole;
   c.layout.vehicle_states = p->num_keyframes();
   for (int k = 0; k < p->num_keyframes(); ++k) {
     const JacobianBlock& b = c.data.states[static_cast<std::size_t>(k)];
@@ -46,7 +47,7 @@ GaugeCoordinates GaugeCoordinates::Of(SmootherProblem* p, const std::vector<Land
 }
 
 std::vector<GaugeDirection> GaugeCoordinates::Dictionary() const {
-  std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, states.front());
+  std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, states.front(), bearing_only);
   for (GaugeDirection& g : dictionary) {
     if (g.is_landmark()) g.offset = layout_column[static_cast<std::size_t>(g.offset)];
   }

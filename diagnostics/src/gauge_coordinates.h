@@ -25,6 +25,7 @@ struct GaugeCoordinates {
   std::vector<int> layout_landmark_of;   // problem landmark -> layout landmark, -1 surveyed
   std::vector<NavState> states;
   std::vector<Eigen::Vector3d> landmarks_n;
+  bool bearing_only = false;  // pixel tracks: the dictionary has `scale`
 
   static GaugeCoordinates Of(SmootherProblem* p, const std::vector<LandmarkSpec>& unobserved);
   // The dictionary of gauge_directions.h in the data columns, and those columns.

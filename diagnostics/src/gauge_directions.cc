@@ -27,7 +27,7 @@ constexpr double kRemainder = 0.5;
 
 }  // namespace
 
-std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout, const NavState& first_state) {
+std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout, const NavState& first_state, bool scale) {
   std::vector<GaugeDirection> dictionary;
   const Eigen::Matrix<double, 9, 6> T = WorldMotionTangent(first_state);  // e_x, e_y, e_z, a_x, a_y, a_z
   const auto add = [&](std::string name, const Eigen::Matrix<double, 9, 1>& x0, const char* unit) {
@@ -45,6 +45,9 @@ std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout, const Nav
   add("yaw", T.col(5), "rad");
   add("roll", T.col(3), "rad");
   add("pitch", T.col(4), "rad");
+  if (scale) {
+    if (std::optional<GaugeDirection> g = ScaleDirection(first_state, layout.vehicle_dim())) dictionary.push_back(*g);
+  }
   const char* const axis[3] = {"velocity_x", "velocity_y", "velocity_z"};
   for (int i = 0; i < 3; ++i) {
     Eigen::Matrix<double, 9, 1> x0 = Eigen::Matrix<double, 9, 1>::Zero();
@@ -60,6 +63,30 @@ std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout, const Nav
     dictionary.push_back(std::move(g));
   }
   return dictionary;
+}
+
+std::optional<GaugeDirection> ScaleDirection(const NavState& first_state, int vehicle_dim) {
+  if (first_state.v_n.norm() < kScaleMinSpeed) return std::nullopt;
+  GaugeDirection g;
+  g.name = "scale";
+  g.x0 = Eigen::VectorXd::Zero(vehicle_dim);
+  g.x0.segment<3>(3) = first_state.v_n;
+  g.unit = "1";
+  g.always_reported = true;
+  return g;
+}
+
+bool WithinSpan(const Eigen::MatrixXd& directions, const Eigen::MatrixXd& span, double angle_tolerance_rad) {
+  if (directions.cols() == 0) return true;
+  if (span.cols() == 0) return false;
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(span, Eigen::ComputeThinU);
+  const RankDecision d = DecideRank(svd.singularValues(), RankOptions{1e-9});
+  const Eigen::MatrixXd E = svd.matrixU().leftCols(d.rank);
+  for (Eigen::Index i = 0; i < directions.cols(); ++i) {
+    const Eigen::VectorXd v = directions.col(i);
+    if ((v - E * (E.transpose() * v)).norm() >= std::sin(angle_tolerance_rad) * v.norm()) return false;
+  }
+  return true;
 }
 
 std::vector<GaugeDirection> BiasDirections(const NavState& first_state, const Eigen::Vector3d& g_n) {
@@ -163,9 +190,16 @@ NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictio
   const Eigen::Index n = null_space.rows();
   if (null_space.cols() == 0) return description;
   Eigen::MatrixXd explained(n, 0);
+  Eigen::MatrixXd vehicle_explained(n, 0);  // (landmark entries' axes are disjoint from all others)
   for (const GaugeDirection& g : dictionary) {
     const GaugeMembership m = Membership(g, null_space, columns, angle_tolerance_rad);
     if (!m.unobservable(g)) continue;
+    if (!g.is_landmark()) {
+      if (WithinSpan(m.directions, vehicle_explained, angle_tolerance_rad)) continue;
+      Eigen::MatrixXd grown(n, vehicle_explained.cols() + m.directions.cols());
+      grown << vehicle_explained, m.directions;
+      vehicle_explained = grown;
+    }
     description.gauges.push_back(g.name);
     description.gauge_dimensions.push_back(g.dimension());
     Eigen::MatrixXd grown(n, explained.cols() + m.directions.cols());

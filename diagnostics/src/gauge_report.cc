@@ -124,9 +124,10 @@ std::string PosedLine(const PosedNullSpace& n, const NullSpaceDescription& d) {
   return line + WeakLines(n.weak, true);
 }
 
+// Indented, or empty when the comparison was not asked for.
 std::string ComparisonLine(const char* what, const TomComparison& c) {
-  if (!c.computed) return "";
-  std::string line = std::string(what) + ": " + c.against + "\n";
+  if (!c.computed) return c.skipped.empty() ? "" : "  " + std::string(what) + ": not compared (" + c.skipped + ")\n";
+  std::string line = "  " + std::string(what) + ": " + c.against + "\n";
   if (!c.segments.empty()) line += "    " + c.segments + "\n";
   line += "    nullity " + std::to_string(c.tom_nullity) + " (" + c.tom_description.Text() + ") vs the Jacobian's " +
           std::to_string(c.jacobian_nullity) + " (" + c.jacobian_description.Text() + "); largest principal angle " +
@@ -141,7 +142,7 @@ std::string ComparisonLine(const char* what, const TomComparison& c) {
 std::string StdText(const GaugeEntry& e) {
   if (e.status == GaugeStatus::kFree || e.std < 0.0) return "-";
   if (e.std == 0.0) return "0 (held)";
-  return FormatG(e.std, 3) + " " + e.unit;
+  return FormatG(e.std, 3) + (e.unit == "1" ? std::string() : " " + e.unit);  // (scale: relative)
 }
 
 }  // namespace
@@ -157,10 +158,10 @@ std::string FormatGaugeText(const GaugeReport& r) {
          FormatG(r.min_gap, 2) + "; under the tolerance without a gap: weak\n";
   out += "  " + DataLine(r.data, r.data_description, r.data_weak);
   out += "  " + PosedLine(r.posed, r.posed_description);
-  out += "  " + ComparisonLine("TOM match", r.time_varying);
-  if (r.time_varying_biases.computed) out += "  " + ComparisonLine("TOM match with biases", r.time_varying_biases);
-  out += "  " + ComparisonLine("PWCS", r.pwcs);
-  out += "  " + ComparisonLine("linear model", r.linear_model);
+  out += ComparisonLine("TOM match", r.time_varying);
+  out += ComparisonLine("TOM match with biases", r.time_varying_biases);
+  out += ComparisonLine("PWCS", r.pwcs);
+  out += ComparisonLine("linear model", r.linear_model);
   out += "\n";
   TextTable table({"gauge", "status", "fixed by", "std", "singular value"});
   for (const GaugeEntry& e : r.gauges) {
@@ -193,6 +194,8 @@ Json GaugeJson(const GaugeReport& r) {
   if (r.time_varying_biases.computed) j["tom_match_biases"] = ComparisonJson(r.time_varying_biases);
   if (r.pwcs.computed) j["pwcs"] = ComparisonJson(r.pwcs);
   if (r.linear_model.computed) j["linear_model"] = ComparisonJson(r.linear_model);
+  if (!r.pwcs.skipped.empty()) j["pwcs"] = {{"skipped", r.pwcs.skipped}};
+  if (!r.linear_model.skipped.empty()) j["linear_model"] = {{"skipped", r.linear_model.skipped}};
   Json gauges = Json::array();
   for (const GaugeEntry& e : r.gauges) {
     Json g;

@@ -57,7 +57,7 @@ void Compare(const Eigen::MatrixXd& jacobian, const RankResult& tom, const Gauge
   out->max_principal_angle_rad = MaxPrincipalAngle(jacobian, tom.null_space);
   out->agree = out->jacobian_nullity == out->tom_nullity && out->max_principal_angle_rad < kSubspacesAgreeRad;
   const StateLayout layout{1, c.layout.landmark_ids, biases};
-  std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, c.states.front());
+  std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, c.states.front(), c.bearing_only);
   if (biases) {
     for (GaugeDirection& g : BiasDirections(c.states.front(), g_n)) dictionary.push_back(std::move(g));
   }
@@ -90,6 +90,37 @@ std::vector<std::vector<int>> SeenAt(const SmootherProblem& p, const GaugeCoordi
     if (l >= 0) seen[static_cast<std::size_t>(o.keyframe)].push_back(l);
   }
   return seen;
+}
+
+// The keyframes with observations as TOM epochs at the estimate: their layout
+// landmarks, and for pixel tracks the centre of the camera of each pixel
+// (bearing rows).
+std::vector<StateEpoch> ObservationEpochs(const SmootherProblem& p, const GaugeCoordinates& c) {
+  std::vector<StateEpoch> at(static_cast<std::size_t>(p.num_keyframes()));
+  for (int k = 0; k < p.num_keyframes(); ++k) {
+    at[static_cast<std::size_t>(k)].t_ns = p.keyframe_time(k);
+    at[static_cast<std::size_t>(k)].state = c.states[static_cast<std::size_t>(k)];
+  }
+  if (c.bearing_only) {
+    const std::vector<PinholeCamera>& cameras = p.dataset().config.camera.pinhole_cameras;
+    for (std::size_t landmark = 0; landmark < p.pixel_rays().size(); ++landmark) {
+      const int l = c.layout_landmark_of[landmark];
+      if (l < 0) continue;
+      for (const SmootherProblem::PixelRay& ray : p.pixel_rays()[landmark]) {
+        StateEpoch& e = at[static_cast<std::size_t>(ray.keyframe)];
+        e.landmarks.push_back(l);
+        e.r_bc.push_back(cameras[static_cast<std::size_t>(ray.camera)].r_b());
+      }
+    }
+  } else {
+    const std::vector<std::vector<int>> seen = SeenAt(p, c);
+    for (std::size_t k = 0; k < seen.size(); ++k) at[k].landmarks = seen[k];
+  }
+  std::vector<StateEpoch> epochs;
+  for (StateEpoch& e : at) {
+    if (!e.landmarks.empty()) epochs.push_back(std::move(e));
+  }
+  return epochs;
 }
 
 // "[0.0 s, 30.0 s, f_n (0, 0, 9.81)] ...": start (from the first keyframe),
@@ -142,19 +173,13 @@ PwcsModel PwcsOfEstimate(SmootherProblem* p, const GaugeCoordinates& c, const st
 Status CompareWithToms(SmootherProblem* p, const GaugeCoordinates& c, const Eigen::MatrixXd& N,
                        const GaugeOptions& options, GaugeReport* report) {
   const Eigen::MatrixXd restricted = Restrict(N, TomRowsOfData(c));
-  const std::vector<std::vector<int>> seen_at = SeenAt(*p, c);
   const Eigen::Vector3d g_n = GravityNav(p->gravity());
   const RankOptions rank{options.null_space.relative_tolerance, options.null_space.min_gap};
   if (options.compare_tom) {
     const auto t = std::chrono::steady_clock::now();
-    std::vector<StateEpoch> epochs;
-    for (int k = 0; k < p->num_keyframes(); ++k) {
-      if (!seen_at[static_cast<std::size_t>(k)].empty()) {
-        epochs.push_back({p->keyframe_time(k), c.states[static_cast<std::size_t>(k)], seen_at[static_cast<std::size_t>(k)]});
-      }
-    }
+    const std::vector<StateEpoch> epochs = ObservationEpochs(*p, c);
     LandmarkEliminatedTom tom(c.layout.num_landmarks());
-    AppendTimeVaryingTomRows({p->keyframe_time(0), c.states.front(), {}}, epochs, c.landmarks_n, g_n,
+    AppendTimeVaryingTomRows({p->keyframe_time(0), c.states.front(), {}, {}}, epochs, c.landmarks_n, g_n,
                              AttitudeSign::kConsistent, &tom);
     Compare(restricted, tom.Analyze(rank), c, options, "time-varying TOM", &report->time_varying);
     report->time_varying.against = "time-varying TOM at the estimate";
@@ -162,7 +187,7 @@ Status CompareWithToms(SmootherProblem* p, const GaugeCoordinates& c, const Eige
     if (p->bias_mode() == BiasMode::kConstant && !c.data.biases.empty() && c.data.biases.front().offset >= 0) {
       const auto tb = std::chrono::steady_clock::now();
       BiasedLandmarkEliminatedTom biased(c.layout.num_landmarks());
-      AppendBiasedTimeVaryingTomRows({p->keyframe_time(0), c.states.front(), {}}, epochs, c.landmarks_n, g_n, &biased);
+      AppendBiasedTimeVaryingTomRows({p->keyframe_time(0), c.states.front(), {}, {}}, epochs, c.landmarks_n, g_n, &biased);
       Compare(Restrict(N, TomRowsOfData(c, &c.data.biases.front())), biased.Analyze(rank), c, options,
               "time-varying TOM with biases", &report->time_varying_biases, /*biases=*/true, g_n);
       report->time_varying_biases.against = "time-varying TOM with constant bias errors at the estimate";
@@ -170,6 +195,13 @@ Status CompareWithToms(SmootherProblem* p, const GaugeCoordinates& c, const Eige
     }
   }
   if (!options.compare_pwcs && !options.linear_model) return Status::Ok();
+  if (c.bearing_only) {
+    const char* const why = "the paper's PWCS model has relative-position measurements only, not bearings";
+    if (options.compare_pwcs) report->pwcs.skipped = why;
+    if (options.linear_model) report->linear_model.skipped = why;
+    return Status::Ok();
+  }
+  const std::vector<std::vector<int>> seen_at = SeenAt(*p, c);
   const auto t = std::chrono::steady_clock::now();
   std::string segments;
   const PwcsModel model = PwcsOfEstimate(p, c, seen_at, options, &segments);

@@ -1,5 +1,7 @@
 #include "obslam/diagnostics/landmark_eliminated_tom.h"
 
+#include <vector>
+
 #include <Eigen/SVD>
 #include <glog/logging.h>
 
@@ -20,27 +22,80 @@ void BasicLandmarkEliminatedTom<V>::AddVehicleRows(const VehicleRows& A) {
 }
 
 template <int V>
-void BasicLandmarkEliminatedTom<V>::AddLandmarkRows(int landmark, const LandmarkRows& A) {
+template <int kRows>
+void BasicLandmarkEliminatedTom<V>::AddRows(int landmark, const Eigen::Matrix<double, kRows, kBlock>& rows) {
   CHECK(landmark >= 0 && landmark < static_cast<int>(landmarks_.size())) << "landmark index " << landmark;
-  column_sq_norms_ += A.colwise().squaredNorm().transpose();
+  column_sq_norms_ += rows.template rightCols<V>().colwise().squaredNorm().transpose();
   LandmarkFactor& f = landmarks_[static_cast<std::size_t>(landmark)];
+  Eigen::Matrix<double, kRows, kBlock> B = rows;
+  internal::AddRowsToTriangular(&f.R, B);
+  ++f.blocks;
+  rows_ += kRows;
+}
+
+template <int V>
+void BasicLandmarkEliminatedTom<V>::AddLandmarkRows(int landmark, const LandmarkRows& A) {
   Eigen::Matrix<double, 3, kBlock> B;
   B.template leftCols<3>().setIdentity();
   B.template rightCols<V>() = A;
-  internal::AddRowsToTriangular(&f.R, B);
-  ++f.blocks;
-  rows_ += 3;
+  AddRows<3>(landmark, B);
 }
+
+template <int V>
+void BasicLandmarkEliminatedTom<V>::AddBearingRows(int landmark, const BearingProjection& M, const LandmarkRows& A) {
+  Eigen::Matrix<double, 2, kBlock> B;
+  B.template leftCols<3>() = M;
+  B.template rightCols<V>() = M * A;
+  AddRows<2>(landmark, B);
+}
+
+namespace {
+
+// A landmark's elimination (the header comment): dm_l = -E x + W_free c.
+template <int V>
+struct Elimination {
+  Eigen::Matrix<double, 3, V> E;
+  Eigen::MatrixXd W_free;                               // 3 x free
+  Eigen::Matrix<double, Eigen::Dynamic, V> x_rows;       // u_i^T R12 of the free w_i
+  int kept = 0;
+};
+
+template <int V, typename MatrixB>
+Elimination<V> Eliminate(const MatrixB& R, const RankOptions& options) {
+  const Eigen::Matrix3d R11 = R.template topLeftCorner<3, 3>();
+  const Eigen::Matrix<double, 3, V> R12 = R.template topRightCorner<3, V>();
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(R11, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d s = svd.singularValues();
+  Elimination<V> e;
+  e.kept = DecideRank(s, options).rank;
+  const Eigen::Matrix<double, 3, V> UtR12 = svd.matrixU().transpose() * R12;
+  e.E.setZero();
+  for (int i = 0; i < e.kept; ++i) e.E += svd.matrixV().col(i) * (UtR12.row(i) / s[i]);
+  e.W_free = svd.matrixV().rightCols(3 - e.kept);
+  e.x_rows = UtR12.bottomRows(3 - e.kept);
+  return e;
+}
+
+}  // namespace
 
 template <int V>
 RankResult BasicLandmarkEliminatedTom<V>::Analyze(const RankOptions& options) const {
   MatrixV R = R_vehicle_;
   int observed = 0;
-  for (const LandmarkFactor& f : landmarks_) {
+  int landmark_rank = 0;
+  int free_depths = 0;
+  std::vector<Elimination<V>> eliminated(landmarks_.size());
+  for (std::size_t l = 0; l < landmarks_.size(); ++l) {
+    const LandmarkFactor& f = landmarks_[l];
     if (f.blocks == 0) continue;
     ++observed;
+    eliminated[l] = Eliminate<V>(f.R, options);
+    landmark_rank += eliminated[l].kept;
+    free_depths += 3 - eliminated[l].kept;
     MatrixV R22 = f.R.template bottomRightCorner<V, V>();
     internal::AddRowsToTriangular(&R, R22);
+    Eigen::Matrix<double, Eigen::Dynamic, V> x_rows = eliminated[l].x_rows;
+    internal::AddRowsToTriangular(&R, x_rows);
   }
 
   Eigen::Matrix<double, V, 1> d;
@@ -51,44 +106,37 @@ RankResult BasicLandmarkEliminatedTom<V>::Analyze(const RankOptions& options) co
 
   RankResult result;
   result.columns = columns();
-  result.rank = decision.rank + 3 * observed;
+  result.rank = decision.rank + landmark_rank;
   result.weak = decision.weak;
   result.tolerance = decision.tolerance;
   result.gap = decision.gap;
   result.singular_values = s;
 
   const auto landmark_offset = [](std::size_t l) { return V + 3 * static_cast<int>(l); };
-  // dm_l of the vehicle directions X: R11 dm + R12 x = 0.
-  const auto landmark_rows = [](const LandmarkFactor& f, const Eigen::MatrixXd& X) -> Eigen::MatrixXd {
-    const Eigen::Matrix3d R11 = f.R.template topLeftCorner<3, 3>();
-    const Eigen::Matrix<double, 3, V> R12 = f.R.template topRightCorner<3, V>();
-    return -R11.triangularView<Eigen::Upper>().solve(R12 * X);
-  };
   const int vehicle_nullity = V - decision.rank;
   const int unobserved = static_cast<int>(landmarks_.size()) - observed;
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(columns(), vehicle_nullity + 3 * unobserved);
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(columns(), vehicle_nullity + free_depths + 3 * unobserved);
   const Eigen::MatrixXd X = d.asDiagonal() * svd.matrixV().rightCols(vehicle_nullity);
   N.topRows(V).leftCols(vehicle_nullity) = X;
-  int unobserved_col = vehicle_nullity;
+  int col = vehicle_nullity;
   for (std::size_t l = 0; l < landmarks_.size(); ++l) {
-    const LandmarkFactor& f = landmarks_[l];
-    if (f.blocks == 0) {
-      N.block(landmark_offset(l), unobserved_col, 3, 3).setIdentity();
-      unobserved_col += 3;
+    if (landmarks_[l].blocks == 0) {
+      N.block(landmark_offset(l), col, 3, 3).setIdentity();
+      col += 3;
       continue;
     }
-    if (vehicle_nullity == 0) continue;  // (Eigen's triangular solve needs a column)
-    N.block(landmark_offset(l), 0, 3, vehicle_nullity) = landmark_rows(f, X);
+    const Elimination<V>& e = eliminated[l];
+    N.block(landmark_offset(l), 0, 3, vehicle_nullity) = -e.E * X;
+    N.block(landmark_offset(l), col, 3, e.W_free.cols()) = e.W_free;
+    col += static_cast<int>(e.W_free.cols());
   }
   result.null_space = OrthonormalBasis(N);
   // Weak directions of the eliminated vehicle block, landmarks following.
   const Eigen::MatrixXd Xw = d.asDiagonal() * svd.matrixV().middleCols(decision.rank - decision.weak, decision.weak);
   Eigen::MatrixXd W = Eigen::MatrixXd::Zero(columns(), decision.weak);
   W.topRows(V) = Xw;
-  for (std::size_t l = 0; l < landmarks_.size() && decision.weak > 0; ++l) {
-    const LandmarkFactor& f = landmarks_[l];
-    if (f.blocks == 0) continue;
-    W.block(landmark_offset(l), 0, 3, decision.weak) = landmark_rows(f, Xw);
+  for (std::size_t l = 0; l < landmarks_.size(); ++l) {
+    if (landmarks_[l].blocks > 0) W.block(landmark_offset(l), 0, 3, decision.weak) = -eliminated[l].E * Xw;
   }
   result.weak_space = W.colwise().normalized();
   return result;

@@ -298,9 +298,9 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
     report.segments_source = "the scenario's segments";
     AnalyzePwcs(pwcs, starts, layout, dictionary, options, &report);
   } else {
-    StateEpoch first{trajectory.start_ns(), x0, {}};
+    StateEpoch first{trajectory.start_ns(), x0, {}, {}};
     std::vector<StateEpoch> epochs;
-    for (const CameraEpoch& e : schedule.epochs) epochs.push_back({e.t_ns, trajectory.Sample(e.t_ns).state, e.landmarks});
+    for (const CameraEpoch& e : schedule.epochs) epochs.push_back({e.t_ns, trajectory.Sample(e.t_ns).state, e.landmarks, {}});
     std::vector<SpecificForceSample> f;
     const TimeNs step = FromSeconds(1.0 / scenario.imu.rate_hz);
     for (TimeNs t = trajectory.start_ns(); t <= trajectory.end_ns(); t += step) f.push_back({t, trajectory.Sample(t).f_n});

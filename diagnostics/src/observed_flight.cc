@@ -37,7 +37,7 @@ bool FromTruth(const Dataset& d, const std::map<int, int>& index, ObservedFlight
   if (known.size() != index.size()) return false;
   const TimeNs t0 = d.imu.front().t_ns;
   if (!truth.value().Covers(t0)) return false;
-  f->first = {t0, truth.value().At(t0), {}};
+  f->first = {t0, truth.value().At(t0), {}, {}};
   std::map<TimeNs, std::vector<int>> seen;
   for (const Observation& o : d.observations) {
     if (o.t_ns < t0 || o.t_ns > d.imu.back().t_ns) continue;
@@ -46,7 +46,7 @@ bool FromTruth(const Dataset& d, const std::map<int, int>& index, ObservedFlight
   }
   for (auto& [t, landmarks] : seen) {
     std::sort(landmarks.begin(), landmarks.end());
-    f->epochs.push_back({t, truth.value().At(t), landmarks});
+    f->epochs.push_back({t, truth.value().At(t), landmarks, {}});
   }
   for (const auto& [id, l] : index) f->landmarks_n.push_back(known.at(id));
   f->source = "the ground truth";
@@ -66,7 +66,7 @@ Status FromEstimate(const Dataset& d, const std::map<int, int>& index, const Smo
                          "): no estimate to analyse, and no ground truth covering the flight");
   }
   const SmootherProblem& p = *refined.value().problem;
-  f->first = {p.keyframe_time(0), p.State(0), {}};
+  f->first = {p.keyframe_time(0), p.State(0), {}, {}};
   std::map<int, std::vector<int>> seen;  // keyframe -> landmark indices
   for (const SmootherProblem::BodyObservation& o : p.body_observations()) {
     seen[o.keyframe].push_back(index.at(p.landmark_id(o.landmark)));
@@ -74,7 +74,7 @@ Status FromEstimate(const Dataset& d, const std::map<int, int>& index, const Smo
   for (auto& [k, landmarks] : seen) {
     std::sort(landmarks.begin(), landmarks.end());
     landmarks.erase(std::unique(landmarks.begin(), landmarks.end()), landmarks.end());
-    f->epochs.push_back({p.keyframe_time(k), p.State(k), landmarks});
+    f->epochs.push_back({p.keyframe_time(k), p.State(k), landmarks, {}});
   }
   std::map<int, Eigen::Vector3d> estimated;
   for (int l = 0; l < p.num_landmarks(); ++l) estimated[p.landmark_id(l)] = p.Landmark(l);
@@ -155,9 +155,9 @@ StatusOr<ObservedFlight> ObservedFlightOfScenario(const Scenario& scenario) {
   f.camera = ToString(scenario.camera.model);
   f.source = "the scenario's trajectory";
   f.g_n = trajectory.gravity_n();
-  f.first = {trajectory.start_ns(), trajectory.Sample(trajectory.start_ns()).state, {}};
+  f.first = {trajectory.start_ns(), trajectory.Sample(trajectory.start_ns()).state, {}, {}};
   for (const CameraEpoch& e : schedule.value().epochs) {
-    if (!e.landmarks.empty()) f.epochs.push_back({e.t_ns, trajectory.Sample(e.t_ns).state, e.landmarks});
+    if (!e.landmarks.empty()) f.epochs.push_back({e.t_ns, trajectory.Sample(e.t_ns).state, e.landmarks, {}});
   }
   for (const LandmarkSpec& lm : scenario.landmarks) {
     f.landmark_ids.push_back(lm.id);

@@ -3,19 +3,36 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 namespace obslam {
 
 namespace {
+
+// The rows of epoch's observations, A = H(r) Phi_x0 with Phi_x0 the (dp, dv,
+// psi) rows of the transition from x0: relative-position or bearing rows.
+template <int V>
+void AppendObservationRows(const StateEpoch& epoch, const std::vector<Eigen::Vector3d>& landmarks_n,
+                           const Eigen::Matrix<double, 9, V>& Phi_x0, AttitudeSign sign, BasicTomRows<V>* sink) {
+  const NavState& x = epoch.state;
+  for (std::size_t i = 0; i < epoch.landmarks.size(); ++i) {
+    const int l = epoch.landmarks[i];
+    const Eigen::Vector3d r = landmarks_n[static_cast<std::size_t>(l)] - x.p_n;
+    const Eigen::Matrix<double, 3, V> A = RelativePositionJacobianVehicle(r, sign) * Phi_x0;
+    if (epoch.r_bc.empty()) {
+      sink->AddLandmarkRows(l, A);
+    } else {
+      sink->AddBearingRows(l, BearingProjection(r - x.C_nb * epoch.r_bc[i]), A);
+    }
+  }
+}
 
 void AppendEpochRows(const StateEpoch& first, const StateEpoch& epoch, const std::vector<Eigen::Vector3d>& landmarks_n,
                      const Eigen::Vector3d& g_n, AttitudeSign sign, TomRows* sink) {
   const NavState& x0 = first.state;
   const NavState& x = epoch.state;
   const Matrix9d Phi = ErrorTransitionAlong(x0.p_n, x0.v_n, x.p_n, x.v_n, ToSeconds(epoch.t_ns - first.t_ns), g_n);
-  for (int l : epoch.landmarks) {
-    const Eigen::Vector3d r = landmarks_n[static_cast<std::size_t>(l)] - x.p_n;
-    sink->AddLandmarkRows(l, RelativePositionJacobianVehicle(r, sign) * Phi);
-  }
+  AppendObservationRows<kVehicleErrorDim>(epoch, landmarks_n, Phi, sign, sink);
 }
 
 // Phi_15(t, t0) of ins_bias_error_model.h, advanced one held IMU step at a time.
@@ -29,12 +46,13 @@ class BiasedTransitionChain {
     t_ = t;
     x_ = x;
   }
-  void AppendRows(const std::vector<int>& seen, const std::vector<Eigen::Vector3d>& landmarks_n,
+  // The rows of `epoch`'s observations, at the chain's state.
+  void AppendRows(const StateEpoch& epoch, const std::vector<Eigen::Vector3d>& landmarks_n,
                   BiasedTomRows* sink) const {
-    for (int l : seen) {
-      const Eigen::Vector3d r = landmarks_n[static_cast<std::size_t>(l)] - x_.p_n;
-      sink->AddLandmarkRows(l, RelativePositionJacobianVehicle(r, AttitudeSign::kConsistent) * Phi_.topRows<9>());
-    }
+    StateEpoch at = epoch;
+    at.state = x_;
+    const Eigen::Matrix<double, 9, kBiasedVehicleErrorDim> Phi_x0 = Phi_.topRows<9>();
+    AppendObservationRows<kBiasedVehicleErrorDim>(at, landmarks_n, Phi_x0, AttitudeSign::kConsistent, sink);
   }
 
  private:
@@ -46,14 +64,28 @@ class BiasedTransitionChain {
 
 }  // namespace
 
+Eigen::Matrix<double, 2, 3> BearingProjection(const Eigen::Vector3d& rho_n) {
+  const double range = rho_n.norm();
+  const Eigen::Vector3d u = rho_n / range;
+  // The axis least aligned with u, crossed with it.
+  Eigen::Index axis = 0;
+  u.cwiseAbs().minCoeff(&axis);
+  const Eigen::Vector3d e1 = u.cross(Eigen::Vector3d::Unit(axis)).normalized();
+  const Eigen::Vector3d e2 = u.cross(e1);
+  Eigen::Matrix<double, 2, 3> M;
+  M.row(0) = e1.transpose() / range;
+  M.row(1) = e2.transpose() / range;
+  return M;
+}
+
 void AppendTimeVaryingTomRows(const Trajectory& trajectory,
                               const std::vector<Eigen::Vector3d>& landmarks_n,
                               const ObservationSchedule& schedule, AttitudeSign sign,
                               TomRows* sink) {
-  const StateEpoch first{trajectory.start_ns(), trajectory.Sample(trajectory.start_ns()).state, {}};
+  const StateEpoch first{trajectory.start_ns(), trajectory.Sample(trajectory.start_ns()).state, {}, {}};
   for (const CameraEpoch& epoch : schedule.epochs) {
     if (epoch.landmarks.empty()) continue;
-    AppendEpochRows(first, {epoch.t_ns, trajectory.Sample(epoch.t_ns).state, epoch.landmarks}, landmarks_n,
+    AppendEpochRows(first, {epoch.t_ns, trajectory.Sample(epoch.t_ns).state, epoch.landmarks, {}}, landmarks_n,
                     trajectory.gravity_n(), sign, sink);
   }
 }
@@ -73,7 +105,7 @@ void AppendBiasedTimeVaryingTomRows(const Trajectory& trajectory, const std::vec
       const TimeNs next = std::min(chain.t() + step, epoch.t_ns);
       chain.Advance(next, trajectory.Sample(next).state);
     }
-    chain.AppendRows(epoch.landmarks, landmarks_n, sink);
+    chain.AppendRows({epoch.t_ns, {}, epoch.landmarks, {}}, landmarks_n, sink);
   }
 }
 
@@ -83,7 +115,7 @@ void AppendBiasedTimeVaryingTomRows(const StateEpoch& first, const std::vector<S
   BiasedTransitionChain chain(g_n, first.t_ns, first.state);
   for (const StateEpoch& epoch : epochs) {
     if (epoch.t_ns > chain.t()) chain.Advance(epoch.t_ns, epoch.state);
-    chain.AppendRows(epoch.landmarks, landmarks_n, sink);
+    chain.AppendRows(epoch, landmarks_n, sink);
   }
 }
 

@@ -1,6 +1,6 @@
 // Pixel-track datasets from the command line: simulate writes them, refine
-// estimates from them, and the commands that do not take them yet refuse
-// them with a message, writing nothing.
+// estimates from them, gauge analyses them, and the commands that do not take
+// them yet refuse them with a message, writing nothing.
 
 #include <filesystem>
 #include <fstream>
@@ -36,7 +36,7 @@ camera:
   tracks: {per_frame: 30, length_s: [1, 3], outlier_fraction: 0.1, range: [0.5, 30]}
 )";
 
-TEST(PinholeCli, SimulateThenRefineAndTheOtherCommandsRefuse) {
+TEST(PinholeCli, SimulateRefineGaugeAndTheOtherCommandsRefuse) {
   const std::string dir = testing::FreshTempDir("pinhole_cli");
   const std::string scenario = dir + "/pinhole.yaml";
   std::ofstream(scenario) << kScenario;
@@ -59,12 +59,21 @@ TEST(PinholeCli, SimulateThenRefineAndTheOtherCommandsRefuse) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/refined/trajectory.tum"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/refined/landmarks.csv"));
 
+  // The gauge analysis: the Jacobian of the reprojection factors against the
+  // TOM with bearing rows, the scale named.
+  const auto gauge = RunObslam("gauge --dataset " + dir + "/ds --quiet", "pinhole_gauge");
+  ASSERT_EQ(gauge.exit_code, 0) << gauge.err;
+  EXPECT_NE(gauge.out.find("null space: translation_x, translation_y, translation_z, yaw\n"), std::string::npos)
+      << gauge.out;
+  EXPECT_NE(gauge.out.find("rad: agree"), std::string::npos) << gauge.out;
+  EXPECT_NE(gauge.out.find("\n  scale "), std::string::npos) << gauge.out;
+  EXPECT_NE(gauge.out.find("PWCS: not compared"), std::string::npos) << gauge.out;
+
   const struct {
     std::string args;
     std::string out;
   } refused[] = {
       {"ekf --dataset " + dir + "/ds --out " + dir + "/ekf", dir + "/ekf"},
-      {"gauge --dataset " + dir + "/ds", ""},
       {"observability --dataset " + dir + "/ds", ""},
       {"observability --scenario " + scenario, ""},
   };

@@ -1,6 +1,7 @@
 obslam_add_test(
   NAME obslam_diagnostics_tests
   SOURCES
+    bearing_tom_test.cc
     biased_observability_test.cc
     gauge_analysis_test.cc
     gauge_directions_test.cc
@@ -14,6 +15,7 @@ obslam_add_test(
     observable_modes_test.cc
     observed_flight_test.cc
     problem_gauges_test.cc
+    pixel_gauges_test.cc
     pwcs_observability_test.cc
     subspace_test.cc
     time_varying_observability_test.cc

@@ -4,7 +4,8 @@
 // The gauge analysis of a dataset (`obslam gauge`): the smoother's problem
 // built from it, solved first when linearised at the solution, analysed by
 // gauge_analysis.h with the map's landmarks that no factor sees (and that are
-// not surveyed) listed as free.
+// not surveyed) listed as free — except for pixel tracks, whose landmarks are
+// the triangulated tracks.
 
 #include "obslam/core/dataset.h"
 #include "obslam/core/status.h"

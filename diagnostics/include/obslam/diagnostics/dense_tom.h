@@ -18,11 +18,13 @@ class BasicDenseTom final : public BasicTomRows<kVehicleDim> {
  public:
   using typename BasicTomRows<kVehicleDim>::VehicleRows;
   using typename BasicTomRows<kVehicleDim>::LandmarkRows;
+  using typename BasicTomRows<kVehicleDim>::BearingProjection;
 
   explicit BasicDenseTom(int num_landmarks) : num_landmarks_(num_landmarks) {}
 
   void AddVehicleRows(const VehicleRows& A) override;
   void AddLandmarkRows(int landmark, const LandmarkRows& A) override;
+  void AddBearingRows(int landmark, const BearingProjection& M, const LandmarkRows& A) override;
 
   int rows() const { return rows_; }
   int columns() const { return kVehicleDim + 3 * num_landmarks_; }
@@ -32,6 +34,7 @@ class BasicDenseTom final : public BasicTomRows<kVehicleDim> {
   struct Block {
     VehicleRows A;
     int landmark;  // -1 for vehicle rows.
+    Eigen::Matrix<double, Eigen::Dynamic, 3> L;  // in the landmark's columns
   };
   int num_landmarks_;
   int rows_ = 0;

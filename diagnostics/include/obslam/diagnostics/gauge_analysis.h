@@ -46,14 +46,16 @@
 // data listed first in fixed_by with that standard deviation.
 // TOM match: the data null space restricted to (x_0, landmarks) against the
 // null space of the time-varying TOM built at the same estimate and keyframe
-// times (time_varying_observability.h, from the keyframe states): they agree
+// times (time_varying_observability.h, from the keyframe states; bearing rows
+// for pixel tracks, whose dictionary has `scale` too): they agree
 // when their dimensions are equal and the largest principal angle is under
 // kSubspacesAgreeRad. Against the paper's PWCS TOM of the estimate (segments
 // found in the specific force, pwcs_segmentation.h, or of pwcs_segment_s
 // seconds when given) the directions in which they differ are named (yaw:
 // the frozen geometry's spurious information). And the paper's linear
 // error-state batch problem (solver/linear_error_state_problem.h) on the same
-// segments: its Jacobian's null space against the PWCS TOM.
+// segments: its Jacobian's null space against the PWCS TOM. (Neither for pixel
+// tracks: the paper's PWCS model has relative-position rows only.)
 
 #include <string>
 #include <vector>
@@ -74,6 +76,7 @@ struct GaugeOptions {
   double weak_translation_m = 1e3;
   double weak_rotation_rad = 1.0;
   double weak_velocity_mps = 1e2;
+  double weak_scale = 0.1;  // relative (pixel tracks' scale entry)
   bool compare_tom = true;
   bool compare_pwcs = true;
   bool linear_model = true;
@@ -145,6 +148,7 @@ struct TomComparison {
   std::vector<std::string> differences;  // "yaw: free in the Jacobian, observable in the PWCS TOM"
   std::string segments;  // PWCS: the segments used, described
   double seconds = 0.0;
+  std::string skipped;  // why it was not computed though asked for
 };
 
 struct GaugeReport {

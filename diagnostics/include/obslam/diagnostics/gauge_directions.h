@@ -28,6 +28,20 @@
 //                       attitude, and observable once the attitude changes.)
 //   accel_bias_x/y/z    db_a = e                     (1 m/s^2)
 //   gyro_bias_x/y/z     db_g = e                     (1 rad/s)
+// For a camera that measures bearings only (pixel tracks), ScaleDirection adds
+//   scale               the world scaled by 1 + 1 about the first camera
+//                       centre c_0 = p_0 + C_0 r_bc: dp_k = p_k - p_0,
+//                       dv_k = v_k, psi = 0, dm = m - c_0, so x0 = (0, v_0, 0)
+//                       (unit "1": a relative change). The bearings are
+//                       unchanged while the attitude is constant; the IMU
+//                       readings while the velocity is (no acceleration): a
+//                       null direction of a monocular flight at constant
+//                       velocity and attitude, observable from the
+//                       accelerometer once the vehicle accelerates, and
+//                       always from a stereo baseline. It shares x0 with the
+//                       velocity entries along v_0 and comes before them: a
+//                       direction is named once, by the first entry that
+//                       holds it.
 // A null space N (of a TOM or a stacked Jacobian, orthonormal columns) holds
 // such an entry when x0 lies in the span of N's first-state rows N_0: some
 // null direction changes the first state exactly that way, the rest of the
@@ -45,6 +59,7 @@
 // is counted once: the dimensions of the named entries plus the unexplained
 // ones sum to the nullity.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,9 +85,15 @@ struct GaugeDirection {
   int dimension() const { return is_landmark() ? 3 : 1; }
 };
 
-// The dictionary: the nine vehicle entries at the first state, then one entry
-// per landmark of the layout.
-std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout, const NavState& first_state);
+// The dictionary: the nine vehicle entries at the first state (with `scale`,
+// ScaleDirection after pitch), then one entry per landmark of the layout.
+std::vector<GaugeDirection> GaugeDictionary(const StateLayout& layout, const NavState& first_state,
+                                            bool scale = false);
+
+// The scale entry at the first state (vehicle_dim coordinates), or nothing
+// when the first velocity is below kScaleMinSpeed (x0 would vanish).
+constexpr double kScaleMinSpeed = 1e-3;  // [m/s]
+std::optional<GaugeDirection> ScaleDirection(const NavState& first_state, int vehicle_dim);
 
 // The entries of a state with bias errors, for gravity vector g_n: the two
 // tilt/bias pairs and the six bias axes (15 coordinates).
@@ -95,6 +116,10 @@ struct GaugeMembership {
   Eigen::MatrixXd directions;
   bool unobservable(const GaugeDirection& g) const { return free_dimensions == g.dimension(); }
 };
+// Whether every column of `directions` lies in the span of `span`'s columns to
+// the angle tolerance (an entry's directions already named by another).
+bool WithinSpan(const Eigen::MatrixXd& directions, const Eigen::MatrixXd& span, double angle_tolerance_rad);
+
 GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& null_space,
                            const NullSpaceColumns& columns, double angle_tolerance_rad);
 

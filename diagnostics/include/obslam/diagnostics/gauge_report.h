@@ -17,7 +17,7 @@
 //                  "max_principal_angle_rad", "agree", "null_space", "unexplained",
 //                  "jacobian_null_space", "jacobian_unexplained", "differences", "segments"},
 //    "tom_match_biases": {same keys, with a constant bias block},
-//    "pwcs": {same keys as tom_match}, "linear_model": {same keys},
+//    "pwcs": {same keys as tom_match}, "linear_model": {same keys} (or {"skipped": why}),
 //    "gauges": [{"name", "status", "fixed_by": [...], "free_in_data", "free_as_posed",
 //                "singular_value", "std", "unit"}],
 //    "elapsed_s"}

@@ -5,16 +5,21 @@
 // stream in: cost linear in the number of row blocks, memory O(L), the stacked
 // matrix never held.
 //
-// Landmark l's rows are [A_i | I] in the columns (x0, dm_l), x0 of V
-// columns (tom_rows.h). A QR factor of them, kept as one (3 + V) x (3 + V)
-// upper-triangular R_l = [R11 R12; 0 R22] (dm_l columns first), is updated with each block by Householder reflections.
-// Eliminating dm_l leaves R22, whose rows span exactly the projection of the
-// A_i that is orthogonal to dm_l (R22^T R22 = sum A_i^T A_i - n_l Abar^T Abar).
-// Stacking every R22 with the vehicle-only rows gives the landmark-free
-// reduced matrix over x0 (V columns), factored the same way. Then
-//   rank(TOM) = rank(reduced) + 3 (number of observed landmarks),
-// and the null space is {(x, dm): x in null(reduced), dm_l = -R11^{-1} R12 x}
-// plus the three axes of every landmark that was never observed.
+// Landmark l's rows are [A_i | I] or, from a camera, M_i [A_i | I] in the
+// columns (x0, dm_l), x0 of V columns (tom_rows.h). A QR factor of them, kept
+// as one (3 + V) x (3 + V) upper-triangular R_l = [R11 R12; 0 R22] (dm_l
+// columns first), is updated with each block by Householder reflections.
+// Eliminating dm_l: with R11 = U S W^T, the rows U^T [R11 R12] = [S W^T |
+// U^T R12] fix w_i^T dm_l = -u_i^T R12 x / s_i where s_i is above the rank
+// rule (numerical_rank.h, relative to s_1), and where it is not (a landmark
+// seen along one ray only: its depth) they leave w_i free (a null direction
+// of its own) and constrain x alone by u_i^T R12 x. The reduced matrix over
+// x0 (V columns) stacks those rows, every R22 and the vehicle-only rows, and is
+// factored the same way. Then
+//   rank(TOM) = rank(reduced) + the kept s_i of every observed landmark
+// (3 each with relative positions), and the null space is {(x, dm): x in
+// null(reduced), dm_l = -W S^+ U^T R12 x} plus the free w_i and the three
+// axes of every landmark that was never observed.
 //
 // The reduced matrix is column-scaled with the column norms of the full TOM's
 // x0 columns before its SVD (numerical_rank.h), so units do not matter; the
@@ -34,11 +39,13 @@ class BasicLandmarkEliminatedTom final : public BasicTomRows<kVehicleDim> {
  public:
   using typename BasicTomRows<kVehicleDim>::VehicleRows;
   using typename BasicTomRows<kVehicleDim>::LandmarkRows;
+  using typename BasicTomRows<kVehicleDim>::BearingProjection;
 
   explicit BasicLandmarkEliminatedTom(int num_landmarks);
 
   void AddVehicleRows(const VehicleRows& A) override;
   void AddLandmarkRows(int landmark, const LandmarkRows& A) override;
+  void AddBearingRows(int landmark, const BearingProjection& M, const LandmarkRows& A) override;
 
   int rows() const { return rows_; }
   int columns() const { return kVehicleDim + 3 * static_cast<int>(landmarks_.size()); }
@@ -53,6 +60,8 @@ class BasicLandmarkEliminatedTom final : public BasicTomRows<kVehicleDim> {
     MatrixB R = MatrixB::Zero();
     int blocks = 0;
   };
+  template <int kRows>
+  void AddRows(int landmark, const Eigen::Matrix<double, kRows, kBlock>& rows);
   std::vector<LandmarkFactor> landmarks_;
   MatrixV R_vehicle_ = MatrixV::Zero();  // factor of the vehicle-only rows.
   Eigen::Matrix<double, kVehicleDim, 1> column_sq_norms_ = Eigen::Matrix<double, kVehicleDim, 1>::Zero();

@@ -37,12 +37,19 @@ void AppendTimeVaryingTomRows(const Trajectory& trajectory,
 
 // The same rows along a flight given as states (an estimate, at the
 // linearisation point of a batch problem): Phi(t_k, t_0) follows from the
-// states at both ends (ins_error_model.h), r_kl = m_l - p_k.
+// states at both ends (ins_error_model.h), r_kl = m_l - p_k. With camera
+// centres r_bc (pixel tracks), the rows are bearing rows (tom_rows.h):
+// M(rho) [H(r_kl) Phi | I], rho = r_kl - C_nb r_bc the ray from the camera
+// centre, M(rho) = [e1 e2]^T / |rho| with e1, e2 orthonormal and normal to rho.
 struct StateEpoch {
   TimeNs t_ns = 0;
   NavState state;
   std::vector<int> landmarks;  // indices into landmarks_n
+  // Empty, or per landmark the centre of the camera that saw it, in the body
+  // frame [m] (bearing rows).
+  std::vector<Eigen::Vector3d> r_bc;
 };
+Eigen::Matrix<double, 2, 3> BearingProjection(const Eigen::Vector3d& rho_n);
 void AppendTimeVaryingTomRows(const StateEpoch& first, const std::vector<StateEpoch>& epochs,
                               const std::vector<Eigen::Vector3d>& landmarks_n, const Eigen::Vector3d& g_n,
                               AttitudeSign sign, TomRows* sink);

@@ -128,6 +128,17 @@ class SmootherProblem {
   // states and biases, so that tracks the earlier trajectory could not
   // triangulate join (initialisation); the landmarks are triangulated anew.
   Status Retriangulate();
+  // One pixel of a track: its keyframe, camera and unit ray in the camera
+  // frame (PinholeCamera::Unproject).
+  struct PixelRay {
+    int keyframe;
+    int camera;
+    Eigen::Vector3d ray_c;
+    Eigen::Vector2d uv;
+  };
+  // Pinhole cameras: per landmark, the pixels its factors hold (empty
+  // otherwise).
+  const std::vector<std::vector<PixelRay>>& pixel_rays() const { return pixel_rays_; }
   // Pinhole cameras: the tracks left out (see above) and their pixels.
   int untriangulated_tracks() const { return untriangulated_tracks_; }
   int untriangulated_pixels() const { return untriangulated_pixels_; }
@@ -155,14 +166,6 @@ class SmootherProblem {
   ceres::ResidualBlockId AddFactor(FactorKind kind, ceres::CostFunction* cost, ceres::LossFunction* loss,
                                    const std::vector<double*>& blocks);
   void Drop(TimeNs t);
-  // One pixel of a track: its keyframe, camera and unit ray in the camera
-  // frame (PinholeCamera::Unproject).
-  struct PixelRay {
-    int keyframe;
-    int camera;
-    Eigen::Vector3d ray_c;
-    Eigen::Vector2d uv;
-  };
   // The triangulated landmark of a track's pixels at the current keyframe
   // states, if every pixel's factor can be evaluated there.
   std::optional<Eigen::Vector3d> Triangulate(const std::vector<PixelRay>& rays) const;
