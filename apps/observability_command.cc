@@ -20,6 +20,12 @@ namespace {
 
 // The whitening noise and the prior of the over-time information, from the
 // flight's camera and prior (observability_over_time.h).
+Status OverTimeTakesTheCamera(const CameraSpec& camera) {
+  if (FLAGS_over_time.empty() || camera.model != CameraModel::kPinhole) return Status::Ok();
+  return Status::Error("--over_time: camera.model: pinhole: the covariance over time takes relative-position "
+                       "measurements only, not pixel tracks yet");
+}
+
 OverTimeOptions OverTimeOf(const CameraSpec& camera, const std::optional<PriorSpec>& prior,
                            const std::optional<double>& landmark_prior_var, bool biases,
                            const std::optional<BiasPriorSpec>& bias_prior) {
@@ -100,8 +106,16 @@ int RunObservability() {
   if (!FLAGS_scenario.empty()) {
     StatusOr<Scenario> scenario = LoadScenario(FLAGS_scenario);
     if (!scenario.ok()) return Fail(scenario.status().message());
-    report = AnalyzeObservability(scenario.value(), options);
-    if (!FLAGS_over_time.empty()) flight = ObservedFlightOfScenario(scenario.value());
+    if (Status s = OverTimeTakesTheCamera(scenario.value().camera); !s.ok()) return Fail(s.message());
+    if (scenario.value().camera.model == CameraModel::kPinhole) {
+      // Bearings: the time-varying analysis of the flight, every landmark in view.
+      flight = ObservedFlightOfScenario(scenario.value());
+      if (!flight.ok()) return Fail(flight.status().message());
+      report = AnalyzeObservability(flight.value(), options);
+    } else {
+      report = AnalyzeObservability(scenario.value(), options);
+      if (!FLAGS_over_time.empty()) flight = ObservedFlightOfScenario(scenario.value());
+    }
     over_time = OverTimeOf(scenario.value().camera, scenario.value().prior, scenario.value().landmark_prior_var,
                            options.biases, scenario.value().bias_prior);
   } else {
@@ -112,6 +126,7 @@ int RunObservability() {
     flight_options.segment_s = FLAGS_pwcs_segment_s;
     StatusOr<Dataset> dataset = ReadDatasetOfFlags("observability");
     if (!dataset.ok()) return Fail(dataset.status().message());
+    if (Status s = OverTimeTakesTheCamera(dataset.value().config.camera); !s.ok()) return Fail(s.message());
     flight = ObservedFlightOfDataset(dataset.value(), FLAGS_dataset, flight_options);
     if (!flight.ok()) return Fail(flight.status().message());
     report = AnalyzeObservability(flight.value(), options);

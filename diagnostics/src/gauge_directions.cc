@@ -1,7 +1,9 @@
 #include "obslam/diagnostics/gauge_directions.h"
 
 #include <cmath>
+#include <algorithm>
 #include <numeric>
+#include <random>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -189,35 +191,77 @@ NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictio
   NullSpaceDescription description;
   const Eigen::Index n = null_space.rows();
   if (null_space.cols() == 0) return description;
-  Eigen::MatrixXd explained(n, 0);
+  // Landmarks wholly in N (never observed, say) are explained by their own
+  // coordinate axes: their rows leave the remainder exactly, so that the rest
+  // is worked out on the other rows (few, where most landmarks are never seen).
+  std::vector<bool> row_explained(static_cast<std::size_t>(n), false);
+  std::vector<Eigen::VectorXd> explained;  // the other named directions
   Eigen::MatrixXd vehicle_explained(n, 0);  // (landmark entries' axes are disjoint from all others)
   for (const GaugeDirection& g : dictionary) {
     const GaugeMembership m = Membership(g, null_space, columns, angle_tolerance_rad);
-    if (!m.unobservable(g)) continue;
+    if (m.free_dimensions == 0) continue;
     if (!g.is_landmark()) {
-      if (WithinSpan(m.directions, vehicle_explained, angle_tolerance_rad)) continue;
+      if (!m.unobservable(g) || WithinSpan(m.directions, vehicle_explained, angle_tolerance_rad)) continue;
       Eigen::MatrixXd grown(n, vehicle_explained.cols() + m.directions.cols());
       grown << vehicle_explained, m.directions;
       vehicle_explained = grown;
     }
-    description.gauges.push_back(g.name);
-    description.gauge_dimensions.push_back(g.dimension());
-    Eigen::MatrixXd grown(n, explained.cols() + m.directions.cols());
-    grown << explained, m.directions;
-    explained = grown;
+    if (g.is_landmark() && m.unobservable(g)) {
+      for (int i = 0; i < 3; ++i) row_explained[static_cast<std::size_t>(g.offset + i)] = true;
+    } else {
+      for (Eigen::Index i = 0; i < m.directions.cols(); ++i) explained.push_back(m.directions.col(i));
+    }
+    // A landmark with one free axis: its depth along the one ray that sees it.
+    description.gauges.push_back(g.is_landmark() && m.free_dimensions == 1 ? g.name + "_depth" : g.name);
+    description.gauge_dimensions.push_back(m.free_dimensions);
   }
-  // The part of N not spanned by the named directions (which lie in N).
-  Eigen::MatrixXd remainder = null_space;
-  if (explained.cols() > 0) {
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd_e(explained, Eigen::ComputeThinU);
+  // The part of N not spanned by the named directions (which lie in N), on
+  // the rows not explained whole.
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index r = 0; r < n; ++r) {
+    if (!row_explained[static_cast<std::size_t>(r)]) rows.push_back(r);
+  }
+  const auto restrict = [&rows](const Eigen::MatrixXd& X) {
+    Eigen::MatrixXd Y(static_cast<Eigen::Index>(rows.size()), X.cols());
+    for (std::size_t i = 0; i < rows.size(); ++i) Y.row(static_cast<Eigen::Index>(i)) = X.row(rows[i]);
+    return Y;
+  };
+  // The restricted rows span at most nullity - 3 (landmarks explained whole)
+  // dimensions: an orthonormal basis of their range from a random sketch
+  // (seeded: the same description every run) stands in for them.
+  const Eigen::MatrixXd restricted = restrict(null_space);
+  const Eigen::Index explained_whole =
+      static_cast<Eigen::Index>(std::count(row_explained.begin(), row_explained.end(), true));
+  const Eigen::Index sketch = std::min<Eigen::Index>(null_space.cols(), null_space.cols() - explained_whole + 8);
+  Eigen::MatrixXd remainder;
+  if (sketch < null_space.cols() && !rows.empty()) {
+    std::mt19937 rng(1);
+    std::normal_distribution<double> normal;
+    Eigen::MatrixXd omega(null_space.cols(), sketch);
+    for (Eigen::Index j = 0; j < omega.cols(); ++j) {
+      for (Eigen::Index i = 0; i < omega.rows(); ++i) omega(i, j) = normal(rng);
+    }
+    const Eigen::BDCSVD<Eigen::MatrixXd> range(restricted * omega, Eigen::ComputeThinU);
+    remainder = range.matrixU().leftCols(DecideRank(range.singularValues(), RankOptions{1e-9}).rank);
+  } else {
+    remainder = restricted;
+  }
+  if (!explained.empty() && !rows.empty()) {
+    Eigen::MatrixXd E_all(n, static_cast<Eigen::Index>(explained.size()));
+    for (std::size_t i = 0; i < explained.size(); ++i) E_all.col(static_cast<Eigen::Index>(i)) = explained[i];
+    const Eigen::BDCSVD<Eigen::MatrixXd> svd_e(restrict(E_all), Eigen::ComputeThinU);
     const RankDecision d = DecideRank(svd_e.singularValues(), RankOptions{1e-9});
     const Eigen::MatrixXd E = svd_e.matrixU().leftCols(d.rank);
-    remainder -= E * (E.transpose() * null_space);
+    remainder -= E * (E.transpose() * remainder);
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd_r(remainder, Eigen::ComputeThinU);
+  if (remainder.size() == 0) return description;
+  const Eigen::BDCSVD<Eigen::MatrixXd> svd_r(remainder, Eigen::ComputeThinU);
   const Eigen::VectorXd s = svd_r.singularValues();
   for (Eigen::Index i = 0; i < s.size(); ++i) {
-    if (s[i] > kRemainder) description.unexplained.push_back(DescribeDirection(columns.name, svd_r.matrixU().col(i)));
+    if (s[i] <= kRemainder) continue;
+    Eigen::VectorXd direction = Eigen::VectorXd::Zero(n);
+    for (std::size_t r = 0; r < rows.size(); ++r) direction[rows[r]] = svd_r.matrixU()(static_cast<Eigen::Index>(r), i);
+    description.unexplained.push_back(DescribeDirection(columns.name, direction));
   }
   return description;
 }

@@ -147,8 +147,16 @@ void AnalyzePwcs(const PwcsModel& pwcs, const std::vector<double>& segment_start
 void FillGauges(const std::vector<GaugeDirection>& dictionary, const StateLayout& layout,
                 const ObservabilityOptions& options, ObservabilityReport* report) {
   const NullSpaceColumns columns = NullSpaceColumns::Of(layout);
+  Eigen::MatrixXd named(layout.columns(), 0);  // the vehicle entries' time-varying null directions so far
   for (const GaugeDirection& g : dictionary) {
     const GaugeMembership t = Membership(g, report->time_varying.rank.null_space, columns, options.angle_tolerance_rad);
+    // A direction an earlier entry names (the velocity along v_0 that scale is).
+    if (!g.is_landmark() && t.free_dimensions > 0) {
+      if (WithinSpan(t.directions, named, options.angle_tolerance_rad)) continue;
+      Eigen::MatrixXd grown(named.rows(), named.cols() + t.directions.cols());
+      grown << named, t.directions;
+      named = grown;
+    }
     GaugeRow row;
     row.name = g.name;
     row.time_varying_observable = !t.unobservable(g);
@@ -246,8 +254,8 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
   if (Status s = CheckBiasOptions(options); !s.ok()) return s;
   if (scenario.camera.model == CameraModel::kPinhole) {
     return Status::Error(scenario.source +
-                         ": camera.model: pinhole: the observability analysis does not take bearing-only "
-                         "measurements yet");
+                         ": camera.model: pinhole: analyse a pinhole scenario as a flight "
+                         "(ObservedFlightOfScenario): bearing rows along it");
   }
   StatusOr<std::unique_ptr<Trajectory>> trajectory_or = MakeTrajectory(scenario);
   if (!trajectory_or.ok()) return trajectory_or.status();
@@ -341,12 +349,13 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const ObservedFlight& flight,
   StateLayout layout;
   layout.landmark_ids = flight.landmark_ids;
   SetLandmarks(layout.landmark_ids, seen_per_epoch, &report);
-  const std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, flight.first.state);
+  const bool bearings = flight.bearing_only();
+  const std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, flight.first.state, bearings);
   report.time_varying = AnalyzeTom(
       [&](TomRows* sink) {
         AppendTimeVaryingTomRows(flight.first, flight.epochs, flight.landmarks_n, flight.g_n, options.sign, sink);
       },
-      3.0 * static_cast<double>(report.observations), layout, dictionary, options);
+      (bearings ? 2.0 : 3.0) * static_cast<double>(report.observations), layout, dictionary, options);
   if (options.biases) {
     AnalyzeBiases(
         [&](BiasedTomRows* sink) {
@@ -355,7 +364,11 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const ObservedFlight& flight,
         layout, flight.first.state, flight.g_n, options, &report);
   }
   const StatesAtEpochs s = Stack(flight.first, flight.epochs);
-  if (s.times.size() >= 2) {
+  if (bearings) {
+    report.no_pwcs = "the paper's PWCS model has relative-position measurements only, not bearings";
+  } else if (s.times.size() < 2) {
+    report.no_pwcs = "the flight has a single epoch";
+  } else {
     const PwcsModel pwcs =
         MakePwcsModelFromStates(s.times, s.states, s.seen_at, flight.landmarks_n, flight.g_n, flight.segment_boundaries);
     report.segments_source = flight.segments_source;

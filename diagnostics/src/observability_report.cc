@@ -97,7 +97,7 @@ std::string FormatObservabilityText(const ObservabilityReport& r) {
            ", " + ToString(r.time_varying.method) + ", " + std::to_string(r.time_varying.rows) +
            " rows\n  null space:       " + NullSpaceText(r.time_varying) +
            "\n  observable modes: " + ModesText(r.time_varying) +
-           "\n(no PWCS analysis: the flight has a single epoch)\n";
+           "\n(no PWCS analysis: " + r.no_pwcs + ")\n";
     return out + BiasText(r);
   }
   out += "PWCS local observability per segment (r frozen at the segment start; segments: " + r.segments_source +
@@ -162,7 +162,7 @@ nlohmann::ordered_json ObservabilityJson(const ObservabilityReport& r) {
                   {"transition", ToString(r.options.transition)},
                   {"relative_tolerance", r.options.rank.relative_tolerance},
                   {"angle_tolerance_rad", r.options.angle_tolerance_rad}};
-  j["pwcs"] = r.has_pwcs ? SubspaceJson(r.pwcs) : nlohmann::ordered_json(nullptr);
+  j["pwcs"] = r.has_pwcs ? SubspaceJson(r.pwcs) : nlohmann::ordered_json{{"skipped", r.no_pwcs}};
   nlohmann::ordered_json segments = nlohmann::ordered_json::array();
   for (const SegmentLom& s : r.segments) {
     nlohmann::ordered_json js = SubspaceJson(s.lom);

@@ -15,11 +15,15 @@ namespace obslam {
 
 namespace {
 
-// Every landmark id observed or listed, ascending, and its index.
+bool Pixels(const Dataset& d) { return d.config.camera.model == CameraModel::kPinhole; }
+
+// Every landmark id observed or listed, ascending, and its index. (Pixel
+// tracks: the tracks only; landmarks.csv is the simulator's whole map.)
 std::map<int, int> LandmarkIndex(const Dataset& d) {
   std::set<int> ids;
   for (const Observation& o : d.observations) ids.insert(o.landmark_id);
-  if (d.landmarks) {
+  for (const PixelObservation& o : d.pixel_observations) ids.insert(o.track_id);
+  if (d.landmarks && !Pixels(d)) {
     for (const LandmarkSpec& lm : *d.landmarks) ids.insert(lm.id);
   }
   std::map<int, int> index;
@@ -34,27 +38,41 @@ bool FromTruth(const Dataset& d, const std::map<int, int>& index, ObservedFlight
   if (!truth.ok() || !d.landmarks) return false;
   std::map<int, Eigen::Vector3d> known;
   for (const LandmarkSpec& lm : *d.landmarks) known[lm.id] = lm.m_n;
-  if (known.size() != index.size()) return false;
+  for (const auto& [id, l] : index) {
+    if (known.count(id) == 0) return false;
+  }
   const TimeNs t0 = d.imu.front().t_ns;
   if (!truth.value().Covers(t0)) return false;
   f->first = {t0, truth.value().At(t0), {}, {}};
-  std::map<TimeNs, std::vector<int>> seen;
+  const auto inside = [&](TimeNs t) { return t >= t0 && t <= d.imu.back().t_ns; };
+  std::map<TimeNs, StateEpoch> seen;
   for (const Observation& o : d.observations) {
-    if (o.t_ns < t0 || o.t_ns > d.imu.back().t_ns) continue;
+    if (!inside(o.t_ns)) continue;
     if (!truth.value().Covers(o.t_ns)) return false;
-    seen[o.t_ns].push_back(index.at(o.landmark_id));
+    seen[o.t_ns].landmarks.push_back(index.at(o.landmark_id));
   }
-  for (auto& [t, landmarks] : seen) {
-    std::sort(landmarks.begin(), landmarks.end());
-    f->epochs.push_back({t, truth.value().At(t), landmarks, {}});
+  const std::vector<PinholeCamera>& cameras = d.config.camera.pinhole_cameras;
+  for (const PixelObservation& o : d.pixel_observations) {
+    if (!inside(o.t_ns)) continue;
+    if (!truth.value().Covers(o.t_ns)) return false;
+    StateEpoch& e = seen[o.t_ns];
+    e.landmarks.push_back(index.at(o.track_id));
+    e.r_bc.push_back(cameras[static_cast<std::size_t>(o.camera)].r_b());
+  }
+  for (auto& [t, e] : seen) {
+    if (e.r_bc.empty()) std::sort(e.landmarks.begin(), e.landmarks.end());
+    e.t_ns = t;
+    e.state = truth.value().At(t);
+    f->epochs.push_back(std::move(e));
   }
   for (const auto& [id, l] : index) f->landmarks_n.push_back(known.at(id));
   f->source = "the ground truth";
   return true;
 }
 
-// The smoother's estimate as the flight.
-Status FromEstimate(const Dataset& d, const std::map<int, int>& index, const SmootherOptions& smoother,
+// The smoother's estimate as the flight. Pixel tracks: the triangulated
+// tracks only (`index` is replaced by theirs), with their pixels' cameras.
+Status FromEstimate(const Dataset& d, std::map<int, int>* index, const SmootherOptions& smoother,
                     ObservedFlight* f) {
   RefineOptions options;
   options.smoother = smoother;
@@ -67,14 +85,32 @@ Status FromEstimate(const Dataset& d, const std::map<int, int>& index, const Smo
   }
   const SmootherProblem& p = *refined.value().problem;
   f->first = {p.keyframe_time(0), p.State(0), {}, {}};
-  std::map<int, std::vector<int>> seen;  // keyframe -> landmark indices
-  for (const SmootherProblem::BodyObservation& o : p.body_observations()) {
-    seen[o.keyframe].push_back(index.at(p.landmark_id(o.landmark)));
+  std::map<int, StateEpoch> seen;  // keyframe -> what it sees
+  if (Pixels(d)) {
+    index->clear();
+    for (int l = 0; l < p.num_landmarks(); ++l) index->emplace(p.landmark_id(l), 0);
+    int next = 0;
+    for (auto& [id, i] : *index) i = next++;
+    const std::vector<PinholeCamera>& cameras = d.config.camera.pinhole_cameras;
+    for (std::size_t l = 0; l < p.pixel_rays().size(); ++l) {
+      for (const SmootherProblem::PixelRay& ray : p.pixel_rays()[l]) {
+        StateEpoch& e = seen[ray.keyframe];
+        e.landmarks.push_back(index->at(p.landmark_id(static_cast<int>(l))));
+        e.r_bc.push_back(cameras[static_cast<std::size_t>(ray.camera)].r_b());
+      }
+    }
   }
-  for (auto& [k, landmarks] : seen) {
-    std::sort(landmarks.begin(), landmarks.end());
-    landmarks.erase(std::unique(landmarks.begin(), landmarks.end()), landmarks.end());
-    f->epochs.push_back({p.keyframe_time(k), p.State(k), landmarks, {}});
+  for (const SmootherProblem::BodyObservation& o : p.body_observations()) {
+    seen[o.keyframe].landmarks.push_back(index->at(p.landmark_id(o.landmark)));
+  }
+  for (auto& [k, e] : seen) {
+    if (e.r_bc.empty()) {
+      std::sort(e.landmarks.begin(), e.landmarks.end());
+      e.landmarks.erase(std::unique(e.landmarks.begin(), e.landmarks.end()), e.landmarks.end());
+    }
+    e.t_ns = p.keyframe_time(k);
+    e.state = p.State(k);
+    f->epochs.push_back(std::move(e));
   }
   std::map<int, Eigen::Vector3d> estimated;
   for (int l = 0; l < p.num_landmarks(); ++l) estimated[p.landmark_id(l)] = p.Landmark(l);
@@ -82,7 +118,7 @@ Status FromEstimate(const Dataset& d, const std::map<int, int>& index, const Smo
   if (d.landmarks) {
     for (const LandmarkSpec& lm : *d.landmarks) listed[lm.id] = lm.m_n;
   }
-  for (const auto& [id, l] : index) {
+  for (const auto& [id, l] : *index) {
     const auto e = estimated.find(id);
     f->landmarks_n.push_back(e != estimated.end() ? e->second : listed.at(id));
   }
@@ -119,32 +155,26 @@ void FindSegments(const Dataset& d, const DatasetFlightOptions& options, Observe
 StatusOr<ObservedFlight> ObservedFlightOfDataset(const Dataset& d, const std::string& name,
                                                  const DatasetFlightOptions& options) {
   if (d.imu.size() < 2) return Status::Error(name + ": imu.csv needs at least 2 samples");
-  if (d.config.camera.model == CameraModel::kPinhole) {
-    return Status::Error(name + ": camera.model: pinhole: the observability analysis does not take pixel tracks yet");
+  if (Pixels(d) ? d.pixel_observations.empty() : d.observations.empty()) {
+    return Status::Error(name + (Pixels(d) ? ": tracks.csv has no pixels" : ": observations.csv has no observations"));
   }
-  if (d.observations.empty()) return Status::Error(name + ": observations.csv has no observations");
   ObservedFlight f;
   f.name = name;
   f.camera = ToString(d.config.camera.model);
   f.g_n = d.config.gravity_n();
-  const std::map<int, int> index = LandmarkIndex(d);
-  for (const auto& [id, l] : index) f.landmark_ids.push_back(id);
+  std::map<int, int> index = LandmarkIndex(d);
   if (!FromTruth(d, index, &f)) {
     f.epochs.clear();
     f.landmarks_n.clear();
-    if (Status s = FromEstimate(d, index, options.smoother, &f); !s.ok()) return s;
+    if (Status s = FromEstimate(d, &index, options.smoother, &f); !s.ok()) return s;
   }
+  for (const auto& [id, l] : index) f.landmark_ids.push_back(id);
   if (f.epochs.empty()) return Status::Error(name + ": no observation inside the IMU log");
   FindSegments(d, options, &f);
   return f;
 }
 
 StatusOr<ObservedFlight> ObservedFlightOfScenario(const Scenario& scenario) {
-  if (scenario.camera.model == CameraModel::kPinhole) {
-    return Status::Error(scenario.source +
-                         ": camera.model: pinhole: this version simulates pixel tracks, but the observability "
-                         "analysis does not take bearing-only measurements yet");
-  }
   StatusOr<std::unique_ptr<Trajectory>> trajectory_or = MakeTrajectory(scenario);
   if (!trajectory_or.ok()) return trajectory_or.status();
   const Trajectory& trajectory = *trajectory_or.value();
@@ -156,8 +186,25 @@ StatusOr<ObservedFlight> ObservedFlightOfScenario(const Scenario& scenario) {
   f.source = "the scenario's trajectory";
   f.g_n = trajectory.gravity_n();
   f.first = {trajectory.start_ns(), trajectory.Sample(trajectory.start_ns()).state, {}, {}};
+  const bool pixels = scenario.camera.model == CameraModel::kPinhole;
   for (const CameraEpoch& e : schedule.value().epochs) {
-    if (!e.landmarks.empty()) f.epochs.push_back({e.t_ns, trajectory.Sample(e.t_ns).state, e.landmarks, {}});
+    if (e.landmarks.empty()) continue;
+    StateEpoch epoch{e.t_ns, trajectory.Sample(e.t_ns).state, {}, {}};
+    if (!pixels) {
+      epoch.landmarks = e.landmarks;
+    } else {
+      // Every landmark in view of a camera, a bearing from each camera that sees it.
+      for (int l : e.landmarks) {
+        const Eigen::Vector3d y_b =
+            epoch.state.C_nb.transpose() * (scenario.landmarks[static_cast<std::size_t>(l)].m_n - epoch.state.p_n);
+        for (std::size_t c = 0; c < scenario.camera.pinhole_cameras.size(); ++c) {
+          if (!InPinholeView(scenario.camera, c, y_b)) continue;
+          epoch.landmarks.push_back(l);
+          epoch.r_bc.push_back(scenario.camera.pinhole_cameras[c].r_b());
+        }
+      }
+    }
+    f.epochs.push_back(std::move(epoch));
   }
   for (const LandmarkSpec& lm : scenario.landmarks) {
     f.landmark_ids.push_back(lm.id);

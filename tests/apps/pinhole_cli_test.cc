@@ -1,6 +1,7 @@
 // Pixel-track datasets from the command line: simulate writes them, refine
-// estimates from them, gauge analyses them, and the commands that do not take
-// them yet refuse them with a message, writing nothing.
+// estimates from them, gauge and observability analyse them, and what does not
+// take them yet (the EKF, the covariance over time) refuses them with a
+// message, writing nothing.
 
 #include <filesystem>
 #include <fstream>
@@ -36,7 +37,7 @@ camera:
   tracks: {per_frame: 30, length_s: [1, 3], outlier_fraction: 0.1, range: [0.5, 30]}
 )";
 
-TEST(PinholeCli, SimulateRefineGaugeAndTheOtherCommandsRefuse) {
+TEST(PinholeCli, SimulateRefineAnalyseAndWhatDoesNotTakeThemRefuses) {
   const std::string dir = testing::FreshTempDir("pinhole_cli");
   const std::string scenario = dir + "/pinhole.yaml";
   std::ofstream(scenario) << kScenario;
@@ -69,13 +70,27 @@ TEST(PinholeCli, SimulateRefineGaugeAndTheOtherCommandsRefuse) {
   EXPECT_NE(gauge.out.find("\n  scale "), std::string::npos) << gauge.out;
   EXPECT_NE(gauge.out.find("PWCS: not compared"), std::string::npos) << gauge.out;
 
+  // The observability analysis along the truth, bearing rows, no PWCS (the
+  // scenario with fewer landmarks: every one in view is analysed).
+  std::string small = kScenario;
+  small.replace(small.find("count: 1500"), 11, "count: 200");
+  std::ofstream(dir + "/small.yaml") << small;
+  for (const std::string& source : {"--dataset " + dir + "/ds", "--scenario " + dir + "/small.yaml"}) {
+    const auto o = RunObslam("observability " + source, "pinhole_observability");
+    ASSERT_EQ(o.exit_code, 0) << source << ": " << o.err;
+    const std::size_t line = o.out.find("null space:       translation_x, translation_y, translation_z, yaw");
+    ASSERT_NE(line, std::string::npos) << source << ": " << o.out;
+    const std::string null_space = o.out.substr(line, o.out.find('\n', line) - line);
+    EXPECT_EQ(null_space.find("scale"), std::string::npos) << source << ": stereo fixes the scale: " << null_space;
+    EXPECT_NE(o.out.find("no PWCS analysis"), std::string::npos) << source;
+  }
+
   const struct {
     std::string args;
     std::string out;
   } refused[] = {
       {"ekf --dataset " + dir + "/ds --out " + dir + "/ekf", dir + "/ekf"},
-      {"observability --dataset " + dir + "/ds", ""},
-      {"observability --scenario " + scenario, ""},
+      {"observability --scenario " + scenario + " --over_time " + dir + "/over_time", dir + "/over_time"},
   };
   for (const auto& c : refused) {
     const auto r = RunObslam(c.args + " --quiet", "pinhole_refused");

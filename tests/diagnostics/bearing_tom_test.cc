@@ -5,6 +5,7 @@
 // when a single camera moves at constant velocity and attitude.
 
 #include <random>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -14,6 +15,7 @@
 #include "obslam/core/segments_trajectory.h"
 #include "obslam/core/yaw_translation.h"
 #include "obslam/diagnostics/dense_tom.h"
+#include "obslam/diagnostics/gauge_directions.h"
 #include "obslam/diagnostics/landmark_eliminated_tom.h"
 #include "obslam/diagnostics/numerical_rank.h"
 #include "obslam/diagnostics/subspace.h"
@@ -149,6 +151,13 @@ TEST(BearingTom, EliminationMatchesTheDenseMatrixAndFindsFreeDepths) {
       depth.segment<3>(9 + 15) = f.landmarks_n[5] - seen.state.p_n - seen.state.C_nb * seen.r_bc.back();
       EXPECT_LT(RelativeResidual(Q, depth), 1e-14);
       EXPECT_LT(MaxPrincipalAngle(depth, fast.null_space), 1e-8);
+      // Named as such, next to the gauge.
+      const StateLayout layout{1, {0, 1, 2, 3, 4, 5}, false};
+      const NullSpaceDescription d = DescribeNullSpace(GaugeDictionary(layout, f.x0, /*scale=*/true),
+                                                       fast.null_space, NullSpaceColumns::Of(layout), 1e-6);
+      EXPECT_EQ(d.gauges, (std::vector<std::string>{"translation_x", "translation_y", "translation_z", "yaw",
+                                                    "landmark_5_depth"}));
+      EXPECT_TRUE(d.unexplained.empty());
     }
   }
 }

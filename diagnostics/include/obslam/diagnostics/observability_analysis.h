@@ -99,6 +99,7 @@ struct ObservabilityReport {
   // specific force (pwcs_segmentation.h) of a pose-file flight or a recorded
   // one; absent only for a flight of a single epoch.
   bool has_pwcs = false;
+  std::string no_pwcs;  // why not, when not
   std::string segments_source;
   std::vector<SegmentLom> segments;
   SubspaceAnalysis pwcs;
@@ -128,12 +129,17 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
 // the change points of its PWCS segments. The time-varying TOM comes from
 // the states (Phi between them, time_varying_observability.h), the PWCS model
 // from the states between the change points (pwcs_model.h).
+// A flight's states at its first time and at its camera epochs, with what
+// each epoch sees; with the camera centres of every observation (StateEpoch's
+// r_bc) the measurements are bearings (pixel tracks): the time-varying TOM
+// has bearing rows, the dictionary `scale`, and no PWCS analysis applies.
 struct ObservedFlight {
   std::string name;
   std::string camera;
   std::string source;
   StateEpoch first;
   std::vector<StateEpoch> epochs;
+  bool bearing_only() const { return !epochs.empty() && !epochs.front().r_bc.empty(); }
   std::vector<int> landmark_ids;
   std::vector<Eigen::Vector3d> landmarks_n;
   Eigen::Vector3d g_n = GravityNav(9.81);

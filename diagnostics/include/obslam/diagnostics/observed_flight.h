@@ -6,7 +6,8 @@
 // log gets the PWCS and time-varying analyses, not only scenario files.
 //
 // A scenario: its true trajectory sampled at the first time and at every
-// camera epoch of its schedule; its own segments for the PWCS model, or those
+// camera epoch of its schedule (pinhole cameras: every landmark in view of
+// each camera, a bearing each — a frontend that tracks everything it sees); its own segments for the PWCS model, or those
 // found in the trajectory's specific force (at the IMU rate, with its
 // accelerometer noise) when it is a pose file.
 //
@@ -14,7 +15,8 @@
 // epoch when it covers them all and landmarks.csv gives every observed
 // landmark; otherwise the smoother's estimate (refine, solver/refine.h) at its
 // keyframes, and its landmarks. The schedule: which landmarks each camera
-// epoch observes (observations.csv). Landmarks of landmarks.csv that nothing
+// epoch observes (observations.csv; pixel tracks: tracks.csv, a bearing per
+// pixel with its camera's centre, and the tracks as the landmarks). Landmarks of landmarks.csv that nothing
 // observes enter as never seen. The PWCS segments: the change points of the
 // nav-frame specific force of the IMU log along those states
 // (pwcs_segmentation.h, with the accelerometer noise of dataset.yaml), or
