@@ -102,7 +102,13 @@ Status RetriangulateFromSolution(const Dataset& dataset, const RefineOptions& op
 // chi-square of 100 per pixel.
 constexpr double kOutlierTrackProbability = 0.999;
 
-std::set<int> OutlierTracks(const SmootherProblem& p) {
+struct TrackTest {
+  std::set<int> outliers;  // track ids
+  int tracks = 0;
+  double chi_square_per_dof = 0.0;  // over every track
+};
+
+TrackTest OutlierTracks(const SmootherProblem& p) {
   std::map<int, std::pair<double, int>> chi_square;  // landmark index -> (sum |r|^2, pixels)
   for (FactorKind kind : {FactorKind::kLandmark, FactorKind::kKnownLandmark}) {
     for (ceres::ResidualBlockId id : p.factors(kind)) {
@@ -116,14 +122,24 @@ std::set<int> OutlierTracks(const SmootherProblem& p) {
       ++pixels;
     }
   }
-  std::set<int> outliers;
+  TrackTest test;
+  double total = 0.0;
+  int total_dof = 0;
   for (const auto& [l, sum_pixels] : chi_square) {
     const auto [sum, pixels] = sum_pixels;
     const int dof = std::max(1, 2 * pixels - (p.landmark_known(l) ? 0 : 3));
-    if (sum > ChiSquareQuantile(kOutlierTrackProbability, dof)) outliers.insert(p.landmark_id(l));
+    if (sum > ChiSquareQuantile(kOutlierTrackProbability, dof)) test.outliers.insert(p.landmark_id(l));
+    total += sum;
+    total_dof += dof;
   }
-  return outliers;
+  test.tracks = static_cast<int>(chi_square.size());
+  test.chi_square_per_dof = total_dof > 0 ? total / total_dof : 0.0;
+  return test;
 }
+
+// More tracks than this share failing the test says that the pixel noise of
+// dataset.yaml is too small for the residuals, not that the tracks are wrong.
+constexpr double kMaxOutlierShare = 0.5;
 
 // Solves again without the outlier tracks (OutlierTracks), from the
 // solution. Outliers pull the first solution, and with it the residuals of
@@ -136,7 +152,17 @@ constexpr int kOutlierRounds = 3;
 
 Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options, RefineResult* r) {
   if (!Pixels(dataset) || !r->solve.converged) return Status::Ok();
-  std::set<int> outliers = OutlierTracks(*r->problem);
+  const TrackTest first = OutlierTracks(*r->problem);
+  if (first.outliers.size() > kMaxOutlierShare * first.tracks) {
+    char text[320];
+    std::snprintf(text, sizeof(text),
+                  "%zu of %d pixel tracks fail the outlier test (chi-square per degree of freedom %.3g): the "
+                  "pixel noise of dataset.yaml (%g px) looks too small for these residuals; none rejected",
+                  first.outliers.size(), first.tracks, first.chi_square_per_dof, dataset.config.camera.pixel_noise);
+    r->solve.warnings.push_back(text);
+    return Status::Ok();
+  }
+  std::set<int> outliers = first.outliers;
   std::set<int> rejected;
   std::size_t rejected_pixels = 0;
   for (int round = 0; round < kOutlierRounds && outliers != rejected; ++round) {
@@ -163,7 +189,7 @@ Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options,
     if (!r->solve.converged) break;
     StatusOr<std::unique_ptr<SmootherProblem>> all = SmootherProblem::Build(dataset, options.smoother, r->problem.get());
     if (!all.ok()) break;
-    outliers = OutlierTracks(*all.value());
+    outliers = OutlierTracks(*all.value()).outliers;
   }
   if (rejected.empty()) return Status::Ok();
   r->rejected_track_ids.assign(rejected.begin(), rejected.end());

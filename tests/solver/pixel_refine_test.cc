@@ -2,6 +2,7 @@
 // stereo and monocular flights from the exact start and from a prior draw
 // converge to the truth within the noise, at a cost the pixel noise explains.
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -154,6 +155,28 @@ TEST(PixelRefine, OutlierTracksAreRejectedAfterConvergence) {
   EXPECT_GT(rejected.cost_per_residual, 0.75);
   EXPECT_LT(rejected.cost_per_residual, 1.05);
   EXPECT_LT(rejected.mean_position_nees, 16.3);
+}
+
+// Pixels noisier than dataset.yaml says fail the outlier test nearly all:
+// that is the noise model, not the tracks, and nothing is rejected.
+TEST(PixelRefine, AnUnderstatedPixelNoiseRejectsNothingAndSaysSo) {
+  const obslam::Scenario s = LoadScenarioFromString(Scenario(true, "1", "0"), "pixels.yaml").value();
+  SimulationOptions sim;
+  sim.exact_initial = true;
+  sim.seed = 3;
+  Dataset d = SimulateDataset(s, sim).value().dataset;
+  d.config.camera.pixel_noise = 0.2;
+  RefineOptions options;
+  options.smoother.progress = false;
+  options.covariance = false;
+  StatusOr<RefineResult> r = Refine(d, options);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_TRUE(r.value().solve.converged);
+  EXPECT_TRUE(r.value().rejected_track_ids.empty());
+  const auto& w = r.value().warnings;
+  EXPECT_TRUE(std::any_of(w.begin(), w.end(), [](const std::string& m) {
+    return m.find("looks too small for these residuals; none rejected") != std::string::npos;
+  }));
 }
 
 }  // namespace
