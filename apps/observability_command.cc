@@ -107,15 +107,8 @@ int RunObservability() {
     StatusOr<Scenario> scenario = LoadScenario(FLAGS_scenario);
     if (!scenario.ok()) return Fail(scenario.status().message());
     if (Status s = OverTimeTakesTheCamera(scenario.value().camera); !s.ok()) return Fail(s.message());
-    if (scenario.value().camera.model == CameraModel::kPinhole) {
-      // Bearings: the time-varying analysis of the flight, every landmark in view.
-      flight = ObservedFlightOfScenario(scenario.value());
-      if (!flight.ok()) return Fail(flight.status().message());
-      report = AnalyzeObservability(flight.value(), options);
-    } else {
-      report = AnalyzeObservability(scenario.value(), options);
-      if (!FLAGS_over_time.empty()) flight = ObservedFlightOfScenario(scenario.value());
-    }
+    report = AnalyzeObservability(scenario.value(), options);
+    if (!FLAGS_over_time.empty()) flight = ObservedFlightOfScenario(scenario.value());
     over_time = OverTimeOf(scenario.value().camera, scenario.value().prior, scenario.value().landmark_prior_var,
                            options.biases, scenario.value().bias_prior);
   } else {

@@ -11,6 +11,7 @@
 #include "obslam/core/trajectory.h"
 #include "obslam/diagnostics/dense_tom.h"
 #include "obslam/diagnostics/landmark_eliminated_tom.h"
+#include "obslam/diagnostics/observed_flight.h"
 #include "obslam/diagnostics/pwcs_observability.h"
 #include "obslam/diagnostics/state_layout.h"
 #include "obslam/diagnostics/subspace.h"
@@ -253,9 +254,10 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
   const auto start_time = std::chrono::steady_clock::now();
   if (Status s = CheckBiasOptions(options); !s.ok()) return s;
   if (scenario.camera.model == CameraModel::kPinhole) {
-    return Status::Error(scenario.source +
-                         ": camera.model: pinhole: analyse a pinhole scenario as a flight "
-                         "(ObservedFlightOfScenario): bearing rows along it");
+    // Bearings: the time-varying analysis along the flight, every landmark in view.
+    StatusOr<ObservedFlight> flight = ObservedFlightOfScenario(scenario);
+    if (!flight.ok()) return flight.status();
+    return AnalyzeObservability(flight.value(), options);
   }
   StatusOr<std::unique_ptr<Trajectory>> trajectory_or = MakeTrajectory(scenario);
   if (!trajectory_or.ok()) return trajectory_or.status();

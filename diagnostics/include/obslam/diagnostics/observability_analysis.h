@@ -120,6 +120,8 @@ struct ObservabilityReport {
   double elapsed_s = 0.0;
 };
 
+// A pinhole scenario is analysed as its flight (observed_flight.h's
+// ObservedFlightOfScenario: bearing rows, no PWCS).
 StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
                                                    const ObservabilityOptions& options);
 
