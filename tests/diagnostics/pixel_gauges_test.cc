@@ -5,6 +5,7 @@
 // the data and only the first-state prior's velocity holds it).
 
 #include <algorithm>
+#include <optional>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -48,9 +49,10 @@ Dataset PixelDataset(bool stereo, const std::string& segments) {
   return d;
 }
 
-GaugeReport Analyze(const Dataset& d) {
+GaugeReport Analyze(const Dataset& d, std::optional<BiasMode> biases = std::nullopt) {
   SmootherOptions smoother;
   smoother.progress = false;
+  smoother.biases = biases;
   StatusOr<GaugeReport> r = AnalyzeDatasetGauges(d, smoother, GaugeOptions{}, Linearization::kInitial);
   EXPECT_TRUE(r.ok()) << r.status().message();
   return std::move(r).value();
@@ -93,6 +95,20 @@ void ExpectTheFourGauges(const GaugeReport& r, const std::string& what) {
 TEST(PixelGauges, GeneralMotionLeavesTranslationAndYawForStereoAndMonocular) {
   ExpectTheFourGauges(Analyze(PixelDataset(true, kManoeuvres)), "stereo");
   ExpectTheFourGauges(Analyze(PixelDataset(false, kManoeuvres)), "monocular");
+}
+
+// With a constant bias block the Jacobian meets the TOM with bias errors
+// (bearing rows as well); at constant attitude the tilt/bias pairs are free in
+// the data and held by the priors.
+TEST(PixelGauges, ConstantBiasesMatchTheBiasedTomWithBearingRows) {
+  const GaugeReport r = Analyze(PixelDataset(true, kManoeuvres), BiasMode::kConstant);
+  EXPECT_EQ(r.bias_blocks, 1);
+  ASSERT_TRUE(r.time_varying_biases.computed);
+  EXPECT_TRUE(r.time_varying_biases.agree);
+  EXPECT_LT(r.time_varying_biases.max_principal_angle_rad, 1e-6);
+  EXPECT_TRUE(Contains(r.time_varying_biases.tom_description.gauges, "roll_accel_bias"));
+  EXPECT_TRUE(Contains(r.time_varying_biases.tom_description.gauges, "pitch_accel_bias"));
+  EXPECT_EQ(Entry(r, "roll_accel_bias").free_in_data, 1);
 }
 
 TEST(PixelGauges, StereoAtConstantVelocityKeepsTheScale) {
