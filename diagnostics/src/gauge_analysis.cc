@@ -209,9 +209,9 @@ GaugeEntry WholeProblemEntry(std::string name, const char* unit, double weak_lim
   const bool weak = 1.0 / data_information > weak_limit;
   e.status = weak ? GaugeStatus::kWeaklyFixed : GaugeStatus::kFixed;
   const double prior_information = e.std > 0.0 && std::isfinite(e.std) ? 1.0 / e.std : 0.0;
+  const std::string suffix = e.unit == "1" ? "" : " " + e.unit;  // (scale: relative)
   e.fixed_by.insert(e.fixed_by.begin(), std::string("the data (") + (weak ? "weakly: " : "") + "std " +
-                                            FormatG(1.0 / data_information, 3) + (e.unit == "1" ? "" : " ") +
-                                            (e.unit == "1" ? "" : e.unit) + " alone)");
+                                            FormatG(1.0 / data_information, 3) + suffix + " alone)");
   e.std = 1.0 / std::hypot(data_information, prior_information);
   e.singular_value = data_information;
   return e;

@@ -9,6 +9,7 @@
 #include "obslam/core/pwcs_segmentation.h"
 #include "obslam/core/text_table.h"
 #include "obslam/diagnostics/landmark_eliminated_tom.h"
+#include "obslam/diagnostics/observed_flight.h"
 #include "obslam/diagnostics/pwcs_observability.h"
 #include "obslam/diagnostics/subspace.h"
 #include "obslam/diagnostics/time_varying_observability.h"
@@ -92,37 +93,6 @@ std::vector<std::vector<int>> SeenAt(const SmootherProblem& p, const GaugeCoordi
   return seen;
 }
 
-// The keyframes with observations as TOM epochs at the estimate: their layout
-// landmarks, and for pixel tracks the centre of the camera of each pixel
-// (bearing rows).
-std::vector<StateEpoch> ObservationEpochs(const SmootherProblem& p, const GaugeCoordinates& c) {
-  std::vector<StateEpoch> at(static_cast<std::size_t>(p.num_keyframes()));
-  for (int k = 0; k < p.num_keyframes(); ++k) {
-    at[static_cast<std::size_t>(k)].t_ns = p.keyframe_time(k);
-    at[static_cast<std::size_t>(k)].state = c.states[static_cast<std::size_t>(k)];
-  }
-  if (c.bearing_only) {
-    const std::vector<PinholeCamera>& cameras = p.dataset().config.camera.pinhole_cameras;
-    for (std::size_t landmark = 0; landmark < p.pixel_rays().size(); ++landmark) {
-      const int l = c.layout_landmark_of[landmark];
-      if (l < 0) continue;
-      for (const SmootherProblem::PixelRay& ray : p.pixel_rays()[landmark]) {
-        StateEpoch& e = at[static_cast<std::size_t>(ray.keyframe)];
-        e.landmarks.push_back(l);
-        e.r_bc.push_back(cameras[static_cast<std::size_t>(ray.camera)].r_b());
-      }
-    }
-  } else {
-    const std::vector<std::vector<int>> seen = SeenAt(p, c);
-    for (std::size_t k = 0; k < seen.size(); ++k) at[k].landmarks = seen[k];
-  }
-  std::vector<StateEpoch> epochs;
-  for (StateEpoch& e : at) {
-    if (!e.landmarks.empty()) epochs.push_back(std::move(e));
-  }
-  return epochs;
-}
-
 // "[0.0 s, 30.0 s, f_n (0, 0, 9.81)] ...": start (from the first keyframe),
 // duration and specific force of each segment.
 std::string DescribeSegments(const PwcsModel& model) {
@@ -177,7 +147,8 @@ Status CompareWithToms(SmootherProblem* p, const GaugeCoordinates& c, const Eige
   const RankOptions rank{options.null_space.relative_tolerance, options.null_space.min_gap};
   if (options.compare_tom) {
     const auto t = std::chrono::steady_clock::now();
-    const std::vector<StateEpoch> epochs = ObservationEpochs(*p, c);
+    const std::vector<StateEpoch> epochs =
+        ProblemEpochs(*p, [&](int l) { return c.layout_landmark_of[static_cast<std::size_t>(l)]; });
     LandmarkEliminatedTom tom(c.layout.num_landmarks());
     AppendTimeVaryingTomRows({p->keyframe_time(0), c.states.front(), {}, {}}, epochs, c.landmarks_n, g_n,
                              AttitudeSign::kConsistent, &tom);

@@ -85,33 +85,13 @@ Status FromEstimate(const Dataset& d, std::map<int, int>* index, const SmootherO
   }
   const SmootherProblem& p = *refined.value().problem;
   f->first = {p.keyframe_time(0), p.State(0), {}, {}};
-  std::map<int, StateEpoch> seen;  // keyframe -> what it sees
   if (Pixels(d)) {
     index->clear();
     for (int l = 0; l < p.num_landmarks(); ++l) index->emplace(p.landmark_id(l), 0);
     int next = 0;
     for (auto& [id, i] : *index) i = next++;
-    const std::vector<PinholeCamera>& cameras = d.config.camera.pinhole_cameras;
-    for (std::size_t l = 0; l < p.pixel_rays().size(); ++l) {
-      for (const SmootherProblem::PixelRay& ray : p.pixel_rays()[l]) {
-        StateEpoch& e = seen[ray.keyframe];
-        e.landmarks.push_back(index->at(p.landmark_id(static_cast<int>(l))));
-        e.r_bc.push_back(cameras[static_cast<std::size_t>(ray.camera)].r_b());
-      }
-    }
   }
-  for (const SmootherProblem::BodyObservation& o : p.body_observations()) {
-    seen[o.keyframe].landmarks.push_back(index->at(p.landmark_id(o.landmark)));
-  }
-  for (auto& [k, e] : seen) {
-    if (e.r_bc.empty()) {
-      std::sort(e.landmarks.begin(), e.landmarks.end());
-      e.landmarks.erase(std::unique(e.landmarks.begin(), e.landmarks.end()), e.landmarks.end());
-    }
-    e.t_ns = p.keyframe_time(k);
-    e.state = p.State(k);
-    f->epochs.push_back(std::move(e));
-  }
+  f->epochs = ProblemEpochs(p, [&](int l) { return index->at(p.landmark_id(l)); });
   std::map<int, Eigen::Vector3d> estimated;
   for (int l = 0; l < p.num_landmarks(); ++l) estimated[p.landmark_id(l)] = p.Landmark(l);
   std::map<int, Eigen::Vector3d> listed;
@@ -120,7 +100,11 @@ Status FromEstimate(const Dataset& d, std::map<int, int>* index, const SmootherO
   }
   for (const auto& [id, l] : *index) {
     const auto e = estimated.find(id);
-    f->landmarks_n.push_back(e != estimated.end() ? e->second : listed.at(id));
+    const auto m = listed.find(id);
+    // (Neither: observed only outside the IMU log, so never seen here; its
+    // columns are empty whatever its position.)
+    f->landmarks_n.push_back(e != estimated.end() ? e->second
+                                                  : (m != listed.end() ? m->second : Eigen::Vector3d::Zero()));
   }
   f->source = "the smoother's estimate (no ground truth covering every epoch and landmark)";
   return Status::Ok();
@@ -228,6 +212,37 @@ StatusOr<ObservedFlight> ObservedFlightOfScenario(const Scenario& scenario) {
   for (std::size_t i = 1; i < found.size(); ++i) f.segment_boundaries.push_back(found[i].start_ns);
   f.segments_source = "found in the specific force of the trajectory (" + std::to_string(found.size()) + ")";
   return f;
+}
+
+std::vector<StateEpoch> ProblemEpochs(const SmootherProblem& p, const std::function<int(int)>& index) {
+  std::vector<StateEpoch> at(static_cast<std::size_t>(p.num_keyframes()));
+  const std::vector<PinholeCamera>& cameras = p.dataset().config.camera.pinhole_cameras;
+  for (std::size_t l = 0; l < p.pixel_rays().size(); ++l) {
+    const int i = index(static_cast<int>(l));
+    if (i < 0) continue;
+    for (const SmootherProblem::PixelRay& ray : p.pixel_rays()[l]) {
+      StateEpoch& e = at[static_cast<std::size_t>(ray.keyframe)];
+      e.landmarks.push_back(i);
+      e.r_bc.push_back(cameras[static_cast<std::size_t>(ray.camera)].r_b());
+    }
+  }
+  for (const SmootherProblem::BodyObservation& o : p.body_observations()) {
+    const int i = index(o.landmark);
+    if (i >= 0) at[static_cast<std::size_t>(o.keyframe)].landmarks.push_back(i);
+  }
+  std::vector<StateEpoch> epochs;
+  for (int k = 0; k < p.num_keyframes(); ++k) {
+    StateEpoch& e = at[static_cast<std::size_t>(k)];
+    if (e.landmarks.empty()) continue;
+    if (e.r_bc.empty()) {
+      std::sort(e.landmarks.begin(), e.landmarks.end());
+      e.landmarks.erase(std::unique(e.landmarks.begin(), e.landmarks.end()), e.landmarks.end());
+    }
+    e.t_ns = p.keyframe_time(k);
+    e.state = p.State(k);
+    epochs.push_back(std::move(e));
+  }
+  return epochs;
 }
 
 }  // namespace obslam

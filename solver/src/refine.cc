@@ -59,17 +59,31 @@ void ReportBiasesHeldByPrior(const SmootherProblem& p, const MarginalCovariances
                           "clear call): " + shared);
   }
 }
-// Replaces r's problem by `again`, built from the same keyframes, and solves
-// it from there; the reports add up.
-void SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& options, RefineResult* r) {
-  const SolveReport first_solve = r->solve;
+// Replaces r's converged problem by `again`, built from the same keyframes,
+// and solves it from there; the reports add up. When that solve does not
+// converge, r keeps its problem and solution, with a warning naming `why`
+// (the iterations spent count all the same); returns whether it converged.
+bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& options, const std::string& why,
+                RefineResult* r) {
+  SolveReport solve = Solve(options.smoother, again.get());
+  const SolveReport& first = r->solve;
+  solve.iterations += first.iterations;
+  solve.initialization_iterations += first.initialization_iterations;
+  solve.initialization_s += first.total_s;
+  solve.total_s += first.total_s;
+  solve.warnings.insert(solve.warnings.begin(), first.warnings.begin(), first.warnings.end());
+  if (!solve.converged) {
+    SolveReport kept = first;
+    kept.iterations = solve.iterations;
+    kept.total_s = solve.total_s;
+    kept.warnings.push_back("solving again " + why + " did not converge (" + solve.termination +
+                            "); the solution before is kept");
+    r->solve = std::move(kept);
+    return false;
+  }
   r->problem = std::move(again);
-  r->solve = Solve(options.smoother, r->problem.get());
-  r->solve.iterations += first_solve.iterations;
-  r->solve.initialization_iterations += first_solve.initialization_iterations;
-  r->solve.initialization_s += first_solve.total_s;
-  r->solve.total_s += first_solve.total_s;
-  r->solve.warnings.insert(r->solve.warnings.begin(), first_solve.warnings.begin(), first_solve.warnings.end());
+  r->solve = std::move(solve);
+  return true;
 }
 
 bool Pixels(const Dataset& dataset) { return dataset.config.camera.model == CameraModel::kPinhole; }
@@ -89,7 +103,7 @@ Status RetriangulateFromSolution(const Dataset& dataset, const RefineOptions& op
                  "solving again\n", first.num_landmarks(), first.num_landmarks() + first.untriangulated_tracks(),
                  again.value()->num_landmarks());
   }
-  SolveAgain(std::move(again).value(), options, r);
+  SolveAgain(std::move(again).value(), options, "with the tracks triangulated from the solution", r);
   return Status::Ok();
 }
 
@@ -183,13 +197,21 @@ Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options,
       std::fprintf(stderr, "refine: %zu tracks judged outliers (%zu pixels); solving without them\n",
                    outliers.size(), dataset.pixel_observations.size() - kept.pixel_observations.size());
     }
-    SolveAgain(std::move(again).value(), options, r);
+    if (!SolveAgain(std::move(again).value(), options,
+                    "without " + std::to_string(outliers.size()) + " outlier tracks", r)) {
+      break;
+    }
     rejected = outliers;
     rejected_pixels = dataset.pixel_observations.size() - kept.pixel_observations.size();
-    if (!r->solve.converged) break;
     StatusOr<std::unique_ptr<SmootherProblem>> all = SmootherProblem::Build(dataset, options.smoother, r->problem.get());
     if (!all.ok()) break;
     outliers = OutlierTracks(*all.value()).outliers;
+    if (round + 1 == kOutlierRounds && outliers != rejected) {
+      r->solve.warnings.push_back("the outlier tracks had not settled after " + std::to_string(kOutlierRounds) +
+                                  " rounds: " + std::to_string(outliers.size()) +
+                                  " fail the test at the final solution, " + std::to_string(rejected.size()) +
+                                  " are rejected");
+    }
   }
   if (rejected.empty()) return Status::Ok();
   r->rejected_track_ids.assign(rejected.begin(), rejected.end());

@@ -22,13 +22,16 @@
 // (pwcs_segmentation.h, with the accelerometer noise of dataset.yaml), or
 // segments of segment_s seconds when it is positive.
 
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "obslam/core/dataset.h"
 #include "obslam/core/scenario.h"
 #include "obslam/core/status.h"
 #include "obslam/diagnostics/observability_analysis.h"
 #include "obslam/solver/smoother_options.h"
+#include "obslam/solver/smoother_problem.h"
 
 namespace obslam {
 
@@ -41,6 +44,13 @@ StatusOr<ObservedFlight> ObservedFlightOfDataset(const Dataset& dataset, const s
                                                  const DatasetFlightOptions& options);
 
 StatusOr<ObservedFlight> ObservedFlightOfScenario(const Scenario& scenario);
+
+// The keyframes of a smoother problem that observe something, as TOM epochs
+// at its current states: what each sees, as index(l) of the problem's
+// landmark l (left out when negative; ascending and once each for relative
+// observations), and for pixel tracks one entry per pixel with the centre of
+// its camera (bearing rows).
+std::vector<StateEpoch> ProblemEpochs(const SmootherProblem& p, const std::function<int(int)>& index);
 
 }  // namespace obslam
 
