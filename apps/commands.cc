@@ -102,7 +102,7 @@ const std::vector<Command>& Commands() {
        "sigma exceeds 5 deg and landmarks are estimated, where their additive\n"
        "corrections fail).",
        {"dataset", "out", "overwrite", "variant", "landmark_init", "nis_gate", "sign", "frozen_geometry_s", "landmark_window_s",
-        "biases", "update", "alignment", "quiet"},
+        "track_depth_sigma", "biases", "update", "alignment", "quiet"},
        &RunEkf},
       {"gauge", "null space of the stacked Jacobian, its match with the TOM, and the gauge table",
        "obslam gauge --dataset DIR [--gauge prior|fixed|free] [--format text|json]",

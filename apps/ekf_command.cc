@@ -36,6 +36,7 @@ int RunEkf() {
   options.nis_gate_probability = FLAGS_nis_gate;
   options.frozen_geometry_s = FLAGS_frozen_geometry_s;
   options.landmark_window_s = FLAGS_landmark_window_s;
+  options.max_depth_sigma_ratio = FLAGS_track_depth_sigma;
   StatusOr<OutputFolder> out = PrepareOutFolder("ekf", "", {FLAGS_dataset});
   if (!out.ok()) return Fail(out.status().message());
 
@@ -69,10 +70,16 @@ int RunEkf() {
   table.AddRow({"epochs, landmarks", std::to_string(r.estimate.t_ns.size()) + ", " +
                                          std::to_string(r.estimate.landmarks.size())});
   table.AddRow({"observations", std::to_string(r.observations) + " (" + std::to_string(r.updates) + " updates, " +
-                                    std::to_string(r.initialized) + " initialising, " + std::to_string(r.rejected) +
-                                    " rejected by the gate)"});
+                                    std::to_string(r.initialized) + " initialising, " +
+                                    (r.measurement_dim == 2 ? std::to_string(r.waiting) + " waiting, " : "") +
+                                    std::to_string(r.rejected) + " rejected by the gate)"});
+  if (r.measurement_dim == 2) {
+    table.AddRow({"tracks never triangulated", std::to_string(r.untriangulated_tracks) + " (" +
+                                                   std::to_string(r.untriangulated_pixels) + " pixels)"});
+  }
   if (r.updates > 0 && options.variant != EkfVariant::kTruth) {
-    table.AddRow({"mean NIS", FormatF(r.nis_sum / r.updates, 3) + " (3 when consistent)"});
+    table.AddRow({"mean NIS", FormatF(r.nis_sum / r.updates, 3) + " (" + std::to_string(r.measurement_dim) +
+                                  " when consistent)"});
   }
   table.AddRow({"lost", r.lost ? "at " + FormatF(r.lost->at_s, 2) + " s" : "no"});
   table.AddRow({"wall time [s]", FormatF(r.wall_time_s, 3) + " (propagation " + FormatF(r.propagation_s, 3) +

@@ -78,6 +78,9 @@ DEFINE_string(real_imu_scenario, "examples/euroc-v1-02-simulated-imu.yaml",
               "walks (needs ../shared/data)");
 DEFINE_string(map_sizes, "2,5,10,20,50,100,200,500,1000",
               "numbers of landmarks of the map_size benchmark, comma-separated");
+DEFINE_double(track_depth_sigma, 0.1,
+              "EKF, pixel tracks: a track enters the state once its triangulated point's depth sigma is at most "
+              "this fraction of its depth");
 DEFINE_double(landmark_window_s, 0.0,
               "EKF: marginalise a landmark out of the state once it has not been seen for this long [s], keeping "
               "the state to the landmarks in view (0: keep every landmark, EKF-SLAM)");
@@ -95,6 +98,7 @@ const std::vector<FlagRange>& FlagRanges() {
       {"nis_gate", 0.0, 1.0, false, true, "", "a chi-square probability; 0 turns the gate off"},
       {"frozen_geometry_s", 0.0, 1e6, false, false, "s", "a segment length; 0 is the true r(t)"},
       {"landmark_window_s", 0.0, 1e6, false, false, "s", "a time since the last observation; 0 keeps every landmark"},
+      {"track_depth_sigma", 0.0, 1e6, true, false, "", "a fraction of the depth"},
       {"runs", 2.0, 10000.0, false, false, "", "Monte-Carlo runs"},
   };
   return kRanges;

@@ -56,6 +56,7 @@ DECLARE_string(update);
 DECLARE_string(alignment);
 DECLARE_double(frozen_geometry_s);
 DECLARE_double(landmark_window_s);
+DECLARE_double(track_depth_sigma);
 DECLARE_int32(runs);
 DECLARE_string(parts);
 DECLARE_string(real_imu_scenario);

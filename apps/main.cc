@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
+
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
@@ -89,6 +91,14 @@ int main(int argc, char** argv) {
   // Past a file-size limit (ulimit -f) write(2) then fails with EFBIG, which
   // is reported with the file's name, instead of the process being killed.
   std::signal(SIGXFSZ, SIG_IGN);
+  // The EKF's epoch updates allocate matrices of a few MB whose sizes change
+  // every epoch; glibc would map and unmap each one (mmap above its
+  // threshold, trimming the heap after free), and the page faults of
+  // touching fresh pages doubled `obslam ekf`'s time on dense pixel tracks
+  // (README: the EKF on pixel tracks). Serving them from the heap and
+  // keeping it costs no peak memory: the peak is reached either way.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);
   return obslam::apps::Main(argc, argv);

@@ -13,6 +13,7 @@
 #include <gflags/gflags.h>
 
 #include "obslam/core/scenario_loader.h"
+#include "obslam/evaluation/benchmark_flights.h"
 #include "obslam/evaluation/monte_carlo.h"
 
 DEFINE_int32(runs, 25, "Monte-Carlo runs (seeds 1..runs)");
@@ -22,29 +23,6 @@ DEFINE_int32(threads, 2, "runs in parallel");
 namespace obslam::evaluation {
 namespace {
 
-// Three segments of different specific force (the accelerometer sees the
-// motion change), forward cameras 10 cm apart (camera z = body x).
-std::string PixelScenario(bool stereo) {
-  std::string yaml =
-      "name: pixel-consistency-" + std::string(stereo ? "stereo" : "mono") + "\n"
-      "initial: {position: [0, 0, 2], velocity: [1.5, 0, 0]}\n"
-      "trajectory: {kind: segments, segments: [{duration: 4, specific_force: [0, 0.4, 9.81]},"
-      " {duration: 4, specific_force: [0.3, -0.4, 10.1]}, {duration: 4, specific_force: [-0.2, 0, 9.6]}]}\n"
-      "landmarks: {random: {count: 2500, min: [-2, -15, -4], max: [40, 15, 8], seed: 2}}\n"
-      "imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.05}\n"
-      "prior: {position_var: 1.0e-4, velocity_var: 1.0e-4, attitude_var: 1.0e-4}\n"
-      "camera:\n  model: pinhole\n  rate_hz: 10\n  pixel_noise: 1\n  cameras:\n"
-      "    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, 0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],\n"
-      "       intrinsics: [400, 400, 319.5, 239.5], distortion_model: radial-tangential,\n"
-      "       distortion_coefficients: [-0.25, 0.06, 0.0005, -0.0003]}\n";
-  if (stereo) {
-    yaml +=
-        "    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, -0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],\n"
-        "       intrinsics: [405, 402, 321, 238], distortion_model: none}\n";
-  }
-  return yaml + "  tracks: {per_frame: 40, length_s: [1, 3], range: [0.5, 30]}\n";
-}
-
 int Run() {
   if (FLAGS_cameras != "stereo" && FLAGS_cameras != "mono" && FLAGS_cameras != "both") {
     std::fprintf(stderr, "pixel_consistency: --cameras must be stereo, mono or both\n");
@@ -52,7 +30,7 @@ int Run() {
   }
   for (const bool stereo : {true, false}) {
     if (FLAGS_cameras == (stereo ? "mono" : "stereo")) continue;
-    StatusOr<Scenario> scenario = LoadScenarioFromString(PixelScenario(stereo), "pixel-consistency.yaml");
+    StatusOr<Scenario> scenario = LoadScenarioFromString(SwervePixelScenarioYaml(stereo), "pixel-consistency.yaml");
     if (!scenario.ok()) {
       std::fprintf(stderr, "pixel_consistency: %s\n", scenario.status().message().c_str());
       return 1;

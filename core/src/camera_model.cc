@@ -91,4 +91,16 @@ bool ErrorStateMeasurementJacobian(CameraModel model, const Eigen::Vector3d& p_n
   return true;
 }
 
+bool PixelErrorStateJacobian(const PinholeCamera& camera, const Eigen::Vector3d& p_n, const Eigen::Matrix3d& C_nb,
+                             const Eigen::Vector3d& m_n, AttitudeSign sign, PixelJacobian* H) {
+  const Eigen::Vector3d r_n = m_n - p_n;
+  Eigen::Vector2d uv;
+  Eigen::Matrix<double, 2, 3> J_pi;
+  if (!camera.Project(camera.CameraFromBody(C_nb.transpose() * r_n), &uv, &J_pi)) return false;
+  const Eigen::Matrix<double, 2, 3> M = J_pi * camera.C_bc().transpose() * C_nb.transpose();
+  H->vehicle = M * RelativePositionJacobianVehicle(r_n, sign);
+  H->landmark = M;
+  return true;
+}
+
 }  // namespace obslam

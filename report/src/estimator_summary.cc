@@ -87,6 +87,12 @@ nlohmann::ordered_json EkfSummaryJson(const EkfResult& r, const TruthEvaluation&
   j["dropped_observations"] = r.dropped;
   j["skipped_observations"] = r.skipped;
   j["initialized"] = r.initialized;
+  if (r.measurement_dim == 2) {
+    j["pixel_tracks"] = {{"waiting_pixels", r.waiting},
+                         {"untriangulated_tracks", r.untriangulated_tracks},
+                         {"untriangulated_pixels", r.untriangulated_pixels}};
+  }
+  j["nis_dof"] = r.measurement_dim;
   const int nis_count = r.options.variant == EkfVariant::kTruth ? 0 : r.updates;
   j["mean_nis"] = nis_count > 0 ? nlohmann::ordered_json(r.nis_sum / nis_count) : nlohmann::ordered_json(nullptr);
   j["nis_gate"] = std::isfinite(r.gate) ? nlohmann::ordered_json(r.gate) : nlohmann::ordered_json(nullptr);

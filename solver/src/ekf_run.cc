@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <unordered_map>
 
@@ -46,6 +47,24 @@ Eigen::Matrix<double, 9, 9> PriorCovariance(const PriorSpec& prior) {
       Eigen::Vector3d::Constant(prior.attitude_var);
   return d.asDiagonal();
 }
+// One camera epoch: observations [begin, end) of the dataset's (pixel)
+// observations, all at t.
+struct EpochRange {
+  TimeNs t;
+  std::size_t begin, end;
+};
+template <class Row>
+std::vector<EpochRange> EpochsOf(const std::vector<Row>& rows) {
+  std::vector<EpochRange> epochs;
+  for (std::size_t i = 0; i < rows.size();) {
+    const std::size_t begin = i;
+    for (; i < rows.size() && rows[i].t_ns == rows[begin].t_ns; ++i) {
+    }
+    epochs.push_back({rows[begin].t_ns, begin, i});
+  }
+  return epochs;
+}
+
 Status TruthCoverageError(TimeNs t) {
   return Status::Error("the covariance simulation (variant truth) needs ground truth over the whole IMU log; it "
                        "ends before t = " + std::to_string(ToSeconds(t)) + " s");
@@ -70,9 +89,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   const auto start = Clock::now();
   const DatasetConfig& c = dataset.config;
   if (dataset.imu.size() < 2) return Status::Error("dataset: imu.csv needs at least 2 samples");
-  if (c.camera.model == CameraModel::kPinhole) {
-    return Status::Error("dataset.yaml: camera.model: pinhole: the EKF does not update from pixel tracks yet");
-  }
+  const bool pixels = c.camera.model == CameraModel::kPinhole;
   if (!c.prior) {
     return Status::Error("dataset.yaml: the EKF needs the initial state's prior (prior: position_var, velocity_var, "
                          "attitude_var); it has no free-gauge mode");
@@ -100,7 +117,11 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   Eigen::Matrix<double, 9, 9> P0 = PriorCovariance(*c.prior);
   std::optional<TimeNs> aligned_until;
   const bool additive = options.variant == EkfVariant::kStandard || options.variant == EkfVariant::kFej;
-  const bool align = !simulate_covariance &&
+  if (pixels && options.alignment == StartAlignment::kOn) {
+    return Status::Error("--alignment on: the start's alignment takes 3-vector landmark observations, not pixel "
+                         "tracks (--alignment off)");
+  }
+  const bool align = !simulate_covariance && !pixels &&
                      (options.alignment == StartAlignment::kOn ||
                       (options.alignment == StartAlignment::kAuto && additive && ObservesEstimatedLandmarks(dataset) &&
                        std::sqrt(c.prior->attitude_var) > kAutoAlignAttitudeSigmaDeg * kDegToRad));
@@ -127,9 +148,15 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
 
   r.options = resolved;
   r.gate = ekf.gate();
-  const std::vector<Observation>& obs = dataset.observations;
-  std::size_t j = 0;
-  for (; j < obs.size() && obs[j].t_ns < t0; ++j) ++r.dropped;
+  r.measurement_dim = ekf.measurement_dim();
+  const std::vector<EpochRange> epochs = pixels ? EpochsOf(dataset.pixel_observations) : EpochsOf(dataset.observations);
+  const auto landmark_of = [&](std::size_t i) {
+    return pixels ? dataset.pixel_observations[i].track_id : dataset.observations[i].landmark_id;
+  };
+  const double landmark_window_s =
+      pixels && options.landmark_window_s == 0.0 ? kPixelTrackWindowS : options.landmark_window_s;
+  std::size_t e = 0;
+  for (; e < epochs.size() && epochs[e].t < t0; ++e) r.dropped += static_cast<int>(epochs[e].end - epochs[e].begin);
   long frozen_segment = -1;
   // False when the covariance simulation leaves the ground truth.
   auto propagate = [&](const ImuSample& sample, TimeNs until) {
@@ -143,20 +170,26 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     r.propagation_s += Since(t);
     return true;
   };
-  std::vector<Observation> epoch;
-  FilterDivergenceMonitor divergence(t0);
+  FilterDivergenceMonitor divergence(t0, ekf.measurement_dim());
   std::optional<TimeNs> last_update;
   std::unordered_map<int, TimeNs> last_seen;
   std::map<int, ErrorStateEkf::RetiredLandmark> retired;  // by id
   std::optional<LostFilter> overflowed;  // the estimate stopped being finite
+  struct {
+    int tracks = 0, pixels = 0;
+    void Add(const ErrorStateEkf::DroppedTracks& d) {
+      tracks += d.tracks;
+      pixels += d.pixels;
+    }
+  } untriangulated;  // pixel tracks that never entered the state
   for (std::size_t k = 0; k < dataset.imu.size(); ++k) {
     const bool last = k + 1 == dataset.imu.size();
     const TimeNs t_end = last ? dataset.imu[k].t_ns : dataset.imu[k + 1].t_ns;
-    while (j < obs.size() && (obs[j].t_ns < t_end || (last && obs[j].t_ns == t_end))) {
-      if (!propagate(dataset.imu[k], obs[j].t_ns)) return TruthCoverageError(obs[j].t_ns);
-      epoch.clear();
-      const TimeNs te = obs[j].t_ns;
-      for (; j < obs.size() && obs[j].t_ns == te; ++j) epoch.push_back(obs[j]);
+    while (e < epochs.size() && (epochs[e].t < t_end || (last && epochs[e].t == t_end))) {
+      const EpochRange& epoch = epochs[e++];
+      const TimeNs te = epoch.t;
+      const int epoch_size = static_cast<int>(epoch.end - epoch.begin);
+      if (!propagate(dataset.imu[k], te)) return TruthCoverageError(te);
       const auto t = Clock::now();
       if (simulate_covariance) {
         ekf.SetTruth(truth->At(te));
@@ -176,29 +209,45 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
       const bool skip = in_start || (last_update && te - *last_update < FromSeconds(options.min_update_interval_s));
       if (!skip) last_update = te;
       if (in_start) {
-        r.alignment->observations += static_cast<int>(epoch.size());
+        r.alignment->observations += epoch_size;
       } else if (skip) {
-        r.skipped += static_cast<int>(epoch.size());
+        r.skipped += epoch_size;
       }
-      const ErrorStateEkf::EpochStats s = skip ? ErrorStateEkf::EpochStats{} : ekf.Update(epoch);
-      if (options.landmark_window_s > 0.0) {
-        for (const Observation& o : epoch) last_seen[o.landmark_id] = te;
-        const TimeNs window = FromSeconds(options.landmark_window_s);
-        for (int l = ekf.num_landmarks() - 1; l >= 0; --l) {
+      ErrorStateEkf::EpochStats s;
+      if (!skip && pixels) {
+        s = ekf.UpdatePixels({dataset.pixel_observations.begin() + static_cast<std::ptrdiff_t>(epoch.begin),
+                              dataset.pixel_observations.begin() + static_cast<std::ptrdiff_t>(epoch.end)});
+      } else if (!skip) {
+        s = ekf.Update({dataset.observations.begin() + static_cast<std::ptrdiff_t>(epoch.begin),
+                        dataset.observations.begin() + static_cast<std::ptrdiff_t>(epoch.end)});
+      }
+      if (landmark_window_s > 0.0) {
+        for (std::size_t i = epoch.begin; i < epoch.end; ++i) last_seen[landmark_of(i)] = te;
+        const TimeNs window = FromSeconds(landmark_window_s);
+        std::vector<int> out_of_view;
+        for (int l = 0; l < ekf.num_landmarks(); ++l) {
           const auto seen = last_seen.find(ekf.landmark_id(l));
-          if (seen != last_seen.end() && te - seen->second > window) {
-            const ErrorStateEkf::RetiredLandmark gone = ekf.Marginalize(l);
-            retired[gone.id] = gone;
-          }
+          if (seen != last_seen.end() && te - seen->second > window) out_of_view.push_back(l);
         }
+        for (const ErrorStateEkf::RetiredLandmark& gone : ekf.Marginalize(out_of_view)) retired[gone.id] = gone;
+        if (pixels) untriangulated.Add(ekf.DropWaitingTracks(te - window));
       }
       r.update_s += Since(t);
-      r.observations += skip ? 0 : static_cast<int>(epoch.size());
+      r.observations += skip ? 0 : epoch_size;
       r.updates += s.updates;
       r.rejected += s.rejected;
       r.initialized += s.initialized;
+      r.waiting += s.waiting;
       r.nis_sum += s.nis_sum;
-      if (!simulate_covariance) divergence.AddEpoch(te, s.updates + s.rejected, s.rejected, s.nis_sum);
+      if (!simulate_covariance) {
+        // A pixel track's initialisation passes a gate of its own; the tracks
+        // that fail it are outliers of the frontend (up to a tenth of the
+        // tracks, all of the first tests while far tracks wait), not a sign
+        // of a lost filter, whose in-state updates fail.
+        const int unscored = pixels ? s.initialized : 0;
+        const int rejected = s.rejected - s.rejected_tracks;
+        divergence.AddEpoch(te, s.updates + rejected + unscored, rejected, s.nis_sum, unscored);
+      }
       if (!IsFinite(ekf)) {
         // The run ends at the last finite epoch: what follows would be
         // written as inf and nan.
@@ -218,7 +267,14 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     if (overflowed) break;
     if (!last && !propagate(dataset.imu[k], t_end)) return TruthCoverageError(t_end);
   }
-  if (!overflowed) r.dropped += static_cast<int>(obs.size() - j);
+  if (!overflowed) {
+    for (; e < epochs.size(); ++e) r.dropped += static_cast<int>(epochs[e].end - epochs[e].begin);
+  }
+  if (pixels) {
+    untriangulated.Add(ekf.DropWaitingTracks(std::numeric_limits<TimeNs>::max()));
+    r.untriangulated_tracks = untriangulated.tracks;
+    r.untriangulated_pixels = untriangulated.pixels;
+  }
   if (overflowed && r.estimate.t_ns.empty()) {
     return Status::Error("the EKF's estimate overflowed at its first epoch (t = " + std::to_string(overflowed->at_s) +
                          " s): nothing to write");
@@ -240,6 +296,12 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   if (r.skipped > 0) {
     r.warnings.push_back(std::to_string(r.skipped) + " observations were skipped (updates at most every " +
                          std::to_string(options.min_update_interval_s) + " s)");
+  }
+  if (r.untriangulated_tracks > 0) {
+    r.warnings.push_back(std::to_string(r.untriangulated_tracks) + " pixel tracks (" +
+                         std::to_string(r.untriangulated_pixels) +
+                         " pixels) never triangulated (too little parallax, or points behind a camera) and were "
+                         "left out");
   }
   if (r.dropped > 0) {
     r.warnings.push_back(std::to_string(r.dropped) + " observations outside the IMU log were left out");

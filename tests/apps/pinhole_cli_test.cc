@@ -1,7 +1,7 @@
 // Pixel-track datasets from the command line: simulate writes them, refine
-// estimates from them, gauge and observability analyse them, and what does not
-// take them yet (the EKF, the covariance over time) refuses them with a
-// message, writing nothing.
+// and every EKF variant estimate from them, gauge and observability analyse
+// them, and what does not take them (the covariance over time, the EKF's
+// start alignment) refuses them with a message, writing nothing.
 
 #include <filesystem>
 #include <fstream>
@@ -37,7 +37,7 @@ camera:
   tracks: {per_frame: 30, length_s: [1, 3], outlier_fraction: 0.1, range: [0.5, 30]}
 )";
 
-TEST(PinholeCli, SimulateRefineAnalyseAndWhatDoesNotTakeThemRefuses) {
+TEST(PinholeCli, SimulateRefineEkfAnalyseAndWhatDoesNotTakeThemRefuses) {
   const std::string dir = testing::FreshTempDir("pinhole_cli");
   const std::string scenario = dir + "/pinhole.yaml";
   std::ofstream(scenario) << kScenario;
@@ -85,20 +85,40 @@ TEST(PinholeCli, SimulateRefineAnalyseAndWhatDoesNotTakeThemRefuses) {
     EXPECT_NE(o.out.find("no PWCS analysis"), std::string::npos) << source;
   }
 
+  // Every EKF variant on the pixel tracks: the outlier tracks fail the
+  // gate of their first update.
+  for (const std::string variant : {"standard", "fej", "invariant", "truth"}) {
+    const std::string out = dir + "/ekf-" + variant;
+    const auto ekf = RunObslam("ekf --dataset " + dir + "/ds --out " + out + " --variant " + variant, "pinhole_ekf");
+    ASSERT_EQ(ekf.exit_code, 0) << variant << ": " << ekf.err;
+    if (variant != "truth") {
+      EXPECT_NE(ekf.out.find("(2 when consistent)"), std::string::npos) << variant << ": " << ekf.out;
+    }
+    const std::string ekf_summary = ReadAll(out + "/summary.json");
+    EXPECT_NE(ekf_summary.find("\"nis_dof\": 2"), std::string::npos) << ekf_summary;
+    EXPECT_NE(ekf_summary.find("\"untriangulated_tracks\""), std::string::npos) << ekf_summary;
+    EXPECT_NE(ekf_summary.find("\"lost\": null"), std::string::npos) << variant << ": " << ekf_summary;
+    if (variant != "truth") EXPECT_EQ(ekf_summary.find("\"rejected\": 0,"), std::string::npos) << ekf_summary;
+    for (const char* f : {"trajectory.tum", "landmarks.csv", "std_over_time.csv"}) {
+      EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << variant << ": " << f;
+    }
+  }
+
   const struct {
     std::string args;
     std::string out;
+    std::string message;
   } refused[] = {
-      {"ekf --dataset " + dir + "/ds --out " + dir + "/ekf", dir + "/ekf"},
-      {"observability --scenario " + scenario + " --over_time " + dir + "/over_time", dir + "/over_time"},
+      {"ekf --dataset " + dir + "/ds --out " + dir + "/ekf-aligned --alignment on", dir + "/ekf-aligned",
+       "--alignment on"},
+      {"observability --scenario " + scenario + " --over_time " + dir + "/over_time", dir + "/over_time",
+       "camera.model: pinhole"},
   };
   for (const auto& c : refused) {
     const auto r = RunObslam(c.args + " --quiet", "pinhole_refused");
     EXPECT_NE(r.exit_code, 0) << c.args;
-    EXPECT_NE(r.err.find("camera.model: pinhole"), std::string::npos) << c.args << ": " << r.err;
-    if (!c.out.empty()) {
-      EXPECT_FALSE(std::filesystem::exists(c.out)) << c.out;
-    }
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(c.out)) << c.out;
   }
   std::filesystem::remove_all(dir);
 }

@@ -73,6 +73,45 @@ TEST(CameraModel, ErrorStateJacobianMatchesNumericThroughTheErrorState) {
   }
 }
 
+TEST(CameraModel, PixelErrorStateJacobianMatchesNumericThroughTheErrorState) {
+  // EuRoC cam0's intrinsics and distortion, mounted rotated and offset on
+  // the body; both attitude signs (the paper's flips the psi columns).
+  const LensDistortion distortion =
+      LensDistortion::Create(DistortionModel::kRadialTangential, {-0.2834, 0.0740, 0.00019, 1.8e-05}).value();
+  const Eigen::Matrix3d C_bc = RotationFromRpy(Eigen::Vector3d(-1.6, 0.05, 0.3));
+  const PinholeCamera camera =
+      PinholeCamera::Create({458.654, 457.296, 367.215, 248.375}, distortion, 752, 480, C_bc,
+                            Eigen::Vector3d(0.07, -0.02, 0.01))
+          .value();
+  const Eigen::Vector3d p_hat(3, -2, 1);
+  const Eigen::Matrix3d C_hat = RotationFromRpy(Eigen::Vector3d(0.2, 0.1, -0.4));
+  // A landmark 4 m along the camera's axis, off to the side of the image.
+  const Eigen::Vector3d m_hat =
+      p_hat + C_hat * (camera.r_b() + camera.C_bc() * Eigen::Vector3d(1.2, -0.7, 4.0));
+  for (AttitudeSign sign : {AttitudeSign::kConsistent, AttitudeSign::kPaper}) {
+    const double s = sign == AttitudeSign::kConsistent ? 1.0 : -1.0;
+    const auto uv = [&](const Eigen::VectorXd& dx) -> Eigen::VectorXd {
+      const Eigen::Vector3d p = p_hat + dx.segment<3>(kPos);
+      const Eigen::Matrix3d C = Exp(-s * Eigen::Vector3d(dx.segment<3>(kAtt))) * C_hat;
+      const Eigen::Vector3d m = m_hat + dx.segment<3>(9);
+      Eigen::Vector2d z;
+      EXPECT_TRUE(camera.Project(camera.CameraFromBody(C.transpose() * (m - p)), &z));
+      return z;
+    };
+    PixelJacobian H;
+    ASSERT_TRUE(PixelErrorStateJacobian(camera, p_hat, C_hat, m_hat, sign, &H));
+    Eigen::MatrixXd analytic(2, 12);
+    analytic << H.vehicle, H.landmark;
+    const Eigen::MatrixXd numeric = testing::NumericJacobian(uv, Eigen::VectorXd::Zero(12));
+    EXPECT_TRUE(testing::MatricesNear(analytic, numeric, 1e-5 * numeric.cwiseAbs().maxCoeff()))
+        << (sign == AttitudeSign::kConsistent ? "consistent" : "paper") << "\n" << analytic << "\n" << numeric;
+  }
+  // Behind the camera: no Jacobian.
+  PixelJacobian H;
+  const Eigen::Vector3d behind = p_hat + C_hat * (camera.r_b() - camera.C_bc() * Eigen::Vector3d(0, 0, 2));
+  EXPECT_FALSE(PixelErrorStateJacobian(camera, p_hat, C_hat, behind, AttitudeSign::kConsistent, &H));
+}
+
 TEST(CameraModel, NamesRoundTrip) {
   for (CameraModel m : {CameraModel::kRelativePosition, CameraModel::kRangeBearingElevation, CameraModel::kPinhole}) {
     CameraModel back;

@@ -4,6 +4,7 @@ obslam_add_test(
     batch_smoother_test.cc
     error_state_ekf_biases_test.cc
     ekf_gate_test.cc
+    ekf_pixels_test.cc
     ekf_run_test.cc
     error_state_ekf_test.cc
     filter_divergence_test.cc
@@ -18,4 +19,4 @@ obslam_add_test(
     smoother_consistency_test.cc
     solve_form_test.cc
     sparse_normal_cholesky_test.cc
-  DEPS obslam_solver GTest::gmock)
+  DEPS obslam_solver obslam_evaluation GTest::gmock)

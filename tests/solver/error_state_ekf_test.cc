@@ -277,7 +277,9 @@ TEST(ErrorStateEkf, MarginalizingALandmarkKeepsTheOthersJointCovariance) {
   const Eigen::MatrixXd P = last->covariance();
   const int id0 = last->landmark_id(0), id1 = last->landmark_id(1);
   const Eigen::Matrix3d first_landmark = P.block<3, 3>(9, 9);
-  const ErrorStateEkf::RetiredLandmark gone = last->Marginalize(0);
+  const std::vector<ErrorStateEkf::RetiredLandmark> retired = last->Marginalize({0});
+  ASSERT_EQ(retired.size(), 1u);
+  const ErrorStateEkf::RetiredLandmark& gone = retired.front();
   EXPECT_EQ(gone.id, id0);
   EXPECT_TRUE(gone.covariance == first_landmark);
   EXPECT_EQ(last->SlotOf(id0), -1);

@@ -12,37 +12,11 @@
 
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
+#include "obslam/evaluation/benchmark_flights.h"
 #include "obslam/solver/refine.h"
 
 namespace obslam {
 namespace {
-
-// A 12 s flight east, swerving north and climbing (three segments of
-// different specific force, so the accelerometer sees the motion change),
-// through a field of landmarks, seen by forward cameras 10 cm apart
-// (camera z = body x forward, camera x = -body y).
-std::string Scenario(bool stereo, const std::string& pixel_noise, const std::string& outlier_fraction) {
-  std::string yaml =
-      "name: pixels\n"
-      "initial: {position: [0, 0, 2], velocity: [1.5, 0, 0]}\n"
-      "trajectory: {kind: segments, segments: [{duration: 4, specific_force: [0, 0.4, 9.81]},"
-      " {duration: 4, specific_force: [0.3, -0.4, 10.1]}, {duration: 4, specific_force: [-0.2, 0, 9.6]}]}\n"
-      "landmarks: {random: {count: 2500, min: [-2, -15, -4], max: [40, 15, 8], seed: 2}}\n"
-      "imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.05}\n"
-      "prior: {position_var: 1.0e-4, velocity_var: 1.0e-4, attitude_var: 1.0e-4}\n"
-      "camera:\n  model: pinhole\n  rate_hz: 10\n  pixel_noise: " + pixel_noise + "\n  cameras:\n"
-      "    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, 0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],\n"
-      "       intrinsics: [400, 400, 319.5, 239.5], distortion_model: radial-tangential,\n"
-      "       distortion_coefficients: [-0.25, 0.06, 0.0005, -0.0003]}\n";
-  if (stereo) {
-    yaml +=
-        "    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, -0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],\n"
-        "       intrinsics: [405, 402, 321, 238], distortion_model: radial-tangential,\n"
-        "       distortion_coefficients: [-0.24, 0.05, -0.0004, 0.0002]}\n";
-  }
-  return yaml + "  tracks: {per_frame: 40, length_s: [1, 3], range: [0.5, 30], outlier_fraction: " + outlier_fraction +
-         "}\n";
-}
 
 struct Outcome {
   SimulatedDataset simulated;
@@ -52,10 +26,12 @@ struct Outcome {
   double cost_per_residual = 0.0;
 };
 
-Outcome RefinePixels(bool stereo, bool exact_initial, const std::string& pixel_noise = "1",
-                     const std::string& outlier_fraction = "0", bool reject_outliers = true) {
+// The swerving flight of benchmark_flights.h, forward cameras.
+Outcome RefinePixels(bool stereo, bool exact_initial, double pixel_noise = 1.0, double outlier_fraction = 0.0,
+                     bool reject_outliers = true) {
   const obslam::Scenario s =
-      LoadScenarioFromString(Scenario(stereo, pixel_noise, outlier_fraction), "pixels.yaml").value();
+      LoadScenarioFromString(evaluation::SwervePixelScenarioYaml(stereo, pixel_noise, outlier_fraction), "pixels.yaml")
+          .value();
   SimulationOptions sim;
   sim.exact_initial = exact_initial;
   sim.seed = 3;
@@ -116,12 +92,12 @@ TEST(PixelRefine, MonocularFromTheExactStart) { ExpectConsistent(RefinePixels(fa
 // Jacobians) is the simulator's, so the estimate meets the truth to what the
 // IMU noise leaves (the monocular scale) — an error in any of them would not.
 TEST(PixelRefine, NearExactPixelsGiveTheTrajectoryToMillimetres) {
-  const Outcome stereo = RefinePixels(true, true, "0.01");
+  const Outcome stereo = RefinePixels(true, true, 0.01);
   ASSERT_TRUE(stereo.result.solve.converged);
   // 1.4 and 5.0 mm on two draws of the tracks (what the IMU noise leaves);
   // 57 mm at 1 px.
   EXPECT_LT(stereo.position_rmse, 0.01);
-  const Outcome mono = RefinePixels(false, true, "0.01");
+  const Outcome mono = RefinePixels(false, true, 0.01);
   ASSERT_TRUE(mono.result.solve.converged);
   EXPECT_LT(mono.position_rmse, 0.03);
 }
@@ -134,8 +110,8 @@ TEST(PixelRefine, NearExactPixelsGiveTheTrajectoryToMillimetres) {
 // and noise: pixel_track_simulator.h).
 TEST(PixelRefine, OutlierTracksAreRejectedAfterConvergence) {
   const Outcome clean = RefinePixels(true, true);
-  const Outcome kept = RefinePixels(true, true, "1", "0.1", /*reject_outliers=*/false);
-  const Outcome rejected = RefinePixels(true, true, "1", "0.1");
+  const Outcome kept = RefinePixels(true, true, 1.0, 0.1, /*reject_outliers=*/false);
+  const Outcome rejected = RefinePixels(true, true, 1.0, 0.1);
   ASSERT_TRUE(clean.result.solve.converged);
   ASSERT_TRUE(rejected.result.solve.converged) << rejected.result.solve.termination;
   const std::set<int> outliers(rejected.simulated.outlier_track_ids.begin(),
@@ -160,7 +136,7 @@ TEST(PixelRefine, OutlierTracksAreRejectedAfterConvergence) {
 // Pixels noisier than dataset.yaml says fail the outlier test nearly all:
 // that is the noise model, not the tracks, and nothing is rejected.
 TEST(PixelRefine, AnUnderstatedPixelNoiseRejectsNothingAndSaysSo) {
-  const obslam::Scenario s = LoadScenarioFromString(Scenario(true, "1", "0"), "pixels.yaml").value();
+  const obslam::Scenario s = LoadScenarioFromString(evaluation::SwervePixelScenarioYaml(true), "pixels.yaml").value();
   SimulationOptions sim;
   sim.exact_initial = true;
   sim.seed = 3;

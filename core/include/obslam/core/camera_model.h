@@ -14,8 +14,8 @@
 //
 //   pinhole: z = raw pixel (u, v) of a calibrated camera (pinhole_camera.h),
 //       2 numbers per camera, kept as PixelObservation (pixel_observation.h).
-// The functions below are those of the 3-vector sensors; they must not be
-// called with kPinhole.
+// The functions below but the last are those of the 3-vector sensors; they
+// must not be called with kPinhole.
 
 #include <string>
 #include <string_view>
@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "obslam/core/ins_error_model.h"
+#include "obslam/core/pinhole_camera.h"
 
 namespace obslam {
 
@@ -56,6 +57,18 @@ struct MeasurementJacobian {
 bool ErrorStateMeasurementJacobian(CameraModel model, const Eigen::Vector3d& p_n,
                                    const Eigen::Matrix3d& C_nb, const Eigen::Vector3d& m_n,
                                    AttitudeSign sign, MeasurementJacobian* H);
+
+// The same for a pixel of a pinhole camera (pinhole_camera.h),
+// uv = pi(C_bc^T (C_nb^T (m_n - p_n) - r_b)):
+//   H = J_pi C_bc^T C_nb^T [-I, 0, -/+[r x] | I],  J_pi = d pi / d p_c.
+// False (H untouched) where the projection is undefined (behind the camera,
+// outside the distortion's domain).
+struct PixelJacobian {
+  Eigen::Matrix<double, 2, 9> vehicle;
+  Eigen::Matrix<double, 2, 3> landmark;
+};
+bool PixelErrorStateJacobian(const PinholeCamera& camera, const Eigen::Vector3d& p_n, const Eigen::Matrix3d& C_nb,
+                             const Eigen::Vector3d& m_n, AttitudeSign sign, PixelJacobian* H);
 
 }  // namespace obslam
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
 
 #include "obslam/core/scenario.h"
 #include "obslam/core/units.h"
@@ -75,6 +76,36 @@ inline Scenario CorridorFlight(double duration_s, int num_landmarks, double came
   s.camera.fov_half_angle_rad = 6.0 * kDegToRad;
   s.prior = PriorSpec{1.0, 0.01, 1e-4};
   return s;
+}
+
+// Pixel tracks (scenario YAML, scenario_loader.h): a 12 s flight east at
+// 1.5 m/s, 2 m up, swerving north and climbing (three segments of different
+// specific force, so the accelerometer sees the motion change), through
+// 2,500 landmarks, seen at 10 Hz by forward pinhole cameras (camera z = body
+// x forward, camera x = -body y; 640 x 480, radial-tangential distortion),
+// one, or two 10 cm apart; 40 tracks per frame of 1-3 s.
+inline std::string SwervePixelScenarioYaml(bool stereo, double pixel_noise_px = 1.0, double outlier_fraction = 0.0) {
+  std::string yaml =
+      "name: swerve-pixels-" + std::string(stereo ? "stereo" : "mono") + "\n"
+      "initial: {position: [0, 0, 2], velocity: [1.5, 0, 0]}\n"
+      "trajectory: {kind: segments, segments: [{duration: 4, specific_force: [0, 0.4, 9.81]},"
+      " {duration: 4, specific_force: [0.3, -0.4, 10.1]}, {duration: 4, specific_force: [-0.2, 0, 9.6]}]}\n"
+      "landmarks: {random: {count: 2500, min: [-2, -15, -4], max: [40, 15, 8], seed: 2}}\n"
+      "imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.05}\n"
+      "prior: {position_var: 1.0e-4, velocity_var: 1.0e-4, attitude_var: 1.0e-4}\n"
+      "camera:\n  model: pinhole\n  rate_hz: 10\n  pixel_noise: " + std::to_string(pixel_noise_px) + "\n"
+      "  cameras:\n"
+      "    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, 0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],\n"
+      "       intrinsics: [400, 400, 319.5, 239.5], distortion_model: radial-tangential,\n"
+      "       distortion_coefficients: [-0.25, 0.06, 0.0005, -0.0003]}\n";
+  if (stereo) {
+    yaml +=
+        "    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, -0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],\n"
+        "       intrinsics: [405, 402, 321, 238], distortion_model: radial-tangential,\n"
+        "       distortion_coefficients: [-0.24, 0.05, -0.0004, 0.0002]}\n";
+  }
+  return yaml + "  tracks: {per_frame: 40, length_s: [1, 3], range: [0.5, 30], outlier_fraction: " +
+         std::to_string(outlier_fraction) + "}\n";
 }
 
 }  // namespace obslam::evaluation

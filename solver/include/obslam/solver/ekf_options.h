@@ -83,6 +83,11 @@ bool FromString(std::string_view text, StartAlignment* alignment);
 // none; 1.8 deg loses none unaligned).
 constexpr double kAutoAlignAttitudeSigmaDeg = 5.0;
 
+// landmark_window_s of pixel tracks when none is given [s]: a track missing
+// from 10 frames at 20 Hz has ended. The tracks waiting for a triangulation
+// (error_state_ekf.h) are forgotten after it too.
+constexpr double kPixelTrackWindowS = 0.5;
+
 struct EkfOptions {
   EkfVariant variant = EkfVariant::kStandard;
   // IMU bias states (error_state_ekf.h); empty: bias_mode.h's rule (random
@@ -117,13 +122,18 @@ struct EkfOptions {
   // Marginalise a landmark out of the state once it has not been observed
   // for this long [s], keeping the state (and the O(n^2) update) to the
   // landmarks in view; 0 keeps every landmark (EKF-SLAM). A landmark seen
-  // again after that enters the state anew.
+  // again after that enters the state anew. For pixel tracks 0 means
+  // kPixelTrackWindowS: a frontend's track that ends does not come back.
   double landmark_window_s = 0.0;
   // Update at most this often [s]: epochs closer to the last update are
   // propagated through and their observations skipped (counted); 0 uses
   // every epoch. The smoother's initialisation uses it to bound the cost of
   // dense visual-inertial data (O(n^2) per update, n the state).
   double min_update_interval_s = 0.0;
+  // Pixel tracks: a track enters the state once the depth sigma of its
+  // triangulated point is at most this fraction of its depth
+  // (error_state_ekf.h).
+  double max_depth_sigma_ratio = 0.1;
   StartAlignment alignment = StartAlignment::kAuto;
   double alignment_window_s = 10.0;      // at most [s]
   double alignment_tilt_sigma_deg = 1.0;  // enough [deg]

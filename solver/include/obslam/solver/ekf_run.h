@@ -35,6 +35,13 @@ struct EkfResult {
   int dropped = 0;  // outside the IMU log
   int skipped = 0;  // in epochs within min_update_interval_s of the last update
   int initialized = 0;
+  // Pixel tracks (error_state_ekf.h): pixels that waited for their track's
+  // triangulation, and the tracks, and their pixels, that never entered the
+  // state.
+  int waiting = 0;
+  int untriangulated_tracks = 0;
+  int untriangulated_pixels = 0;
+  int measurement_dim = 3;  // degrees of freedom of one observation's NIS
   // Set when the start was aligned (ekf_options.h's StartAlignment).
   struct Alignment {
     double window_s = 0.0;  // from the first IMU sample to the window's last epoch

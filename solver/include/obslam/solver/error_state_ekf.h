@@ -37,12 +37,42 @@
 // S = H P H^T + R, K = P H^T S^-1, and the step dx = K r. kIterated
 // relinearises at x_i = x (+) dx_i (the variant's retraction) and takes
 //   dx_{i+1} = K_i (r_i + H_i dx_i)
-// until it settles. The Joseph form at the last linearisation,
-//   P <- (I - K H) P (I - K H)^T + K R K^T
-//      = P - K H P - P H^T K^T + K S K^T     (the same for any K; O(n^2)),
-// is symmetrised after each epoch; then dx is injected (p += dp, v += dv,
+// until it settles. The covariance update at the last linearisation is
+// the Joseph form for its gain K = P H^T S^-1,
+//   P <- (I - K H) P (I - K H)^T + K R K^T = P - B^T B,
+// B = L^-1 H P with S = L L^T (Cholesky; the residuals' NIS below takes
+// the diagonal blocks of S^-1 = L^-T L^-1 from the same L^-1), one
+// symmetric rank-q product; kSequential's gain of one observation takes the
+// Joseph form as written. P is symmetrised after each epoch; then dx is injected (p += dp, v += dv,
 // C <- Exp(-psi) C, b += db, m += dm; kInvariant: below). The gate is
 // EkfOptions::nis_gate_probability's.
+//
+// Pixel tracks (UpdatePixels; camera.model pinhole, pinhole_camera.h): a
+// pixel uv of camera c is the 2-vector z = pi_c(C_bc^T (C_nb^T (m - p) -
+// r_b)) with noise camera.pixel_noise per axis, and
+//   H = J_pi C_bc^T C_nb^T [-I, 0, -[r x] | I],  r = m - p
+// (camera_model.h's PixelErrorStateJacobian; the observation is unusable
+// off the projection's domain). A track that is not in the state waits:
+// each of its pixels is kept with a clone of the pose it was seen from (the
+// estimate after its epoch's update), cloned into the state, so that the
+// clones stay correlated with everything else and are corrected with it
+// (stochastic cloning: a clone's error (dp_c, psi_c) is the vehicle's
+// (dp, psi) at the cloning, C_c = Exp(-psi_c) C_c_hat; clones are corrected
+// additively in every variant and dropped once no waiting pixel needs them).
+// Once the track's rays triangulate (triangulation.h's parallax and depth
+// tests, at the clones' estimates) and the depth sigma of the point is at
+// most EkfOptions::max_depth_sigma_ratio of its depth, all its pixels are
+// used at once, as OpenVINS initialises its SLAM features: with the stacked
+//   r = z - h(x_c, m0) = H_x dx + H_f dm + n,  H_f = Q [R_f; 0] (QR, 2N x 3),
+// the first 3 rows of Q^T r give the landmark, m = m0 + R_f^-1 r_1, with the
+// error dm = -R_f^-1 H_1 dx + e, cov(e) = sigma_px^2 R_f^-1 R_f^-T (its
+// correlation with the clones, hence with the vehicle); the other 2N - 3
+// rows, Q_2^T r = Q_2^T H_x dx + Q_2^T n, free of the landmark, update the
+// state as any measurement (the MSCKF's null-space projection, Mourikis &
+// Roumeliotis 2007), gated on their chi-square as a whole (a track that
+// fails is dropped as an outlier). Both keep the gauge: H_x N + H_f N_m = 0
+// gives Q_2^T H_x N = 0 and -R_f^-1 H_1 N = N_m. From then on the landmark is
+// updated like any other, at the current pose.
 //
 // kFej and kInvariant keep the 4 unobservable directions of the true system
 // (translation, and yaw N(x) = [u x p; u x v; -u; u x m_1; ...], u up)
@@ -93,11 +123,13 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/QR>
 
 #include "obslam/core/camera_model.h"
 #include "obslam/core/dataset.h"
 #include "obslam/core/ins_bias_error_model.h"
 #include "obslam/core/observation.h"
+#include "obslam/core/pixel_observation.h"
 #include "obslam/solver/ekf_options.h"
 
 namespace obslam {
@@ -136,22 +168,44 @@ class ErrorStateEkf {
     int updates = 0;
     int rejected = 0;
     int initialized = 0;
+    int waiting = 0;  // pixels of tracks not yet triangulated
+    // Of `rejected`: pixels of tracks dropped at the gate of their
+    // initialisation (outlier tracks).
+    int rejected_tracks = 0;
     double nis_sum = 0.0;  // over the accepted updates
   };
   // Processes the observations of one camera epoch (all at t()).
   EpochStats Update(const std::vector<Observation>& observations);
+  // The pixel observations of one epoch (all at t(); header comment): the
+  // tracks in the state update it; the others wait for a triangulation.
+  // EpochStats::initialized counts this epoch's pixels of the tracks that
+  // entered the state, `waiting` those of tracks still waiting, `rejected`
+  // also those of tracks dropped as outliers.
+  EpochStats UpdatePixels(const std::vector<PixelObservation>& observations);
+  // Forgets the tracks waiting for a triangulation last seen before
+  // `before` (and the clones only they needed): how many, and the pixels
+  // they held.
+  struct DroppedTracks {
+    int tracks = 0;
+    int pixels = 0;
+  };
+  DroppedTracks DropWaitingTracks(TimeNs before);
+  int num_waiting_tracks() const { return static_cast<int>(waiting_.size()); }
 
   TimeNs t() const { return t_; }
-  // The NIS gate (chi-square quantile, 3 dof); +inf when off.
+  // The NIS gate (chi-square quantile, measurement_dim() dof); +inf when off.
   double gate() const { return gate_; }
+  // Rows of one observation: 2 for a pixel, 3 for the 3-vector sensors.
+  int measurement_dim() const { return measurement_dim_; }
   const NavState& state() const { return x_; }
   // The bias estimates (dataset.yaml's, constant, when not estimated).
   const ImuBiases& biases() const { return b_; }
   bool estimates_biases() const { return vehicle_dim_ == kBiasedVehicleErrorDim; }
   // 9, or 15 with biases.
   int vehicle_dim() const { return vehicle_dim_; }
-  // The full covariance, (dp, dv, psi, [db_a, db_g,] dm_1, ...) in the order
-  // landmarks were added.
+  // The full covariance, (dp, dv, psi, [db_a, db_g,] clones, dm_1, ...):
+  // the pose clones of waiting pixel tracks (dp_c, psi_c; header comment),
+  // then the landmarks in the order they were added.
   const Eigen::MatrixXd& covariance() const { return P_; }
   int num_landmarks() const { return static_cast<int>(ids_.size()); }
   int landmark_id(int slot) const { return ids_[static_cast<std::size_t>(slot)]; }
@@ -159,17 +213,28 @@ class ErrorStateEkf {
   // Slot of landmark `id`, -1 if not in the state.
   int SlotOf(int id) const;
   // First row and column of landmark `slot` in covariance().
-  int LandmarkOffset(int slot) const { return vehicle_dim_ + 3 * slot; }
+  int LandmarkOffset(int slot) const { return CloneOffset(num_clones()) + 3 * slot; }
+  // A pose clone (header comment) and its first row and column in
+  // covariance() (dp_c, then psi_c).
+  struct PoseClone {
+    int id = 0;
+    Eigen::Vector3d p_n = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d C_nb = Eigen::Matrix3d::Identity();
+  };
+  int num_clones() const { return static_cast<int>(clones_.size()); }
+  const PoseClone& clone(int k) const { return clones_[static_cast<std::size_t>(k)]; }
+  int CloneOffset(int k) const { return vehicle_dim_ + 6 * k; }
 
-  // Marginalises landmark `slot` out of the state (deletes its rows and
-  // columns: the marginal of the others is unchanged), returning its last
-  // estimate and covariance. Later slots move down by one.
+  // Marginalises the landmarks in `slots` (distinct, valid) out of the state
+  // (deletes their rows and columns: the marginal of the others is
+  // unchanged), returning their last estimates and covariances in the order
+  // given. The other landmarks keep their order, in slots 0, 1, ...
   struct RetiredLandmark {
     int id = 0;
     Eigen::Vector3d m_n = Eigen::Vector3d::Zero();
     Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   };
-  RetiredLandmark Marginalize(int slot);
+  std::vector<RetiredLandmark> Marginalize(const std::vector<int>& slots);
 
  private:
   // What the filter estimates besides P.
@@ -177,13 +242,35 @@ class ErrorStateEkf {
     NavState x;
     ImuBiases b;
     std::vector<Eigen::Vector3d> m;  // by slot
+    std::vector<PoseClone> clones;
   };
   // One observation of an epoch: of landmark `slot`, or of the surveyed
-  // landmark m_known (slot -1).
+  // landmark m_known (slot -1); a pixel of pinhole camera `camera` (z's
+  // first two entries), or a 3-vector sensor's z (camera -1).
   struct EpochObservation {
     int slot = -1;
+    int camera = -1;
     Eigen::Vector3d z = Eigen::Vector3d::Zero();
     Eigen::Vector3d m_known = Eigen::Vector3d::Zero();
+    Eigen::Index dim() const { return camera < 0 ? 3 : 2; }
+  };
+  // A measurement (2 or 3 rows), its noise and its Jacobian.
+  using MeasurementVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
+  using MeasurementNoise = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
+  struct ObservationJacobian {
+    Eigen::Matrix<double, Eigen::Dynamic, 9, 0, 3, 9> vehicle;
+    Eigen::Matrix<double, Eigen::Dynamic, 3, 0, 3, 3> landmark;
+  };
+  // A pixel of a track waiting for its triangulation, with the clone of the
+  // pose it was seen from.
+  struct WaitingRay {
+    int camera = 0;
+    Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+    int clone_id = 0;
+  };
+  struct WaitingTrack {
+    std::vector<WaitingRay> rays;
+    TimeNs last_seen = 0;
   };
   struct Linearization {
     Eigen::Vector3d p_n;
@@ -193,22 +280,55 @@ class ErrorStateEkf {
   // The linearisation point for observation `o` at the estimate `at`
   // (kTruth: at the truth).
   Linearization LinearizationFor(const EpochObservation& o, const Estimate& at) const;
-  // H at `lin`; false where the sensor model has no Jacobian.
-  bool JacobianAt(const Linearization& lin, MeasurementJacobian* H) const;
-  // z - h at the estimate `at`.
-  Eigen::Vector3d Residual(const EpochObservation& o, const Estimate& at) const;
+  // H of `o` at `lin`; false where the sensor model has no Jacobian.
+  bool JacobianAt(const EpochObservation& o, const Linearization& lin, ObservationJacobian* H) const;
+  // z - h at the estimate `at` (zero for kTruth); false where h is undefined
+  // (a pixel behind its camera).
+  bool Residual(const EpochObservation& o, const Estimate& at, MeasurementVector* r) const;
+  MeasurementNoise NoiseOf(const EpochObservation& o) const;
   void AddLandmark(int id, const Eigen::Vector3d& y_measured_b);
+  // A landmark entering the state at m_n with the error dm = J dx + e,
+  // cov(e) = Sigma_e (nav frame), e independent of the state and of the
+  // other landmarks'.
+  struct NewLandmark {
+    int id = 0;
+    Eigen::Vector3d m_n = Eigen::Vector3d::Zero();
+    Eigen::MatrixXd J;  // 3 x (the first columns of the state)
+    Eigen::Matrix3d Sigma_e = Eigen::Matrix3d::Zero();
+  };
+  // Appends them in order (one resize of P).
+  void AppendLandmarks(const std::vector<NewLandmark>& landmarks);
+  // Waiting track `id` triangulated (header comment): the landmark, and the
+  // null-space rows H_2, r_2 over the state's columns; or nothing.
+  struct TrackInitialization {
+    NewLandmark landmark;
+    Eigen::MatrixXd H2;
+    Eigen::VectorXd r2;
+  };
+  std::optional<TrackInitialization> Triangulated(int id, const WaitingTrack& track) const;
+  // Clones the current pose (the truth for kTruth) into the state.
+  int AddClone();
+  int CloneSlot(int clone_id) const;
+  void DropUnreferencedClones();
+  // The update with the measurement rows r = H dx + n, cov(n) = var I (H
+  // over all of the state's columns), in one step at the current estimate.
+  void UpdateWithRows(const Eigen::MatrixXd& H, const Eigen::VectorXd& r, double var);
+  const PinholeCamera& Camera(int camera) const {
+    return config_.camera.pinhole_cameras[static_cast<std::size_t>(camera)];
+  }
   void UpdateOne(const EpochObservation& o, EpochStats* stats);
   // The stacked observations linearised at `at`, the iterate dx from the
   // prediction: P H^T, S = H P H^T + R, r = z - h(at), H dx, and
   // w = S^-1 (r + H dx), so that the next iterate is P H^T w.
   struct EpochLinearization {
+    std::vector<Eigen::Index> rows;  // of observation j: [rows[j], rows[j + 1])
     Eigen::MatrixXd PHt, S;
-    Eigen::LDLT<Eigen::MatrixXd> S_ldlt;
+    Eigen::LLT<Eigen::MatrixXd> S_llt;
     Eigen::VectorXd r, Hdx, w;
   };
   // False, with the observation in `unusable`, where the sensor model has
-  // no Jacobian.
+  // no Jacobian; `unusable` = observations.size() when S is not positive
+  // definite (P lost its definiteness).
   bool Linearize(const std::vector<EpochObservation>& observations, const Estimate& at, const Eigen::VectorXd& dx,
                  EpochLinearization* lin, std::size_t* unusable) const;
   // The epoch's MAP cost at `at`, reached by lin's step.
@@ -218,7 +338,10 @@ class ErrorStateEkf {
   // tests, EkfOptions::nis_gate_probability, and what mean_nis averages).
   Eigen::VectorXd ResidualNis(const EpochLinearization& lin) const;
   void UpdateStacked(std::vector<EpochObservation> observations, EpochStats* stats);
-  Estimate Current() const { return {x_, b_, m_}; }
+  // The epoch's observations of landmarks in the state, sequentially or
+  // stacked (EkfOptions::update).
+  void UpdateWith(std::vector<EpochObservation> observations, EpochStats* stats);
+  Estimate Current() const { return {x_, b_, m_, clones_}; }
   // The estimate moved by dx: with `group`, the right-invariant error's
   // retraction (header comment), else the error state's (p + dp, ...,
   // Exp(-psi) C).
@@ -237,7 +360,8 @@ class ErrorStateEkf {
   DatasetConfig config_;
   EkfOptions options_;
   Eigen::Vector3d g_n_;
-  Eigen::Matrix3d R_;  // measurement covariance
+  Eigen::Matrix3d R_;  // measurement covariance of the 3-vector sensors
+  int measurement_dim_ = 3;
   double gate_ = 0.0;  // NIS threshold, +inf when off
   int vehicle_dim_ = kVehicleErrorDim;
   TimeNs t_ = 0;
@@ -251,6 +375,9 @@ class ErrorStateEkf {
   std::optional<NavState> truth_, truth_end_;
   std::unordered_map<int, Eigen::Vector3d> true_landmarks_;
   std::optional<Eigen::Vector3d> frozen_p_;
+  std::unordered_map<int, WaitingTrack> waiting_;  // by track id
+  std::vector<PoseClone> clones_;
+  int next_clone_id_ = 0;
 };
 
 }  // namespace obslam

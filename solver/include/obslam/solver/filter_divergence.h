@@ -9,7 +9,8 @@
 //   - the mean NIS of the window's accepted observations is far outside its
 //     chi-square bounds: above both 3 kDivergenceNisFactor (3 per
 //     observation when consistent) and the 1 - 1e-9 quantile of
-//     chi2(3 k) / k for k accepted observations.
+//     chi2(3 k) / k for k accepted observations (3: the degrees of freedom
+//     of an observation, 2 for a pixel).
 // An inconsistent filter that keeps lock (the standard EKF's spurious yaw
 // information) shows in its NEES, not here.
 
@@ -32,23 +33,26 @@ struct LostFilter {
 
 class FilterDivergenceMonitor {
  public:
-  explicit FilterDivergenceMonitor(TimeNs t0) : t0_(t0) {}
+  // dof: of one observation (3, or 2 for a pixel).
+  explicit FilterDivergenceMonitor(TimeNs t0, int dof = 3) : t0_(t0), dof_(dof) {}
 
   // One camera epoch: its observations, how many the gate rejected, and the
-  // NIS sum of the accepted ones (3 dof each).
-  void AddEpoch(TimeNs t, int observations, int rejected, double nis_sum);
+  // NIS sum of the accepted ones but the `unscored` (accepted by a test of
+  // their own and not in nis_sum: the pixels of tracks entering the state).
+  void AddEpoch(TimeNs t, int observations, int rejected, double nis_sum, int unscored = 0);
   // The first time the filter was judged lost, if it was.
   const std::optional<LostFilter>& lost() const { return lost_; }
 
  private:
   struct Epoch {
     TimeNs t;
-    int observations, rejected;
+    int observations, rejected, unscored;
     double nis_sum;
   };
   TimeNs t0_;
+  int dof_;
   std::deque<Epoch> window_;
-  int observations_ = 0, rejected_ = 0;
+  int observations_ = 0, rejected_ = 0, unscored_ = 0;
   double nis_sum_ = 0.0;
   std::optional<LostFilter> lost_;
 };

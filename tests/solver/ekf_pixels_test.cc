@@ -1,0 +1,222 @@
+// The error-state EKF on pixel tracks (error_state_ekf.h, UpdatePixels):
+// the 4 gauge directions stay unobservable for FEJ and the invariant EKF
+// through pixel updates and delayed landmark initialisation, every variant
+// keeps lock on stereo and monocular flights, FEJ and the invariant EKF
+// consistent, the standard EKF not, and every pixel is accounted for.
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "obslam/core/scenario_loader.h"
+#include "obslam/core/simulation.h"
+#include "obslam/core/trajectory_evaluation.h"
+#include "obslam/evaluation/benchmark_flights.h"
+#include "obslam/solver/ekf_run.h"
+
+namespace obslam {
+namespace {
+
+// The swerving flight of benchmark_flights.h, forward cameras; the first
+// `seconds` of it.
+Dataset SwerveDataset(bool stereo, bool exact_initial, std::uint64_t seed, double seconds = 12.0) {
+  const Scenario s =
+      LoadScenarioFromString(evaluation::SwervePixelScenarioYaml(stereo), "swerve.yaml").value();
+  SimulationOptions sim;
+  sim.exact_initial = exact_initial;
+  sim.seed = seed;
+  Dataset d = SimulateDataset(s, sim).value().dataset;
+  const TimeNs end = d.imu.front().t_ns + FromSeconds(seconds);
+  const auto late_imu = [&](const ImuSample& x) { return x.t_ns > end; };
+  const auto late_pixel = [&](const PixelObservation& x) { return x.t_ns > end; };
+  d.imu.erase(std::remove_if(d.imu.begin(), d.imu.end(), late_imu), d.imu.end());
+  d.pixel_observations.erase(std::remove_if(d.pixel_observations.begin(), d.pixel_observations.end(), late_pixel),
+                             d.pixel_observations.end());
+  return d;
+}
+
+EkfOptions Variant(EkfVariant v) {
+  EkfOptions o;
+  o.variant = v;
+  return o;
+}
+
+// The gauge directions at the filter's estimate (error_state_ekf_test.cc):
+// translation and yaw about up, over (dp, dv, psi, clones, dm_1, ...); a
+// clone (dp_c, psi_c) moves as the vehicle's pose does.
+Eigen::MatrixXd GaugeDirections(const ErrorStateEkf& ekf) {
+  const Eigen::Index n = ekf.covariance().rows();
+  const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(n, 4);
+  N.block<3, 3>(0, 0).setIdentity();
+  N.block<3, 1>(0, 3) = u.cross(ekf.state().p_n);
+  N.block<3, 1>(3, 3) = u.cross(ekf.state().v_n);
+  N.block<3, 1>(6, 3) = -u;
+  for (int k = 0; k < ekf.num_clones(); ++k) {
+    N.block<3, 3>(ekf.CloneOffset(k), 0).setIdentity();
+    N.block<3, 1>(ekf.CloneOffset(k), 3) = u.cross(ekf.clone(k).p_n);
+    N.block<3, 1>(ekf.CloneOffset(k) + 3, 3) = -u;
+  }
+  for (int l = 0; l < ekf.num_landmarks(); ++l) {
+    N.block<3, 3>(ekf.LandmarkOffset(l), 0).setIdentity();
+    N.block<3, 1>(ekf.LandmarkOffset(l), 3) = u.cross(ekf.landmark(l));
+  }
+  return N;
+}
+
+// Two filters side by side on d's pixel epochs, from P0 and from
+// P0 + N0 L N0^T: the largest relative departure of their covariances'
+// difference from N L N^T, and of their positions [m].
+struct GaugePassage {
+  double covariance = 0.0, position_m = 0.0;
+  int epochs = 0, landmarks_added = 0;
+};
+// The standard EKF's filters part ways (it learns along N); the passage
+// then ends where they first initialise different tracks.
+GaugePassage PassGaugeVarianceThrough(const Dataset& d, const EkfOptions& options) {
+  const Eigen::Matrix4d L = Eigen::Vector4d(0.5, 0.5, 0.5, 0.01).asDiagonal();
+  Eigen::Matrix<double, 9, 9> P0 = Eigen::Matrix<double, 9, 9>::Zero();
+  P0.diagonal() << Eigen::Vector3d::Constant(d.config.prior->position_var),
+      Eigen::Vector3d::Constant(d.config.prior->velocity_var), Eigen::Vector3d::Constant(d.config.prior->attitude_var);
+  ErrorStateEkf a(d.config, options, d.imu.front().t_ns, d.config.initial, P0);
+  const Eigen::Matrix<double, 9, 4> N0 = GaugeDirections(a).topRows<9>();
+  ErrorStateEkf b(d.config, options, d.imu.front().t_ns, d.config.initial, P0 + N0 * L * N0.transpose());
+  GaugePassage g;
+  const std::vector<PixelObservation>& obs = d.pixel_observations;
+  std::size_t j = 0;
+  std::vector<PixelObservation> epoch;
+  for (std::size_t k = 0; k + 1 < d.imu.size(); ++k) {
+    const TimeNs t_end = d.imu[k + 1].t_ns;
+    while (j < obs.size() && obs[j].t_ns < t_end) {
+      const TimeNs te = obs[j].t_ns;
+      for (ErrorStateEkf* f : {&a, &b}) f->Propagate(d.imu[k], ToSeconds(te - f->t()));
+      epoch.clear();
+      for (; j < obs.size() && obs[j].t_ns == te; ++j) epoch.push_back(obs[j]);
+      g.landmarks_added += a.UpdatePixels(epoch).initialized > 0 ? 1 : 0;
+      b.UpdatePixels(epoch);
+      if (a.num_landmarks() != b.num_landmarks() || a.num_clones() != b.num_clones()) {
+        if (options.variant != EkfVariant::kStandard) {
+          ADD_FAILURE() << "the filters initialised different tracks at epoch " << g.epochs;
+        }
+        return g;
+      }
+      const Eigen::MatrixXd N = GaugeDirections(a);
+      const Eigen::MatrixXd expected = N * L * N.transpose();
+      g.covariance = std::max(g.covariance, (b.covariance() - a.covariance() - expected).cwiseAbs().maxCoeff() /
+                                                expected.cwiseAbs().maxCoeff());
+      g.position_m = std::max(g.position_m, (b.state().p_n - a.state().p_n).norm());
+      ++g.epochs;
+    }
+    for (ErrorStateEkf* f : {&a, &b}) f->Propagate(d.imu[k], ToSeconds(t_end - f->t()));
+  }
+  return g;
+}
+
+TEST(EkfPixels, FejAndInvariantPassVarianceAlongTheGaugeThroughUnchanged) {
+  // H N = 0 for the pixel Jacobian at the estimate, and a triangulated
+  // landmark enters along N (dm = dp + [r x] psi: u x (p + r) = u x m), so
+  // the widened prior stays widened along N(x) and the estimates agree.
+  // Landmarks are kept (no window) so that P is one matrix throughout; the
+  // first 5 s.
+  for (const bool stereo : {true, false}) {
+    const Dataset d = SwerveDataset(stereo, /*exact_initial=*/false, /*seed=*/4, /*seconds=*/5.0);
+    for (EkfVariant v : {EkfVariant::kFej, EkfVariant::kInvariant}) {
+      for (EkfUpdate update : {EkfUpdate::kSequential, EkfUpdate::kIterated}) {
+        EkfOptions o = Variant(v);
+        o.update = update;
+        o.biases = BiasMode::kNone;
+        const GaugePassage g = PassGaugeVarianceThrough(d, o);
+        const std::string what = std::string(stereo ? "stereo " : "mono ") + ToString(v) + " " + ToString(update);
+        EXPECT_GT(g.epochs, 45) << what;
+        EXPECT_GT(g.landmarks_added, 20) << what;
+        EXPECT_LT(g.covariance, 1e-6) << what;
+        EXPECT_LT(g.position_m, 1e-6) << what;
+      }
+    }
+    // The standard EKF learns along N.
+    EkfOptions standard = Variant(EkfVariant::kStandard);
+    standard.biases = BiasMode::kNone;
+    EXPECT_GT(PassGaugeVarianceThrough(d, standard).covariance, 0.1) << (stereo ? "stereo" : "mono");
+  }
+}
+
+// Mean over the epochs of the position NEES e^T P^-1 e (3 when consistent).
+double MeanPositionNees(const Dataset& d, const EkfResult& r) {
+  const GroundTruth truth = GroundTruth::FromDataset(d).value();
+  double nees = 0.0;
+  for (std::size_t i = 0; i < r.estimate.t_ns.size(); ++i) {
+    const Eigen::Vector3d e = r.estimate.states[i].p_n - truth.At(r.estimate.t_ns[i]).p_n;
+    nees += e.dot(r.estimate.covariances[i].topLeftCorner<3, 3>().ldlt().solve(e));
+  }
+  return nees / static_cast<double>(r.estimate.t_ns.size());
+}
+
+TEST(EkfPixels, EveryVariantKeepsLockFejAndInvariantAreConsistentTheStandardEkfIsNot) {
+  // Drawn initial estimates, 1 px noise. Measured (seeds 5 and 7): mean NIS
+  // 1.92-2.01; position NEES 3.3-7.0 for FEJ and invariant, 10-30 for the
+  // standard EKF (its spurious yaw information); 4-dof aligned RMSE 2-5.4
+  // cm against the smoother's 0.7-1.0 cm.
+  for (const bool stereo : {true, false}) {
+    const Dataset d = SwerveDataset(stereo, /*exact_initial=*/false, /*seed=*/5);
+    double standard_nees = 0.0, consistent_nees = 1e300;
+    for (EkfVariant v : {EkfVariant::kStandard, EkfVariant::kFej, EkfVariant::kInvariant}) {
+      const std::string what = std::string(stereo ? "stereo " : "mono ") + ToString(v);
+      const EkfResult r = RunEkf(d, Variant(v)).value();
+      EXPECT_FALSE(r.lost.has_value()) << what;
+      EXPECT_EQ(r.measurement_dim, 2) << what;
+      // Every pixel is an update, rejected, initialising or waiting.
+      EXPECT_EQ(r.updates + r.rejected + r.initialized + r.waiting, r.observations) << what;
+      EXPECT_LE(r.untriangulated_pixels, r.waiting) << what;
+      EXPECT_LT(r.rejected, r.observations / 1000) << what;
+      EXPECT_GT(r.updates, r.observations / 2) << what;
+      EXPECT_NEAR(r.nis_sum / r.updates, 2.0, 0.15) << what;
+      EXPECT_LT(EvaluateAgainstTruth(d, r.estimate, /*align=*/true).rmse.value().position_m, 0.08) << what;
+      EXPECT_GT(r.estimate.landmarks.size(), 200u) << what;
+      const double nees = MeanPositionNees(d, r);
+      if (v == EkfVariant::kStandard) {
+        standard_nees = nees;
+      } else {
+        EXPECT_LT(nees, 9.0) << what;
+        consistent_nees = std::min(consistent_nees, nees);
+      }
+    }
+    EXPECT_GT(standard_nees, 1.5 * consistent_nees) << (stereo ? "stereo" : "mono");
+  }
+}
+
+TEST(EkfPixels, TheCovarianceSimulationKeepsYawUnobservable) {
+  const Dataset d = SwerveDataset(/*stereo=*/true, /*exact_initial=*/true, /*seed=*/6);
+  EkfOptions o = Variant(EkfVariant::kTruth);
+  o.biases = BiasMode::kNone;
+  const EkfResult r = RunEkf(d, o).value();
+  ASSERT_FALSE(r.estimate.covariances.empty());
+  const Eigen::Matrix<double, 9, 9>& P = r.estimate.covariances.back();
+  // Along the true trajectory yaw is a gauge: no pixel informs the direction
+  // N_yaw = [u x p; u x v; -u; ...], only the prior, which holds it to
+  // 1 / (|u x p0|^2 / s_p^2 + |u x v0|^2 / s_v^2 + 1 / s_psi^2) (here the
+  // velocity prior dominates: 1 cm/s at 1.5 m/s). Tilt is observed through
+  // gravity.
+  const PriorSpec& prior = *d.config.prior;
+  const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
+  const double gauge_yaw_std =
+      1.0 / std::sqrt(u.cross(d.config.initial.p_n).squaredNorm() / prior.position_var +
+                      u.cross(d.config.initial.v_n).squaredNorm() / prior.velocity_var + 1.0 / prior.attitude_var);
+  EXPECT_GT(std::sqrt(P(8, 8)), 0.95 * gauge_yaw_std);
+  EXPECT_LT(std::sqrt(std::max(P(6, 6), P(7, 7))), 0.5 * gauge_yaw_std);
+  EXPECT_GT(r.initialized, 0);
+}
+
+TEST(EkfPixels, TheStartAlignmentRefusesPixelTracks) {
+  const Dataset d = SwerveDataset(/*stereo=*/true, /*exact_initial=*/true, /*seed=*/6);
+  EkfOptions o = Variant(EkfVariant::kStandard);
+  o.alignment = StartAlignment::kOn;
+  const StatusOr<EkfResult> r = RunEkf(d, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.status().message().find("--alignment"), std::string::npos) << r.status().message();
+}
+
+}  // namespace
+}  // namespace obslam
