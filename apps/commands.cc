@@ -100,7 +100,12 @@ const std::vector<Command>& Commands() {
        "in biases.csv. --alignment: the start's tilt and velocity from the first\n"
        "seconds' observations (auto: for standard and fej when the attitude prior's\n"
        "sigma exceeds 5 deg and landmarks are estimated, where their additive\n"
-       "corrections fail).",
+       "corrections fail; not for pixel tracks). Pixel tracks (camera.model\n"
+       "pinhole): a track enters the state once its rays, seen from pose clones in\n"
+       "the state, triangulate with a depth sigma of at most --track_depth_sigma of\n"
+       "the depth; then all its pixels are used at once (the landmark, and MSCKF\n"
+       "null-space rows gated as one: outlier tracks are dropped). Tracks leave the\n"
+       "state --landmark_window_s after their last pixel (0: 0.5 s for pixels).",
        {"dataset", "out", "overwrite", "variant", "landmark_init", "nis_gate", "sign", "frozen_geometry_s", "landmark_window_s",
         "track_depth_sigma", "biases", "update", "alignment", "quiet"},
        &RunEkf},

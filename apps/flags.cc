@@ -83,7 +83,7 @@ DEFINE_double(track_depth_sigma, 0.1,
               "this fraction of its depth");
 DEFINE_double(landmark_window_s, 0.0,
               "EKF: marginalise a landmark out of the state once it has not been seen for this long [s], keeping "
-              "the state to the landmarks in view (0: keep every landmark, EKF-SLAM)");
+              "the state to the landmarks in view (0: keep every landmark, EKF-SLAM; for pixel tracks 0.5 s)");
 
 namespace obslam::apps {
 

@@ -1,9 +1,11 @@
-// Monte-Carlo consistency of the smoother on pixel tracks (monte_carlo.h):
-// every run simulates a 12 s flight through a field of landmarks, seen by a
-// stereo pair or one camera (1 px noise, tracks of 1-3 s), with its own seed
-// (the initial estimate drawn from the prior), refines it, and compares the
-// keyframe states with the truth. A consistent smoother's NEES averaged over
-// the runs lies in the 95% interval of chi2(N d) / N at 95% of the keyframes.
+// Monte-Carlo consistency of the smoother and the EKFs on pixel tracks
+// (monte_carlo.h): every run simulates a 12 s flight through a field of
+// landmarks, seen by a stereo pair or one camera (1 px noise, tracks of 1-3
+// s), with its own seed (the initial estimate drawn from the prior), runs
+// the standard, FEJ and invariant EKFs and refines it, and compares the
+// states at the camera epochs with the truth. A consistent estimator's NEES
+// averaged over the runs lies in the 95% interval of chi2(N d) / N at 95% of
+// the epochs.
 //
 //   build/benchmarks/pixel_consistency [--runs=25] [--cameras=stereo|mono|both]
 
@@ -55,7 +57,7 @@ int Run() {
 }  // namespace obslam::evaluation
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage("Monte-Carlo NEES of the smoother on pixel tracks (stereo and monocular)");
+  gflags::SetUsageMessage("Monte-Carlo NEES of the smoother and the EKFs on pixel tracks (stereo and monocular)");
   gflags::ParseCommandLineFlags(&argc, &argv, true);
   return obslam::evaluation::Run();
 }

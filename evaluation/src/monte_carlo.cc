@@ -36,7 +36,6 @@ struct RunSeries {
   std::vector<Eigen::Vector3d> squared_error;
   double wall_time_s = 0.0;
   bool lost = false;  // the filter was lost (filter_divergence.h)
-  bool skipped = false;  // the filters on pixel tracks (they do not take them)
 };
 
 struct RunResult {
@@ -84,9 +83,7 @@ RunResult RunOnce(const Scenario& scenario, std::uint64_t seed, int smoother_thr
   }
   const Dataset& d = sim.value().dataset;
   const GroundTruth truth(sim.value().truth);
-  const bool pixels = d.config.camera.model == CameraModel::kPinhole;
-  for (int e = 0; e < kNumFilters && pixels; ++e) result.series[e].skipped = true;
-  for (int e = 0; e < kNumFilters && !pixels; ++e) {
+  for (int e = 0; e < kNumFilters; ++e) {
     EkfOptions options;
     options.variant = kFilters[e];
     StatusOr<EkfResult> r = RunEkf(d, options);
@@ -119,9 +116,6 @@ RunResult RunOnce(const Scenario& scenario, std::uint64_t seed, int smoother_thr
     const RefineResult& r = refined.value();
     std::unordered_map<TimeNs, int> keyframe_of;
     for (int k = 0; k < r.problem->num_keyframes(); ++k) keyframe_of[r.problem->keyframe_time(k)] = k;
-    if (pixels) {  // no filter epochs: the keyframes'
-      for (int k = 0; k < r.problem->num_keyframes(); ++k) result.t_ns.push_back(r.problem->keyframe_time(k));
-    }
     const TrajectoryEstimate estimate = r.Estimate();
     std::vector<NavState> states;
     std::vector<Eigen::Matrix<double, 9, 9>> covariances;
@@ -264,7 +258,6 @@ StatusOr<MonteCarloResult> RunMonteCarlo(const Scenario& scenario, const MonteCa
   }
   out.t_ns = runs.front().t_ns;
   for (int e = 0; e < kEstimators; ++e) {
-    if (runs.front().series[e].skipped) continue;
     MonteCarloEstimator est;
     est.name = kNames[e];
     const std::size_t n = out.t_ns.size();

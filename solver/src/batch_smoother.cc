@@ -173,12 +173,17 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   SolveReport r;
   if (options.initialization != SmootherInitialization::kNone && MeanCost(p) > kWellInitializedMeanCost) {
     std::string note = "filter initialisation off";
-    const bool pixels = p->dataset().config.camera.model == CameraModel::kPinhole;
-    if (pixels) note = "the EKF does not take pixel tracks";
-    const bool filtered = options.initialization == SmootherInitialization::kFilter && !pixels &&
+    const bool filtered = options.initialization == SmootherInitialization::kFilter &&
                           internal::InitializeFromFilter(p, &note, &r.warnings);
     r.initialization = filtered ? SmootherInitialization::kFilter : SmootherInitialization::kWindows;
     if (options.progress) std::fprintf(stderr, "refine: %s%s\n", filtered ? "" : "windows: ", note.c_str());
+    // Pixel tracks: the problem's tracks were triangulated from the INS;
+    // triangulate them all again from the filtered trajectory.
+    if (filtered && p->dataset().config.camera.model == CameraModel::kPinhole) {
+      if (Status s = p->Retriangulate(); !s.ok()) {
+        r.warnings.push_back("filter initialisation: re-triangulating the pixel tracks failed: " + s.message());
+      }
+    }
   }
   if (r.initialization == SmootherInitialization::kWindows) {
     r.aligned = internal::AlignWithLandmarks(p, kAlignmentWindowS);

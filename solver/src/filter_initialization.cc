@@ -45,9 +45,12 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   EkfOptions options;
   options.variant = variant;
   options.biases = biases;
-  options.landmark_window_s = kLandmarkWindowS;
+  const bool pixels = d.config.camera.model == CameraModel::kPinhole;
+  if (!pixels) options.landmark_window_s = kLandmarkWindowS;  // pixel tracks: the filter's own
   options.min_update_interval_s = ObservationsPerEpoch(d.observations) / kObservationsPerSecond;
-  options.relinearization_cost = -1.0;  // every epoch (ekf_options.h)
+  // Pixel tracks: 10 relinearisations of an epoch of hundreds of pixels
+  // cost more than they gain; the default rule.
+  if (!pixels) options.relinearization_cost = -1.0;  // every epoch (ekf_options.h)
   // With biases estimated by the smoother (aligned_start), the start's tilt
   // aligned with gravity as the first observations show it, the biases at
   // their prior mean (filter_alignment.h). At constant attitude the filter
@@ -56,7 +59,7 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   // 6 m/s^2 bias against a 0.5 m/s^2 prior), and the smoother then walks back
   // along that valley (bias_observability, seed 2: up to 81 iterations; with
   // the alignment at most 7 but for paper-case-1's yaw-rate bias, 22).
-  if (aligned_start) options.alignment = StartAlignment::kOn;
+  if (aligned_start && !pixels) options.alignment = StartAlignment::kOn;
   StatusOr<EkfResult> run = RunEkf(d, options);
   if (!run.ok()) {
     *why = run.status().message();
@@ -145,7 +148,7 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std
     if (p->landmark_known(l) || it == landmark.end()) continue;
     std::copy(it->second.data(), it->second.data() + 3, p->landmark_block(l));
   }
-  if (p->bias_mode() != BiasMode::kNone && !r.alignment) {
+  if (p->bias_mode() != BiasMode::kNone && !r.alignment && d.config.camera.model != CameraModel::kPinhole) {
     warnings->push_back("the filter initialisation could not align its start with gravity; from the prior, at "
                         "constant attitude the solve may walk far along the tilt/accelerometer-bias pairs");
   }

@@ -12,9 +12,7 @@
 //   estimator estimates IMU biases, of the biases (6 dof: b_hat - b_true);
 //   squared errors for the RMSE over runs (position, velocity, attitude angle).
 // The averages over N runs of a consistent estimator lie in the 95% interval
-// of chi2(N d) / N (chi_square.h) at each epoch. Pinhole cameras (pixel
-// tracks): the smoother alone (the filters do not take them), at its
-// keyframes.
+// of chi2(N d) / N (chi_square.h) at each epoch, pixel tracks included.
 //
 // Files (WriteMonteCarloCsv):
 //   monte_carlo_over_time.csv  t [s] (from the first camera epoch),
