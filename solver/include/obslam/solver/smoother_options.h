@@ -52,9 +52,9 @@ bool FromString(std::string_view text, RobustLoss* loss);
 enum class SmootherInitialization {
   kNone,     // not at all: the solve starts from the dataset's estimate
   kWindows,  // the tilt aligned with the first observations, then growing windows
-  kFilter,   // a forward pass of the invariant EKF with the same bias model;
-             // the windows where it does not apply (no prior, or the filter
-             // inconsistent)
+  kFilter,   // a forward pass of the invariant EKF with the same bias model
+             // (pixel tracks: then triangulated again from it); the windows
+             // where it does not apply (no prior, or the filter inconsistent)
 };
 std::string ToString(SmootherInitialization initialization);
 bool FromString(std::string_view text, SmootherInitialization* initialization);
