@@ -16,6 +16,7 @@
 #include "obslam/core/trajectory_evaluation.h"
 #include "obslam/evaluation/benchmark_flights.h"
 #include "obslam/solver/ekf_run.h"
+#include "ekf_gauge_passage.h"
 
 namespace obslam {
 namespace {
@@ -44,75 +45,14 @@ EkfOptions Variant(EkfVariant v) {
   return o;
 }
 
-// The gauge directions at the filter's estimate (error_state_ekf_test.cc):
-// translation and yaw about up, over (dp, dv, psi, clones, dm_1, ...); a
-// clone (dp_c, psi_c) moves as the vehicle's pose does.
-Eigen::MatrixXd GaugeDirections(const ErrorStateEkf& ekf) {
-  const Eigen::Index n = ekf.covariance().rows();
-  const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(n, 4);
-  N.block<3, 3>(0, 0).setIdentity();
-  N.block<3, 1>(0, 3) = u.cross(ekf.state().p_n);
-  N.block<3, 1>(3, 3) = u.cross(ekf.state().v_n);
-  N.block<3, 1>(6, 3) = -u;
-  for (int k = 0; k < ekf.num_clones(); ++k) {
-    N.block<3, 3>(ekf.CloneOffset(k), 0).setIdentity();
-    N.block<3, 1>(ekf.CloneOffset(k), 3) = u.cross(ekf.clone(k).p_n);
-    N.block<3, 1>(ekf.CloneOffset(k) + 3, 3) = -u;
-  }
-  for (int l = 0; l < ekf.num_landmarks(); ++l) {
-    N.block<3, 3>(ekf.LandmarkOffset(l), 0).setIdentity();
-    N.block<3, 1>(ekf.LandmarkOffset(l), 3) = u.cross(ekf.landmark(l));
-  }
-  return N;
+using testing::GaugePassage;
+
+ErrorStateEkf::EpochStats UpdateWith(ErrorStateEkf& f, const std::vector<PixelObservation>& epoch) {
+  return f.UpdatePixels(epoch);
 }
 
-// Two filters side by side on d's pixel epochs, from P0 and from
-// P0 + N0 L N0^T: the largest relative departure of their covariances'
-// difference from N L N^T, and of their positions [m].
-struct GaugePassage {
-  double covariance = 0.0, position_m = 0.0;
-  int epochs = 0, landmarks_added = 0;
-};
-// The standard EKF's filters part ways (it learns along N); the passage
-// then ends where they first initialise different tracks.
 GaugePassage PassGaugeVarianceThrough(const Dataset& d, const EkfOptions& options) {
-  const Eigen::Matrix4d L = Eigen::Vector4d(0.5, 0.5, 0.5, 0.01).asDiagonal();
-  Eigen::Matrix<double, 9, 9> P0 = Eigen::Matrix<double, 9, 9>::Zero();
-  P0.diagonal() << Eigen::Vector3d::Constant(d.config.prior->position_var),
-      Eigen::Vector3d::Constant(d.config.prior->velocity_var), Eigen::Vector3d::Constant(d.config.prior->attitude_var);
-  ErrorStateEkf a(d.config, options, d.imu.front().t_ns, d.config.initial, P0);
-  const Eigen::Matrix<double, 9, 4> N0 = GaugeDirections(a).topRows<9>();
-  ErrorStateEkf b(d.config, options, d.imu.front().t_ns, d.config.initial, P0 + N0 * L * N0.transpose());
-  GaugePassage g;
-  const std::vector<PixelObservation>& obs = d.pixel_observations;
-  std::size_t j = 0;
-  std::vector<PixelObservation> epoch;
-  for (std::size_t k = 0; k + 1 < d.imu.size(); ++k) {
-    const TimeNs t_end = d.imu[k + 1].t_ns;
-    while (j < obs.size() && obs[j].t_ns < t_end) {
-      const TimeNs te = obs[j].t_ns;
-      for (ErrorStateEkf* f : {&a, &b}) f->Propagate(d.imu[k], ToSeconds(te - f->t()));
-      epoch.clear();
-      for (; j < obs.size() && obs[j].t_ns == te; ++j) epoch.push_back(obs[j]);
-      g.landmarks_added += a.UpdatePixels(epoch).initialized > 0 ? 1 : 0;
-      b.UpdatePixels(epoch);
-      if (a.num_landmarks() != b.num_landmarks() || a.num_clones() != b.num_clones()) {
-        if (options.variant != EkfVariant::kStandard) {
-          ADD_FAILURE() << "the filters initialised different tracks at epoch " << g.epochs;
-        }
-        return g;
-      }
-      const Eigen::MatrixXd N = GaugeDirections(a);
-      const Eigen::MatrixXd expected = N * L * N.transpose();
-      g.covariance = std::max(g.covariance, (b.covariance() - a.covariance() - expected).cwiseAbs().maxCoeff() /
-                                                expected.cwiseAbs().maxCoeff());
-      g.position_m = std::max(g.position_m, (b.state().p_n - a.state().p_n).norm());
-      ++g.epochs;
-    }
-    for (ErrorStateEkf* f : {&a, &b}) f->Propagate(d.imu[k], ToSeconds(t_end - f->t()));
-  }
-  return g;
+  return testing::PassGaugeVarianceThrough(d, options, d.pixel_observations, UpdateWith);
 }
 
 TEST(EkfPixels, FejAndInvariantPassVarianceAlongTheGaugeThroughUnchanged) {

@@ -13,6 +13,7 @@
 #include "obslam/core/trajectory_evaluation.h"
 #include "obslam/solver/ekf_run.h"
 #include "obslam/solver/refine.h"
+#include "ekf_gauge_passage.h"
 #include "paper_flights.h"
 #include "test_utils.h"
 
@@ -20,6 +21,7 @@ namespace obslam {
 namespace {
 
 using testing::ExactPaperFlight;
+using testing::GaugePassage;
 using testing::PaperFlight;
 
 double YawStd(const EkfResult& r) { return std::sqrt(r.estimate.covariances.back()(8, 8)); }
@@ -92,64 +94,11 @@ TEST(ErrorStateEkf, FejAndInvariantKeepTheYawGaugeTheStandardEkfLosesIt) {
   }
 }
 
-// The 4 gauge directions at the estimate x, as columns over (dp, dv, psi,
-// [db,] dm_1, ...): translation t (dp = dm_l = t) and yaw about up u
-// (C = Exp(-psi) C_hat, psi = -u; a = p, v, m_l move by u x a).
-Eigen::MatrixXd GaugeDirections(const ErrorStateEkf& ekf) {
-  const Eigen::Index n = ekf.covariance().rows();
-  const Eigen::Vector3d u = Eigen::Vector3d::UnitZ();
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(n, 4);
-  N.block<3, 3>(0, 0).setIdentity();
-  N.block<3, 1>(0, 3) = u.cross(ekf.state().p_n);
-  N.block<3, 1>(3, 3) = u.cross(ekf.state().v_n);
-  N.block<3, 1>(6, 3) = -u;
-  for (int l = 0; l < ekf.num_landmarks(); ++l) {
-    N.block<3, 3>(ekf.LandmarkOffset(l), 0).setIdentity();
-    N.block<3, 1>(ekf.LandmarkOffset(l), 3) = u.cross(ekf.landmark(l));
-  }
-  return N;
-}
+// The filter's updates of one epoch of 3-vector observations.
+ErrorStateEkf::EpochStats UpdateWith(ErrorStateEkf& f, const std::vector<Observation>& epoch) { return f.Update(epoch); }
 
-// Runs two filters side by side over d, from P0 and from P0 + N0 L N0^T
-// (extra variance along the gauge directions at the initial estimate), and
-// returns the largest difference, over the epochs, between their
-// covariances' difference and N L N^T at the estimate, relative to
-// |N L N^T|, and the largest difference between their positions [m].
-struct GaugePassage {
-  double covariance = 0.0, position_m = 0.0;
-  int epochs = 0;
-};
 GaugePassage PassGaugeVarianceThrough(const Dataset& d, const EkfOptions& options) {
-  const Eigen::Matrix4d L = Eigen::Vector4d(0.5, 0.5, 0.5, 0.01).asDiagonal();  // m^2, rad^2
-  Eigen::Matrix<double, 9, 9> P0 = Eigen::Matrix<double, 9, 9>::Zero();
-  P0.diagonal() << Eigen::Vector3d::Constant(d.config.prior->position_var),
-      Eigen::Vector3d::Constant(d.config.prior->velocity_var), Eigen::Vector3d::Constant(d.config.prior->attitude_var);
-  ErrorStateEkf a(d.config, options, d.imu.front().t_ns, d.config.initial, P0);
-  // The vehicle rows of N0 (P0 is the vehicle's (dp, dv, psi); N has no bias entries).
-  const Eigen::Matrix<double, 9, 4> N0 = GaugeDirections(a).topRows<9>();
-  ErrorStateEkf b(d.config, options, d.imu.front().t_ns, d.config.initial, P0 + N0 * L * N0.transpose());
-  GaugePassage g;
-  std::size_t j = 0;
-  std::vector<Observation> epoch;
-  for (std::size_t k = 0; k + 1 < d.imu.size(); ++k) {
-    const TimeNs t_end = d.imu[k + 1].t_ns;
-    while (j < d.observations.size() && d.observations[j].t_ns < t_end) {
-      const TimeNs te = d.observations[j].t_ns;
-      for (ErrorStateEkf* f : {&a, &b}) f->Propagate(d.imu[k], ToSeconds(te - f->t()));
-      epoch.clear();
-      for (; j < d.observations.size() && d.observations[j].t_ns == te; ++j) epoch.push_back(d.observations[j]);
-      a.Update(epoch);
-      b.Update(epoch);
-      const Eigen::MatrixXd N = GaugeDirections(a);
-      const Eigen::MatrixXd expected = N * L * N.transpose();
-      g.covariance = std::max(g.covariance, (b.covariance() - a.covariance() - expected).cwiseAbs().maxCoeff() /
-                                                expected.cwiseAbs().maxCoeff());
-      g.position_m = std::max(g.position_m, (b.state().p_n - a.state().p_n).norm());
-      ++g.epochs;
-    }
-    for (ErrorStateEkf* f : {&a, &b}) f->Propagate(d.imu[k], ToSeconds(t_end - f->t()));
-  }
-  return g;
+  return testing::PassGaugeVarianceThrough(d, options, d.observations, UpdateWith);
 }
 
 TEST(ErrorStateEkf, FejAndInvariantPassVarianceAlongTheGaugeThroughUnchanged) {
