@@ -90,7 +90,9 @@ nlohmann::ordered_json EkfSummaryJson(const EkfResult& r, const TruthEvaluation&
   if (r.measurement_dim == 2) {
     j["pixel_tracks"] = {{"waiting_pixels", r.waiting},
                          {"untriangulated_tracks", r.untriangulated_tracks},
-                         {"untriangulated_pixels", r.untriangulated_pixels}};
+                         {"untriangulated_pixels", r.untriangulated_pixels},
+                         {"tracks_tested", r.tracks_tested},
+                         {"tracks_rejected", r.tracks_rejected}};
   }
   j["nis_dof"] = r.measurement_dim;
   const int nis_count = r.options.variant == EkfVariant::kTruth ? 0 : r.updates;

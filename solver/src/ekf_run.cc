@@ -238,15 +238,23 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
       r.rejected += s.rejected;
       r.initialized += s.initialized;
       r.waiting += s.waiting;
+      r.tracks_tested += s.tracks_tested;
+      r.tracks_rejected += s.tracks_rejected;
       r.nis_sum += s.nis_sum;
       if (!simulate_covariance) {
         // A pixel track's initialisation passes a gate of its own; the tracks
         // that fail it are outliers of the frontend (up to a tenth of the
         // tracks, all of the first tests while far tracks wait), not a sign
         // of a lost filter, whose in-state updates fail.
-        const int unscored = pixels ? s.initialized : 0;
-        const int rejected = s.rejected - s.rejected_tracks;
-        divergence.AddEpoch(te, s.updates + rejected + unscored, rejected, s.nis_sum, unscored);
+        // The tracks themselves are judged apart (filter_divergence.h).
+        FilterDivergenceMonitor::EpochCounts counts;
+        counts.unscored = pixels ? s.initialized : 0;
+        counts.rejected = s.rejected - s.rejected_track_pixels;
+        counts.observations = s.updates + counts.rejected + counts.unscored;
+        counts.nis_sum = s.nis_sum;
+        counts.tracks_tested = s.tracks_tested;
+        counts.tracks_rejected = s.tracks_rejected;
+        divergence.AddEpoch(te, counts);
       }
       if (!IsFinite(ekf)) {
         // The run ends at the last finite epoch: what follows would be
@@ -296,6 +304,11 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   if (r.skipped > 0) {
     r.warnings.push_back(std::to_string(r.skipped) + " observations were skipped (updates at most every " +
                          std::to_string(options.min_update_interval_s) + " s)");
+  }
+  if (r.tracks_rejected > 0) {
+    r.warnings.push_back(std::to_string(r.tracks_rejected) + " of the " + std::to_string(r.tracks_tested) +
+                         " pixel tracks tested at their initialisation failed its gate (mismatches) and were left "
+                         "out");
   }
   if (r.untriangulated_tracks > 0) {
     r.warnings.push_back(std::to_string(r.untriangulated_tracks) + " pixel tracks (" +

@@ -47,6 +47,15 @@ Matrix39d RelativeLandmarkJacobian(const Eigen::Vector3d& r) {
   return J;
 }
 
+// The covariance update of an optimal gain, P <- P - B^T B with
+// B = L^-1 (P H^T)^T and S = L L^T (header comment), symmetric.
+void CholeskyUpdate(const Eigen::LLT<Eigen::MatrixXd>& S_llt, const Eigen::MatrixXd& PHt, Eigen::MatrixXd* P) {
+  Eigen::MatrixXd B = PHt.transpose();
+  S_llt.matrixL().solveInPlace(B);
+  P->selfadjointView<Eigen::Lower>().rankUpdate(B.transpose(), -1.0);
+  P->triangularView<Eigen::StrictlyUpper>() = P->transpose();
+}
+
 }  // namespace
 
 ErrorStateEkf::ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
@@ -298,20 +307,17 @@ void ErrorStateEkf::DropUnreferencedClones() {
   clones_ = std::move(clones);
 }
 
-void ErrorStateEkf::UpdateWithRows(const Eigen::MatrixXd& H, const Eigen::VectorXd& r, double var) {
-  if (H.rows() == 0) return;
+bool ErrorStateEkf::UpdateWithRows(const Eigen::MatrixXd& H, const Eigen::VectorXd& r, double var) {
+  if (H.rows() == 0) return true;
   const Eigen::MatrixXd PHt = P_ * H.transpose();
   Eigen::MatrixXd S = H * PHt;
   S.diagonal().array() += var;
   const Eigen::LLT<Eigen::MatrixXd> llt(S);
-  if (llt.info() != Eigen::Success) return;
-  // P - B^T B, B = L^-1 H P (header comment).
-  Eigen::MatrixXd B = PHt.transpose();
-  llt.matrixL().solveInPlace(B);
+  if (llt.info() != Eigen::Success) return false;
   const Eigen::VectorXd dx = PHt * llt.solve(r);
-  P_.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose(), -1.0);
-  P_.triangularView<Eigen::StrictlyUpper>() = P_.transpose();
+  CholeskyUpdate(llt, PHt, &P_);
   if (options_.variant != EkfVariant::kTruth) MoveTo(Retracted(dx, GroupRetraction()));
+  return true;
 }
 
 std::optional<ErrorStateEkf::TrackInitialization> ErrorStateEkf::Triangulated(int id,
@@ -322,9 +328,7 @@ std::optional<ErrorStateEkf::TrackInitialization> ErrorStateEkf::Triangulated(in
   for (const WaitingRay& w : track.rays) {
     pose.push_back(&clones_[static_cast<std::size_t>(CloneSlot(w.clone_id))]);
     const PinholeCamera& camera = Camera(w.camera);
-    Eigen::Vector3d ray_c;
-    if (!camera.Unproject(w.uv, &ray_c)) return std::nullopt;  // refused when the ray was added
-    rays.push_back({pose.back()->p_n + pose.back()->C_nb * camera.r_b(), pose.back()->C_nb * camera.C_bc() * ray_c});
+    rays.push_back({pose.back()->p_n + pose.back()->C_nb * camera.r_b(), pose.back()->C_nb * camera.C_bc() * w.ray_c});
   }
   const StatusOr<TriangulatedPoint> point = TriangulatePoint(rays);
   if (!point.ok()) return std::nullopt;
@@ -561,11 +565,7 @@ void ErrorStateEkf::UpdateStacked(std::vector<EpochObservation> obs, EpochStats*
       }
       stats->nis_sum += nis.sum();
     }
-    // P - B^T B, B = L^-1 H P (header comment).
-    Eigen::MatrixXd B = lin.PHt.transpose();
-    lin.S_llt.matrixL().solveInPlace(B);
-    P_.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose(), -1.0);
-    P_.triangularView<Eigen::StrictlyUpper>() = P_.transpose();
+    CholeskyUpdate(lin.S_llt, lin.PHt, &P_);
     if (!truth) MoveTo(std::move(at));
     stats->updates += static_cast<int>(a);
     return;
@@ -720,6 +720,9 @@ ErrorStateEkf::EpochStats ErrorStateEkf::UpdatePixels(const std::vector<PixelObs
     e.z.head<2>() = o.uv;
     if (e.slot >= 0) {
       epoch.push_back(e);
+    } else if (outlier_tracks_.count(o.track_id) > 0) {
+      ++stats.rejected;
+      ++stats.rejected_track_pixels;
     } else {
       untracked.push_back(&o);
     }
@@ -741,15 +744,15 @@ ErrorStateEkf::EpochStats ErrorStateEkf::UpdatePixels(const std::vector<PixelObs
     WaitingTrack& track = waiting_[o->track_id];
     if (track.rays.empty() || track.last_seen != t_) seen.push_back(o->track_id);
     track.last_seen = t_;
-    track.rays.push_back({o->camera, o->uv, *clone_id});
+    track.rays.push_back({o->camera, o->uv, ray_c, *clone_id});
     ++epoch_pixels[o->track_id];
   }
   // The tracks that triangulate enter the state; the null-space rows of
   // all of them update it together. A track whose rows fail the gate is an
   // outlier: dropped.
-  const bool truth = options_.variant == EkfVariant::kTruth;
   const double var = config_.camera.pixel_noise * config_.camera.pixel_noise;
   std::vector<TrackInitialization> entering;
+  int entering_pixels = 0;  // of this epoch
   for (const int id : seen) {
     const auto it = waiting_.find(id);
     std::optional<TrackInitialization> init = Triangulated(id, it->second);
@@ -757,18 +760,22 @@ ErrorStateEkf::EpochStats ErrorStateEkf::UpdatePixels(const std::vector<PixelObs
       stats.waiting += epoch_pixels[id];
       continue;
     }
-    if (!truth && init->r2.size() > 0 && std::isfinite(gate_)) {
+    ++stats.tracks_tested;
+    // The gate (off, +inf, for kTruth) on the null-space rows as a whole.
+    if (init->r2.size() > 0 && std::isfinite(gate_)) {
       Eigen::MatrixXd S = init->H2 * P_ * init->H2.transpose();
       S.diagonal().array() += var;
       const double nis = init->r2.dot(S.ldlt().solve(init->r2));
       if (!(nis <= ChiSquareQuantile(options_.nis_gate_probability, static_cast<double>(init->r2.size())))) {
+        ++stats.tracks_rejected;
         stats.rejected += epoch_pixels[id];
-        stats.rejected_tracks += epoch_pixels[id];
+        stats.rejected_track_pixels += epoch_pixels[id];
+        outlier_tracks_.insert(id);
         waiting_.erase(it);
         continue;
       }
     }
-    stats.initialized += epoch_pixels[id];
+    entering_pixels += epoch_pixels[id];
     waiting_.erase(it);
     entering.push_back(std::move(*init));
   }
@@ -788,7 +795,13 @@ ErrorStateEkf::EpochStats ErrorStateEkf::UpdatePixels(const std::vector<PixelObs
     r2.segment(rows, e.r2.size()) = e.r2;
     rows += e.r2.size();
   }
-  UpdateWithRows(H2, r2, var);
+  // The landmarks stand on their own rows; when S of the others is not
+  // positive definite (P lost its definiteness) those pixels are rejected.
+  if (UpdateWithRows(H2, r2, var)) {
+    stats.initialized += entering_pixels;
+  } else {
+    stats.rejected += entering_pixels;
+  }
   DropUnreferencedClones();
   return stats;
 }

@@ -7,33 +7,48 @@
 
 namespace obslam {
 
-void FilterDivergenceMonitor::AddEpoch(TimeNs t, int observations, int rejected, double nis_sum, int unscored) {
-  window_.push_back({t, observations, rejected, unscored, nis_sum});
-  observations_ += observations;
-  rejected_ += rejected;
-  unscored_ += unscored;
-  nis_sum_ += nis_sum;
-  while (ToSeconds(t - window_.front().t) > kDivergenceWindowS) {
-    observations_ -= window_.front().observations;
-    rejected_ -= window_.front().rejected;
-    unscored_ -= window_.front().unscored;
-    nis_sum_ -= window_.front().nis_sum;
+namespace {
+void Add(const FilterDivergenceMonitor::EpochCounts& c, int sign, FilterDivergenceMonitor::EpochCounts* sum) {
+  sum->observations += sign * c.observations;
+  sum->rejected += sign * c.rejected;
+  sum->nis_sum += sign * c.nis_sum;
+  sum->unscored += sign * c.unscored;
+  sum->tracks_tested += sign * c.tracks_tested;
+  sum->tracks_rejected += sign * c.tracks_rejected;
+}
+}  // namespace
+
+void FilterDivergenceMonitor::AddEpoch(TimeNs t, const EpochCounts& counts) {
+  window_.emplace_back(t, counts);
+  Add(counts, 1, &sum_);
+  while (ToSeconds(t - window_.front().first) > kDivergenceWindowS) {
+    Add(window_.front().second, -1, &sum_);
     window_.pop_front();
   }
-  if (lost_ || observations_ < kDivergenceMinObservations) return;
-  const double start_s = ToSeconds(window_.front().t - t0_), end_s = ToSeconds(t - t0_);
+  if (lost_) return;
+  const double start_s = ToSeconds(window_.front().first - t0_), end_s = ToSeconds(t - t0_);
   char text[256];
-  if (2 * rejected_ > observations_) {
+  if (sum_.tracks_tested >= kDivergenceMinTrackTests && 2 * sum_.tracks_rejected > sum_.tracks_tested) {
     std::snprintf(text, sizeof(text),
-                  "the gate rejected %d of the %d observations from %.2f to %.2f s: the filter is lost (its estimate "
-                  "is the INS alone)",
-                  rejected_, observations_, start_s, end_s);
+                  "%d of the %d pixel tracks tested from %.2f to %.2f s failed the test of their initialisation: "
+                  "the filter is lost (or the tracks are mostly mismatches)",
+                  sum_.tracks_rejected, sum_.tracks_tested, start_s, end_s);
     lost_ = LostFilter{end_s, text};
     return;
   }
-  const int accepted = observations_ - rejected_ - unscored_;
+  const int observations = sum_.observations, rejected = sum_.rejected;
+  if (observations < kDivergenceMinObservations) return;
+  if (2 * rejected > observations) {
+    std::snprintf(text, sizeof(text),
+                  "the gate rejected %d of the %d observations from %.2f to %.2f s: the filter is lost (its estimate "
+                  "is the INS alone)",
+                  rejected, observations, start_s, end_s);
+    lost_ = LostFilter{end_s, text};
+    return;
+  }
+  const int accepted = observations - rejected - sum_.unscored;
   if (accepted < kDivergenceMinObservations) return;
-  const double mean_nis = nis_sum_ / accepted;
+  const double mean_nis = sum_.nis_sum / accepted;
   const double bound = std::max(dof_ * kDivergenceNisFactor,
                                 ChiSquareQuantile(1.0 - 1e-9, static_cast<double>(dof_ * accepted)) / accepted);
   if (mean_nis > bound) {

@@ -13,6 +13,8 @@
 
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
+#include "obslam/core/so3.h"
+#include "obslam/core/units.h"
 #include "obslam/core/trajectory_evaluation.h"
 #include "obslam/evaluation/benchmark_flights.h"
 #include "obslam/solver/ekf_run.h"
@@ -147,6 +149,31 @@ TEST(EkfPixels, TheCovarianceSimulationKeepsYawUnobservable) {
   EXPECT_GT(std::sqrt(P(8, 8)), 0.95 * gauge_yaw_std);
   EXPECT_LT(std::sqrt(std::max(P(6, 6), P(7, 7))), 0.5 * gauge_yaw_std);
   EXPECT_GT(r.initialized, 0);
+}
+
+TEST(EkfPixels, AMiscalibratedStereoPairIsReportedLostTheCalibratedOneIsNot) {
+  // cam1 turned by 3 degrees about its optical axis in dataset.yaml only:
+  // the stereo tracks are inconsistent with themselves, so most fail the
+  // gate of their initialisation and the filter runs on the INS alone; that
+  // must be said. (By 1 degree, 101 of 279 tracks fail and the mean NIS is
+  // 4.1: warned, and not lost.)
+  const Dataset d = SwerveDataset(/*stereo=*/true, /*exact_initial=*/false, /*seed=*/5);
+  Dataset wrong = d;
+  PinholeCamera& cam1 = wrong.config.camera.pinhole_cameras[1];
+  cam1 = PinholeCamera::Create(cam1.intrinsics(), cam1.distortion(), cam1.width(), cam1.height(),
+                               cam1.C_bc() * RotationFromRpy(Eigen::Vector3d(0.0, 0.0, 3.0 * kDegToRad)), cam1.r_b())
+             .value();
+  const EkfResult good = RunEkf(d, Variant(EkfVariant::kInvariant)).value();
+  const EkfResult bad = RunEkf(wrong, Variant(EkfVariant::kInvariant)).value();
+  EXPECT_FALSE(good.lost.has_value()) << good.lost->why;
+  EXPECT_LT(good.tracks_rejected, good.tracks_tested / 50);
+  ASSERT_TRUE(bad.lost.has_value());
+  // Measured: 19 of the first 20 tests fail within 0.8 s, 247 of 282 over the flight.
+  EXPECT_NE(bad.lost->why.find("pixel tracks"), std::string::npos) << bad.lost->why;
+  EXPECT_GT(bad.tracks_rejected, bad.tracks_tested / 2);
+  bool warned = false;
+  for (const std::string& w : bad.warnings) warned |= w.find("failed its gate") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(EkfPixels, TheStartAlignmentRefusesPixelTracks) {

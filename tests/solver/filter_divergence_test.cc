@@ -41,5 +41,27 @@ TEST(FilterDivergenceMonitor, TooFewObservationsAreNoEvidence) {
   EXPECT_FALSE(m.lost());
 }
 
+TEST(FilterDivergenceMonitor, MostPixelTracksFailingTheirInitialisationIsLostAFewAtTheStartAreNot) {
+  // No in-state updates at all: only the tracks' tests can tell.
+  FilterDivergenceMonitor start(kT0, 2), lost(kT0, 2), mismatches(kT0, 2);
+  FilterDivergenceMonitor::EpochCounts first;  // 4 of the first 6 tests fail
+  first.tracks_tested = 6;
+  first.tracks_rejected = 4;
+  start.AddEpoch(At(0.1), first);
+  EXPECT_FALSE(start.lost());
+  for (int k = 0; k < 20; ++k) {
+    FilterDivergenceMonitor::EpochCounts c;
+    c.tracks_tested = 3;
+    c.tracks_rejected = 2;
+    lost.AddEpoch(At(0.1 * k), c);
+    c.tracks_rejected = 1;  // a third: a frontend's mismatches, not a lost filter
+    c.observations = c.unscored = 20;
+    mismatches.AddEpoch(At(0.1 * k), c);
+  }
+  ASSERT_TRUE(lost.lost());
+  EXPECT_NE(lost.lost()->why.find("pixel tracks"), std::string::npos) << lost.lost()->why;
+  EXPECT_FALSE(mismatches.lost());
+}
+
 }  // namespace
 }  // namespace obslam

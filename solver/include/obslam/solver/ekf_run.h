@@ -36,10 +36,12 @@ struct EkfResult {
   int skipped = 0;  // in epochs within min_update_interval_s of the last update
   int initialized = 0;
   // Pixel tracks (error_state_ekf.h): pixels that waited for their track's
-  // triangulation, and the tracks, and their pixels, that never entered the
-  // state.
+  // triangulation; the tracks, and their pixels, that never entered the
+  // state; the tracks tested at their initialisation and those that failed.
   int waiting = 0;
   int untriangulated_tracks = 0;
+  int tracks_tested = 0;    // at their initialisation
+  int tracks_rejected = 0;  // by its gate
   int untriangulated_pixels = 0;
   int measurement_dim = 3;  // degrees of freedom of one observation's NIS
   // Set when the start was aligned (ekf_options.h's StartAlignment).

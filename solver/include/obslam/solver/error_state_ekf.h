@@ -119,6 +119,7 @@
 
 #include <optional>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -169,9 +170,12 @@ class ErrorStateEkf {
     int rejected = 0;
     int initialized = 0;
     int waiting = 0;  // pixels of tracks not yet triangulated
-    // Of `rejected`: pixels of tracks dropped at the gate of their
-    // initialisation (outlier tracks).
-    int rejected_tracks = 0;
+    // Pixel tracks tested at their initialisation, and those of them that
+    // failed (dropped as outliers), with their pixels of this epoch (part of
+    // `rejected`).
+    int tracks_tested = 0;
+    int tracks_rejected = 0;
+    int rejected_track_pixels = 0;
     double nis_sum = 0.0;  // over the accepted updates
   };
   // Processes the observations of one camera epoch (all at t()).
@@ -180,7 +184,8 @@ class ErrorStateEkf {
   // tracks in the state update it; the others wait for a triangulation.
   // EpochStats::initialized counts this epoch's pixels of the tracks that
   // entered the state, `waiting` those of tracks still waiting, `rejected`
-  // also those of tracks dropped as outliers.
+  // also those of tracks dropped as outliers (now or at an earlier epoch:
+  // a track that failed is not tried again).
   EpochStats UpdatePixels(const std::vector<PixelObservation>& observations);
   // Forgets the tracks waiting for a triangulation last seen before
   // `before` (and the clones only they needed): how many, and the pixels
@@ -266,6 +271,7 @@ class ErrorStateEkf {
   struct WaitingRay {
     int camera = 0;
     Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+    Eigen::Vector3d ray_c = Eigen::Vector3d::UnitZ();  // PinholeCamera::Unproject(uv)
     int clone_id = 0;
   };
   struct WaitingTrack {
@@ -311,8 +317,9 @@ class ErrorStateEkf {
   int CloneSlot(int clone_id) const;
   void DropUnreferencedClones();
   // The update with the measurement rows r = H dx + n, cov(n) = var I (H
-  // over all of the state's columns), in one step at the current estimate.
-  void UpdateWithRows(const Eigen::MatrixXd& H, const Eigen::VectorXd& r, double var);
+  // over all of the state's columns), in one step at the current estimate;
+  // false, changing nothing, when H P H^T + var I is not positive definite.
+  bool UpdateWithRows(const Eigen::MatrixXd& H, const Eigen::VectorXd& r, double var);
   const PinholeCamera& Camera(int camera) const {
     return config_.camera.pinhole_cameras[static_cast<std::size_t>(camera)];
   }
@@ -376,6 +383,7 @@ class ErrorStateEkf {
   std::unordered_map<int, Eigen::Vector3d> true_landmarks_;
   std::optional<Eigen::Vector3d> frozen_p_;
   std::unordered_map<int, WaitingTrack> waiting_;  // by track id
+  std::unordered_set<int> outlier_tracks_;  // failed their initialisation: their later pixels are rejected
   std::vector<PoseClone> clones_;
   int next_clone_id_ = 0;
 };

@@ -10,11 +10,17 @@
 //     chi-square bounds: above both 3 kDivergenceNisFactor (3 per
 //     observation when consistent) and the 1 - 1e-9 quantile of
 //     chi2(3 k) / k for k accepted observations (3: the degrees of freedom
-//     of an observation, 2 for a pixel).
+//     of an observation, 2 for a pixel), or
+//   - the window's pixel tracks (at least kDivergenceMinTrackTests) failed
+//     the test of their initialisation more often than not: a frontend's
+//     mismatches are a minority of its tracks, and a filter that starts
+//     from its first tracks' failures (no in-state updates yet, far tracks
+//     waiting) has too few tests to be judged.
 // An inconsistent filter that keeps lock (the standard EKF's spurious yaw
 // information) shows in its NEES, not here.
 
 #include <deque>
+#include <utility>
 #include <optional>
 #include <string>
 
@@ -25,6 +31,7 @@ namespace obslam {
 inline constexpr double kDivergenceWindowS = 10.0;
 inline constexpr int kDivergenceMinObservations = 10;
 inline constexpr double kDivergenceNisFactor = 3.0;
+inline constexpr int kDivergenceMinTrackTests = 20;
 
 struct LostFilter {
   double at_s = 0.0;  // seconds from the first IMU sample
@@ -36,24 +43,28 @@ class FilterDivergenceMonitor {
   // dof: of one observation (3, or 2 for a pixel).
   explicit FilterDivergenceMonitor(TimeNs t0, int dof = 3) : t0_(t0), dof_(dof) {}
 
-  // One camera epoch: its observations, how many the gate rejected, and the
-  // NIS sum of the accepted ones but the `unscored` (accepted by a test of
-  // their own and not in nis_sum: the pixels of tracks entering the state).
-  void AddEpoch(TimeNs t, int observations, int rejected, double nis_sum, int unscored = 0);
+  // One camera epoch.
+  struct EpochCounts {
+    int observations = 0;  // gated, and the unscored
+    int rejected = 0;      // by the gate
+    double nis_sum = 0.0;  // of the accepted ones but the unscored
+    int unscored = 0;      // accepted by a test of their own and not in nis_sum (the
+                           // pixels of tracks entering the state)
+    int tracks_tested = 0;    // pixel tracks tested at their initialisation
+    int tracks_rejected = 0;  // of those, failed
+  };
+  void AddEpoch(TimeNs t, const EpochCounts& counts);
+  void AddEpoch(TimeNs t, int observations, int rejected, double nis_sum) {
+    AddEpoch(t, EpochCounts{observations, rejected, nis_sum});
+  }
   // The first time the filter was judged lost, if it was.
   const std::optional<LostFilter>& lost() const { return lost_; }
 
  private:
-  struct Epoch {
-    TimeNs t;
-    int observations, rejected, unscored;
-    double nis_sum;
-  };
   TimeNs t0_;
   int dof_;
-  std::deque<Epoch> window_;
-  int observations_ = 0, rejected_ = 0, unscored_ = 0;
-  double nis_sum_ = 0.0;
+  std::deque<std::pair<TimeNs, EpochCounts>> window_;
+  EpochCounts sum_;  // over the window
   std::optional<LostFilter> lost_;
 };
 
