@@ -75,7 +75,7 @@ const std::vector<Command>& Commands() {
        "A solve that fails or does not converge exits with status 1 and writes nothing.\n"
        "DIR is replaced only if refine wrote it, never if it holds the dataset.",
        {"dataset", "out", "overwrite", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations",
-        "threads", "covariance", "quiet"},
+        "threads", "noise_model", "covariance", "quiet"},
        &RunRefine},
       {"ekf", "error-state EKF over a dataset (standard, FEJ, invariant, or covariance simulation)",
        "obslam ekf --dataset DIR --out DIR [--variant standard|fej|invariant|truth]",

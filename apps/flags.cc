@@ -34,6 +34,10 @@ DEFINE_int32(max_iterations, 100, "maximum Levenberg-Marquardt iterations");
 DEFINE_int32(threads, 2,
              "threads of the solver's residual and Jacobian evaluation (Ceres num_threads); the results agree "
              "across thread counts to rounding");
+DEFINE_string(noise_model, "estimated",
+              "refine: the sensor noise the factors are weighted by: estimated (dataset.yaml's, with the IMU's and "
+              "the camera's scaled by their variance factors at the solution where these differ from 1, solving "
+              "again until they settle) or stated (dataset.yaml's as it is); summary.json: noise");
 DEFINE_bool(covariance, true, "compute the marginal covariances (std_over_time.csv, landmarks_std.csv)");
 DEFINE_string(at, "solution",
               "linearisation point of the gauge analysis: solution (after the smoother's solve) or initial "

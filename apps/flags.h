@@ -44,6 +44,7 @@ DECLARE_string(robust_loss);
 DECLARE_bool(landmark_prior);
 DECLARE_int32(max_iterations);
 DECLARE_int32(threads);
+DECLARE_string(noise_model);
 DECLARE_bool(covariance);
 DECLARE_string(at);
 DECLARE_double(pwcs_segment_s);

@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "flags.h"
 #include "obslam/core/dataset_io.h"
+#include "obslam/core/message_text.h"
 #include "obslam/core/text_table.h"
 #include "obslam/diagnostics/gauge_analysis.h"
 #include "obslam/report/estimator_summary.h"
@@ -13,6 +14,24 @@
 
 namespace obslam::apps {
 
+namespace {
+
+// "imu 9.7, camera 1.02 (sigma scaled: imu 3.1, camera 1)".
+std::string NoiseFitLine(const NoiseConsistency& fit, const std::vector<std::pair<NoiseGroup, double>>& scales) {
+  std::string line;
+  for (const NoiseGroupFit& g : fit.groups) {
+    if (g.group == NoiseGroup::kPriors) continue;
+    line += (line.empty() ? "" : ", ") + ToString(g.group) + " " + FormatG(g.VarianceFactor(), 3);
+  }
+  if (!scales.empty()) {
+    std::string applied;
+    for (const auto& [group, scale] : scales) applied += (applied.empty() ? "" : ", ") + ToString(group) + " " + FormatG(scale, 3);
+    line += " (sigmas scaled: " + applied + ")";
+  }
+  return line;
+}
+
+}  // namespace
 
 int RunRefine() {
   if (FLAGS_dataset.empty()) return UsageError("refine needs --dataset DIR");
@@ -21,6 +40,9 @@ int RunRefine() {
   std::string error;
   if (!SmootherOptionsFromFlags(&options.smoother, &error)) return UsageError(error);
   options.covariance = FLAGS_covariance;
+  if (!FromString(FLAGS_noise_model, &options.noise_model)) {
+    return UsageError("--noise_model must be stated or estimated, got " + QuoteForMessage(FLAGS_noise_model));
+  }
   StatusOr<OutputFolder> out = PrepareOutFolder("refine", "", {FLAGS_dataset});
   if (!out.ok()) return Fail(out.status().message());
 
@@ -58,6 +80,7 @@ int RunRefine() {
                                     "lower bounds (summary.json: covariance_note)"});
   }
   if (!r.covariance_error.empty()) table.AddRow({"covariance", "not computed: " + r.covariance_error});
+  if (r.noise) table.AddRow({"noise variance factors", NoiseFitLine(*r.noise, r.noise_scales)});
   AddRmseRows(truth, &table);
   std::cout << "Refined " << FLAGS_dataset << " -> " << FLAGS_out << "\n" << table.Render();
   return 0;

@@ -24,6 +24,23 @@ nlohmann::ordered_json RmseJson(const TruthEvaluation& truth) {
   return j;
 }
 
+// {"imu": {"residuals", "chi_square", "redundancy", "variance_factor"}, ...,
+// "sigma_scale": {"imu": 3.1, "camera": 1.0}, "rounds": 2}.
+nlohmann::ordered_json NoiseJson(const NoiseConsistency& fit, const std::vector<std::pair<NoiseGroup, double>>& scales,
+                                 int rounds) {
+  nlohmann::ordered_json j;
+  for (const NoiseGroupFit& g : fit.groups) {
+    const double factor = g.VarianceFactor();
+    j[ToString(g.group)] = {{"residuals", g.residuals},
+                            {"chi_square", g.chi_square},
+                            {"redundancy", g.redundancy},
+                            {"variance_factor", std::isfinite(factor) ? nlohmann::ordered_json(factor) : nullptr}};
+  }
+  for (const auto& [group, scale] : scales) j["sigma_scale"][ToString(group)] = scale;
+  if (!scales.empty()) j["rounds"] = rounds;
+  return j;
+}
+
 }  // namespace
 
 nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvaluation& truth) {
@@ -54,6 +71,8 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvalu
     j["covariance_note"] = r.covariances->note;
   }
   if (!r.covariance_error.empty()) j["covariance_error"] = r.covariance_error;
+  j["noise_model"] = ToString(r.noise_model);
+  if (r.noise) j["noise"] = NoiseJson(*r.noise, r.noise_scales, r.noise_rounds);
   if (r.bias_prior_share) {
     for (std::size_t i = 0; i < 6; ++i) j["bias_prior_share"][kBiasComponentNames[i]] = (*r.bias_prior_share)[i];
   }

@@ -75,12 +75,7 @@ StatusOr<Factorization> Factor(SolveForm* form, const Layout& c, int num_threads
     return Status::Error("covariance: the problem could not be evaluated at the solution");
   }
   Factorization f;
-  StatusOr<std::unique_ptr<SelectedInverse>> inverse = SelectedInverse::Compute(J);
-  for (double beta : {1e-15, 1e-14, 1e-13, 1e-12}) {
-    if (inverse.ok()) break;
-    inverse = SelectedInverse::Compute(J, beta);
-    f.shift = beta;
-  }
+  StatusOr<std::unique_ptr<SelectedInverse>> inverse = SelectedInverse::ComputeWithSmallestShift(J, &f.shift);
   if (!inverse.ok()) return inverse.status();
   f.S = std::move(inverse).value();
   return f;

@@ -12,8 +12,17 @@
 #include <vector>
 
 #include "obslam/core/chi_square.h"
+#include "obslam/core/enum_names.h"
 
 namespace obslam {
+
+namespace {
+constexpr std::pair<NoiseModel, const char*> kNoiseModels[] = {{NoiseModel::kStated, "stated"},
+                                                               {NoiseModel::kEstimated, "estimated"}};
+}  // namespace
+
+std::string ToString(NoiseModel model) { return EnumName(model, kNoiseModels); }
+bool FromString(std::string_view text, NoiseModel* model) { return LookupEnumName(text, kNoiseModels, model); }
 
 namespace {
 
@@ -223,21 +232,153 @@ Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options,
   return Status::Ok();
 }
 
+// The groups whose noise NoiseModel::kEstimated scales: the sensors that
+// measure the flight densely. The bias random walk and the position fixes
+// keep theirs (their redundancy is small, and a variance factor estimated
+// from few residuals swings from round to round).
+constexpr NoiseGroup kEstimatedGroups[] = {NoiseGroup::kImu, NoiseGroup::kCamera};
+
+// The landmark slots of the tracks OutlierTracks judges outliers (none without
+// pixel tracks).
+std::set<int> OutlierSlots(const SmootherProblem& p) {
+  if (!Pixels(p.dataset())) return {};
+  const std::set<int> ids = OutlierTracks(p).outliers;
+  std::set<int> slots;
+  for (int l = 0; l < p.num_landmarks(); ++l) {
+    if (ids.count(p.landmark_id(l)) > 0) slots.insert(l);
+  }
+  return slots;
+}
+
+// NoiseModel::kEstimated: scales the estimated groups' stated sigmas by the
+// square roots of their variance factors at the solution and solves again
+// from it, until every factor is consistent with 1 (refine.h). The camera's
+// factor leaves out the tracks judged outliers at each solution (which
+// RejectOutlierTracks then removes): with 5% of EuRoC's tracks displaced they
+// would otherwise triple the camera's sigma. `scaled` gets the dataset with the
+// noise of the last converged solve.
+// `scale` holds the factors applied so far, per kEstimatedGroups.
+Status EstimateNoise(const RefineOptions& options, Dataset* scaled, std::vector<double>* scale, RefineResult* r) {
+  for (int round = 0; round < kNoiseRounds && r->solve.converged; ++round) {
+    StatusOr<NoiseConsistency> fit =
+        ComputeNoiseConsistency(r->problem.get(), options.smoother.num_threads, OutlierSlots(*r->problem));
+    if (!fit.ok()) return fit.status();
+    std::vector<double> step(scale->size(), 1.0);
+    for (std::size_t g = 0; g < step.size(); ++g) {
+      const NoiseGroupFit* group = fit.value().Find(kEstimatedGroups[g]);
+      if (group == nullptr || !(group->redundancy >= kNoiseMinRedundancy)) continue;
+      if (!(group->VarianceFactor() >= kNoiseFreeFactor)) continue;
+      // A group not yet reweighted is reweighted only when its factor is
+      // significantly off 1; one already reweighted, until the fixed point.
+      const double significant = kNoiseSettledSigmas * std::sqrt(2.0 / group->redundancy);
+      const double tolerance = (*scale)[g] == 1.0 ? std::max(kNoiseSettled, significant) : kNoiseSettled;
+      if (std::abs(group->VarianceFactor() - 1.0) > tolerance) step[g] = std::sqrt(group->VarianceFactor());
+    }
+    if (std::all_of(step.begin(), step.end(), [](double f) { return f == 1.0; })) break;
+    Dataset next = *scaled;
+    for (std::size_t g = 0; g < step.size(); ++g) ScaleNoise(kEstimatedGroups[g], step[g], &next);
+    StatusOr<std::unique_ptr<SmootherProblem>> again = SmootherProblem::Build(next, options.smoother, r->problem.get());
+    if (!again.ok()) return again.status();
+    if (options.smoother.progress) {
+      std::fprintf(stderr, "refine: noise round %d: solving again with the estimated noise\n", round + 1);
+    }
+    ++r->noise_rounds;
+    if (!SolveAgain(std::move(again).value(), options, "with the estimated noise", r)) break;
+    for (std::size_t g = 0; g < step.size(); ++g) (*scale)[g] *= step[g];
+    *scaled = std::move(next);
+  }
+  return Status::Ok();
+}
+
+// RefineResult::noise_scales (the groups the final solution has factors of)
+// and a warning for each sigma the estimate changed.
+void ReportNoiseScales(const std::vector<double>& scale, RefineResult* r) {
+  for (std::size_t g = 0; g < scale.size(); ++g) {
+    if (r->problem->factors(kEstimatedGroups[g] == NoiseGroup::kImu ? FactorKind::kImu : FactorKind::kLandmark).empty()) {
+      continue;
+    }
+    r->noise_scales.push_back({kEstimatedGroups[g], scale[g]});
+    if (scale[g] == 1.0) continue;
+    char text[320];
+    std::snprintf(text, sizeof(text),
+                  "the %s noise of dataset.yaml does not explain its residuals: estimated %.3g times the stated "
+                  "sigma, and the factors weighted by that (summary.json: noise; --noise_model stated keeps "
+                  "dataset.yaml's)",
+                  ToString(kEstimatedGroups[g]).c_str(), scale[g]);
+    r->solve.warnings.push_back(text);
+  }
+}
+
+// The warnings for groups whose residuals their stated noise does not
+// explain (variance factor beyond kNoiseMismatch either way).
+void ReportNoiseMismatch(const NoiseConsistency& fit, NoiseModel model, RefineResult* r) {
+  for (const NoiseGroupFit& g : fit.groups) {
+    const double factor = g.VarianceFactor();
+    if (g.group == NoiseGroup::kPriors || !(g.redundancy >= kNoiseMinRedundancy)) continue;
+    if (factor <= kNoiseMismatch && factor >= 1.0 / kNoiseMismatch) continue;
+    char text[480];
+    if (factor < kNoiseFreeFactor) {
+      std::snprintf(text, sizeof(text),
+                    "the %s residuals are essentially zero (variance factor %.2g of the stated noise): noise-free "
+                    "data, for which the stated noise is kept as the weights",
+                    ToString(g.group).c_str(), factor);
+      r->warnings.push_back(text);
+      continue;
+    }
+    std::snprintf(text, sizeof(text),
+                  "the %s residuals are %.3g times the variance their %s noise explains (chi-square %.6g over "
+                  "redundancy %.6g): the %s noise is %s by a factor %.2g in sigma, which weights these factors %s%s",
+                  ToString(g.group).c_str(), factor, model == NoiseModel::kStated ? "stated" : "estimated",
+                  g.chi_square, g.redundancy, ToString(g.group).c_str(),
+                  factor > 1.0 ? "too small" : "too large", std::sqrt(factor), factor > 1.0 ? "too much" : "too little",
+                  model == NoiseModel::kStated ? "; --noise_model estimated reweights them" : "");
+    r->warnings.push_back(text);
+  }
+}
+
 }  // namespace
 
 StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   RefineResult r;
+  r.noise_model = options.noise_model;
   StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(dataset, options.smoother);
   if (!built.ok()) return built.status();
   r.problem = std::move(built).value();
   r.build_s = Since(start);
   r.solve = Solve(options.smoother, r.problem.get());
   if (Status s = RetriangulateFromSolution(dataset, options, &r); !s.ok()) return s;
-  if (options.reject_outlier_tracks) {
-    if (Status s = RejectOutlierTracks(dataset, options, &r); !s.ok()) return s;
+  // The dataset with the noise the final solution weights by.
+  // Outlier tracks distort the solution and with it the IMU's residuals, so
+  // the noise is estimated again once they are rejected.
+  Dataset weighted = dataset;
+  const bool estimate_noise = options.noise_model == NoiseModel::kEstimated;
+  std::vector<double> noise_scale(std::size(kEstimatedGroups), 1.0);
+  if (estimate_noise) {
+    if (Status s = EstimateNoise(options, &weighted, &noise_scale, &r); !s.ok()) return s;
   }
+  if (options.reject_outlier_tracks) {
+    if (Status s = RejectOutlierTracks(weighted, options, &r); !s.ok()) return s;
+    if (estimate_noise && !r.rejected_track_ids.empty()) {
+      const std::set<int> rejected(r.rejected_track_ids.begin(), r.rejected_track_ids.end());
+      std::vector<PixelObservation>& pixels = weighted.pixel_observations;
+      pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
+                                  [&](const PixelObservation& o) { return rejected.count(o.track_id) > 0; }),
+                   pixels.end());
+      if (Status s = EstimateNoise(options, &weighted, &noise_scale, &r); !s.ok()) return s;
+    }
+  }
+  if (estimate_noise) ReportNoiseScales(noise_scale, &r);
   r.warnings = r.solve.warnings;
+  if ((options.noise_check || options.noise_model == NoiseModel::kEstimated) && r.solve.converged) {
+    StatusOr<NoiseConsistency> fit = ComputeNoiseConsistency(r.problem.get(), options.smoother.num_threads);
+    if (fit.ok()) {
+      r.noise = std::move(fit).value();
+      ReportNoiseMismatch(*r.noise, options.noise_model, &r);
+    } else {
+      r.noise_error = fit.status().message();
+    }
+  }
   if (options.covariance && r.solve.converged) {
     StatusOr<MarginalCovariances> cov = ComputeMarginalCovariances(r.problem.get(), options.smoother.num_threads);
     if (cov.ok()) {

@@ -36,6 +36,18 @@ StatusOr<std::unique_ptr<SelectedInverse>> SelectedInverse::Compute(const ceres:
   return inv;
 }
 
+StatusOr<std::unique_ptr<SelectedInverse>> SelectedInverse::ComputeWithSmallestShift(const ceres::CRSMatrix& J,
+                                                                                   double* shift) {
+  *shift = 0.0;
+  StatusOr<std::unique_ptr<SelectedInverse>> inverse = Compute(J);
+  for (double beta : {1e-15, 1e-14, 1e-13, 1e-12}) {
+    if (inverse.ok()) break;
+    inverse = Compute(J, beta);
+    *shift = beta;
+  }
+  return inverse;
+}
+
 double SelectedInverse::Entry(int row, int col) const {
   const CholmodFactor& ch = factor_->cholmod();
   const int sn = col_super_[static_cast<std::size_t>(col)];

@@ -37,6 +37,10 @@ class SelectedInverse {
   // J^T J is not positive definite, naming the first failing column.
   // beta: a shift of the column-scaled A (A_s + beta I), 0 for none.
   static StatusOr<std::unique_ptr<SelectedInverse>> Compute(const ceres::CRSMatrix& J, double beta = 0.0);
+  // Compute with the smallest shift beta in {0, 1e-15, ..., 1e-12} that
+  // factors (long flights' weakest directions carry less information than
+  // double precision resolves: marginal_covariance.h); *shift gets it.
+  static StatusOr<std::unique_ptr<SelectedInverse>> ComputeWithSmallestShift(const ceres::CRSMatrix& J, double* shift);
   ~SelectedInverse();
   SelectedInverse(const SelectedInverse&) = delete;
   SelectedInverse& operator=(const SelectedInverse&) = delete;

@@ -178,6 +178,7 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit) {
       }
       const ceres::ResidualBlockId added_id =
           form->problem.AddResidualBlock(const_cast<ceres::CostFunction*>(cost), loss, params);
+      form->factors[static_cast<std::size_t>(kind)].push_back(added_id);
       if (through_gauge && IsAbsolute(kind)) absolute.push_back(added_id);
     }
   }

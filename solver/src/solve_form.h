@@ -35,6 +35,7 @@
 // The fixed gauge holds x_0's position and yaw in the problem as posed, which
 // is then solved as it is.
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -43,6 +44,7 @@
 #include <ceres/problem.h>
 #include <Eigen/Core>
 
+#include "obslam/solver/factor_kind.h"
 #include "obslam/solver/gauge_block.h"
 #include "obslam/solver/nav_state_manifold.h"
 #include "obslam/solver/smoother_problem.h"
@@ -56,6 +58,8 @@ inline constexpr double kUnseenGauge = 1e-12;
 struct SolveForm {
   ceres::Problem problem;
   std::vector<std::unique_ptr<ceres::CostFunction>> wrappers;
+  // The residual blocks of each kind (factor_kind.h), as SmootherProblem's.
+  std::array<std::vector<ceres::ResidualBlockId>, kAllFactorKinds.size()> factors;
   std::unique_ptr<NavStateManifold> held_first;    // set when x_0's gauge is held here
   std::unique_ptr<ceres::Manifold> gauge_manifold;  // set when part of g is held
   double gauge[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};

@@ -12,6 +12,7 @@ obslam_add_test(
     factor_jacobians_test.cc
     imu_preintegration_test.cc
     marginal_covariance_test.cc
+    noise_consistency_test.cc
     nav_state_manifold_test.cc
     pixel_refine_test.cc
     refine_test.cc

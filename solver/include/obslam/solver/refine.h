@@ -10,6 +10,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "obslam/core/dataset.h"
@@ -17,13 +19,46 @@
 #include "obslam/core/trajectory_estimate.h"
 #include "obslam/solver/batch_smoother.h"
 #include "obslam/solver/marginal_covariance.h"
+#include "obslam/solver/noise_consistency.h"
 #include "obslam/solver/smoother_problem.h"
 
 namespace obslam {
 
+// Which noise the smoother weights each sensor's factors by
+// (noise_consistency.h).
+enum class NoiseModel {
+  kStated,     // dataset.yaml's, as it is
+  kEstimated,  // the IMU's and the camera's scaled by their variance factors at
+               // the solution, solving again until the factors settle
+};
+std::string ToString(NoiseModel model);
+bool FromString(std::string_view text, NoiseModel* model);
+
+// kEstimated: a group is reweighted when its factor f is significantly off 1,
+// |f - 1| above kNoiseSettledSigmas of the estimate's standard deviation
+// sqrt(2 / r_g) (Omega_g ~ chi-square(r_g)) and above kNoiseSettled, so that
+// data whose stated noise fits keep it; once reweighted, until |f - 1| is at
+// most kNoiseSettled (the fixed point), in at most kNoiseRounds solves.
+inline constexpr double kNoiseSettled = 0.05;
+// A factor below this (sigma under 1% of the stated one) is noise-free data
+// (a simulation without noise), not a noise to estimate: the stated noise
+// stays the weights.
+inline constexpr double kNoiseFreeFactor = 1e-4;
+inline constexpr double kNoiseSettledSigmas = 3.0;
+inline constexpr int kNoiseRounds = 6;
+// A group's variance factor outside [1 / kNoiseMismatch, kNoiseMismatch]
+// (its sigma off by more than 41%) is warned of, when its redundancy is at
+// least kNoiseMinRedundancy (fewer residuals do not judge the noise).
+inline constexpr double kNoiseMismatch = 2.0;
+inline constexpr double kNoiseMinRedundancy = 30.0;
+
 struct RefineOptions {
   SmootherOptions smoother;
   bool covariance = true;
+  NoiseModel noise_model = NoiseModel::kEstimated;
+  // Compute RefineResult::noise at the final solution (with kEstimated it
+  // always is).
+  bool noise_check = true;
   // Pixel tracks: after convergence, reject the tracks whose residuals the
   // pixel noise does not explain (chi-square above its 99.9% point) and solve
   // again without them (refine.cc).
@@ -53,6 +88,15 @@ struct RefineResult {
   // those at or above kHeldByPriorShare are named in `warnings`, and so are
   // those between kObservedShare and it (no clear call).
   std::optional<std::array<double, 6>> bias_prior_share;
+  // The variance factors at the final solution (noise_consistency.h), or why
+  // they are missing.
+  NoiseModel noise_model = NoiseModel::kStated;
+  std::optional<NoiseConsistency> noise;
+  std::string noise_error;
+  // NoiseModel::kEstimated: the factors the stated sigmas of the IMU and the
+  // camera were multiplied by, and the solves it took.
+  std::vector<std::pair<NoiseGroup, double>> noise_scales;
+  int noise_rounds = 0;
   // Pixel tracks rejected as outliers (RefineOptions::reject_outlier_tracks),
   // ascending.
   std::vector<int> rejected_track_ids;
