@@ -71,7 +71,12 @@ const std::vector<Command>& Commands() {
        "  biases.csv          the estimated IMU biases per keyframe (and their sigmas),\n"
        "                      when --biases estimates them\n"
        "  summary.json        iterations, cost, termination, times, RMSE against the\n"
-       "                      ground truth when the dataset has it\n"
+       "                      ground truth when the dataset has it, and `noise`: per\n"
+       "                      sensor, the variance factor of its stated noise (1 when\n"
+       "                      it fits the residuals)\n"
+       "--noise_model estimated (default) scales the IMU's and the camera's noise by\n"
+       "their variance factors where these are significantly off 1 and solves again\n"
+       "until they settle; `stated` keeps dataset.yaml's.\n"
        "A solve that fails or does not converge exits with status 1 and writes nothing.\n"
        "DIR is replaced only if refine wrote it, never if it holds the dataset.",
        {"dataset", "out", "overwrite", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations",

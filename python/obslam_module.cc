@@ -236,10 +236,11 @@ py::dict PyObservability(const std::optional<std::string>& scenario, const Datas
 }
 
 py::dict PyRefine(const Dataset& dataset, const std::string& gauge, const std::string& biases, int max_iterations,
-                  bool covariance, const std::string& robust_loss) {
+                  bool covariance, const std::string& robust_loss, const std::string& noise_model) {
   RefineOptions options;
   options.smoother = Smoother(gauge, biases, max_iterations, robust_loss);
   options.covariance = covariance;
+  options.noise_model = Parse<NoiseModel>("noise_model", noise_model, "estimated or stated");
   RefineResult r = [&] {
     py::gil_scoped_release release;
     return Take(obslam::Refine(dataset, options));
@@ -351,7 +352,9 @@ PYBIND11_MODULE(obslam, m) {
         "biases='constant' or 'random_walk' adds the analysis with constant bias errors ('with_biases').");
   m.def("refine", &PyRefine, py::arg("dataset"), py::arg("gauge") = "prior", py::arg("biases") = "auto",
         py::arg("max_iterations") = 100, py::arg("covariance") = true, py::arg("robust_loss") = "none",
-        "The batch smoother over a dataset (obslam refine): trajectory, covariances, map and summary.");
+        py::arg("noise_model") = "estimated",
+        "The batch smoother over a dataset (obslam refine): trajectory, covariances, map and summary "
+        "(summary['noise']: the variance factor of each sensor's noise).");
   m.def("ekf", &PyEkf, py::arg("dataset"), py::arg("variant") = "standard", py::arg("biases") = "auto",
         py::arg("alignment") = "auto", py::arg("update") = "iterated",
         "An error-state EKF over a dataset (obslam ekf); 'lost' says whether it diverged.");

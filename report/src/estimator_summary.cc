@@ -81,7 +81,8 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvalu
                   {"solve", r.solve.total_s - r.solve.initialization_s},
                   {"evaluation", r.solve.evaluation_s},
                   {"linear_solver", r.solve.linear_solver_s},
-                  {"covariance", r.covariances ? r.covariances->seconds : 0.0}};
+                  {"covariance", r.covariances ? r.covariances->seconds : 0.0},
+                  {"noise_fit", r.noise ? r.noise->seconds : 0.0}};
   if (!truth.note.empty()) j["rmse_note"] = truth.note;
   j["warnings"] = Warnings(r.warnings, truth);
   if (truth.rmse) {

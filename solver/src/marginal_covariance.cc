@@ -7,6 +7,7 @@
 #include <Eigen/QR>
 
 #include "obslam/solver/gauge_block.h"
+#include "noise_fit.h"
 #include "selected_inverse.h"
 #include "solve_form.h"
 
@@ -61,21 +62,25 @@ Layout MakeLayout(SmootherProblem* p, const SolveForm& form) {
 
 // 2. Factorisation: the selected inverse S of the solve form's information,
 // with the smallest shift that factors when the unshifted one does not.
+// J's rows are the residual blocks kind after kind (noise_fit.h), so that the
+// variance factors can come from the same factorization.
 struct Factorization {
   std::unique_ptr<SelectedInverse> S;
   double shift = 0.0;
+  ceres::CRSMatrix J;
+  std::vector<double> residuals;
 };
 
 StatusOr<Factorization> Factor(SolveForm* form, const Layout& c, int num_threads) {
   ceres::Problem::EvaluateOptions eval;
   eval.parameter_blocks = c.blocks;
+  eval.residual_blocks = internal::ResidualsByKind(*form);
   eval.num_threads = num_threads;
-  ceres::CRSMatrix J;
-  if (!form->problem.Evaluate(eval, nullptr, nullptr, nullptr, &J)) {
+  Factorization f;
+  if (!form->problem.Evaluate(eval, nullptr, &f.residuals, nullptr, &f.J)) {
     return Status::Error("covariance: the problem could not be evaluated at the solution");
   }
-  Factorization f;
-  StatusOr<std::unique_ptr<SelectedInverse>> inverse = SelectedInverse::ComputeWithSmallestShift(J, &f.shift);
+  StatusOr<std::unique_ptr<SelectedInverse>> inverse = SelectedInverse::ComputeWithSmallestShift(f.J, &f.shift);
   if (!inverse.ok()) return inverse.status();
   f.S = std::move(inverse).value();
   return f;
@@ -267,7 +272,8 @@ std::string CovarianceGauge(SmootherProblem* p) {
 }
 
 StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int num_threads,
-                                                         const CrossCovarianceOptions& options) {
+                                                         const CrossCovarianceOptions& options,
+                                                         NoiseConsistency* noise) {
   const auto start = std::chrono::steady_clock::now();
   SolveForm form;
   internal::BuildSolveForm(p, &form);
@@ -294,6 +300,13 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
   }
   out.gauge = Describe(*p, form);
   out.shift = factorization.value().shift;
+  if (noise != nullptr) {
+    const auto fit_start = std::chrono::steady_clock::now();
+    *noise = internal::FitNoise(*p, form, factorization.value().residuals, factorization.value().J, S,
+                                options.noise_excluded);
+    noise->shift = out.shift;
+    noise->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
+  }
   if (out.shift > 0.0) {
     char note[320];
     std::snprintf(note, sizeof(note),

@@ -9,8 +9,7 @@
 #include <Eigen/Core>
 
 #include "obslam/core/enum_names.h"
-#include "selected_inverse.h"
-#include "solve_form.h"
+#include "noise_fit.h"
 
 namespace obslam {
 
@@ -81,6 +80,47 @@ int ObservedLandmark(const SmootherProblem& p, const internal::SolveForm& form, 
 
 }  // namespace
 
+namespace internal {
+
+std::vector<ceres::ResidualBlockId> ResidualsByKind(const SolveForm& form) {
+  std::vector<ceres::ResidualBlockId> ids;
+  for (const auto& kind : form.factors) ids.insert(ids.end(), kind.begin(), kind.end());
+  return ids;
+}
+
+NoiseConsistency FitNoise(const SmootherProblem& p, const SolveForm& form, const std::vector<double>& residuals,
+                          const ceres::CRSMatrix& J, const SelectedInverse& S, const std::set<int>& excluded) {
+  std::vector<NoiseGroupFit> fits;
+  for (NoiseGroup g : kAllNoiseGroups) fits.push_back({g});
+  std::vector<bool> present(fits.size(), false);
+  int row = 0;
+  for (FactorKind kind : kAllFactorKinds) {
+    const auto g = static_cast<std::size_t>(GroupOf(kind));
+    for (ceres::ResidualBlockId id : form.factors[static_cast<std::size_t>(kind)]) {
+      const int m = form.problem.GetCostFunctionForResidualBlock(id)->num_residuals();
+      const bool left_out =
+          !excluded.empty() && GroupOf(kind) == NoiseGroup::kCamera && excluded.count(ObservedLandmark(p, form, id)) > 0;
+      if (!left_out) {
+        NoiseGroupFit& fit = fits[g];
+        present[g] = true;
+        fit.residuals += m;
+        for (int i = row; i < row + m; ++i) {
+          fit.chi_square += residuals[static_cast<std::size_t>(i)] * residuals[static_cast<std::size_t>(i)];
+        }
+        fit.redundancy += m - Leverage(J, row, row + m, S);
+      }
+      row += m;
+    }
+  }
+  NoiseConsistency out;
+  for (std::size_t g = 0; g < fits.size(); ++g) {
+    if (present[g]) out.groups.push_back(fits[g]);
+  }
+  return out;
+}
+
+}  // namespace internal
+
 StatusOr<NoiseConsistency> ComputeNoiseConsistency(SmootherProblem* p, int num_threads, const std::set<int>& excluded) {
   const auto start = std::chrono::steady_clock::now();
   internal::SolveForm form;
@@ -92,40 +132,17 @@ StatusOr<NoiseConsistency> ComputeNoiseConsistency(SmootherProblem* p, int num_t
   for (double* b : blocks) {
     if (!form.problem.IsParameterBlockConstant(b)) eval.parameter_blocks.push_back(b);
   }
-  for (const auto& ids : form.factors) eval.residual_blocks.insert(eval.residual_blocks.end(), ids.begin(), ids.end());
+  eval.residual_blocks = internal::ResidualsByKind(form);
   std::vector<double> residuals;
   ceres::CRSMatrix J;
   if (!form.problem.Evaluate(eval, nullptr, &residuals, nullptr, &J)) {
     return Status::Error("noise consistency: the problem could not be evaluated at the solution");
   }
-  NoiseConsistency out;
-  StatusOr<std::unique_ptr<internal::SelectedInverse>> S =
-      internal::SelectedInverse::ComputeWithSmallestShift(J, &out.shift);
+  double shift = 0.0;
+  StatusOr<std::unique_ptr<internal::SelectedInverse>> S = internal::SelectedInverse::ComputeWithSmallestShift(J, &shift);
   if (!S.ok()) return S.status();
-
-  std::vector<NoiseGroupFit> fits;
-  for (NoiseGroup g : kAllNoiseGroups) fits.push_back({g});
-  std::vector<bool> present(fits.size(), false);
-  int row = 0;
-  for (FactorKind kind : kAllFactorKinds) {
-    const auto g = static_cast<std::size_t>(GroupOf(kind));
-    for (ceres::ResidualBlockId id : form.factors[static_cast<std::size_t>(kind)]) {
-      const int m = form.problem.GetCostFunctionForResidualBlock(id)->num_residuals();
-      if (!excluded.empty() && GroupOf(kind) == NoiseGroup::kCamera && excluded.count(ObservedLandmark(*p, form, id)) > 0) {
-        row += m;
-        continue;
-      }
-      NoiseGroupFit& fit = fits[g];
-      present[g] = true;
-      fit.residuals += m;
-      for (int i = row; i < row + m; ++i) fit.chi_square += residuals[static_cast<std::size_t>(i)] * residuals[static_cast<std::size_t>(i)];
-      fit.redundancy += m - Leverage(J, row, row + m, *S.value());
-      row += m;
-    }
-  }
-  for (std::size_t g = 0; g < fits.size(); ++g) {
-    if (present[g]) out.groups.push_back(fits[g]);
-  }
+  NoiseConsistency out = internal::FitNoise(*p, form, residuals, J, *S.value(), excluded);
+  out.shift = shift;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

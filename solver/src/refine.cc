@@ -370,23 +370,27 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   }
   if (estimate_noise) ReportNoiseScales(noise_scale, &r);
   r.warnings = r.solve.warnings;
-  if ((options.noise_check || options.noise_model == NoiseModel::kEstimated) && r.solve.converged) {
-    StatusOr<NoiseConsistency> fit = ComputeNoiseConsistency(r.problem.get(), options.smoother.num_threads);
-    if (fit.ok()) {
-      r.noise = std::move(fit).value();
-      ReportNoiseMismatch(*r.noise, options.noise_model, &r);
-    } else {
-      r.noise_error = fit.status().message();
-    }
-  }
+  const bool check_noise = options.noise_check || estimate_noise;
   if (options.covariance && r.solve.converged) {
-    StatusOr<MarginalCovariances> cov = ComputeMarginalCovariances(r.problem.get(), options.smoother.num_threads);
+    NoiseConsistency fit;
+    StatusOr<MarginalCovariances> cov = ComputeMarginalCovariances(r.problem.get(), options.smoother.num_threads, {},
+                                                                   check_noise ? &fit : nullptr);
     if (cov.ok()) {
       r.covariances = std::move(cov).value();
+      if (check_noise) r.noise = std::move(fit);
     } else {
       r.covariance_error = cov.status().message();
     }
   }
+  if (check_noise && !r.noise && r.solve.converged) {
+    StatusOr<NoiseConsistency> fit = ComputeNoiseConsistency(r.problem.get(), options.smoother.num_threads);
+    if (fit.ok()) {
+      r.noise = std::move(fit).value();
+    } else {
+      r.noise_error = fit.status().message();
+    }
+  }
+  if (r.noise) ReportNoiseMismatch(*r.noise, options.noise_model, &r);
 
   const SmootherProblem& p = *r.problem;
   if (r.covariances) ReportBiasesHeldByPrior(p, *r.covariances, &r);

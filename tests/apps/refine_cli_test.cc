@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -41,6 +42,49 @@ TEST(RefineCli, RefinesASimulatedDatasetAndWritesTheOutputs) {
   const auto jf = nlohmann::json::parse(ReadAll(dir + "/free/summary.json"));
   EXPECT_TRUE(jf["rmse"]["aligned_4dof"].get<bool>());
   EXPECT_NE(jf["covariance_gauge"].get<std::string>().find("pseudo-inverse"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+// dataset.yaml's `key: value` line with the value divided by `divisor`.
+void DivideYamlValue(const std::string& path, const std::string& key, double divisor) {
+  std::string text = ReadAll(path);
+  const std::size_t at = text.find(key + ": ");
+  ASSERT_NE(at, std::string::npos) << key;
+  const std::size_t begin = at + key.size() + 2;
+  std::size_t end = begin;
+  const double value = std::stod(text.substr(begin), &end);
+  text.replace(begin, end, std::to_string(value / divisor));
+  std::ofstream(path) << text;
+}
+
+TEST(RefineCli, EstimatesAnUnderstatedImuNoiseAndSaysSo) {
+  const std::string dir = testing::FreshTempDir("refine_noise");
+  ASSERT_EQ(RunObslam("simulate --scenario paper-section-6 --out " + dir + "/data --quiet", "refn_sim").exit_code, 0);
+  DivideYamlValue(dir + "/data/dataset.yaml", "accel_noise", 3.0);
+  DivideYamlValue(dir + "/data/dataset.yaml", "gyro_noise_deg_s", 3.0);
+
+  const auto est = RunObslam("refine --dataset " + dir + "/data --out " + dir + "/est --covariance=false --quiet",
+                             "refn_est");
+  ASSERT_EQ(est.exit_code, 0) << est.err;
+  EXPECT_NE(est.err.find("the imu noise of dataset.yaml does not explain its residuals"), std::string::npos) << est.err;
+  const auto j = nlohmann::json::parse(ReadAll(dir + "/est/summary.json"));
+  EXPECT_EQ(j["noise_model"], "estimated");
+  EXPECT_NEAR(j["noise"]["sigma_scale"]["imu"].get<double>(), 3.0, 0.3);
+  EXPECT_NEAR(j["noise"]["imu"]["variance_factor"].get<double>(), 1.0, 0.05);
+  EXPECT_GT(j["noise"]["camera"]["redundancy"].get<double>(), 0.0);
+
+  const auto stated = RunObslam("refine --dataset " + dir + "/data --out " + dir + "/stated --noise_model stated "
+                                "--covariance=false --quiet", "refn_stated");
+  ASSERT_EQ(stated.exit_code, 0) << stated.err;
+  EXPECT_NE(stated.err.find("--noise_model estimated reweights them"), std::string::npos) << stated.err;
+  const auto js = nlohmann::json::parse(ReadAll(dir + "/stated/summary.json"));
+  EXPECT_GT(js["noise"]["imu"]["variance_factor"].get<double>(), 2.0);
+  EXPECT_FALSE(js["noise"].contains("sigma_scale"));
+
+  const auto bad = RunObslam("refine --dataset " + dir + "/data --out " + dir + "/bad --noise_model guessed", "refn_bad");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--noise_model must be stated or estimated"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad"));
   std::filesystem::remove_all(dir);
 }
 

@@ -32,6 +32,17 @@ def test_refine_returns_the_estimate_its_summary_evaluates(paper):
     assert abs(position_rmse(r, paper.truth) - summary["rmse"]["position_m"]) < 1e-6
 
 
+def test_refine_reports_the_variance_factor_of_each_sensors_noise(paper):
+    stated = obslam.refine(paper, covariance=False, noise_model="stated")["summary"]
+    assert stated["noise_model"] == "stated"
+    for group in ("imu", "camera"):
+        fit = stated["noise"][group]
+        assert 0 < fit["redundancy"] < fit["residuals"]
+        assert abs(fit["chi_square"] / fit["redundancy"] - fit["variance_factor"]) < 1e-9 * fit["variance_factor"]
+    with pytest.raises(ValueError, match="noise_model"):
+        obslam.refine(paper, noise_model="guessed")
+
+
 def test_every_ekf_variant_runs_and_says_whether_it_was_lost(paper):
     for variant in ("standard", "fej", "invariant"):
         r = obslam.ekf(paper, variant=variant)

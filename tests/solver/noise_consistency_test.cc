@@ -23,10 +23,10 @@ Dataset Simulated(std::uint64_t seed) {
   return SimulateDataset(LoadScenario("paper-section-6").value(), options).value().dataset;
 }
 
-RefineResult RefineWith(const Dataset& d, NoiseModel model) {
+RefineResult RefineWith(const Dataset& d, NoiseModel model, bool covariance = false) {
   RefineOptions options;
   options.smoother.progress = false;
-  options.covariance = false;
+  options.covariance = covariance;
   options.noise_model = model;
   StatusOr<RefineResult> r = Refine(d, options);
   EXPECT_TRUE(r.ok()) << r.status().message();
@@ -70,6 +70,22 @@ TEST(NoiseConsistency, RedundanciesAddUpToResidualsMinusParameters) {
   EXPECT_NEAR(redundancy, residuals - p, 1e-6 * residuals);
   ASSERT_NE(fit.value().Find(NoiseGroup::kImu), nullptr);
   ASSERT_NE(fit.value().Find(NoiseGroup::kCamera), nullptr);
+}
+
+TEST(NoiseConsistency, TheCovariancesFactorizationGivesTheSameFit) {
+  RefineResult r = RefineWith(Simulated(5), NoiseModel::kStated, /*covariance=*/true);
+  ASSERT_TRUE(r.covariances.has_value()) << r.covariance_error;
+  ASSERT_TRUE(r.noise.has_value()) << r.noise_error;
+  const NoiseConsistency alone = ComputeNoiseConsistency(r.problem.get()).value();
+  ASSERT_EQ(alone.groups.size(), r.noise->groups.size());
+  for (std::size_t i = 0; i < alone.groups.size(); ++i) {
+    const NoiseGroupFit& a = alone.groups[i];
+    const NoiseGroupFit& b = r.noise->groups[i];
+    EXPECT_EQ(a.group, b.group);
+    EXPECT_EQ(a.residuals, b.residuals);
+    EXPECT_NEAR(a.chi_square, b.chi_square, 1e-9 * a.chi_square);
+    EXPECT_NEAR(a.redundancy, b.redundancy, 1e-6 * a.redundancy) << ToString(a.group);
+  }
 }
 
 TEST(NoiseConsistency, NoiseThatFitsGivesFactorsConsistentWithOneAndIsNotReweighted) {

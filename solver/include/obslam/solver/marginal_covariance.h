@@ -27,12 +27,14 @@
 // capped, lower bounds. A problem singular beyond that (a direction nothing
 // fixes) fails with a message naming the parameter.
 
+#include <set>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "obslam/core/status.h"
+#include "obslam/solver/noise_consistency.h"
 #include "obslam/solver/smoother_problem.h"
 
 namespace obslam {
@@ -62,10 +64,16 @@ std::string CovarianceGauge(SmootherProblem* problem);
 // requested landmark costs 3 solves with the factor.
 struct CrossCovarianceOptions {
   std::vector<int> cross_landmarks;  // landmark slots
+  // With `noise`: the landmark slots the camera's variance factor leaves out.
+  std::set<int> noise_excluded;
 };
 
+// noise: when given, also the variance factors of the sensors' noise
+// (noise_consistency.h) from the same factorization (its seconds: the fit's
+// own time).
 StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* problem, int num_threads = 2,
-                                                         const CrossCovarianceOptions& options = {});
+                                                         const CrossCovarianceOptions& options = {},
+                                                         NoiseConsistency* noise = nullptr);
 
 }  // namespace obslam
 
