@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -257,34 +258,92 @@ std::set<int> OutlierSlots(const SmootherProblem& p) {
 // RejectOutlierTracks then removes): with 5% of EuRoC's tracks displaced they
 // would otherwise triple the camera's sigma. `scaled` gets the dataset with the
 // noise of the last converged solve.
-// `scale` holds the factors applied so far, per kEstimatedGroups.
-Status EstimateNoise(const RefineOptions& options, Dataset* scaled, std::vector<double>* scale, RefineResult* r) {
+// One group's iterated estimate in log space: x = log of the variance scale
+// applied, g(x) = log of the variance factor observed at the solution there;
+// the estimate is the root of g. The plain step x + g (scaling the variance
+// by the factor) converges linearly: on EuRoC each step leaves 20-30% of the
+// log factor. From the second step on, the secant through the last two points
+// is taken instead when it goes the plain step's way and at most
+// kMaxSecantGain times as far.
+constexpr double kMaxSecantGain = 3.0;
+
+struct NoiseScaleSearch {
+  double x = 0.0;
+  std::optional<std::pair<double, double>> last;  // (x, g) of the previous solve
+
+  // The next x, given g observed at the current x.
+  double Next(double g) const {
+    if (last && g != last->second) {
+      const double secant = -g * (x - last->first) / (g - last->second);
+      if (secant * g > 0.0 && std::abs(secant) <= kMaxSecantGain * std::abs(g)) return x + secant;
+    }
+    return x + g;
+  }
+};
+
+// The sigma factor by which each estimated group's noise should change at the
+// current solution (1: settled or not estimated), from the searches' state.
+std::vector<double> NoiseSteps(const NoiseConsistency& fit, std::vector<NoiseScaleSearch>* search) {
+  std::vector<double> step(search->size(), 1.0);
+  for (std::size_t g = 0; g < step.size(); ++g) {
+    const NoiseGroupFit* group = fit.Find(kEstimatedGroups[g]);
+    if (group == nullptr || !(group->redundancy >= kNoiseMinRedundancy)) continue;
+    const double factor = group->VarianceFactor();
+    if (!(factor >= kNoiseFreeFactor)) continue;
+    // A group not yet reweighted is reweighted only when its factor is
+    // significantly off 1; one already reweighted, until the fixed point.
+    NoiseScaleSearch& s = (*search)[g];
+    const double significant = kNoiseSettledSigmas * std::sqrt(2.0 / group->redundancy);
+    const double tolerance = s.x == 0.0 ? std::max(kNoiseSettled, significant) : kNoiseSettled;
+    if (std::abs(factor - 1.0) <= tolerance) continue;
+    const double next = s.Next(std::log(factor));
+    s.last = std::make_pair(s.x, std::log(factor));
+    step[g] = std::exp(0.5 * (next - s.x));
+    s.x = next;
+  }
+  return step;
+}
+
+// "imu variance factor 33.6 (sigma now 5.8 x stated)", for progress.
+std::string NoiseRoundText(const NoiseConsistency& fit, const std::vector<double>& step,
+                           const std::vector<NoiseScaleSearch>& search) {
+  std::string text;
+  for (std::size_t g = 0; g < step.size(); ++g) {
+    if (step[g] == 1.0) continue;
+    char item[112];
+    std::snprintf(item, sizeof(item), "%s%s variance factor %.3g (sigma now %.3g x stated)", text.empty() ? "" : ", ",
+                  ToString(kEstimatedGroups[g]).c_str(), fit.Find(kEstimatedGroups[g])->VarianceFactor(),
+                  std::exp(0.5 * search[g].x));
+    text += item;
+  }
+  return text;
+}
+
+// `search` holds each estimated group's state across calls (its x: the log
+// variance scale applied so far).
+Status EstimateNoise(const RefineOptions& options, Dataset* scaled, std::vector<NoiseScaleSearch>* search,
+                     RefineResult* r) {
   for (int round = 0; round < kNoiseRounds && r->solve.converged; ++round) {
     StatusOr<NoiseConsistency> fit =
         ComputeNoiseConsistency(r->problem.get(), options.smoother.num_threads, OutlierSlots(*r->problem));
     if (!fit.ok()) return fit.status();
-    std::vector<double> step(scale->size(), 1.0);
-    for (std::size_t g = 0; g < step.size(); ++g) {
-      const NoiseGroupFit* group = fit.value().Find(kEstimatedGroups[g]);
-      if (group == nullptr || !(group->redundancy >= kNoiseMinRedundancy)) continue;
-      if (!(group->VarianceFactor() >= kNoiseFreeFactor)) continue;
-      // A group not yet reweighted is reweighted only when its factor is
-      // significantly off 1; one already reweighted, until the fixed point.
-      const double significant = kNoiseSettledSigmas * std::sqrt(2.0 / group->redundancy);
-      const double tolerance = (*scale)[g] == 1.0 ? std::max(kNoiseSettled, significant) : kNoiseSettled;
-      if (std::abs(group->VarianceFactor() - 1.0) > tolerance) step[g] = std::sqrt(group->VarianceFactor());
-    }
+    const std::vector<NoiseScaleSearch> before = *search;
+    const std::vector<double> step = NoiseSteps(fit.value(), search);
     if (std::all_of(step.begin(), step.end(), [](double f) { return f == 1.0; })) break;
     Dataset next = *scaled;
     for (std::size_t g = 0; g < step.size(); ++g) ScaleNoise(kEstimatedGroups[g], step[g], &next);
-    StatusOr<std::unique_ptr<SmootherProblem>> again = SmootherProblem::Build(next, options.smoother, r->problem.get());
+    StatusOr<std::unique_ptr<SmootherProblem>> again =
+        SmootherProblem::Build(next, options.smoother, r->problem.get(), /*warm_landmarks=*/true);
     if (!again.ok()) return again.status();
     if (options.smoother.progress) {
-      std::fprintf(stderr, "refine: noise round %d: solving again with the estimated noise\n", round + 1);
+      std::fprintf(stderr, "refine: noise round %d: %s; solving again\n", round + 1,
+                   NoiseRoundText(fit.value(), step, *search).c_str());
     }
     ++r->noise_rounds;
-    if (!SolveAgain(std::move(again).value(), options, "with the estimated noise", r)) break;
-    for (std::size_t g = 0; g < step.size(); ++g) (*scale)[g] *= step[g];
+    if (!SolveAgain(std::move(again).value(), options, "with the estimated noise", r)) {
+      *search = before;
+      break;
+    }
     *scaled = std::move(next);
   }
   return Status::Ok();
@@ -292,19 +351,20 @@ Status EstimateNoise(const RefineOptions& options, Dataset* scaled, std::vector<
 
 // RefineResult::noise_scales (the groups the final solution has factors of)
 // and a warning for each sigma the estimate changed.
-void ReportNoiseScales(const std::vector<double>& scale, RefineResult* r) {
-  for (std::size_t g = 0; g < scale.size(); ++g) {
+void ReportNoiseScales(const std::vector<NoiseScaleSearch>& search, RefineResult* r) {
+  for (std::size_t g = 0; g < search.size(); ++g) {
+    const double scale = std::exp(0.5 * search[g].x);
     if (r->problem->factors(kEstimatedGroups[g] == NoiseGroup::kImu ? FactorKind::kImu : FactorKind::kLandmark).empty()) {
       continue;
     }
-    r->noise_scales.push_back({kEstimatedGroups[g], scale[g]});
-    if (scale[g] == 1.0) continue;
+    r->noise_scales.push_back({kEstimatedGroups[g], scale});
+    if (scale == 1.0) continue;
     char text[320];
     std::snprintf(text, sizeof(text),
                   "the %s noise of dataset.yaml does not explain its residuals: estimated %.3g times the stated "
                   "sigma, and the factors weighted by that (summary.json: noise; --noise_model stated keeps "
                   "dataset.yaml's)",
-                  ToString(kEstimatedGroups[g]).c_str(), scale[g]);
+                  ToString(kEstimatedGroups[g]).c_str(), scale);
     r->solve.warnings.push_back(text);
   }
 }
@@ -353,9 +413,9 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   // the noise is estimated again once they are rejected.
   Dataset weighted = dataset;
   const bool estimate_noise = options.noise_model == NoiseModel::kEstimated;
-  std::vector<double> noise_scale(std::size(kEstimatedGroups), 1.0);
+  std::vector<NoiseScaleSearch> noise_search(std::size(kEstimatedGroups));
   if (estimate_noise) {
-    if (Status s = EstimateNoise(options, &weighted, &noise_scale, &r); !s.ok()) return s;
+    if (Status s = EstimateNoise(options, &weighted, &noise_search, &r); !s.ok()) return s;
   }
   if (options.reject_outlier_tracks) {
     if (Status s = RejectOutlierTracks(weighted, options, &r); !s.ok()) return s;
@@ -365,10 +425,11 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
       pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
                                   [&](const PixelObservation& o) { return rejected.count(o.track_id) > 0; }),
                    pixels.end());
-      if (Status s = EstimateNoise(options, &weighted, &noise_scale, &r); !s.ok()) return s;
+      for (NoiseScaleSearch& search : noise_search) search.last.reset();  // another problem: another g
+      if (Status s = EstimateNoise(options, &weighted, &noise_search, &r); !s.ok()) return s;
     }
   }
-  if (estimate_noise) ReportNoiseScales(noise_scale, &r);
+  if (estimate_noise) ReportNoiseScales(noise_search, &r);
   r.warnings = r.solve.warnings;
   const bool check_noise = options.noise_check || estimate_noise;
   if (options.covariance && r.solve.converged) {

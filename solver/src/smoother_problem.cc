@@ -184,7 +184,8 @@ const ImuSample& HeldSample(const std::vector<ImuSample>& imu, TimeNs t) {
 }  // namespace
 
 StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset& d, const SmootherOptions& options,
-                                                                  const SmootherProblem* warm_start) {
+                                                                  const SmootherProblem* warm_start,
+                                                                  bool warm_landmarks) {
   if (Status s = CheckInputs(d, options); !s.ok()) return s;
   const DatasetConfig& c = d.config;
   std::unique_ptr<SmootherProblem> p(new SmootherProblem());
@@ -313,6 +314,7 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   }
   if (c.camera.model == CameraModel::kPinhole) {
     p->AddPixelTracks(options, surveyed);
+    if (warm_start != nullptr && warm_landmarks) p->CopyLandmarks(*warm_start);
     if (Status s = p->CheckFinite(); !s.ok()) return s;
     return p;
   }
@@ -353,8 +355,21 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
                  new LandmarkFactor(c.camera.model, o.z, sigma), MakeLoss(options),
                  {p->state_block(k), p->landmark_block(it->second)});
   }
+  if (warm_start != nullptr && warm_landmarks) p->CopyLandmarks(*warm_start);
   if (Status s = p->CheckFinite(); !s.ok()) return s;
   return p;
+}
+
+void SmootherProblem::CopyLandmarks(const SmootherProblem& from) {
+  std::map<int, int> slot_of;
+  for (int l = 0; l < from.num_landmarks(); ++l) {
+    if (!from.landmark_known(l)) slot_of[from.landmark_id(l)] = l;
+  }
+  for (int l = 0; l < num_landmarks(); ++l) {
+    const auto it = slot_of.find(landmark_id(l));
+    if (it == slot_of.end() || landmark_known(l)) continue;
+    landmarks_[static_cast<std::size_t>(l)] = from.Landmark(it->second);
+  }
 }
 
 Status SmootherProblem::Retriangulate() {

@@ -63,9 +63,13 @@ class SmootherProblem {
 
   // warm_start: a problem built from the same dataset and options whose
   // keyframe states and biases are the initial values (instead of the
-  // strapdown INS), e.g. its solution.
+  // strapdown INS), e.g. its solution. With warm_landmarks its estimated
+  // landmarks are too, for the landmarks (by id) it has; the others are
+  // placed as without a warm start (re-solving the same data with other
+  // weights starts at the solution instead of re-placed landmarks).
   static StatusOr<std::unique_ptr<SmootherProblem>> Build(const Dataset& dataset, const SmootherOptions& options,
-                                                          const SmootherProblem* warm_start = nullptr);
+                                                          const SmootherProblem* warm_start = nullptr,
+                                                          bool warm_landmarks = false);
 
   SmootherProblem(const SmootherProblem&) = delete;
   SmootherProblem& operator=(const SmootherProblem&) = delete;
@@ -166,6 +170,8 @@ class SmootherProblem {
   ceres::ResidualBlockId AddFactor(FactorKind kind, ceres::CostFunction* cost, ceres::LossFunction* loss,
                                    const std::vector<double*>& blocks);
   void Drop(TimeNs t);
+  // The estimated landmarks `from` has (by id) take its positions.
+  void CopyLandmarks(const SmootherProblem& from);
   // The triangulated landmark of a track's pixels at the current keyframe
   // states, if every pixel's factor can be evaluated there.
   std::optional<Eigen::Vector3d> Triangulate(const std::vector<PixelRay>& rays) const;
