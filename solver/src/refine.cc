@@ -293,7 +293,7 @@ std::vector<double> NoiseSteps(const NoiseConsistency& fit, std::vector<NoiseSca
     // A group not yet reweighted is reweighted only when its factor is
     // significantly off 1; one already reweighted, until the fixed point.
     NoiseScaleSearch& s = (*search)[g];
-    const double significant = kNoiseSettledSigmas * std::sqrt(2.0 / group->redundancy);
+    const double significant = kNoiseSignificantSigmas * std::sqrt(2.0 / group->redundancy);
     const double tolerance = s.x == 0.0 ? std::max(kNoiseSettled, significant) : kNoiseSettled;
     if (std::abs(factor - 1.0) <= tolerance) continue;
     const double next = s.Next(std::log(factor));

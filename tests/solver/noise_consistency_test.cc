@@ -46,7 +46,7 @@ int Parameters(const SmootherProblem& p) {
 
 // |f - 1| within k standard deviations of the estimate, sqrt(2 / r).
 void ExpectConsistentWithOne(const NoiseGroupFit& g, double k) {
-  EXPECT_LT(std::abs(g.VarianceFactor() - 1.0), k * std::sqrt(2.0 / g.redundancy))
+  EXPECT_LE(std::abs(g.VarianceFactor() - 1.0), k * std::sqrt(2.0 / g.redundancy))
       << ToString(g.group) << ": factor " << g.VarianceFactor() << ", redundancy " << g.redundancy;
 }
 
@@ -97,7 +97,7 @@ TEST(NoiseConsistency, NoiseThatFitsGivesFactorsConsistentWithOneAndIsNotReweigh
       const NoiseGroupFit* g = r.noise->Find(group);
       ASSERT_NE(g, nullptr);
       ASSERT_GT(g->redundancy, kNoiseMinRedundancy);
-      ExpectConsistentWithOne(*g, kNoiseSettledSigmas);
+      ExpectConsistentWithOne(*g, kNoiseSignificantSigmas);
     }
     EXPECT_EQ(r.noise_rounds, 0) << "seed " << seed;
     for (const auto& [group, scale] : r.noise_scales) EXPECT_EQ(scale, 1.0) << ToString(group);
@@ -128,8 +128,8 @@ TEST(NoiseConsistency, FindsAndCorrectsAnImuNoiseStatedAThirdOfTheTrueOne) {
   }
   EXPECT_NEAR(imu_scale, 3.0, 0.3);
   EXPECT_NEAR(camera_scale, 1.0, 0.1);
-  EXPECT_LT(std::abs(estimated.noise->Find(NoiseGroup::kImu)->VarianceFactor() - 1.0), kNoiseSettled);
-  ExpectConsistentWithOne(*estimated.noise->Find(NoiseGroup::kCamera), kNoiseSettledSigmas);
+  EXPECT_LE(std::abs(estimated.noise->Find(NoiseGroup::kImu)->VarianceFactor() - 1.0), kNoiseSettled);
+  ExpectConsistentWithOne(*estimated.noise->Find(NoiseGroup::kCamera), kNoiseSignificantSigmas);
 }
 
 TEST(NoiseConsistency, ScaleNoiseScalesEverySigmaOfTheGroupOnly) {

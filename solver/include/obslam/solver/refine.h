@@ -35,17 +35,19 @@ std::string ToString(NoiseModel model);
 bool FromString(std::string_view text, NoiseModel* model);
 
 // kEstimated: a group is reweighted when its factor f is significantly off 1,
-// |f - 1| above kNoiseSettledSigmas of the estimate's standard deviation
-// sqrt(2 / r_g) (Omega_g ~ chi-square(r_g)) and above kNoiseSettled, so that
+// |f - 1| above kNoiseSignificantSigmas standard deviations of the estimate,
+// sqrt(2 / r_g) (Omega_g ~ chi-square(r_g)), and above kNoiseSettled, so that
 // data whose stated noise fits keep it; once reweighted, until |f - 1| is at
-// most kNoiseSettled (the fixed point), in at most kNoiseRounds solves.
+// most kNoiseSettled (the fixed point: stopping at the edge of the estimate's
+// own uncertainty instead would bias it by that much, since the iterates
+// approach from one side), in at most kNoiseRounds solves.
 inline constexpr double kNoiseSettled = 0.05;
+inline constexpr double kNoiseSignificantSigmas = 3.0;
+inline constexpr int kNoiseRounds = 6;
 // A factor below this (sigma under 1% of the stated one) is noise-free data
 // (a simulation without noise), not a noise to estimate: the stated noise
 // stays the weights.
 inline constexpr double kNoiseFreeFactor = 1e-4;
-inline constexpr double kNoiseSettledSigmas = 3.0;
-inline constexpr int kNoiseRounds = 6;
 // A group's variance factor outside [1 / kNoiseMismatch, kNoiseMismatch]
 // (its sigma off by more than 41%) is warned of, when its redundancy is at
 // least kNoiseMinRedundancy (fewer residuals do not judge the noise).
