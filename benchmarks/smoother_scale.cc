@@ -80,6 +80,13 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance, int threa
       o.smoother.linear_solver = solver;
       o.smoother.num_threads = threads;
       o.covariance = covariance;
+      // Without covariances the solve alone: the noise test (refine.h's
+      // NoiseModel) factors the information once more, which is measured
+      // with the covariances.
+      if (!covariance) {
+        o.noise_model = NoiseModel::kStated;
+        o.noise_check = false;
+      }
       StatusOr<RefineResult> r = Refine(d, o);
       Timing t;
       if (r.ok() && r.value().solve.converged) {

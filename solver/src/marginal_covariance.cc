@@ -300,6 +300,7 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
   }
   out.gauge = Describe(*p, form);
   out.shift = factorization.value().shift;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (noise != nullptr) {
     const auto fit_start = std::chrono::steady_clock::now();
     *noise = internal::FitNoise(*p, form, factorization.value().residuals, factorization.value().J, S,
@@ -316,7 +317,6 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
                   out.shift);
     out.note = note;
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 

@@ -385,13 +385,18 @@ void ReportNoiseMismatch(const NoiseConsistency& fit, NoiseModel model, RefineRe
       r->warnings.push_back(text);
       continue;
     }
+    const bool estimable = std::find(std::begin(kEstimatedGroups), std::end(kEstimatedGroups), g.group) !=
+                           std::end(kEstimatedGroups);
+    const bool estimated = estimable && model == NoiseModel::kEstimated;
+    const char* hint = estimated   ? ""
+                       : estimable ? "; --noise_model estimated reweights them"
+                                   : "; refine does not estimate this noise: its value in the dataset sets it";
     std::snprintf(text, sizeof(text),
                   "the %s residuals are %.3g times the variance their %s noise explains (chi-square %.6g over "
                   "redundancy %.6g): the %s noise is %s by a factor %.2g in sigma, which weights these factors %s%s",
-                  ToString(g.group).c_str(), factor, model == NoiseModel::kStated ? "stated" : "estimated",
-                  g.chi_square, g.redundancy, ToString(g.group).c_str(),
-                  factor > 1.0 ? "too small" : "too large", std::sqrt(factor), factor > 1.0 ? "too much" : "too little",
-                  model == NoiseModel::kStated ? "; --noise_model estimated reweights them" : "");
+                  ToString(g.group).c_str(), factor, estimated ? "estimated" : "stated", g.chi_square, g.redundancy,
+                  ToString(g.group).c_str(), factor > 1.0 ? "too small" : "too large", std::sqrt(factor),
+                  factor > 1.0 ? "too much" : "too little", hint);
     r->warnings.push_back(text);
   }
 }
