@@ -19,6 +19,7 @@ obslam_add_library(
     src/linear_error_state_problem.cc
     src/marginal_covariance.cc
     src/noise_consistency.cc
+    src/noise_estimation.cc
     src/nav_state_manifold.cc
     src/prior_factors.cc
     src/refine.cc

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <limits>
 #include <map>
-#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -14,6 +13,8 @@
 
 #include "obslam/core/chi_square.h"
 #include "obslam/core/enum_names.h"
+#include "noise_estimation.h"
+#include "refine_rounds.h"
 
 namespace obslam {
 
@@ -69,10 +70,10 @@ void ReportBiasesHeldByPrior(const SmootherProblem& p, const MarginalCovariances
                           "clear call): " + shared);
   }
 }
-// Replaces r's converged problem by `again`, built from the same keyframes,
-// and solves it from there; the reports add up. When that solve does not
-// converge, r keeps its problem and solution, with a warning naming `why`
-// (the iterations spent count all the same); returns whether it converged.
+}  // namespace
+
+namespace internal {
+
 bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& options, const std::string& why,
                 RefineResult* r) {
   SolveReport solve = Solve(options.smoother, again.get());
@@ -95,6 +96,12 @@ bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& opt
   r->solve = std::move(solve);
   return true;
 }
+
+}  // namespace internal
+
+using internal::SolveAgain;
+
+namespace {
 
 bool Pixels(const Dataset& dataset) { return dataset.config.camera.model == CameraModel::kPinhole; }
 
@@ -233,14 +240,10 @@ Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options,
   return Status::Ok();
 }
 
-// The groups whose noise NoiseModel::kEstimated scales: the sensors that
-// measure the flight densely. The bias random walk and the position fixes
-// keep theirs (their redundancy is small, and a variance factor estimated
-// from few residuals swings from round to round).
-constexpr NoiseGroup kEstimatedGroups[] = {NoiseGroup::kImu, NoiseGroup::kCamera};
+}  // namespace
 
-// The landmark slots of the tracks OutlierTracks judges outliers (none without
-// pixel tracks).
+namespace internal {
+
 std::set<int> OutlierSlots(const SmootherProblem& p) {
   if (!Pixels(p.dataset())) return {};
   const std::set<int> ids = OutlierTracks(p).outliers;
@@ -251,157 +254,7 @@ std::set<int> OutlierSlots(const SmootherProblem& p) {
   return slots;
 }
 
-// NoiseModel::kEstimated: scales the estimated groups' stated sigmas by the
-// square roots of their variance factors at the solution and solves again
-// from it, until every factor is consistent with 1 (refine.h). The camera's
-// factor leaves out the tracks judged outliers at each solution (which
-// RejectOutlierTracks then removes): with 5% of EuRoC's tracks displaced they
-// would otherwise triple the camera's sigma. `scaled` gets the dataset with the
-// noise of the last converged solve.
-// One group's iterated estimate in log space: x = log of the variance scale
-// applied, g(x) = log of the variance factor observed at the solution there;
-// the estimate is the root of g. The plain step x + g (scaling the variance
-// by the factor) converges linearly: on EuRoC each step leaves 20-30% of the
-// log factor. From the second step on, the secant through the last two points
-// is taken instead when it goes the plain step's way and at most
-// kMaxSecantGain times as far.
-constexpr double kMaxSecantGain = 3.0;
-
-struct NoiseScaleSearch {
-  double x = 0.0;
-  std::optional<std::pair<double, double>> last;  // (x, g) of the previous solve
-
-  // The next x, given g observed at the current x.
-  double Next(double g) const {
-    if (last && g != last->second) {
-      const double secant = -g * (x - last->first) / (g - last->second);
-      if (secant * g > 0.0 && std::abs(secant) <= kMaxSecantGain * std::abs(g)) return x + secant;
-    }
-    return x + g;
-  }
-};
-
-// The sigma factor by which each estimated group's noise should change at the
-// current solution (1: settled or not estimated), from the searches' state.
-std::vector<double> NoiseSteps(const NoiseConsistency& fit, std::vector<NoiseScaleSearch>* search) {
-  std::vector<double> step(search->size(), 1.0);
-  for (std::size_t g = 0; g < step.size(); ++g) {
-    const NoiseGroupFit* group = fit.Find(kEstimatedGroups[g]);
-    if (group == nullptr || !(group->redundancy >= kNoiseMinRedundancy)) continue;
-    const double factor = group->VarianceFactor();
-    if (!(factor >= kNoiseFreeFactor)) continue;
-    // A group not yet reweighted is reweighted only when its factor is
-    // significantly off 1; one already reweighted, until the fixed point.
-    NoiseScaleSearch& s = (*search)[g];
-    const double significant = kNoiseSignificantSigmas * std::sqrt(2.0 / group->redundancy);
-    const double tolerance = s.x == 0.0 ? std::max(kNoiseSettled, significant) : kNoiseSettled;
-    if (std::abs(factor - 1.0) <= tolerance) continue;
-    const double next = s.Next(std::log(factor));
-    s.last = std::make_pair(s.x, std::log(factor));
-    step[g] = std::exp(0.5 * (next - s.x));
-    s.x = next;
-  }
-  return step;
-}
-
-// "imu variance factor 33.6 (sigma now 5.8 x stated)", for progress.
-std::string NoiseRoundText(const NoiseConsistency& fit, const std::vector<double>& step,
-                           const std::vector<NoiseScaleSearch>& search) {
-  std::string text;
-  for (std::size_t g = 0; g < step.size(); ++g) {
-    if (step[g] == 1.0) continue;
-    char item[112];
-    std::snprintf(item, sizeof(item), "%s%s variance factor %.3g (sigma now %.3g x stated)", text.empty() ? "" : ", ",
-                  ToString(kEstimatedGroups[g]).c_str(), fit.Find(kEstimatedGroups[g])->VarianceFactor(),
-                  std::exp(0.5 * search[g].x));
-    text += item;
-  }
-  return text;
-}
-
-// `search` holds each estimated group's state across calls (its x: the log
-// variance scale applied so far).
-Status EstimateNoise(const RefineOptions& options, Dataset* scaled, std::vector<NoiseScaleSearch>* search,
-                     RefineResult* r) {
-  for (int round = 0; round < kNoiseRounds && r->solve.converged; ++round) {
-    StatusOr<NoiseConsistency> fit =
-        ComputeNoiseConsistency(r->problem.get(), options.smoother.num_threads, OutlierSlots(*r->problem));
-    if (!fit.ok()) return fit.status();
-    const std::vector<NoiseScaleSearch> before = *search;
-    const std::vector<double> step = NoiseSteps(fit.value(), search);
-    if (std::all_of(step.begin(), step.end(), [](double f) { return f == 1.0; })) break;
-    Dataset next = *scaled;
-    for (std::size_t g = 0; g < step.size(); ++g) ScaleNoise(kEstimatedGroups[g], step[g], &next);
-    StatusOr<std::unique_ptr<SmootherProblem>> again =
-        SmootherProblem::Build(next, options.smoother, r->problem.get(), /*warm_landmarks=*/true);
-    if (!again.ok()) return again.status();
-    if (options.smoother.progress) {
-      std::fprintf(stderr, "refine: noise round %d: %s; solving again\n", round + 1,
-                   NoiseRoundText(fit.value(), step, *search).c_str());
-    }
-    ++r->noise_rounds;
-    if (!SolveAgain(std::move(again).value(), options, "with the estimated noise", r)) {
-      *search = before;
-      break;
-    }
-    *scaled = std::move(next);
-  }
-  return Status::Ok();
-}
-
-// RefineResult::noise_scales (the groups the final solution has factors of)
-// and a warning for each sigma the estimate changed.
-void ReportNoiseScales(const std::vector<NoiseScaleSearch>& search, RefineResult* r) {
-  for (std::size_t g = 0; g < search.size(); ++g) {
-    const double scale = std::exp(0.5 * search[g].x);
-    if (r->problem->factors(kEstimatedGroups[g] == NoiseGroup::kImu ? FactorKind::kImu : FactorKind::kLandmark).empty()) {
-      continue;
-    }
-    r->noise_scales.push_back({kEstimatedGroups[g], scale});
-    if (scale == 1.0) continue;
-    char text[320];
-    std::snprintf(text, sizeof(text),
-                  "the %s noise of dataset.yaml does not explain its residuals: estimated %.3g times the stated "
-                  "sigma, and the factors weighted by that (summary.json: noise; --noise_model stated keeps "
-                  "dataset.yaml's)",
-                  ToString(kEstimatedGroups[g]).c_str(), scale);
-    r->solve.warnings.push_back(text);
-  }
-}
-
-// The warnings for groups whose residuals their stated noise does not
-// explain (variance factor beyond kNoiseMismatch either way).
-void ReportNoiseMismatch(const NoiseConsistency& fit, NoiseModel model, RefineResult* r) {
-  for (const NoiseGroupFit& g : fit.groups) {
-    const double factor = g.VarianceFactor();
-    if (g.group == NoiseGroup::kPriors || !(g.redundancy >= kNoiseMinRedundancy)) continue;
-    if (factor <= kNoiseMismatch && factor >= 1.0 / kNoiseMismatch) continue;
-    char text[480];
-    if (factor < kNoiseFreeFactor) {
-      std::snprintf(text, sizeof(text),
-                    "the %s residuals are essentially zero (variance factor %.2g of the stated noise): noise-free "
-                    "data, for which the stated noise is kept as the weights",
-                    ToString(g.group).c_str(), factor);
-      r->warnings.push_back(text);
-      continue;
-    }
-    const bool estimable = std::find(std::begin(kEstimatedGroups), std::end(kEstimatedGroups), g.group) !=
-                           std::end(kEstimatedGroups);
-    const bool estimated = estimable && model == NoiseModel::kEstimated;
-    const char* hint = estimated   ? ""
-                       : estimable ? "; --noise_model estimated reweights them"
-                                   : "; refine does not estimate this noise: its value in the dataset sets it";
-    std::snprintf(text, sizeof(text),
-                  "the %s residuals are %.3g times the variance their %s noise explains (chi-square %.6g over "
-                  "redundancy %.6g): the %s noise is %s by a factor %.2g in sigma, which weights these factors %s%s",
-                  ToString(g.group).c_str(), factor, estimated ? "estimated" : "stated", g.chi_square, g.redundancy,
-                  ToString(g.group).c_str(), factor > 1.0 ? "too small" : "too large", std::sqrt(factor),
-                  factor > 1.0 ? "too much" : "too little", hint);
-    r->warnings.push_back(text);
-  }
-}
-
-}  // namespace
+}  // namespace internal
 
 StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -418,9 +271,9 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   // the noise is estimated again once they are rejected.
   Dataset weighted = dataset;
   const bool estimate_noise = options.noise_model == NoiseModel::kEstimated;
-  std::vector<NoiseScaleSearch> noise_search(std::size(kEstimatedGroups));
+  internal::NoiseEstimation noise;
   if (estimate_noise) {
-    if (Status s = EstimateNoise(options, &weighted, &noise_search, &r); !s.ok()) return s;
+    if (Status s = noise.Run(options, &weighted, &r); !s.ok()) return s;
   }
   if (options.reject_outlier_tracks) {
     if (Status s = RejectOutlierTracks(weighted, options, &r); !s.ok()) return s;
@@ -430,11 +283,11 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
       pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
                                   [&](const PixelObservation& o) { return rejected.count(o.track_id) > 0; }),
                    pixels.end());
-      for (NoiseScaleSearch& search : noise_search) search.last.reset();  // another problem: another g
-      if (Status s = EstimateNoise(options, &weighted, &noise_search, &r); !s.ok()) return s;
+      noise.Restart();
+      if (Status s = noise.Run(options, &weighted, &r); !s.ok()) return s;
     }
   }
-  if (estimate_noise) ReportNoiseScales(noise_search, &r);
+  if (estimate_noise) noise.Report(&r);
   r.warnings = r.solve.warnings;
   const bool check_noise = options.noise_check || estimate_noise;
   if (options.covariance && r.solve.converged) {
@@ -456,7 +309,7 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
       r.noise_error = fit.status().message();
     }
   }
-  if (r.noise) ReportNoiseMismatch(*r.noise, options.noise_model, &r);
+  if (r.noise) internal::ReportNoiseMismatch(*r.noise, options.noise_model, &r);
 
   const SmootherProblem& p = *r.problem;
   if (r.covariances) ReportBiasesHeldByPrior(p, *r.covariances, &r);

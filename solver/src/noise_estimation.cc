@@ -1,0 +1,145 @@
+#include "noise_estimation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iterator>
+#include <memory>
+#include <string>
+
+#include "refine_rounds.h"
+
+namespace obslam::internal {
+
+namespace {
+
+// "imu variance factor 33.6 (sigma now 5.8 x stated)", for progress; x: the
+// searches' log variance scales after the step.
+std::string RoundText(const NoiseConsistency& fit, const std::vector<double>& step, const std::vector<double>& x) {
+  std::string text;
+  for (std::size_t g = 0; g < step.size(); ++g) {
+    if (step[g] == 1.0) continue;
+    char item[112];
+    std::snprintf(item, sizeof(item), "%s%s variance factor %.3g (sigma now %.3g x stated)", text.empty() ? "" : ", ",
+                  ToString(kEstimatedGroups[g]).c_str(), fit.Find(kEstimatedGroups[g])->VarianceFactor(),
+                  std::exp(0.5 * x[g]));
+    text += item;
+  }
+  return text;
+}
+
+}  // namespace
+
+NoiseEstimation::NoiseEstimation() : search_(std::size(kEstimatedGroups)) {}
+
+double NoiseEstimation::Search::Next(double g) const {
+  if (last && g != last->second) {
+    const double secant = -g * (x - last->first) / (g - last->second);
+    if (secant * g > 0.0 && std::abs(secant) <= kMaxSecantGain * std::abs(g)) return x + secant;
+  }
+  return x + g;
+}
+
+std::vector<double> NoiseEstimation::Steps(const NoiseConsistency& fit) {
+  std::vector<double> step(search_.size(), 1.0);
+  for (std::size_t g = 0; g < step.size(); ++g) {
+    const NoiseGroupFit* group = fit.Find(kEstimatedGroups[g]);
+    if (group == nullptr || !(group->redundancy >= kNoiseMinRedundancy)) continue;
+    const double factor = group->VarianceFactor();
+    if (!(factor >= kNoiseFreeFactor)) continue;
+    // A group not yet reweighted is reweighted only when its factor is
+    // significantly off 1; one already reweighted, until the fixed point.
+    Search& s = search_[g];
+    const double significant = kNoiseSignificantSigmas * std::sqrt(2.0 / group->redundancy);
+    const double tolerance = s.x == 0.0 ? std::max(kNoiseSettled, significant) : kNoiseSettled;
+    if (std::abs(factor - 1.0) <= tolerance) continue;
+    const double next = s.Next(std::log(factor));
+    s.last = std::make_pair(s.x, std::log(factor));
+    step[g] = std::exp(0.5 * (next - s.x));
+    s.x = next;
+  }
+  return step;
+}
+
+Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, RefineResult* r) {
+  for (int round = 0; round < kNoiseRounds && r->solve.converged; ++round) {
+    StatusOr<NoiseConsistency> fit =
+        ComputeNoiseConsistency(r->problem.get(), options.smoother.num_threads, OutlierSlots(*r->problem));
+    if (!fit.ok()) return fit.status();
+    const std::vector<Search> before = search_;
+    const std::vector<double> step = Steps(fit.value());
+    if (std::all_of(step.begin(), step.end(), [](double f) { return f == 1.0; })) break;
+    Dataset next = *weighted;
+    for (std::size_t g = 0; g < step.size(); ++g) ScaleNoise(kEstimatedGroups[g], step[g], &next);
+    StatusOr<std::unique_ptr<SmootherProblem>> again =
+        SmootherProblem::Build(next, options.smoother, r->problem.get(), /*warm_landmarks=*/true);
+    if (!again.ok()) return again.status();
+    if (options.smoother.progress) {
+      std::vector<double> x;
+      for (const Search& s : search_) x.push_back(s.x);
+      std::fprintf(stderr, "refine: noise round %d: %s; solving again\n", round + 1,
+                   RoundText(fit.value(), step, x).c_str());
+    }
+    ++r->noise_rounds;
+    if (!SolveAgain(std::move(again).value(), options, "with the estimated noise", r)) {
+      search_ = before;
+      break;
+    }
+    *weighted = std::move(next);
+  }
+  return Status::Ok();
+}
+
+void NoiseEstimation::Restart() {
+  for (Search& s : search_) s.last.reset();
+}
+
+void NoiseEstimation::Report(RefineResult* r) const {
+  for (std::size_t g = 0; g < search_.size(); ++g) {
+    const double scale = std::exp(0.5 * search_[g].x);
+    if (r->problem->factors(kEstimatedGroups[g] == NoiseGroup::kImu ? FactorKind::kImu : FactorKind::kLandmark).empty()) {
+      continue;
+    }
+    r->noise_scales.push_back({kEstimatedGroups[g], scale});
+    if (scale == 1.0) continue;
+    char text[320];
+    std::snprintf(text, sizeof(text),
+                  "the %s noise of dataset.yaml does not explain its residuals: estimated %.3g times the stated "
+                  "sigma, and the factors weighted by that (summary.json: noise; --noise_model stated keeps "
+                  "dataset.yaml's)",
+                  ToString(kEstimatedGroups[g]).c_str(), scale);
+    r->solve.warnings.push_back(text);
+  }
+}
+
+void ReportNoiseMismatch(const NoiseConsistency& fit, NoiseModel model, RefineResult* r) {
+  for (const NoiseGroupFit& g : fit.groups) {
+    const double factor = g.VarianceFactor();
+    if (g.group == NoiseGroup::kPriors || !(g.redundancy >= kNoiseMinRedundancy)) continue;
+    if (factor <= kNoiseMismatch && factor >= 1.0 / kNoiseMismatch) continue;
+    char text[480];
+    if (factor < kNoiseFreeFactor) {
+      std::snprintf(text, sizeof(text),
+                    "the %s residuals are essentially zero (variance factor %.2g of the stated noise): noise-free "
+                    "data, for which the stated noise is kept as the weights",
+                    ToString(g.group).c_str(), factor);
+      r->warnings.push_back(text);
+      continue;
+    }
+    const bool estimable = std::find(std::begin(kEstimatedGroups), std::end(kEstimatedGroups), g.group) !=
+                           std::end(kEstimatedGroups);
+    const bool estimated = estimable && model == NoiseModel::kEstimated;
+    const char* hint = estimated   ? ""
+                       : estimable ? "; --noise_model estimated reweights them"
+                                   : "; refine does not estimate this noise: its value in the dataset sets it";
+    std::snprintf(text, sizeof(text),
+                  "the %s residuals are %.3g times the variance their %s noise explains (chi-square %.6g over "
+                  "redundancy %.6g): the %s noise is %s by a factor %.2g in sigma, which weights these factors %s%s",
+                  ToString(g.group).c_str(), factor, estimated ? "estimated" : "stated", g.chi_square, g.redundancy,
+                  ToString(g.group).c_str(), factor > 1.0 ? "too small" : "too large", std::sqrt(factor),
+                  factor > 1.0 ? "too much" : "too little", hint);
+    r->warnings.push_back(text);
+  }
+}
+
+}  // namespace obslam::internal
