@@ -65,6 +65,7 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvalu
   j["gauge"] = ToString(p.gauge());
   j["biases"] = ToString(p.bias_mode());
   j["linear_solver"] = r.solve.linear_solver;
+  j["threads"] = r.threads;
   j["covariance_gauge"] = r.covariances ? nlohmann::ordered_json(r.covariances->gauge) : nlohmann::ordered_json(nullptr);
   if (r.covariances && r.covariances->shift > 0.0) {
     j["covariance_shift"] = r.covariances->shift;

@@ -260,6 +260,7 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   const auto start = std::chrono::steady_clock::now();
   RefineResult r;
   r.noise_model = options.noise_model;
+  r.threads = options.smoother.num_threads;
   StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(dataset, options.smoother);
   if (!built.ok()) return built.status();
   r.problem = std::move(built).value();

@@ -99,6 +99,7 @@ TEST(RefineCli, ThreadCountsAgreeToRounding) {
                              "reft_run");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     j[threads - 1] = nlohmann::json::parse(ReadAll(out + "/summary.json"));
+    EXPECT_EQ(j[threads - 1]["threads"], threads);
   }
   EXPECT_EQ(j[0]["iterations"], j[1]["iterations"]);
   const double c1 = j[0]["final_cost"].get<double>(), c2 = j[1]["final_cost"].get<double>();

@@ -93,6 +93,7 @@ struct RefineResult {
   // The variance factors at the final solution (noise_consistency.h), or why
   // they are missing.
   NoiseModel noise_model = NoiseModel::kStated;
+  int threads = 1;  // SmootherOptions::num_threads used
   std::optional<NoiseConsistency> noise;
   std::string noise_error;
   // NoiseModel::kEstimated: the factors the stated sigmas of the IMU and the
