@@ -28,6 +28,14 @@ std::string RoundText(const NoiseConsistency& fit, const std::vector<double>& st
   return text;
 }
 
+// Whether p has factors of `group`.
+bool HasFactors(const SmootherProblem& p, NoiseGroup group) {
+  for (FactorKind kind : kAllFactorKinds) {
+    if (GroupOf(kind) == group && !p.factors(kind).empty()) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 NoiseEstimation::NoiseEstimation() : search_(std::size(kEstimatedGroups)) {}
@@ -62,18 +70,31 @@ std::vector<double> NoiseEstimation::Steps(const NoiseConsistency& fit) {
 }
 
 Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, RefineResult* r) {
-  for (int round = 0; round < kNoiseRounds && r->solve.converged; ++round) {
+  bool settled = false;
+  for (int round = 0; round <= kNoiseRounds && r->solve.converged; ++round) {
     StatusOr<NoiseConsistency> fit =
         ComputeNoiseConsistency(r->problem.get(), options.smoother.num_threads, OutlierSlots(*r->problem));
     if (!fit.ok()) return fit.status();
     const std::vector<Search> before = search_;
     const std::vector<double> step = Steps(fit.value());
-    if (std::all_of(step.begin(), step.end(), [](double f) { return f == 1.0; })) break;
+    if (std::all_of(step.begin(), step.end(), [](double f) { return f == 1.0; })) {
+      settled = true;
+      break;
+    }
+    if (round == kNoiseRounds) {  // the fit after the last solve allowed
+      search_ = before;
+      break;
+    }
     Dataset next = *weighted;
     for (std::size_t g = 0; g < step.size(); ++g) ScaleNoise(kEstimatedGroups[g], step[g], &next);
     StatusOr<std::unique_ptr<SmootherProblem>> again =
         SmootherProblem::Build(next, options.smoother, r->problem.get(), /*warm_landmarks=*/true);
-    if (!again.ok()) return again.status();
+    if (!again.ok()) {
+      search_ = before;
+      r->solve.warnings.push_back("the estimated noise could not be used (" + again.status().message() +
+                                  "); the solution before is kept");
+      return Status::Ok();
+    }
     if (options.smoother.progress) {
       std::vector<double> x;
       for (const Search& s : search_) x.push_back(s.x);
@@ -87,6 +108,11 @@ Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, Ref
     }
     *weighted = std::move(next);
   }
+  if (!settled && r->solve.converged) {
+    r->solve.warnings.push_back("the noise estimate had not settled after " + std::to_string(kNoiseRounds) +
+                                " rounds (a variance factor more than 5% off 1 at the solution; summary.json: "
+                                "noise); the last weights are kept");
+  }
   return Status::Ok();
 }
 
@@ -97,9 +123,7 @@ void NoiseEstimation::Restart() {
 void NoiseEstimation::Report(RefineResult* r) const {
   for (std::size_t g = 0; g < search_.size(); ++g) {
     const double scale = std::exp(0.5 * search_[g].x);
-    if (r->problem->factors(kEstimatedGroups[g] == NoiseGroup::kImu ? FactorKind::kImu : FactorKind::kLandmark).empty()) {
-      continue;
-    }
+    if (!HasFactors(*r->problem, kEstimatedGroups[g])) continue;
     r->noise_scales.push_back({kEstimatedGroups[g], scale});
     if (scale == 1.0) continue;
     char text[320];

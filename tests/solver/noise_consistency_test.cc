@@ -132,6 +132,21 @@ TEST(NoiseConsistency, FindsAndCorrectsAnImuNoiseStatedAThirdOfTheTrueOne) {
   ExpectConsistentWithOne(*estimated.noise->Find(NoiseGroup::kCamera), kNoiseSignificantSigmas);
 }
 
+TEST(NoiseConsistency, FindsACameraNoiseStatedAtHalfTheTrueOneAndLeavesTheImuBe) {
+  Dataset d = Simulated(6);
+  ScaleNoise(NoiseGroup::kCamera, 0.5, &d);
+  const RefineResult r = RefineWith(d, NoiseModel::kEstimated);
+  ASSERT_TRUE(r.solve.converged);
+  ASSERT_TRUE(r.noise.has_value()) << r.noise_error;
+  double imu_scale = 0.0, camera_scale = 0.0;
+  for (const auto& [group, scale] : r.noise_scales) {
+    (group == NoiseGroup::kImu ? imu_scale : camera_scale) = scale;
+  }
+  EXPECT_NEAR(camera_scale, 2.0, 0.1);
+  EXPECT_NEAR(imu_scale, 1.0, 0.1);
+  EXPECT_LE(std::abs(r.noise->Find(NoiseGroup::kCamera)->VarianceFactor() - 1.0), kNoiseSettled);
+}
+
 TEST(NoiseConsistency, ScaleNoiseScalesEverySigmaOfTheGroupOnly) {
   Dataset d = Simulated(1);
   d.config.camera.pixel_noise = 0.5;
