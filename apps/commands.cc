@@ -20,7 +20,7 @@ const std::vector<Command>& Commands() {
        "(translation_x/y/z, yaw, roll, pitch, velocity_x/y/z, landmark_<id>) and the\n"
        "observable modes, and says where the two analyses disagree. Pinhole cameras\n"
        "(pixel tracks): a bearing per pixel in the time-varying TOM, `scale` and\n"
-       "landmark_<id>_depth among the names, no PWCS analysis, no --over_time.\n"
+       "landmark_<id>_depth among the names, no PWCS analysis.\n"
        "  --scenario FILE  a scenario YAML file or a built-in name (paper-case-1 ...\n"
        "                   paper-case-4, paper-section-6); the PWCS segments are its\n"
        "                   own, or found in the specific force of a pose-file flight\n"
@@ -39,7 +39,8 @@ const std::vector<Command>& Commands() {
        "                   analyses: DIR/observability_over_time.csv, .txt (when each\n"
        "                   became observable) and figures/observability_over_time.png;\n"
        "                   with --biases, the bias axes too (when each bias component\n"
-       "                   became observable)",
+       "                   became observable); pixel tracks: the time-varying analysis,\n"
+       "                   a bearing per pixel whitened by pixel_noise / focal length",
        {"scenario", "dataset", "format", "sign", "transition", "method", "rank_tol", "pwcs_segment_s", "over_time",
         "gauge", "biases", "quiet"},
        &RunObservability},

@@ -18,34 +18,6 @@ namespace obslam::apps {
 
 namespace {
 
-// The whitening noise and the prior of the over-time information, from the
-// flight's camera and prior (observability_over_time.h).
-Status OverTimeTakesTheCamera(const CameraSpec& camera) {
-  if (FLAGS_over_time.empty() || camera.model != CameraModel::kPinhole) return Status::Ok();
-  return Status::Error("--over_time: camera.model: pinhole: the covariance over time takes relative-position "
-                       "measurements only, not pixel tracks yet");
-}
-
-OverTimeOptions OverTimeOf(const CameraSpec& camera, const std::optional<PriorSpec>& prior,
-                           const std::optional<double>& landmark_prior_var, bool biases,
-                           const std::optional<BiasPriorSpec>& bias_prior) {
-  OverTimeOptions o;
-  o.biases = biases;
-  const BiasPriorSpec b = bias_prior.value_or(BiasPriorSpec{});
-  o.prior_accel_bias = std::sqrt(b.accel_var);
-  o.prior_gyro_bias = std::sqrt(b.gyro_var);
-  o.sign = AttitudeSign::kConsistent;
-  const double noise = camera.model == CameraModel::kRelativePosition ? camera.position_noise : camera.range_noise;
-  if (noise > 0.0) o.noise = noise;
-  if (prior) {
-    o.prior_position_m = std::sqrt(prior->position_var);
-    o.prior_velocity_mps = std::sqrt(prior->velocity_var);
-    if (prior->attitude_var > 0.0) o.prior_attitude_rad = std::sqrt(prior->attitude_var);
-  }
-  if (landmark_prior_var) o.prior_landmark_m = std::sqrt(*landmark_prior_var);
-  return o;
-}
-
 // DIR/observability_over_time.csv, its notes and figure.
 int WriteOverTime(const ObservedFlight& flight, OverTimeOptions o, OutputFolder* folder) {
   const ObservabilityOverTime over_time = ComputeObservabilityOverTime(flight, o);
@@ -106,11 +78,10 @@ int RunObservability() {
   if (!FLAGS_scenario.empty()) {
     StatusOr<Scenario> scenario = LoadScenario(FLAGS_scenario);
     if (!scenario.ok()) return Fail(scenario.status().message());
-    if (Status s = OverTimeTakesTheCamera(scenario.value().camera); !s.ok()) return Fail(s.message());
     report = AnalyzeObservability(scenario.value(), options);
     if (!FLAGS_over_time.empty()) flight = ObservedFlightOfScenario(scenario.value());
-    over_time = OverTimeOf(scenario.value().camera, scenario.value().prior, scenario.value().landmark_prior_var,
-                           options.biases, scenario.value().bias_prior);
+    over_time = OverTimeOptionsOf(scenario.value().camera, scenario.value().prior, scenario.value().landmark_prior_var,
+                                  options.biases, scenario.value().bias_prior);
   } else {
     DatasetFlightOptions flight_options;
     std::string error;
@@ -119,12 +90,11 @@ int RunObservability() {
     flight_options.segment_s = FLAGS_pwcs_segment_s;
     StatusOr<Dataset> dataset = ReadDatasetOfFlags("observability");
     if (!dataset.ok()) return Fail(dataset.status().message());
-    if (Status s = OverTimeTakesTheCamera(dataset.value().config.camera); !s.ok()) return Fail(s.message());
     flight = ObservedFlightOfDataset(dataset.value(), FLAGS_dataset, flight_options);
     if (!flight.ok()) return Fail(flight.status().message());
     report = AnalyzeObservability(flight.value(), options);
     const DatasetConfig& config = dataset.value().config;
-    over_time = OverTimeOf(config.camera, config.prior, config.landmark_prior_var, options.biases, config.bias_prior);
+    over_time = OverTimeOptionsOf(config.camera, config.prior, config.landmark_prior_var, options.biases, config.bias_prior);
   }
   if (!report.ok()) return Fail(report.status().message());
   if (FLAGS_format == "json") {

@@ -12,33 +12,34 @@
 #include "obslam/core/ins_error_model.h"
 #include "obslam/core/pwcs_model.h"
 #include "obslam/core/text_table.h"
+#include "obslam/diagnostics/time_varying_observability.h"
 
 namespace obslam {
 
 namespace {
 
-// The information of whitened rows over (x0, landmarks), landmarks kept as
-// their blocks: I = [A B; B^T D], D block-diagonal; x0 of n = 9 or 15.
+// The information of whitened rows [H_x | H_m] over (x0, landmarks),
+// landmarks kept as their blocks: I = [A B; B^T D], D block-diagonal; x0 of
+// n = 9 or 15.
 class GrowingInformation {
  public:
   GrowingInformation(int landmarks, const Eigen::VectorXd& prior_std, const OverTimeOptions& o)
       : B_(static_cast<std::size_t>(landmarks), Eigen::MatrixXd::Zero(prior_std.size(), 3)),
-        D_(static_cast<std::size_t>(landmarks), Eigen::Matrix3d::Identity() / (o.prior_landmark_m * o.prior_landmark_m)),
-        weight_(1.0 / (o.noise * o.noise)) {
+        D_(static_cast<std::size_t>(landmarks), Eigen::Matrix3d::Identity() / (o.prior_landmark_m * o.prior_landmark_m)) {
     A_ = prior_std.cwiseProduct(prior_std).cwiseInverse().asDiagonal();
     prior_ = A_;
   }
-  // Rows [H | I] of landmark l (H: 3 x n).
-  void Add(int l, const Eigen::MatrixXd& H) {
+  // Whitened rows of landmark l: H_x (k x n) on x0, H_m (k x 3) on its position.
+  void Add(int l, const Eigen::MatrixXd& H_x, const Eigen::MatrixXd& H_m) {
     const std::size_t i = static_cast<std::size_t>(l);
-    A_ += weight_ * H.transpose() * H;
-    B_[i] += weight_ * H.transpose();
-    D_[i] += weight_ * Eigen::Matrix3d::Identity();
+    A_ += H_x.transpose() * H_x;
+    B_[i] += H_x.transpose() * H_m;
+    D_[i] += H_m.transpose() * H_m;
   }
   // S = A - sum B_l D_l^-1 B_l^T: the information on x0 alone.
   Eigen::MatrixXd FirstStateInformation() const {
     Eigen::MatrixXd S = A_;
-    for (std::size_t i = 0; i < B_.size(); ++i) S -= B_[i] * D_[i].inverse() * B_[i].transpose();
+    for (std::size_t i = 0; i < B_.size(); ++i) S -= B_[i] * D_[i].ldlt().solve(B_[i].transpose());
     return S;
   }
   const Eigen::MatrixXd& prior() const { return prior_; }
@@ -47,7 +48,6 @@ class GrowingInformation {
   Eigen::MatrixXd A_, prior_;
   std::vector<Eigen::MatrixXd> B_;
   std::vector<Eigen::Matrix3d> D_;
-  double weight_;
 };
 
 // The prior standard deviations of x0 (options).
@@ -116,15 +116,25 @@ class TransitionFromStart {
 enum class Geometry { kTrue, kFrozen };
 
 // The rows of epoch k: H(r) Phi(t_k, t_0) with r from the true or the frozen
-// geometry (the position at the start of the PWCS segment holding t_k).
+// geometry (the position at the start of the PWCS segment holding t_k),
+// whitened by the relative-position noise; for a pixel, the bearing rows
+// M [H(r) Phi | I] of the ray from its camera's centre (tom_rows.h), whitened
+// by the bearing noise.
 void AddEpoch(const ObservedFlight& f, std::size_t k, const Eigen::MatrixXd& Phi, Geometry geometry,
               const std::vector<std::size_t>& segment_of, const std::vector<Eigen::Vector3d>& segment_start_p,
-              AttitudeSign sign, GrowingInformation* info) {
+              const OverTimeOptions& o, GrowingInformation* info) {
   const StateEpoch& e = f.epochs[k];
   const Eigen::Vector3d p = geometry == Geometry::kTrue ? e.state.p_n : segment_start_p[segment_of[k]];
-  for (int l : e.landmarks) {
-    const Matrix39d H = RelativePositionJacobianVehicle(f.landmarks_n[static_cast<std::size_t>(l)] - p, sign);
-    info->Add(l, H * Phi.topRows<9>());
+  for (std::size_t i = 0; i < e.landmarks.size(); ++i) {
+    const int l = e.landmarks[i];
+    const Eigen::Vector3d r = f.landmarks_n[static_cast<std::size_t>(l)] - p;
+    const Eigen::MatrixXd H_x = RelativePositionJacobianVehicle(r, o.sign) * Phi.topRows<9>();
+    if (e.r_bc.empty()) {
+      info->Add(l, H_x / o.noise, Eigen::Matrix3d::Identity() / o.noise);
+    } else {
+      const Eigen::Matrix<double, 2, 3> M = BearingProjection(r - e.state.C_nb * e.r_bc[i]) / o.bearing_noise_rad;
+      info->Add(l, M * H_x, M);
+    }
   }
 }
 
@@ -142,7 +152,7 @@ std::vector<std::size_t> Thin(std::size_t n, int max_points) {
 std::vector<Direction> WeakestModes(const ObservedFlight& f, const OverTimeOptions& o) {
   GrowingInformation all(static_cast<int>(f.landmarks_n.size()), PriorStd(o), o);
   TransitionFromStart Phi(f, o.biases);
-  for (std::size_t k = 0; k < f.epochs.size(); ++k) AddEpoch(f, k, Phi.At(k), Geometry::kTrue, {}, {}, o.sign, &all);
+  for (std::size_t k = 0; k < f.epochs.size(); ++k) AddEpoch(f, k, Phi.At(k), Geometry::kTrue, {}, {}, o, &all);
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(all.FirstStateInformation(), all.prior());
   std::vector<Direction> out;
   for (int i = 0; i < eig.eigenvalues().size() && out.size() < 2; ++i) {
@@ -153,6 +163,30 @@ std::vector<Direction> WeakestModes(const ObservedFlight& f, const OverTimeOptio
 }
 
 }  // namespace
+
+OverTimeOptions OverTimeOptionsOf(const CameraSpec& camera, const std::optional<PriorSpec>& prior,
+                                  const std::optional<double>& landmark_prior_var, bool biases,
+                                  const std::optional<BiasPriorSpec>& bias_prior) {
+  OverTimeOptions o;
+  o.biases = biases;
+  const BiasPriorSpec b = bias_prior.value_or(BiasPriorSpec{});
+  o.prior_accel_bias = std::sqrt(b.accel_var);
+  o.prior_gyro_bias = std::sqrt(b.gyro_var);
+  const double noise = camera.model == CameraModel::kRelativePosition ? camera.position_noise : camera.range_noise;
+  if (noise > 0.0) o.noise = noise;
+  if (camera.model == CameraModel::kPinhole && camera.pixel_noise > 0.0 && !camera.pinhole_cameras.empty()) {
+    double focal = 0.0;
+    for (const PinholeCamera& c : camera.pinhole_cameras) focal += std::sqrt(c.intrinsics().fu * c.intrinsics().fv);
+    o.bearing_noise_rad = camera.pixel_noise / (focal / static_cast<double>(camera.pinhole_cameras.size()));
+  }
+  if (prior) {
+    o.prior_position_m = std::sqrt(prior->position_var);
+    o.prior_velocity_mps = std::sqrt(prior->velocity_var);
+    if (prior->attitude_var > 0.0) o.prior_attitude_rad = std::sqrt(prior->attitude_var);
+  }
+  if (landmark_prior_var) o.prior_landmark_m = std::sqrt(*landmark_prior_var);
+  return o;
+}
 
 ObservabilityOverTime ComputeObservabilityOverTime(const ObservedFlight& f, const OverTimeOptions& o) {
   ObservabilityOverTime out;
@@ -172,14 +206,20 @@ ObservabilityOverTime ComputeObservabilityOverTime(const ObservedFlight& f, cons
     segment_of[k] = segment_start_p.size() - 1;
   }
 
+  // The paper's frozen geometry is that of relative-position rows: bearings
+  // get the time-varying analysis only.
+  const bool bearings = f.bearing_only();
+  std::vector<std::pair<const char*, Geometry>> analyses = {{"time_varying", Geometry::kTrue}};
+  if (!bearings) analyses.push_back({"pwcs", Geometry::kFrozen});
+  if (bearings) out.notes.push_back("pwcs: not applied (bearing rows; the paper's PWCS model has relative-position rows)");
+
   const std::vector<std::size_t> sampled = Thin(f.epochs.size(), o.max_points);
-  for (const auto& [analysis, geometry] :
-       {std::pair<const char*, Geometry>{"time_varying", Geometry::kTrue}, {"pwcs", Geometry::kFrozen}}) {
+  for (const auto& [analysis, geometry] : analyses) {
     GrowingInformation info(static_cast<int>(f.landmarks_n.size()), PriorStd(o), o);
     TransitionFromStart Phi(f, o.biases);
     std::size_t s = 0;
     for (std::size_t k = 0; k < f.epochs.size(); ++k) {
-      AddEpoch(f, k, Phi.At(k), geometry, segment_of, segment_start_p, o.sign, &info);
+      AddEpoch(f, k, Phi.At(k), geometry, segment_of, segment_start_p, o, &info);
       if (s >= sampled.size() || sampled[s] != k) continue;
       ++s;
       const Eigen::LDLT<Eigen::MatrixXd> S(info.FirstStateInformation());
@@ -194,7 +234,8 @@ ObservabilityOverTime ComputeObservabilityOverTime(const ObservedFlight& f, cons
   // When each first-state direction falls below half its prior.
   for (const Direction& d : directions) {
     if (d.prior <= 0.0) continue;
-    for (const char* analysis : {"time_varying", "pwcs"}) {
+    for (const auto& analysis_geometry : analyses) {
+      const std::string analysis = analysis_geometry.first;
       const auto below = std::find_if(out.rows.begin(), out.rows.end(), [&](const OverTimeRow& r) {
         return r.analysis == analysis && r.direction == d.name && r.std < 0.5 * d.prior;
       });

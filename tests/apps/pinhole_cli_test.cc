@@ -1,7 +1,7 @@
 // Pixel-track datasets from the command line: simulate writes them, refine
 // and every EKF variant estimate from them, gauge and observability analyse
-// them, and what does not take them (the covariance over time, the EKF's
-// start alignment) refuses them with a message, writing nothing.
+// them, and what does not take them (the EKF's start alignment) refuses them
+// with a message, writing nothing.
 
 #include <filesystem>
 #include <fstream>
@@ -75,9 +75,21 @@ TEST(PinholeCli, SimulateRefineEkfAnalyseAndWhatDoesNotTakeThemRefuses) {
   std::string small = kScenario;
   small.replace(small.find("count: 1500"), 11, "count: 200");
   std::ofstream(dir + "/small.yaml") << small;
+  // With --over_time, the time-varying analysis over time: translation and
+  // yaw never observed, roll and pitch soon.
+  int run = 0;
   for (const std::string& source : {"--dataset " + dir + "/ds", "--scenario " + dir + "/small.yaml"}) {
-    const auto o = RunObslam("observability " + source, "pinhole_observability");
+    const std::string over_time = dir + "/over_time_" + std::to_string(run++);
+    const auto o = RunObslam("observability " + source + " --over_time " + over_time, "pinhole_observability");
     ASSERT_EQ(o.exit_code, 0) << source << ": " << o.err;
+    const std::string csv = ReadAll(over_time + "/observability_over_time.csv");
+    EXPECT_NE(csv.find(",time_varying,roll,"), std::string::npos) << source;
+    EXPECT_EQ(csv.find(",pwcs,"), std::string::npos) << source;
+    for (const char* note : {"position_x (time_varying): never below half its prior",
+                             "yaw (time_varying): never below half its prior",
+                             "roll (time_varying): below half its prior from t = ", "pwcs: not applied"}) {
+      EXPECT_NE(o.out.find(note), std::string::npos) << source << ": " << note << "\n" << o.out;
+    }
     const std::size_t line = o.out.find("null space:       translation_x, translation_y, translation_z, yaw");
     ASSERT_NE(line, std::string::npos) << source << ": " << o.out;
     const std::string null_space = o.out.substr(line, o.out.find('\n', line) - line);
@@ -111,8 +123,6 @@ TEST(PinholeCli, SimulateRefineEkfAnalyseAndWhatDoesNotTakeThemRefuses) {
   } refused[] = {
       {"ekf --dataset " + dir + "/ds --out " + dir + "/ekf-aligned --alignment on", dir + "/ekf-aligned",
        "--alignment on"},
-      {"observability --scenario " + scenario + " --over_time " + dir + "/over_time", dir + "/over_time",
-       "camera.model: pinhole"},
   };
   for (const auto& c : refused) {
     const auto r = RunObslam(c.args + " --quiet", "pinhole_refused");

@@ -13,6 +13,7 @@ obslam_add_test(
     observability_analysis_test.cc
     observability_properties_test.cc
     observable_modes_test.cc
+    observability_over_time_test.cc
     observed_flight_test.cc
     problem_gauges_test.cc
     pixel_gauges_test.cc
