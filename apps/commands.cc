@@ -80,8 +80,8 @@ const std::vector<Command>& Commands() {
        "until they settle; `stated` keeps dataset.yaml's.\n"
        "A solve that fails or does not converge exits with status 1 and writes nothing.\n"
        "DIR is replaced only if refine wrote it, never if it holds the dataset.",
-       {"dataset", "out", "overwrite", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations",
-        "threads", "noise_model", "covariance", "quiet"},
+       {"dataset", "out", "overwrite", "gauge", "biases", "linear_solver", "pixel_landmarks", "robust_loss",
+        "landmark_prior", "max_iterations", "threads", "noise_model", "covariance", "quiet"},
        &RunRefine},
       {"ekf", "error-state EKF over a dataset (standard, FEJ, invariant, or covariance simulation)",
        "obslam ekf --dataset DIR --out DIR [--variant standard|fej|invariant|truth]",
@@ -140,8 +140,8 @@ const std::vector<Command>& Commands() {
        "    tilt/accelerometer-bias pairs roll_accel_bias and pitch_accel_bias (free\n"
        "    at constant attitude: held by the bias prior) and, with a constant bias,\n"
        "    the match with the time-varying TOM with bias errors.",
-       {"dataset", "gauge", "biases", "linear_solver", "robust_loss", "landmark_prior", "max_iterations", "threads",
-        "at", "format", "pwcs_segment_s", "null_space", "rank_tol", "quiet"},
+       {"dataset", "gauge", "biases", "linear_solver", "pixel_landmarks", "robust_loss", "landmark_prior",
+        "max_iterations", "threads", "at", "format", "pwcs_segment_s", "null_space", "rank_tol", "quiet"},
        &RunGauge},
       {"bench", "batch smoother against the EKF: the paper's figures, Monte Carlo, timing vs map size",
        "obslam bench [--out DIR] [--runs N] [--parts paper,monte_carlo,large_prior,real_imu,map_size]\n"

@@ -28,6 +28,9 @@ DEFINE_string(biases, "auto",
               "IMU bias model: auto (random_walk when dataset.yaml gives bias random walks, else none), "
               "none, constant or random_walk");
 DEFINE_string(linear_solver, "auto", "Ceres linear solver: auto, sparse_schur or sparse_normal_cholesky");
+DEFINE_string(pixel_landmarks, "inverse_depth",
+              "coordinates in which the solve moves the landmarks of pixel tracks: inverse_depth (ray and inverse "
+              "depth in the first camera that sees the track) or xyz (nav-frame position); outputs are xyz either way");
 DEFINE_string(robust_loss, "none", "robust loss on landmark observations: none, huber or cauchy (scale 3 sigma)");
 DEFINE_bool(landmark_prior, false, "a prior on every landmark with dataset.yaml's landmark_prior_var");
 DEFINE_int32(max_iterations, 100, "maximum Levenberg-Marquardt iterations");

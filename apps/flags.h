@@ -40,6 +40,7 @@ DECLARE_string(dataset);
 DECLARE_string(gauge);
 DECLARE_string(biases);
 DECLARE_string(linear_solver);
+DECLARE_string(pixel_landmarks);
 DECLARE_string(robust_loss);
 DECLARE_bool(landmark_prior);
 DECLARE_int32(max_iterations);

@@ -25,6 +25,10 @@ bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
     *error = "--linear_solver must be auto, sparse_schur or sparse_normal_cholesky";
     return false;
   }
+  if (!FromString(FLAGS_pixel_landmarks, &o->pixel_landmarks)) {
+    *error = "--pixel_landmarks must be inverse_depth or xyz, got " + QuoteForMessage(FLAGS_pixel_landmarks);
+    return false;
+  }
   if (!FromString(FLAGS_robust_loss, &o->robust_loss)) {
     *error = "--robust_loss must be none, huber or cauchy, got " + QuoteForMessage(FLAGS_robust_loss);
     return false;

@@ -23,6 +23,7 @@ obslam_add_library(
     src/nav_state_manifold.cc
     src/prior_factors.cc
     src/refine.cc
+    src/inverse_depth_factor.cc
     src/reprojection_factor.cc
     src/smoother_options.cc
     src/selected_inverse.cc

@@ -21,21 +21,22 @@ namespace obslam {
 namespace {
 
 constexpr double kAlignmentWindowS = 10.0;
-constexpr double kNegligibleCostChange = 1e-6;
 // Below this mean cost per residual (half of 5 sigma squared) the estimate
 // is close enough for the whole problem at once.
 constexpr double kWellInitializedMeanCost = 12.5;
 
 // Stops once a successful step lowers the cost by less than
-// kNegligibleCostChange in chi-square units (the estimate then moves by a few
-// hundredths of a standard deviation) and by less than 1e-6 of it: weakly
+// SmootherOptions::negligible_cost_change (chi-square / 2; at its default
+// 1e-6 the estimate then moves by a few thousandths of a standard deviation
+// along the step) and by less than 1e-6 of it: weakly
 // fixed directions (yaw held by a loose prior over kilometres) otherwise take
 // many iterations of such steps before Ceres' relative tolerance is met. Noise-free
 // problems, whose cost goes to zero, are left to the relative tolerances.
 // Also prints Ceres' per-iteration line when asked.
 class IterationControl final : public ceres::IterationCallback {
  public:
-  explicit IterationControl(bool progress) : progress_(progress) {}
+  IterationControl(bool progress, double negligible_cost_change)
+      : progress_(progress), negligible_cost_change_(negligible_cost_change) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (progress_) {
       std::fprintf(stderr, "refine: iteration %3d  cost %.6e  |dcost| %.2e  |gradient| %.2e  |step| %.2e  "
@@ -43,7 +44,7 @@ class IterationControl final : public ceres::IterationCallback {
                    s.iteration, s.cost, s.cost_change, s.gradient_max_norm, s.step_norm,
                    s.trust_region_radius, s.cumulative_time_in_seconds);
     }
-    if (s.iteration > 0 && s.step_is_successful && s.cost_change < kNegligibleCostChange &&
+    if (s.iteration > 0 && s.step_is_successful && s.cost_change < negligible_cost_change_ &&
         s.cost_change < 1e-6 * s.cost) {
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
@@ -52,6 +53,7 @@ class IterationControl final : public ceres::IterationCallback {
 
  private:
   bool progress_;
+  double negligible_cost_change_;
 };
 
 ceres::Solver::Options CeresOptions(const SmootherOptions& options) {
@@ -89,7 +91,7 @@ void SetLinearSolver(const SmootherOptions& options, const SmootherProblem& p, c
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     std::vector<double*> blocks;
     form.problem.GetParameterBlocks(&blocks);
-    for (double* b : blocks) ordering->AddElementToGroup(b, p.LandmarkOf(b) >= 0 ? 0 : 1);
+    for (double* b : blocks) ordering->AddElementToGroup(b, p.LandmarkOf(b) >= 0 || form.IsInverseDepth(b) ? 0 : 1);
     o->linear_solver_ordering = ordering;
   } else {
     o->linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -131,7 +133,7 @@ void InitializeInWindows(const SmootherOptions& options, SmootherProblem* p, Sol
     while (end < K && p->keyframe_time(end) <= t0 + FromSeconds(window_s)) ++end;
     if (end >= K) return;
     internal::SolveForm form;
-    internal::BuildSolveForm(p, &form, end);
+    internal::BuildSolveForm(p, &form, end, options.pixel_landmarks);
     ceres::Solver::Options o = CeresOptions(options);
     SetLinearSolver(options, *p, form, &o);
     o.max_num_iterations = iterations;
@@ -196,10 +198,10 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   r.initialization_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   internal::SolveForm form;
-  internal::BuildSolveForm(p, &form);
+  internal::BuildSolveForm(p, &form, -1, options.pixel_landmarks);
   ceres::Solver::Options o = CeresOptions(options);
   SetLinearSolver(options, *p, form, &o);
-  IterationControl control(options.progress);
+  IterationControl control(options.progress, options.negligible_cost_change);
   o.callbacks.push_back(&control);
 
   ceres::Solver::Summary summary;
@@ -211,7 +213,7 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   if (summary.termination_type == ceres::USER_SUCCESS) {  // IterationControl stopped it
     char reason[128];
     std::snprintf(reason, sizeof(reason), "CONVERGENCE: the last step lowered the cost (chi-square / 2) by less than %g",
-                  kNegligibleCostChange);
+                  options.negligible_cost_change);
     r.termination = reason;
   } else {
     r.termination = ceres::TerminationTypeToString(summary.termination_type) + std::string(": ") + summary.message;

@@ -1,8 +1,10 @@
 #include "filter_initialization.h"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "obslam/solver/ekf_run.h"
@@ -27,6 +29,49 @@ double ObservationsPerEpoch(const std::vector<Observation>& observations) {
   }
   return epochs == 0 ? 0.0 : static_cast<double>(observations.size()) / static_cast<double>(epochs);
 }
+// Pixel tracks: the pass uses every k-th track (by id), k the smallest for
+// which at most kPassTracksPerEpoch tracks are seen per epoch on average, and
+// when that pass is not consistent, every k/2-th, ... down to every track.
+// The filter's update costs grow with the tracks and pose clones in its
+// state, the smoother's start hardly improves with them (EuRoC V1_02 stereo,
+// ~100 tracks per epoch: every track 12.1 s and 13 iterations after it,
+// every 4th 0.59 s and 11, the same optimum; monocular, every 4th loses
+// consistency, every 2nd 1.3 s against 6.3 s); the tracks left out are
+// triangulated from the filtered trajectory like the rest.
+constexpr double kPassTracksPerEpoch = 25.0;
+
+int TrackStride(const std::vector<PixelObservation>& pixels) {
+  std::size_t epochs = 0, seen = 0;
+  std::unordered_set<int> tracks;
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    if (i == 0 || pixels[i].t_ns != pixels[i - 1].t_ns) {
+      ++epochs;
+      seen += tracks.size();
+      tracks.clear();
+    }
+    tracks.insert(pixels[i].track_id);
+  }
+  seen += tracks.size();
+  if (epochs == 0) return 1;
+  const double per_epoch = static_cast<double>(seen) / static_cast<double>(epochs);
+  return std::max(1, static_cast<int>(std::ceil(per_epoch / kPassTracksPerEpoch)));
+}
+
+// ", one pixel track in k" when stride k > 1.
+std::string TracksUsed(int stride) {
+  return stride > 1 ? ", one pixel track in " + std::to_string(stride) : std::string();
+}
+
+// The dataset with every stride-th pixel track (by id) only.
+Dataset WithEveryKthTrack(const Dataset& d, int stride) {
+  Dataset thinned = d;
+  std::vector<PixelObservation>& pixels = thinned.pixel_observations;
+  pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
+                              [&](const PixelObservation& o) { return o.track_id % stride != 0; }),
+               pixels.end());
+  return thinned;
+}
+
 constexpr double kMaxRejectedShare = 0.05;
 constexpr double kMaxMeanNis = 10.0;
 // The invariant EKF first (the best start of the bias-free flights); with
@@ -41,7 +86,7 @@ constexpr EkfVariant kVariantsInOrder[] = {EkfVariant::kInvariant, EkfVariant::k
 
 // The forward pass of one EKF variant, when it stays consistent; else why not.
 std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, BiasMode biases, bool aligned_start,
-                                        std::string* why) {
+                                        int stride, std::string* why) {
   EkfOptions options;
   options.variant = variant;
   options.biases = biases;
@@ -60,7 +105,7 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   // along that valley (bias_observability, seed 2: up to 81 iterations; with
   // the alignment at most 7 but for paper-case-1's yaw-rate bias, 22).
   if (aligned_start && !pixels) options.alignment = StartAlignment::kOn;
-  StatusOr<EkfResult> run = RunEkf(d, options);
+  StatusOr<EkfResult> run = RunEkf(stride > 1 ? WithEveryKthTrack(d, stride) : d, options);
   if (!run.ok()) {
     *why = run.status().message();
     return std::nullopt;
@@ -68,8 +113,9 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   const EkfResult& r = run.value();
   const double mean_nis = r.updates > 0 ? r.nis_sum / r.updates : 0.0;
   if (r.updates == 0 || r.rejected > kMaxRejectedShare * r.observations || mean_nis > kMaxMeanNis) {
-    *why = "the " + ToString(variant) + " EKF (biases " + ToString(biases) + ") was not consistent (" + std::to_string(r.rejected) + " of " +
-           std::to_string(r.observations) + " observations rejected, mean NIS " + std::to_string(mean_nis) + ")";
+    *why = "the " + ToString(variant) + " EKF (biases " + ToString(biases) + TracksUsed(stride) +
+           ") was not consistent (" + std::to_string(r.rejected) + " of " + std::to_string(r.observations) +
+           " observations rejected, mean NIS " + std::to_string(mean_nis) + ")";
     return std::nullopt;
   }
   return std::move(run).value();
@@ -85,16 +131,22 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std
   }
   std::optional<EkfResult> pass;
   std::string why;
+  int stride = 1;
   // The problem's bias model first, then (when it estimates biases) none:
   // the biases stay at dataset.yaml's estimate for the solve to find.
   std::vector<BiasMode> models = {p->bias_mode()};
   if (p->bias_mode() != BiasMode::kNone) models.push_back(BiasMode::kNone);
   for (BiasMode biases : models) {
     for (EkfVariant variant : kVariantsInOrder) {
-      std::string this_why;
-      pass = ConsistentPass(d, variant, biases, p->bias_mode() != BiasMode::kNone, &this_why);
+      const bool pixels = d.config.camera.model == CameraModel::kPinhole;
+      for (stride = pixels ? TrackStride(d.pixel_observations) : 1;; stride /= 2) {
+        std::string this_why;
+        pass = ConsistentPass(d, variant, biases, p->bias_mode() != BiasMode::kNone, stride, &this_why);
+        if (pass) break;
+        why += (why.empty() ? "" : "; ") + this_why;
+        if (stride <= 1) break;
+      }
       if (pass) break;
-      why += (why.empty() ? "" : "; ") + this_why;
     }
     if (pass) break;
   }
@@ -153,8 +205,8 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std
                         "constant attitude the solve may walk far along the tilt/accelerometer-bias pairs");
   }
   *note = "initialised by the " + ToString(r.options.variant) + " EKF (biases " +
-          ToString(r.options.biases.value_or(BiasMode::kNone)) + ", mean NIS " + std::to_string(mean_nis) + ", " +
-          std::to_string(r.wall_time_s) + " s)";
+          ToString(r.options.biases.value_or(BiasMode::kNone)) + TracksUsed(stride) + ", mean NIS " +
+          std::to_string(mean_nis) + ", " + std::to_string(r.wall_time_s) + " s)";
   return true;
 }
 

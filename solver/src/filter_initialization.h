@@ -17,9 +17,11 @@
 // smoother estimates biases, the pass starts with the tilt and velocity
 // aligned with its first observations (filter_alignment.h), except for
 // pixel tracks, which the alignment does not take: there the pass takes the
-// filter's own window and relinearisation rule, and the caller triangulates
+// filter's own window and relinearisation rule, on one track in k when
+// they are dense (about 25 seen per epoch), and the caller triangulates all
 // the tracks again from the filtered trajectory (EuRoC V1_02 stereo: 28 s
-// instead of 43 s with 216 initialising iterations, the same optimum).
+// instead of 43 s with 216 initialising iterations, the same optimum; with
+// every 4th track the pass takes 0.6 s instead of 12 s).
 
 #include <string>
 #include <vector>

@@ -29,6 +29,14 @@ bool FromString(std::string_view text, NoiseModel* model) { return LookupEnumNam
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// The rounds' negligible cost change (SmootherOptions; chi-square / 2): what
+// a round's solution decides — the variance factors, of chi-square ~1e5 on
+// EuRoC with a standard deviation of ~400, and each track's chi-square test —
+// does not see a change this small, while a round whose weights are still
+// wrong converges linearly (large residuals: Gauss-Newton's neglected
+// curvature) over tens of iterations each lowering the cost by less (EuRoC
+// monocular, first round: 18 iterations to 1e-2, 10 to 0.1).
+constexpr double kRoundCostChange = 0.1;
 
 double Since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -74,15 +82,29 @@ void ReportBiasesHeldByPrior(const SmootherProblem& p, const MarginalCovariances
 
 namespace internal {
 
-bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& options, const std::string& why,
-                RefineResult* r) {
-  SolveReport solve = Solve(options.smoother, again.get());
-  const SolveReport& first = r->solve;
+namespace {
+
+// A solve after `first`, reported with the work of both and the
+// initialisation of the first.
+SolveReport AfterFirst(const SolveReport& first, SolveReport solve) {
+  if (solve.initialization == SmootherInitialization::kNone) {
+    solve.initialization = first.initialization;
+    solve.aligned = first.aligned;
+  }
   solve.iterations += first.iterations;
   solve.initialization_iterations += first.initialization_iterations;
   solve.initialization_s += first.total_s;
   solve.total_s += first.total_s;
   solve.warnings.insert(solve.warnings.begin(), first.warnings.begin(), first.warnings.end());
+  return solve;
+}
+
+}  // namespace
+
+bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& options, const std::string& why,
+                RefineResult* r) {
+  const SolveReport& first = r->solve;
+  SolveReport solve = AfterFirst(first, Solve(options.smoother, again.get()));
   if (!solve.converged) {
     SolveReport kept = first;
     kept.iterations = solve.iterations;
@@ -256,6 +278,21 @@ std::set<int> OutlierSlots(const SmootherProblem& p) {
 
 }  // namespace internal
 
+namespace {
+
+// The final solve, from the last round's solution, to options' tolerances.
+void Polish(const RefineOptions& options, RefineResult* r) {
+  if (!r->solve.converged || options.smoother.negligible_cost_change >= kRoundCostChange) return;
+  SolveReport polished = internal::AfterFirst(r->solve, Solve(options.smoother, r->problem.get()));
+  if (!polished.converged) {
+    polished.warnings.push_back("the last solve to the final tolerances did not converge (" + polished.termination +
+                                ")");
+  }
+  r->solve = std::move(polished);
+}
+
+}  // namespace
+
 StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   RefineResult r;
@@ -265,8 +302,12 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   if (!built.ok()) return built.status();
   r.problem = std::move(built).value();
   r.build_s = Since(start);
-  r.solve = Solve(options.smoother, r.problem.get());
-  if (Status s = RetriangulateFromSolution(dataset, options, &r); !s.ok()) return s;
+  // Every solve before the last one at the final weights and tracks stops
+  // at the looser kRoundCostChange: its solution only decides the next round.
+  RefineOptions rounds = options;
+  rounds.smoother.negligible_cost_change = std::max(options.smoother.negligible_cost_change, kRoundCostChange);
+  r.solve = Solve(rounds.smoother, r.problem.get());
+  if (Status s = RetriangulateFromSolution(dataset, rounds, &r); !s.ok()) return s;
   // The dataset with the noise the final solution weights by.
   // Outlier tracks distort the solution and with it the IMU's residuals, so
   // the noise is estimated again once they are rejected.
@@ -274,10 +315,10 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   const bool estimate_noise = options.noise_model == NoiseModel::kEstimated;
   internal::NoiseEstimation noise;
   if (estimate_noise) {
-    if (Status s = noise.Run(options, &weighted, &r); !s.ok()) return s;
+    if (Status s = noise.Run(rounds, &weighted, &r); !s.ok()) return s;
   }
   if (options.reject_outlier_tracks) {
-    if (Status s = RejectOutlierTracks(weighted, options, &r); !s.ok()) return s;
+    if (Status s = RejectOutlierTracks(weighted, rounds, &r); !s.ok()) return s;
     if (estimate_noise && !r.rejected_track_ids.empty()) {
       const std::set<int> rejected(r.rejected_track_ids.begin(), r.rejected_track_ids.end());
       std::vector<PixelObservation>& pixels = weighted.pixel_observations;
@@ -285,10 +326,11 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
                                   [&](const PixelObservation& o) { return rejected.count(o.track_id) > 0; }),
                    pixels.end());
       noise.Restart();
-      if (Status s = noise.Run(options, &weighted, &r); !s.ok()) return s;
+      if (Status s = noise.Run(rounds, &weighted, &r); !s.ok()) return s;
     }
   }
   if (estimate_noise) noise.Report(&r);
+  Polish(options, &r);
   r.warnings = r.solve.warnings;
   const bool check_noise = options.noise_check || estimate_noise;
   if (options.covariance && r.solve.converged) {

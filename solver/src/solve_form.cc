@@ -10,6 +10,7 @@
 #include "obslam/solver/gauge_block.h"
 #include "obslam/solver/gauge_transformed_cost.h"
 #include "obslam/solver/nav_state_block.h"
+#include "obslam/solver/reprojection_factor.h"
 
 namespace obslam::internal {
 
@@ -131,12 +132,78 @@ Eigen::MatrixXd InGaugeBlock(const Eigen::MatrixXd& A, int gauge_size, bool with
   return out;
 }
 
+// The anchors of the landmarks only pixel tracks see (the earliest keyframe
+// in the window that sees each, and its camera), with lambda from the
+// current xyz; form->inverse_depth gets one entry per landmark slot.
+void ChooseAnchors(SmootherProblem& p, int keyframe_limit, SolveForm* form) {
+  const ceres::Problem& posed = p.problem();
+  form->inverse_depth.assign(static_cast<std::size_t>(p.num_landmarks()), InverseDepthLandmark{});
+  std::vector<bool> excluded(static_cast<std::size_t>(p.num_landmarks()), false);
+  for (FactorKind kind : kAllFactorKinds) {
+    for (ceres::ResidualBlockId id : p.factors(kind)) {
+      std::vector<double*> params;
+      posed.GetParameterBlocksForResidualBlock(id, &params);
+      const auto* pixel = dynamic_cast<const ReprojectionFactor*>(posed.GetCostFunctionForResidualBlock(id));
+      const bool anchorable = kind == FactorKind::kLandmark && pixel != nullptr && params.size() == 2;
+      for (const double* b : params) {
+        const int l = p.LandmarkOf(b);
+        if (l < 0) continue;
+        InverseDepthLandmark& entry = form->inverse_depth[static_cast<std::size_t>(l)];
+        if (!anchorable || p.landmark_known(l)) {
+          excluded[static_cast<std::size_t>(l)] = true;
+          continue;
+        }
+        if (!InWindow(p, params, keyframe_limit)) continue;
+        const int k = p.KeyframeOf(params[0]);
+        if (entry.anchor < 0 || k < entry.anchor) {
+          entry.anchor = k;
+          entry.camera = pixel->camera();
+        }
+      }
+    }
+  }
+  for (int l = 0; l < p.num_landmarks(); ++l) {
+    InverseDepthLandmark& entry = form->inverse_depth[static_cast<std::size_t>(l)];
+    if (entry.anchor < 0) continue;
+    const Eigen::Map<const Eigen::Vector3d> m(p.landmark_block(l));
+    if (excluded[static_cast<std::size_t>(l)] ||
+        !ToInverseDepth(p.State(entry.anchor), *entry.camera, m, entry.lambda.data()) ||
+        entry.lambda[2] < kMinInverseDepth) {
+      entry = InverseDepthLandmark{};
+    }
+  }
+}
+
+// The inverse-depth factor replacing the xyz reprojection factor `pixel` of
+// landmark slot l seen from keyframe block x_k, and its parameter blocks.
+std::unique_ptr<ceres::CostFunction> InverseDepthCost(SmootherProblem& p, const ReprojectionFactor& pixel,
+                                                      double* x_k, SolveForm* form, int l,
+                                                      std::vector<double*>* params) {
+  InverseDepthLandmark& entry = form->inverse_depth[static_cast<std::size_t>(l)];
+  if (p.KeyframeOf(x_k) == entry.anchor) {
+    *params = {entry.lambda.data()};
+    return std::make_unique<InverseDepthSameKeyframeFactor>(*entry.camera, pixel.camera(), pixel.uv_measured(),
+                                                            pixel.pixel_sigma());
+  }
+  *params = {p.state_block(entry.anchor), x_k, entry.lambda.data()};
+  return std::make_unique<InverseDepthFactor>(*entry.camera, pixel.camera(), pixel.uv_measured(), pixel.pixel_sigma());
+}
+
 }  // namespace
 
 SolveForm::SolveForm() : problem(Borrowing()) {}
 
-void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit) {
+bool SolveForm::IsInverseDepth(const double* block) const {
+  if (inverse_depth.empty()) return false;
+  const auto* first = reinterpret_cast<const char*>(inverse_depth.data());
+  const auto* last = reinterpret_cast<const char*>(inverse_depth.data() + inverse_depth.size());
+  const auto* b = reinterpret_cast<const char*>(block);
+  return b >= first && b < last;
+}
+
+void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit, PixelLandmarks landmarks) {
   const ceres::Problem& posed = p->problem();
+  if (landmarks == PixelLandmarks::kInverseDepth) ChooseAnchors(*p, keyframe_limit, form);
   const bool hold_first = p->gauge() != GaugeMode::kFixed;
   const bool with_tilt = hold_first && p->bias_mode() != BiasMode::kNone;
   form->gauge_spec = {with_tilt ? kTiltedGaugeBlockSize : kYawTranslationBlockSize, p->State(0).p_n};
@@ -163,8 +230,18 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit) {
       std::vector<double*> params;
       posed.GetParameterBlocksForResidualBlock(id, &params);
       if (!InWindow(*p, params, keyframe_limit)) continue;
-      for (double* b : params) add_block(b);
       const ceres::CostFunction* cost = posed.GetCostFunctionForResidualBlock(id);
+      const int l = kind == FactorKind::kLandmark && params.size() == 2 ? p->LandmarkOf(params[1]) : -1;
+      if (l >= 0 && !form->inverse_depth.empty() && form->inverse_depth[static_cast<std::size_t>(l)].anchor >= 0) {
+        const auto& pixel = dynamic_cast<const ReprojectionFactor&>(*cost);
+        form->wrappers.push_back(InverseDepthCost(*p, pixel, params[0], form, l, &params));
+        cost = form->wrappers.back().get();
+        double* lambda = form->inverse_depth[static_cast<std::size_t>(l)].lambda.data();
+        if (!form->problem.HasParameterBlock(lambda)) form->problem.AddParameterBlock(lambda, kInverseDepthSize);
+      }
+      for (double* b : params) {
+        if (!form->IsInverseDepth(b)) add_block(b);
+      }
       ceres::LossFunction* loss = const_cast<ceres::LossFunction*>(posed.GetLossFunctionForResidualBlock(id));
       if (through_gauge) {
         if (!form->with_gauge_block) {
@@ -200,6 +277,13 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit) {
 }
 
 void ApplyGauge(SolveForm* form, SmootherProblem* p) {
+  for (std::size_t l = 0; l < form->inverse_depth.size(); ++l) {
+    const InverseDepthLandmark& entry = form->inverse_depth[l];
+    if (entry.anchor < 0 || !form->problem.HasParameterBlock(entry.lambda.data())) continue;
+    const double lambda[3] = {entry.lambda[0], entry.lambda[1], std::max(entry.lambda[2], kMinInverseDepth)};
+    const Eigen::Vector3d m = FromInverseDepth(p->State(entry.anchor), *entry.camera, lambda);
+    std::copy(m.data(), m.data() + 3, p->landmark_block(static_cast<int>(l)));
+  }
   if (!form->with_gauge_block) return;
   const WorldMotion G = GaugeBlockMotion(form->gauge, form->gauge_spec);
   for (int k = 0; k < p->num_keyframes(); ++k) {

@@ -34,9 +34,19 @@
 // directions in g coordinates; marginal_covariance.h projects them out.
 // The fixed gauge holds x_0's position and yaw in the problem as posed, which
 // is then solved as it is.
+//
+// With inverse depth (SmootherOptions::pixel_landmarks), each estimated
+// landmark that only pixel tracks see is solved as lambda of
+// inverse_depth_factor.h, anchored in the earliest keyframe (of the window)
+// that sees it and the camera that does, with rho bounded below by
+// kMinInverseDepth; landmarks behind their anchor camera stay xyz. Its
+// reprojection factors are replaced by the inverse-depth ones (the same
+// residuals: the same problem in other coordinates); ApplyGauge writes the
+// landmark back as xyz.
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <ceres/cost_function.h>
@@ -44,9 +54,12 @@
 #include <ceres/problem.h>
 #include <Eigen/Core>
 
+#include "obslam/core/pinhole_camera.h"
 #include "obslam/solver/factor_kind.h"
 #include "obslam/solver/gauge_block.h"
+#include "obslam/solver/inverse_depth_factor.h"
 #include "obslam/solver/nav_state_manifold.h"
+#include "obslam/solver/smoother_options.h"
 #include "obslam/solver/smoother_problem.h"
 
 namespace obslam::internal {
@@ -54,6 +67,16 @@ namespace obslam::internal {
 // Relative eigenvalue of J_g^T J_g below which a gauge direction counts as
 // unseen by the absolute factors (exactly unseen ones sit at ~1e-16).
 inline constexpr double kUnseenGauge = 1e-12;
+
+// [1/m]: 1,000 km.
+inline constexpr double kMinInverseDepth = 1e-6;
+
+// A landmark solved in inverse depth: its anchor and lambda.
+struct InverseDepthLandmark {
+  int anchor = -1;  // keyframe; -1: the landmark is solved in xyz
+  std::optional<PinholeCamera> camera;
+  std::array<double, kInverseDepthSize> lambda = {0.0, 0.0, 0.0};
+};
 
 struct SolveForm {
   ceres::Problem problem;
@@ -70,6 +93,10 @@ struct SolveForm {
   // in g coordinates (t_x, t_y, t_z, theta[, tau_x, tau_y]); empty in the
   // fixed gauge.
   Eigen::MatrixXd unfixed_gauge = Eigen::MatrixXd(4, 0);
+  // Per landmark slot of the problem; empty without inverse depth. Sized
+  // once: the lambda arrays are parameter blocks.
+  std::vector<InverseDepthLandmark> inverse_depth;
+  bool IsInverseDepth(const double* block) const;
 
   SolveForm();
 };
@@ -77,9 +104,11 @@ struct SolveForm {
 // With keyframe_limit >= 0, only the residuals among keyframes below it (and
 // landmarks first seen there) are included: a window of the flight for the
 // progressive initialisation.
-void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit = -1);
+void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit = -1,
+                    PixelLandmarks landmarks = PixelLandmarks::kXyz);
 
-// Moves the solution by G(g): every state, every estimated landmark, and
+// Writes the solution to the problem: the landmarks solved in inverse depth
+// as xyz, then moves it by G(g): every state, every estimated landmark, and
 // with the tilt every bias; then resets g to 0.
 void ApplyGauge(SolveForm* form, SmootherProblem* p);
 

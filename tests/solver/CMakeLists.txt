@@ -16,6 +16,7 @@ obslam_add_test(
     nav_state_manifold_test.cc
     pixel_refine_test.cc
     refine_test.cc
+    inverse_depth_factor_test.cc
     reprojection_factor_test.cc
     smoother_consistency_test.cc
     solve_form_test.cc

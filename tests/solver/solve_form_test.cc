@@ -1,8 +1,9 @@
 // The solve form (solver/src/solve_form.h) reaches the optimum of the problem
-// as posed, whatever fixes the gauge: for every gauge mode and every kind of
-// absolute factor, a plain Ceres solve of the posed problem (no gauge block,
-// no held directions beyond the posed ones), started from refine's answer,
-// finds nothing to improve.
+// as posed, whatever fixes the gauge and whatever coordinates the pixel
+// landmarks are solved in: for every gauge mode and every kind of absolute
+// factor, and for inverse-depth landmarks, a plain Ceres solve of the posed
+// problem (no gauge block, no held directions beyond the posed ones, xyz
+// landmarks), started from refine's answer, finds nothing to improve.
 
 #include <cmath>
 #include <string>
@@ -12,6 +13,9 @@
 #include <gtest/gtest.h>
 
 #include "absolute_factor_flights.h"
+#include "obslam/core/scenario_loader.h"
+#include "obslam/core/simulation.h"
+#include "obslam/evaluation/benchmark_flights.h"
 #include "obslam/solver/nav_state_manifold.h"
 #include "obslam/solver/refine.h"
 
@@ -89,6 +93,44 @@ INSTANTIATE_TEST_SUITE_P(EveryGaugeAndAbsoluteFactor, SolveFormStationarity,
                          ::testing::ValuesIn(AllAbsoluteFactorCases()), testing::AbsoluteFactorCaseName);
 INSTANTIATE_TEST_SUITE_P(TiltedGaugeBlock, SolveFormStationarity,
                          ::testing::ValuesIn(testing::BiasedAbsoluteFactorCases()), testing::AbsoluteFactorCaseName);
+
+// Pixel-track landmarks solved in inverse depth (inverse_depth_factor.h)
+// reach the optimum of the problem as posed in xyz: a plain Ceres solve of
+// the xyz problem from refine's answer finds nothing to improve, and refine
+// in xyz ends at the same cost.
+TEST(SolveFormInverseDepth, ReachesTheXyzOptimumStereoAndMonocular) {
+  for (const bool stereo : {true, false}) {
+    const Scenario s =
+        LoadScenarioFromString(evaluation::SwervePixelScenarioYaml(stereo), "pixels.yaml").value();
+    SimulationOptions sim;
+    sim.exact_initial = true;
+    sim.seed = 5;
+    const Dataset d = SimulateDataset(s, sim).value().dataset;
+    RefineOptions options;
+    options.smoother.progress = false;
+    options.noise_model = NoiseModel::kStated;
+    options.covariance = false;
+    options.smoother.pixel_landmarks = PixelLandmarks::kXyz;
+    StatusOr<RefineResult> xyz = Refine(d, options);
+    options.smoother.pixel_landmarks = PixelLandmarks::kInverseDepth;
+    StatusOr<RefineResult> inverse = Refine(d, options);
+    ASSERT_TRUE(xyz.ok() && inverse.ok());
+    ASSERT_TRUE(xyz.value().solve.converged && inverse.value().solve.converged);
+    SmootherProblem& p = *inverse.value().problem;
+    const double cost_before = Cost(&p.problem());
+    EXPECT_NEAR(cost_before, Cost(&xyz.value().problem->problem()), 1e-8 * cost_before) << stereo;
+
+    ceres::Solver::Options o;
+    o.linear_solver_type = ceres::SPARSE_SCHUR;
+    o.max_num_iterations = 30;
+    o.function_tolerance = 1e-15;
+    o.gradient_tolerance = 1e-20;
+    o.parameter_tolerance = 1e-15;
+    ceres::Solver::Summary summary;
+    ceres::Solve(o, &p.problem(), &summary);
+    EXPECT_LE(cost_before - Cost(&p.problem()), 1e-9 * cost_before) << stereo << "\n" << summary.BriefReport();
+  }
+}
 
 }  // namespace
 }  // namespace obslam

@@ -36,6 +36,10 @@ class ReprojectionFactor final : public ceres::SizedCostFunction<2, 10, 3> {
   ReprojectionFactor(const PinholeCamera& camera, const Eigen::Vector2d& uv_measured, double pixel_sigma);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
+  const PinholeCamera& camera() const { return camera_; }
+  const Eigen::Vector2d& uv_measured() const { return uv_measured_; }
+  double pixel_sigma() const { return 1.0 / inverse_sigma_; }
+
  private:
   PinholeCamera camera_;
   Eigen::Vector2d uv_measured_;

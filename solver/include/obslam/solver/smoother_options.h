@@ -48,6 +48,16 @@ enum class RobustLoss { kNone, kHuber, kCauchy };
 std::string ToString(RobustLoss loss);
 bool FromString(std::string_view text, RobustLoss* loss);
 
+// The coordinates in which the solve moves the landmarks of pixel tracks
+// (the problem, its covariances and outputs keep nav-frame xyz):
+enum class PixelLandmarks {
+  kXyz,           // nav-frame position [m]
+  kInverseDepth,  // ray and inverse depth in the first camera that sees the
+                  // track (inverse_depth_factor.h), written back as xyz
+};
+std::string ToString(PixelLandmarks landmarks);
+bool FromString(std::string_view text, PixelLandmarks* landmarks);
+
 // How a poor initial estimate is improved before the solve (batch_smoother.h):
 enum class SmootherInitialization {
   kNone,     // not at all: the solve starts from the dataset's estimate
@@ -71,11 +81,15 @@ struct SmootherOptions {
   RobustLoss robust_loss = RobustLoss::kNone;
   double robust_scale = 3.0;  // [sigma]
   LinearSolver linear_solver = LinearSolver::kAuto;
+  PixelLandmarks pixel_landmarks = PixelLandmarks::kInverseDepth;
   int max_iterations = 100;
   int num_threads = 2;  // of Ceres' residual and Jacobian evaluation, and of the covariances' evaluation
   double function_tolerance = 1e-10;  // |dcost| / cost
   double gradient_tolerance = 1e-12;
   double parameter_tolerance = 1e-10;  // |dx| / (|x| + tolerance)
+  // Converged also once a successful step lowers the cost (chi-square / 2)
+  // by less than this and by less than 1e-6 of it (batch_smoother.cc).
+  double negligible_cost_change = 1e-6;
   // Ceres' per-iteration line on stderr.
   bool progress = true;
   // Applied when the initial estimate is poor; the growing windows start at
