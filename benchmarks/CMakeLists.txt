@@ -13,6 +13,7 @@ obslam_add_benchmark(ekf_gating ekf_gating.cc)
 obslam_add_benchmark(null_space_scale null_space_scale.cc)
 obslam_add_benchmark(observability_scale observability_scale.cc)
 obslam_add_benchmark(pixel_consistency pixel_consistency.cc)
+obslam_add_benchmark(pixel_scale pixel_scale.cc)
 obslam_add_benchmark(smoother_scale smoother_scale.cc)
 
 # Smoke runs (tiny sizes) keep the benchmark programs working; they time nothing.
@@ -24,6 +25,7 @@ if(OBSLAM_BUILD_TESTS)
   add_test(NAME BenchmarkSmoke.bias_observability COMMAND bias_observability --random=0 --only=paper-case-3)
   add_test(NAME BenchmarkSmoke.smoother_scale COMMAND smoother_scale --runs=1 --quick)
   add_test(NAME BenchmarkSmoke.pixel_consistency COMMAND pixel_consistency --runs=1 --cameras=mono --threads=1)
+  add_test(NAME BenchmarkSmoke.pixel_scale COMMAND pixel_scale --lengths=8 --threads=1)
   add_test(NAME BenchmarkSmoke.null_space_scale
            COMMAND null_space_scale --runs=1 --duration_s=30 --landmarks=50 --compare_s=10)
 endif()

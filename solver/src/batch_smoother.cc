@@ -173,7 +173,13 @@ double MeanCost(SmootherProblem* p) {
 SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   const auto start = std::chrono::steady_clock::now();
   SolveReport r;
-  if (options.initialization != SmootherInitialization::kNone && MeanCost(p) > kWellInitializedMeanCost) {
+  // Pixel tracks are triangulated from the trajectory they start at, so a
+  // drifting INS fits its own landmarks and its mean cost does not show the
+  // drift: their INS start is always initialised (a 30 s stereo corridor from
+  // a prior draw, pixel_scale: 15 iterations from the INS, 4 from the filter).
+  const bool pixels = p->dataset().config.camera.model == CameraModel::kPinhole;
+  const bool poor = MeanCost(p) > kWellInitializedMeanCost || (pixels && p->ins_estimate());
+  if (options.initialization != SmootherInitialization::kNone && poor) {
     std::string note = "filter initialisation off";
     const bool filtered = options.initialization == SmootherInitialization::kFilter &&
                           internal::InitializeFromFilter(p, &note, &r.warnings);
@@ -181,7 +187,7 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
     if (options.progress) std::fprintf(stderr, "refine: %s%s\n", filtered ? "" : "windows: ", note.c_str());
     // Pixel tracks: the problem's tracks were triangulated from the INS;
     // triangulate them all again from the filtered trajectory.
-    if (filtered && p->dataset().config.camera.model == CameraModel::kPinhole) {
+    if (filtered && pixels) {
       if (Status s = p->Retriangulate(); !s.ok()) {
         r.warnings.push_back("filter initialisation: re-triangulating the pixel tracks failed: " + s.message());
       }
@@ -207,6 +213,7 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   ceres::Solver::Summary summary;
   ceres::Solve(o, &form.problem, &summary);
   internal::ApplyGauge(&form, p);
+  p->set_ins_estimate(false);
 
   r.converged = summary.termination_type == ceres::CONVERGENCE ||
                 summary.termination_type == ceres::USER_SUCCESS;

@@ -250,6 +250,7 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
     }
     std::copy(warm_start->states_.begin(), warm_start->states_.end(), p->states_.begin());
     std::copy(warm_start->biases_.begin(), warm_start->biases_.end(), p->biases_.begin());
+    p->ins_estimate_ = false;
   }
 
   ceres::Problem::Options problem_options;

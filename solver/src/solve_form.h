@@ -38,11 +38,11 @@
 // With inverse depth (SmootherOptions::pixel_landmarks), each estimated
 // landmark that only pixel tracks see is solved as lambda of
 // inverse_depth_factor.h, anchored in the earliest keyframe (of the window)
-// that sees it and the camera that does, with rho bounded below by
-// kMinInverseDepth; landmarks behind their anchor camera stay xyz. Its
+// that sees it and the camera that does; landmarks behind their anchor
+// camera stay xyz. Its
 // reprojection factors are replaced by the inverse-depth ones (the same
 // residuals: the same problem in other coordinates); ApplyGauge writes the
-// landmark back as xyz.
+// landmark back as xyz, with rho at least kMinInverseDepth.
 
 #include <array>
 #include <memory>
@@ -68,7 +68,7 @@ namespace obslam::internal {
 // unseen by the absolute factors (exactly unseen ones sit at ~1e-16).
 inline constexpr double kUnseenGauge = 1e-12;
 
-// [1/m]: 1,000 km.
+// [1/m]: 1,000 km, the farthest a landmark is written back.
 inline constexpr double kMinInverseDepth = 1e-6;
 
 // A landmark solved in inverse depth: its anchor and lambda.

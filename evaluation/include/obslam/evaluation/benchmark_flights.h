@@ -108,6 +108,40 @@ inline std::string SwervePixelScenarioYaml(bool stereo, double pixel_noise_px = 
          std::to_string(outlier_fraction) + "}\n";
 }
 
+// Stereo pixel tracks over a long flight (scenario YAML): east at 1.5 m/s,
+// 2 m up, weaving (segments of 4 s with lateral specific force
+// +-0.3 m/s^2 in the pattern + - - +, and a slight climb and sink), through a
+// corridor of landmarks 30 m wide and 12 m high (25 per metre of track), seen
+// by a forward stereo pair 10 cm apart at 20 Hz (640 x 480, 400 px focal
+// length); 20 tracks per frame of 1-3 s, 1 px noise. A 200 Hz IMU with the
+// noise it states and random-walk biases; a prior of 1 cm, 1 cm/s and 0.6 deg.
+inline std::string PixelCorridorScenarioYaml(double duration_s) {
+  const int segments = std::max(1, static_cast<int>(std::round(duration_s / 4.0)));
+  const double pattern[4] = {0.3, -0.3, -0.3, 0.3};
+  std::string yaml =
+      "name: pixel-corridor\n"
+      "initial: {position: [0, 0, 2], velocity: [1.5, 0, 0]}\n"
+      "trajectory: {kind: segments, segments: [";
+  for (int j = 0; j < segments; ++j) {
+    yaml += std::string(j > 0 ? ", " : "") + "{duration: " + std::to_string(duration_s / segments) +
+            ", specific_force: [0, " + std::to_string(pattern[j % 4]) + ", " + (j % 2 == 0 ? "9.83" : "9.79") + "]}";
+  }
+  const double length_m = 1.5 * duration_s;
+  yaml += "]}\n"
+          "landmarks: {random: {count: " + std::to_string(static_cast<int>(25.0 * (length_m + 40.0))) +
+          ", min: [-5, -15, -4], max: [" + std::to_string(length_m + 35.0) + ", 15, 8], seed: 7}}\n"
+          "imu: {rate_hz: 200, accel_noise: 0.02, gyro_noise_deg_s: 0.1, accel_bias_random_walk: 0.002,\n"
+          "      gyro_bias_random_walk_deg_s: 0.001}\n"
+          "prior: {position_var: 1.0e-4, velocity_var: 1.0e-4, attitude_var: 1.0e-4}\n"
+          "camera:\n  model: pinhole\n  rate_hz: 20\n  pixel_noise: 1\n  cameras:\n"
+          "    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, 0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],\n"
+          "       intrinsics: [400, 400, 319.5, 239.5], distortion_model: none}\n"
+          "    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, -0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],\n"
+          "       intrinsics: [400, 400, 319.5, 239.5], distortion_model: none}\n"
+          "  tracks: {per_frame: 20, length_s: [1, 3], range: [0.5, 30]}\n";
+  return yaml;
+}
+
 }  // namespace obslam::evaluation
 
 #endif  // OBSLAM_EVALUATION_BENCHMARK_FLIGHTS_H_

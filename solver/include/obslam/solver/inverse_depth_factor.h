@@ -28,15 +28,18 @@
 // The factors hold pointers to their cameras, which must outlive them.
 //
 // Evaluate returns false where pi is undefined (q.z <= 0, or the ray outside
-// the lens model), as ReprojectionFactor's does. Callers keep rho > 0 (a
-// lower bound): rho < 0 is a point behind the anchor that projects like its
-// mirror image.
+// the lens model), as ReprojectionFactor's does. The residual is smooth
+// through rho = 0, and the solve lets rho cross it (a lower bound made
+// Levenberg-Marquardt reject projected steps for a dozen iterations): a
+// slightly negative rho is a point beyond infinity, written back as the point
+// at 1 / kMinInverseDepth along the ray (solve_form.h).
 //
-// Why inverse depth for pixel tracks (SmootherOptions::landmarks): on the
-// EuRoC V1_02 excerpts, xyz landmarks of low-parallax tracks drift outwards
-// in the first solve (steps of 1e4-1e5 m lowering the cost by less than 1
-// each) and their steps put them behind cameras (a dozen rejected steps);
-// README, "Landmark coordinates", has the measurements.
+// Why inverse depth for pixel tracks (SmootherOptions::pixel_landmarks): on the
+// EuRoC V1_02 monocular excerpt, xyz landmarks of low-parallax tracks drift
+// outwards in the first solve (steps of 1e4 m and more lowering the cost by
+// less than 1 each) and the first steps put some behind cameras: 27
+// iterations, 11 of them rejected, against 12 in inverse depth; with stereo
+// the two are even. README, "Landmark coordinates", has the measurements.
 
 #include <ceres/sized_cost_function.h>
 #include <Eigen/Core>

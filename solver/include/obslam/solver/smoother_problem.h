@@ -84,6 +84,11 @@ class SmootherProblem {
   double gravity() const { return gravity_; }
   BiasMode bias_mode() const { return bias_mode_; }
 
+  // Whether the keyframe states are still the strapdown INS of Build (no
+  // warm start, not solved since): batch_smoother.h initialises those.
+  bool ins_estimate() const { return ins_estimate_; }
+  void set_ins_estimate(bool ins) { ins_estimate_ = ins; }
+
   int num_keyframes() const { return static_cast<int>(times_.size()); }
   TimeNs keyframe_time(int k) const { return times_[static_cast<std::size_t>(k)]; }
   double* state_block(int k) { return states_[static_cast<std::size_t>(k)].data(); }
@@ -166,6 +171,7 @@ class SmootherProblem {
  private:
   SmootherProblem() = default;
   SmootherProblem& operator=(SmootherProblem&&) = default;  // Retriangulate: blocks keep their addresses
+  bool ins_estimate_ = true;
   // Adds a residual of `kind` over `blocks` (in BlockRoles(kind)'s order).
   ceres::ResidualBlockId AddFactor(FactorKind kind, ceres::CostFunction* cost, ceres::LossFunction* loss,
                                    const std::vector<double*>& blocks);

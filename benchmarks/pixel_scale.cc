@@ -1,0 +1,136 @@
+// The smoother's speed and memory on stereo pixel tracks against the flight's
+// length (issue 15's target: a 600 s stereo flight at 20 Hz, refine with
+// covariances <= 10 s on 2 cores). The flight (PixelCorridorScenarioYaml):
+// east at 1.5 m/s through a corridor of landmarks, weaving, seen by a forward
+// stereo pair at 20 Hz, 20 tracks per frame of 1-3 s (about 10 new tracks a
+// second: 6,000 over 600 s), 1 px noise, an IMU at 200 Hz with the noise it
+// states (so the noise estimate finds nothing to correct), random-walk biases,
+// from a draw of the first-state prior. Per length: refine as the command
+// line runs it (filter initialisation, solve, re-triangulation, outlier test,
+// noise check, covariances), in a child process for its peak memory; the
+// phases' times from RefineResult, the position RMSE after the 4-DoF
+// alignment (the prior draw's yaw, unobservable, turns the whole flight), and
+// the log-log slope of the wall time against the length.
+//
+//   build/benchmarks/pixel_scale [--lengths=30,60,120,240] [--runs=1]
+//   build/benchmarks/pixel_scale --lengths=600
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gflags/gflags.h>
+
+#include "obslam/core/scenario_loader.h"
+#include "obslam/core/simulation.h"
+#include "obslam/evaluation/benchmark_flights.h"
+#include "obslam/evaluation/benchmark_utils.h"
+#include "obslam/core/trajectory_evaluation.h"
+#include "obslam/solver/refine.h"
+
+DEFINE_string(lengths, "30,60,120,240", "flight lengths [s], comma-separated");
+DEFINE_int32(runs, 1, "timed runs per length (the median is reported)");
+DEFINE_int32(threads, 2, "Ceres threads");
+
+namespace obslam::evaluation {
+namespace {
+
+struct Figures {
+  double wall_s = 0.0, init_s = 0.0, solve_s = 0.0, covariance_s = 0.0, rss_mb = 0.0, rmse_m = 0.0;
+  int keyframes = 0, landmarks = 0, pixels = 0, iterations = 0;
+  bool ok = false;
+};
+
+Figures RunOnce(const Dataset& d) {
+  Figures f;
+  RefineOptions options;
+  options.smoother.progress = false;
+  options.smoother.num_threads = FLAGS_threads;
+  const auto start = std::chrono::steady_clock::now();
+  StatusOr<RefineResult> r = Refine(d, options);
+  f.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!r.ok() || !r.value().solve.converged || !r.value().covariances) return f;
+  const RefineResult& result = r.value();
+  f.ok = true;
+  f.init_s = result.solve.initialization_s;
+  f.solve_s = result.solve.total_s;
+  f.covariance_s = result.covariances->seconds;
+  f.iterations = result.solve.iterations;
+  f.keyframes = result.problem->num_keyframes();
+  f.landmarks = result.problem->num_landmarks();
+  f.pixels = static_cast<int>(d.pixel_observations.size());
+  const TruthEvaluation e = EvaluateAgainstTruth(d, result.Estimate(), /*align=*/true);
+  if (e.rmse) f.rmse_m = e.rmse->position_m;
+  f.rss_mb = PeakRssMb();
+  return f;
+}
+
+std::vector<double> Lengths() {
+  std::vector<double> out;
+  std::stringstream s(FLAGS_lengths);
+  for (std::string item; std::getline(s, item, ',');) out.push_back(std::stod(item));
+  return out;
+}
+
+int Main() {
+  std::printf("Stereo pixel tracks, refine with covariances (%d threads; median of %d run(s) per length)\n",
+              FLAGS_threads, FLAGS_runs);
+  std::printf("  %8s %9s %9s %9s %10s %10s %10s %10s %8s %9s %8s\n", "length", "keyframes", "landmarks", "pixels",
+              "wall [s]", "init [s]", "solve [s]", "cov [s]", "iters", "peak MB", "RMSE 4dof");
+  std::vector<std::pair<double, double>> points;
+  for (double length : Lengths()) {
+    const StatusOr<Scenario> s = LoadScenarioFromString(PixelCorridorScenarioYaml(length), "pixel-corridor.yaml");
+    if (!s.ok()) {
+      std::fprintf(stderr, "pixel_scale: %s\n", s.status().message().c_str());
+      return 1;
+    }
+    SimulationOptions sim;
+    sim.seed = 1;
+    const StatusOr<SimulatedDataset> simulated = SimulateDataset(s.value(), sim);
+    if (!simulated.ok()) {
+      std::fprintf(stderr, "pixel_scale: %s\n", simulated.status().message().c_str());
+      return 1;
+    }
+    const Dataset& d = simulated.value().dataset;
+    std::vector<Figures> runs;
+    for (int i = 0; i < std::max(1, FLAGS_runs); ++i) {
+      const std::optional<Figures> f = InChildProcess([&] { return RunOnce(d); });
+      if (f && f->ok) runs.push_back(*f);
+    }
+    if (runs.empty()) {
+      std::printf("  %7.0fs  refine failed or did not converge\n", length);
+      continue;
+    }
+    std::sort(runs.begin(), runs.end(), [](const Figures& a, const Figures& b) { return a.wall_s < b.wall_s; });
+    const Figures& m = runs[runs.size() / 2];
+    std::printf("  %7.0fs %9d %9d %9d %10.2f %10.2f %10.2f %10.2f %8d %9.0f %6.1f cm\n", length, m.keyframes,
+                m.landmarks, m.pixels, m.wall_s, m.init_s, m.solve_s - m.init_s, m.covariance_s, m.iterations,
+                m.rss_mb, 100.0 * m.rmse_m);
+    std::fflush(stdout);
+    points.push_back({std::log(length), std::log(m.wall_s)});
+  }
+  if (points.size() >= 2) {
+    double mx = 0.0, my = 0.0;
+    for (const auto& [x, y] : points) mx += x, my += y;
+    mx /= points.size();
+    my /= points.size();
+    double sxy = 0.0, sxx = 0.0;
+    for (const auto& [x, y] : points) sxy += (x - mx) * (y - my), sxx += (x - mx) * (x - mx);
+    std::printf("log-log slope of the wall time against the length: %.2f\n", sxy / sxx);
+  }
+  std::printf("init: the EKF pass and every solve before the last (noise and outlier rounds); solve: the last; "
+              "cov: covariances of every state and landmark\n");
+  return 0;
+}
+
+}  // namespace
+}  // namespace obslam::evaluation
+
+int main(int argc, char** argv) {
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  return obslam::evaluation::Main();
+}
