@@ -135,7 +135,8 @@ Eigen::MatrixXd InGaugeBlock(const Eigen::MatrixXd& A, int gauge_size, bool with
 // The anchors of the landmarks only pixel tracks see (the earliest keyframe
 // in the window that sees each, and its camera), with lambda from the
 // current xyz; form->inverse_depth gets one entry per landmark slot.
-void ChooseAnchors(SmootherProblem& p, int keyframe_limit, SolveForm* form) {
+void ChooseAnchors(SmootherProblem* problem, int keyframe_limit, SolveForm* form) {
+  SmootherProblem& p = *problem;
   const ceres::Problem& posed = p.problem();
   form->inverse_depth.assign(static_cast<std::size_t>(p.num_landmarks()), InverseDepthLandmark{});
   std::vector<bool> excluded(static_cast<std::size_t>(p.num_landmarks()), false);
@@ -176,16 +177,16 @@ void ChooseAnchors(SmootherProblem& p, int keyframe_limit, SolveForm* form) {
 
 // The inverse-depth factor replacing the xyz reprojection factor `pixel` of
 // landmark slot l seen from keyframe block x_k, and its parameter blocks.
-std::unique_ptr<ceres::CostFunction> InverseDepthCost(SmootherProblem& p, const ReprojectionFactor& pixel,
+std::unique_ptr<ceres::CostFunction> InverseDepthCost(SmootherProblem* p, const ReprojectionFactor& pixel,
                                                       double* x_k, SolveForm* form, int l,
                                                       std::vector<double*>* params) {
   InverseDepthLandmark& entry = form->inverse_depth[static_cast<std::size_t>(l)];
-  if (p.KeyframeOf(x_k) == entry.anchor) {
+  if (p->KeyframeOf(x_k) == entry.anchor) {
     *params = {entry.lambda.data()};
     return std::make_unique<InverseDepthSameKeyframeFactor>(*entry.camera, pixel.camera(), pixel.uv_measured(),
                                                             pixel.pixel_sigma());
   }
-  *params = {p.state_block(entry.anchor), x_k, entry.lambda.data()};
+  *params = {p->state_block(entry.anchor), x_k, entry.lambda.data()};
   return std::make_unique<InverseDepthFactor>(*entry.camera, pixel.camera(), pixel.uv_measured(), pixel.pixel_sigma());
 }
 
@@ -193,6 +194,8 @@ std::unique_ptr<ceres::CostFunction> InverseDepthCost(SmootherProblem& p, const 
 
 SolveForm::SolveForm() : problem(Borrowing()) {}
 
+// The lambda arrays are inverse_depth's elements' members: a block is one
+// when it lies in that storage.
 bool SolveForm::IsInverseDepth(const double* block) const {
   if (inverse_depth.empty()) return false;
   const auto* first = reinterpret_cast<const char*>(inverse_depth.data());
@@ -203,7 +206,7 @@ bool SolveForm::IsInverseDepth(const double* block) const {
 
 void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit, PixelLandmarks landmarks) {
   const ceres::Problem& posed = p->problem();
-  if (landmarks == PixelLandmarks::kInverseDepth) ChooseAnchors(*p, keyframe_limit, form);
+  if (landmarks == PixelLandmarks::kInverseDepth) ChooseAnchors(p, keyframe_limit, form);
   const bool hold_first = p->gauge() != GaugeMode::kFixed;
   const bool with_tilt = hold_first && p->bias_mode() != BiasMode::kNone;
   form->gauge_spec = {with_tilt ? kTiltedGaugeBlockSize : kYawTranslationBlockSize, p->State(0).p_n};
@@ -234,7 +237,7 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit, Pix
       const int l = kind == FactorKind::kLandmark && params.size() == 2 ? p->LandmarkOf(params[1]) : -1;
       if (l >= 0 && !form->inverse_depth.empty() && form->inverse_depth[static_cast<std::size_t>(l)].anchor >= 0) {
         const auto& pixel = dynamic_cast<const ReprojectionFactor&>(*cost);
-        form->wrappers.push_back(InverseDepthCost(*p, pixel, params[0], form, l, &params));
+        form->wrappers.push_back(InverseDepthCost(p, pixel, params[0], form, l, &params));
         cost = form->wrappers.back().get();
         double* lambda = form->inverse_depth[static_cast<std::size_t>(l)].lambda.data();
         if (!form->problem.HasParameterBlock(lambda)) form->problem.AddParameterBlock(lambda, kInverseDepthSize);
