@@ -111,9 +111,11 @@ const std::vector<Command>& Commands() {
        "the state, triangulate with a depth sigma of at most --track_depth_sigma of\n"
        "the depth; then all its pixels are used at once (the landmark, and MSCKF\n"
        "null-space rows gated as one: outlier tracks are dropped). Tracks leave the\n"
-       "state --landmark_window_s after their last pixel (0: 0.5 s for pixels).",
+       "state --landmark_window_s after their last pixel (0: 0.5 s for pixels).\n"
+       "--noise_from DIR: the noise `obslam refine --out DIR` estimated for this\n"
+       "dataset (DIR/summary.json's noise.sigma_scale) instead of dataset.yaml's.",
        {"dataset", "out", "overwrite", "variant", "landmark_init", "nis_gate", "sign", "frozen_geometry_s", "landmark_window_s",
-        "track_depth_sigma", "biases", "update", "alignment", "quiet"},
+        "track_depth_sigma", "biases", "update", "alignment", "noise_from", "quiet"},
        &RunEkf},
       {"gauge", "null space of the stacked Jacobian, its match with the TOM, and the gauge table",
        "obslam gauge --dataset DIR [--gauge prior|fixed|free] [--format text|json]",

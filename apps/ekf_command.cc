@@ -8,6 +8,7 @@
 #include "obslam/core/text_table.h"
 #include "obslam/core/units.h"
 #include "obslam/report/estimator_summary.h"
+#include "obslam/report/noise_scales.h"
 #include "obslam/report/truth_evaluation.h"
 #include "obslam/solver/ekf_run.h"
 
@@ -42,11 +43,27 @@ int RunEkf() {
 
   StatusOr<Dataset> dataset = ReadDatasetOfFlags("ekf");
   if (!dataset.ok()) return Fail(dataset.status().message());
+  NoiseScales scales;
+  if (!FLAGS_noise_from.empty()) {
+    StatusOr<NoiseScales> read = ReadNoiseScales(FLAGS_noise_from + "/summary.json");
+    if (!read.ok()) return Fail("--noise_from: " + read.status().message());
+    scales = std::move(read).value();
+    std::string applied;
+    for (const auto& [group, scale] : scales) {
+      ScaleNoise(group, scale, &dataset.value());
+      applied += (applied.empty() ? "" : ", ") + ToString(group) + " x" + FormatG(scale, 4);
+    }
+    if (!FLAGS_quiet) std::cerr << "ekf: noise from " << FLAGS_noise_from << "/summary.json: sigmas " << applied << "\n";
+  }
   StatusOr<EkfResult> result = RunEkf(dataset.value(), options);
   if (!result.ok()) return Fail(result.status().message());
   const EkfResult& r = result.value();
   const TruthEvaluation truth = EvaluateAgainstTruth(dataset.value(), r);
-  const nlohmann::ordered_json summary = EkfSummaryJson(r, truth);
+  nlohmann::ordered_json summary = EkfSummaryJson(r, truth);
+  if (!FLAGS_noise_from.empty()) {
+    summary["noise_from"]["summary"] = FLAGS_noise_from + "/summary.json";
+    for (const auto& [group, scale] : scales) summary["noise_from"]["sigma_scale"][ToString(group)] = scale;
+  }
   for (const auto& w : summary["warnings"]) std::cerr << "ekf: warning: " << w.get<std::string>() << "\n";
   if (Status s = WriteEstimateFolder(&out.value(), r.estimate, summary.dump(2) + "\n"); !s.ok()) {
     return Fail(s.message());

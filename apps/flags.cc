@@ -62,6 +62,9 @@ DEFINE_string(landmark_init, "first_observation",
 DEFINE_string(update, "iterated",
               "EKF update of a camera epoch: iterated (all observations at once, relinearised until the step "
               "settles), stacked (all at once, one linearisation) or sequential (one after the other)");
+DEFINE_string(noise_from, "",
+              "EKF: weight the data by the noise `obslam refine` estimated, read from DIR/summary.json "
+              "(noise.sigma_scale: each sensor's stated sigmas times its scale)");
 DEFINE_string(alignment, "auto",
               "EKF start: on aligns the tilt and velocity with the landmark observations of the first seconds "
               "(until the tilt sigma is 1 deg, at most 10 s; those observations are then in the start, not "

@@ -56,6 +56,7 @@ DECLARE_string(landmark_init);
 DECLARE_double(nis_gate);
 DECLARE_string(update);
 DECLARE_string(alignment);
+DECLARE_string(noise_from);
 DECLARE_double(frozen_geometry_s);
 DECLARE_double(landmark_window_s);
 DECLARE_double(track_depth_sigma);

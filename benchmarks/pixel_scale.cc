@@ -81,7 +81,7 @@ int Main() {
               FLAGS_threads, FLAGS_runs);
   std::printf("  %8s %9s %9s %9s %10s %10s %10s %10s %8s %9s %8s\n", "length", "keyframes", "landmarks", "pixels",
               "wall [s]", "init [s]", "solve [s]", "cov [s]", "iters", "peak MB", "RMSE 4dof");
-  std::vector<std::pair<double, double>> points;
+  std::vector<double> measured_lengths, wall_s;
   for (double length : Lengths()) {
     const StatusOr<Scenario> s = LoadScenarioFromString(PixelCorridorScenarioYaml(length), "pixel-corridor.yaml");
     if (!s.ok()) {
@@ -111,16 +111,11 @@ int Main() {
                 m.landmarks, m.pixels, m.wall_s, m.init_s, m.solve_s - m.init_s, m.covariance_s, m.iterations,
                 m.rss_mb, 100.0 * m.rmse_m);
     std::fflush(stdout);
-    points.push_back({std::log(length), std::log(m.wall_s)});
+    measured_lengths.push_back(length);
+    wall_s.push_back(m.wall_s);
   }
-  if (points.size() >= 2) {
-    double mx = 0.0, my = 0.0;
-    for (const auto& [x, y] : points) mx += x, my += y;
-    mx /= points.size();
-    my /= points.size();
-    double sxy = 0.0, sxx = 0.0;
-    for (const auto& [x, y] : points) sxy += (x - mx) * (y - my), sxx += (x - mx) * (x - mx);
-    std::printf("log-log slope of the wall time against the length: %.2f\n", sxy / sxx);
+  if (measured_lengths.size() >= 2) {
+    std::printf("log-log slope of the wall time against the length: %.2f\n", LogLogSlope(measured_lengths, wall_s));
   }
   std::printf("init: the EKF pass and every solve before the last (noise and outlier rounds); solve: the last; "
               "cov: covariances of every state and landmark\n");

@@ -235,22 +235,18 @@ int main(int argc, char** argv) {
   std::printf("\n3. scaling\n");
   std::vector<std::string> rows;
   const std::vector<double> lengths = FLAGS_quick ? std::vector<double>{30, 60} : std::vector<double>{75, 150, 300, 600, 1200};
-  std::vector<double> logx, logy;
+  std::vector<double> measured_lengths, solve_s;
   for (double L : lengths) {
     const auto [n, t] = MeasureLength(L);
     if (t.ok) {
-      logx.push_back(std::log(L));
-      logy.push_back(std::log(t.solve_s));
+      measured_lengths.push_back(L);
+      solve_s.push_back(t.solve_s);
       rows.push_back("length," + std::to_string(L) + "," + std::to_string(n) + "," + std::to_string(t.keyframes) + "," +
                      std::to_string(t.solve_s) + "," + std::to_string(t.covariance_s) + "," + std::to_string(t.rss_mb));
     }
   }
-  if (logx.size() >= 2) {
-    double mx = 0, my = 0;
-    for (std::size_t i = 0; i < logx.size(); ++i) mx += logx[i] / logx.size(), my += logy[i] / logy.size();
-    double sxy = 0, sxx = 0;
-    for (std::size_t i = 0; i < logx.size(); ++i) sxy += (logx[i] - mx) * (logy[i] - my), sxx += (logx[i] - mx) * (logx[i] - mx);
-    std::printf("  log-log slope of solve time against length: %.2f (linear: 1)\n", sxy / sxx);
+  if (measured_lengths.size() >= 2) {
+    std::printf("  log-log slope of solve time against length: %.2f (linear: 1)\n", LogLogSlope(measured_lengths, solve_s));
   }
   const std::vector<int> counts = FLAGS_quick ? std::vector<int>{50, 100} : std::vector<int>{250, 500, 1000, 2000};
   for (int n : counts) {

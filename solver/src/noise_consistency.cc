@@ -22,6 +22,7 @@ constexpr std::pair<NoiseGroup, const char*> kGroupNames[] = {{NoiseGroup::kImu,
 }  // namespace
 
 std::string ToString(NoiseGroup group) { return EnumName(group, kGroupNames); }
+bool FromString(std::string_view text, NoiseGroup* group) { return LookupEnumName(text, kGroupNames, group); }
 
 NoiseGroup GroupOf(FactorKind kind) {
   switch (kind) {

@@ -2,7 +2,8 @@
 #define OBSLAM_TESTS_APPS_CLI_RUNNER_H_
 
 // Runs the built `obslam` executable as a user would, capturing its exit code,
-// standard output and standard error.
+// standard output and standard error; and edits the files of the datasets it
+// writes.
 
 #include <sys/wait.h>
 
@@ -11,6 +12,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 namespace obslam::testing {
 
@@ -50,6 +53,19 @@ inline CliResult RunObslam(const std::string& args, const std::string& tag) {
   r.err = ReadAll(err);
   std::filesystem::remove_all(dir);
   return r;
+}
+
+// A YAML file's `key: value` line with the value divided by `divisor` (the
+// first such line).
+inline void DivideYamlValue(const std::string& path, const std::string& key, double divisor) {
+  std::string text = ReadAll(path);
+  const std::size_t at = text.find(key + ": ");
+  ASSERT_NE(at, std::string::npos) << key;
+  const std::size_t begin = at + key.size() + 2;
+  std::size_t end = begin;
+  const double value = std::stod(text.substr(begin), &end);
+  text.replace(begin, end, std::to_string(value / divisor));
+  std::ofstream(path) << text;
 }
 
 }  // namespace obslam::testing

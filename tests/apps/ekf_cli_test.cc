@@ -1,6 +1,7 @@
 // End-to-end tests of `obslam ekf`.
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -20,6 +21,61 @@ int TumLines(const std::string& path) {
   int lines = 0;
   for (std::string line; std::getline(tum, line);) lines += !line.empty() && line[0] != '#';
   return lines;
+}
+
+// The noise refine estimated, read back: a dataset whose IMU noise is stated
+// at a third of the truth makes the EKF overconfident (mean NIS above 3);
+// weighted by refine's estimate it is consistent again.
+TEST(EkfCli, NoiseFromRefineWeightsByTheEstimatedNoise) {
+  const std::string dir = testing::FreshTempDir("ekf_noise_from");
+  ASSERT_EQ(RunObslam("simulate --scenario paper-section-6 --out " + dir + "/data --quiet", "ekfn_sim").exit_code, 0);
+  testing::DivideYamlValue(dir + "/data/dataset.yaml", "accel_noise", 3.0);
+  testing::DivideYamlValue(dir + "/data/dataset.yaml", "gyro_noise_deg_s", 3.0);
+  ASSERT_EQ(RunObslam("refine --dataset " + dir + "/data --out " + dir + "/refined --covariance=false --quiet",
+                      "ekfn_refine")
+                .exit_code,
+            0);
+  const auto run = [&](const std::string& out, const std::string& extra) {
+    return RunObslam("ekf --dataset " + dir + "/data --out " + dir + "/" + out + " --variant invariant " + extra,
+                     "ekfn_ekf");
+  };
+  const auto stated = run("stated", "--quiet");
+  ASSERT_EQ(stated.exit_code, 0) << stated.err;
+  const auto weighted = run("weighted", "--noise_from " + dir + "/refined");
+  ASSERT_EQ(weighted.exit_code, 0) << weighted.err;
+  EXPECT_NE(weighted.err.find("ekf: noise from " + dir + "/refined/summary.json: sigmas "), std::string::npos)
+      << weighted.err;
+  EXPECT_NE(weighted.err.find("imu x"), std::string::npos) << weighted.err;
+  const auto js = nlohmann::json::parse(ReadAll(dir + "/stated/summary.json"));
+  const auto jw = nlohmann::json::parse(ReadAll(dir + "/weighted/summary.json"));
+  EXPECT_FALSE(js.contains("noise_from"));
+  EXPECT_NEAR(jw["noise_from"]["sigma_scale"]["imu"].get<double>(), 3.0, 0.3);
+  const double nis_stated = js["mean_nis"].get<double>();
+  const double nis_weighted = jw["mean_nis"].get<double>();
+  EXPECT_GT(nis_stated, 3.3);
+  EXPECT_LT(std::abs(nis_weighted - 3.0), std::abs(nis_stated - 3.0)) << nis_weighted << " vs " << nis_stated;
+
+  // What is not refine's estimate is refused, and nothing written.
+  ASSERT_EQ(RunObslam("refine --dataset " + dir + "/data --out " + dir + "/as_stated --noise_model stated "
+                      "--covariance=false --quiet", "ekfn_refine_stated")
+                .exit_code,
+            0);
+  const std::pair<std::string, std::string> refused[] = {
+      {dir + "/stated", "estimator: not refine's summary"},
+      {dir + "/as_stated", "noise.sigma_scale: missing"},
+      {dir + "/nowhere", "cannot read"}};
+  for (const auto& [from, message] : refused) {
+    const auto r = run("refused", "--noise_from " + from + " --quiet");
+    EXPECT_NE(r.exit_code, 0) << from;
+    EXPECT_NE(r.err.find(message), std::string::npos) << from << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/refused")) << from;
+  }
+  std::ofstream(dir + "/refined/summary.json") << "{\"estimator\": \"batch\", \"noise\": {\"sigma_scale\": {\"imu\": -2}}}";
+  const auto negative = run("refused", "--noise_from " + dir + "/refined --quiet");
+  EXPECT_NE(negative.exit_code, 0);
+  EXPECT_NE(negative.err.find("noise.sigma_scale.imu: must be a positive finite number, got -2"), std::string::npos)
+      << negative.err;
+  std::filesystem::remove_all(dir);
 }
 
 TEST(EkfCli, RunsEveryVariantAndWritesTheOutputsOfRefine) {

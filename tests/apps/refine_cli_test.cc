@@ -45,23 +45,11 @@ TEST(RefineCli, RefinesASimulatedDatasetAndWritesTheOutputs) {
   std::filesystem::remove_all(dir);
 }
 
-// dataset.yaml's `key: value` line with the value divided by `divisor`.
-void DivideYamlValue(const std::string& path, const std::string& key, double divisor) {
-  std::string text = ReadAll(path);
-  const std::size_t at = text.find(key + ": ");
-  ASSERT_NE(at, std::string::npos) << key;
-  const std::size_t begin = at + key.size() + 2;
-  std::size_t end = begin;
-  const double value = std::stod(text.substr(begin), &end);
-  text.replace(begin, end, std::to_string(value / divisor));
-  std::ofstream(path) << text;
-}
-
 TEST(RefineCli, EstimatesAnUnderstatedImuNoiseAndSaysSo) {
   const std::string dir = testing::FreshTempDir("refine_noise");
   ASSERT_EQ(RunObslam("simulate --scenario paper-section-6 --out " + dir + "/data --quiet", "refn_sim").exit_code, 0);
-  DivideYamlValue(dir + "/data/dataset.yaml", "accel_noise", 3.0);
-  DivideYamlValue(dir + "/data/dataset.yaml", "gyro_noise_deg_s", 3.0);
+  testing::DivideYamlValue(dir + "/data/dataset.yaml", "accel_noise", 3.0);
+  testing::DivideYamlValue(dir + "/data/dataset.yaml", "gyro_noise_deg_s", 3.0);
 
   const auto est = RunObslam("refine --dataset " + dir + "/data --out " + dir + "/est --covariance=false --quiet",
                              "refn_est");

@@ -33,6 +33,21 @@ double Cost(ceres::Problem* problem) {
   return cost;
 }
 
+// The plain solve: Levenberg-Marquardt on the posed problem, tolerances at
+// the rounding floor.
+ceres::Solver::Summary PlainSolve(ceres::Problem* problem, ceres::LinearSolverType solver) {
+  ceres::Solver::Options o;
+  o.linear_solver_type = solver;
+  o.max_num_iterations = 30;
+  o.function_tolerance = 1e-15;
+  o.gradient_tolerance = 1e-20;
+  o.parameter_tolerance = 1e-15;
+  o.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(o, problem, &summary);
+  return summary;
+}
+
 class SolveFormStationarity : public ::testing::TestWithParam<AbsoluteFactorCase> {};
 
 TEST_P(SolveFormStationarity, RefinesToTheOptimumOfTheProblemAsPosed) {
@@ -53,17 +68,7 @@ TEST_P(SolveFormStationarity, RefinesToTheOptimumOfTheProblemAsPosed) {
   for (int k = 0; k < p.num_keyframes(); ++k) before.push_back(ToBlock(p.State(k)));
   const double cost_before = Cost(&p.problem());
 
-  // The plain solve: Levenberg-Marquardt on the posed problem, tolerances
-  // at the rounding floor.
-  ceres::Solver::Options o;
-  o.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  o.max_num_iterations = 30;
-  o.function_tolerance = 1e-15;
-  o.gradient_tolerance = 1e-20;
-  o.parameter_tolerance = 1e-15;
-  o.num_threads = 1;
-  ceres::Solver::Summary summary;
-  ceres::Solve(o, &p.problem(), &summary);
+  const ceres::Solver::Summary summary = PlainSolve(&p.problem(), ceres::SPARSE_NORMAL_CHOLESKY);
   const double cost_after = Cost(&p.problem());
   EXPECT_LE(cost_before - cost_after, 1e-9 * cost_before)
       << c.Name() << ": cost " << cost_before << " -> " << cost_after << "\n" << summary.BriefReport();
@@ -120,14 +125,7 @@ TEST(SolveFormInverseDepth, ReachesTheXyzOptimumStereoAndMonocular) {
     const double cost_before = Cost(&p.problem());
     EXPECT_NEAR(cost_before, Cost(&xyz.value().problem->problem()), 1e-8 * cost_before) << stereo;
 
-    ceres::Solver::Options o;
-    o.linear_solver_type = ceres::SPARSE_SCHUR;
-    o.max_num_iterations = 30;
-    o.function_tolerance = 1e-15;
-    o.gradient_tolerance = 1e-20;
-    o.parameter_tolerance = 1e-15;
-    ceres::Solver::Summary summary;
-    ceres::Solve(o, &p.problem(), &summary);
+    const ceres::Solver::Summary summary = PlainSolve(&p.problem(), ceres::SPARSE_SCHUR);
     EXPECT_LE(cost_before - Cost(&p.problem()), 1e-9 * cost_before) << stereo << "\n" << summary.BriefReport();
   }
 }

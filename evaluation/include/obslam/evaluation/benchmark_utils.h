@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <limits>
@@ -37,6 +38,21 @@ inline double MedianSecondsWithin(int runs, double budget_s, const std::function
 // Median wall time [s] of `runs` calls of f.
 inline double MedianSeconds(int runs, const std::function<void()>& f) {
   return MedianSecondsWithin(runs, std::numeric_limits<double>::infinity(), f);
+}
+
+// The least-squares slope of log y against log x (1: linear scaling); NaN
+// with fewer than two points.
+inline double LogLogSlope(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = std::min(x.size(), y.size());
+  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+  double mx = 0.0, my = 0.0;
+  for (std::size_t i = 0; i < n; ++i) mx += std::log(x[i]) / n, my += std::log(y[i]) / n;
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
+    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
+  }
+  return sxy / sxx;
 }
 
 // Peak resident set size of this process so far [MB].

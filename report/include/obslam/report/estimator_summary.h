@@ -32,7 +32,8 @@
 // nis_gate, lost ({at_s, why} when filter_divergence.h judged the filter
 // lost, else null), times_s {propagation, update}, rmse_note, warnings, and
 // with ground truth rmse {samples, position_m, velocity_mps, attitude_deg,
-// landmark_m}. With biases estimated, final_biases {accel [m/s^2], gyro
+// landmark_m}; with `obslam ekf --noise_from DIR` (added by the command),
+// noise_from {summary, sigma_scale} (noise_scales.h). With biases estimated, final_biases {accel [m/s^2], gyro
 // [rad/s], accel_sigma, gyro_sigma, and with groundtruth.csv's biases
 // true_accel, true_gyro, error_sigmas (the six errors over their sigmas)}.
 

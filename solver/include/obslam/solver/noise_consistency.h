@@ -31,6 +31,7 @@
 
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "obslam/core/dataset.h"
@@ -53,6 +54,7 @@ inline constexpr NoiseGroup kAllNoiseGroups[] = {NoiseGroup::kImu, NoiseGroup::k
 
 // summary.json's key: "imu", "bias_random_walk", "camera", "position_fixes", "priors".
 std::string ToString(NoiseGroup group);
+bool FromString(std::string_view text, NoiseGroup* group);
 NoiseGroup GroupOf(FactorKind kind);
 
 struct NoiseGroupFit {
