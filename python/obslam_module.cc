@@ -9,6 +9,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,7 @@
 #include "obslam/report/estimator_summary.h"
 #include "obslam/report/truth_evaluation.h"
 #include "obslam/solver/ekf_run.h"
+#include "obslam/solver/noise_consistency.h"
 #include "obslam/solver/refine.h"
 
 namespace py = pybind11;
@@ -251,18 +254,38 @@ py::dict PyRefine(const Dataset& dataset, const std::string& gauge, const std::s
   return EstimateDict(r.Estimate(), summary);
 }
 
+// The dataset with each named noise group's sigmas scaled (refine's
+// summary['noise']['sigma_scale']).
+Dataset Weighted(const Dataset& dataset, const std::map<std::string, double>& noise_scales) {
+  Dataset weighted = dataset;
+  for (const auto& [name, scale] : noise_scales) {
+    NoiseGroup group;
+    if (!FromString(name, &group)) {
+      throw py::value_error("noise_scales: " + QuoteForMessage(name) +
+                            " is not a noise group (imu, bias_random_walk, camera, position_fixes, priors)");
+    }
+    if (!std::isfinite(scale) || !(scale > 0.0)) {
+      throw py::value_error("noise_scales['" + name + "'] must be a positive finite number");
+    }
+    ScaleNoise(group, scale, &weighted);
+  }
+  return weighted;
+}
+
 py::dict PyEkf(const Dataset& dataset, const std::string& variant, const std::string& biases,
-             const std::string& alignment, const std::string& update) {
+             const std::string& alignment, const std::string& update,
+             const std::map<std::string, double>& noise_scales) {
   EkfOptions options;
   options.variant = Parse<EkfVariant>("variant", variant, "standard, fej, invariant or truth");
   options.biases = ParseBiases(biases);
   options.alignment = Parse<StartAlignment>("alignment", alignment, "auto, on or off");
   options.update = Parse<EkfUpdate>("update", update, "iterated, stacked or sequential");
+  const Dataset weighted = Weighted(dataset, noise_scales);
   EkfResult r = [&] {
     py::gil_scoped_release release;
-    return Take(RunEkf(dataset, options));
+    return Take(RunEkf(weighted, options));
   }();
-  const nlohmann::ordered_json summary = EkfSummaryJson(r, EvaluateAgainstTruth(dataset, r));
+  const nlohmann::ordered_json summary = EkfSummaryJson(r, EvaluateAgainstTruth(weighted, r));
   Warn(summary["warnings"].get<std::vector<std::string>>());
   py::dict d = EstimateDict(r.estimate, summary);
   d["lost"] = r.lost.has_value();
@@ -357,7 +380,10 @@ PYBIND11_MODULE(obslam, m) {
         "(summary['noise']: the variance factor of each sensor's noise).");
   m.def("ekf", &PyEkf, py::arg("dataset"), py::arg("variant") = "standard", py::arg("biases") = "auto",
         py::arg("alignment") = "auto", py::arg("update") = "iterated",
-        "An error-state EKF over a dataset (obslam ekf); 'lost' says whether it diverged.");
+        py::arg("noise_scales") = std::map<std::string, double>{},
+        "An error-state EKF over a dataset (obslam ekf); 'lost' says whether it diverged. noise_scales: "
+        "each sensor's stated sigmas times its scale, e.g. refine's summary['noise']['sigma_scale'] "
+        "(obslam ekf --noise_from).");
   m.def("gauge", &PyGauge, py::arg("dataset"), py::arg("at") = "solution", py::arg("gauge") = "prior",
         py::arg("biases") = "auto", "The gauge analysis of a dataset's smoother problem (obslam gauge).");
 }

@@ -43,6 +43,18 @@ def test_refine_reports_the_variance_factor_of_each_sensors_noise(paper):
         obslam.refine(paper, noise_model="guessed")
 
 
+def test_ekf_weighted_by_refines_noise_scales(paper):
+    scales = {"imu": 2.0, "camera": 1.5}
+    stated = obslam.ekf(paper, variant="invariant")["summary"]
+    weighted = obslam.ekf(paper, variant="invariant", noise_scales=scales)["summary"]
+    # Larger sigmas: the same innovations over a larger covariance.
+    assert weighted["mean_nis"] < stated["mean_nis"]
+    with pytest.raises(ValueError, match="not a noise group"):
+        obslam.ekf(paper, noise_scales={"lidar": 2.0})
+    with pytest.raises(ValueError, match="positive finite"):
+        obslam.ekf(paper, noise_scales={"imu": -1.0})
+
+
 def test_every_ekf_variant_runs_and_says_whether_it_was_lost(paper):
     for variant in ("standard", "fej", "invariant"):
         r = obslam.ekf(paper, variant=variant)
