@@ -1,6 +1,7 @@
 #include "solve_form.h"
 
 #include <array>
+#include <functional>
 #include <set>
 
 #include <ceres/crs_matrix.h>
@@ -201,7 +202,8 @@ bool SolveForm::IsInverseDepth(const double* block) const {
   const auto* first = reinterpret_cast<const char*>(inverse_depth.data());
   const auto* last = reinterpret_cast<const char*>(inverse_depth.data() + inverse_depth.size());
   const auto* b = reinterpret_cast<const char*>(block);
-  return b >= first && b < last;
+  const std::less<const char*> before;  // a total order, also for pointers into other objects
+  return !before(b, first) && before(b, last);
 }
 
 void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit, PixelLandmarks landmarks) {
