@@ -132,13 +132,13 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std
   std::optional<EkfResult> pass;
   std::string why;
   int stride = 1;
+  const bool pixels = d.config.camera.model == CameraModel::kPinhole;
   // The problem's bias model first, then (when it estimates biases) none:
   // the biases stay at dataset.yaml's estimate for the solve to find.
   std::vector<BiasMode> models = {p->bias_mode()};
   if (p->bias_mode() != BiasMode::kNone) models.push_back(BiasMode::kNone);
   for (BiasMode biases : models) {
     for (EkfVariant variant : kVariantsInOrder) {
-      const bool pixels = d.config.camera.model == CameraModel::kPinhole;
       for (stride = pixels ? TrackStride(d.pixel_observations) : 1;; stride /= 2) {
         std::string this_why;
         pass = ConsistentPass(d, variant, biases, p->bias_mode() != BiasMode::kNone, stride, &this_why);

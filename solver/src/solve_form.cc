@@ -159,7 +159,7 @@ void ChooseAnchors(SmootherProblem* problem, int keyframe_limit, SolveForm* form
         const int k = p.KeyframeOf(params[0]);
         if (entry.anchor < 0 || k < entry.anchor) {
           entry.anchor = k;
-          entry.camera = pixel->camera();
+          entry.camera = &pixel->camera();
         }
       }
     }

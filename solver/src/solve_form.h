@@ -46,7 +46,6 @@
 
 #include <array>
 #include <memory>
-#include <optional>
 #include <vector>
 
 #include <ceres/cost_function.h>
@@ -74,7 +73,7 @@ inline constexpr double kMinInverseDepth = 1e-6;
 // A landmark solved in inverse depth: its anchor and lambda.
 struct InverseDepthLandmark {
   int anchor = -1;  // keyframe; -1: the landmark is solved in xyz
-  std::optional<PinholeCamera> camera;
+  const PinholeCamera* camera = nullptr;  // that of the anchor's reprojection factor (the problem's)
   std::array<double, kInverseDepthSize> lambda = {0.0, 0.0, 0.0};
 };
 
