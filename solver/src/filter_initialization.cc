@@ -121,6 +121,27 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   return std::move(run).value();
 }
 
+// The dataset whose initial bias estimate and prior are a pass's last bias
+// estimate and its covariance (per group the largest variance), widened by
+// the random walk over the pass (q^2 T): the second pass starts from what the
+// first learnt of the biases over the whole flight. A weakly observed bias
+// otherwise wanders early in the forward pass and takes the attitude along:
+// paper-case-1 (hover above its landmark, then a turn-free acceleration),
+// seed 2: the invariant EKF's yaw-rate bias reached -0.03 rad/s at sigma
+// 0.005 (the truth 0) and its yaw 88 degrees by 48 s; the smoother then took
+// 26 iterations from that start, 6 from the second pass's (the same optimum).
+Dataset WithBiasesOf(const Dataset& d, const EkfResult& r) {
+  Dataset seeded = d;
+  const Eigen::Matrix<double, 6, 6>& P = r.estimate.bias_covariances.back();
+  const double T = ToSeconds(r.estimate.t_ns.back() - r.estimate.t_ns.front());
+  const ImuSpec& imu = d.config.imu;
+  seeded.config.biases = r.estimate.biases.back();
+  seeded.config.bias_prior = BiasPriorSpec{
+      P.diagonal().head<3>().maxCoeff() + imu.accel_bias_random_walk * imu.accel_bias_random_walk * T,
+      P.diagonal().tail<3>().maxCoeff() + imu.gyro_bias_random_walk * imu.gyro_bias_random_walk * T};
+  return seeded;
+}
+
 }  // namespace
 
 bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std::string>* warnings) {
@@ -153,6 +174,23 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std
   if (!pass) {
     *note = why;
     return false;
+  }
+  // With bias states, a second pass seeded with the first's biases, kept
+  // when it stays consistent.
+  std::string second_pass;
+  double pass_s = pass->wall_time_s;
+  if (!pass->estimate.biases.empty() && pass->estimate.bias_covariances.size() == pass->estimate.biases.size()) {
+    std::string second_why;
+    std::optional<EkfResult> second =
+        ConsistentPass(WithBiasesOf(d, *pass), pass->options.variant, pass->options.biases.value_or(p->bias_mode()),
+                       p->bias_mode() != BiasMode::kNone, stride, &second_why);
+    if (second) {
+      pass_s += second->wall_time_s;
+      pass = std::move(second);
+      second_pass = ", a second pass from the first's biases";
+    } else {
+      second_pass = ", one pass (the second, from its biases: " + second_why + ")";
+    }
   }
   const EkfResult& r = *pass;
   const double mean_nis = r.nis_sum / r.updates;
@@ -205,8 +243,9 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std
                         "constant attitude the solve may walk far along the tilt/accelerometer-bias pairs");
   }
   *note = "initialised by the " + ToString(r.options.variant) + " EKF (biases " +
-          ToString(r.options.biases.value_or(BiasMode::kNone)) + TracksUsed(stride) + ", mean NIS " +
-          std::to_string(mean_nis) + ", " + std::to_string(r.wall_time_s) + " s)";
+          ToString(r.options.biases.value_or(BiasMode::kNone)) + TracksUsed(stride) +
+          second_pass + ", mean NIS " +
+          std::to_string(mean_nis) + ", " + std::to_string(pass_s) + " s)";
   return true;
 }
 

@@ -21,7 +21,12 @@
 // they are dense (about 25 seen per epoch), and the caller triangulates all
 // the tracks again from the filtered trajectory (EuRoC V1_02 stereo: 28 s
 // instead of 43 s with 216 initialising iterations, the same optimum; with
-// every 4th track the pass takes 0.6 s instead of 12 s).
+// every 4th track the pass takes 0.6 s instead of 12 s). With bias states,
+// a second pass starts from the first's last bias estimate and covariance
+// and replaces it when it stays consistent: a weakly observed bias no longer
+// wanders early in the pass and takes the attitude along (bias_observability,
+// 300 runs: at most 6 iterations, against 26; EuRoC V1_02: +0.3 to 1 s of
+// filtering, 0 to 2 iterations more).
 
 #include <string>
 #include <vector>

@@ -176,6 +176,40 @@ TEST(BatchSmoother, FromPriorDrawsAtConstantAttitudeTheAlignedFilterStartConverg
   }
 }
 
+TEST(BatchSmoother, AWanderingYawRateBiasIsSeededByASecondFilterPass) {
+  // Paper case 1 hovers for 50 s above its landmarks, where the yaw rate is
+  // barely seen, then accelerates without turning. From the exact start
+  // (seed 2) the first forward pass's yaw-rate bias wandered to -0.03 rad/s
+  // (sigma 0.005, the truth 0) and its yaw 88 degrees before the
+  // acceleration; the solve took 26 iterations from that start. A second pass
+  // started from the first pass's biases wanders no more, and the solve
+  // takes 6 to the same optimum as the growing windows'.
+  SimulationOptions sim_options;
+  sim_options.seed = 2;
+  sim_options.exact_initial = true;
+  const Dataset d = SimulateDataset(LoadScenario("paper-case-1").value(), sim_options).value().dataset;
+  for (BiasMode biases : {BiasMode::kConstant, BiasMode::kRandomWalk}) {
+    Dataset flight = d;
+    flight.config.imu.accel_bias_random_walk = biases == BiasMode::kRandomWalk ? 1e-3 : 0.0;
+    flight.config.imu.gyro_bias_random_walk = biases == BiasMode::kRandomWalk ? 1e-5 : 0.0;
+    SmootherOptions o;
+    o.progress = false;
+    o.biases = biases;
+    std::unique_ptr<SmootherProblem> p = SmootherProblem::Build(flight, o).value();
+    const SolveReport r = Solve(o, p.get());
+    ASSERT_TRUE(r.converged) << ToString(biases) << ": " << r.termination;
+    EXPECT_EQ(r.initialization, SmootherInitialization::kFilter) << ToString(biases);
+    EXPECT_LE(r.iterations, 10) << ToString(biases);
+
+    SmootherOptions windows = o;
+    windows.initialization = SmootherInitialization::kWindows;
+    std::unique_ptr<SmootherProblem> q = SmootherProblem::Build(flight, windows).value();
+    const SolveReport rw = Solve(windows, q.get());
+    ASSERT_TRUE(rw.converged) << ToString(biases) << ": " << rw.termination;
+    EXPECT_NEAR(r.final_cost, rw.final_cost, 1e-6 * rw.final_cost) << ToString(biases);
+  }
+}
+
 TEST(BatchSmoother, RefusesDatasetsItCannotWeigh) {
   SimulatedDataset sim = ExactDataset("paper-case-2");
   SmootherOptions options;
