@@ -143,8 +143,9 @@ std::string RefineIterations(const Dataset& d, BiasMode biases, int* failures) {
 // The data Jacobian's null space with a constant bias block, at the
 // smoother's solution, against the time-varying TOM's with constant bias
 // errors at the same estimate (gauge_analysis.h): "4 = 4, 3e-12" (the
-// nullities and the largest principal angle [rad]).
-std::string JacobianAgainstTom(const Dataset& d, int* agreed) {
+// nullities and the largest principal angle [rad]), or "6 ~ 4 (2 near the
+// tolerance), 2e-13" when only the exact null spaces agree.
+std::string JacobianAgainstTom(const Dataset& d, int* agreed, int* agreed_exact) {
   SmootherOptions smoother;
   smoother.progress = false;
   smoother.biases = BiasMode::kConstant;
@@ -153,8 +154,12 @@ std::string JacobianAgainstTom(const Dataset& d, int* agreed) {
   const TomComparison& c = g.value().time_varying_biases;
   if (!c.computed) return "not computed";
   *agreed += c.agree ? 1 : 0;
-  return std::to_string(c.jacobian_nullity) + (c.agree ? " = " : " != ") + std::to_string(c.tom_nullity) + ", " +
-         FormatG(c.max_principal_angle_rad, 2);
+  *agreed_exact += c.agree_exact ? 1 : 0;
+  const std::string near = c.near_tolerance.count > 0
+                               ? " (" + std::to_string(c.near_tolerance.count) + " near the tolerance)"
+                               : std::string();
+  return std::to_string(c.jacobian_nullity) + (c.agree ? " = " : c.agree_exact ? " ~ " : " != ") +
+         std::to_string(c.tom_nullity) + near + ", " + FormatG(c.max_principal_angle_rad, 2);
 }
 
 // Refine of the scenario's dataset (its own bias model) against the biases of
@@ -213,7 +218,7 @@ int Main() {
   TextTable table({"flight", "TOM nullity (with biases)", "tilt/bias pairs free", "rotating: pairs observable",
                    "constant: exact", "constant: draw", "random walk: exact", "random walk: draw",
                    "Jacobian vs TOM (constant, exact)"});
-  int named = 0, rotating_observed = 0, tom_agreed = 0, failures = 0, runs = 0;
+  int named = 0, rotating_observed = 0, tom_agreed = 0, tom_agreed_exact = 0, failures = 0, runs = 0;
   for (const Scenario& s : flights) {
     if (!FLAGS_only.empty() && s.name != FLAGS_only) continue;
     ObservabilityOptions options;
@@ -241,7 +246,7 @@ int Main() {
         }
         row.push_back(RefineIterations(d.value(), biases, &failures));
         ++runs;
-        if (biases == BiasMode::kConstant && exact) against_tom = JacobianAgainstTom(d.value(), &tom_agreed);
+        if (biases == BiasMode::kConstant && exact) against_tom = JacobianAgainstTom(d.value(), &tom_agreed, &tom_agreed_exact);
       }
     }
     row.push_back(against_tom);
@@ -253,8 +258,9 @@ int Main() {
               FLAGS_seed, table.Render().c_str());
   std::printf("tilt/accelerometer-bias pairs named free in %d of %zu flights, observable when the same flight "
               "rotates in %d; refine converged in %d of %d runs; at the solution (constant bias, exact start), the "
-              "data Jacobian's null space agrees with the TOM's with bias errors in %d\n",
-              named, flights.size(), rotating_observed, runs - failures, runs, tom_agreed);
+              "data Jacobian's null space agrees with the TOM's with bias errors in %d, their exact null spaces "
+              "in %d\n",
+              named, flights.size(), rotating_observed, runs - failures, runs, tom_agreed, tom_agreed_exact);
 
   if (std::filesystem::exists(FLAGS_euroc)) {
     StatusOr<Scenario> euroc = LoadScenarioFile(FLAGS_euroc);

@@ -85,6 +85,17 @@ Json ComparisonJson(const TomComparison& c) {
   j["jacobian_nullity"] = c.jacobian_nullity;
   j["max_principal_angle_rad"] = c.max_principal_angle_rad;
   j["agree"] = c.agree;
+  j["agree_exact"] = c.agree_exact;
+  if (c.near_tolerance.count > 0) {
+    Json n;
+    n["in"] = c.near_tolerance.in;
+    n["count"] = c.near_tolerance.count;
+    n["singular_values"] = std::vector<double>(c.near_tolerance.singular_values.data(),
+                                               c.near_tolerance.singular_values.data() +
+                                                   c.near_tolerance.singular_values.size());
+    n["gap"] = Number(c.near_tolerance.gap);
+    j["near_tolerance"] = n;
+  }
   j["null_space"] = c.tom_description.gauges;
   j["unexplained"] = c.tom_description.unexplained;
   j["jacobian_null_space"] = c.jacobian_description.gauges;
@@ -125,6 +136,17 @@ std::string PosedLine(const PosedNullSpace& n, const NullSpaceDescription& d) {
 }
 
 // Indented, or empty when the comparison was not asked for.
+// "near the tolerance: the Jacobian's 2 further null directions ..."
+std::string NearToleranceText(const TomComparison::NearTolerance& n) {
+  std::string values;
+  for (Eigen::Index i = 0; i < n.singular_values.size(); ++i) {
+    values += (i == 0 ? "" : i + 1 == n.singular_values.size() ? " and " : ", ") + FormatG(n.singular_values[i], 2);
+  }
+  return "near the tolerance: " + n.in + "'s " + std::to_string(n.count) + " further null direction" +
+         (n.count == 1 ? "" : "s") + ", at " + values + " x sigma_1, stand " + FormatG(n.gap, 2) +
+         " above its exact ones: weakly observable at this estimate, null by the rank tolerance only";
+}
+
 std::string ComparisonLine(const char* what, const TomComparison& c) {
   if (!c.computed) return c.skipped.empty() ? "" : "  " + std::string(what) + ": not compared (" + c.skipped + ")\n";
   std::string line = "  " + std::string(what) + ": " + c.against + "\n";
@@ -132,9 +154,12 @@ std::string ComparisonLine(const char* what, const TomComparison& c) {
   line += "    nullity " + std::to_string(c.tom_nullity) + " (" + c.tom_description.Text() + ") vs the Jacobian's " +
           std::to_string(c.jacobian_nullity) + " (" + c.jacobian_description.Text() + "); largest principal angle " +
           FormatG(c.max_principal_angle_rad, 2) + " rad: " +
-          (c.agree ? "agree" : "differ (agreement needs equal nullity and an angle under " +
-                                   FormatG(kSubspacesAgreeRad, 1) + " rad)") +
+          (c.agree         ? "agree"
+           : c.agree_exact ? "the exact null spaces agree"
+                           : "differ (agreement needs equal nullity and an angle under " +
+                                 FormatG(kSubspacesAgreeRad, 1) + " rad)") +
           "\n";
+  if (c.near_tolerance.count > 0) line += "    " + NearToleranceText(c.near_tolerance) + "\n";
   for (const std::string& d : c.differences) line += "    differs: " + d + "\n";
   return line;
 }

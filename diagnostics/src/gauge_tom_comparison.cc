@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 
 #include <Eigen/SVD>
 
@@ -9,6 +10,7 @@
 #include "obslam/core/pwcs_segmentation.h"
 #include "obslam/core/text_table.h"
 #include "obslam/diagnostics/landmark_eliminated_tom.h"
+#include "obslam/diagnostics/numerical_rank.h"
 #include "obslam/diagnostics/observed_flight.h"
 #include "obslam/diagnostics/pwcs_observability.h"
 #include "obslam/diagnostics/subspace.h"
@@ -43,11 +45,43 @@ std::vector<int> TomRowsOfData(const GaugeCoordinates& c, const JacobianBlock* b
   return rows;
 }
 
+// A null space's spectrum: singular values over sigma_1, ascending, of which
+// the first `nullity` are null; empty when the null space compared is not
+// the whole one (the restriction lost directions).
+struct NullSpectrum {
+  Eigen::VectorXd ascending;
+  int nullity = 0;
+};
+
+NullSpectrum SpectrumOf(const JacobianNullSpace& data, int restricted_nullity) {
+  if (restricted_nullity != data.nullity() || data.sigma_max <= 0.0) return {};
+  return {data.smallest_singular_values / data.sigma_max, data.nullity()};
+}
+
+NullSpectrum SpectrumOf(const RankResult& tom) {
+  if (tom.singular_values.size() == 0 || tom.singular_values[0] <= 0.0) return {};
+  return {tom.singular_values.reverse() / tom.singular_values[0], tom.nullity()};
+}
+
+// TomComparison's agree_exact and near_tolerance, when the nullities differ.
+void CompareExactNullSpaces(const NullSpectrum& jacobian, const NullSpectrum& tom, const std::string& tom_name,
+                            double min_gap, TomComparison* out) {
+  out->agree_exact = out->agree;
+  if (out->agree || out->max_principal_angle_rad >= kSubspacesAgreeRad) return;
+  const bool jacobian_more = out->jacobian_nullity > out->tom_nullity;
+  const NullSpectrum& more = jacobian_more ? jacobian : tom;
+  const int extra = std::abs(out->jacobian_nullity - out->tom_nullity);
+  const ToleranceSplit split = SplitNullAbove(more.ascending, more.nullity, extra, min_gap);
+  if (!split.found) return;
+  out->agree_exact = true;
+  out->near_tolerance = {extra, jacobian_more ? "the Jacobian" : "the " + tom_name, split.values, split.gap};
+}
+
 // With `biases`, the columns are (x_0, the constant bias block, landmarks) and
 // the dictionary has the bias entries too (gauge_directions.h).
-void Compare(const Eigen::MatrixXd& jacobian, const RankResult& tom, const GaugeCoordinates& c,
-             const GaugeOptions& options, const std::string& tom_name, TomComparison* out, bool biases = false,
-             const Eigen::Vector3d& g_n = Eigen::Vector3d::Zero()) {
+void Compare(const Eigen::MatrixXd& jacobian, const NullSpectrum& jacobian_spectrum, const RankResult& tom,
+             const GaugeCoordinates& c, const GaugeOptions& options, const std::string& tom_name, TomComparison* out,
+             bool biases = false, const Eigen::Vector3d& g_n = Eigen::Vector3d::Zero()) {
   out->computed = true;
   out->jacobian_nullity = static_cast<int>(jacobian.cols());
   out->tom_nullity = tom.nullity();
@@ -57,6 +91,7 @@ void Compare(const Eigen::MatrixXd& jacobian, const RankResult& tom, const Gauge
   out->tom_gap = tom.gap;
   out->max_principal_angle_rad = MaxPrincipalAngle(jacobian, tom.null_space);
   out->agree = out->jacobian_nullity == out->tom_nullity && out->max_principal_angle_rad < kSubspacesAgreeRad;
+  CompareExactNullSpaces(jacobian_spectrum, SpectrumOf(tom), tom_name, options.null_space.min_gap, out);
   const StateLayout layout{1, c.layout.landmark_ids, biases};
   std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, c.states.front(), c.bearing_only);
   if (biases) {
@@ -76,7 +111,7 @@ void Compare(const Eigen::MatrixXd& jacobian, const RankResult& tom, const Gauge
   for (const std::string& g : in_tom) {
     if (!contains(in_jacobian, g)) out->differences.push_back(g + ": free in the " + tom_name + ", fixed in the Jacobian");
   }
-  if (!out->agree && out->differences.empty()) {
+  if (!out->agree_exact && out->differences.empty()) {
     out->differences.push_back("the null spaces differ (nullity " + std::to_string(out->jacobian_nullity) + " vs " +
                                std::to_string(out->tom_nullity) + ", largest principal angle " +
                                FormatG(out->max_principal_angle_rad, 2) + " rad) in unnamed directions");
@@ -152,15 +187,17 @@ Status CompareWithToms(SmootherProblem* p, const GaugeCoordinates& c, const Eige
     LandmarkEliminatedTom tom(c.layout.num_landmarks());
     AppendTimeVaryingTomRows({p->keyframe_time(0), c.states.front(), {}, {}}, epochs, c.landmarks_n, g_n,
                              AttitudeSign::kConsistent, &tom);
-    Compare(restricted, tom.Analyze(rank), c, options, "time-varying TOM", &report->time_varying);
+    Compare(restricted, SpectrumOf(report->data, static_cast<int>(restricted.cols())), tom.Analyze(rank), c, options,
+            "time-varying TOM", &report->time_varying);
     report->time_varying.against = "time-varying TOM at the estimate";
     report->time_varying.seconds = Seconds(t);
     if (p->bias_mode() == BiasMode::kConstant && !c.data.biases.empty() && c.data.biases.front().offset >= 0) {
       const auto tb = std::chrono::steady_clock::now();
       BiasedLandmarkEliminatedTom biased(c.layout.num_landmarks());
       AppendBiasedTimeVaryingTomRows({p->keyframe_time(0), c.states.front(), {}, {}}, epochs, c.landmarks_n, g_n, &biased);
-      Compare(Restrict(N, TomRowsOfData(c, &c.data.biases.front())), biased.Analyze(rank), c, options,
-              "time-varying TOM with biases", &report->time_varying_biases, /*biases=*/true, g_n);
+      const Eigen::MatrixXd with_bias = Restrict(N, TomRowsOfData(c, &c.data.biases.front()));
+      Compare(with_bias, SpectrumOf(report->data, static_cast<int>(with_bias.cols())), biased.Analyze(rank), c,
+              options, "time-varying TOM with biases", &report->time_varying_biases, /*biases=*/true, g_n);
       report->time_varying_biases.against = "time-varying TOM with constant bias errors at the estimate";
       report->time_varying_biases.seconds = Seconds(tb);
     }
@@ -180,7 +217,8 @@ Status CompareWithToms(SmootherProblem* p, const GaugeCoordinates& c, const Eige
   AppendPwcsTomRows(model, PwcsOptions{}, &tom);
   const RankResult pwcs = tom.Analyze(rank);
   if (options.compare_pwcs) {
-    Compare(restricted, pwcs, c, options, "PWCS TOM", &report->pwcs);
+    Compare(restricted, SpectrumOf(report->data, static_cast<int>(restricted.cols())), pwcs, c, options, "PWCS TOM",
+            &report->pwcs);
     report->pwcs.against = "the paper's PWCS TOM of the estimate (" + std::to_string(model.segments.size()) +
                            " segment" + (model.segments.size() == 1 ? "" : "s") + ")";
     report->pwcs.segments = segments;
@@ -198,7 +236,9 @@ Status CompareWithToms(SmootherProblem* p, const GaugeCoordinates& c, const Eige
     if (!n.ok()) return Status::Error("linear error-state problem: " + n.status().message());
     std::vector<int> rows = {0, 1, 2, 3, 4, 5, 6, 7, 8};
     for (int i = 0; i < 3 * linear->num_landmarks(); ++i) rows.push_back(9 * linear->num_states() + i);
-    Compare(Restrict(n.value().basis, rows), pwcs, c, options, "PWCS TOM", &report->linear_model);
+    const Eigen::MatrixXd linear_null = Restrict(n.value().basis, rows);
+    Compare(linear_null, SpectrumOf(n.value(), static_cast<int>(linear_null.cols())), pwcs, c, options, "PWCS TOM",
+            &report->linear_model);
     report->linear_model.against = "the PWCS TOM (linear error-state batch problem, " +
                                    std::to_string(linear->num_states()) + " states)";
     report->linear_model.seconds = Seconds(tl);

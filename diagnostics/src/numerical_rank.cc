@@ -1,5 +1,6 @@
 #include "obslam/diagnostics/numerical_rank.h"
 
+#include <algorithm>
 #include <limits>
 
 #include <Eigen/QR>
@@ -35,6 +36,18 @@ NullSplit SplitAtGap(const Eigen::VectorXd& s, double tolerance, double min_gap)
     }
   }
   split.weak = below - split.null;
+  return split;
+}
+
+ToleranceSplit SplitNullAbove(const Eigen::VectorXd& s, int nullity, int extra, double min_gap) {
+  ToleranceSplit split;
+  const int k = nullity - extra;
+  if (extra < 1 || k < 1 || nullity > s.size()) return split;
+  const double below = std::max(s[k - 1], std::numeric_limits<double>::epsilon());
+  split.found = s[k] >= min_gap * below;
+  if (!split.found) return split;
+  split.gap = s[k] / below;
+  split.values = s.segment(k, extra);
   return split;
 }
 

@@ -2,6 +2,7 @@
 // it, and the match of the Jacobian's null space with the TOMs.
 
 #include "obslam/diagnostics/gauge_analysis.h"
+#include "obslam/diagnostics/gauge_report.h"
 
 #include <algorithm>
 
@@ -239,6 +240,72 @@ TEST(GaugeAnalysis, TheTiltBiasPairsAreHeldByThePriorsAtConstantAttitudeAndByThe
     EXPECT_EQ(e->fixed_by.front().rfind("the data (std ", 0), 0u) << e->fixed_by.front();
     EXPECT_LT(e->std, 0.01) << name;  // the turns fix the tilt far below the bias prior's 0.05 rad
   }
+}
+
+// At the solution of a noisy constant-attitude flight the estimate's attitude
+// errors make the tilt/accelerometer-bias pairs weakly observable in the data
+// Jacobian and in the TOM at the estimate, at different levels relative to
+// their sigma_1 (here 1.3e-8 and 1.3e-7 in the Jacobian, above 1e-6 in the
+// TOM). A tolerance between them makes the nullities differ (6 against 4);
+// the comparison then names the two directions as resolved above the
+// Jacobian's exact ones, and the exact null spaces agree. Directions at
+// rounding (the PWCS TOM's spurious yaw) are not excused so.
+TEST(GaugeAnalysis, NullSpacesThatDifferByDirectionsNearTheToleranceAgreeOnTheExactOnes) {
+  SmootherOptions options;
+  options.progress = false;
+  options.biases = BiasMode::kConstant;
+  SimulationOptions exact;
+  exact.exact_initial = true;
+  exact.seed = 3;
+  SimulatedDataset sim = SimulateDataset(Shortened("paper-case-2", 10.0), exact).value();
+  auto p = SmootherProblem::Build(sim.dataset, options).value();
+  ASSERT_TRUE(Solve(options, p.get()).converged);
+  const GaugeReport r = AnalyzeGauges(p.get()).value();
+  const Eigen::VectorXd s = r.data.smallest_singular_values / r.data.sigma_max;
+  ASSERT_GE(s.size(), 7);
+  // Four exact gauges at rounding, the pairs resolved above them.
+  ASSERT_LT(s[3], 1e-13);
+  ASSERT_GT(s[4], 1e-11);
+  EXPECT_TRUE(r.time_varying_biases.agree);
+
+  GaugeOptions g;
+  g.null_space.relative_tolerance = 2.0 * s[5];
+  g.null_space.min_gap = 0.5 * s[6] / s[5];
+  ASSERT_GT(g.null_space.min_gap, 2.0);
+  const GaugeReport q = AnalyzeGauges(p.get(), g).value();
+  const TomComparison& c = q.time_varying_biases;
+  ASSERT_TRUE(c.computed);
+  EXPECT_EQ(c.jacobian_nullity, 6);
+  EXPECT_EQ(c.tom_nullity, 4);
+  EXPECT_LT(c.max_principal_angle_rad, kSubspacesAgreeRad);
+  EXPECT_FALSE(c.agree);
+  EXPECT_TRUE(c.agree_exact);
+  EXPECT_TRUE(c.differences.empty() || c.differences.front().find("differ") == std::string::npos);
+  EXPECT_EQ(c.near_tolerance.count, 2);
+  EXPECT_EQ(c.near_tolerance.in, "the Jacobian");
+  ASSERT_EQ(c.near_tolerance.singular_values.size(), 2);
+  const Eigen::VectorXd sq = q.data.smallest_singular_values / q.data.sigma_max;
+  EXPECT_EQ(c.near_tolerance.singular_values[0], sq[4]);
+  EXPECT_EQ(c.near_tolerance.singular_values[1], sq[5]);
+  EXPECT_DOUBLE_EQ(c.near_tolerance.gap, sq[4] / sq[3]);
+  // The four exact directions of the Jacobian are the TOM's null space: the
+  // gauges (translation, yaw).
+  EXPECT_EQ(c.tom_description.gauges, kFourGauges);
+  // The PWCS TOM's null space (translation only) lies in the Jacobian's too,
+  // but the yaw it misses is exact in the Jacobian, not near the tolerance.
+  ASSERT_TRUE(q.pwcs.computed);
+  EXPECT_LT(q.pwcs.max_principal_angle_rad, kSubspacesAgreeRad);
+  EXPECT_FALSE(q.pwcs.agree_exact);
+  EXPECT_EQ(q.pwcs.near_tolerance.count, 0);
+  EXPECT_FALSE(q.pwcs.differences.empty());
+
+  const std::string text = FormatGaugeText(q);
+  EXPECT_NE(text.find("the exact null spaces agree"), std::string::npos) << text;
+  EXPECT_NE(text.find("near the tolerance: the Jacobian's 2 further null directions"), std::string::npos) << text;
+  const nlohmann::ordered_json j = GaugeJson(q);
+  EXPECT_TRUE(j["tom_match_biases"]["agree_exact"].get<bool>());
+  EXPECT_EQ(j["tom_match_biases"]["near_tolerance"]["count"].get<int>(), 2);
+  EXPECT_FALSE(j["pwcs"].contains("near_tolerance"));
 }
 
 TEST(GaugeAnalysis, SummaryLineNamesTheSameGauges) {

@@ -1,5 +1,7 @@
 #include "obslam/diagnostics/numerical_rank.h"
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include <Eigen/QR>
@@ -84,6 +86,34 @@ TEST(NumericalRank, GapIsTheRatioAtTheDecision) {
   EXPECT_EQ(z.rank, 0);
   EXPECT_EQ(z.nullity(), 3);
   EXPECT_EQ(z.gap, 0.0);
+}
+
+TEST(NumericalRank, NullDirectionsResolvedAboveTheExactOnes) {
+  // The data Jacobian of a constant-attitude flight at its solution (relative
+  // to sigma_1): four exact gauges, the two tilt/accelerometer-bias pairs
+  // under the 1e-9 tolerance, then the observable directions.
+  const Eigen::VectorXd s =
+      (Eigen::VectorXd(8) << 1.5e-16, 1.9e-16, 4.6e-16, 1.7e-15, 3.4e-10, 9.9e-10, 3.6e-6, 6.6e-6).finished();
+  ToleranceSplit split = SplitNullAbove(s, 6, 2, 1e3);
+  ASSERT_TRUE(split.found);
+  EXPECT_NEAR(split.gap, 3.4e-10 / 1.7e-15, 1.0);
+  ASSERT_EQ(split.values.size(), 2);
+  EXPECT_EQ(split.values[0], 3.4e-10);
+  EXPECT_EQ(split.values[1], 9.9e-10);
+  // Not apart from the exact ones: one of the pairs taken for an exact one,
+  // or a gap under min_gap.
+  EXPECT_FALSE(SplitNullAbove(s, 6, 1, 1e3).found);
+  EXPECT_FALSE(SplitNullAbove(s, 6, 2, 1e6).found);
+  // Exact zeros (never-observed landmarks) below resolved values, and below
+  // rounding, which is not resolved.
+  split = SplitNullAbove((Eigen::VectorXd(3) << 0.0, 0.0, 1e-12).finished(), 3, 1, 1e3);
+  EXPECT_TRUE(split.found);
+  EXPECT_NEAR(split.gap, 1e-12 / std::numeric_limits<double>::epsilon(), 1e-3);
+  EXPECT_FALSE(SplitNullAbove((Eigen::VectorXd(3) << 0.0, 0.0, 1e-15).finished(), 3, 1, 1e3).found);
+  // Nothing left below, nothing extra, or more null values than computed.
+  EXPECT_FALSE(SplitNullAbove(s, 2, 2, 1e3).found);
+  EXPECT_FALSE(SplitNullAbove(s, 6, 0, 1e3).found);
+  EXPECT_FALSE(SplitNullAbove(s, 9, 2, 1e3).found);
 }
 
 TEST(NumericalRank, NullOnlyAcrossAGap) {

@@ -144,6 +144,22 @@ struct TomComparison {
   double max_principal_angle_rad = 0.0;  // the smaller subspace inside the larger
   // Equal dimensions and max_principal_angle_rad < kSubspacesAgreeRad.
   bool agree = false;
+  // Or the dimensions differ only by directions resolved above the exact
+  // ones (numerical_rank.h's SplitNullAbove) in the analysis with more null
+  // directions: the smaller null space lies in the larger, and in that
+  // analysis's spectrum (relative to sigma_1) a gap of at least the rank
+  // rule's min_gap separates its `near_tolerance.count` largest null values
+  // from the rest. Those directions are weakly observable at this estimate
+  // and null by the rank tolerance only (a constant-attitude flight at its
+  // solution: the tilt/accelerometer-bias pairs, seen through the estimate's
+  // small attitude errors); the exact null spaces agree.
+  bool agree_exact = false;
+  struct NearTolerance {
+    int count = 0;
+    std::string in;  // "the Jacobian" or the TOM's name
+    Eigen::VectorXd singular_values;  // relative to sigma_1, ascending
+    double gap = 0.0;  // above the exact ones
+  } near_tolerance;
   NullSpaceDescription jacobian_description, tom_description;
   std::vector<std::string> differences;  // "yaw: free in the Jacobian, observable in the PWCS TOM"
   std::string segments;  // PWCS: the segments used, described

@@ -14,8 +14,11 @@
 //              "singular_values" (of J_F N_h, ascending), "tolerance", "gap", "null_space",
 //              "unexplained", "weak": [{"direction", "singular_value", "std"}], "seconds"},
 //    "tom_match": {"against", "nullity", "rank", "weak", "columns", "gap", "jacobian_nullity",
-//                  "max_principal_angle_rad", "agree", "null_space", "unexplained",
-//                  "jacobian_null_space", "jacobian_unexplained", "differences", "segments"},
+//                  "max_principal_angle_rad", "agree", "agree_exact",
+//                  "near_tolerance": {"in", "count", "singular_values", "gap"} (when
+//                  the nullities differ by directions resolved above the exact ones),
+//                  "null_space", "unexplained", "jacobian_null_space",
+//                  "jacobian_unexplained", "differences", "segments"},
 //    "tom_match_biases": {same keys, with a constant bias block},
 //    "pwcs": {same keys as tom_match}, "linear_model": {same keys} (or {"skipped": why}),
 //    "gauges": [{"name", "status", "fixed_by": [...], "free_in_data", "free_as_posed",

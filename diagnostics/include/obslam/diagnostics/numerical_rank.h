@@ -44,6 +44,20 @@ struct NullSplit {
 };
 NullSplit SplitAtGap(const Eigen::VectorXd& ascending, double tolerance, double min_gap);
 
+// Of the `nullity` null singular values at the start of an ascending
+// spectrum s (relative to sigma_1), whether the largest `extra` stand apart
+// from the others and from rounding: s_k >= min_gap * max(s_{k-1}, eps) at
+// k = nullity - extra, eps the machine epsilon. Those `extra` are then
+// resolved, however small: weakly observable directions that the rank
+// tolerance counts as null, above the exact ones. Needs 1 <= k and
+// nullity <= s.size(); gap: s_k / max(s_{k-1}, eps).
+struct ToleranceSplit {
+  bool found = false;
+  double gap = 0.0;
+  Eigen::VectorXd values;  // s_k ... s_{nullity-1}
+};
+ToleranceSplit SplitNullAbove(const Eigen::VectorXd& ascending, int nullity, int extra, double min_gap);
+
 struct RankResult {
   int columns = 0;
   int rank = 0;  // weak directions included
