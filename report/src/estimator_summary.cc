@@ -52,6 +52,7 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvalu
   j["termination"] = r.solve.termination;
   j["iterations"] = r.solve.iterations;
   j["initialization"] = ToString(r.solve.initialization);
+  if (!r.solve.initialization_note.empty()) j["initialization_note"] = r.solve.initialization_note;
   j["initialization_iterations"] = r.solve.initialization_iterations;
   j["initial_cost"] = r.solve.initial_cost;
   j["final_cost"] = r.solve.final_cost;

@@ -184,7 +184,8 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
     const bool filtered = options.initialization == SmootherInitialization::kFilter &&
                           internal::InitializeFromFilter(p, &note, &r.warnings);
     r.initialization = filtered ? SmootherInitialization::kFilter : SmootherInitialization::kWindows;
-    if (options.progress) std::fprintf(stderr, "refine: %s%s\n", filtered ? "" : "windows: ", note.c_str());
+    r.initialization_note = (filtered ? "" : "windows: ") + note;
+    if (options.progress) std::fprintf(stderr, "refine: %s\n", r.initialization_note.c_str());
     // Pixel tracks: the problem's tracks were triangulated from the INS;
     // triangulate them all again from the filtered trajectory.
     if (filtered && pixels) {

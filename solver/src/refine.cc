@@ -91,6 +91,7 @@ namespace {
 SolveReport AfterFirst(const SolveReport& first, SolveReport solve) {
   if (solve.initialization == SmootherInitialization::kNone) {
     solve.initialization = first.initialization;
+    solve.initialization_note = first.initialization_note;
     solve.aligned = first.aligned;
   }
   solve.iterations += first.iterations;

@@ -31,6 +31,13 @@ TEST(RefineCli, RefinesASimulatedDatasetAndWritesTheOutputs) {
   EXPECT_EQ(j["keyframes"], 2500);
   EXPECT_LT(j["rmse"]["velocity_mps"].get<double>(), 1.0);
   EXPECT_GT(j["wall_time_s"].get<double>(), 0.0);
+  // The INS from the prior's draw is replaced by the filter's pass, and the
+  // summary says how.
+  EXPECT_EQ(j["initialization"], "filter");
+  ASSERT_TRUE(j.contains("initialization_note"));
+  EXPECT_EQ(j["initialization_note"].get<std::string>().rfind("initialised by the invariant EKF (", 0), 0u)
+      << j["initialization_note"];
+  EXPECT_NE(j["initialization_note"].get<std::string>().find("mean NIS"), std::string::npos) << j["initialization_note"];
   // One TUM line per keyframe after the header.
   std::ifstream tum(dir + "/out/trajectory.tum");
   int lines = 0;

@@ -9,7 +9,8 @@
 // (the RMSE over part of the flight, or none) ends the warnings.
 //
 // refine's keys: estimator ("batch"), wall_time_s, converged, termination,
-// iterations, initialization (none, filter or windows),
+// iterations, initialization (none, filter or windows), initialization_note
+// (what it did, or why the filter was not used; when it ran),
 // initialization_iterations, initial_cost, final_cost, keyframes, landmarks,
 // observations, dropped_observations, parameters, residuals, gauge, biases,
 // linear_solver, covariance_gauge (and covariance_shift, covariance_note when

@@ -40,6 +40,11 @@ struct SolveReport {
   // was close enough (or the options said so), else kFilter
   // (filter_initialization.h) or kWindows (alignment and growing windows).
   SmootherInitialization initialization = SmootherInitialization::kNone;
+  // What the initialisation did, or why the filter was not used: "initialised
+  // by the invariant EKF (biases random_walk, one pixel track in 4, a second
+  // pass from the first's biases, mean NIS 2.17, 1.1 s)", "windows: ...";
+  // empty when the start was kept.
+  std::string initialization_note;
   bool aligned = false;  // tilt and velocity aligned with the landmarks first
   std::vector<std::string> warnings;  // the initialisation's (the filter's start not aligned, ...)
   double evaluation_s = 0.0;
