@@ -143,7 +143,8 @@ const std::vector<Command>& Commands() {
        "    covariances of `obslam refine` are expressed;\n"
        "  - with biases estimated (--biases constant|random_walk), also the\n"
        "    tilt/accelerometer-bias pairs roll_accel_bias and pitch_accel_bias (free\n"
-       "    at constant attitude: held by the bias prior) and, with a constant bias,\n"
+       "    at constant attitude: held by the bias prior), the bias axes\n"
+       "    accel_bias_x..gyro_bias_z the data leave free, and, with a constant bias,\n"
        "    the match with the time-varying TOM with bias errors.",
        {"dataset", "gauge", "biases", "linear_solver", "pixel_landmarks", "robust_loss", "landmark_prior",
         "max_iterations", "threads", "at", "format", "pwcs_segment_s", "null_space", "rank_tol", "quiet"},

@@ -273,6 +273,37 @@ std::vector<GaugeEntry> TiltBiasEntries(SmootherProblem* p, const GaugeCoordinat
   return entries;
 }
 
+// The bias axes the data leave free (gauge_analysis.h): each carried by the
+// data null direction that moves the first bias block by a unit along it and
+// leaves the first state (its held directions, which have no columns, aside).
+std::vector<GaugeEntry> FreeBiasAxisEntries(SmootherProblem* p, const GaugeCoordinates& c, const Eigen::MatrixXd& N,
+                                            const std::vector<Fixer>& fixers, const std::vector<int>& held,
+                                            const GaugeOptions& options) {
+  std::vector<GaugeEntry> entries;
+  if (c.data.biases.empty() || c.data.biases.front().offset < 0) return entries;
+  std::vector<int> all = c.data.states.front().columns;  // (x_0, b_0): 15 coordinates
+  const std::vector<int>& bias_columns = c.data.biases.front().columns;
+  all.insert(all.end(), bias_columns.begin(), bias_columns.end());
+  NullSpaceColumns columns;
+  std::vector<Eigen::Index> kept;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (all[i] < 0) continue;
+    columns.first_state.push_back(all[i]);
+    kept.push_back(static_cast<Eigen::Index>(i));
+  }
+  for (GaugeDirection g : BiasDirections(c.states.front(), GravityNav(p->gravity()))) {
+    if (g.always_reported) continue;  // the tilt/bias pairs: TiltBiasEntries
+    const Eigen::VectorXd x0 = g.x0;
+    g.x0.resize(static_cast<Eigen::Index>(kept.size()));
+    for (std::size_t i = 0; i < kept.size(); ++i) g.x0[static_cast<Eigen::Index>(i)] = x0[kept[i]];
+    const GaugeMembership m = Membership(g, N, columns, options.angle_tolerance_rad);
+    if (m.free_dimensions == 0) continue;
+    const double weak = g.unit == std::string("m/s^2") ? options.weak_accel_bias_mps2 : options.weak_gyro_bias_rad_s;
+    entries.push_back(WholeProblemEntry(g.name, g.unit.c_str(), weak, m.directions.col(0), c, fixers, held));
+  }
+  return entries;
+}
+
 // Pixel tracks: the world scaled about the first camera centre
 // (gauge_directions.h's ScaleDirection) over every block: dp_k = p_k - p_0,
 // dv_k = v_k, psi = 0, dm = m - c_0, biases unchanged. Exactly null in the
@@ -385,6 +416,9 @@ StatusOr<GaugeReport> AnalyzeGauges(SmootherProblem* p, const GaugeOptions& opti
   if (c.bearing_only) report.gauges.push_back(ScaleEntry(p, c, fixers, held, options));
   if (report.bias_blocks > 0) {
     for (GaugeEntry& e : TiltBiasEntries(p, c, fixers, held, options)) report.gauges.push_back(std::move(e));
+    for (GaugeEntry& e : FreeBiasAxisEntries(p, c, report.data.basis, fixers, held, options)) {
+      report.gauges.push_back(std::move(e));
+    }
   }
   if (Status s = internal::CompareWithToms(p, c, report.data.basis, options, &report); !s.ok()) return s;
   report.seconds = Seconds(start);

@@ -5,6 +5,8 @@
 #include "obslam/diagnostics/gauge_report.h"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -306,6 +308,44 @@ TEST(GaugeAnalysis, NullSpacesThatDifferByDirectionsNearTheToleranceAgreeOnTheEx
   EXPECT_TRUE(j["tom_match_biases"]["agree_exact"].get<bool>());
   EXPECT_EQ(j["tom_match_biases"]["near_tolerance"]["count"].get<int>(), 2);
   EXPECT_FALSE(j["pwcs"].contains("near_tolerance"));
+}
+
+// With every landmark surveyed the data are the IMU alone, which leave every
+// bias axis free: each is listed, held by the bias prior and the surveyed
+// landmarks, at most at the prior's sigma. Where the landmarks are estimated
+// the data see the bias axes and none is listed.
+TEST(GaugeAnalysis, BiasAxesTheDataLeaveFreeAreListedWithWhatHoldsThem) {
+  SmootherOptions options;
+  options.progress = false;
+  options.biases = BiasMode::kConstant;
+  SimulationOptions exact;
+  exact.exact_initial = true;
+  const SimulatedDataset sim = SimulateDataset(LoadScenario("large-attitude-error").value(), exact).value();
+  auto p = SmootherProblem::Build(sim.dataset, options).value();
+  ASSERT_TRUE(Solve(options, p.get()).converged);
+  const GaugeReport r = AnalyzeGauges(p.get()).value();
+  const BiasPriorSpec prior = sim.dataset.config.bias_prior_or_default();
+  for (const char* name : {"accel_bias_x", "accel_bias_y", "accel_bias_z", "gyro_bias_x", "gyro_bias_y", "gyro_bias_z"}) {
+    const GaugeEntry* e = Find(r, name);
+    ASSERT_NE(e, nullptr) << name;
+    EXPECT_EQ(e->free_in_data, 1) << name;
+    EXPECT_EQ(e->status, GaugeStatus::kFixed) << name;
+    EXPECT_TRUE(FixedBy(*e, "the bias prior")) << name;
+    EXPECT_TRUE(FixedBy(*e, "the surveyed landmarks")) << name;
+    const bool accel = std::string(name).rfind("accel", 0) == 0;
+    EXPECT_EQ(e->unit, accel ? "m/s^2" : "rad/s") << name;
+    EXPECT_GT(e->std, 0.0) << name;
+    EXPECT_LE(e->std, std::sqrt(accel ? prior.accel_var : prior.gyro_var)) << name;
+  }
+
+  auto q = SmootherProblem::Build(SimulateDataset(Shortened("paper-case-2", 10.0), exact).value().dataset, options)
+               .value();
+  ASSERT_TRUE(Solve(options, q.get()).converged);
+  const GaugeReport rq = AnalyzeGauges(q.get()).value();
+  for (const char* name : {"accel_bias_x", "accel_bias_y", "accel_bias_z", "gyro_bias_x", "gyro_bias_y", "gyro_bias_z"}) {
+    EXPECT_EQ(Find(rq, name), nullptr) << name;
+  }
+  EXPECT_NE(Find(rq, "roll_accel_bias"), nullptr);
 }
 
 TEST(GaugeAnalysis, SummaryLineNamesTheSameGauges) {

@@ -43,7 +43,12 @@
 // C^T (g_n x a)): free, fixed or weakly fixed as above when the data leave
 // them free (constant attitude); otherwise fixed or, with a standard
 // deviation from the data alone above weak_rotation_rad, weakly fixed, the
-// data listed first in fixed_by with that standard deviation.
+// data listed first in fixed_by with that standard deviation. Then the bias
+// axes accel_bias_x..z, gyro_bias_x..z, each only when the data leave it
+// free: the null direction n = N a whose first state and first bias block
+// are (0, e_i) (gauge_directions.h's Membership over those 15 rows; the
+// other blocks as N has them), free, fixed or weakly fixed (above
+// weak_accel_bias_mps2 / weak_gyro_bias_rad_s) by the factors that see n.
 // TOM match: the data null space restricted to (x_0, landmarks) against the
 // null space of the time-varying TOM built at the same estimate and keyframe
 // times (time_varying_observability.h, from the keyframe states; bearing rows
@@ -77,6 +82,8 @@ struct GaugeOptions {
   double weak_rotation_rad = 1.0;
   double weak_velocity_mps = 1e2;
   double weak_scale = 0.1;  // relative (pixel tracks' scale entry)
+  double weak_accel_bias_mps2 = 1.0;    // bias axis entries
+  double weak_gyro_bias_rad_s = 0.1;
   bool compare_tom = true;
   bool compare_pwcs = true;
   bool linear_model = true;

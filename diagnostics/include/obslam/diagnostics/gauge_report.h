@@ -28,7 +28,8 @@
 // they do not apply (held, observable, free). With bias blocks the gauges also
 // list roll_accel_bias and pitch_accel_bias (gauge_analysis.cc's
 // TiltBiasEntries: what holds the tilt/accelerometer-bias pairs, the data's
-// own standard deviation first when they see them).
+// own standard deviation first when they see them), then the bias axes
+// accel_bias_x..gyro_bias_z the data leave free.
 
 #include <string>
 
