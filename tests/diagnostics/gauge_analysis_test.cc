@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -244,6 +246,20 @@ TEST(GaugeAnalysis, TheTiltBiasPairsAreHeldByThePriorsAtConstantAttitudeAndByThe
   }
 }
 
+// The scenario simulated from its exact initial state (seed) and solved with
+// a constant bias estimated.
+std::unique_ptr<SmootherProblem> SolvedWithConstantBias(const Scenario& scenario, std::uint64_t seed = 1) {
+  SmootherOptions options;
+  options.progress = false;
+  options.biases = BiasMode::kConstant;
+  SimulationOptions exact;
+  exact.exact_initial = true;
+  exact.seed = seed;
+  auto p = SmootherProblem::Build(SimulateDataset(scenario, exact).value().dataset, options).value();
+  EXPECT_TRUE(Solve(options, p.get()).converged) << scenario.name;
+  return p;
+}
+
 // At the solution of a noisy constant-attitude flight the estimate's attitude
 // errors make the tilt/accelerometer-bias pairs weakly observable in the data
 // Jacobian and in the TOM at the estimate, at different levels relative to
@@ -253,15 +269,7 @@ TEST(GaugeAnalysis, TheTiltBiasPairsAreHeldByThePriorsAtConstantAttitudeAndByThe
 // Jacobian's exact ones, and the exact null spaces agree. Directions at
 // rounding (the PWCS TOM's spurious yaw) are not excused so.
 TEST(GaugeAnalysis, NullSpacesThatDifferByDirectionsNearTheToleranceAgreeOnTheExactOnes) {
-  SmootherOptions options;
-  options.progress = false;
-  options.biases = BiasMode::kConstant;
-  SimulationOptions exact;
-  exact.exact_initial = true;
-  exact.seed = 3;
-  SimulatedDataset sim = SimulateDataset(Shortened("paper-case-2", 10.0), exact).value();
-  auto p = SmootherProblem::Build(sim.dataset, options).value();
-  ASSERT_TRUE(Solve(options, p.get()).converged);
+  const std::unique_ptr<SmootherProblem> p = SolvedWithConstantBias(Shortened("paper-case-2", 10.0), 3);
   const GaugeReport r = AnalyzeGauges(p.get()).value();
   const Eigen::VectorXd s = r.data.smallest_singular_values / r.data.sigma_max;
   ASSERT_GE(s.size(), 7);
@@ -315,16 +323,9 @@ TEST(GaugeAnalysis, NullSpacesThatDifferByDirectionsNearTheToleranceAgreeOnTheEx
 // landmarks, at most at the prior's sigma. Where the landmarks are estimated
 // the data see the bias axes and none is listed.
 TEST(GaugeAnalysis, BiasAxesTheDataLeaveFreeAreListedWithWhatHoldsThem) {
-  SmootherOptions options;
-  options.progress = false;
-  options.biases = BiasMode::kConstant;
-  SimulationOptions exact;
-  exact.exact_initial = true;
-  const SimulatedDataset sim = SimulateDataset(LoadScenario("large-attitude-error").value(), exact).value();
-  auto p = SmootherProblem::Build(sim.dataset, options).value();
-  ASSERT_TRUE(Solve(options, p.get()).converged);
+  const std::unique_ptr<SmootherProblem> p = SolvedWithConstantBias(LoadScenario("large-attitude-error").value());
   const GaugeReport r = AnalyzeGauges(p.get()).value();
-  const BiasPriorSpec prior = sim.dataset.config.bias_prior_or_default();
+  const BiasPriorSpec prior = p->dataset().config.bias_prior_or_default();
   for (const char* name : {"accel_bias_x", "accel_bias_y", "accel_bias_z", "gyro_bias_x", "gyro_bias_y", "gyro_bias_z"}) {
     const GaugeEntry* e = Find(r, name);
     ASSERT_NE(e, nullptr) << name;
@@ -338,9 +339,7 @@ TEST(GaugeAnalysis, BiasAxesTheDataLeaveFreeAreListedWithWhatHoldsThem) {
     EXPECT_LE(e->std, std::sqrt(accel ? prior.accel_var : prior.gyro_var)) << name;
   }
 
-  auto q = SmootherProblem::Build(SimulateDataset(Shortened("paper-case-2", 10.0), exact).value().dataset, options)
-               .value();
-  ASSERT_TRUE(Solve(options, q.get()).converged);
+  const std::unique_ptr<SmootherProblem> q = SolvedWithConstantBias(Shortened("paper-case-2", 10.0));
   const GaugeReport rq = AnalyzeGauges(q.get()).value();
   for (const char* name : {"accel_bias_x", "accel_bias_y", "accel_bias_z", "gyro_bias_x", "gyro_bias_y", "gyro_bias_z"}) {
     EXPECT_EQ(Find(rq, name), nullptr) << name;
