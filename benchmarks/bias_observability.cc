@@ -246,7 +246,9 @@ int Main() {
         }
         row.push_back(RefineIterations(d.value(), biases, &failures));
         ++runs;
-        if (biases == BiasMode::kConstant && exact) against_tom = JacobianAgainstTom(d.value(), &tom_agreed, &tom_agreed_exact);
+        if (biases == BiasMode::kConstant && exact) {
+          against_tom = JacobianAgainstTom(d.value(), &tom_agreed, &tom_agreed_exact);
+        }
       }
     }
     row.push_back(against_tom);

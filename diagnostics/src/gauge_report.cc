@@ -135,7 +135,6 @@ std::string PosedLine(const PosedNullSpace& n, const NullSpaceDescription& d) {
   return line + WeakLines(n.weak, true);
 }
 
-// Indented, or empty when the comparison was not asked for.
 // "near the tolerance: the Jacobian's 2 further null directions ..."
 std::string NearToleranceText(const TomComparison::NearTolerance& n) {
   std::string values;
@@ -147,6 +146,7 @@ std::string NearToleranceText(const TomComparison::NearTolerance& n) {
          " above its exact ones: weakly observable at this estimate, null by the rank tolerance only";
 }
 
+// Indented, or empty when the comparison was not asked for.
 std::string ComparisonLine(const char* what, const TomComparison& c) {
   if (!c.computed) return c.skipped.empty() ? "" : "  " + std::string(what) + ": not compared (" + c.skipped + ")\n";
   std::string line = "  " + std::string(what) + ": " + c.against + "\n";

@@ -243,8 +243,7 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std
                         "constant attitude the solve may walk far along the tilt/accelerometer-bias pairs");
   }
   *note = "initialised by the " + ToString(r.options.variant) + " EKF (biases " +
-          ToString(r.options.biases.value_or(BiasMode::kNone)) + TracksUsed(stride) +
-          second_pass + ", mean NIS " +
+          ToString(r.options.biases.value_or(BiasMode::kNone)) + TracksUsed(stride) + second_pass + ", mean NIS " +
           std::to_string(mean_nis) + ", " + std::to_string(pass_s) + " s)";
   return true;
 }

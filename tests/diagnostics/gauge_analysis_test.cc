@@ -290,7 +290,7 @@ TEST(GaugeAnalysis, NullSpacesThatDifferByDirectionsNearTheToleranceAgreeOnTheEx
   EXPECT_LT(c.max_principal_angle_rad, kSubspacesAgreeRad);
   EXPECT_FALSE(c.agree);
   EXPECT_TRUE(c.agree_exact);
-  EXPECT_TRUE(c.differences.empty() || c.differences.front().find("differ") == std::string::npos);
+  EXPECT_TRUE(c.differences.empty()) << c.differences.front();
   EXPECT_EQ(c.near_tolerance.count, 2);
   EXPECT_EQ(c.near_tolerance.in, "the Jacobian");
   ASSERT_EQ(c.near_tolerance.singular_values.size(), 2);
