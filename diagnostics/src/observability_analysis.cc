@@ -35,16 +35,18 @@ SubspaceAnalysis Describe(RankResult rank, TomMethod method, int rows, const Sta
   return a;
 }
 
+// The method for a TOM of `rows` rows over `layout`: kAuto is dense up to
+// kMaxDenseEntries entries.
+TomMethod Resolve(TomMethod method, double rows, const StateLayout& layout) {
+  if (method != TomMethod::kAuto) return method;
+  return rows * layout.columns() <= kMaxDenseEntries ? TomMethod::kDense : TomMethod::kEliminated;
+}
+
 // Rank and null space of the TOM whose rows `generate` streams into a sink
-// (V = 9 vehicle columns, or 15 with the bias errors).
+// (V = 9 vehicle columns, or 15 with the bias errors), by `method` (resolved).
 template <int V = kVehicleErrorDim, typename Generate>
-SubspaceAnalysis AnalyzeTom(const Generate& generate, double rows, const StateLayout& layout,
-                            const std::vector<GaugeDirection>& dictionary,
-                            const ObservabilityOptions& options) {
-  TomMethod method = options.method;
-  if (method == TomMethod::kAuto) {
-    method = rows * layout.columns() <= kMaxDenseEntries ? TomMethod::kDense : TomMethod::kEliminated;
-  }
+SubspaceAnalysis AnalyzeTom(const Generate& generate, TomMethod method, const StateLayout& layout,
+                            const std::vector<GaugeDirection>& dictionary, const ObservabilityOptions& options) {
   if (method == TomMethod::kDense) {
     BasicDenseTom<V> tom(layout.num_landmarks());
     generate(&tom);
@@ -110,7 +112,9 @@ void SetLandmarks(const std::vector<int>& ids, const std::vector<std::vector<int
   }
 }
 
-// The PWCS analysis of a model: a LOM per segment, then the TOM.
+// The PWCS analysis of a model: a LOM per segment, then the TOM. The LOMs
+// take the TOM's method: for a large flight, a hundred dense SVDs of LOMs
+// with tens of landmarks would cost more than the rest of the analysis.
 void AnalyzePwcs(const PwcsModel& pwcs, const std::vector<double>& segment_start_s, const StateLayout& layout,
                  const std::vector<GaugeDirection>& dictionary, const ObservabilityOptions& options,
                  ObservabilityReport* report) {
@@ -119,9 +123,12 @@ void AnalyzePwcs(const PwcsModel& pwcs, const std::vector<double>& segment_start
   pwcs_options.transition = options.transition;
   pwcs_options.sign = options.sign;
   double pwcs_rows = 0.0;
+  for (const PwcsSegment& seg : pwcs.segments) {
+    pwcs_rows += 3.0 * (pwcs_options.max_power + 1) * static_cast<double>(seg.seen.size());
+  }
+  const TomMethod method = Resolve(options.method, pwcs_rows, layout);
   for (std::size_t j = 0; j < pwcs.segments.size(); ++j) {
     const PwcsSegment& seg = pwcs.segments[j];
-    pwcs_rows += 9.0 * static_cast<double>(seg.seen.size());
     SegmentLom lom;
     lom.index = static_cast<int>(j) + 1;
     lom.start_s = segment_start_s[j];
@@ -133,12 +140,11 @@ void AnalyzePwcs(const PwcsModel& pwcs, const std::vector<double>& segment_start
     NavState at_start;
     at_start.p_n = seg.p_start_n;
     at_start.v_n = seg.v_start_n;
-    const Eigen::MatrixXd Q = PwcsLocalObservabilityMatrix(pwcs, static_cast<int>(j), pwcs_options);
-    lom.lom = Describe(ComputeNumericalRank(Q, options.rank), TomMethod::kDense, static_cast<int>(Q.rows()), local,
-                       GaugeDictionary(local, at_start), options);
+    lom.lom = AnalyzeTom([&](TomRows* sink) { AppendPwcsLomRows(pwcs, static_cast<int>(j), pwcs_options, sink); },
+                         method, local, GaugeDictionary(local, at_start), options);
     report->segments.push_back(std::move(lom));
   }
-  report->pwcs = AnalyzeTom([&](TomRows* sink) { AppendPwcsTomRows(pwcs, pwcs_options, sink); }, pwcs_rows, layout,
+  report->pwcs = AnalyzeTom([&](TomRows* sink) { AppendPwcsTomRows(pwcs, pwcs_options, sink); }, method, layout,
                             dictionary, options);
   report->null_space_angle_rad =
       MaxPrincipalAngle(report->pwcs.rank.null_space, report->time_varying.rank.null_space);
@@ -194,8 +200,8 @@ void AnalyzeBiases(const Generate& generate, const StateLayout& layout, const Na
   std::vector<GaugeDirection> dictionary = GaugeDictionary(biased, x0);
   for (GaugeDirection& g : BiasDirections(x0, g_n)) dictionary.push_back(std::move(g));
   report->has_biases = true;
-  report->biased = AnalyzeTom<kBiasedVehicleErrorDim>(generate, 3.0 * static_cast<double>(report->observations),
-                                                      biased, dictionary, options);
+  const TomMethod method = Resolve(options.method, 3.0 * static_cast<double>(report->observations), biased);
+  report->biased = AnalyzeTom<kBiasedVehicleErrorDim>(generate, method, biased, dictionary, options);
   const NullSpaceColumns columns = NullSpaceColumns::Of(biased);
   for (const GaugeDirection& g : dictionary) {
     const GaugeMembership m = Membership(g, report->biased.rank.null_space, columns, options.angle_tolerance_rad);
@@ -289,7 +295,8 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const Scenario& scenario,
       [&](TomRows* sink) {
         AppendTimeVaryingTomRows(trajectory, landmarks_n, schedule, options.sign, sink);
       },
-      3.0 * static_cast<double>(schedule.num_observations), layout, dictionary, options);
+      Resolve(options.method, 3.0 * static_cast<double>(schedule.num_observations), layout), layout, dictionary,
+      options);
   if (options.biases) {
     AnalyzeBiases(
         [&](BiasedTomRows* sink) {
@@ -357,7 +364,8 @@ StatusOr<ObservabilityReport> AnalyzeObservability(const ObservedFlight& flight,
       [&](TomRows* sink) {
         AppendTimeVaryingTomRows(flight.first, flight.epochs, flight.landmarks_n, flight.g_n, options.sign, sink);
       },
-      (bearings ? 2.0 : 3.0) * static_cast<double>(report.observations), layout, dictionary, options);
+      Resolve(options.method, (bearings ? 2.0 : 3.0) * static_cast<double>(report.observations), layout), layout,
+      dictionary, options);
   if (options.biases) {
     AnalyzeBiases(
         [&](BiasedTomRows* sink) {

@@ -29,21 +29,38 @@ Eigen::MatrixXd PwcsLocalObservabilityMatrix(const PwcsModel& model, int segment
   return Q;
 }
 
-void AppendPwcsTomRows(const PwcsModel& model, const PwcsOptions& options, TomRows* sink) {
+namespace {
+
+// Segment seg's rows at the transition Phi = Phi_{0->j}: H_cj F_j^k Phi for
+// every landmark c it sees, the k = 0 block with landmark index landmark(c).
+template <typename LandmarkIndex>
+void AppendSegmentRows(const PwcsModel& model, const PwcsSegment& seg, const Matrix9d& Phi,
+                       const PwcsOptions& options, const LandmarkIndex& landmark, TomRows* sink) {
   CHECK_GE(options.max_power, 0);
+  const Matrix9d F = ErrorDynamics(seg.f_n);
+  for (std::size_t i = 0; i < seg.seen.size(); ++i) {
+    const int c = seg.seen[i];
+    const Eigen::Vector3d r = model.landmarks_n[static_cast<std::size_t>(c)] - seg.p_start_n;
+    Matrix39d HFk = RelativePositionJacobianVehicle(r, options.sign);
+    sink->AddLandmarkRows(landmark(c, static_cast<int>(i)), HFk * Phi);
+    for (int k = 1; k <= options.max_power; ++k) {
+      HFk = HFk * F;
+      sink->AddVehicleRows(HFk * Phi);
+    }
+  }
+}
+
+}  // namespace
+
+void AppendPwcsLomRows(const PwcsModel& model, int segment, const PwcsOptions& options, TomRows* sink) {
+  AppendSegmentRows(model, model.segments.at(static_cast<std::size_t>(segment)), Matrix9d::Identity(), options,
+                    [](int /*c*/, int i) { return i; }, sink);
+}
+
+void AppendPwcsTomRows(const PwcsModel& model, const PwcsOptions& options, TomRows* sink) {
   Matrix9d Phi = Matrix9d::Identity();  // Phi_{0->j}
   for (const PwcsSegment& seg : model.segments) {
-    const Matrix9d F = ErrorDynamics(seg.f_n);
-    for (int c : seg.seen) {
-      const Eigen::Vector3d r = model.landmarks_n[static_cast<std::size_t>(c)] - seg.p_start_n;
-      Matrix39d HFk = RelativePositionJacobianVehicle(r, options.sign);
-      sink->AddLandmarkRows(c, HFk * Phi);
-      // The landmark block of H F^k is zero for k >= 1: vehicle rows only.
-      for (int k = 1; k <= options.max_power; ++k) {
-        HFk = HFk * F;
-        sink->AddVehicleRows(HFk * Phi);
-      }
-    }
+    AppendSegmentRows(model, seg, Phi, options, [](int c, int /*i*/) { return c; }, sink);
     Phi = ErrorTransition(seg.f_n, seg.duration_s, options.transition) * Phi;
   }
 }

@@ -1,6 +1,10 @@
 #include "obslam/diagnostics/observability_analysis.h"
 
+#include <random>
+
 #include <gtest/gtest.h>
+
+#include "obslam/diagnostics/subspace.h"
 
 #include "obslam/diagnostics/observability_report.h"
 #include "scenario_fixtures.h"
@@ -86,6 +90,37 @@ TEST(ObservabilityAnalysis, AutoMethodEliminatesLandmarksOnLargeProblems) {
   const ObservabilityReport r = AnalyzeObservability(s, {}).value();
   EXPECT_EQ(r.time_varying.method, TomMethod::kEliminated);
   EXPECT_EQ(r.time_varying.rank.nullity(), 4 + 3 * 60);
+}
+
+TEST(ObservabilityAnalysis, LomsWithTheLandmarksEliminatedMatchTheDenseLoms) {
+  // Random flights, some with landmarks no segment sees, and a segment that
+  // sees nothing (its LOM has no rows: nullity 9).
+  std::mt19937 rng(29);
+  std::vector<Scenario> flights;
+  for (int trial = 0; trial < 8; ++trial) flights.push_back(testing::RandomScenario(rng, trial % 2));
+  flights[0].visibility->back().clear();
+  for (const Scenario& s : flights) {
+    ObservabilityOptions dense_options;
+    dense_options.method = TomMethod::kDense;
+    ObservabilityOptions eliminated_options;
+    eliminated_options.method = TomMethod::kEliminated;
+    const ObservabilityReport dense = AnalyzeObservability(s, dense_options).value();
+    const ObservabilityReport eliminated = AnalyzeObservability(s, eliminated_options).value();
+    ASSERT_EQ(dense.segments.size(), eliminated.segments.size());
+    for (std::size_t j = 0; j < dense.segments.size(); ++j) {
+      const SubspaceAnalysis& d = dense.segments[j].lom;
+      const SubspaceAnalysis& e = eliminated.segments[j].lom;
+      EXPECT_EQ(e.method, TomMethod::kEliminated);
+      EXPECT_EQ(e.rows, d.rows) << "segment " << j;
+      EXPECT_EQ(e.rank.columns, d.rank.columns);
+      EXPECT_EQ(e.rank.rank, d.rank.rank) << "segment " << j;
+      ASSERT_EQ(e.rank.null_space.cols(), d.rank.null_space.cols()) << "segment " << j;
+      EXPECT_LT(MaxPrincipalAngle(e.rank.null_space, d.rank.null_space), 1e-8) << "segment " << j;
+      EXPECT_EQ(e.null_space.gauges, d.null_space.gauges) << "segment " << j;
+      EXPECT_EQ(e.modes.named, d.modes.named) << "segment " << j;
+    }
+    EXPECT_EQ(eliminated.segments.back().lom.rank.nullity() == 9, s.visibility->back().empty());
+  }
 }
 
 TEST(ObservabilityAnalysis, TextReportSaysWhereTheyDisagree) {

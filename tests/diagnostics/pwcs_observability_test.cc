@@ -1,6 +1,10 @@
 #include "obslam/diagnostics/pwcs_observability.h"
 
+#include <random>
+
 #include <gtest/gtest.h>
+
+#include "obslam/diagnostics/dense_tom.h"
 
 #include "obslam/diagnostics/numerical_rank.h"
 #include "obslam/diagnostics/observable_modes.h"
@@ -89,6 +93,26 @@ TEST(PwcsObservability, FrozenGeometryDoesNotAnnihilateTheYawDirection) {
     const Eigen::MatrixXd Q = in.DensePwcs();
     const Eigen::VectorXd n = testing::YawNullVector(in.scenario);
     EXPECT_GT(testing::ScaledResidual(Q, n), 1e-6) << "case " << c;
+  }
+}
+
+TEST(PwcsObservability, StreamedLomRowsAreTheLomsRows) {
+  // The same rows in another order: equal Gram matrices Q^T Q, and as many rows.
+  std::mt19937 rng(17);
+  std::vector<TomInputs> flights;
+  for (int c = 1; c <= 4; ++c) flights.emplace_back(PaperCase(c));
+  for (int trial = 0; trial < 6; ++trial) flights.emplace_back(testing::RandomScenario(rng, trial % 2));
+  for (const TomInputs& in : flights) {
+    for (int j = 0; j < static_cast<int>(in.pwcs.segments.size()); ++j) {
+      const Eigen::MatrixXd Q = PwcsLocalObservabilityMatrix(in.pwcs, j, {});
+      DenseTom streamed(static_cast<int>(in.pwcs.segments[static_cast<std::size_t>(j)].seen.size()));
+      AppendPwcsLomRows(in.pwcs, j, {}, &streamed);
+      const Eigen::MatrixXd S = streamed.Matrix();
+      ASSERT_EQ(S.rows(), Q.rows()) << in.scenario.name << " segment " << j;
+      ASSERT_EQ(S.cols(), Q.cols());
+      const Eigen::MatrixXd G = Q.transpose() * Q;
+      EXPECT_LT((S.transpose() * S - G).norm(), 1e-12 * G.norm()) << in.scenario.name << " segment " << j;
+    }
   }
 }
 

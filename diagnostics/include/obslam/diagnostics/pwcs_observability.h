@@ -42,6 +42,12 @@ struct PwcsOptions {
 Eigen::MatrixXd PwcsLocalObservabilityMatrix(const PwcsModel& model, int segment,
                                              const PwcsOptions& options);
 
+// Streams the rows of Q_j into `sink`, landmark c of the seen list as
+// landmark c: H_cj F_j^k, with the identity of dm_c for k = 0 (the landmark
+// block of H F^k vanishes for k >= 1). The same rows as
+// PwcsLocalObservabilityMatrix, grouped by landmark instead of by power.
+void AppendPwcsLomRows(const PwcsModel& model, int segment, const PwcsOptions& options, TomRows* sink);
+
 // Streams the TOM rows into `sink`.
 void AppendPwcsTomRows(const PwcsModel& model, const PwcsOptions& options, TomRows* sink);
 
