@@ -1,5 +1,6 @@
 #include "obslam/diagnostics/landmark_eliminated_tom.h"
 
+#include <cmath>
 #include <vector>
 
 #include <Eigen/SVD>
@@ -22,11 +23,26 @@ void BasicLandmarkEliminatedTom<V>::AddVehicleRows(const VehicleRows& A) {
 }
 
 template <int V>
+typename BasicLandmarkEliminatedTom<V>::MatrixB BasicLandmarkEliminatedTom<V>::LandmarkFactor::Factor() const {
+  if (general) return R;
+  const double root_n = std::sqrt(static_cast<double>(blocks));
+  MatrixB F = MatrixB::Zero();
+  F.template topLeftCorner<3, 3>().diagonal().setConstant(root_n);
+  F.template topRightCorner<3, V>() = root_n * mean;
+  F.template bottomRightCorner<V, V>() = R_centred;
+  return F;
+}
+
+template <int V>
 template <int kRows>
 void BasicLandmarkEliminatedTom<V>::AddRows(int landmark, const Eigen::Matrix<double, kRows, kBlock>& rows) {
   CHECK(landmark >= 0 && landmark < static_cast<int>(landmarks_.size())) << "landmark index " << landmark;
   column_sq_norms_ += rows.template rightCols<V>().colwise().squaredNorm().transpose();
   LandmarkFactor& f = landmarks_[static_cast<std::size_t>(landmark)];
+  if (!f.general) {
+    f.R = f.Factor();
+    f.general = true;
+  }
   Eigen::Matrix<double, kRows, kBlock> B = rows;
   internal::AddRowsToTriangular(&f.R, B);
   ++f.blocks;
@@ -35,10 +51,23 @@ void BasicLandmarkEliminatedTom<V>::AddRows(int landmark, const Eigen::Matrix<do
 
 template <int V>
 void BasicLandmarkEliminatedTom<V>::AddLandmarkRows(int landmark, const LandmarkRows& A) {
-  Eigen::Matrix<double, 3, kBlock> B;
-  B.template leftCols<3>().setIdentity();
-  B.template rightCols<V>() = A;
-  AddRows<3>(landmark, B);
+  CHECK(landmark >= 0 && landmark < static_cast<int>(landmarks_.size())) << "landmark index " << landmark;
+  LandmarkFactor& f = landmarks_[static_cast<std::size_t>(landmark)];
+  if (f.general) {
+    Eigen::Matrix<double, 3, kBlock> B;
+    B.template leftCols<3>().setIdentity();
+    B.template rightCols<V>() = A;
+    AddRows<3>(landmark, B);
+    return;
+  }
+  column_sq_norms_ += A.colwise().squaredNorm().transpose();
+  const double n = static_cast<double>(f.blocks);
+  const LandmarkRows delta = A - f.mean;
+  LandmarkRows B = std::sqrt(n / (n + 1.0)) * delta;
+  if (f.blocks > 0) internal::AddRowsToTriangular(&f.R_centred, B);
+  f.mean += delta / (n + 1.0);
+  ++f.blocks;
+  rows_ += 3;
 }
 
 template <int V>
@@ -89,10 +118,11 @@ RankResult BasicLandmarkEliminatedTom<V>::Analyze(const RankOptions& options) co
     const LandmarkFactor& f = landmarks_[l];
     if (f.blocks == 0) continue;
     ++observed;
-    eliminated[l] = Eliminate<V>(f.R, options);
+    const MatrixB R_l = f.Factor();
+    eliminated[l] = Eliminate<V>(R_l, options);
     landmark_rank += eliminated[l].kept;
     free_depths += 3 - eliminated[l].kept;
-    MatrixV R22 = f.R.template bottomRightCorner<V, V>();
+    MatrixV R22 = R_l.template bottomRightCorner<V, V>();
     internal::AddRowsToTriangular(&R, R22);
     Eigen::Matrix<double, Eigen::Dynamic, V> x_rows = eliminated[l].x_rows;
     internal::AddRowsToTriangular(&R, x_rows);

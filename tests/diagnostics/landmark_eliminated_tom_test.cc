@@ -48,6 +48,58 @@ TEST(LandmarkEliminatedTom, MatchesDensePathOnRandomFlightsWithUnseenLandmarks) 
   }
 }
 
+TEST(LandmarkEliminatedTom, LandmarksMixingRelativePositionAndBearingRowsMatchTheDensePath) {
+  // Relative-position blocks keep a landmark's factor in closed form; a
+  // bearing block turns it into the general factor. Any order of the two, a
+  // landmark seen once, one seen by bearings only, one never seen, and one
+  // null direction through the vehicle and the landmarks: every block of
+  // landmark l maps x_null to the same c_l, so (x_null, dm_l = -c_l) is null.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g;
+  const auto random = [&](auto m) {
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = g(rng);
+    return m;
+  };
+  for (int trial = 0; trial < 10; ++trial) {
+    const int landmarks = 5;
+    DenseTom dense(landmarks);
+    LandmarkEliminatedTom fast(landmarks);
+    const Eigen::Matrix<double, 9, 1> x_null = random(Eigen::Matrix<double, 9, 1>());
+    const auto rows_mapping_null_to = [&](const Eigen::Vector3d& c) {
+      const Eigen::Matrix<double, 3, 9> A = random(Eigen::Matrix<double, 3, 9>());
+      return Eigen::Matrix<double, 3, 9>(A - (A * x_null - c) * x_null.transpose() / x_null.squaredNorm());
+    };
+    Eigen::VectorXd n = Eigen::VectorXd::Zero(9 + 3 * landmarks);
+    n.head<9>() = x_null;
+    const std::vector<std::string> kinds = {"rrbrr", "brrbr", "r", "bbb", ""};
+    for (int l = 0; l < landmarks; ++l) {
+      const Eigen::Vector3d c = random(Eigen::Vector3d());
+      if (!kinds[static_cast<std::size_t>(l)].empty()) n.segment<3>(9 + 3 * l) = -c;
+      for (char kind : kinds[static_cast<std::size_t>(l)]) {
+        const Eigen::Matrix<double, 3, 9> A = rows_mapping_null_to(c);
+        if (kind == 'r') {
+          dense.AddLandmarkRows(l, A);
+          fast.AddLandmarkRows(l, A);
+        } else {
+          const Eigen::Matrix<double, 2, 3> M = random(Eigen::Matrix<double, 2, 3>());
+          dense.AddBearingRows(l, M, A);
+          fast.AddBearingRows(l, M, A);
+        }
+      }
+    }
+    const Eigen::Matrix<double, 3, 9> V = rows_mapping_null_to(Eigen::Vector3d::Zero());
+    dense.AddVehicleRows(V);
+    fast.AddVehicleRows(V);
+    ASSERT_EQ(fast.rows(), dense.rows());
+    const std::string what = "trial " + std::to_string(trial);
+    const RankResult r = fast.Analyze({});
+    ExpectSameAsDense(dense.Matrix(), r, what);
+    // The null space: n and the never-seen landmark's three axes.
+    ASSERT_EQ(r.nullity(), 1 + 3) << what;
+    EXPECT_LT(MaxPrincipalAngle(n.normalized(), r.null_space), 1e-8) << what;
+  }
+}
+
 TEST(LandmarkEliminatedTom, SingularValuesAreThoseOfTheProjectedMatrix) {
   // Reduced singular values equal those of the explicit projection of the
   // x0 columns orthogonal to the landmark columns, with the full-matrix scales.

@@ -9,6 +9,11 @@
 // columns (x0, dm_l), x0 of V columns (tom_rows.h). A QR factor of them, kept
 // as one (3 + V) x (3 + V) upper-triangular R_l = [R11 R12; 0 R22] (dm_l
 // columns first), is updated with each block by Householder reflections.
+// While a landmark has relative-position rows only, its factor is known in
+// closed form from n blocks, their mean A_bar and the factor R_c of the
+// centred rows A_i - A_bar: R11 = sqrt(n) I, R12 = sqrt(n) A_bar, R22 = R_c,
+// and a block updates R_c by the V-column rows sqrt(n / (n + 1)) (A - A_bar)
+// (Welford's update in factored form) instead of 3 + V columns.
 // Eliminating dm_l: with R11 = U S W^T, the rows U^T [R11 R12] = [S W^T |
 // U^T R12] fix w_i^T dm_l = -u_i^T R12 x / s_i where s_i is above the rank
 // rule (numerical_rank.h, relative to s_1), and where it is not (a landmark
@@ -56,9 +61,17 @@ class BasicLandmarkEliminatedTom final : public BasicTomRows<kVehicleDim> {
   static constexpr int kBlock = 3 + kVehicleDim;
   using MatrixV = Eigen::Matrix<double, kVehicleDim, kVehicleDim>;
   using MatrixB = Eigen::Matrix<double, kBlock, kBlock>;
+  // Invariant: with general == false, R is unused and the factor is
+  // (blocks, mean, R_centred) as in the header comment; with general == true,
+  // R is the factor and mean, R_centred are unused.
   struct LandmarkFactor {
-    MatrixB R = MatrixB::Zero();
     int blocks = 0;
+    bool general = false;
+    Eigen::Matrix<double, 3, kVehicleDim> mean = Eigen::Matrix<double, 3, kVehicleDim>::Zero();
+    MatrixV R_centred = MatrixV::Zero();
+    MatrixB R = MatrixB::Zero();
+    // The (3 + V) factor, from either form.
+    MatrixB Factor() const;
   };
   template <int kRows>
   void AddRows(int landmark, const Eigen::Matrix<double, kRows, kBlock>& rows);
