@@ -1,7 +1,8 @@
 // Observability analysis at scale: a 1,000 s flight with a 25 Hz camera, 1,000
 // landmarks (about 20 in view at a time) and a new specific force every 10 s.
-// Target (issue 2): the whole analysis (PWCS LOMs and TOM, time-varying TOM,
-// null spaces, gauge table) under 2 s and 200 MB peak on one core.
+// Target: the whole analysis (observation schedule, PWCS LOMs and TOM,
+// time-varying TOM, null spaces, observable modes, gauge table) within 0.3 s
+// and 200 MB peak on one core.
 // Then, on small flights, the landmark-eliminated path against the dense SVD.
 //
 //   build/benchmarks/observability_scale [--runs=5] [--duration_s=1000] [--landmarks=1000]
@@ -48,7 +49,7 @@ void LargeFlight() {
     return;
   }
   const ObservabilityReport& r = report.value();
-  std::printf("analysis: median %.3f s over %d runs (target < 2 s); peak RSS %.0f MB "
+  std::printf("analysis: median %.3f s over %d runs (target <= 0.3 s); peak RSS %.0f MB "
               "(%.0f MB before the analysis; target < 200 MB)\n",
               seconds, FLAGS_runs, PeakRssMb(), rss_before);
   std::printf("  PWCS TOM:         %s, %d rows, rank %d of %d, nullity %d, gap %.2g\n",

@@ -12,6 +12,38 @@ bool InCone(const Eigen::Vector3d& axis_b, double cos_half_angle, const Eigen::V
   const double norm = y_b.norm();
   return norm > 0.0 && axis_b.dot(y_b) >= cos_half_angle * norm;
 }
+
+// The landmarks' nav-frame coordinates as arrays, for InCone over all of
+// them at once (the cost of a schedule is epochs x landmarks of these tests).
+class LandmarkArrays {
+ public:
+  explicit LandmarkArrays(const std::vector<LandmarkSpec>& landmarks)
+      : x_(landmarks.size()), y_(landmarks.size()), z_(landmarks.size()),
+        margin_(landmarks.size()), squared_norm_(landmarks.size()) {
+    for (std::size_t l = 0; l < landmarks.size(); ++l) {
+      x_[static_cast<Eigen::Index>(l)] = landmarks[l].m_n.x();
+      y_[static_cast<Eigen::Index>(l)] = landmarks[l].m_n.y();
+      z_[static_cast<Eigen::Index>(l)] = landmarks[l].m_n.z();
+    }
+  }
+
+  // The indices of the landmarks m with r = m - p_n in the cone about axis_n:
+  // InCone without the square root or a data-dependent branch, as
+  // dot |dot| >= cos |cos| |r|^2 (dot = axis . r; r != 0).
+  void AppendInCone(const Eigen::Vector3d& p_n, const Eigen::Vector3d& axis_n, double cos_half_angle,
+                    std::vector<int>* seen) {
+    squared_norm_ = (x_ - p_n.x()).square() + (y_ - p_n.y()).square() + (z_ - p_n.z()).square();
+    margin_ = axis_n.x() * (x_ - p_n.x()) + axis_n.y() * (y_ - p_n.y()) + axis_n.z() * (z_ - p_n.z());
+    margin_ = margin_ * margin_.abs() - cos_half_angle * std::abs(cos_half_angle) * squared_norm_;
+    for (Eigen::Index l = 0; l < x_.size(); ++l) {
+      if (margin_[l] >= 0.0 && squared_norm_[l] > 0.0) seen->push_back(static_cast<int>(l));
+    }
+  }
+
+ private:
+  Eigen::ArrayXd x_, y_, z_;
+  Eigen::ArrayXd margin_, squared_norm_;  // scratch
+};
 }  // namespace
 
 bool InFieldOfView(const CameraSpec& camera, const Eigen::Vector3d& y_b) {
@@ -60,6 +92,7 @@ StatusOr<ObservationSchedule> BuildObservationSchedule(const Scenario& scenario,
 
   const double cos_half_angle =
       scenario.camera.fov_half_angle_rad ? std::cos(*scenario.camera.fov_half_angle_rad) : 2.0;
+  LandmarkArrays landmarks_n(scenario.landmarks);
   ObservationSchedule schedule;
   schedule.epochs.reserve(num_epochs);
   for (TimeNs t = start; t < end; t += period) {
@@ -81,12 +114,7 @@ StatusOr<ObservationSchedule> BuildObservationSchedule(const Scenario& scenario,
     } else {
       // In the nav frame: axis_b . (C^T r) = (C axis_b) . r, |C^T r| = |r|.
       const NavState x = trajectory.Sample(t).state;
-      const Eigen::Vector3d axis_n = x.C_nb * scenario.camera.mount_axis_b;
-      for (std::size_t l = 0; l < num_landmarks; ++l) {
-        if (InCone(axis_n, cos_half_angle, scenario.landmarks[l].m_n - x.p_n)) {
-          epoch.landmarks.push_back(static_cast<int>(l));
-        }
-      }
+      landmarks_n.AppendInCone(x.p_n, x.C_nb * scenario.camera.mount_axis_b, cos_half_angle, &epoch.landmarks);
     }
     schedule.num_observations += epoch.landmarks.size();
     if (schedule.num_observations > max_observations) {

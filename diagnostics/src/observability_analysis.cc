@@ -1,7 +1,6 @@
 #include "obslam/diagnostics/observability_analysis.h"
 
 #include <chrono>
-#include <set>
 
 #include "obslam/core/observation_schedule.h"
 #include "obslam/core/pwcs_model.h"
@@ -105,10 +104,12 @@ void SetLandmarks(const std::vector<int>& ids, const std::vector<std::vector<int
                   ObservabilityReport* report) {
   report->landmark_ids = ids;
   report->states = 9 + 3 * static_cast<int>(ids.size());
-  std::set<int> seen;
-  for (const std::vector<int>& e : seen_per_epoch) seen.insert(e.begin(), e.end());
+  std::vector<bool> seen(ids.size(), false);
+  for (const std::vector<int>& e : seen_per_epoch) {
+    for (int l : e) seen[static_cast<std::size_t>(l)] = true;
+  }
   for (std::size_t l = 0; l < ids.size(); ++l) {
-    if (seen.count(static_cast<int>(l)) == 0) report->never_seen_ids.push_back(ids[l]);
+    if (!seen[l]) report->never_seen_ids.push_back(ids[l]);
   }
 }
 

@@ -18,7 +18,7 @@ void AppendObservationRows(const StateEpoch& epoch, const std::vector<Eigen::Vec
   for (std::size_t i = 0; i < epoch.landmarks.size(); ++i) {
     const int l = epoch.landmarks[i];
     const Eigen::Vector3d r = landmarks_n[static_cast<std::size_t>(l)] - x.p_n;
-    const Eigen::Matrix<double, 3, V> A = RelativePositionJacobianVehicle(r, sign) * Phi_x0;
+    const Eigen::Matrix<double, 3, V> A = RelativePositionJacobianVehicle(r, sign).lazyProduct(Phi_x0);
     if (epoch.r_bc.empty()) {
       sink->AddLandmarkRows(l, A);
     } else {
