@@ -175,13 +175,47 @@ int NullSpaceDescription::count() const {
   return std::accumulate(gauge_dimensions.begin(), gauge_dimensions.end(), 0) + static_cast<int>(unexplained.size());
 }
 
+namespace {
+
+constexpr std::size_t kListedLandmarkEntries = 6;
+
+// The landmark entries of one kind (whole landmarks, or depths): listed when
+// few, counted with the first three names otherwise.
+std::string LandmarkEntriesText(const std::vector<std::string>& names, const std::string& kind,
+                                const std::string& each) {
+  std::string out;
+  if (names.size() <= kListedLandmarkEntries) {
+    for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name + each;
+    return out;
+  }
+  out = std::to_string(names.size()) + " " + kind + " (";
+  for (std::size_t i = 0; i < 3; ++i) out += names[i] + ", ";
+  return out + "...)";
+}
+
+}  // namespace
+
 std::string NullSpaceDescription::Text() const {
   std::string out;
+  const auto add = [&out](const std::string& text) {
+    if (!text.empty()) out += (out.empty() ? "" : ", ") + text;
+  };
+  std::vector<std::string> whole_landmarks;
+  std::vector<std::string> depths;
   for (std::size_t i = 0; i < gauges.size(); ++i) {
-    out += (out.empty() ? "" : ", ") + gauges[i];
-    if (gauge_dimensions[i] > 1) out += " (" + std::to_string(gauge_dimensions[i]) + " axes)";
+    const bool landmark = gauges[i].rfind("landmark_", 0) == 0;
+    if (landmark && gauge_dimensions[i] == 3) {
+      whole_landmarks.push_back(gauges[i]);
+    } else if (landmark && gauge_dimensions[i] == 1 && gauges[i].size() > 6 &&
+               gauges[i].compare(gauges[i].size() - 6, 6, "_depth") == 0) {
+      depths.push_back(gauges[i]);
+    } else {
+      add(gauges[i] + (gauge_dimensions[i] > 1 ? " (" + std::to_string(gauge_dimensions[i]) + " axes)" : ""));
+    }
   }
-  for (const std::string& u : unexplained) out += (out.empty() ? "" : ", ") + std::string("unexplained [") + u + "]";
+  add(LandmarkEntriesText(whole_landmarks, "whole landmarks, 3 axes each", " (3 axes)"));
+  add(LandmarkEntriesText(depths, "landmark depths", ""));
+  for (const std::string& u : unexplained) add("unexplained [" + u + "]");
   return out.empty() ? "(none)" : out;
 }
 

@@ -145,6 +145,9 @@ RankResult BasicLandmarkEliminatedTom<V>::Analyze(const RankOptions& options) co
   const auto landmark_offset = [](std::size_t l) { return V + 3 * static_cast<int>(l); };
   const int vehicle_nullity = V - decision.rank;
   const int unobserved = static_cast<int>(landmarks_.size()) - observed;
+  // The null basis, columns: the vehicle's null directions x (with the
+  // landmark motions dm_l = -E_l x they imply), then per landmark its free
+  // depths or, unobserved, its three axes.
   Eigen::MatrixXd N = Eigen::MatrixXd::Zero(columns(), vehicle_nullity + free_depths + 3 * unobserved);
   const Eigen::MatrixXd X = d.asDiagonal() * svd.matrixV().rightCols(vehicle_nullity);
   N.topRows(V).leftCols(vehicle_nullity) = X;
@@ -160,7 +163,13 @@ RankResult BasicLandmarkEliminatedTom<V>::Analyze(const RankOptions& options) co
     N.block(landmark_offset(l), col, 3, e.W_free.cols()) = e.W_free;
     col += static_cast<int>(e.W_free.cols());
   }
-  result.null_space = OrthonormalBasis(N);
+  // The free depths' columns W_free (orthonormal, one landmark each) and the
+  // unobserved axes are orthonormal, and orthogonal to each other and to the
+  // vehicle columns, whose landmark part -E x lies in the span of the kept
+  // w_i: only the vehicle columns need orthonormalising (a QR of the whole
+  // basis costs n nullity^2, minutes with thousands of unobserved landmarks).
+  N.leftCols(vehicle_nullity) = OrthonormalBasis(N.leftCols(vehicle_nullity));
+  result.null_space = std::move(N);
   // Weak directions of the eliminated vehicle block, landmarks following.
   const Eigen::MatrixXd Xw = d.asDiagonal() * svd.matrixV().middleCols(decision.rank - decision.weak, decision.weak);
   Eigen::MatrixXd W = Eigen::MatrixXd::Zero(columns(), decision.weak);

@@ -84,7 +84,12 @@ std::string FormatObservabilityText(const ObservabilityReport& r) {
          ", " + std::to_string(r.epochs) + " epochs, " + std::to_string(r.observations) +
          " observations\n";
   if (!r.source.empty()) out += "  states from " + r.source + "\n";
-  if (!r.never_seen_ids.empty()) out += "  never seen: landmarks " + JoinIds(r.never_seen_ids) + "\n";
+  if (r.never_seen_ids.size() > 12) {
+    out += "  never seen: " + std::to_string(r.never_seen_ids.size()) + " landmarks (" +
+           JoinIds({r.never_seen_ids.begin(), r.never_seen_ids.begin() + 6}) + ", ...; the JSON lists them)\n";
+  } else if (!r.never_seen_ids.empty()) {
+    out += "  never seen: landmarks " + JoinIds(r.never_seen_ids) + "\n";
+  }
   out += "  rank: null at or below " + FormatG(r.options.rank.relative_tolerance, 2) +
          " x sigma_1 of the column-scaled matrix across a gap of at least " + FormatG(r.options.rank.min_gap, 2) +
          " (weak: below it without one); attitude sign " + ToString(r.options.sign) +

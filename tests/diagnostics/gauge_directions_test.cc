@@ -109,5 +109,32 @@ TEST(GaugeDirections, UnseenLandmarkIsItsOwnGauge) {
   EXPECT_EQ(d.Text(), "translation_x, translation_y, translation_z, yaw, landmark_9 (3 axes)");
 }
 
+TEST(GaugeDirections, ManyLandmarkEntriesAreCountedInTheText) {
+  // Thousands of never-seen landmarks or free depths (pixel flights) would
+  // make the line unreadable: above six of a kind, the count and three names.
+  NullSpaceDescription d;
+  d.gauges = {"translation_x", "yaw"};
+  d.gauge_dimensions = {1, 1};
+  for (int l = 1; l <= 10; ++l) {
+    d.gauges.push_back("landmark_" + std::to_string(l));
+    d.gauge_dimensions.push_back(3);
+  }
+  for (int l = 20; l < 28; ++l) {
+    d.gauges.push_back("landmark_" + std::to_string(l) + "_depth");
+    d.gauge_dimensions.push_back(1);
+  }
+  d.unexplained = {"dv_x + 0.2 psi_y"};
+  EXPECT_EQ(d.Text(),
+            "translation_x, yaw, 10 whole landmarks, 3 axes each (landmark_1, landmark_2, landmark_3, ...), "
+            "8 landmark depths (landmark_20_depth, landmark_21_depth, landmark_22_depth, ...), "
+            "unexplained [dv_x + 0.2 psi_y]");
+  EXPECT_EQ(d.count(), 2 + 30 + 8 + 1);
+  d.gauges.resize(2 + 6);
+  d.gauge_dimensions.resize(2 + 6);
+  d.unexplained.clear();
+  EXPECT_EQ(d.Text(), "translation_x, yaw, landmark_1 (3 axes), landmark_2 (3 axes), landmark_3 (3 axes), "
+                      "landmark_4 (3 axes), landmark_5 (3 axes), landmark_6 (3 axes)");
+}
+
 }  // namespace
 }  // namespace obslam

@@ -51,9 +51,10 @@ TEST(LandmarkEliminatedTom, MatchesDensePathOnRandomFlightsWithUnseenLandmarks) 
 TEST(LandmarkEliminatedTom, LandmarksMixingRelativePositionAndBearingRowsMatchTheDensePath) {
   // Relative-position blocks keep a landmark's factor in closed form; a
   // bearing block turns it into the general factor. Any order of the two, a
-  // landmark seen once, one seen by bearings only, one never seen, and one
-  // null direction through the vehicle and the landmarks: every block of
-  // landmark l maps x_null to the same c_l, so (x_null, dm_l = -c_l) is null.
+  // landmark seen once, one seen by bearings only, one by bearings along one
+  // ray (d: its depth is free), one never seen, and one null direction
+  // through the vehicle and the landmarks: every block of landmark l maps
+  // x_null to the same c_l, so (x_null, dm_l = -c_l) is null.
   std::mt19937 rng(5);
   std::normal_distribution<double> g;
   const auto random = [&](auto m) {
@@ -61,7 +62,7 @@ TEST(LandmarkEliminatedTom, LandmarksMixingRelativePositionAndBearingRowsMatchTh
     return m;
   };
   for (int trial = 0; trial < 10; ++trial) {
-    const int landmarks = 5;
+    const int landmarks = 6;
     DenseTom dense(landmarks);
     LandmarkEliminatedTom fast(landmarks);
     const Eigen::Matrix<double, 9, 1> x_null = random(Eigen::Matrix<double, 9, 1>());
@@ -71,7 +72,10 @@ TEST(LandmarkEliminatedTom, LandmarksMixingRelativePositionAndBearingRowsMatchTh
     };
     Eigen::VectorXd n = Eigen::VectorXd::Zero(9 + 3 * landmarks);
     n.head<9>() = x_null;
-    const std::vector<std::string> kinds = {"rrbrr", "brrbr", "r", "bbb", ""};
+    const std::vector<std::string> kinds = {"rrbrr", "brrbr", "r", "bbb", "", "ddd"};
+    const Eigen::Vector3d ray = random(Eigen::Vector3d()).normalized();
+    Eigen::VectorXd depth = Eigen::VectorXd::Zero(9 + 3 * landmarks);
+    depth.segment<3>(9 + 3 * 5) = ray;
     for (int l = 0; l < landmarks; ++l) {
       const Eigen::Vector3d c = random(Eigen::Vector3d());
       if (!kinds[static_cast<std::size_t>(l)].empty()) n.segment<3>(9 + 3 * l) = -c;
@@ -81,7 +85,8 @@ TEST(LandmarkEliminatedTom, LandmarksMixingRelativePositionAndBearingRowsMatchTh
           dense.AddLandmarkRows(l, A);
           fast.AddLandmarkRows(l, A);
         } else {
-          const Eigen::Matrix<double, 2, 3> M = random(Eigen::Matrix<double, 2, 3>());
+          Eigen::Matrix<double, 2, 3> M = random(Eigen::Matrix<double, 2, 3>());
+          if (kind == 'd') M -= (M * ray) * ray.transpose();
           dense.AddBearingRows(l, M, A);
           fast.AddBearingRows(l, M, A);
         }
@@ -94,9 +99,12 @@ TEST(LandmarkEliminatedTom, LandmarksMixingRelativePositionAndBearingRowsMatchTh
     const std::string what = "trial " + std::to_string(trial);
     const RankResult r = fast.Analyze({});
     ExpectSameAsDense(dense.Matrix(), r, what);
-    // The null space: n and the never-seen landmark's three axes.
-    ASSERT_EQ(r.nullity(), 1 + 3) << what;
+    // The null space: n, the free depth and the never-seen landmark's three
+    // axes, in an orthonormal basis.
+    ASSERT_EQ(r.nullity(), 1 + 1 + 3) << what;
     EXPECT_LT(MaxPrincipalAngle(n.normalized(), r.null_space), 1e-8) << what;
+    EXPECT_LT(MaxPrincipalAngle(depth, r.null_space), 1e-8) << what;
+    EXPECT_LT((r.null_space.transpose() * r.null_space - Eigen::MatrixXd::Identity(5, 5)).norm(), 1e-12) << what;
   }
 }
 
