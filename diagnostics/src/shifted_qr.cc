@@ -42,45 +42,52 @@ StatusOr<std::unique_ptr<ShiftedQr>> ShiftedQr::Factor(const ceres::CRSMatrix& J
   A.sorted = 1;
   A.packed = 1;
 
-  cholmod_common cc;
-  cholmod_l_start(&cc);
-  cc.print = 0;
-  cholmod_sparse* R = nullptr;
+  std::unique_ptr<ShiftedQr> f(new ShiftedQr());
   SuiteSparse_long* E = nullptr;
   // No rank detection: the shift makes the matrix full rank by construction.
   // The fill-reducing ordering: the best of COLAMD, AMD and METIS for this
   // pattern. Landmarks seen by hundreds of keyframes (EuRoC, 150 landmarks,
   // 12,150 columns) factor in 1.2 s with METIS against 2.0 s with COLAMD,
   // SuiteSparseQR's default; sparse corridors favour COLAMD slightly.
-  SuiteSparseQR<double>(SPQR_ORDERING_BEST, SPQR_NO_TOL, n, &A, &R, &E, &cc);
-  if (R == nullptr || cc.status != CHOLMOD_OK) {
-    if (R != nullptr) cholmod_l_free_sparse(&R, &cc);
-    cholmod_l_finish(&cc);
-    return Status::Error("sparse QR: factorization failed (CHOLMOD status " + std::to_string(cc.status) + ")");
+  SuiteSparseQR<double>(SPQR_ORDERING_BEST, SPQR_NO_TOL, n, &A, &f->R_, &E, &f->common_);
+  if (f->R_ == nullptr || f->common_.status != CHOLMOD_OK || static_cast<long>(f->R_->nrow) != n) {
+    if (E != nullptr) cholmod_l_free(static_cast<std::size_t>(n), sizeof(SuiteSparse_long), E, &f->common_);
+    return Status::Error("sparse QR: factorization failed (CHOLMOD status " + std::to_string(f->common_.status) +
+                         ")");
   }
-  std::unique_ptr<ShiftedQr> f(new ShiftedQr());
-  const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::ColMajor, long>> Rmap(
-      static_cast<long>(R->nrow), static_cast<long>(R->ncol), static_cast<long>(static_cast<long*>(R->p)[R->ncol]),
-      static_cast<const long*>(R->p), static_cast<const long*>(R->i), static_cast<const double*>(R->x));
-  f->R_ = Rmap.topRows(n);
   f->E_.resize(static_cast<std::size_t>(n));
   if (E != nullptr) {
     std::copy(E, E + n, f->E_.begin());
+    cholmod_l_free(static_cast<std::size_t>(n), sizeof(SuiteSparse_long), E, &f->common_);
   } else {
     std::iota(f->E_.begin(), f->E_.end(), 0L);
   }
-  cholmod_l_free_sparse(&R, &cc);
-  if (E != nullptr) cholmod_l_free(static_cast<std::size_t>(n), sizeof(SuiteSparse_long), E, &cc);
-  cholmod_l_finish(&cc);
   return f;
+}
+
+ShiftedQr::ShiftedQr() {
+  cholmod_l_start(&common_);
+  common_.print = 0;
+}
+
+ShiftedQr::~ShiftedQr() {
+  if (R_ != nullptr) cholmod_l_free_sparse(&R_, &common_);
+  cholmod_l_finish(&common_);
+}
+
+ShiftedQr::SparseMap ShiftedQr::R() const {
+  const long n = static_cast<long>(R_->ncol);
+  return SparseMap(n, n, static_cast<const long*>(R_->p)[n], static_cast<const long*>(R_->p),
+                   static_cast<const long*>(R_->i), static_cast<const double*>(R_->x));
 }
 
 Eigen::MatrixXd ShiftedQr::Solve(const Eigen::MatrixXd& X) const {
   // (J^T J + beta I)^{-1} = E R^{-1} R^{-T} E^T.
   Eigen::MatrixXd Y(X.rows(), X.cols());
   for (std::size_t k = 0; k < E_.size(); ++k) Y.row(static_cast<Eigen::Index>(k)) = X.row(E_[k]);
-  R_.transpose().triangularView<Eigen::Lower>().solveInPlace(Y);
-  R_.triangularView<Eigen::Upper>().solveInPlace(Y);
+  const SparseMap R = this->R();
+  R.transpose().triangularView<Eigen::Lower>().solveInPlace(Y);
+  R.triangularView<Eigen::Upper>().solveInPlace(Y);
   Eigen::MatrixXd out(X.rows(), X.cols());
   for (std::size_t k = 0; k < E_.size(); ++k) out.row(E_[k]) = Y.row(static_cast<Eigen::Index>(k));
   return out;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <ceres/crs_matrix.h>
+#include <suitesparse/cholmod.h>
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
@@ -23,13 +24,23 @@ namespace obslam::internal {
 class ShiftedQr {
  public:
   static StatusOr<std::unique_ptr<ShiftedQr>> Factor(const ceres::CRSMatrix& J, double sqrt_beta);
+  ~ShiftedQr();
+  ShiftedQr(const ShiftedQr&) = delete;
+  ShiftedQr& operator=(const ShiftedQr&) = delete;
 
   // (J^T J + beta I)^{-1} X.
   Eigen::MatrixXd Solve(const Eigen::MatrixXd& X) const;
 
  private:
-  ShiftedQr() = default;
-  Eigen::SparseMatrix<double, Eigen::ColMajor, long> R_;  // upper triangular, n x n
+  ShiftedQr();
+  using SparseMap = Eigen::Map<const Eigen::SparseMatrix<double, Eigen::ColMajor, long>>;
+  SparseMap R() const;
+
+  // Invariant: R_ is SuiteSparseQR's n x n upper-triangular factor (held, not
+  // copied: it is the largest allocation of the null-space computation),
+  // allocated in common_.
+  cholmod_common common_;
+  cholmod_sparse* R_ = nullptr;
   std::vector<long> E_;  // column k of R is column E_[k] of J
 };
 
