@@ -7,15 +7,23 @@
 // error-state problem), the solve for comparison, and on a small flight the
 // principal angle between the sparse and the dense null space.
 //
-//   build/benchmarks/null_space_scale [--runs=3] [--duration_s=600] [--landmarks=1000]
+// First, with ../shared/data present, `obslam gauge` on the dense EuRoC
+// example (examples/euroc-v1-02.yaml simulated: the real IMU log, 150
+// landmarks each seen by hundreds of keyframes, random-walk biases). Target:
+// the analysis within 3 s and the whole command within 200 MB peak.
+//
+//   build/benchmarks/null_space_scale [--runs=3] [--duration_s=600] [--landmarks=1000] [--euroc=FILE]
 
 #include <cstdio>
+#include <filesystem>
 
 #include <gflags/gflags.h>
 
 #include "obslam/evaluation/benchmark_flights.h"
 #include "obslam/evaluation/benchmark_utils.h"
+#include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
+#include "obslam/diagnostics/dataset_gauges.h"
 #include "obslam/diagnostics/gauge_analysis.h"
 #include "obslam/diagnostics/jacobian_null_space.h"
 #include "obslam/diagnostics/problem_jacobian.h"
@@ -26,6 +34,8 @@ DEFINE_int32(runs, 3, "timed runs (the median is reported)");
 DEFINE_double(duration_s, 600.0, "flight length [s]");
 DEFINE_int32(landmarks, 1000, "number of landmarks");
 DEFINE_double(compare_s, 20.0, "flight length [s] of the sparse-vs-dense comparison");
+DEFINE_string(euroc, "examples/euroc-v1-02.yaml",
+              "the dense EuRoC example, from the repository root (skipped when its data are absent)");
 
 namespace obslam::evaluation {
 namespace {
@@ -41,7 +51,40 @@ std::unique_ptr<SmootherProblem> Solved(double duration_s, int landmarks, double
   return p;
 }
 
+// `obslam gauge --dataset D` of the EuRoC example, D simulated in memory.
+void EuRoC() {
+  if (!std::filesystem::exists(FLAGS_euroc)) {
+    std::printf("%s not found: the EuRoC gauge analysis is skipped\n\n", FLAGS_euroc.c_str());
+    return;
+  }
+  StatusOr<Scenario> scenario = LoadScenarioFile(FLAGS_euroc);
+  StatusOr<SimulatedDataset> simulated =
+      scenario.ok() ? SimulateDataset(scenario.value(), {}) : StatusOr<SimulatedDataset>(scenario.status());
+  if (!simulated.ok()) {
+    std::printf("%s: skipped (%s)\n\n", FLAGS_euroc.c_str(), simulated.status().message().c_str());
+    return;
+  }
+  const Dataset& d = simulated.value().dataset;
+  SmootherOptions o;
+  o.progress = false;
+  const double rss_before = PeakRssMb();
+  StatusOr<GaugeReport> report = Status::Error("not run");
+  const double total_s =
+      MedianSeconds(FLAGS_runs, [&] { report = AnalyzeDatasetGauges(d, o, {}, Linearization::kSolution); });
+  if (!report.ok()) {
+    std::printf("%s: %s\n\n", FLAGS_euroc.c_str(), report.status().message().c_str());
+    return;
+  }
+  const GaugeReport& r = report.value();
+  std::printf("EuRoC gauge analysis (%s): Jacobian %d x %d\n", FLAGS_euroc.c_str(), r.data.rows, r.data.columns);
+  std::printf("  analysis %.3f s (target <= 3 s), of it the data null space %.3f s (%d iterations, nullity %d, "
+              "%d zero columns deflated); with the solve %.3f s median of %d\n",
+              r.seconds, r.data.seconds, r.data.iterations, r.data.nullity(), r.data.deflated, total_s, FLAGS_runs);
+  std::printf("  peak RSS %.0f MB (%.0f MB with the dataset alone; target <= 200 MB)\n\n", PeakRssMb(), rss_before);
+}
+
 int Run() {
+  EuRoC();
   double solve_s = 0.0;
   std::unique_ptr<SmootherProblem> p = Solved(FLAGS_duration_s, FLAGS_landmarks, &solve_s);
   const ProblemJacobian J = ExtractJacobian(p.get(), IsData, true);
