@@ -223,6 +223,11 @@ ceres::CRSMatrix WithoutZeroColumns(const ceres::CRSMatrix& J, std::vector<int>*
   ceres::CRSMatrix R;
   R.num_rows = J.num_rows;
   R.num_cols = static_cast<int>(kept->size());
+  std::size_t entries = 0;
+  for (int c : J.cols) entries += index[static_cast<std::size_t>(c)] >= 0 ? 1 : 0;
+  R.rows.reserve(static_cast<std::size_t>(J.num_rows) + 1);
+  R.cols.reserve(entries);
+  R.values.reserve(entries);
   R.rows.assign(1, 0);
   std::vector<std::pair<int, double>> row;
   for (int r = 0; r < J.num_rows; ++r) {
