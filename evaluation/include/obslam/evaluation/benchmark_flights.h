@@ -142,6 +142,39 @@ inline std::string PixelCorridorScenarioYaml(double duration_s) {
   return yaml;
 }
 
+// The dense visual-inertial kind of flight (scenario YAML), as in a room: the
+// vehicle 7 m above a 40 m x 34 m field of landmarks, swinging east-west over
+// +-6.4 m (+-0.8 m/s^2 for 8 s each way) and north-south over +-3.6 m (6 s
+// each way), at level attitude; a downward relative-position camera at
+// camera_hz with a 60 deg half-angle (a 12 m footprint radius), so that about
+// 45 of the landmarks are in view at a time and each is tracked for most of
+// the flight; a 200 Hz IMU with EuRoC's noise and random-walk biases, stated
+// as simulated; a prior of 1 cm, 1 cm/s and 0.6 deg.
+inline std::string DenseRoomScenarioYaml(double duration_s, int landmarks, double camera_hz) {
+  const int segments = std::max(1, static_cast<int>(std::round(duration_s / 2.0)));
+  const double a = 0.8;  // [m/s^2]
+  std::string yaml =
+      "name: dense-room\n"
+      "initial: {position: [0, 0, 7], velocity: [" + std::to_string(-4.0 * a) + ", " + std::to_string(-3.0 * a) +
+      ", 0]}\n"
+      "trajectory: {kind: segments, segments: [";
+  for (int j = 0; j < segments; ++j) {
+    const double f_x = (j % 8) < 4 ? a : -a;
+    const double f_y = (j % 6) < 3 ? a : -a;
+    yaml += std::string(j > 0 ? ", " : "") + "{duration: " + std::to_string(duration_s / segments) +
+            ", specific_force: [" + std::to_string(f_x) + ", " + std::to_string(f_y) + ", 9.81]}";
+  }
+  yaml += "]}\n"
+          "landmarks: {random: {count: " + std::to_string(landmarks) + ", min: [-20, -17, 0], max: [20, 17, 1], "
+          "seed: 3}}\n"
+          "imu: {rate_hz: 200, accel_noise: 0.0283, gyro_noise_deg_s: 0.1375, accel_bias_random_walk: 0.003,\n"
+          "      gyro_bias_random_walk_deg_s: 0.00111}\n"
+          "prior: {position_var: 1.0e-4, velocity_var: 1.0e-4, attitude_var: 1.0e-4}\n"
+          "camera: {model: relative_position, rate_hz: " + std::to_string(camera_hz) +
+          ", fov_half_angle_deg: 60, position_noise: 0.02}\n";
+  return yaml;
+}
+
 }  // namespace obslam::evaluation
 
 #endif  // OBSLAM_EVALUATION_BENCHMARK_FLIGHTS_H_
