@@ -9,11 +9,12 @@
 // rate) at a fixed length, each with its log-log slope.
 //
 //   build/benchmarks/dense_flight [--lengths=36,72,145] [--rates=5,10,20] [--rate_length=72] [--runs=1]
+//                                 [--threads=2]
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <sstream>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,57 +22,22 @@
 
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
-#include "obslam/core/trajectory_evaluation.h"
 #include "obslam/evaluation/benchmark_flights.h"
 #include "obslam/evaluation/benchmark_utils.h"
-#include "obslam/solver/refine.h"
+#include "obslam/evaluation/refine_figures.h"
 
 DEFINE_string(lengths, "36,72,145", "flight lengths [s] at 20 Hz, comma-separated");
 DEFINE_string(rates, "5,10,20", "camera rates [Hz] of the observations-per-landmark sweep, comma-separated");
 DEFINE_double(rate_length, 72.0, "flight length [s] of the camera-rate sweep");
 DEFINE_int32(landmarks, 150, "landmarks in the field");
 DEFINE_int32(runs, 1, "timed runs per flight (the median is reported)");
+DEFINE_int32(threads, 2, "Ceres threads");
 
 namespace obslam::evaluation {
 namespace {
 
-struct Figures {
-  double wall_s = 0.0, init_s = 0.0, solve_s = 0.0, covariance_s = 0.0, rss_mb = 0.0, rmse_m = 0.0;
-  int keyframes = 0, observations = 0, iterations = 0;
-  bool ok = false;
-};
-
-Figures RunOnce(const Dataset& d) {
-  Figures f;
-  RefineOptions options;
-  options.smoother.progress = false;
-  const auto start = std::chrono::steady_clock::now();
-  StatusOr<RefineResult> r = Refine(d, options);
-  f.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!r.ok() || !r.value().solve.converged || !r.value().covariances) return f;
-  const RefineResult& result = r.value();
-  f.ok = true;
-  f.init_s = result.solve.initialization_s;
-  f.solve_s = result.solve.total_s;
-  f.covariance_s = result.covariances->seconds;
-  f.iterations = result.solve.iterations;
-  f.keyframes = result.problem->num_keyframes();
-  f.observations = result.problem->num_observations();
-  const TruthEvaluation e = EvaluateAgainstTruth(d, result.Estimate(), /*align=*/true);
-  if (e.rmse) f.rmse_m = e.rmse->position_m;
-  f.rss_mb = PeakRssMb();
-  return f;
-}
-
-std::vector<double> List(const std::string& text) {
-  std::vector<double> out;
-  std::stringstream s(text);
-  for (std::string item; std::getline(s, item, ',');) out.push_back(std::stod(item));
-  return out;
-}
-
 // The median figures of FLAGS_runs refinements of the flight, or nothing.
-std::optional<Figures> Measure(double length_s, double camera_hz) {
+std::optional<RefineFigures> Measure(double length_s, double camera_hz) {
   const StatusOr<Scenario> s =
       LoadScenarioFromString(DenseRoomScenarioYaml(length_s, FLAGS_landmarks, camera_hz), "dense-room.yaml");
   if (!s.ok()) {
@@ -85,25 +51,18 @@ std::optional<Figures> Measure(double length_s, double camera_hz) {
     std::fprintf(stderr, "dense_flight: %s\n", simulated.status().message().c_str());
     return std::nullopt;
   }
-  std::vector<Figures> runs;
-  for (int i = 0; i < std::max(1, FLAGS_runs); ++i) {
-    const std::optional<Figures> f = InChildProcess([&] { return RunOnce(simulated.value().dataset); });
-    if (f && f->ok) runs.push_back(*f);
-  }
-  if (runs.empty()) return std::nullopt;
-  std::sort(runs.begin(), runs.end(), [](const Figures& a, const Figures& b) { return a.wall_s < b.wall_s; });
-  return runs[runs.size() / 2];
+  return MedianRefine(simulated.value().dataset, FLAGS_threads, FLAGS_runs);
 }
 
 // One table: a flight per value, with the log-log slope of the wall time.
 void Sweep(const char* title, const char* column, const std::vector<double>& values,
-           const std::function<std::optional<Figures>(double)>& measure) {
+           const std::function<std::optional<RefineFigures>(double)>& measure) {
   std::printf("\n%s\n  %8s %9s %12s %8s %10s %10s %10s %10s %8s %9s %9s\n", title, column, "keyframes",
               "observations", "per lm", "wall [s]", "init [s]", "solve [s]", "cov [s]", "iters", "peak MB",
               "RMSE 4dof");
   std::vector<double> x, wall_s;
   for (double v : values) {
-    const std::optional<Figures> f = measure(v);
+    const std::optional<RefineFigures> f = measure(v);
     if (!f) {
       std::printf("  %8g  refine failed or did not converge\n", v);
       continue;
@@ -122,11 +81,12 @@ int Main() {
   std::printf("Dense room flight, %d landmarks, refine with covariances (median of %d run(s); targets for 145 s: "
               "<= 3 s, <= 250 MB)\n",
               FLAGS_landmarks, FLAGS_runs);
-  Sweep("against the length, 20 Hz:", "length", List(FLAGS_lengths),
+  Sweep("against the length, 20 Hz:", "length", ParseList(FLAGS_lengths),
         [](double length) { return Measure(length, 20.0); });
   char title[96];
-  std::snprintf(title, sizeof(title), "against the observations per landmark (camera rate), %.0f s:", FLAGS_rate_length);
-  Sweep(title, "rate", List(FLAGS_rates), [](double rate) { return Measure(FLAGS_rate_length, rate); });
+  std::snprintf(title, sizeof(title), "against the observations per landmark (camera rate), %.0f s:",
+                FLAGS_rate_length);
+  Sweep(title, "rate", ParseList(FLAGS_rates), [](double rate) { return Measure(FLAGS_rate_length, rate); });
   std::printf("init: the EKF pass and every solve before the last (noise rounds); solve: the last; cov: covariances "
               "of every state and landmark; per lm: observations per landmark\n");
   return 0;

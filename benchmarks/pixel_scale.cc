@@ -16,10 +16,8 @@
 //   build/benchmarks/pixel_scale --lengths=600
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,8 +27,7 @@
 #include "obslam/core/simulation.h"
 #include "obslam/evaluation/benchmark_flights.h"
 #include "obslam/evaluation/benchmark_utils.h"
-#include "obslam/core/trajectory_evaluation.h"
-#include "obslam/solver/refine.h"
+#include "obslam/evaluation/refine_figures.h"
 
 DEFINE_string(lengths, "30,60,120,240", "flight lengths [s], comma-separated");
 DEFINE_int32(runs, 1, "timed runs per length (the median is reported)");
@@ -39,50 +36,13 @@ DEFINE_int32(threads, 2, "Ceres threads");
 namespace obslam::evaluation {
 namespace {
 
-struct Figures {
-  double wall_s = 0.0, init_s = 0.0, solve_s = 0.0, covariance_s = 0.0, rss_mb = 0.0, rmse_m = 0.0;
-  int keyframes = 0, landmarks = 0, pixels = 0, iterations = 0;
-  bool ok = false;
-};
-
-Figures RunOnce(const Dataset& d) {
-  Figures f;
-  RefineOptions options;
-  options.smoother.progress = false;
-  options.smoother.num_threads = FLAGS_threads;
-  const auto start = std::chrono::steady_clock::now();
-  StatusOr<RefineResult> r = Refine(d, options);
-  f.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!r.ok() || !r.value().solve.converged || !r.value().covariances) return f;
-  const RefineResult& result = r.value();
-  f.ok = true;
-  f.init_s = result.solve.initialization_s;
-  f.solve_s = result.solve.total_s;
-  f.covariance_s = result.covariances->seconds;
-  f.iterations = result.solve.iterations;
-  f.keyframes = result.problem->num_keyframes();
-  f.landmarks = result.problem->num_landmarks();
-  f.pixels = static_cast<int>(d.pixel_observations.size());
-  const TruthEvaluation e = EvaluateAgainstTruth(d, result.Estimate(), /*align=*/true);
-  if (e.rmse) f.rmse_m = e.rmse->position_m;
-  f.rss_mb = PeakRssMb();
-  return f;
-}
-
-std::vector<double> Lengths() {
-  std::vector<double> out;
-  std::stringstream s(FLAGS_lengths);
-  for (std::string item; std::getline(s, item, ',');) out.push_back(std::stod(item));
-  return out;
-}
-
 int Main() {
   std::printf("Stereo pixel tracks, refine with covariances (%d threads; median of %d run(s) per length)\n",
               FLAGS_threads, FLAGS_runs);
   std::printf("  %8s %9s %9s %9s %10s %10s %10s %10s %8s %9s %8s\n", "length", "keyframes", "landmarks", "pixels",
               "wall [s]", "init [s]", "solve [s]", "cov [s]", "iters", "peak MB", "RMSE 4dof");
   std::vector<double> measured_lengths, wall_s;
-  for (double length : Lengths()) {
+  for (double length : ParseList(FLAGS_lengths)) {
     const StatusOr<Scenario> s = LoadScenarioFromString(PixelCorridorScenarioYaml(length), "pixel-corridor.yaml");
     if (!s.ok()) {
       std::fprintf(stderr, "pixel_scale: %s\n", s.status().message().c_str());
@@ -96,20 +56,15 @@ int Main() {
       return 1;
     }
     const Dataset& d = simulated.value().dataset;
-    std::vector<Figures> runs;
-    for (int i = 0; i < std::max(1, FLAGS_runs); ++i) {
-      const std::optional<Figures> f = InChildProcess([&] { return RunOnce(d); });
-      if (f && f->ok) runs.push_back(*f);
-    }
-    if (runs.empty()) {
+    const std::optional<RefineFigures> median = MedianRefine(d, FLAGS_threads, FLAGS_runs);
+    if (!median) {
       std::printf("  %7.0fs  refine failed or did not converge\n", length);
       continue;
     }
-    std::sort(runs.begin(), runs.end(), [](const Figures& a, const Figures& b) { return a.wall_s < b.wall_s; });
-    const Figures& m = runs[runs.size() / 2];
-    std::printf("  %7.0fs %9d %9d %9d %10.2f %10.2f %10.2f %10.2f %8d %9.0f %6.1f cm\n", length, m.keyframes,
-                m.landmarks, m.pixels, m.wall_s, m.init_s, m.solve_s - m.init_s, m.covariance_s, m.iterations,
-                m.rss_mb, 100.0 * m.rmse_m);
+    const RefineFigures& m = *median;
+    std::printf("  %7.0fs %9d %9d %9zu %10.2f %10.2f %10.2f %10.2f %8d %9.0f %6.1f cm\n", length, m.keyframes,
+                m.landmarks, d.pixel_observations.size(), m.wall_s, m.init_s, m.solve_s - m.init_s, m.covariance_s,
+                m.iterations, m.rss_mb, 100.0 * m.rmse_m);
     std::fflush(stdout);
     measured_lengths.push_back(length);
     wall_s.push_back(m.wall_s);

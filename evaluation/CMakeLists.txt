@@ -18,4 +18,5 @@ obslam_add_library(
     src/map_size_timing.cc
     src/monte_carlo.cc
     src/paper_reproduction.cc
+    src/refine_figures.cc
   DEPS obslam_report obslam_solver Threads::Threads nlohmann_json::nlohmann_json)

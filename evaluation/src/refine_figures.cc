@@ -1,0 +1,56 @@
+#include "obslam/evaluation/refine_figures.h"
+
+#include <algorithm>
+#include <chrono>
+#include <sstream>
+
+#include "obslam/core/trajectory_evaluation.h"
+#include "obslam/evaluation/benchmark_utils.h"
+#include "obslam/solver/refine.h"
+
+namespace obslam::evaluation {
+
+RefineFigures MeasureRefine(const Dataset& d, int threads) {
+  RefineFigures f;
+  RefineOptions options;
+  options.smoother.progress = false;
+  options.smoother.num_threads = threads;
+  const auto start = std::chrono::steady_clock::now();
+  StatusOr<RefineResult> r = Refine(d, options);
+  f.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!r.ok() || !r.value().solve.converged || !r.value().covariances) return f;
+  const RefineResult& result = r.value();
+  f.ok = true;
+  f.init_s = result.solve.initialization_s;
+  f.solve_s = result.solve.total_s;
+  f.covariance_s = result.covariances->seconds;
+  f.iterations = result.solve.iterations;
+  f.keyframes = result.problem->num_keyframes();
+  f.landmarks = result.problem->num_landmarks();
+  f.observations = result.problem->num_observations();
+  const TruthEvaluation e = EvaluateAgainstTruth(d, result.Estimate(), /*align=*/true);
+  if (e.rmse) f.rmse_m = e.rmse->position_m;
+  f.rss_mb = PeakRssMb();
+  return f;
+}
+
+std::optional<RefineFigures> MedianRefine(const Dataset& d, int threads, int runs) {
+  std::vector<RefineFigures> done;
+  for (int i = 0; i < std::max(1, runs); ++i) {
+    const std::optional<RefineFigures> f = InChildProcess([&] { return MeasureRefine(d, threads); });
+    if (f && f->ok) done.push_back(*f);
+  }
+  if (done.empty()) return std::nullopt;
+  std::sort(done.begin(), done.end(),
+            [](const RefineFigures& a, const RefineFigures& b) { return a.wall_s < b.wall_s; });
+  return done[done.size() / 2];
+}
+
+std::vector<double> ParseList(const std::string& text) {
+  std::vector<double> out;
+  std::stringstream s(text);
+  for (std::string item; std::getline(s, item, ',');) out.push_back(std::stod(item));
+  return out;
+}
+
+}  // namespace obslam::evaluation
