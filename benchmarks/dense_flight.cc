@@ -11,7 +11,7 @@
 //   build/benchmarks/dense_flight [--lengths=36,72,145] [--rates=5,10,20] [--rate_length=72] [--runs=1]
 //                                 [--threads=2]
 
-#include <algorithm>
+#include <algorithm>  // std::max
 #include <cstdio>
 #include <functional>
 #include <optional>
@@ -68,7 +68,7 @@ void Sweep(const char* title, const char* column, const std::vector<double>& val
       continue;
     }
     std::printf("  %8g %9d %12d %8.0f %10.2f %10.2f %10.2f %10.2f %8d %9.0f %6.1f cm\n", v, f->keyframes,
-                f->observations, static_cast<double>(f->observations) / FLAGS_landmarks, f->wall_s, f->init_s,
+                f->observations, static_cast<double>(f->observations) / std::max(1, f->landmarks), f->wall_s, f->init_s,
                 f->solve_s - f->init_s, f->covariance_s, f->iterations, f->rss_mb, 100.0 * f->rmse_m);
     std::fflush(stdout);
     x.push_back(v);

@@ -179,16 +179,9 @@ namespace {
 
 constexpr std::size_t kListedLandmarkEntries = 6;
 
-// The landmark entries of one kind (whole landmarks, or depths): listed when
-// few, counted with the first three names otherwise.
-std::string LandmarkEntriesText(const std::vector<std::string>& names, const std::string& kind,
-                                const std::string& each) {
-  std::string out;
-  if (names.size() <= kListedLandmarkEntries) {
-    for (const std::string& name : names) out += (out.empty() ? "" : ", ") + name + each;
-    return out;
-  }
-  out = std::to_string(names.size()) + " " + kind + " (";
+// "1607 whole landmarks, 3 axes each (landmark_16, landmark_18, landmark_24, ...)".
+std::string CountedText(const std::vector<std::string>& names, const std::string& kind) {
+  std::string out = std::to_string(names.size()) + " " + kind + " (";
   for (std::size_t i = 0; i < 3; ++i) out += names[i] + ", ";
   return out + "...)";
 }
@@ -197,24 +190,22 @@ std::string LandmarkEntriesText(const std::vector<std::string>& names, const std
 
 std::string NullSpaceDescription::Text() const {
   std::string out;
-  const auto add = [&out](const std::string& text) {
-    if (!text.empty()) out += (out.empty() ? "" : ", ") + text;
-  };
-  std::vector<std::string> whole_landmarks;
-  std::vector<std::string> depths;
+  const auto add = [&out](const std::string& text) { out += (out.empty() ? "" : ", ") + text; };
+  const auto is_whole = [this](std::size_t i) { return gauge_is_landmark[i] && gauge_dimensions[i] == 3; };
+  const auto is_depth = [this](std::size_t i) { return gauge_is_landmark[i] && gauge_dimensions[i] == 1; };
+  std::vector<std::string> whole_landmarks, depths;
   for (std::size_t i = 0; i < gauges.size(); ++i) {
-    const bool landmark = gauges[i].rfind("landmark_", 0) == 0;
-    if (landmark && gauge_dimensions[i] == 3) {
-      whole_landmarks.push_back(gauges[i]);
-    } else if (landmark && gauge_dimensions[i] == 1 && gauges[i].size() > 6 &&
-               gauges[i].compare(gauges[i].size() - 6, 6, "_depth") == 0) {
-      depths.push_back(gauges[i]);
-    } else {
-      add(gauges[i] + (gauge_dimensions[i] > 1 ? " (" + std::to_string(gauge_dimensions[i]) + " axes)" : ""));
-    }
+    if (is_whole(i)) whole_landmarks.push_back(gauges[i]);
+    if (is_depth(i)) depths.push_back(gauges[i]);
   }
-  add(LandmarkEntriesText(whole_landmarks, "whole landmarks, 3 axes each", " (3 axes)"));
-  add(LandmarkEntriesText(depths, "landmark depths", ""));
+  const bool count_whole = whole_landmarks.size() > kListedLandmarkEntries;
+  const bool count_depths = depths.size() > kListedLandmarkEntries;
+  for (std::size_t i = 0; i < gauges.size(); ++i) {
+    if ((count_whole && is_whole(i)) || (count_depths && is_depth(i))) continue;
+    add(gauges[i] + (gauge_dimensions[i] > 1 ? " (" + std::to_string(gauge_dimensions[i]) + " axes)" : ""));
+  }
+  if (count_whole) add(CountedText(whole_landmarks, "whole landmarks, 3 axes each"));
+  if (count_depths) add(CountedText(depths, "landmark depths"));
   for (const std::string& u : unexplained) add("unexplained [" + u + "]");
   return out.empty() ? "(none)" : out;
 }
@@ -248,6 +239,7 @@ NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictio
     // A landmark with one free axis: its depth along the one ray that sees it.
     description.gauges.push_back(g.is_landmark() && m.free_dimensions == 1 ? g.name + "_depth" : g.name);
     description.gauge_dimensions.push_back(m.free_dimensions);
+    description.gauge_is_landmark.push_back(g.is_landmark());
   }
   // The part of N not spanned by the named directions (which lie in N), on
   // the rows not explained whole.

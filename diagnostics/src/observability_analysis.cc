@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include <glog/logging.h>
+
 #include "obslam/core/observation_schedule.h"
 #include "obslam/core/pwcs_model.h"
 #include "obslam/core/pwcs_segmentation.h"
@@ -106,7 +108,10 @@ void SetLandmarks(const std::vector<int>& ids, const std::vector<std::vector<int
   report->states = 9 + 3 * static_cast<int>(ids.size());
   std::vector<bool> seen(ids.size(), false);
   for (const std::vector<int>& e : seen_per_epoch) {
-    for (int l : e) seen[static_cast<std::size_t>(l)] = true;
+    for (int l : e) {
+      CHECK(l >= 0 && l < static_cast<int>(ids.size())) << "landmark index " << l;  // the layout's, by construction
+      seen[static_cast<std::size_t>(l)] = true;
+    }
   }
   for (std::size_t l = 0; l < ids.size(); ++l) {
     if (!seen[l]) report->never_seen_ids.push_back(ids[l]);

@@ -14,6 +14,8 @@ std::string Join(const std::vector<std::string>& items, const std::string& sep) 
   return out.empty() ? "(none)" : out;
 }
 
+constexpr std::size_t kListedNeverSeen = 12;  // more are counted, with the first six ids
+
 std::string JoinIds(const std::vector<int>& ids) {
   std::string out;
   for (int id : ids) out += (out.empty() ? "" : ",") + std::to_string(id);
@@ -84,9 +86,10 @@ std::string FormatObservabilityText(const ObservabilityReport& r) {
          ", " + std::to_string(r.epochs) + " epochs, " + std::to_string(r.observations) +
          " observations\n";
   if (!r.source.empty()) out += "  states from " + r.source + "\n";
-  if (r.never_seen_ids.size() > 12) {
+  if (r.never_seen_ids.size() > kListedNeverSeen) {
     out += "  never seen: " + std::to_string(r.never_seen_ids.size()) + " landmarks (" +
-           JoinIds({r.never_seen_ids.begin(), r.never_seen_ids.begin() + 6}) + ", ...; the JSON lists them)\n";
+           JoinIds({r.never_seen_ids.begin(), r.never_seen_ids.begin() + kListedNeverSeen / 2}) +
+           ", ...; --format json lists them)\n";
   } else if (!r.never_seen_ids.empty()) {
     out += "  never seen: landmarks " + JoinIds(r.never_seen_ids) + "\n";
   }

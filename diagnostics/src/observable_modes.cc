@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include "obslam/diagnostics/numerical_rank.h"
@@ -15,6 +16,7 @@ namespace {
 constexpr double kObservableTolerance = 1e-7;  // |C N| / |C|, N orthonormal.
 constexpr double kIndependenceTolerance = 1e-6;
 constexpr int kMaxLandmarksForComponents = 40;
+constexpr int kInitialBasisColumns = 64;  // the kept basis grows by doubling from here
 constexpr const char* kAxis[3] = {"x", "y", "z"};
 
 // A named functional: the k x n rows C (as named, not normalised), zero
@@ -27,7 +29,8 @@ struct Functional {
   Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxColumns, 1> columns;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, 3, kMaxColumns> C_cols;
 
-  Eigen::MatrixXd Times(const Eigen::MatrixXd& M) const {  // C M, M with n rows
+  template <typename Derived>
+  Eigen::MatrixXd Times(const Eigen::MatrixBase<Derived>& M) const {  // C M, M with n rows
     return C_cols * M(columns, Eigen::all);
   }
   Functional Normalized() const { return {std::string(), columns, C_cols.rowwise().normalized()}; }
@@ -36,7 +39,7 @@ struct Functional {
 class ModeNamer {
  public:
   ModeNamer(int columns, const Eigen::MatrixXd& null_space, int rank)
-      : N_(null_space), rank_(rank), S_(columns, std::max(rank, 0)) {}
+      : N_(null_space), rank_(rank), S_(columns, std::min(std::max(rank, 0), kInitialBasisColumns)) {}
 
   int dimension() const { return kept_ + bulk_dimension_; }
   bool done() const { return dimension() >= rank_; }
@@ -84,8 +87,16 @@ class ModeNamer {
     const Eigen::VectorXd s = svd.singularValues();
     const int k = static_cast<int>(f.C_cols.rows());
     if (s.size() < k || s[s.size() - 1] < kIndependenceTolerance) return false;
-    if (kept_ + k > S_.cols()) S_.conservativeResize(Eigen::NoChange, kept_ + k);
-    S_.middleCols(kept_, k) = svd.matrixU();
+    // A second projection keeps S orthonormal to rounding (the Gram test
+    // above relies on it).
+    Eigen::MatrixXd U = svd.matrixU();
+    U -= S * (S.transpose() * U);
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(U);
+    U = qr.householderQ() * Eigen::MatrixXd::Identity(U.rows(), k);
+    if (kept_ + k > S_.cols()) {
+      S_.conservativeResize(Eigen::NoChange, std::max<Eigen::Index>(kept_ + k, 2 * S_.cols()));
+    }
+    S_.middleCols(kept_, k) = U;
     kept_ += k;
     modes_.named.push_back(name());
     modes_.named_dimension = dimension();

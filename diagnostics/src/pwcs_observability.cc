@@ -32,7 +32,8 @@ Eigen::MatrixXd PwcsLocalObservabilityMatrix(const PwcsModel& model, int segment
 namespace {
 
 // Segment seg's rows at the transition Phi = Phi_{0->j}: H_cj F_j^k Phi for
-// every landmark c it sees, the k = 0 block with landmark index landmark(c).
+// every landmark c it sees (the i-th of seg.seen), the k = 0 block with
+// landmark index landmark(c, i).
 template <typename LandmarkIndex>
 void AppendSegmentRows(const PwcsModel& model, const PwcsSegment& seg, const Matrix9d& Phi,
                        const PwcsOptions& options, const LandmarkIndex& landmark, TomRows* sink) {

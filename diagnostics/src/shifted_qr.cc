@@ -46,9 +46,9 @@ StatusOr<std::unique_ptr<ShiftedQr>> ShiftedQr::Factor(const ceres::CRSMatrix& J
   SuiteSparse_long* E = nullptr;
   // No rank detection: the shift makes the matrix full rank by construction.
   // The fill-reducing ordering: the best of COLAMD, AMD and METIS for this
-  // pattern. Landmarks seen by hundreds of keyframes (EuRoC, 150 landmarks,
-  // 12,150 columns) factor in 1.2 s with METIS against 2.0 s with COLAMD,
-  // SuiteSparseQR's default; sparse corridors favour COLAMD slightly.
+  // pattern (the default takes COLAMD whenever m <= 2 n after pruning
+  // singletons, as here). Landmarks seen by hundreds of keyframes fill far
+  // less under METIS; sparse corridors favour COLAMD slightly (README).
   SuiteSparseQR<double>(SPQR_ORDERING_BEST, SPQR_NO_TOL, n, &A, &f->R_, &E, &f->common_);
   if (f->R_ == nullptr || f->common_.status != CHOLMOD_OK || static_cast<long>(f->R_->nrow) != n) {
     if (E != nullptr) cholmod_l_free(static_cast<std::size_t>(n), sizeof(SuiteSparse_long), E, &f->common_);

@@ -111,29 +111,35 @@ TEST(GaugeDirections, UnseenLandmarkIsItsOwnGauge) {
 
 TEST(GaugeDirections, ManyLandmarkEntriesAreCountedInTheText) {
   // Thousands of never-seen landmarks or free depths (pixel flights) would
-  // make the line unreadable: above six of a kind, the count and three names.
+  // make the line unreadable: above six of a kind, the count and three names;
+  // six or fewer keep their place among the others.
   NullSpaceDescription d;
-  d.gauges = {"translation_x", "yaw"};
-  d.gauge_dimensions = {1, 1};
-  for (int l = 1; l <= 10; ++l) {
-    d.gauges.push_back("landmark_" + std::to_string(l));
-    d.gauge_dimensions.push_back(3);
-  }
-  for (int l = 20; l < 28; ++l) {
-    d.gauges.push_back("landmark_" + std::to_string(l) + "_depth");
-    d.gauge_dimensions.push_back(1);
-  }
+  const auto add = [&d](const std::string& name, int dimension, bool landmark) {
+    d.gauges.push_back(name);
+    d.gauge_dimensions.push_back(dimension);
+    d.gauge_is_landmark.push_back(landmark);
+  };
+  add("translation_x", 1, false);
+  add("yaw", 1, false);
+  for (int l = 1; l <= 10; ++l) add("landmark_" + std::to_string(l), 3, true);
+  add("landmark_11", 2, true);
+  for (int l = 20; l < 28; ++l) add("landmark_" + std::to_string(l) + "_depth", 1, true);
   d.unexplained = {"dv_x + 0.2 psi_y"};
   EXPECT_EQ(d.Text(),
-            "translation_x, yaw, 10 whole landmarks, 3 axes each (landmark_1, landmark_2, landmark_3, ...), "
+            "translation_x, yaw, landmark_11 (2 axes), "
+            "10 whole landmarks, 3 axes each (landmark_1, landmark_2, landmark_3, ...), "
             "8 landmark depths (landmark_20_depth, landmark_21_depth, landmark_22_depth, ...), "
             "unexplained [dv_x + 0.2 psi_y]");
-  EXPECT_EQ(d.count(), 2 + 30 + 8 + 1);
-  d.gauges.resize(2 + 6);
-  d.gauge_dimensions.resize(2 + 6);
-  d.unexplained.clear();
-  EXPECT_EQ(d.Text(), "translation_x, yaw, landmark_1 (3 axes), landmark_2 (3 axes), landmark_3 (3 axes), "
-                      "landmark_4 (3 axes), landmark_5 (3 axes), landmark_6 (3 axes)");
+  EXPECT_EQ(d.count(), 2 + 30 + 2 + 8 + 1);
+
+  NullSpaceDescription few;
+  d = few;
+  add("translation_x", 1, false);
+  add("landmark_1", 3, true);
+  add("landmark_2_depth", 1, true);
+  add("landmark_3", 3, true);
+  add("yaw", 1, false);
+  EXPECT_EQ(d.Text(), "translation_x, landmark_1 (3 axes), landmark_2_depth, landmark_3 (3 axes), yaw");
 }
 
 }  // namespace

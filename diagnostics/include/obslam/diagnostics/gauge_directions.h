@@ -126,10 +126,13 @@ GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& n
 struct NullSpaceDescription {
   std::vector<std::string> gauges;        // dictionary entries wholly in N
   std::vector<int> gauge_dimensions;      // their dimensions
+  std::vector<bool> gauge_is_landmark;    // whether each is a landmark's entry (or its depth)
   std::vector<std::string> unexplained;   // DescribeDirection of each remainder direction
   // Named dimensions plus unexplained directions: the nullity.
   int count() const;
-  // "translation_x, landmark_4 (3 axes), unexplained [dv_x + 0.2 psi_y]".
+  // "translation_x, landmark_4 (3 axes), unexplained [dv_x + 0.2 psi_y]"; above
+  // six whole landmarks (or six depths), those are counted with three names:
+  // "translation_x, 1607 whole landmarks, 3 axes each (landmark_16, ...)".
   std::string Text() const;
 };
 NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictionary,

@@ -147,11 +147,12 @@ inline std::string PixelCorridorScenarioYaml(double duration_s) {
 // +-6.4 m (+-0.8 m/s^2 for 8 s each way) and north-south over +-3.6 m (6 s
 // each way), at level attitude; a downward relative-position camera at
 // camera_hz with a 60 deg half-angle (a 12 m footprint radius), so that about
-// 45 of the landmarks are in view at a time and each is tracked for most of
+// 46 of the landmarks are in view at a time and each is tracked for most of
 // the flight; a 200 Hz IMU with EuRoC's noise and random-walk biases, stated
 // as simulated; a prior of 1 cm, 1 cm/s and 0.6 deg.
 inline std::string DenseRoomScenarioYaml(double duration_s, int landmarks, double camera_hz) {
-  const int segments = std::max(1, static_cast<int>(std::round(duration_s / 2.0)));
+  // Segments of 2 s (the last one shorter when duration_s is not a multiple).
+  const int segments = std::max(1, static_cast<int>(std::ceil(duration_s / 2.0 - 1e-9)));
   const double a = 0.8;  // [m/s^2]
   std::string yaml =
       "name: dense-room\n"
@@ -161,8 +162,9 @@ inline std::string DenseRoomScenarioYaml(double duration_s, int landmarks, doubl
   for (int j = 0; j < segments; ++j) {
     const double f_x = (j % 8) < 4 ? a : -a;
     const double f_y = (j % 6) < 3 ? a : -a;
-    yaml += std::string(j > 0 ? ", " : "") + "{duration: " + std::to_string(duration_s / segments) +
-            ", specific_force: [" + std::to_string(f_x) + ", " + std::to_string(f_y) + ", 9.81]}";
+    const double duration = std::min(2.0, duration_s - 2.0 * j);
+    yaml += std::string(j > 0 ? ", " : "") + "{duration: " + std::to_string(duration) + ", specific_force: [" +
+            std::to_string(f_x) + ", " + std::to_string(f_y) + ", 9.81]}";
   }
   yaml += "]}\n"
           "landmarks: {random: {count: " + std::to_string(landmarks) + ", min: [-20, -17, 0], max: [20, 17, 1], "
