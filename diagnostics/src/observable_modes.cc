@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include "obslam/diagnostics/numerical_rank.h"
@@ -54,11 +53,7 @@ class ModeNamer {
   }
   const ObservableModes& modes() const { return modes_; }
 
-  bool Observable(const Functional& f) const {
-    if (N_.cols() == 0) return true;
-    const Functional n = f.Normalized();
-    return n.Times(N_).norm() <= kObservableTolerance * n.C_cols.norm();
-  }
+  bool Observable(const Functional& f) const { return NormalizedObservable(f.Normalized()); }
 
   bool Offer(const Functional& f) {
     return Offer(f, [&f] { return f.name; });
@@ -72,8 +67,9 @@ class ModeNamer {
   // R itself decides the rest. `name()` names what is kept.
   template <typename Name>
   bool Offer(const Functional& f, const Name& name) {
-    if (done() || !Observable(f)) return false;
+    if (done()) return false;
     const Functional n = f.Normalized();
+    if (!NormalizedObservable(n)) return false;
     const auto S = S_.leftCols(kept_);
     const Eigen::MatrixXd T = n.Times(S).transpose();  // kept x k
     const Eigen::MatrixXd G = n.C_cols * n.C_cols.transpose() - T.transpose() * T;
@@ -83,20 +79,17 @@ class ModeNamer {
     }
     Eigen::MatrixXd R = -(S * T);
     R(n.columns, Eigen::all) += n.C_cols.transpose();
+    // Projected twice ("twice is enough"): R, and so the kept basis, stays
+    // orthogonal to S to rounding, which the Gram test above relies on.
+    R -= S * (S.transpose() * R);
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(R, Eigen::ComputeThinU);
     const Eigen::VectorXd s = svd.singularValues();
     const int k = static_cast<int>(f.C_cols.rows());
     if (s.size() < k || s[s.size() - 1] < kIndependenceTolerance) return false;
-    // A second projection keeps S orthonormal to rounding (the Gram test
-    // above relies on it).
-    Eigen::MatrixXd U = svd.matrixU();
-    U -= S * (S.transpose() * U);
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr(U);
-    U = qr.householderQ() * Eigen::MatrixXd::Identity(U.rows(), k);
     if (kept_ + k > S_.cols()) {
       S_.conservativeResize(Eigen::NoChange, std::max<Eigen::Index>(kept_ + k, 2 * S_.cols()));
     }
-    S_.middleCols(kept_, k) = U;
+    S_.middleCols(kept_, k) = svd.matrixU();
     kept_ += k;
     modes_.named.push_back(name());
     modes_.named_dimension = dimension();
@@ -104,6 +97,11 @@ class ModeNamer {
   }
 
  private:
+  // n: normalised rows.
+  bool NormalizedObservable(const Functional& n) const {
+    return N_.cols() == 0 || n.Times(N_).norm() <= kObservableTolerance * n.C_cols.norm();
+  }
+
   const Eigen::MatrixXd& N_;
   int rank_;
   Eigen::MatrixXd S_;  // its first kept_ columns: orthonormal basis of the kept functionals' span.

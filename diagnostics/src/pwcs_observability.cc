@@ -44,6 +44,7 @@ void AppendSegmentRows(const PwcsModel& model, const PwcsSegment& seg, const Mat
     const Eigen::Vector3d r = model.landmarks_n[static_cast<std::size_t>(c)] - seg.p_start_n;
     Matrix39d HFk = RelativePositionJacobianVehicle(r, options.sign);
     sink->AddLandmarkRows(landmark(c, static_cast<int>(i)), HFk * Phi);
+    // The landmark block of H F^k is zero for k >= 1: vehicle rows only.
     for (int k = 1; k <= options.max_power; ++k) {
       HFk = HFk * F;
       sink->AddVehicleRows(HFk * Phi);
