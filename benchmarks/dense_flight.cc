@@ -10,9 +10,11 @@
 //
 //   build/benchmarks/dense_flight [--lengths=36,72,145] [--rates=5,10,20] [--rate_length=72] [--runs=1]
 //                                 [--threads=2]
+//   build/benchmarks/dense_flight --lengths=145 --write_scenario=dense.yaml   (then obslam simulate --scenario)
 
 #include <algorithm>  // std::max
 #include <cstdio>
+#include <fstream>
 #include <functional>
 #include <optional>
 #include <string>
@@ -32,6 +34,8 @@ DEFINE_double(rate_length, 72.0, "flight length [s] of the camera-rate sweep");
 DEFINE_int32(landmarks, 150, "landmarks in the field");
 DEFINE_int32(runs, 1, "timed runs per flight (the median is reported)");
 DEFINE_int32(threads, 2, "Ceres threads");
+DEFINE_string(write_scenario, "",
+              "write the scenario YAML of a --lengths[0] s flight at 20 Hz to this file (for obslam simulate) and exit");
 
 namespace obslam::evaluation {
 namespace {
@@ -77,7 +81,25 @@ void Sweep(const char* title, const char* column, const std::vector<double>& val
   if (x.size() >= 2) std::printf("  log-log slope of the wall time: %.2f\n", LogLogSlope(x, wall_s));
 }
 
+// --write_scenario: the first length's flight, never over an existing file.
+int WriteScenario(const std::string& path) {
+  const std::vector<double> lengths = ParseList(FLAGS_lengths);
+  if (lengths.empty() || std::ifstream(path).good()) {
+    std::fprintf(stderr, "dense_flight: %s\n",
+                 lengths.empty() ? "--lengths is empty" : (path + " exists; not replaced").c_str());
+    return 1;
+  }
+  std::ofstream out(path);
+  out << DenseRoomScenarioYaml(lengths.front(), FLAGS_landmarks, 20.0);
+  if (!out.flush()) {
+    std::fprintf(stderr, "dense_flight: could not write %s\n", path.c_str());
+    return 1;
+  }
+  return 0;
+}
+
 int Main() {
+  if (!FLAGS_write_scenario.empty()) return WriteScenario(FLAGS_write_scenario);
   std::printf("Dense room flight, %d landmarks, refine with covariances (median of %d run(s); targets for 145 s: "
               "<= 3 s, <= 250 MB)\n",
               FLAGS_landmarks, FLAGS_runs);

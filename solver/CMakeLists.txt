@@ -14,6 +14,7 @@ obslam_add_library(
     src/imu_factor.cc
     src/imu_preintegration.cc
     src/inertial_alignment.cc
+    src/information_at_solution.cc
     src/filter_alignment.cc
     src/landmark_factor.cc
     src/linear_error_state_problem.cc

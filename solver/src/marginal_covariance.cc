@@ -7,84 +7,16 @@
 #include <Eigen/QR>
 
 #include "obslam/solver/gauge_block.h"
-#include "noise_fit.h"
-#include "selected_inverse.h"
-#include "solve_form.h"
+#include "information_at_solution.h"
 
 namespace obslam {
 
 namespace {
 
+using internal::InformationAtSolution;
+using internal::Layout;
 using internal::SelectedInverse;
 using internal::SolveForm;
-
-// 1. Layout: the solve form's Jacobian columns, block by block (states,
-// biases, gauge, landmarks), and each item's columns in its full tangent
-// (-1 for a held coordinate: x_0's position and yaw, or its whole attitude
-// with a tilted gauge block; a held bias; a surveyed landmark).
-struct Layout {
-  std::vector<double*> blocks;
-  int columns = 0;
-  std::vector<std::vector<int>> state, bias, landmark;
-  std::vector<int> gauge;  // the gauge block's tangent columns (empty without it)
-
-  std::vector<int> Add(const ceres::Problem& problem, double* b, int full_size) {
-    std::vector<int> cols(static_cast<std::size_t>(full_size), -1);
-    if (problem.IsParameterBlockConstant(b)) return cols;
-    blocks.push_back(b);
-    const auto* nav = dynamic_cast<const NavStateManifold*>(problem.GetManifold(b));
-    const int tangent = problem.ParameterBlockTangentSize(b);
-    for (int i = 0; i < tangent; ++i) {
-      const int full = nav != nullptr ? nav->free_directions()[static_cast<std::size_t>(i)] : i;
-      cols[static_cast<std::size_t>(full)] = columns + i;
-    }
-    columns += tangent;
-    return cols;
-  }
-};
-
-Layout MakeLayout(SmootherProblem* p, const SolveForm& form) {
-  const ceres::Problem& problem = form.problem;
-  Layout c;
-  for (int k = 0; k < p->num_keyframes(); ++k) c.state.push_back(c.Add(problem, p->state_block(k), 9));
-  for (int b = 0; b < p->num_bias_blocks(); ++b) {
-    c.bias.push_back(c.Add(problem, p->bias_block(b), 6));
-  }
-  if (form.with_gauge_block) {
-    const std::vector<int> g = c.Add(problem, const_cast<double*>(form.gauge), form.gauge_spec.size);
-    for (int col : g) {
-      if (col >= 0) c.gauge.push_back(col);
-    }
-  }
-  for (int l = 0; l < p->num_landmarks(); ++l) c.landmark.push_back(c.Add(problem, p->landmark_block(l), 3));
-  return c;
-}
-
-// 2. Factorisation: the selected inverse S of the solve form's information,
-// with the smallest shift that factors when the unshifted one does not.
-// J's rows are the residual blocks kind after kind (noise_fit.h), so that the
-// variance factors can come from the same factorization.
-struct Factorization {
-  std::unique_ptr<SelectedInverse> S;
-  double shift = 0.0;
-  ceres::CRSMatrix J;
-  std::vector<double> residuals;
-};
-
-StatusOr<Factorization> Factor(SolveForm* form, const Layout& c, int num_threads) {
-  ceres::Problem::EvaluateOptions eval;
-  eval.parameter_blocks = c.blocks;
-  eval.residual_blocks = internal::ResidualsByKind(*form);
-  eval.num_threads = num_threads;
-  Factorization f;
-  if (!form->problem.Evaluate(eval, nullptr, &f.residuals, nullptr, &f.J)) {
-    return Status::Error("covariance: the problem could not be evaluated at the solution");
-  }
-  StatusOr<std::unique_ptr<SelectedInverse>> inverse = SelectedInverse::ComputeWithSmallestShift(f.J, &f.shift);
-  if (!inverse.ok()) return inverse.status();
-  f.S = std::move(inverse).value();
-  return f;
-}
 
 // Rows `index` (-1: zero) of a dense n x k matrix.
 Eigen::MatrixXd Rows(const Eigen::MatrixXd& X, const std::vector<int>& index) {
@@ -100,7 +32,7 @@ Eigen::MatrixXd Embedded(const SelectedInverse& S, const std::vector<int>& a, co
   std::vector<int> ra, rb;
   for (int i : a) if (i >= 0) ra.push_back(i);
   for (int j : b) if (j >= 0) rb.push_back(j);
-  const Eigen::MatrixXd compact = S.Block(ra, rb);
+  const Eigen::MatrixXd compact = ra == rb ? S.Block(ra) : S.Block(ra, rb);
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(a.size()), static_cast<Eigen::Index>(b.size()));
   Eigen::Index ci = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -114,7 +46,7 @@ Eigen::MatrixXd Embedded(const SelectedInverse& S, const std::vector<int>& a, co
   return out;
 }
 
-// 3. The map from the solve form's coordinates x to the covariance gauge,
+// The map from the solve form's coordinates x to the covariance gauge,
 // linear in x for every item a (a state, landmark or bias block):
 //   x_a,world = E_a x + A_a W^T x
 // so that, with X = S W,
@@ -275,12 +207,24 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
                                                          const CrossCovarianceOptions& options,
                                                          NoiseConsistency* noise) {
   const auto start = std::chrono::steady_clock::now();
-  SolveForm form;
-  internal::BuildSolveForm(p, &form);
-  const Layout c = MakeLayout(p, form);
-  StatusOr<Factorization> factorization = Factor(&form, c, num_threads);
-  if (!factorization.ok()) return factorization.status();
-  const SelectedInverse& S = *factorization.value().S;
+  StatusOr<std::unique_ptr<InformationAtSolution>> info = InformationAtSolution::Compute(p, num_threads);
+  if (!info.ok()) return info.status();
+  const double factor_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  StatusOr<MarginalCovariances> out = internal::MarginalCovariancesAt(p, *info.value(), options, noise);
+  if (out.ok()) out.value().seconds += factor_s;
+  return out;
+}
+
+namespace internal {
+
+// The seconds reported: those of the mapping and the blocks, not of the
+// factorization `info` already holds (ComputeMarginalCovariances adds it).
+StatusOr<MarginalCovariances> MarginalCovariancesAt(SmootherProblem* p, const InformationAtSolution& info,
+                                                    const CrossCovarianceOptions& options, NoiseConsistency* noise) {
+  const auto start = std::chrono::steady_clock::now();
+  const SolveForm& form = info.form();
+  const Layout& c = info.layout();
+  const SelectedInverse& S = info.S();
   const GaugeMap map(p, form, c, S);
 
   MarginalCovariances out;
@@ -299,13 +243,11 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
     if (Status s = FillCrossCovariances(*p, c, S, map, options.cross_landmarks, &out); !s.ok()) return s;
   }
   out.gauge = Describe(*p, form);
-  out.shift = factorization.value().shift;
+  out.shift = info.shift();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (noise != nullptr) {
     const auto fit_start = std::chrono::steady_clock::now();
-    *noise = internal::FitNoise(*p, form, factorization.value().residuals, factorization.value().J, S,
-                                options.noise_excluded);
-    noise->shift = out.shift;
+    *noise = FitNoise(*p, info, options.noise_excluded);
     noise->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - fit_start).count();
   }
   if (out.shift > 0.0) {
@@ -319,5 +261,7 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
   }
   return out;
 }
+
+}  // namespace internal
 
 }  // namespace obslam

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 
 #include "obslam/core/enum_names.h"
-#include "noise_fit.h"
+#include "information_at_solution.h"
 
 namespace obslam {
 
@@ -69,7 +69,7 @@ double Leverage(const ceres::CRSMatrix& J, int begin, int end, const internal::S
       J_b(r - begin, c) = J.values[i];
     }
   }
-  return (J_b * S.Block(cols, cols)).cwiseProduct(J_b).sum();
+  return (J_b * S.Block(cols)).cwiseProduct(J_b).sum();
 }
 
 // The landmark slot a camera factor observes (its second block).
@@ -83,14 +83,8 @@ int ObservedLandmark(const SmootherProblem& p, const internal::SolveForm& form, 
 
 namespace internal {
 
-std::vector<ceres::ResidualBlockId> ResidualsByKind(const SolveForm& form) {
-  std::vector<ceres::ResidualBlockId> ids;
-  for (const auto& kind : form.factors) ids.insert(ids.end(), kind.begin(), kind.end());
-  return ids;
-}
-
-NoiseConsistency FitNoise(const SmootherProblem& p, const SolveForm& form, const std::vector<double>& residuals,
-                          const ceres::CRSMatrix& J, const SelectedInverse& S, const std::set<int>& excluded) {
+NoiseConsistency FitNoise(const SmootherProblem& p, const InformationAtSolution& info, const std::set<int>& excluded) {
+  const SolveForm& form = info.form();
   std::vector<NoiseGroupFit> fits;
   for (NoiseGroup g : kAllNoiseGroups) fits.push_back({g});
   std::vector<bool> present(fits.size(), false);
@@ -106,9 +100,10 @@ NoiseConsistency FitNoise(const SmootherProblem& p, const SolveForm& form, const
         present[g] = true;
         fit.residuals += m;
         for (int i = row; i < row + m; ++i) {
-          fit.chi_square += residuals[static_cast<std::size_t>(i)] * residuals[static_cast<std::size_t>(i)];
+          const double r_i = info.residuals()[static_cast<std::size_t>(i)];
+          fit.chi_square += r_i * r_i;
         }
-        fit.redundancy += m - Leverage(J, row, row + m, S);
+        fit.redundancy += m - Leverage(info.J(), row, row + m, info.S());
       }
       row += m;
     }
@@ -117,6 +112,7 @@ NoiseConsistency FitNoise(const SmootherProblem& p, const SolveForm& form, const
   for (std::size_t g = 0; g < fits.size(); ++g) {
     if (present[g]) out.groups.push_back(fits[g]);
   }
+  out.shift = info.shift();
   return out;
 }
 
@@ -124,26 +120,10 @@ NoiseConsistency FitNoise(const SmootherProblem& p, const SolveForm& form, const
 
 StatusOr<NoiseConsistency> ComputeNoiseConsistency(SmootherProblem* p, int num_threads, const std::set<int>& excluded) {
   const auto start = std::chrono::steady_clock::now();
-  internal::SolveForm form;
-  internal::BuildSolveForm(p, &form);
-  ceres::Problem::EvaluateOptions eval;
-  eval.num_threads = num_threads;
-  std::vector<double*> blocks;
-  form.problem.GetParameterBlocks(&blocks);
-  for (double* b : blocks) {
-    if (!form.problem.IsParameterBlockConstant(b)) eval.parameter_blocks.push_back(b);
-  }
-  eval.residual_blocks = internal::ResidualsByKind(form);
-  std::vector<double> residuals;
-  ceres::CRSMatrix J;
-  if (!form.problem.Evaluate(eval, nullptr, &residuals, nullptr, &J)) {
-    return Status::Error("noise consistency: the problem could not be evaluated at the solution");
-  }
-  double shift = 0.0;
-  StatusOr<std::unique_ptr<internal::SelectedInverse>> S = internal::SelectedInverse::ComputeWithSmallestShift(J, &shift);
-  if (!S.ok()) return S.status();
-  NoiseConsistency out = internal::FitNoise(*p, form, residuals, J, *S.value(), excluded);
-  out.shift = shift;
+  StatusOr<std::unique_ptr<internal::InformationAtSolution>> info =
+      internal::InformationAtSolution::Compute(p, num_threads);
+  if (!info.ok()) return info.status();
+  NoiseConsistency out = internal::FitNoise(*p, *info.value(), excluded);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -72,11 +72,13 @@ std::vector<double> NoiseEstimation::Steps(const NoiseConsistency& fit) {
 Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, RefineResult* r) {
   bool settled = false;
   for (int round = 0; round <= kNoiseRounds && r->solve.converged; ++round) {
-    StatusOr<NoiseConsistency> fit =
-        ComputeNoiseConsistency(r->problem.get(), options.smoother.num_threads, OutlierSlots(*r->problem));
-    if (!fit.ok()) return fit.status();
+    StatusOr<std::unique_ptr<InformationAtSolution>> info =
+        InformationAtSolution::Compute(r->problem.get(), options.smoother.num_threads);
+    if (!info.ok()) return info.status();
+    information_ = std::move(info).value();
+    const NoiseConsistency fit = FitNoise(*r->problem, *information_, OutlierSlots(*r->problem));
     const std::vector<Search> before = search_;
-    const std::vector<double> step = Steps(fit.value());
+    const std::vector<double> step = Steps(fit);
     if (std::all_of(step.begin(), step.end(), [](double f) { return f == 1.0; })) {
       settled = true;
       break;
@@ -85,6 +87,7 @@ Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, Ref
       search_ = before;
       break;
     }
+    information_.reset();  // not at the next solution; its memory is the solve's
     Dataset next = *weighted;
     for (std::size_t g = 0; g < step.size(); ++g) ScaleNoise(kEstimatedGroups[g], step[g], &next);
     StatusOr<std::unique_ptr<SmootherProblem>> again =
@@ -99,7 +102,7 @@ Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, Ref
       std::vector<double> x;
       for (const Search& s : search_) x.push_back(s.x);
       std::fprintf(stderr, "refine: noise round %d: %s; solving again\n", round + 1,
-                   RoundText(fit.value(), step, x).c_str());
+                   RoundText(fit, step, x).c_str());
     }
     ++r->noise_rounds;
     if (!SolveAgain(std::move(again).value(), options, "with the estimated noise", r)) {

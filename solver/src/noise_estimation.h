@@ -17,6 +17,7 @@
 // secant through the last two points is taken instead, when it goes the
 // plain step's way and at most kMaxSecantGain times as far.
 
+#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -25,6 +26,7 @@
 #include "obslam/core/status.h"
 #include "obslam/solver/noise_consistency.h"
 #include "obslam/solver/refine.h"
+#include "information_at_solution.h"
 
 namespace obslam::internal {
 
@@ -49,6 +51,11 @@ class NoiseEstimation {
   // RefineResult::noise_scales (the groups r's problem has factors of) and a
   // warning for each sigma the estimate changed.
   void Report(RefineResult* r) const;
+  // The information (factored) at the last fit's solution, for the
+  // covariances when nothing moved since (InformationAtSolution::IsAt).
+  std::unique_ptr<InformationAtSolution> TakeInformation() { return std::move(information_); }
+  // Frees it before a solve that moves the solution.
+  void DropInformation() { information_.reset(); }
 
  private:
   struct Search {
@@ -61,6 +68,7 @@ class NoiseEstimation {
   std::vector<double> Steps(const NoiseConsistency& fit);
 
   std::vector<Search> search_;  // per kEstimatedGroups
+  std::unique_ptr<InformationAtSolution> information_;
 };
 
 // The warnings for the groups whose residuals their noise does not explain

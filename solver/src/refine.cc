@@ -14,6 +14,7 @@
 #include "obslam/core/chi_square.h"
 #include "obslam/core/enum_names.h"
 #include "obslam/core/text_table.h"
+#include "information_at_solution.h"
 #include "noise_estimation.h"
 #include "refine_rounds.h"
 #include "solve_form.h"
@@ -206,7 +207,8 @@ constexpr double kMaxOutlierShare = 0.5;
 // README).
 constexpr int kOutlierRounds = 3;
 
-Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options, RefineResult* r) {
+Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options, internal::NoiseEstimation* noise,
+                           RefineResult* r) {
   if (!Pixels(dataset) || !r->solve.converged) return Status::Ok();
   const TrackTest first = OutlierTracks(*r->problem);
   if (first.outliers.size() > kMaxOutlierShare * first.tracks) {
@@ -239,6 +241,7 @@ Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options,
       std::fprintf(stderr, "refine: %zu tracks judged outliers (%zu pixels); solving without them\n",
                    outliers.size(), dataset.pixel_observations.size() - kept.pixel_observations.size());
     }
+    noise->DropInformation();  // not at the next solution; its memory is the solve's
     if (!SolveAgain(std::move(again).value(), options,
                     "without " + std::to_string(outliers.size()) + " outlier tracks", r)) {
       break;
@@ -302,15 +305,67 @@ void ReportLandmarksAtInfinity(const SmootherProblem& p, RefineResult* r) {
                         "them there, along their rays)");
 }
 
-// The final solve, from the last round's solution, to options' tolerances.
-void Polish(const RefineOptions& options, RefineResult* r) {
-  if (!r->solve.converged || options.smoother.negligible_cost_change >= kRoundCostChange) return;
+// The final solve, from the last round's solution, to options' tolerances;
+// none when `at` (computed there) says its first step would already lower the
+// cost by less than them: by less than negligible_cost_change and 1e-6 of the
+// cost (IterationControl's rule, batch_smoother.cc), or by less than
+// function_tolerance of the cost (Ceres' own). Else `at` is released first:
+// it no longer holds at the new solution, and the solve needs its memory.
+void Polish(const RefineOptions& options, std::unique_ptr<internal::InformationAtSolution>* at, RefineResult* r) {
+  const double negligible = options.smoother.negligible_cost_change;
+  if (!r->solve.converged || negligible >= kRoundCostChange) return;
+  if (*at && (*at)->IsAt(*r->problem)) {
+    const double decrease = (*at)->GaussNewtonDecrease();
+    const double cost = (*at)->cost();
+    if ((decrease < negligible && decrease < 1e-6 * cost) || decrease < options.smoother.function_tolerance * cost) {
+      if (options.smoother.progress) {
+        std::fprintf(stderr, "refine: converged to the final tolerance (the Gauss-Newton step from the solution "
+                     "lowers the cost by %.2g)\n", decrease);
+      }
+      return;
+    }
+  }
+  at->reset();
   SolveReport polished = internal::AfterFirst(r->solve, Solve(options.smoother, r->problem.get()));
   if (!polished.converged) {
     polished.warnings.push_back("the last solve to the final tolerances did not converge (" + polished.termination +
                                 ")");
   }
   r->solve = std::move(polished);
+}
+
+// The covariances (options.covariance) and the noise check at r's solution,
+// from one factorization: `last` when the final solve took no step from where
+// it was computed (factor_s: its time, 0 when the noise rounds paid for it).
+void AtSolution(const RefineOptions& options, std::unique_ptr<internal::InformationAtSolution> last, double factor_s,
+                bool check_noise, RefineResult* r) {
+  const auto start = std::chrono::steady_clock::now();
+  if (last && !last->IsAt(*r->problem)) last.reset();
+  if (!last) {
+    StatusOr<std::unique_ptr<internal::InformationAtSolution>> info =
+        internal::InformationAtSolution::Compute(r->problem.get(), options.smoother.num_threads);
+    if (!info.ok()) {
+      if (options.covariance) r->covariance_error = info.status().message();
+      if (check_noise) r->noise_error = info.status().message();
+      return;
+    }
+    last = std::move(info).value();
+    factor_s = Since(start);
+  }
+  if (options.covariance) {
+    StatusOr<MarginalCovariances> cov = internal::MarginalCovariancesAt(r->problem.get(), *last, {}, nullptr);
+    if (cov.ok()) {
+      r->covariances = std::move(cov).value();
+      r->covariances->seconds += factor_s;
+    } else {
+      r->covariance_error = cov.status().message();
+    }
+  }
+  if (check_noise) {
+    const auto fit_start = std::chrono::steady_clock::now();
+    r->noise = internal::FitNoise(*r->problem, *last, {});
+    r->noise->seconds = Since(fit_start) + (options.covariance ? 0.0 : factor_s);
+  }
 }
 
 }  // namespace
@@ -340,7 +395,7 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
     if (Status s = noise.Run(rounds, &weighted, &r); !s.ok()) return s;
   }
   if (options.reject_outlier_tracks) {
-    if (Status s = RejectOutlierTracks(weighted, rounds, &r); !s.ok()) return s;
+    if (Status s = RejectOutlierTracks(weighted, rounds, &noise, &r); !s.ok()) return s;
     if (estimate_noise && !r.rejected_track_ids.empty()) {
       const std::set<int> rejected(r.rejected_track_ids.begin(), r.rejected_track_ids.end());
       std::vector<PixelObservation>& pixels = weighted.pixel_observations;
@@ -352,27 +407,23 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
     }
   }
   if (estimate_noise) noise.Report(&r);
-  Polish(options, &r);
-  r.warnings = r.solve.warnings;
+  // The information at the solution: the noise estimate's last, or computed
+  // here when the covariances or the noise check need it anyway, so that it
+  // can also tell whether the polish has anything left to do.
   const bool check_noise = options.noise_check || estimate_noise;
-  if (options.covariance && r.solve.converged) {
-    NoiseConsistency fit;
-    StatusOr<MarginalCovariances> cov = ComputeMarginalCovariances(r.problem.get(), options.smoother.num_threads, {},
-                                                                   check_noise ? &fit : nullptr);
-    if (cov.ok()) {
-      r.covariances = std::move(cov).value();
-      if (check_noise) r.noise = std::move(fit);
-    } else {
-      r.covariance_error = cov.status().message();
-    }
+  std::unique_ptr<internal::InformationAtSolution> last = noise.TakeInformation();
+  double factor_s = 0.0;
+  if (!last && (options.covariance || check_noise) && r.solve.converged) {
+    const auto factor_start = std::chrono::steady_clock::now();
+    StatusOr<std::unique_ptr<internal::InformationAtSolution>> info =
+        internal::InformationAtSolution::Compute(r.problem.get(), options.smoother.num_threads);
+    if (info.ok()) last = std::move(info).value();  // else AtSolution reports why
+    factor_s = Since(factor_start);
   }
-  if (check_noise && !r.noise && r.solve.converged) {
-    StatusOr<NoiseConsistency> fit = ComputeNoiseConsistency(r.problem.get(), options.smoother.num_threads);
-    if (fit.ok()) {
-      r.noise = std::move(fit).value();
-    } else {
-      r.noise_error = fit.status().message();
-    }
+  Polish(options, &last, &r);
+  r.warnings = r.solve.warnings;
+  if ((options.covariance || check_noise) && r.solve.converged) {
+    AtSolution(options, std::move(last), factor_s, check_noise, &r);
   }
   if (r.noise) internal::ReportNoiseMismatch(*r.noise, options.noise_model, &r);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "cholmod_factor.h"
 #include <glog/logging.h>
@@ -114,6 +115,34 @@ Eigen::MatrixXd SelectedInverse::Block(const std::vector<int>& rows, const std::
       const int pc = iperm_[static_cast<std::size_t>(cols[b])];
       out(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
           scale_[rows[a]] * Entry(std::max(pr, pc), std::min(pr, pc)) * scale_[cols[b]];
+    }
+  }
+  return out;
+}
+
+Eigen::MatrixXd SelectedInverse::Block(const std::vector<int>& idx) const {
+  const CholmodFactor& ch = factor_->cholmod();
+  const auto k = static_cast<Eigen::Index>(idx.size());
+  std::vector<std::pair<int, Eigen::Index>> by_permuted;  // (permuted column, position in idx)
+  for (Eigen::Index a = 0; a < k; ++a) by_permuted.emplace_back(iperm_[static_cast<std::size_t>(idx[a])], a);
+  std::sort(by_permuted.begin(), by_permuted.end());
+  Eigen::MatrixXd out(k, k);
+  // Column pc of Z holds, in its supernode, the rows at and below pc in
+  // ascending order, pc itself at offset pc - super[sn]: the larger permuted
+  // indices are found by one forward search each.
+  for (std::size_t j = 0; j < by_permuted.size(); ++j) {
+    const auto [pc, b] = by_permuted[j];
+    const int sn = col_super_[static_cast<std::size_t>(pc)];
+    const int* rows = ch.s() + ch.pi()[sn];
+    const int nrows = ch.pi()[sn + 1] - ch.pi()[sn];
+    const double* z = z_.data() + ch.px()[sn] + (pc - ch.super()[sn]) * nrows;
+    const int* at = rows + (pc - ch.super()[sn]);
+    for (std::size_t i = j; i < by_permuted.size(); ++i) {
+      const auto [pr, a] = by_permuted[i];
+      at = std::lower_bound(at, rows + nrows, pr);
+      CHECK(at != rows + nrows && *at == pr) << "covariance entry (" << pr << ", " << pc
+                                             << ") outside the pattern of the factor";
+      out(a, b) = out(b, a) = scale_[idx[a]] * z[at - rows] * scale_[idx[b]];
     }
   }
   return out;

@@ -49,6 +49,9 @@ class SelectedInverse {
   // A^{-1} restricted to rows x cols (column indices of J); every entry must be
   // in the pattern of the factor (see the header comment), else CHECK fails.
   Eigen::MatrixXd Block(const std::vector<int>& rows, const std::vector<int>& cols) const;
+  // The symmetric block A^{-1} restricted to idx x idx, each entry looked up
+  // once (half of Block(idx, idx)'s work).
+  Eigen::MatrixXd Block(const std::vector<int>& idx) const;
   // A^{-1} B.
   Eigen::MatrixXd Solve(const Eigen::MatrixXd& B) const;
 

@@ -1,5 +1,6 @@
 #include "solve_form.h"
 
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <set>
@@ -289,7 +290,11 @@ void ApplyGauge(SolveForm* form, SmootherProblem* p) {
     const Eigen::Vector3d m = FromInverseDepth(p->State(entry.anchor), *entry.camera, lambda);
     std::copy(m.data(), m.data() + 3, p->landmark_block(static_cast<int>(l)));
   }
-  if (!form->with_gauge_block) return;
+  // g = 0 is the identity; applying it would still round the states.
+  if (!form->with_gauge_block ||
+      std::all_of(form->gauge, form->gauge + form->gauge_spec.size, [](double g) { return g == 0.0; })) {
+    return;
+  }
   const WorldMotion G = GaugeBlockMotion(form->gauge, form->gauge_spec);
   for (int k = 0; k < p->num_keyframes(); ++k) {
     const NavStateBlock moved = ToBlock(G.Apply(p->State(k)));

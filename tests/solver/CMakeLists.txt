@@ -11,6 +11,7 @@ obslam_add_test(
     gauge_block_test.cc
     factor_jacobians_test.cc
     imu_preintegration_test.cc
+    information_at_solution_test.cc
     marginal_covariance_test.cc
     noise_consistency_test.cc
     nav_state_manifold_test.cc
@@ -18,7 +19,12 @@ obslam_add_test(
     refine_test.cc
     inverse_depth_factor_test.cc
     reprojection_factor_test.cc
+    selected_inverse_test.cc
     smoother_consistency_test.cc
     solve_form_test.cc
     sparse_normal_cholesky_test.cc
   DEPS obslam_solver obslam_evaluation GTest::gmock)
+# Tests of internal classes (information_at_solution_test.cc,
+# selected_inverse_test.cc) include the module's private headers, as the
+# module's own sources do.
+target_include_directories(obslam_solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)

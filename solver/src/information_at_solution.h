@@ -1,0 +1,99 @@
+#ifndef OBSLAM_SOLVER_SRC_INFORMATION_AT_SOLUTION_H_
+#define OBSLAM_SOLVER_SRC_INFORMATION_AT_SOLUTION_H_
+
+// The smoother's information A = J^T J at one point, in the solve form
+// (solve_form.h), factored and selectively inverted once for everything that
+// needs A^{-1} there: the marginal covariances (marginal_covariance.h) and the
+// noise variance factors (noise_consistency.h). refine computes it at its
+// last noise round's solution and, when the final solve took no step from
+// there, uses the same one for the covariances (on the dense 145 s flight one
+// factorization, selected inverse and leverage sweep less: a sixth of the run).
+//
+// Columns: the free parameter blocks of the solve form in the order states,
+// biases, gauge block, landmarks (Layout). Rows: the residual blocks kind
+// after kind (factor_kind.h), the order the noise fit reads them in.
+//
+// Invariant: J, residuals and S are those of `problem` at the parameter
+// values it had when Compute ran; IsAt says whether that still holds.
+
+#include <memory>
+#include <set>
+#include <vector>
+
+#include <ceres/crs_matrix.h>
+#include <ceres/problem.h>
+
+#include "obslam/core/status.h"
+#include "obslam/solver/marginal_covariance.h"
+#include "obslam/solver/noise_consistency.h"
+#include "obslam/solver/smoother_problem.h"
+#include "selected_inverse.h"
+#include "solve_form.h"
+
+namespace obslam::internal {
+
+// The solve form's Jacobian columns, block by block (states, biases, gauge,
+// landmarks), and each item's columns in its full tangent (-1 for a held
+// coordinate: x_0's position and yaw, or its whole attitude with a tilted
+// gauge block; a held bias; a surveyed landmark).
+struct Layout {
+  std::vector<double*> blocks;
+  int columns = 0;
+  std::vector<std::vector<int>> state, bias, landmark;
+  std::vector<int> gauge;  // the gauge block's tangent columns (empty without it)
+};
+
+// The solve form's residual blocks, kind after kind: J's row order.
+std::vector<ceres::ResidualBlockId> ResidualsByKind(const SolveForm& form);
+
+class InformationAtSolution {
+ public:
+  // Fails when the problem cannot be evaluated, or A does not factor even
+  // with the largest shift (selected_inverse.h: ComputeWithSmallestShift).
+  static StatusOr<std::unique_ptr<InformationAtSolution>> Compute(SmootherProblem* problem, int num_threads);
+
+  InformationAtSolution(const InformationAtSolution&) = delete;
+  InformationAtSolution& operator=(const InformationAtSolution&) = delete;
+
+  // Whether `problem` is the one this was computed for, with every
+  // parameter block at the same values (bit for bit).
+  bool IsAt(const SmootherProblem& problem) const;
+
+  const SolveForm& form() const { return *form_; }
+  const Layout& layout() const { return layout_; }
+  const ceres::CRSMatrix& J() const { return J_; }
+  const std::vector<double>& residuals() const { return residuals_; }
+  const SelectedInverse& S() const { return *S_; }
+  // The shift of the column-scaled A that factored (0: none).
+  double shift() const { return shift_; }
+  // The cost (chi-square / 2) and the decrease of it that the Gauss-Newton
+  // step from here predicts, g^T A^{-1} g / 2 with g = J^T r: Ceres' LM step
+  // at the smoother's initial radius (1e20) is that step, so below the final
+  // tolerance (SmootherOptions::negligible_cost_change) another solve would
+  // stop at its first step. Infinity with a shift (A + beta I understates it).
+  double cost() const;
+  double GaussNewtonDecrease() const;
+
+ private:
+  InformationAtSolution() = default;
+
+  const SmootherProblem* problem_ = nullptr;
+  std::vector<double> values_;  // the problem's parameter blocks, in its order
+  std::unique_ptr<SolveForm> form_;
+  Layout layout_;
+  ceres::CRSMatrix J_;
+  std::vector<double> residuals_;
+  std::unique_ptr<SelectedInverse> S_;
+  double shift_ = 0.0;
+};
+
+// What the information gives, defined next to their public entry points
+// (ComputeNoiseConsistency, ComputeMarginalCovariances), which compute it
+// first; `p` is the problem `info` was computed for.
+NoiseConsistency FitNoise(const SmootherProblem& p, const InformationAtSolution& info, const std::set<int>& excluded);
+StatusOr<MarginalCovariances> MarginalCovariancesAt(SmootherProblem* p, const InformationAtSolution& info,
+                                                    const CrossCovarianceOptions& options, NoiseConsistency* noise);
+
+}  // namespace obslam::internal
+
+#endif  // OBSLAM_SOLVER_SRC_INFORMATION_AT_SOLUTION_H_

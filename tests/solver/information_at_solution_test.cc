@@ -1,0 +1,125 @@
+// The information at a solution (solver/src/information_at_solution.h),
+// shared by the covariances, the noise check and refine's last solve: its
+// Gauss-Newton decrease against the dense normal equations, its IsAt against
+// changed values, and refine's results through it against the same
+// quantities computed afresh at the final solution.
+
+#include "information_at_solution.h"
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include "crs_matrix_utils.h"
+#include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/simulation.h"
+#include "obslam/solver/batch_smoother.h"
+#include "obslam/solver/marginal_covariance.h"
+#include "obslam/solver/noise_consistency.h"
+#include "obslam/solver/refine.h"
+
+namespace obslam::internal {
+namespace {
+
+// The paper's Section-6 flight cut to 2 s segments, with random-walk biases:
+// a few hundred columns, small enough for dense normal equations.
+Dataset ShortFlight(std::uint64_t seed) {
+  Scenario s = LoadScenario("paper-section-6").value();
+  for (auto& seg : s.trajectory.segments) seg.duration_s = 2.0;
+  s.imu.accel_bias_random_walk = 0.003;
+  s.imu.gyro_bias_random_walk = 1e-4;
+  SimulationOptions options;
+  options.seed = seed;
+  return SimulateDataset(s, options).value().dataset;
+}
+
+std::unique_ptr<SmootherProblem> Built(const Dataset& d) {
+  SmootherOptions options;
+  options.progress = false;
+  options.biases = BiasMode::kRandomWalk;
+  return SmootherProblem::Build(d, options).value();
+}
+
+std::unique_ptr<InformationAtSolution> At(SmootherProblem* p) {
+  StatusOr<std::unique_ptr<InformationAtSolution>> info = InformationAtSolution::Compute(p, 2);
+  EXPECT_TRUE(info.ok()) << info.status().message();
+  return std::move(info).value();
+}
+
+TEST(InformationAtSolution, GaussNewtonDecreaseIsThatOfTheDenseNormalEquations) {
+  std::unique_ptr<SmootherProblem> p = Built(ShortFlight(2));
+  const std::unique_ptr<InformationAtSolution> start = At(p.get());
+  const Eigen::MatrixXd J = testing::ToDense(start->J());
+  const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(start->residuals().data(),
+                                                              static_cast<Eigen::Index>(start->residuals().size()));
+  const Eigen::VectorXd g = J.transpose() * r;
+  const double expected = 0.5 * g.dot((J.transpose() * J).ldlt().solve(g));
+  EXPECT_NEAR(start->GaussNewtonDecrease(), expected, 1e-6 * expected);
+  EXPECT_DOUBLE_EQ(start->cost(), 0.5 * r.squaredNorm());
+  ASSERT_GT(expected, 1.0);  // the dead-reckoned start is far from the optimum
+
+  SmootherOptions options;
+  options.progress = false;
+  ASSERT_TRUE(Solve(options, p.get()).converged);
+  const std::unique_ptr<InformationAtSolution> solved = At(p.get());
+  EXPECT_LT(solved->GaussNewtonDecrease(), 1e-6) << "at the optimum";
+}
+
+TEST(InformationAtSolution, IsAtOnlyTheProblemAndValuesItWasComputedFor) {
+  const Dataset d = ShortFlight(3);
+  std::unique_ptr<SmootherProblem> p = Built(d);
+  const std::unique_ptr<InformationAtSolution> info = At(p.get());
+  EXPECT_TRUE(info->IsAt(*p));
+  double* m = p->landmark_block(0);
+  const double kept = m[2];
+  m[2] = std::nextafter(kept, 1e300);
+  EXPECT_FALSE(info->IsAt(*p)) << "one unit in the last place moved";
+  m[2] = kept;
+  EXPECT_TRUE(info->IsAt(*p));
+  const std::unique_ptr<SmootherProblem> other = Built(d);
+  EXPECT_FALSE(info->IsAt(*other)) << "the same values in another problem";
+}
+
+// Refine factors its solution once for the last solve's convergence test,
+// the covariances and the noise check: each result equals the one computed
+// afresh at refine's final solution, and the final cost is that of a refine
+// that polishes without the test.
+TEST(InformationAtSolution, RefineResultsAreThoseAtTheFinalSolution) {
+  const Dataset d = ShortFlight(4);
+  for (NoiseModel model : {NoiseModel::kStated, NoiseModel::kEstimated}) {
+    RefineOptions options;
+    options.smoother.progress = false;
+    options.smoother.biases = BiasMode::kRandomWalk;
+    options.noise_model = model;
+    StatusOr<RefineResult> shared = Refine(d, options);
+    ASSERT_TRUE(shared.ok()) << shared.status().message();
+    RefineResult& r = shared.value();
+    ASSERT_TRUE(r.covariances && r.noise);
+    const MarginalCovariances fresh = ComputeMarginalCovariances(r.problem.get()).value();
+    ASSERT_EQ(fresh.states.size(), r.covariances->states.size());
+    for (std::size_t k = 0; k < fresh.states.size(); ++k) {
+      ASSERT_LT((r.covariances->states[k] - fresh.states[k]).norm(), 1e-12 * fresh.states[k].norm()) << k;
+    }
+    const NoiseConsistency fit = ComputeNoiseConsistency(r.problem.get()).value();
+    for (const NoiseGroupFit& g : fit.groups) {
+      EXPECT_NEAR(r.noise->Find(g.group)->redundancy, g.redundancy, 1e-9 * g.redundancy) << ToString(g.group);
+      EXPECT_EQ(r.noise->Find(g.group)->chi_square, g.chi_square) << ToString(g.group);
+    }
+
+    RefineOptions polished = options;
+    polished.covariance = false;
+    polished.noise_check = false;
+    polished.noise_model = NoiseModel::kStated;  // no factorization before the last solve
+    Dataset weighted = d;
+    for (const auto& [group, scale] : r.noise_scales) ScaleNoise(group, scale, &weighted);
+    StatusOr<RefineResult> reference = Refine(weighted, polished);
+    ASSERT_TRUE(reference.ok()) << reference.status().message();
+    EXPECT_NEAR(r.solve.final_cost, reference.value().solve.final_cost, 1e-9 * reference.value().solve.final_cost)
+        << ToString(model);
+  }
+}
+
+}  // namespace
+}  // namespace obslam::internal
