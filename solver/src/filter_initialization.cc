@@ -29,6 +29,12 @@ double ObservationsPerEpoch(const std::vector<Observation>& observations) {
   }
   return epochs == 0 ? 0.0 : static_cast<double>(observations.size()) / static_cast<double>(epochs);
 }
+// Observations per epoch up to which the pass relinearises every epoch
+// (paper: 1.5). Above it, the default rule: on the dense room flight (46 per
+// epoch, 145 s) the two passes take 1.66 s instead of 2.20 s, on EuRoC (39)
+// 0.47 s instead of 0.64 s, with the same solve after them (2 and 8
+// iterations, the same optimum).
+constexpr double kRelinearizeEveryEpochUpTo = 10.0;
 // Pixel tracks: the pass uses every k-th track (by id), k the smallest for
 // which at most kPassTracksPerEpoch tracks are seen per epoch on average, and
 // when that pass is not consistent, every k/2-th, ... down to every track.
@@ -92,10 +98,13 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   options.biases = biases;
   const bool pixels = d.config.camera.model == CameraModel::kPinhole;
   if (!pixels) options.landmark_window_s = kLandmarkWindowS;  // pixel tracks: the filter's own
-  options.min_update_interval_s = ObservationsPerEpoch(d.observations) / kObservationsPerSecond;
-  // Pixel tracks: 10 relinearisations of an epoch of hundreds of pixels
-  // cost more than they gain; the default rule.
-  if (!pixels) options.relinearization_cost = -1.0;  // every epoch (ekf_options.h)
+  const double per_epoch = ObservationsPerEpoch(d.observations);
+  options.min_update_interval_s = per_epoch / kObservationsPerSecond;
+  // Sparse data relinearises every epoch (ekf_options.h: the better start
+  // on the paper's flight); dense data and pixel tracks, whose relinearisations
+  // of an epoch of tens to hundreds of observations cost more than they gain,
+  // keep the default rule.
+  if (!pixels && per_epoch <= kRelinearizeEveryEpochUpTo) options.relinearization_cost = -1.0;
   // With biases estimated by the smoother (aligned_start), the start's tilt
   // aligned with gravity as the first observations show it, the biases at
   // their prior mean (filter_alignment.h). At constant attitude the filter
