@@ -1,5 +1,8 @@
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <utility>
+#include <vector>
 
 #include "commands.h"
 #include "flags.h"
@@ -31,6 +34,17 @@ std::string NoiseFitLine(const NoiseConsistency& fit, const std::vector<std::pai
   return line;
 }
 
+// "181 (build 40, first solve 120, ...)": the peak and each phase's [MB].
+std::string PeakMemoryLine(const std::vector<std::pair<std::string, double>>& phases) {
+  double peak = 0.0;
+  std::string each;
+  for (const auto& [phase, mb] : phases) {
+    peak = std::max(peak, mb);
+    each += (each.empty() ? "" : ", ") + phase + " " + FormatF(mb, 0);
+  }
+  return FormatF(peak, 0) + " (" + each + ")";
+}
+
 }  // namespace
 
 int RunRefine() {
@@ -40,6 +54,7 @@ int RunRefine() {
   std::string error;
   if (!SmootherOptionsFromFlags(&options.smoother, &error)) return UsageError(error);
   options.covariance = FLAGS_covariance;
+  options.memory_per_phase = true;
   if (!FromString(FLAGS_noise_model, &options.noise_model)) {
     return UsageError("--noise_model must be stated or estimated, got " + QuoteForMessage(FLAGS_noise_model));
   }
@@ -72,6 +87,7 @@ int RunRefine() {
   table.AddRow({"cost", FormatG(r.solve.initial_cost, 4) + " -> " + FormatG(r.solve.final_cost, 4)});
   table.AddRow({"wall time [s]", FormatF(r.wall_time_s, 3) + " (solve " + FormatF(r.solve.total_s, 3) +
                                      ", covariance " + FormatF(r.covariances ? r.covariances->seconds : 0.0, 3) + ")"});
+  if (!r.peak_memory_mb.empty()) table.AddRow({"peak memory [MB]", PeakMemoryLine(r.peak_memory_mb)});
   table.AddRow({"gauge", GaugeSummaryLine(r.problem.get())});
   if (r.covariances) table.AddRow({"covariance gauge", r.covariances->gauge});
   if (r.covariances && r.covariances->shift > 0.0) {

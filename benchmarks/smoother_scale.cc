@@ -35,6 +35,7 @@
 
 #include "obslam/evaluation/benchmark_flights.h"
 #include "obslam/evaluation/benchmark_utils.h"
+#include "obslam/evaluation/refine_figures.h"
 #include "obslam/core/builtin_scenarios.h"
 #include "obslam/core/simulation.h"
 #include "obslam/report/truth_evaluation.h"
@@ -54,17 +55,19 @@ namespace {
 struct Timing {
   double solve_s = 0.0, covariance_s = 0.0, per_iteration_s = 0.0, evaluation_s = 0.0, linear_s = 0.0;
   double rss_mb = 0.0, rmse_m = 0.0, final_cost = 0.0;
+  PhaseMemoryMb phase_mb = {};  // with covariances: refine's peak per phase
   int iterations = 0, keyframes = 0, observations = 0;
   bool ok = false;
   char solver[64] = {};  // POD throughout: the child process sends it through a pipe
 };
 
 // Runs `measure` in a child process and returns its Timing with the child's
-// peak RSS.
+// peak RSS (at least the peak `measure` found in refine's phases, which reset
+// the process's).
 Timing InChild(const std::function<Timing()>& measure) {
   return InChildProcess([&] {
            Timing t = measure();
-           t.rss_mb = PeakRssMb();
+           t.rss_mb = std::max(t.rss_mb, PeakRssMb());
            return t;
          })
       .value_or(Timing{});
@@ -80,6 +83,7 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance, int threa
       o.smoother.linear_solver = solver;
       o.smoother.num_threads = threads;
       o.covariance = covariance;
+      o.memory_per_phase = covariance;
       // Without covariances the solve alone: the noise test (refine.h's
       // NoiseModel) factors the information once more, which is measured
       // with the covariances.
@@ -104,15 +108,19 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance, int threa
         t.keyframes = x.problem->num_keyframes();
         t.observations = x.problem->num_observations();
         std::snprintf(t.solver, sizeof(t.solver), "%s", x.solve.linear_solver.c_str());
+        t.rss_mb = StorePhaseMemory(x, t.phase_mb);
       }
       all.push_back(t);
     }
+    double peak_mb = 0.0;
+    for (const Timing& t : all) peak_mb = std::max(peak_mb, t.rss_mb);
     std::sort(all.begin(), all.end(), [](const Timing& a, const Timing& b) { return a.solve_s < b.solve_s; });
     Timing median = all[all.size() / 2];
     std::vector<double> cov;
     for (const Timing& t : all) cov.push_back(t.covariance_s);
     std::sort(cov.begin(), cov.end());
     median.covariance_s = cov[cov.size() / 2];
+    median.rss_mb = peak_mb;
     return median;
   });
 }
@@ -161,6 +169,8 @@ void Print(const char* what, const Timing& t) {
               "cov %6.3f s  %5.0f MB  RMSE %.3f m  [%s]\n",
               what, t.keyframes, t.observations, t.solve_s, t.iterations, 1e3 * t.per_iteration_s,
               1e3 * t.evaluation_s, 1e3 * t.linear_s, t.covariance_s, t.rss_mb, t.rmse_m, t.solver);
+  const std::string phases = PhaseMemoryText(t.phase_mb);
+  if (!phases.empty()) std::printf("  %-34s peak memory per phase [MB]: %s\n", "", phases.c_str());
 }
 
 // The flight of section 2 (600 s, 1,000 landmarks; 60 s, 100 with --quick).

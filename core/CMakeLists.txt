@@ -44,6 +44,7 @@ obslam_add_library(
     src/pwcs_model.cc
     src/pwcs_segmentation.cc
     src/regular_file.cc
+    src/resident_memory.cc
     src/scenario.cc
     src/scenario_loader.cc
     src/segments_trajectory.cc

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <sstream>
 
 #include "obslam/core/trajectory_evaluation.h"
@@ -15,6 +16,7 @@ RefineFigures MeasureRefine(const Dataset& d, int threads) {
   RefineOptions options;
   options.smoother.progress = false;
   options.smoother.num_threads = threads;
+  options.memory_per_phase = true;
   const auto start = std::chrono::steady_clock::now();
   StatusOr<RefineResult> r = Refine(d, options);
   f.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -30,8 +32,30 @@ RefineFigures MeasureRefine(const Dataset& d, int threads) {
   f.observations = result.problem->num_observations();
   const TruthEvaluation e = EvaluateAgainstTruth(d, result.Estimate(), /*align=*/true);
   if (e.rmse) f.rmse_m = e.rmse->position_m;
-  f.rss_mb = PeakRssMb();
+  // The phases reset the process's peak (resident_memory.h): it is their
+  // maximum, or the evaluation's after them.
+  f.rss_mb = std::max(PeakRssMb(), StorePhaseMemory(result, f.phase_mb));
   return f;
+}
+
+double StorePhaseMemory(const RefineResult& r, PhaseMemoryMb& phase_mb) {
+  double peak = 0.0;
+  for (std::size_t i = 0; i < kRefinePhaseCount; ++i) {
+    phase_mb[i] = i < r.peak_memory_mb.size() ? r.peak_memory_mb[i].second : 0.0;
+    peak = std::max(peak, phase_mb[i]);
+  }
+  return peak;
+}
+
+std::string PhaseMemoryText(const PhaseMemoryMb& phase_mb) {
+  std::string text;
+  for (std::size_t i = 0; i < kRefinePhaseCount; ++i) {
+    if (phase_mb[i] <= 0.0) continue;
+    char item[48];
+    std::snprintf(item, sizeof(item), "%s%s %.0f", text.empty() ? "" : ", ", kRefinePhases[i], phase_mb[i]);
+    text += item;
+  }
+  return text;
 }
 
 std::optional<RefineFigures> MedianRefine(const Dataset& d, int threads, int runs) {

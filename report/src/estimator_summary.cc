@@ -1,5 +1,6 @@
 #include "obslam/report/estimator_summary.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -85,6 +86,14 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvalu
                   {"linear_solver", r.solve.linear_solver_s},
                   {"covariance", r.covariances ? r.covariances->seconds : 0.0},
                   {"noise_fit", r.noise ? r.noise->seconds : 0.0}};
+  if (!r.peak_memory_mb.empty()) {
+    double whole = 0.0;
+    for (const auto& [phase, mb] : r.peak_memory_mb) {
+      j["peak_memory_mb"][phase] = mb;
+      whole = std::max(whole, mb);
+    }
+    j["peak_memory_mb"]["whole"] = whole;
+  }
   if (!truth.note.empty()) j["rmse_note"] = truth.note;
   j["warnings"] = Warnings(r.warnings, truth);
   if (truth.rmse) {

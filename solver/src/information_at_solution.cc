@@ -1,5 +1,6 @@
 #include "information_at_solution.h"
 
+#include <chrono>
 #include <limits>
 #include <utility>
 
@@ -57,6 +58,7 @@ std::vector<ceres::ResidualBlockId> ResidualsByKind(const SolveForm& form) {
 }
 
 StatusOr<std::unique_ptr<InformationAtSolution>> InformationAtSolution::Compute(SmootherProblem* p, int num_threads) {
+  const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<InformationAtSolution> info(new InformationAtSolution());
   info->form_ = std::make_unique<SolveForm>();
   BuildSolveForm(p, info->form_.get());
@@ -73,6 +75,7 @@ StatusOr<std::unique_ptr<InformationAtSolution>> InformationAtSolution::Compute(
   info->S_ = std::move(S).value();
   info->problem_ = p;
   info->values_ = Values(*p);
+  info->seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return info;
 }
 

@@ -73,6 +73,8 @@ class InformationAtSolution {
   // stop at its first step. Infinity with a shift (A + beta I understates it).
   double cost() const;
   double GaussNewtonDecrease() const;
+  // The time Compute took: evaluation, factorization, selected inverse.
+  double seconds() const { return seconds_; }
 
  private:
   InformationAtSolution() = default;
@@ -85,6 +87,7 @@ class InformationAtSolution {
   std::vector<double> residuals_;
   std::unique_ptr<SelectedInverse> S_;
   double shift_ = 0.0;
+  double seconds_ = 0.0;
 };
 
 // What the information gives, defined next to their public entry points

@@ -206,12 +206,10 @@ std::string CovarianceGauge(SmootherProblem* p) {
 StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int num_threads,
                                                          const CrossCovarianceOptions& options,
                                                          NoiseConsistency* noise) {
-  const auto start = std::chrono::steady_clock::now();
   StatusOr<std::unique_ptr<InformationAtSolution>> info = InformationAtSolution::Compute(p, num_threads);
   if (!info.ok()) return info.status();
-  const double factor_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   StatusOr<MarginalCovariances> out = internal::MarginalCovariancesAt(p, *info.value(), options, noise);
-  if (out.ok()) out.value().seconds += factor_s;
+  if (out.ok()) out.value().seconds += info.value()->seconds();
   return out;
 }
 

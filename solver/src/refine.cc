@@ -13,6 +13,7 @@
 
 #include "obslam/core/chi_square.h"
 #include "obslam/core/enum_names.h"
+#include "obslam/core/resident_memory.h"
 #include "obslam/core/text_table.h"
 #include "information_at_solution.h"
 #include "noise_estimation.h"
@@ -336,10 +337,10 @@ void Polish(const RefineOptions& options, std::unique_ptr<internal::InformationA
 
 // The covariances (options.covariance) and the noise check at r's solution,
 // from one factorization: `last` when the final solve took no step from where
-// it was computed (factor_s: its time, 0 when the noise rounds paid for it).
-void AtSolution(const RefineOptions& options, std::unique_ptr<internal::InformationAtSolution> last, double factor_s,
+// it was computed. The covariances' seconds include the factorization's,
+// wherever it was computed (summary.json: times_s).
+void AtSolution(const RefineOptions& options, std::unique_ptr<internal::InformationAtSolution> last,
                 bool check_noise, RefineResult* r) {
-  const auto start = std::chrono::steady_clock::now();
   if (last && !last->IsAt(*r->problem)) last.reset();
   if (!last) {
     StatusOr<std::unique_ptr<internal::InformationAtSolution>> info =
@@ -350,8 +351,8 @@ void AtSolution(const RefineOptions& options, std::unique_ptr<internal::Informat
       return;
     }
     last = std::move(info).value();
-    factor_s = Since(start);
   }
+  const double factor_s = last->seconds();
   if (options.covariance) {
     StatusOr<MarginalCovariances> cov = internal::MarginalCovariancesAt(r->problem.get(), *last, {}, nullptr);
     if (cov.ok()) {
@@ -375,15 +376,18 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   RefineResult r;
   r.noise_model = options.noise_model;
   r.threads = options.smoother.num_threads;
+  PhaseMemory memory(options.memory_per_phase);
   StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(dataset, options.smoother);
   if (!built.ok()) return built.status();
   r.problem = std::move(built).value();
   r.build_s = Since(start);
+  memory.End(kRefinePhases[0]);
   // Every solve before the last one at the final weights and tracks stops
   // at the looser kRoundCostChange: its solution only decides the next round.
   RefineOptions rounds = options;
   rounds.smoother.negligible_cost_change = std::max(options.smoother.negligible_cost_change, kRoundCostChange);
   r.solve = Solve(rounds.smoother, r.problem.get());
+  memory.End(kRefinePhases[1]);
   if (Status s = RetriangulateFromSolution(dataset, rounds, &r); !s.ok()) return s;
   // The dataset with the noise the final solution weights by.
   // Outlier tracks distort the solution and with it the IMU's residuals, so
@@ -407,24 +411,26 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
     }
   }
   if (estimate_noise) noise.Report(&r);
+  memory.End(kRefinePhases[2]);
   // The information at the solution: the noise estimate's last, or computed
   // here when the covariances or the noise check need it anyway, so that it
   // can also tell whether the polish has anything left to do.
   const bool check_noise = options.noise_check || estimate_noise;
   std::unique_ptr<internal::InformationAtSolution> last = noise.TakeInformation();
-  double factor_s = 0.0;
   if (!last && (options.covariance || check_noise) && r.solve.converged) {
-    const auto factor_start = std::chrono::steady_clock::now();
     StatusOr<std::unique_ptr<internal::InformationAtSolution>> info =
         internal::InformationAtSolution::Compute(r.problem.get(), options.smoother.num_threads);
     if (info.ok()) last = std::move(info).value();  // else AtSolution reports why
-    factor_s = Since(factor_start);
   }
   Polish(options, &last, &r);
+  memory.End(kRefinePhases[3]);
   r.warnings = r.solve.warnings;
   if ((options.covariance || check_noise) && r.solve.converged) {
-    AtSolution(options, std::move(last), factor_s, check_noise, &r);
+    AtSolution(options, std::move(last), check_noise, &r);
   }
+  last.reset();
+  memory.End(kRefinePhases[4]);
+  r.peak_memory_mb = memory.peaks_mb();
   if (r.noise) internal::ReportNoiseMismatch(*r.noise, options.noise_model, &r);
 
   const SmootherProblem& p = *r.problem;

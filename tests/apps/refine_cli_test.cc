@@ -1,8 +1,10 @@
 // End-to-end tests of `obslam refine`.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -38,6 +40,20 @@ TEST(RefineCli, RefinesASimulatedDatasetAndWritesTheOutputs) {
   EXPECT_EQ(j["initialization_note"].get<std::string>().rfind("initialised by the invariant EKF (", 0), 0u)
       << j["initialization_note"];
   EXPECT_NE(j["initialization_note"].get<std::string>().find("mean NIS"), std::string::npos) << j["initialization_note"];
+  // The peak resident memory of each phase, in order, and of the whole run.
+  const auto ordered = nlohmann::ordered_json::parse(ReadAll(dir + "/out/summary.json"));
+  ASSERT_TRUE(ordered.contains("peak_memory_mb")) << ordered.dump(2);
+  std::vector<std::string> phases;
+  double peak = 0.0;
+  for (const auto& [phase, mb] : ordered["peak_memory_mb"].items()) {
+    if (phase == "whole") continue;
+    phases.push_back(phase);
+    EXPECT_GT(mb.get<double>(), 1.0) << phase;
+    peak = std::max(peak, mb.get<double>());
+  }
+  EXPECT_EQ(phases, (std::vector<std::string>{"build", "first solve", "rounds", "last solve", "covariances"}));
+  EXPECT_EQ(ordered["peak_memory_mb"]["whole"].get<double>(), peak);
+  EXPECT_NE(r.out.find("peak memory [MB]"), std::string::npos) << r.out;
   // One TUM line per keyframe after the header.
   std::ifstream tum(dir + "/out/trajectory.tum");
   int lines = 0;

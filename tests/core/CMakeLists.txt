@@ -25,6 +25,7 @@ obslam_add_test(
     pixel_track_simulator_test.cc
     pose_files_test.cc
     pwcs_segmentation_test.cc
+    resident_memory_test.cc
     scenario_loader_test.cc
     segments_trajectory_test.cc
     so3_test.cc

@@ -10,8 +10,17 @@
 #include <vector>
 
 #include "obslam/core/dataset.h"
+#include "obslam/solver/refine.h"
 
 namespace obslam::evaluation {
+
+inline constexpr std::size_t kRefinePhaseCount = kRefinePhases.size();
+using PhaseMemoryMb = double[kRefinePhaseCount];  // per kRefinePhases; 0: not measured
+
+// r.peak_memory_mb into `phase_mb`; returns their maximum (0 without them).
+double StorePhaseMemory(const RefineResult& r, PhaseMemoryMb& phase_mb);
+// "build 111, first solve 338, ...".
+std::string PhaseMemoryText(const PhaseMemoryMb& phase_mb);
 
 struct RefineFigures {
   double wall_s = 0.0;
@@ -19,13 +28,16 @@ struct RefineFigures {
   double solve_s = 0.0;       // init_s and the last solve
   double covariance_s = 0.0;
   double rss_mb = 0.0;        // peak RSS of the process so far
+  PhaseMemoryMb phase_mb = {};  // RefineResult::peak_memory_mb
   double rmse_m = 0.0;        // position RMSE after the 4-DoF alignment
   int keyframes = 0, landmarks = 0, observations = 0, iterations = 0;
   bool ok = false;            // converged, with covariances
 };
 
-// Refines d with covariances (progress off, `threads` Ceres threads).
+// Refines d with covariances (progress off, `threads` Ceres threads), with
+// the peak memory of each phase.
 RefineFigures MeasureRefine(const Dataset& d, int threads);
+
 
 // The run of median wall time among `runs` MeasureRefine runs, each in a
 // child process (its own peak RSS); nothing when no run converged.

@@ -65,6 +65,10 @@ struct RefineOptions {
   // pixel noise does not explain (chi-square above its 99.9% point) and solve
   // again without them (refine.cc).
   bool reject_outlier_tracks = true;
+  // Record RefineResult::peak_memory_mb. It resets the process's peak
+  // resident memory after each phase (resident_memory.h), which a caller
+  // measuring its own peak must know.
+  bool memory_per_phase = false;
 };
 
 // The share of the prior's standard deviation above which a bias component
@@ -77,6 +81,14 @@ inline constexpr double kObservedShare = 0.5;
 // The components of a bias block, in its order [b_a (3), b_g (3)].
 inline constexpr std::array<const char*, 6> kBiasComponentNames = {"b_a_x", "b_a_y", "b_a_z",
                                                                    "b_g_x", "b_g_y", "b_g_z"};
+
+// Refine's phases, for RefineResult::peak_memory_mb: "build" (since the
+// process started: the dataset read with it), "first solve" (the filter
+// initialisation and the solve from it), "rounds" (re-triangulation, noise
+// estimate, outlier tracks), "last solve" (with the factorization at the
+// solution), "covariances" (and the noise check).
+inline constexpr std::array<const char*, 5> kRefinePhases = {"build", "first solve", "rounds", "last solve",
+                                                             "covariances"};
 
 struct RefineResult {
   std::unique_ptr<SmootherProblem> problem;  // at the solution
@@ -108,6 +120,9 @@ struct RefineResult {
   std::vector<std::string> warnings;
   double build_s = 0.0;
   double wall_time_s = 0.0;
+  // RefineOptions::memory_per_phase: the peak resident memory [MB] of each
+  // of kRefinePhases in order. Empty where Linux's /proc does not give them.
+  std::vector<std::pair<std::string, double>> peak_memory_mb;
 
   TrajectoryEstimate Estimate() const;
 };

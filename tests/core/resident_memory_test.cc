@@ -1,0 +1,51 @@
+// PhaseMemory: each phase's peak resident memory, the reset between phases
+// making a later, smaller phase report its own peak and not the process's.
+
+#include "obslam/core/resident_memory.h"
+
+#include <cstddef>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace obslam {
+namespace {
+
+// Allocates and touches `mb` megabytes, then frees them (a block this large
+// is its own mapping, returned to the system on free).
+void Touch(std::size_t mb) {
+  std::vector<char> block(mb << 20);
+  for (std::size_t i = 0; i < block.size(); i += 4096) block[i] = 1;
+  volatile char sink = block[block.size() / 2];
+  (void)sink;
+}
+
+TEST(PhaseMemory, EachPhaseReportsItsOwnPeak) {
+  if (!PeakResidentMemoryMb() || !ResetPeakResidentMemory()) GTEST_SKIP() << "no /proc/self peak resident memory";
+  PhaseMemory memory(true);
+  Touch(1);
+  memory.End("small");
+  Touch(160);
+  memory.End("large");
+  Touch(1);
+  memory.End("small again");
+  const auto& peaks = memory.peaks_mb();
+  ASSERT_EQ(peaks.size(), 3u);
+  EXPECT_EQ(peaks[1].first, "large");
+  EXPECT_GT(peaks[1].second, peaks[0].second + 150.0);
+  EXPECT_LT(peaks[2].second, peaks[1].second - 150.0) << "the large phase's peak was reset";
+}
+
+TEST(PhaseMemory, DisabledRecordsNothingAndKeepsTheProcessPeak) {
+  const std::optional<double> before = PeakResidentMemoryMb();
+  if (!before) GTEST_SKIP() << "no /proc/self peak resident memory";
+  Touch(120);
+  const double peak = PeakResidentMemoryMb().value();
+  PhaseMemory memory(false);
+  memory.End("phase");
+  EXPECT_TRUE(memory.peaks_mb().empty());
+  EXPECT_GE(PeakResidentMemoryMb().value(), peak);
+}
+
+}  // namespace
+}  // namespace obslam
