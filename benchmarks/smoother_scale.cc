@@ -114,6 +114,10 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance, int threa
     }
     double peak_mb = 0.0;
     for (const Timing& t : all) peak_mb = std::max(peak_mb, t.rss_mb);
+    // The phases of the first run: the later ones' start with what the
+    // allocator kept of the runs before.
+    PhaseMemoryMb first_phases = {};
+    std::copy(std::begin(all.front().phase_mb), std::end(all.front().phase_mb), std::begin(first_phases));
     std::sort(all.begin(), all.end(), [](const Timing& a, const Timing& b) { return a.solve_s < b.solve_s; });
     Timing median = all[all.size() / 2];
     std::vector<double> cov;
@@ -121,6 +125,7 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance, int threa
     std::sort(cov.begin(), cov.end());
     median.covariance_s = cov[cov.size() / 2];
     median.rss_mb = peak_mb;
+    std::copy(std::begin(first_phases), std::end(first_phases), std::begin(median.phase_mb));
     return median;
   });
 }
