@@ -1,4 +1,3 @@
-#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <utility>
@@ -8,6 +7,7 @@
 #include "flags.h"
 #include "obslam/core/dataset_io.h"
 #include "obslam/core/message_text.h"
+#include "obslam/core/resident_memory.h"
 #include "obslam/core/text_table.h"
 #include "obslam/diagnostics/gauge_analysis.h"
 #include "obslam/report/estimator_summary.h"
@@ -36,13 +36,9 @@ std::string NoiseFitLine(const NoiseConsistency& fit, const std::vector<std::pai
 
 // "181 (build 40, first solve 120, ...)": the peak and each phase's [MB].
 std::string PeakMemoryLine(const std::vector<std::pair<std::string, double>>& phases) {
-  double peak = 0.0;
   std::string each;
-  for (const auto& [phase, mb] : phases) {
-    peak = std::max(peak, mb);
-    each += (each.empty() ? "" : ", ") + phase + " " + FormatF(mb, 0);
-  }
-  return FormatF(peak, 0) + " (" + each + ")";
+  for (const auto& [phase, mb] : phases) each += (each.empty() ? "" : ", ") + phase + " " + FormatF(mb, 0);
+  return FormatF(PhaseMemory::Peak(phases), 0) + " (" + each + ")";
 }
 
 }  // namespace

@@ -74,7 +74,8 @@ void Sweep(const char* title, const char* column, const std::vector<double>& val
     std::printf("  %8g %9d %12d %8.0f %10.2f %10.2f %10.2f %10.2f %8d %9.0f %6.1f cm\n", v, f->keyframes,
                 f->observations, static_cast<double>(f->observations) / std::max(1, f->landmarks), f->wall_s, f->init_s,
                 f->solve_s - f->init_s, f->covariance_s, f->iterations, f->rss_mb, 100.0 * f->rmse_m);
-    std::printf("  %8s peak memory per phase [MB]: %s\n", "", PhaseMemoryText(f->phase_mb).c_str());
+    const std::string phases = PhaseMemoryText(f->phase_mb);
+    if (!phases.empty()) std::printf("  %8s peak memory per phase [MB]: %s\n", "", phases.c_str());
     std::fflush(stdout);
     x.push_back(v);
     wall_s.push_back(f->wall_s);

@@ -37,6 +37,7 @@
 #include "obslam/evaluation/benchmark_utils.h"
 #include "obslam/evaluation/refine_figures.h"
 #include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/resident_memory.h"
 #include "obslam/core/simulation.h"
 #include "obslam/report/truth_evaluation.h"
 #include "obslam/solver/refine.h"
@@ -77,7 +78,7 @@ Timing InChild(const std::function<Timing()>& measure) {
 Timing Measure(const Dataset& d, LinearSolver solver, bool covariance, int threads = 2) {
   return InChild([&] {
     std::vector<Timing> all;
-    for (int i = 0; i < FLAGS_runs; ++i) {
+    for (int i = 0; i < std::max(1, FLAGS_runs); ++i) {
       RefineOptions o;
       o.smoother.progress = FLAGS_progress;
       o.smoother.linear_solver = solver;
@@ -108,7 +109,8 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance, int threa
         t.keyframes = x.problem->num_keyframes();
         t.observations = x.problem->num_observations();
         std::snprintf(t.solver, sizeof(t.solver), "%s", x.solve.linear_solver.c_str());
-        t.rss_mb = StorePhaseMemory(x, t.phase_mb);
+        t.phase_mb = PhaseMemoryOf(x);
+        t.rss_mb = PhaseMemory::Peak(x.peak_memory_mb);
       }
       all.push_back(t);
     }
@@ -116,8 +118,7 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance, int threa
     for (const Timing& t : all) peak_mb = std::max(peak_mb, t.rss_mb);
     // The phases of the first run: the later ones' start with what the
     // allocator kept of the runs before.
-    PhaseMemoryMb first_phases = {};
-    std::copy(std::begin(all.front().phase_mb), std::end(all.front().phase_mb), std::begin(first_phases));
+    const PhaseMemoryMb first_phases = all.front().phase_mb;
     std::sort(all.begin(), all.end(), [](const Timing& a, const Timing& b) { return a.solve_s < b.solve_s; });
     Timing median = all[all.size() / 2];
     std::vector<double> cov;
@@ -125,7 +126,7 @@ Timing Measure(const Dataset& d, LinearSolver solver, bool covariance, int threa
     std::sort(cov.begin(), cov.end());
     median.covariance_s = cov[cov.size() / 2];
     median.rss_mb = peak_mb;
-    std::copy(std::begin(first_phases), std::end(first_phases), std::begin(median.phase_mb));
+    median.phase_mb = first_phases;
     return median;
   });
 }

@@ -1,5 +1,6 @@
 #include "obslam/core/resident_memory.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -33,6 +34,12 @@ void PhaseMemory::End(std::string phase) {
     return;
   }
   peaks_mb_.emplace_back(std::move(phase), *peak);
+}
+
+double PhaseMemory::Peak(const std::vector<std::pair<std::string, double>>& peaks_mb) {
+  double peak = 0.0;
+  for (const auto& phase : peaks_mb) peak = std::max(peak, phase.second);
+  return peak;
 }
 
 }  // namespace obslam

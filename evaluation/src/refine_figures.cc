@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "obslam/core/resident_memory.h"
 #include "obslam/core/trajectory_evaluation.h"
 #include "obslam/evaluation/benchmark_utils.h"
 #include "obslam/solver/refine.h"
@@ -34,22 +35,22 @@ RefineFigures MeasureRefine(const Dataset& d, int threads) {
   if (e.rmse) f.rmse_m = e.rmse->position_m;
   // The phases reset the process's peak (resident_memory.h): it is their
   // maximum, or the evaluation's after them.
-  f.rss_mb = std::max(PeakRssMb(), StorePhaseMemory(result, f.phase_mb));
+  f.phase_mb = PhaseMemoryOf(result);
+  f.rss_mb = std::max(PeakRssMb(), PhaseMemory::Peak(result.peak_memory_mb));
   return f;
 }
 
-double StorePhaseMemory(const RefineResult& r, PhaseMemoryMb& phase_mb) {
-  double peak = 0.0;
-  for (std::size_t i = 0; i < kRefinePhaseCount; ++i) {
-    phase_mb[i] = i < r.peak_memory_mb.size() ? r.peak_memory_mb[i].second : 0.0;
-    peak = std::max(peak, phase_mb[i]);
+PhaseMemoryMb PhaseMemoryOf(const RefineResult& r) {
+  PhaseMemoryMb phase_mb{};
+  for (std::size_t i = 0; i < phase_mb.size() && i < r.peak_memory_mb.size(); ++i) {
+    phase_mb[i] = r.peak_memory_mb[i].second;
   }
-  return peak;
+  return phase_mb;
 }
 
 std::string PhaseMemoryText(const PhaseMemoryMb& phase_mb) {
   std::string text;
-  for (std::size_t i = 0; i < kRefinePhaseCount; ++i) {
+  for (std::size_t i = 0; i < phase_mb.size(); ++i) {
     if (phase_mb[i] <= 0.0) continue;
     char item[48];
     std::snprintf(item, sizeof(item), "%s%s %.0f", text.empty() ? "" : ", ", kRefinePhases[i], phase_mb[i]);

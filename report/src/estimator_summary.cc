@@ -1,9 +1,10 @@
 #include "obslam/report/estimator_summary.h"
 
-#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
+
+#include "obslam/core/resident_memory.h"
 
 namespace obslam {
 
@@ -76,6 +77,7 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvalu
   if (!r.covariance_error.empty()) j["covariance_error"] = r.covariance_error;
   j["noise_model"] = ToString(r.noise_model);
   if (r.noise) j["noise"] = NoiseJson(*r.noise, r.noise_scales, r.noise_rounds);
+  if (!r.noise_error.empty()) j["noise_error"] = r.noise_error;
   if (r.bias_prior_share) {
     for (std::size_t i = 0; i < 6; ++i) j["bias_prior_share"][kBiasComponentNames[i]] = (*r.bias_prior_share)[i];
   }
@@ -87,12 +89,8 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvalu
                   {"covariance", r.covariances ? r.covariances->seconds : 0.0},
                   {"noise_fit", r.noise ? r.noise->seconds : 0.0}};
   if (!r.peak_memory_mb.empty()) {
-    double whole = 0.0;
-    for (const auto& [phase, mb] : r.peak_memory_mb) {
-      j["peak_memory_mb"][phase] = mb;
-      whole = std::max(whole, mb);
-    }
-    j["peak_memory_mb"]["whole"] = whole;
+    j["peak_memory_mb"]["whole"] = PhaseMemory::Peak(r.peak_memory_mb);
+    for (const auto& [phase, mb] : r.peak_memory_mb) j["peak_memory_mb"]["phases"][phase] = mb;
   }
   if (!truth.note.empty()) j["rmse_note"] = truth.note;
   j["warnings"] = Warnings(r.warnings, truth);

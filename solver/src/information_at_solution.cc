@@ -49,13 +49,14 @@ std::vector<double> Values(const SmootherProblem& p) {
   return values;
 }
 
-}  // namespace
-
+// The solve form's residual blocks, kind after kind: J's row order.
 std::vector<ceres::ResidualBlockId> ResidualsByKind(const SolveForm& form) {
   std::vector<ceres::ResidualBlockId> ids;
   for (const auto& kind : form.factors) ids.insert(ids.end(), kind.begin(), kind.end());
   return ids;
 }
+
+}  // namespace
 
 StatusOr<std::unique_ptr<InformationAtSolution>> InformationAtSolution::Compute(SmootherProblem* p, int num_threads) {
   const auto start = std::chrono::steady_clock::now();
@@ -67,22 +68,18 @@ StatusOr<std::unique_ptr<InformationAtSolution>> InformationAtSolution::Compute(
   eval.parameter_blocks = info->layout_.blocks;
   eval.residual_blocks = ResidualsByKind(*info->form_);
   eval.num_threads = num_threads;
-  if (!info->form_->problem.Evaluate(eval, nullptr, &info->residuals_, nullptr, &info->J_)) {
-    return Status::Error("covariance: the problem could not be evaluated at the solution");
+  if (!info->form_->problem.Evaluate(eval, &info->cost_, &info->residuals_, nullptr, &info->J_)) {
+    return Status::Error("the problem could not be evaluated at the solution");
   }
   StatusOr<std::unique_ptr<SelectedInverse>> S = SelectedInverse::ComputeWithSmallestShift(info->J_, &info->shift_);
   if (!S.ok()) return S.status();
   info->S_ = std::move(S).value();
   info->problem_ = p;
+  info->parameter_blocks_ = p->problem().NumParameterBlocks();
+  info->residual_blocks_ = p->problem().NumResidualBlocks();
   info->values_ = Values(*p);
   info->seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return info;
-}
-
-double InformationAtSolution::cost() const {
-  double sum = 0.0;
-  for (double r : residuals_) sum += r * r;
-  return 0.5 * sum;
 }
 
 double InformationAtSolution::GaussNewtonDecrease() const {
@@ -96,6 +93,9 @@ double InformationAtSolution::GaussNewtonDecrease() const {
   return 0.5 * g.col(0).dot(S_->Solve(g).col(0));
 }
 
-bool InformationAtSolution::IsAt(const SmootherProblem& p) const { return &p == problem_ && Values(p) == values_; }
+bool InformationAtSolution::IsAt(const SmootherProblem& p) const {
+  return &p == problem_ && p.problem().NumParameterBlocks() == parameter_blocks_ &&
+         p.problem().NumResidualBlocks() == residual_blocks_ && Values(p) == values_;
+}
 
 }  // namespace obslam::internal

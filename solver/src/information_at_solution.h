@@ -2,19 +2,25 @@
 #define OBSLAM_SOLVER_SRC_INFORMATION_AT_SOLUTION_H_
 
 // The smoother's information A = J^T J at one point, in the solve form
-// (solve_form.h), factored and selectively inverted once for everything that
-// needs A^{-1} there: the marginal covariances (marginal_covariance.h) and the
-// noise variance factors (noise_consistency.h). refine computes it at its
-// last noise round's solution and, when the final solve took no step from
-// there, uses the same one for the covariances (on the dense 145 s flight one
-// factorization, selected inverse and leverage sweep less: a sixth of the run).
+// (solve_form.h), factored once for everything that needs A^{-1} there: the
+// marginal covariances (marginal_covariance.h), the noise variance factors
+// (noise_consistency.h) and refine's test whether its last solve has anything
+// left to do (the Gauss-Newton decrease, which needs the factor only; the
+// selected inverse is computed on first use). refine computes it at the last
+// noise round's solution, or, without noise rounds, just before that test,
+// and uses it for all three while the parameters stay where it was computed.
 //
 // Columns: the free parameter blocks of the solve form in the order states,
 // biases, gauge block, landmarks (Layout). Rows: the residual blocks kind
-// after kind (factor_kind.h), the order the noise fit reads them in.
+// after kind (factor_kind.h), the order the noise fit reads them in. The
+// solve form holds landmarks in xyz; the Gauss-Newton decrease does not
+// depend on the coordinates (refine's solves move pixel-track landmarks in
+// inverse depth).
 //
 // Invariant: J, residuals and S are those of `problem` at the parameter
-// values it had when Compute ran; IsAt says whether that still holds.
+// values it had when Compute ran; IsAt says whether that still holds. It
+// refers to the problem's parameter blocks and factors: it must not outlive
+// the problem.
 
 #include <memory>
 #include <set>
@@ -43,9 +49,6 @@ struct Layout {
   std::vector<int> gauge;  // the gauge block's tangent columns (empty without it)
 };
 
-// The solve form's residual blocks, kind after kind: J's row order.
-std::vector<ceres::ResidualBlockId> ResidualsByKind(const SolveForm& form);
-
 class InformationAtSolution {
  public:
   // Fails when the problem cannot be evaluated, or A does not factor even
@@ -55,8 +58,9 @@ class InformationAtSolution {
   InformationAtSolution(const InformationAtSolution&) = delete;
   InformationAtSolution& operator=(const InformationAtSolution&) = delete;
 
-  // Whether `problem` is the one this was computed for, with every
-  // parameter block at the same values (bit for bit).
+  // Whether `problem` is the one this was computed for, with the same
+  // parameter and residual blocks, every parameter at the same value (bit
+  // for bit).
   bool IsAt(const SmootherProblem& problem) const;
 
   const SolveForm& form() const { return *form_; }
@@ -66,20 +70,24 @@ class InformationAtSolution {
   const SelectedInverse& S() const { return *S_; }
   // The shift of the column-scaled A that factored (0: none).
   double shift() const { return shift_; }
-  // The cost (chi-square / 2) and the decrease of it that the Gauss-Newton
-  // step from here predicts, g^T A^{-1} g / 2 with g = J^T r: Ceres' LM step
-  // at the smoother's initial radius (1e20) is that step, so below the final
-  // tolerance (SmootherOptions::negligible_cost_change) another solve would
-  // stop at its first step. Infinity with a shift (A + beta I understates it).
-  double cost() const;
+  // Ceres' cost (chi-square / 2 through the robust losses), and the decrease
+  // of it that the Gauss-Newton step from here predicts, g^T A^{-1} g / 2
+  // with g = J^T r (r, J: Ceres' loss-corrected residuals and Jacobian, the
+  // model its steps minimise). Ceres' LM step at the smoother's initial
+  // radius (1e20) is that step, so below the final tolerance
+  // (SmootherOptions::negligible_cost_change) another solve would stop at its
+  // first step. Infinity with a shift (A + beta I understates it).
+  double cost() const { return cost_; }
   double GaussNewtonDecrease() const;
-  // The time Compute took: evaluation, factorization, selected inverse.
+  // The time Compute took: evaluation and factorization (the selected
+  // inverse is timed by its first user).
   double seconds() const { return seconds_; }
 
  private:
   InformationAtSolution() = default;
 
   const SmootherProblem* problem_ = nullptr;
+  int parameter_blocks_ = 0, residual_blocks_ = 0;  // the problem's
   std::vector<double> values_;  // the problem's parameter blocks, in its order
   std::unique_ptr<SolveForm> form_;
   Layout layout_;
@@ -87,6 +95,7 @@ class InformationAtSolution {
   std::vector<double> residuals_;
   std::unique_ptr<SelectedInverse> S_;
   double shift_ = 0.0;
+  double cost_ = 0.0;
   double seconds_ = 0.0;
 };
 

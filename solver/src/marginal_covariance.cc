@@ -207,7 +207,7 @@ StatusOr<MarginalCovariances> ComputeMarginalCovariances(SmootherProblem* p, int
                                                          const CrossCovarianceOptions& options,
                                                          NoiseConsistency* noise) {
   StatusOr<std::unique_ptr<InformationAtSolution>> info = InformationAtSolution::Compute(p, num_threads);
-  if (!info.ok()) return info.status();
+  if (!info.ok()) return Status::Error("covariance: " + info.status().message());
   StatusOr<MarginalCovariances> out = internal::MarginalCovariancesAt(p, *info.value(), options, noise);
   if (out.ok()) out.value().seconds += info.value()->seconds();
   return out;

@@ -122,7 +122,7 @@ StatusOr<NoiseConsistency> ComputeNoiseConsistency(SmootherProblem* p, int num_t
   const auto start = std::chrono::steady_clock::now();
   StatusOr<std::unique_ptr<internal::InformationAtSolution>> info =
       internal::InformationAtSolution::Compute(p, num_threads);
-  if (!info.ok()) return info.status();
+  if (!info.ok()) return Status::Error("noise consistency: " + info.status().message());
   NoiseConsistency out = internal::FitNoise(*p, *info.value(), excluded);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

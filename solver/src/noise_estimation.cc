@@ -74,7 +74,7 @@ Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, Ref
   for (int round = 0; round <= kNoiseRounds && r->solve.converged; ++round) {
     StatusOr<std::unique_ptr<InformationAtSolution>> info =
         InformationAtSolution::Compute(r->problem.get(), options.smoother.num_threads);
-    if (!info.ok()) return info.status();
+    if (!info.ok()) return Status::Error("noise estimate: " + info.status().message());
     information_ = std::move(info).value();
     const NoiseConsistency fit = FitNoise(*r->problem, *information_, OutlierSlots(*r->problem));
     const std::vector<Search> before = search_;

@@ -230,6 +230,7 @@ Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options,
         std::remove_if(kept.pixel_observations.begin(), kept.pixel_observations.end(),
                        [&](const PixelObservation& o) { return outliers.count(o.track_id) > 0; }),
         kept.pixel_observations.end());
+    noise->DropInformation();  // not at the next solution; its memory is the build's and the solve's
     StatusOr<std::unique_ptr<SmootherProblem>> again = SmootherProblem::Build(kept, options.smoother, r->problem.get());
     if (!again.ok()) {
       // Some keyframe saw only outlier tracks: keep the solution as it is.
@@ -242,7 +243,6 @@ Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options,
       std::fprintf(stderr, "refine: %zu tracks judged outliers (%zu pixels); solving without them\n",
                    outliers.size(), dataset.pixel_observations.size() - kept.pixel_observations.size());
     }
-    noise->DropInformation();  // not at the next solution; its memory is the solve's
     if (!SolveAgain(std::move(again).value(), options,
                     "without " + std::to_string(outliers.size()) + " outlier tracks", r)) {
       break;
@@ -319,10 +319,13 @@ void Polish(const RefineOptions& options, std::unique_ptr<internal::InformationA
     const double decrease = (*at)->GaussNewtonDecrease();
     const double cost = (*at)->cost();
     if ((decrease < negligible && decrease < 1e-6 * cost) || decrease < options.smoother.function_tolerance * cost) {
-      if (options.smoother.progress) {
-        std::fprintf(stderr, "refine: converged to the final tolerance (the Gauss-Newton step from the solution "
-                     "lowers the cost by %.2g)\n", decrease);
-      }
+      char reason[200];
+      std::snprintf(reason, sizeof(reason),
+                    "CONVERGENCE: the Gauss-Newton step from the solution lowers the cost (chi-square / 2) by %.2g, "
+                    "below the final tolerance %g",
+                    decrease, std::max(std::min(negligible, 1e-6 * cost), options.smoother.function_tolerance * cost));
+      r->solve.termination = reason;
+      if (options.smoother.progress) std::fprintf(stderr, "refine: %s\n", reason);
       return;
     }
   }
@@ -365,7 +368,7 @@ void AtSolution(const RefineOptions& options, std::unique_ptr<internal::Informat
   if (check_noise) {
     const auto fit_start = std::chrono::steady_clock::now();
     r->noise = internal::FitNoise(*r->problem, *last, {});
-    r->noise->seconds = Since(fit_start) + (options.covariance ? 0.0 : factor_s);
+    r->noise->seconds = Since(fit_start) + (r->covariances ? 0.0 : factor_s);
   }
 }
 
@@ -428,7 +431,6 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   if ((options.covariance || check_noise) && r.solve.converged) {
     AtSolution(options, std::move(last), check_noise, &r);
   }
-  last.reset();
   memory.End(kRefinePhases[4]);
   r.peak_memory_mb = memory.peaks_mb();
   if (r.noise) internal::ReportNoiseMismatch(*r.noise, options.noise_model, &r);

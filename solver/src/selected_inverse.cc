@@ -23,7 +23,7 @@ StatusOr<std::unique_ptr<SelectedInverse>> SelectedInverse::Compute(const ceres:
   for (std::size_t i = 0; i < J.values.size(); ++i) norm2[J.cols[i]] += J.values[i] * J.values[i];
   inv->scale_ = norm2.unaryExpr([](double v) { return v > 0.0 ? 1.0 / std::sqrt(v) : 1.0; });
   StatusOr<std::unique_ptr<SparseNormalCholesky>> factor = SparseNormalCholesky::Factor(J, inv->scale_, beta);
-  if (!factor.ok()) return Status::Error("covariance: " + factor.status().message());
+  if (!factor.ok()) return factor.status();
   inv->factor_ = std::move(factor).value();
   inv->n_ = J.num_cols;
   const CholmodFactor& ch = inv->factor_->cholmod();
@@ -33,7 +33,6 @@ StatusOr<std::unique_ptr<SelectedInverse>> SelectedInverse::Compute(const ceres:
   for (std::size_t sn = 0; sn < ch.L->nsuper; ++sn) {
     for (int k = ch.super()[sn]; k < ch.super()[sn + 1]; ++k) inv->col_super_[static_cast<std::size_t>(k)] = static_cast<int>(sn);
   }
-  inv->Invert();
   return inv;
 }
 
@@ -60,7 +59,9 @@ double SelectedInverse::Entry(int row, int col) const {
   return z_[static_cast<std::size_t>(ch.px()[sn] + (col - ch.super()[sn]) * nrows + (at - rows))];
 }
 
-void SelectedInverse::Invert() {
+void SelectedInverse::Invert() const {
+  if (inverted_) return;
+  inverted_ = true;
   const CholmodFactor& ch = factor_->cholmod();
   const cholmod_factor* L = ch.L;
   z_.assign(L->xsize, 0.0);
@@ -108,6 +109,7 @@ void SelectedInverse::Invert() {
 }
 
 Eigen::MatrixXd SelectedInverse::Block(const std::vector<int>& rows, const std::vector<int>& cols) const {
+  Invert();
   Eigen::MatrixXd out(rows.size(), cols.size());
   for (std::size_t a = 0; a < rows.size(); ++a) {
     for (std::size_t b = 0; b < cols.size(); ++b) {
@@ -121,6 +123,7 @@ Eigen::MatrixXd SelectedInverse::Block(const std::vector<int>& rows, const std::
 }
 
 Eigen::MatrixXd SelectedInverse::Block(const std::vector<int>& idx) const {
+  Invert();
   const CholmodFactor& ch = factor_->cholmod();
   const auto k = static_cast<Eigen::Index>(idx.size());
   std::vector<std::pair<int, Eigen::Index>> by_permuted;  // (permuted column, position in idx)

@@ -50,21 +50,25 @@ class SelectedInverse {
   // in the pattern of the factor (see the header comment), else CHECK fails.
   Eigen::MatrixXd Block(const std::vector<int>& rows, const std::vector<int>& cols) const;
   // The symmetric block A^{-1} restricted to idx x idx, each entry looked up
-  // once (half of Block(idx, idx)'s work).
+  // once (half of Block(idx, idx)'s work); every pair of idx must be in the
+  // pattern of the factor, else CHECK fails.
   Eigen::MatrixXd Block(const std::vector<int>& idx) const;
   // A^{-1} B.
   Eigen::MatrixXd Solve(const Eigen::MatrixXd& B) const;
 
  private:
   SelectedInverse() = default;
-  void Invert();
+  // Z, on the first Block: a caller that only solves with the factor (a
+  // Gauss-Newton decrease) does not pay for it.
+  void Invert() const;
   double Entry(int permuted_row, int permuted_col) const;  // row >= col
 
   std::unique_ptr<SparseNormalCholesky> factor_;
   int n_ = 0;
   std::vector<int> iperm_;         // original column -> permuted index
   std::vector<int> col_super_;     // permuted column -> supernode
-  std::vector<double> z_;          // Z of the column-scaled A, in the layout of L->x
+  mutable std::vector<double> z_;  // Z of the column-scaled A, in the layout of L->x (Invert)
+  mutable bool inverted_ = false;
   Eigen::VectorXd scale_;          // D: A^{-1} = D Z D
 };
 

@@ -40,20 +40,25 @@ TEST(RefineCli, RefinesASimulatedDatasetAndWritesTheOutputs) {
   EXPECT_EQ(j["initialization_note"].get<std::string>().rfind("initialised by the invariant EKF (", 0), 0u)
       << j["initialization_note"];
   EXPECT_NE(j["initialization_note"].get<std::string>().find("mean NIS"), std::string::npos) << j["initialization_note"];
-  // The peak resident memory of each phase, in order, and of the whole run.
+  // The peak resident memory of each phase, in order, and of the whole run,
+  // where Linux lets a process read and reset its peak.
+  const bool peaks = std::ifstream("/proc/self/status").good() && std::ofstream("/proc/self/clear_refs").good();
   const auto ordered = nlohmann::ordered_json::parse(ReadAll(dir + "/out/summary.json"));
-  ASSERT_TRUE(ordered.contains("peak_memory_mb")) << ordered.dump(2);
-  std::vector<std::string> phases;
-  double peak = 0.0;
-  for (const auto& [phase, mb] : ordered["peak_memory_mb"].items()) {
-    if (phase == "whole") continue;
-    phases.push_back(phase);
-    EXPECT_GT(mb.get<double>(), 1.0) << phase;
-    peak = std::max(peak, mb.get<double>());
+  if (peaks) {
+    ASSERT_TRUE(ordered.contains("peak_memory_mb")) << ordered.dump(2);
+    std::vector<std::string> phases;
+    double peak = 0.0;
+    for (const auto& [phase, mb] : ordered["peak_memory_mb"]["phases"].items()) {
+      phases.push_back(phase);
+      EXPECT_GT(mb.get<double>(), 1.0) << phase;
+      peak = std::max(peak, mb.get<double>());
+    }
+    EXPECT_EQ(phases, (std::vector<std::string>{"build", "first solve", "rounds", "last solve", "covariances"}));
+    EXPECT_EQ(ordered["peak_memory_mb"]["whole"].get<double>(), peak);
+    EXPECT_NE(r.out.find("peak memory [MB]"), std::string::npos) << r.out;
+  } else {
+    EXPECT_FALSE(ordered.contains("peak_memory_mb")) << "no figures where the peak cannot be reset";
   }
-  EXPECT_EQ(phases, (std::vector<std::string>{"build", "first solve", "rounds", "last solve", "covariances"}));
-  EXPECT_EQ(ordered["peak_memory_mb"]["whole"].get<double>(), peak);
-  EXPECT_NE(r.out.find("peak memory [MB]"), std::string::npos) << r.out;
   // One TUM line per keyframe after the header.
   std::ifstream tum(dir + "/out/trajectory.tum");
   int lines = 0;

@@ -6,7 +6,9 @@
 
 #include "information_at_solution.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -42,15 +44,18 @@ std::unique_ptr<SmootherProblem> Built(const Dataset& d) {
   return SmootherProblem::Build(d, options).value();
 }
 
+// The information at p's current values; fails the test when it cannot be
+// computed.
 std::unique_ptr<InformationAtSolution> At(SmootherProblem* p) {
   StatusOr<std::unique_ptr<InformationAtSolution>> info = InformationAtSolution::Compute(p, 2);
-  EXPECT_TRUE(info.ok()) << info.status().message();
-  return std::move(info).value();
+  if (!info.ok()) ADD_FAILURE() << info.status().message();
+  return info.ok() ? std::move(info).value() : nullptr;
 }
 
 TEST(InformationAtSolution, GaussNewtonDecreaseIsThatOfTheDenseNormalEquations) {
   std::unique_ptr<SmootherProblem> p = Built(ShortFlight(2));
   const std::unique_ptr<InformationAtSolution> start = At(p.get());
+  ASSERT_TRUE(start);
   const Eigen::MatrixXd J = testing::ToDense(start->J());
   const Eigen::VectorXd r = Eigen::Map<const Eigen::VectorXd>(start->residuals().data(),
                                                               static_cast<Eigen::Index>(start->residuals().size()));
@@ -64,6 +69,7 @@ TEST(InformationAtSolution, GaussNewtonDecreaseIsThatOfTheDenseNormalEquations) 
   options.progress = false;
   ASSERT_TRUE(Solve(options, p.get()).converged);
   const std::unique_ptr<InformationAtSolution> solved = At(p.get());
+  ASSERT_TRUE(solved);
   EXPECT_LT(solved->GaussNewtonDecrease(), 1e-6) << "at the optimum";
 }
 
@@ -71,6 +77,7 @@ TEST(InformationAtSolution, IsAtOnlyTheProblemAndValuesItWasComputedFor) {
   const Dataset d = ShortFlight(3);
   std::unique_ptr<SmootherProblem> p = Built(d);
   const std::unique_ptr<InformationAtSolution> info = At(p.get());
+  ASSERT_TRUE(info);
   EXPECT_TRUE(info->IsAt(*p));
   double* m = p->landmark_block(0);
   const double kept = m[2];
@@ -83,9 +90,10 @@ TEST(InformationAtSolution, IsAtOnlyTheProblemAndValuesItWasComputedFor) {
 }
 
 // Refine factors its solution once for the last solve's convergence test,
-// the covariances and the noise check: each result equals the one computed
+// the covariances and the noise check: the test ends the run without a last
+// Ceres solve (termination says so), each result equals the one computed
 // afresh at refine's final solution, and the final cost is that of a refine
-// that polishes without the test.
+// that polishes without the test, to the final tolerances.
 TEST(InformationAtSolution, RefineResultsAreThoseAtTheFinalSolution) {
   const Dataset d = ShortFlight(4);
   for (NoiseModel model : {NoiseModel::kStated, NoiseModel::kEstimated}) {
@@ -97,6 +105,8 @@ TEST(InformationAtSolution, RefineResultsAreThoseAtTheFinalSolution) {
     ASSERT_TRUE(shared.ok()) << shared.status().message();
     RefineResult& r = shared.value();
     ASSERT_TRUE(r.covariances && r.noise);
+    EXPECT_EQ(r.solve.termination.rfind("CONVERGENCE: the Gauss-Newton step from the solution", 0), 0u)
+        << r.solve.termination;
     const MarginalCovariances fresh = ComputeMarginalCovariances(r.problem.get()).value();
     ASSERT_EQ(fresh.states.size(), r.covariances->states.size());
     for (std::size_t k = 0; k < fresh.states.size(); ++k) {
@@ -116,7 +126,14 @@ TEST(InformationAtSolution, RefineResultsAreThoseAtTheFinalSolution) {
     for (const auto& [group, scale] : r.noise_scales) ScaleNoise(group, scale, &weighted);
     StatusOr<RefineResult> reference = Refine(weighted, polished);
     ASSERT_TRUE(reference.ok()) << reference.status().message();
-    EXPECT_NEAR(r.solve.final_cost, reference.value().solve.final_cost, 1e-9 * reference.value().solve.final_cost)
+    EXPECT_EQ(reference.value().solve.termination.find("Gauss-Newton"), std::string::npos)
+        << "the reference polishes with Ceres: " << reference.value().solve.termination;
+    // The test stops where the next step would lower the cost by less than
+    // the tolerances; the polish where a step did.
+    const double cost = reference.value().solve.final_cost;
+    EXPECT_NEAR(r.solve.final_cost, cost,
+                1e-9 * cost + std::max(options.smoother.negligible_cost_change,
+                                       options.smoother.function_tolerance * cost))
         << ToString(model);
   }
 }

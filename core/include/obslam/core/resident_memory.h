@@ -17,8 +17,9 @@ namespace obslam {
 std::optional<double> PeakResidentMemoryMb();
 
 // Sets the peak to the current resident set (5 into /proc/self/clear_refs);
-// false where that is not permitted. Process-wide: getrusage's ru_maxrss is
-// reset with it.
+// false where that is not permitted. Process-wide; getrusage's ru_maxrss
+// follows it only partly (the kernel also keeps the peak it saw when a thread
+// exited).
 bool ResetPeakResidentMemory();
 
 // The peak resident memory of consecutive phases: End(name) records the
@@ -33,6 +34,8 @@ class PhaseMemory {
   void End(std::string phase);
   // (phase, peak [MB]) in order; empty when disabled or unavailable.
   const std::vector<std::pair<std::string, double>>& peaks_mb() const { return peaks_mb_; }
+  // The largest of them: the peak over the phases (0 without any).
+  static double Peak(const std::vector<std::pair<std::string, double>>& peaks_mb);
 
  private:
   bool enabled_;

@@ -5,6 +5,7 @@
 // line runs it (filter initialisation, solve, rounds, covariances of every
 // state and landmark). Plain data: it crosses InChildProcess's pipe.
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,11 +15,11 @@
 
 namespace obslam::evaluation {
 
-inline constexpr std::size_t kRefinePhaseCount = kRefinePhases.size();
-using PhaseMemoryMb = double[kRefinePhaseCount];  // per kRefinePhases; 0: not measured
+// Per kRefinePhases, [MB]; 0: not measured.
+using PhaseMemoryMb = std::array<double, kRefinePhases.size()>;
 
-// r.peak_memory_mb into `phase_mb`; returns their maximum (0 without them).
-double StorePhaseMemory(const RefineResult& r, PhaseMemoryMb& phase_mb);
+// r.peak_memory_mb as PhaseMemoryMb.
+PhaseMemoryMb PhaseMemoryOf(const RefineResult& r);
 // "build 111, first solve 338, ...".
 std::string PhaseMemoryText(const PhaseMemoryMb& phase_mb);
 

@@ -83,7 +83,8 @@ inline constexpr std::array<const char*, 6> kBiasComponentNames = {"b_a_x", "b_a
                                                                    "b_g_x", "b_g_y", "b_g_z"};
 
 // Refine's phases, for RefineResult::peak_memory_mb: "build" (since the
-// process started: the dataset read with it), "first solve" (the filter
+// process started, or since an earlier Refine's last phase: with the dataset
+// read before it), "first solve" (the filter
 // initialisation and the solve from it), "rounds" (re-triangulation, noise
 // estimate, outlier tracks), "last solve" (with the factorization at the
 // solution), "covariances" (and the noise check).
