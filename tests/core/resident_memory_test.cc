@@ -3,21 +3,25 @@
 
 #include "obslam/core/resident_memory.h"
 
+#include <sys/mman.h>
+
 #include <cstddef>
-#include <vector>
 
 #include <gtest/gtest.h>
 
 namespace obslam {
 namespace {
 
-// Allocates and touches `mb` megabytes, then frees them (a block this large
-// is its own mapping, returned to the system on free).
+// Maps and touches `mb` megabytes, then unmaps them: resident while they
+// are touched, returned to the system at once (an allocator, ASan's among
+// them, may keep freed memory).
 void Touch(std::size_t mb) {
-  std::vector<char> block(mb << 20);
-  for (std::size_t i = 0; i < block.size(); i += 4096) block[i] = 1;
-  volatile char sink = block[block.size() / 2];
-  (void)sink;
+  const std::size_t size = mb << 20;
+  void* block = mmap(nullptr, size, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  ASSERT_NE(block, MAP_FAILED);
+  auto* bytes = static_cast<volatile char*>(block);
+  for (std::size_t i = 0; i < size; i += 4096) bytes[i] = 1;
+  ASSERT_EQ(munmap(block, size), 0);
 }
 
 TEST(PhaseMemory, EachPhaseReportsItsOwnPeak) {
