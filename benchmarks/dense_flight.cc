@@ -85,14 +85,15 @@ void Sweep(const char* title, const char* column, const std::vector<double>& val
 
 // --write_scenario: the first length's flight, never over an existing file.
 int WriteScenario(const std::string& path) {
-  const std::vector<double> lengths = ParseList(FLAGS_lengths);
-  if (lengths.empty() || std::ifstream(path).good()) {
-    std::fprintf(stderr, "dense_flight: %s\n",
-                 lengths.empty() ? "--lengths is empty" : (path + " exists; not replaced").c_str());
+  const std::optional<std::vector<double>> lengths = ParseList(FLAGS_lengths);
+  if (!lengths || lengths->empty() || std::ifstream(path).good()) {
+    const std::string why =
+        !lengths || lengths->empty() ? "--lengths needs a positive length" : path + " exists; not replaced";
+    std::fprintf(stderr, "dense_flight: %s\n", why.c_str());
     return 1;
   }
   std::ofstream out(path);
-  out << DenseRoomScenarioYaml(lengths.front(), FLAGS_landmarks, 20.0);
+  out << DenseRoomScenarioYaml(lengths->front(), FLAGS_landmarks, 20.0);
   if (!out.flush()) {
     std::fprintf(stderr, "dense_flight: could not write %s\n", path.c_str());
     return 1;
@@ -102,15 +103,20 @@ int WriteScenario(const std::string& path) {
 
 int Main() {
   if (!FLAGS_write_scenario.empty()) return WriteScenario(FLAGS_write_scenario);
+  const std::optional<std::vector<double>> lengths = ParseList(FLAGS_lengths), rates = ParseList(FLAGS_rates);
+  if (!lengths || !rates) {
+    std::fprintf(stderr, "dense_flight: --lengths and --rates are comma-separated positive numbers\n");
+    return 1;
+  }
   std::printf("Dense room flight, %d landmarks, refine with covariances (median of %d run(s); targets for 145 s: "
               "<= 3 s, <= 250 MB)\n",
               FLAGS_landmarks, FLAGS_runs);
-  Sweep("against the length, 20 Hz:", "length", ParseList(FLAGS_lengths),
+  Sweep("against the length, 20 Hz:", "length", *lengths,
         [](double length) { return Measure(length, 20.0); });
   char title[96];
   std::snprintf(title, sizeof(title), "against the observations per landmark (camera rate), %.0f s:",
                 FLAGS_rate_length);
-  Sweep(title, "rate", ParseList(FLAGS_rates), [](double rate) { return Measure(FLAGS_rate_length, rate); });
+  Sweep(title, "rate", *rates, [](double rate) { return Measure(FLAGS_rate_length, rate); });
   std::printf("init: the EKF pass and every solve before the last (noise rounds); solve: the last; cov: covariances "
               "of every state and landmark; per lm: observations per landmark\n");
   return 0;

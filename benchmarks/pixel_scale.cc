@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,8 +42,13 @@ int Main() {
               FLAGS_threads, FLAGS_runs);
   std::printf("  %8s %9s %9s %9s %10s %10s %10s %10s %8s %9s %8s\n", "length", "keyframes", "landmarks", "pixels",
               "wall [s]", "init [s]", "solve [s]", "cov [s]", "iters", "peak MB", "RMSE 4dof");
+  const std::optional<std::vector<double>> lengths = ParseList(FLAGS_lengths);
+  if (!lengths) {
+    std::fprintf(stderr, "pixel_scale: --lengths is comma-separated positive numbers\n");
+    return 1;
+  }
   std::vector<double> measured_lengths, wall_s;
-  for (double length : ParseList(FLAGS_lengths)) {
+  for (double length : *lengths) {
     const StatusOr<Scenario> s = LoadScenarioFromString(PixelCorridorScenarioYaml(length), "pixel-corridor.yaml");
     if (!s.ok()) {
       std::fprintf(stderr, "pixel_scale: %s\n", s.status().message().c_str());

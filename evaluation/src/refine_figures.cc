@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <sstream>
 
@@ -71,10 +73,15 @@ std::optional<RefineFigures> MedianRefine(const Dataset& d, int threads, int run
   return done[done.size() / 2];
 }
 
-std::vector<double> ParseList(const std::string& text) {
+std::optional<std::vector<double>> ParseList(const std::string& text) {
   std::vector<double> out;
   std::stringstream s(text);
-  for (std::string item; std::getline(s, item, ',');) out.push_back(std::stod(item));
+  for (std::string item; std::getline(s, item, ',');) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) return std::nullopt;
+    out.push_back(v);
+  }
   return out;
 }
 

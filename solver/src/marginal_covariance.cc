@@ -27,22 +27,18 @@ Eigen::MatrixXd Rows(const Eigen::MatrixXd& X, const std::vector<int>& index) {
   return out;
 }
 
-// S restricted to (a, b), held coordinates (-1) as zero rows and columns.
-Eigen::MatrixXd Embedded(const SelectedInverse& S, const std::vector<int>& a, const std::vector<int>& b) {
-  std::vector<int> ra, rb;
-  for (int i : a) if (i >= 0) ra.push_back(i);
-  for (int j : b) if (j >= 0) rb.push_back(j);
-  const Eigen::MatrixXd compact = ra == rb ? S.Block(ra) : S.Block(ra, rb);
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(a.size()), static_cast<Eigen::Index>(b.size()));
-  Eigen::Index ci = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i] < 0) continue;
-    Eigen::Index cj = 0;
-    for (std::size_t j = 0; j < b.size(); ++j) {
-      if (b[j] >= 0) out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = compact(ci, cj++);
-    }
-    ++ci;
+// S restricted to cols x cols, held coordinates (-1) as zero rows and columns.
+Eigen::MatrixXd Embedded(const SelectedInverse& S, const std::vector<int>& cols) {
+  std::vector<int> free, at;  // the free columns, and their places in cols
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    if (cols[i] < 0) continue;
+    free.push_back(cols[i]);
+    at.push_back(static_cast<int>(i));
   }
+  const Eigen::MatrixXd compact = S.Block(free);
+  const auto n = static_cast<Eigen::Index>(cols.size());
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(n, n);
+  out(at, at) = compact;
   return out;
 }
 
@@ -228,14 +224,14 @@ StatusOr<MarginalCovariances> MarginalCovariancesAt(SmootherProblem* p, const In
   MarginalCovariances out;
   for (int k = 0; k < p->num_keyframes(); ++k) {
     const std::vector<int>& cols = c.state[static_cast<std::size_t>(k)];
-    out.states.push_back(map.Map(Embedded(S, cols, cols), cols, map.StateA(k), cols, map.StateA(k)));
+    out.states.push_back(map.Map(Embedded(S, cols), cols, map.StateA(k), cols, map.StateA(k)));
   }
   for (const std::vector<int>& cols : c.bias) {
-    out.biases.push_back(map.Map(Embedded(S, cols, cols), cols, map.BiasA(), cols, map.BiasA()));
+    out.biases.push_back(map.Map(Embedded(S, cols), cols, map.BiasA(), cols, map.BiasA()));
   }
   for (int l = 0; l < p->num_landmarks(); ++l) {
     const std::vector<int>& cols = c.landmark[static_cast<std::size_t>(l)];
-    out.landmarks.push_back(map.Map(Embedded(S, cols, cols), cols, map.LandmarkA(l), cols, map.LandmarkA(l)));
+    out.landmarks.push_back(map.Map(Embedded(S, cols), cols, map.LandmarkA(l), cols, map.LandmarkA(l)));
   }
   if (!options.cross_landmarks.empty()) {
     if (Status s = FillCrossCovariances(*p, c, S, map, options.cross_landmarks, &out); !s.ok()) return s;

@@ -48,17 +48,6 @@ StatusOr<std::unique_ptr<SelectedInverse>> SelectedInverse::ComputeWithSmallestS
   return inverse;
 }
 
-double SelectedInverse::Entry(int row, int col) const {
-  const CholmodFactor& ch = factor_->cholmod();
-  const int sn = col_super_[static_cast<std::size_t>(col)];
-  const int* rows = ch.s() + ch.pi()[sn];
-  const int nrows = ch.pi()[sn + 1] - ch.pi()[sn];
-  const int* at = std::lower_bound(rows, rows + nrows, row);
-  CHECK(at != rows + nrows && *at == row) << "covariance entry (" << row << ", " << col
-                                          << ") outside the pattern of the factor";
-  return z_[static_cast<std::size_t>(ch.px()[sn] + (col - ch.super()[sn]) * nrows + (at - rows))];
-}
-
 void SelectedInverse::Invert() const {
   if (inverted_) return;
   inverted_ = true;
@@ -106,20 +95,6 @@ void SelectedInverse::Invert() const {
     }
     Zs.topRows(w) = 0.5 * (Zjj + Zjj.transpose());
   }
-}
-
-Eigen::MatrixXd SelectedInverse::Block(const std::vector<int>& rows, const std::vector<int>& cols) const {
-  Invert();
-  Eigen::MatrixXd out(rows.size(), cols.size());
-  for (std::size_t a = 0; a < rows.size(); ++a) {
-    for (std::size_t b = 0; b < cols.size(); ++b) {
-      const int pr = iperm_[static_cast<std::size_t>(rows[a])];
-      const int pc = iperm_[static_cast<std::size_t>(cols[b])];
-      out(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
-          scale_[rows[a]] * Entry(std::max(pr, pc), std::min(pr, pc)) * scale_[cols[b]];
-    }
-  }
-  return out;
 }
 
 Eigen::MatrixXd SelectedInverse::Block(const std::vector<int>& idx) const {

@@ -46,12 +46,10 @@ class SelectedInverse {
   SelectedInverse& operator=(const SelectedInverse&) = delete;
 
   int size() const { return n_; }
-  // A^{-1} restricted to rows x cols (column indices of J); every entry must be
-  // in the pattern of the factor (see the header comment), else CHECK fails.
-  Eigen::MatrixXd Block(const std::vector<int>& rows, const std::vector<int>& cols) const;
-  // The symmetric block A^{-1} restricted to idx x idx, each entry looked up
-  // once (half of Block(idx, idx)'s work); every pair of idx must be in the
-  // pattern of the factor, else CHECK fails.
+  // The symmetric block A^{-1} restricted to idx x idx (column indices of J,
+  // any order, repeats allowed), each entry looked up once; every pair of idx
+  // must be in the pattern of the factor (see the header comment), else CHECK
+  // fails.
   Eigen::MatrixXd Block(const std::vector<int>& idx) const;
   // A^{-1} B.
   Eigen::MatrixXd Solve(const Eigen::MatrixXd& B) const;
@@ -61,7 +59,6 @@ class SelectedInverse {
   // Z, on the first Block: a caller that only solves with the factor (a
   // Gauss-Newton decrease) does not pay for it.
   void Invert() const;
-  double Entry(int permuted_row, int permuted_col) const;  // row >= col
 
   std::unique_ptr<SparseNormalCholesky> factor_;
   int n_ = 0;

@@ -87,7 +87,6 @@ TEST(SelectedInverse, BlocksOfCoupledColumnsAreThoseOfTheDenseInverse) {
     }
     const Eigen::MatrixXd symmetric = S.value()->Block(idx);
     ASSERT_LT((symmetric - expected).norm(), 1e-10 * condition * expected.norm()) << "row " << r;
-    ASSERT_LT((S.value()->Block(idx, idx) - expected).norm(), 1e-10 * condition * expected.norm()) << "row " << r;
     ++tested;
   }
   EXPECT_GT(tested, 50);

@@ -44,8 +44,9 @@ RefineFigures MeasureRefine(const Dataset& d, int threads);
 // child process (its own peak RSS); nothing when no run converged.
 std::optional<RefineFigures> MedianRefine(const Dataset& d, int threads, int runs);
 
-// "30,60,120" -> {30, 60, 120}.
-std::vector<double> ParseList(const std::string& text);
+// "30,60,120" -> {30, 60, 120}; nothing when an item is not a positive
+// number ("" -> {}).
+std::optional<std::vector<double>> ParseList(const std::string& text);
 
 }  // namespace obslam::evaluation
 
