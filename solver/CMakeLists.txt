@@ -16,6 +16,7 @@ obslam_add_library(
     src/inertial_alignment.cc
     src/information_at_solution.cc
     src/filter_alignment.cc
+    src/pixel_alignment.cc
     src/landmark_factor.cc
     src/linear_error_state_problem.cc
     src/marginal_covariance.cc

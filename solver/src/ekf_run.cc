@@ -19,6 +19,7 @@ double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // Whether any observation is of a landmark the filter estimates (not
 // surveyed in landmarks.csv).
 bool ObservesEstimatedLandmarks(const Dataset& d) {
+  if (!d.pixel_observations.empty()) return true;  // a track's point is never surveyed
   std::unordered_map<int, bool> known;
   if (d.landmarks) {
     for (const LandmarkSpec& l : *d.landmarks) known[l.id] = l.known;
@@ -117,11 +118,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   Eigen::Matrix<double, 9, 9> P0 = PriorCovariance(*c.prior);
   std::optional<TimeNs> aligned_until;
   const bool additive = options.variant == EkfVariant::kStandard || options.variant == EkfVariant::kFej;
-  if (pixels && options.alignment == StartAlignment::kOn) {
-    return Status::Error("--alignment on: the start's alignment takes 3-vector landmark observations, not pixel "
-                         "tracks (--alignment off)");
-  }
-  const bool align = !simulate_covariance && !pixels &&
+  const bool align = !simulate_covariance &&
                      (options.alignment == StartAlignment::kOn ||
                       (options.alignment == StartAlignment::kAuto && additive && ObservesEstimatedLandmarks(dataset) &&
                        std::sqrt(c.prior->attitude_var) > kAutoAlignAttitudeSigmaDeg * kDegToRad));

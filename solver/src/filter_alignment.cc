@@ -1,10 +1,12 @@
 #include "filter_alignment.h"
 
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Cholesky>
 
 #include "inertial_alignment.h"
+#include "pixel_alignment.h"
 #include "obslam/core/camera_model.h"
 #include "obslam/core/so3.h"
 #include "obslam/core/text_table.h"
@@ -24,8 +26,6 @@ std::optional<TiltVelocityAlignment> AlignAtFirstEpoch(const Dataset& d, std::si
                                                        TimeNs window_end, double target_tilt_sigma, int* used,
                                                        TimeNs* used_until) {
   const std::vector<Observation>& obs = d.observations;
-  const ImuBiases b = d.config.initial_biases();
-  const ImuNoise noise{d.config.imu.accel_noise, d.config.imu.gyro_noise};
   const TimeNs t_r = obs[first].t_ns;
   TiltVelocityLeastSquares ls;
   std::optional<TiltVelocityAlignment> aligned;
@@ -33,13 +33,7 @@ std::optional<TiltVelocityAlignment> AlignAtFirstEpoch(const Dataset& d, std::si
   *used_until = t_r;
   for (std::size_t j = first; j < obs.size() && obs[j].t_ns <= window_end;) {
     const TimeNs t_k = obs[j].t_ns;
-    ImuDeltas deltas;
-    Matrix9d deltas_covariance = Matrix9d::Zero();
-    if (t_k > t_r) {
-      const ImuPreintegration pre = ImuPreintegration::Between(d.imu, t_r, t_k, b, noise);
-      deltas.Append(pre, b);
-      deltas_covariance = pre.covariance();
-    }
+    const auto [deltas, deltas_covariance] = DeltasFrom(d, t_r, t_k);
     for (; j < obs.size() && obs[j].t_ns == t_k; ++j, ++*used) {
       const Eigen::Vector3d y_b = BodyVectorFromMeasurement(d.config.camera.model, obs[j].z);
       ls.Add(obs[j].landmark_id, deltas, y_b, BodyVectorCovariance(d.config.camera, y_b), deltas_covariance);
@@ -91,15 +85,25 @@ Eigen::Matrix<double, 9, 9> FuseWithPrior(const TiltVelocityAlignment& aligned, 
 
 std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0, const Eigen::Matrix<double, 9, 9>& P0,
                                             double window_s, double target_tilt_sigma, std::string* why) {
-  const std::vector<Observation>& obs = d.observations;
+  const bool pixels = d.config.camera.model == CameraModel::kPinhole;
   const TimeNs t0 = d.imu.front().t_ns, t_last = d.imu.back().t_ns;
-  std::size_t first = 0;
-  while (first < obs.size() && obs[first].t_ns < t0) ++first;
-  if (first == obs.size() || obs[first].t_ns >= t_last) {
+  // The first camera epoch r within the IMU log.
+  const auto first_within = [&](const auto& rows) -> std::optional<std::pair<std::size_t, TimeNs>> {
+    std::size_t first = 0;
+    while (first < rows.size() && rows[first].t_ns < t0) ++first;
+    if (first == rows.size() || rows[first].t_ns >= t_last) return std::nullopt;
+    return std::pair(first, rows[first].t_ns);
+  };
+  const auto r = pixels ? first_within(d.pixel_observations) : first_within(d.observations);
+  if (!r) {
     *why = "no observations within the IMU log";
     return std::nullopt;
   }
-  const TimeNs t_r = obs[first].t_ns;
+  const auto [first, t_r] = *r;
+  if (pixels && d.config.camera.pinhole_cameras.size() < 2) {
+    *why = "monocular pixel tracks: the alignment takes tracks seen by two cameras at once (a stereo pair)";
+    return std::nullopt;
+  }
   const ImuBiases b = d.config.initial_biases();
   const Eigen::Vector3d g_n = d.config.gravity_n();
 
@@ -113,12 +117,17 @@ std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0
     x_r = pre.Predict(x0, b, g_n);
   }
   FilterStart start;
+  const TimeNs window_end = std::min(t_last, t_r + FromSeconds(window_s));
   const std::optional<TiltVelocityAlignment> aligned =
-      AlignAtFirstEpoch(d, first, x_r, std::min(t_last, t_r + FromSeconds(window_s)), target_tilt_sigma,
-                        &start.observations, &start.window_end);
+      pixels ? AlignWithPixelTracks(d, first, x_r, window_end, target_tilt_sigma, &start.observations,
+                                       &start.window_end)
+             : AlignAtFirstEpoch(d, first, x_r, window_end, target_tilt_sigma, &start.observations,
+                                 &start.window_end);
   if (!aligned) {
-    *why = "the " + std::to_string(start.observations) + " observations of the first " + FormatG(window_s, 3) +
-           " s do not determine the gravity seen in the body (fewer than three times, or |b| not within 20% of g)";
+    *why = "the " + std::to_string(start.observations) + (pixels ? " pixels" : " observations") + " of the first " +
+           FormatG(window_s, 3) + " s do not determine the gravity seen in the body (" +
+           (pixels ? "tracks triangulated by two cameras at" : "landmarks seen at") +
+           " fewer than three times, or |b| not within 20% of g)";
     return std::nullopt;
   }
   // From the aligned state at r, carried back to t0 through the IMU.

@@ -6,14 +6,17 @@
 //  1. the tilt and velocity at the first camera epoch r, in closed form from
 //     the window's observations and the IMU deltas (inertial_alignment.h's
 //     least squares in (a, b), with information H), the window growing
-//     epoch by epoch until the tilt sigma is small enough;
+//     epoch by epoch until the tilt sigma is small enough; pixel tracks
+//     enter as the body vectors of their stereo pairs (a track seen by two
+//     cameras at one epoch, triangulated), so monocular tracks cannot align;
 //  2. the start x at the first IMU sample t0 minimising
 //     |f(x) - (a, b)|^2_H + |x0 (-) x|^2_{P0^-1} (the alignment's and the
 //     prior's costs; f below) by Gauss-Newton from the aligned state, and
 //     its covariance, the inverse of their summed information.
 // The filter must not use the window's observations again. The covariance
 // counts the IMU deltas' noise per observation, though it is correlated
-// over the window: somewhat optimistic (README, "the aligned start").
+// over the window, and the biases are taken at their prior mean without
+// their uncertainty: optimistic (README, "the aligned start").
 
 #include <optional>
 #include <string>

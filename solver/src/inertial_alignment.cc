@@ -18,24 +18,49 @@ void ImuDeltas::Append(const ImuPreintegration& pre, const ImuBiases& b) {
   T += pre.duration();
 }
 
-void TiltVelocityLeastSquares::Add(int landmark, const ImuDeltas& d, const Eigen::Vector3d& y_b,
-                                   const Eigen::Matrix3d& covariance, const Matrix9d& deltas_covariance) {
-  Eigen::Matrix<double, 3, 6> A;
-  A << d.T * Eigen::Matrix3d::Identity(), 0.5 * d.T * d.T * Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d s = d.R * y_b + d.p;
-  // Weighted by the observation's noise (range noise is large along y).
+Eigen::Matrix<double, 3, 9> TiltVelocityLeastSquares::DeltasJacobian(const ImuDeltas& d, const Eigen::Vector3d& y_b) {
   Eigen::Matrix<double, 3, 9> J = Eigen::Matrix<double, 3, 9>::Zero();
   J.leftCols<3>() = -d.R * Skew(y_b);
   J.rightCols<3>().setIdentity();
+  return J;
+}
+
+void TiltVelocityLeastSquares::Add(int landmark, const ImuDeltas& d, const Eigen::Vector3d& y_b,
+                                   const Eigen::Matrix3d& covariance, const Matrix9d& deltas_covariance) {
+  // Weighted by the observation's noise (range noise is large along y).
+  const Eigen::Matrix<double, 3, 9> J = DeltasJacobian(d, y_b);
   const Eigen::Matrix3d W =
       (d.R * covariance * d.R.transpose() + J * deltas_covariance * J.transpose()).inverse();
-  Landmark& l = landmarks_[landmark];
+  Accumulate(landmark, d.T, W, d.R * y_b + d.p).has_vector = true;
+}
+
+TiltVelocityLeastSquares::Sums& TiltVelocityLeastSquares::Accumulate(int landmark, double T,
+                                                                         const Eigen::Matrix3d& W,
+                                                                         const Eigen::Vector3d& s) {
+  Eigen::Matrix<double, 3, 6> A;
+  A << T * Eigen::Matrix3d::Identity(), 0.5 * T * T * Eigen::Matrix3d::Identity();
+  Sums& l = landmarks_[landmark];
   l.W += W;
   l.WA += W * A;
   l.AWA += A.transpose() * W * A;
   l.Ws += W * s;
   l.AWs += A.transpose() * W * s;
-  l.times.insert(d.T);
+  l.times.insert(T);
+  return l;
+}
+
+bool TiltVelocityLeastSquares::Sums::Determined() const {
+  if (times.size() < 2) return false;
+  if (has_vector) return true;
+  const Eigen::Vector3d lambda = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(W, Eigen::EigenvaluesOnly).eigenvalues();
+  return lambda[0] >= 1e-8 * lambda[2];
+}
+
+std::optional<Eigen::Vector3d> TiltVelocityLeastSquares::Landmark(int landmark,
+                                                                  const Eigen::Matrix<double, 6, 1>& ab) const {
+  const auto it = landmarks_.find(landmark);
+  if (it == landmarks_.end() || !it->second.Determined()) return std::nullopt;
+  return Eigen::Vector3d(it->second.W.ldlt().solve(it->second.WA * ab + it->second.Ws));
 }
 
 std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavState& x_r, double gravity) const {
@@ -46,7 +71,7 @@ std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavSt
   Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
   std::set<double> times;
   for (const auto& [id, l] : landmarks_) {
-    if (l.times.size() < 2) continue;  // m absorbs a single observation
+    if (!l.Determined()) continue;  // m absorbs the observations
     const Eigen::LDLT<Eigen::Matrix3d> W(l.W);
     H += l.AWA - l.WA.transpose() * W.solve(l.WA);
     g += l.WA.transpose() * W.solve(l.Ws) - l.AWs;
@@ -78,6 +103,16 @@ std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavSt
                                              .maxCoeff())) /
                  b.norm();
   return r;
+}
+
+std::pair<ImuDeltas, Matrix9d> DeltasFrom(const Dataset& d, TimeNs t_r, TimeNs t_k) {
+  ImuDeltas deltas;
+  if (t_k <= t_r) return {deltas, Matrix9d::Zero()};
+  const ImuBiases b = d.config.initial_biases();
+  const ImuPreintegration pre =
+      ImuPreintegration::Between(d.imu, t_r, t_k, b, ImuNoise{d.config.imu.accel_noise, d.config.imu.gyro_noise});
+  deltas.Append(pre, b);
+  return {deltas, pre.covariance()};
 }
 
 bool AlignWithLandmarks(SmootherProblem* p, double window_s) {

@@ -17,6 +17,11 @@
 // noise counts once (the deltas' errors, correlated over the window, are
 // counted per observation: the window must stay short).
 //
+// Other observations enter through the same form with a weight of their
+// own (AddRows): a pixel's ray linearised at an estimate gives a rank-2
+// weight across the ray (filter_alignment.cc's Gauss-Newton on the angular
+// residuals), and m is then determined only by rays that are not parallel.
+//
 // The reference attitude is then the smallest rotation of its estimate that
 // maps b onto g_n (yaw, unobservable, is kept), and v_r = C_r a. This is
 // what lets the estimators start from a prior 17 degrees off in tilt (the
@@ -28,11 +33,14 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "obslam/core/dataset.h"
 #include "obslam/core/nav_state.h"
+#include "obslam/core/time.h"
 #include "obslam/solver/imu_preintegration.h"
 #include "obslam/solver/smoother_problem.h"
 
@@ -64,25 +72,45 @@ class TiltVelocityLeastSquares {
   // whose errors (d_theta, d_v, d_p) have covariance `deltas_covariance`.
   void Add(int landmark, const ImuDeltas& from_r, const Eigen::Vector3d& y_b, const Eigen::Matrix3d& covariance,
            const Matrix9d& deltas_covariance = Matrix9d::Zero());
+  // The cost (m - A_k theta - s)^T W (m - A_k theta - s) of `landmark` at
+  // time T from r, W symmetric positive semi-definite (a linearisation in
+  // Add's form with a weight of the caller's).
+  void AddRows(int landmark, double T, const Eigen::Matrix3d& W, const Eigen::Vector3d& s) {
+    Accumulate(landmark, T, W, s);
+  }
+  // d s_k / d(d_theta, d_v, d_p) for the body vector y_b at k (the deltas'
+  // errors in the frame of r).
+  static Eigen::Matrix<double, 3, 9> DeltasJacobian(const ImuDeltas& from_r, const Eigen::Vector3d& y_b);
+  // The landmark m at the solution `ab`: nothing when not Determined().
+  std::optional<Eigen::Vector3d> Landmark(int landmark, const Eigen::Matrix<double, 6, 1>& ab) const;
   // Aligns x_r (its position is kept); nullopt when the observations do not
-  // determine b (landmarks seen twice or more at fewer than three distinct
-  // times, or |b| not within 20 % of g).
+  // determine b (landmarks seen twice or more, along rays not all parallel,
+  // at fewer than three distinct times, or |b| not within 20 % of g).
   std::optional<TiltVelocityAlignment> Solve(const NavState& x_r, double gravity) const;
 
  private:
-  // Sums over one landmark's observations k of W_k = (dR S_k dR^T)^-1, W_k A_k,
-  // A_k^T W_k A_k, W_k s_k and A_k^T W_k s_k, with A_k = [T I, T^2/2 I] and
-  // s_k = dR y_k + dp.
-  struct Landmark {
+  // Sums over one landmark's observations k of W_k, W_k A_k, A_k^T W_k A_k,
+  // W_k s_k and A_k^T W_k s_k (above), with A_k = [T I, T^2/2 I].
+  struct Sums {
     Eigen::Matrix3d W = Eigen::Matrix3d::Zero();
     Eigen::Matrix<double, 3, 6> WA = Eigen::Matrix<double, 3, 6>::Zero();
     Eigen::Matrix<double, 6, 6> AWA = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Vector3d Ws = Eigen::Vector3d::Zero();
     Eigen::Matrix<double, 6, 1> AWs = Eigen::Matrix<double, 6, 1>::Zero();
     std::set<double> times;
+    bool has_vector = false;  // an Add, whose W is full rank
+    // Whether m is determined: seen at two times or more, and without a
+    // vector W's smallest eigenvalue at least 1e-8 of its largest (two rays
+    // at angle t: about t^2 / 4, so t of at least 0.01 deg).
+    bool Determined() const;
   };
-  std::map<int, Landmark> landmarks_;
+  Sums& Accumulate(int landmark, double T, const Eigen::Matrix3d& W, const Eigen::Vector3d& s);
+  std::map<int, Sums> landmarks_;
 };
+
+// The IMU deltas from t_r to t_k of the dataset's log at its initial biases,
+// and their covariance (zero when t_k <= t_r).
+std::pair<ImuDeltas, Matrix9d> DeltasFrom(const Dataset& dataset, TimeNs t_r, TimeNs t_k);
 
 // Aligns keyframe 0 using the observations within `window_s` of the start,
 // then predicts every later keyframe with the IMU. Returns false (changing

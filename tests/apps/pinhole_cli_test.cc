@@ -1,7 +1,6 @@
 // Pixel-track datasets from the command line: simulate writes them, refine
 // and every EKF variant estimate from them, gauge and observability analyse
-// them, and what does not take them (the EKF's start alignment) refuses them
-// with a message, writing nothing.
+// them, and the EKF's start aligns from their stereo pairs.
 
 #include <filesystem>
 #include <fstream>
@@ -37,7 +36,7 @@ camera:
   tracks: {per_frame: 30, length_s: [1, 3], outlier_fraction: 0.1, range: [0.5, 30]}
 )";
 
-TEST(PinholeCli, SimulateRefineEkfAnalyseAndWhatDoesNotTakeThemRefuses) {
+TEST(PinholeCli, SimulateRefineEkfAlignAndAnalyse) {
   const std::string dir = testing::FreshTempDir("pinhole_cli");
   const std::string scenario = dir + "/pinhole.yaml";
   std::ofstream(scenario) << kScenario;
@@ -116,20 +115,14 @@ TEST(PinholeCli, SimulateRefineEkfAnalyseAndWhatDoesNotTakeThemRefuses) {
     }
   }
 
-  const struct {
-    std::string args;
-    std::string out;
-    std::string message;
-  } refused[] = {
-      {"ekf --dataset " + dir + "/ds --out " + dir + "/ekf-aligned --alignment on", dir + "/ekf-aligned",
-       "--alignment on"},
-  };
-  for (const auto& c : refused) {
-    const auto r = RunObslam(c.args + " --quiet", "pinhole_refused");
-    EXPECT_NE(r.exit_code, 0) << c.args;
-    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
-    EXPECT_FALSE(std::filesystem::exists(c.out)) << c.out;
-  }
+  // The start aligned from the stereo pairs: the window's pixels are in it.
+  const auto aligned = RunObslam("ekf --dataset " + dir + "/ds --out " + dir + "/ekf-aligned --alignment on --quiet",
+                                 "pinhole_aligned");
+  ASSERT_EQ(aligned.exit_code, 0) << aligned.err;
+  EXPECT_NE(aligned.err.find("the start was aligned with the"), std::string::npos) << aligned.err;
+  const std::string aligned_summary = ReadAll(dir + "/ekf-aligned/summary.json");
+  EXPECT_NE(aligned_summary.find("\"tilt_sigma_deg\""), std::string::npos) << aligned_summary;
+  EXPECT_NE(aligned_summary.find("\"lost\": null"), std::string::npos) << aligned_summary;
   std::filesystem::remove_all(dir);
 }
 

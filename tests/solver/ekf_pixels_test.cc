@@ -2,7 +2,8 @@
 // the 4 gauge directions stay unobservable for FEJ and the invariant EKF
 // through pixel updates and delayed landmark initialisation, every variant
 // keeps lock on stereo and monocular flights, FEJ and the invariant EKF
-// consistent, the standard EKF not, and every pixel is accounted for.
+// consistent, the standard EKF not, every pixel is accounted for, and the
+// start is aligned from stereo pairs (not from a single camera).
 
 #include <algorithm>
 #include <cmath>
@@ -176,13 +177,108 @@ TEST(EkfPixels, AMiscalibratedStereoPairIsReportedLostTheCalibratedOneIsNot) {
   EXPECT_TRUE(warned);
 }
 
-TEST(EkfPixels, TheStartAlignmentRefusesPixelTracks) {
-  const Dataset d = SwerveDataset(/*stereo=*/true, /*exact_initial=*/true, /*seed=*/6);
-  EkfOptions o = Variant(EkfVariant::kStandard);
+// The swerving flight from a prior draw of the paper's attitude prior (17
+// deg per axis): the first `seconds`.
+Dataset SwerveFromWidePrior(bool stereo, std::uint64_t seed, double seconds, bool exact = false) {
+  std::string yaml = evaluation::SwervePixelScenarioYaml(stereo, exact ? 1e-4 : 1.0);
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    yaml.replace(yaml.find(from), from.size(), to);
+  };
+  replace("attitude_var: 1.0e-4", "attitude_var: 0.09");
+  if (exact) replace("accel_noise: 0.01, gyro_noise_deg_s: 0.05", "accel_noise: 1.0e-7, gyro_noise_deg_s: 1.0e-6");
+  const Scenario s = LoadScenarioFromString(yaml, "swerve.yaml").value();
+  SimulationOptions sim;
+  sim.seed = seed;
+  Dataset d = SimulateDataset(s, sim).value().dataset;
+  const TimeNs end = d.imu.front().t_ns + FromSeconds(seconds);
+  const auto late_imu = [&](const ImuSample& x) { return x.t_ns > end; };
+  const auto late_pixel = [&](const PixelObservation& x) { return x.t_ns > end; };
+  d.imu.erase(std::remove_if(d.imu.begin(), d.imu.end(), late_imu), d.imu.end());
+  d.pixel_observations.erase(std::remove_if(d.pixel_observations.begin(), d.pixel_observations.end(), late_pixel),
+                             d.pixel_observations.end());
+  return d;
+}
+
+// Error of the aligned start (the first recorded epoch) in velocity and
+// tilt, and its NEES against the start's covariance.
+struct StartError {
+  double tilt_deg;
+  double nees;
+};
+StartError AlignedStartError(const Dataset& d, const EkfResult& r) {
+  const NavState truth = GroundTruth::FromDataset(d).value().At(r.estimate.t_ns.front());
+  const NavState& x = r.estimate.states.front();
+  const Eigen::Vector3d psi = -Log(truth.C_nb * x.C_nb.transpose());  // C_true = Exp(-psi) C_hat
+  Eigen::Matrix<double, 5, 1> e;
+  e << truth.v_n - x.v_n, psi.head<2>();
+  const Eigen::Matrix<double, 9, 9>& P9 = r.estimate.covariances.front();
+  Eigen::Matrix<double, 5, 5> P;
+  P << P9.block<3, 3>(3, 3), P9.block<3, 2>(3, 6), P9.block<2, 3>(6, 3), P9.block<2, 2>(6, 6);
+  return {psi.head<2>().norm() * kRadToDeg, e.dot(P.ldlt().solve(e))};
+}
+
+TEST(EkfPixels, TheStartIsAlignedFromStereoPairsConsistentlyWithItsCovariance) {
+  // 10 draws of a 17 deg attitude prior: the aligned start's tilt error and
+  // its NEES in velocity and tilt (5 dof). Measured: tilt errors 0.007-0.26
+  // deg after windows of 1.2-5.5 s, mean NEES 5.8 (the 95% bounds of the
+  // mean of 10 chi2(5) draws are [3.2, 7.0]). The stereo points alone gave
+  // 0.4-1.3 deg and 18.8, the linear bearing constraint 2-5 deg and 3,700.
+  double nees_sum = 0.0;
+  const int runs = 10;
+  for (int seed = 1; seed <= runs; ++seed) {
+    const Dataset d = SwerveFromWidePrior(/*stereo=*/true, static_cast<std::uint64_t>(seed), 6.0);
+    EkfOptions o;
+    o.alignment = StartAlignment::kOn;
+    const EkfResult r = RunEkf(d, o).value();
+    ASSERT_TRUE(r.alignment.has_value()) << seed;
+    EXPECT_GT(r.alignment->observations, 0) << seed;
+    EXPECT_LE(r.alignment->tilt_sigma_deg, 1.0) << seed;
+    const StartError e = AlignedStartError(d, r);
+    EXPECT_LT(e.tilt_deg, 1.0) << seed;
+    nees_sum += e.nees;
+  }
+  EXPECT_GT(nees_sum / runs, 2.5);
+  EXPECT_LT(nees_sum / runs, 10.0);
+}
+
+TEST(EkfPixels, ExactStereoPairsAlignTheStartToTheirSigma) {
+  // Pixel noise 1e-4 px, IMU noise 1e-7: the tilt to its (tiny) sigma.
+  // Measured 0.0027 deg against 0.0020.
+  const Dataset d = SwerveFromWidePrior(/*stereo=*/true, /*seed=*/3, 6.0, /*exact=*/true);
+  EkfOptions o;
   o.alignment = StartAlignment::kOn;
-  const StatusOr<EkfResult> r = RunEkf(d, o);
-  ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("--alignment"), std::string::npos) << r.status().message();
+  const EkfResult r = RunEkf(d, o).value();
+  ASSERT_TRUE(r.alignment.has_value());
+  EXPECT_LT(r.alignment->tilt_sigma_deg, 0.05);
+  EXPECT_LT(AlignedStartError(d, r).tilt_deg, 3.0 * r.alignment->tilt_sigma_deg);
+}
+
+TEST(EkfPixels, AlignedOnStereoPairsTheFilterKeepsAWideAttitudePriorUnalignedItDoesNot) {
+  // The standard EKF from 17 deg draws over 12 s, aligned or not. Measured
+  // (4-dof aligned position RMSE): aligned 0.04-0.09 m, never lost;
+  // unaligned lost in 2 of the 4 (109 and 3.2 m), 0.14-0.52 m otherwise.
+  // A single camera cannot be aligned (its tracks are not stereo pairs):
+  // the filter says so and starts from the prior.
+  EkfOptions aligned, off;
+  aligned.alignment = StartAlignment::kOn;
+  off.alignment = StartAlignment::kOff;
+  int lost_unaligned = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const Dataset d = SwerveFromWidePrior(/*stereo=*/true, seed, 12.0);
+    const EkfResult a = RunEkf(d, aligned).value(), u = RunEkf(d, off).value();
+    const double rmse_aligned = EvaluateAgainstTruth(d, a.estimate, /*align=*/true).rmse.value().position_m;
+    EXPECT_FALSE(a.lost.has_value()) << seed;
+    EXPECT_LT(rmse_aligned, 0.3) << seed;
+    lost_unaligned += u.lost.has_value() ? 1 : 0;
+  }
+  EXPECT_GE(lost_unaligned, 1);
+
+  const Dataset mono = SwerveFromWidePrior(/*stereo=*/false, /*seed=*/2, 6.0);
+  const EkfResult m = RunEkf(mono, aligned).value();
+  EXPECT_FALSE(m.alignment.has_value());
+  bool warned = false;
+  for (const std::string& w : m.warnings) warned |= w.find("two cameras at once") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 }  // namespace

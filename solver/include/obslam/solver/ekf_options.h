@@ -61,7 +61,9 @@ bool FromString(std::string_view text, EkfUpdate* update);
 
 // Whether the filter's start is aligned first: the tilt and velocity at the
 // first camera epoch solved in closed form from the landmark observations
-// and the IMU (inertial_alignment.h, the smoother's alignment), epoch by
+// (of pixel tracks, their stereo pairs; a single camera's tracks cannot be
+// aligned, the filter warns and starts from the prior) and the IMU
+// (inertial_alignment.h, the smoother's alignment), epoch by
 // epoch until the tilt sigma is alignment_tilt_sigma_deg or
 // alignment_window_s has passed, and fused with the prior; the filter then
 // skips those observations (they are in its start) and predicts through

@@ -1,0 +1,46 @@
+#ifndef OBSLAM_SOLVER_SRC_PIXEL_ALIGNMENT_H_
+#define OBSLAM_SOLVER_SRC_PIXEL_ALIGNMENT_H_
+
+// The tilt and velocity at the first camera epoch r from the pixel tracks of
+// the first seconds (filter_alignment.h's step 1 for pixel tracks), in two
+// steps:
+//  1. the window, and a first estimate, from the stereo points: each track
+//     seen by two cameras at one epoch is a body vector, its triangulation
+//     (triangulation.h, in the body frame: centres r_b, rays C_bc ray_c;
+//     left out when a ray misses the point by more than kMaxStereoSigmas
+//     sigma) with the covariance of the rays' angular noise sigma (the
+//     pixel noise over the focal length),
+//       S = (sum_i P_i / (sigma_i d_i)^2)^-1,  P_i = I - u_i u_i^T,
+//     d_i the range from camera i. A far point's stereo depth is not
+//     Gaussian, so this estimate is biased (measured on the swerving flight:
+//     0.4-1.3 deg off at a sigma of 0.1-0.45 deg);
+//  2. Gauss-Newton on the angular residuals of every ray in the window
+//     (RefineOnBearings, pixel_alignment.cc), which is not (0.007-0.26 deg, NEES 5.8 in
+//     5 dof over 10 draws).
+// Monocular tracks have no step 1, and over a window this short their
+// bearings fix the metric scale, and with it the tilt along the
+// acceleration, only through the accelerometer's excitation (none at
+// constant specific force and attitude): they are not aligned.
+
+#include <cstddef>
+#include <optional>
+
+#include "inertial_alignment.h"
+#include "obslam/core/dataset.h"
+#include "obslam/core/nav_state.h"
+#include "obslam/core/time.h"
+
+namespace obslam::internal {
+
+// The alignment at r = the time of pixel observation `first`, from the
+// epochs up to `window_end`: step 1 stops at the first epoch whose tilt sigma
+// is at most target_tilt_sigma [rad], step 2 refines it; *used and
+// *used_until say which pixels the window took. nullopt when the stereo
+// points do not determine the gravity seen in the body.
+std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& dataset, std::size_t first,
+                                                          const NavState& x_r, TimeNs window_end,
+                                                          double target_tilt_sigma, int* used, TimeNs* used_until);
+
+}  // namespace obslam::internal
+
+#endif  // OBSLAM_SOLVER_SRC_PIXEL_ALIGNMENT_H_
