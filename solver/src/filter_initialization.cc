@@ -90,12 +90,6 @@ constexpr double kMaxMeanNis = 10.0;
 // no longer need the fallbacks; they stay for data the alignment misjudges.
 constexpr EkfVariant kVariantsInOrder[] = {EkfVariant::kInvariant, EkfVariant::kFej};
 
-// Whether the filter's start can be aligned: 3-vector observations, or
-// pixel tracks from two cameras or more.
-bool Alignable(const Dataset& d) {
-  return d.config.camera.model != CameraModel::kPinhole || d.config.camera.pinhole_cameras.size() >= 2;
-}
-
 // The forward pass of one EKF variant, when it stays consistent; else why not.
 std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, BiasMode biases, bool aligned_start,
                                         int stride, std::string* why) {
@@ -119,8 +113,11 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   // 6 m/s^2 bias against a 0.5 m/s^2 prior), and the smoother then walks back
   // along that valley (bias_observability, seed 2: up to 81 iterations; with
   // the alignment at most 7 but for paper-case-1's yaw-rate bias, 22).
-  // Pixel tracks align from stereo pairs only (filter_alignment.h).
-  if (aligned_start && Alignable(d)) options.alignment = StartAlignment::kOn;
+  // Not for pixel tracks: on the EuRoC stereo excerpt from a 17 deg prior
+  // the aligned start (its biases at their prior mean, 4.8 deg off against a
+  // tilt sigma of 0.5, filter_alignment.h) led to 30 iterations, the
+  // unaligned invariant EKF to 14 and the same optimum.
+  if (aligned_start && !pixels) options.alignment = StartAlignment::kOn;
   StatusOr<EkfResult> run = RunEkf(stride > 1 ? WithEveryKthTrack(d, stride) : d, options);
   if (!run.ok()) {
     *why = run.status().message();
@@ -254,7 +251,7 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std
     if (p->landmark_known(l) || it == landmark.end()) continue;
     std::copy(it->second.data(), it->second.data() + 3, p->landmark_block(l));
   }
-  if (p->bias_mode() != BiasMode::kNone && !r.alignment && Alignable(d)) {
+  if (p->bias_mode() != BiasMode::kNone && !r.alignment && d.config.camera.model != CameraModel::kPinhole) {
     warnings->push_back("the filter initialisation could not align its start with gravity; from the prior, at "
                         "constant attitude the solve may walk far along the tilt/accelerometer-bias pairs");
   }

@@ -15,10 +15,10 @@
 // (batch_smoother.h) drifts: on the 1,200 s corridor flight the final solve
 // then needs 29 iterations instead of 83 plus 38 initialising. When the
 // smoother estimates biases, the pass starts with the tilt and velocity
-// aligned with its first observations (filter_alignment.h; of pixel
-// tracks, their stereo pairs: monocular ones are not aligned). Pixel tracks
-// take the filter's own landmark window and relinearisation rule, on one
-// track in k when
+// aligned with its first observations (filter_alignment.h), except for
+// pixel tracks (measured: the aligned start slowed the solve, see
+// ConsistentPass): there the pass takes the filter's own landmark window
+// and relinearisation rule, on one track in k when
 // they are dense (about 25 seen per epoch), and the caller triangulates all
 // the tracks again from the filtered trajectory (EuRoC V1_02 stereo: 28 s
 // instead of 43 s with 216 initialising iterations, the same optimum; with
