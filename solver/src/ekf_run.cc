@@ -124,8 +124,11 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
                        std::sqrt(c.prior->attitude_var) > kAutoAlignAttitudeSigmaDeg * kDegToRad));
   if (align) {
     std::string why;
+    const std::optional<BiasPriorSpec> bias_prior =
+        resolved.biases != BiasMode::kNone ? std::optional(c.bias_prior_or_default()) : std::nullopt;
     if (const auto aligned = internal::AlignFilterStart(dataset, x0, P0, options.alignment_window_s,
-                                                        options.alignment_tilt_sigma_deg * kDegToRad, &why)) {
+                                                        options.alignment_tilt_sigma_deg * kDegToRad, bias_prior,
+                                                        &why)) {
       x0 = aligned->x0;
       P0 = aligned->P0;
       aligned_until = aligned->window_end;

@@ -33,10 +33,10 @@ std::optional<TiltVelocityAlignment> AlignAtFirstEpoch(const Dataset& d, std::si
   *used_until = t_r;
   for (std::size_t j = first; j < obs.size() && obs[j].t_ns <= window_end;) {
     const TimeNs t_k = obs[j].t_ns;
-    const auto [deltas, deltas_covariance] = DeltasFrom(d, t_r, t_k);
+    const WindowDeltas w = DeltasFrom(d, t_r, t_k);
     for (; j < obs.size() && obs[j].t_ns == t_k; ++j, ++*used) {
       const Eigen::Vector3d y_b = BodyVectorFromMeasurement(d.config.camera.model, obs[j].z);
-      ls.Add(obs[j].landmark_id, deltas, y_b, BodyVectorCovariance(d.config.camera, y_b), deltas_covariance);
+      ls.Add(obs[j].landmark_id, w.deltas, y_b, BodyVectorCovariance(d.config.camera, y_b), w.covariance);
     }
     *used_until = t_k;
     aligned = ls.Solve(x_r, d.config.gravity);
@@ -84,7 +84,8 @@ Eigen::Matrix<double, 9, 9> FuseWithPrior(const TiltVelocityAlignment& aligned, 
 }  // namespace
 
 std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0, const Eigen::Matrix<double, 9, 9>& P0,
-                                            double window_s, double target_tilt_sigma, std::string* why) {
+                                            double window_s, double target_tilt_sigma,
+                                            const std::optional<BiasPriorSpec>& bias_prior, std::string* why) {
   const bool pixels = d.config.camera.model == CameraModel::kPinhole;
   const TimeNs t0 = d.imu.front().t_ns, t_last = d.imu.back().t_ns;
   // The first camera epoch r within the IMU log.
@@ -119,7 +120,7 @@ std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0
   FilterStart start;
   const TimeNs window_end = std::min(t_last, t_r + FromSeconds(window_s));
   const std::optional<TiltVelocityAlignment> aligned =
-      pixels ? AlignWithPixelTracks(d, first, x_r, window_end, target_tilt_sigma, &start.observations,
+      pixels ? AlignWithPixelTracks(d, first, x_r, window_end, target_tilt_sigma, bias_prior, &start.observations,
                                        &start.window_end)
              : AlignAtFirstEpoch(d, first, x_r, window_end, target_tilt_sigma, &start.observations,
                                  &start.window_end);

@@ -15,8 +15,7 @@
 //     its covariance, the inverse of their summed information.
 // The filter must not use the window's observations again. The covariance
 // counts the IMU deltas' noise per observation, though it is correlated
-// over the window, and the biases are taken at their prior mean without
-// their uncertainty: optimistic (README, "the aligned start").
+// over the window: somewhat optimistic (README, "the aligned start").
 
 #include <optional>
 #include <string>
@@ -37,12 +36,16 @@ struct FilterStart {
 };
 
 // The window ends at the first epoch where the alignment's tilt sigma is
-// at most target_tilt_sigma [rad], or window_s after the first epoch.
-// nullopt, with the reason in `why`, when its observations do not determine
-// the tilt.
+// at most target_tilt_sigma [rad], or window_s after the first epoch. With
+// `bias_prior` (the filter estimates biases), pixel tracks' alignment
+// estimates the biases' corrections over the window too, with that prior,
+// and the tilt's covariance counts them (pixel_alignment.h); 3-vector
+// observations take the biases at their initial estimate. nullopt, with the
+// reason in `why`, when its observations do not determine the tilt.
 std::optional<FilterStart> AlignFilterStart(const Dataset& dataset, const NavState& x0,
                                             const Eigen::Matrix<double, 9, 9>& P0, double window_s,
-                                            double target_tilt_sigma, std::string* why);
+                                            double target_tilt_sigma, const std::optional<BiasPriorSpec>& bias_prior,
+                                            std::string* why);
 
 }  // namespace obslam::internal
 

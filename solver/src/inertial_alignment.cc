@@ -26,19 +26,21 @@ Eigen::Matrix<double, 3, 9> TiltVelocityLeastSquares::DeltasJacobian(const ImuDe
 }
 
 void TiltVelocityLeastSquares::Add(int landmark, const ImuDeltas& d, const Eigen::Vector3d& y_b,
-                                   const Eigen::Matrix3d& covariance, const Matrix9d& deltas_covariance) {
+                                   const Eigen::Matrix3d& covariance, const Matrix9d& deltas_covariance,
+                                   const Eigen::Matrix<double, 9, 6>& bias_jacobian) {
   // Weighted by the observation's noise (range noise is large along y).
   const Eigen::Matrix<double, 3, 9> J = DeltasJacobian(d, y_b);
   const Eigen::Matrix3d W =
       (d.R * covariance * d.R.transpose() + J * deltas_covariance * J.transpose()).inverse();
-  Accumulate(landmark, d.T, W, d.R * y_b + d.p).has_vector = true;
+  Accumulate(landmark, d.T, W, d.R * y_b + d.p, J * bias_jacobian).has_vector = true;
 }
 
 TiltVelocityLeastSquares::Sums& TiltVelocityLeastSquares::Accumulate(int landmark, double T,
                                                                          const Eigen::Matrix3d& W,
-                                                                         const Eigen::Vector3d& s) {
-  Eigen::Matrix<double, 3, 6> A;
-  A << T * Eigen::Matrix3d::Identity(), 0.5 * T * T * Eigen::Matrix3d::Identity();
+                                                                         const Eigen::Vector3d& s,
+                                                                         const Eigen::Matrix<double, 3, 6>& K) {
+  Eigen::Matrix<double, 3, 12> A;
+  A << T * Eigen::Matrix3d::Identity(), 0.5 * T * T * Eigen::Matrix3d::Identity(), K;
   Sums& l = landmarks_[landmark];
   l.W += W;
   l.WA += W * A;
@@ -57,18 +59,21 @@ bool TiltVelocityLeastSquares::Sums::Determined() const {
 }
 
 std::optional<Eigen::Vector3d> TiltVelocityLeastSquares::Landmark(int landmark,
-                                                                  const Eigen::Matrix<double, 6, 1>& ab) const {
+                                                                  const TiltVelocityAlignment& at) const {
   const auto it = landmarks_.find(landmark);
   if (it == landmarks_.end() || !it->second.Determined()) return std::nullopt;
-  return Eigen::Vector3d(it->second.W.ldlt().solve(it->second.WA * ab + it->second.Ws));
+  Vector12 theta;
+  theta << at.ab, at.bias_correction;
+  return Eigen::Vector3d(it->second.W.ldlt().solve(it->second.WA * theta + it->second.Ws));
 }
 
 std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavState& x_r, double gravity) const {
   // The cost sum_k |m - A_k theta - s_k|^2_{W_k} per landmark, minimised
   // over m = W^-1 (WA theta + Ws): H theta = g with
-  // H = AWA - WA^T W^-1 WA, g = WA^T W^-1 Ws - AWs, summed.
-  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
-  Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+  // H = AWA - WA^T W^-1 WA, g = WA^T W^-1 Ws - AWs, summed; with a bias
+  // prior its information joins H's bias block, else theta = (a, b) only.
+  Matrix12 H = Matrix12::Zero();
+  Vector12 g = Vector12::Zero();
   std::set<double> times;
   for (const auto& [id, l] : landmarks_) {
     if (!l.Determined()) continue;  // m absorbs the observations
@@ -78,8 +83,25 @@ std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavSt
     times.insert(l.times.begin(), l.times.end());
   }
   if (times.size() < 3) return std::nullopt;
-  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(H);
-  const Eigen::Matrix<double, 6, 1> ab = ldlt.solve(g);
+  const int unknowns = bias_information_ ? 12 : 6;
+  if (bias_information_) H.bottomRightCorner<6, 6>() += *bias_information_;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(H.topLeftCorner(unknowns, unknowns));
+  Eigen::VectorXd theta = ldlt.solve(g.head(unknowns));
+  if (bias_information_) {
+    // The accelerometer bias trades off against b along b (at constant
+    // attitude exactly); |b| = g separates them: n^T b = g, n = b / |b| at
+    // the first solution, as a measurement of sigma kGravityMagnitudeSigma.
+    const Eigen::Vector3d n = theta.segment<3>(3).normalized();
+    const double w = 1.0 / (kGravityMagnitudeSigma * kGravityMagnitudeSigma);
+    H.block<3, 3>(3, 3) += w * n * n.transpose();
+    g.segment<3>(3) += w * gravity * n;
+    ldlt.compute(H);
+    theta = ldlt.solve(g);
+  }
+  // The covariance of (a, b), the bias corrections marginalised.
+  const Eigen::Matrix<double, 6, 6> S_ab =
+      ldlt.solve(Eigen::MatrixXd::Identity(unknowns, unknowns)).topLeftCorner<6, 6>();
+  const Eigen::Matrix<double, 6, 1> ab = theta.head<6>();
   const Eigen::Vector3d a = ab.head<3>(), b = ab.tail<3>();
   if (!(std::abs(b.norm() - gravity) < 0.2 * gravity)) return std::nullopt;
 
@@ -93,9 +115,10 @@ std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavSt
   if (axis.norm() > 1e-12) r.x_r.C_nb = Exp(angle * axis.normalized()) * x_r.C_nb;
   r.x_r.v_n = r.x_r.C_nb * a;
   r.ab = ab;
-  r.ab_information = H;
+  r.ab_information = S_ab.inverse();
+  if (bias_information_) r.bias_correction = theta.tail<6>();
   // b's covariance across its direction, over |b|^2: the tilt's.
-  const Eigen::Matrix3d S_bb = ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity()).bottomRightCorner<3, 3>();
+  const Eigen::Matrix3d S_bb = S_ab.bottomRightCorner<3, 3>();
   const Eigen::Vector3d n = b.normalized();
   const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - n * n.transpose();
   r.tilt_sigma = std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(across * S_bb * across)
@@ -105,14 +128,29 @@ std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavSt
   return r;
 }
 
-std::pair<ImuDeltas, Matrix9d> DeltasFrom(const Dataset& d, TimeNs t_r, TimeNs t_k) {
-  ImuDeltas deltas;
-  if (t_k <= t_r) return {deltas, Matrix9d::Zero()};
+WindowDeltas DeltasFrom(const Dataset& d, TimeNs t_r, TimeNs t_k) {
+  WindowDeltas w;
+  if (t_k <= t_r) return w;
   const ImuBiases b = d.config.initial_biases();
   const ImuPreintegration pre =
       ImuPreintegration::Between(d.imu, t_r, t_k, b, ImuNoise{d.config.imu.accel_noise, d.config.imu.gyro_noise});
-  deltas.Append(pre, b);
-  return {deltas, pre.covariance()};
+  w.deltas.Append(pre, b);
+  w.covariance = pre.covariance();
+  w.bias_jacobian.block<3, 3>(0, 3) = pre.dR_dbg();
+  w.bias_jacobian.block<3, 3>(3, 0) = pre.dv_dba();
+  w.bias_jacobian.block<3, 3>(3, 3) = pre.dv_dbg();
+  w.bias_jacobian.block<3, 3>(6, 0) = pre.dp_dba();
+  w.bias_jacobian.block<3, 3>(6, 3) = pre.dp_dbg();
+  return w;
+}
+
+ImuDeltas WindowDeltas::Corrected(const Eigen::Matrix<double, 6, 1>& db) const {
+  const Eigen::Matrix<double, 9, 1> change = bias_jacobian * db;
+  ImuDeltas d = deltas;
+  d.R = deltas.R * Exp(Eigen::Vector3d(change.head<3>()));
+  d.v += change.segment<3>(3);
+  d.p += change.tail<3>();
+  return d;
 }
 
 bool AlignWithLandmarks(SmootherProblem* p, double window_s) {

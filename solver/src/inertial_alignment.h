@@ -33,7 +33,6 @@
 #include <map>
 #include <optional>
 #include <set>
-#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -46,6 +45,9 @@
 
 namespace obslam::internal {
 
+// The sigma [m/s^2] of |b| = g when the bias corrections are estimated.
+constexpr double kGravityMagnitudeSigma = 1e-3;
+
 // IMU deltas from r, composed over consecutive preintegrations.
 struct ImuDeltas {
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
@@ -56,12 +58,14 @@ struct ImuDeltas {
 };
 
 // The aligned attitude and velocity at r, the solution (a, b) and its
-// information, and the tilt's standard deviation [rad] (the largest, of b's
-// direction).
+// information (marginal, with bias corrections), the bias corrections
+// (d_ba, d_bg) to the deltas' biases (zero unless estimated), and the tilt's
+// standard deviation [rad] (the largest, of b's direction).
 struct TiltVelocityAlignment {
   NavState x_r;
   Eigen::Matrix<double, 6, 1> ab;
   Eigen::Matrix<double, 6, 6> ab_information;
+  Eigen::Matrix<double, 6, 1> bias_correction = Eigen::Matrix<double, 6, 1>::Zero();
   double tilt_sigma = 0.0;
 };
 
@@ -70,33 +74,44 @@ class TiltVelocityLeastSquares {
  public:
   // Observation y_b (covariance S) of `landmark` at deltas `from_r` from r,
   // whose errors (d_theta, d_v, d_p) have covariance `deltas_covariance`.
+  // `bias_jacobian`: the deltas' d(d_theta, d_v, d_p)/d(d_ba, d_bg)
+  // (WindowDeltas), used once SetBiasPrior is called.
   void Add(int landmark, const ImuDeltas& from_r, const Eigen::Vector3d& y_b, const Eigen::Matrix3d& covariance,
-           const Matrix9d& deltas_covariance = Matrix9d::Zero());
-  // The cost (m - A_k theta - s)^T W (m - A_k theta - s) of `landmark` at
-  // time T from r, W symmetric positive semi-definite (a linearisation in
-  // Add's form with a weight of the caller's).
-  void AddRows(int landmark, double T, const Eigen::Matrix3d& W, const Eigen::Vector3d& s) {
-    Accumulate(landmark, T, W, s);
+           const Matrix9d& deltas_covariance = Matrix9d::Zero(),
+           const Eigen::Matrix<double, 9, 6>& bias_jacobian = Eigen::Matrix<double, 9, 6>::Zero());
+  // The cost |m - A_k theta - K db - s|^2_W of `landmark` at time T from r,
+  // W symmetric positive semi-definite (a linearisation in Add's form with a
+  // weight of the caller's), K = ds / d(d_ba, d_bg) the bias corrections'
+  // part (used once SetBiasPrior is called).
+  void AddRows(int landmark, double T, const Eigen::Matrix3d& W, const Eigen::Vector3d& s,
+               const Eigen::Matrix<double, 3, 6>& K = Eigen::Matrix<double, 3, 6>::Zero()) {
+    Accumulate(landmark, T, W, s, K);
   }
+  // Estimates the bias corrections too, with this prior information on
+  // them (mean zero), and |b| = g as a measurement; else they are zero.
+  void SetBiasPrior(const Eigen::Matrix<double, 6, 6>& information) { bias_information_ = information; }
   // d s_k / d(d_theta, d_v, d_p) for the body vector y_b at k (the deltas'
   // errors in the frame of r).
   static Eigen::Matrix<double, 3, 9> DeltasJacobian(const ImuDeltas& from_r, const Eigen::Vector3d& y_b);
-  // The landmark m at the solution `ab`: nothing when not Determined().
-  std::optional<Eigen::Vector3d> Landmark(int landmark, const Eigen::Matrix<double, 6, 1>& ab) const;
+  // The landmark m at a solution: nothing when not Determined().
+  std::optional<Eigen::Vector3d> Landmark(int landmark, const TiltVelocityAlignment& at) const;
   // Aligns x_r (its position is kept); nullopt when the observations do not
   // determine b (landmarks seen twice or more, along rays not all parallel,
   // at fewer than three distinct times, or |b| not within 20 % of g).
   std::optional<TiltVelocityAlignment> Solve(const NavState& x_r, double gravity) const;
 
  private:
+  // Unknowns (a, b, d_ba, d_bg).
+  using Vector12 = Eigen::Matrix<double, 12, 1>;
+  using Matrix12 = Eigen::Matrix<double, 12, 12>;
   // Sums over one landmark's observations k of W_k, W_k A_k, A_k^T W_k A_k,
-  // W_k s_k and A_k^T W_k s_k (above), with A_k = [T I, T^2/2 I].
+  // W_k s_k and A_k^T W_k s_k (above), with A_k = [T I, T^2/2 I, K_k].
   struct Sums {
     Eigen::Matrix3d W = Eigen::Matrix3d::Zero();
-    Eigen::Matrix<double, 3, 6> WA = Eigen::Matrix<double, 3, 6>::Zero();
-    Eigen::Matrix<double, 6, 6> AWA = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 3, 12> WA = Eigen::Matrix<double, 3, 12>::Zero();
+    Matrix12 AWA = Matrix12::Zero();
     Eigen::Vector3d Ws = Eigen::Vector3d::Zero();
-    Eigen::Matrix<double, 6, 1> AWs = Eigen::Matrix<double, 6, 1>::Zero();
+    Vector12 AWs = Vector12::Zero();
     std::set<double> times;
     bool has_vector = false;  // an Add, whose W is full rank
     // Whether m is determined: seen at two times or more, and without a
@@ -104,13 +119,23 @@ class TiltVelocityLeastSquares {
     // at angle t: about t^2 / 4, so t of at least 0.01 deg).
     bool Determined() const;
   };
-  Sums& Accumulate(int landmark, double T, const Eigen::Matrix3d& W, const Eigen::Vector3d& s);
+  Sums& Accumulate(int landmark, double T, const Eigen::Matrix3d& W, const Eigen::Vector3d& s,
+                   const Eigen::Matrix<double, 3, 6>& K);
   std::map<int, Sums> landmarks_;
+  std::optional<Eigen::Matrix<double, 6, 6>> bias_information_;
 };
 
 // The IMU deltas from t_r to t_k of the dataset's log at its initial biases,
-// and their covariance (zero when t_k <= t_r).
-std::pair<ImuDeltas, Matrix9d> DeltasFrom(const Dataset& dataset, TimeNs t_r, TimeNs t_k);
+// the covariance of their errors (d_theta, d_v, d_p), and their Jacobian in
+// the biases (d_ba, d_bg) (imu_preintegration.h; all zero when t_k <= t_r).
+struct WindowDeltas {
+  ImuDeltas deltas;
+  Matrix9d covariance = Matrix9d::Zero();
+  Eigen::Matrix<double, 9, 6> bias_jacobian = Eigen::Matrix<double, 9, 6>::Zero();
+  // The deltas at biases corrected by db = (d_ba, d_bg), to first order.
+  ImuDeltas Corrected(const Eigen::Matrix<double, 6, 1>& db) const;
+};
+WindowDeltas DeltasFrom(const Dataset& dataset, TimeNs t_r, TimeNs t_k);
 
 // Aligns keyframe 0 using the observations within `window_s` of the start,
 // then predicts every later keyframe with the IMU. Returns false (changing

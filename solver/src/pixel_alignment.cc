@@ -60,11 +60,7 @@ std::vector<StereoPoint> StereoPoints(const DatasetConfig& c, std::vector<PixelO
   return points;
 }
 
-// The window's epochs and pixel rays, for the bearing least squares.
-struct WindowEpoch {
-  ImuDeltas deltas;
-  Matrix9d covariance;
-};
+// The window's pixel rays (its epochs are WindowDeltas).
 struct WindowRay {
   int track;
   std::size_t epoch;
@@ -104,75 +100,91 @@ AngularResidual ResidualOf(const WindowRay& ray, const ImuDeltas& d, const Eigen
 }
 
 // Gauss-Newton on the window's angular residuals (ResidualOf), whitened by
-// the rays' angular noise and the epochs' deltas, from `start` and every
-// track triangulated in the frame of r at it (triangulation.h: parallax at
-// least 1 degree, in front of every camera; the others do not enter). After
-// it converges, tracks whose sum (e / sigma)^2 exceeds the 99.9% point of
-// chi-square(2n - 3) over their n rays (mismatches) are left out and it
-// runs again, up to kMismatchRounds times.
-std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowEpoch>& epochs,
+// the rays' angular noise and the epochs' deltas, from `start`, every track
+// triangulated in the frame of r at each iterate (triangulation.h: parallax
+// at least 1 degree, in front of every camera; the others do not enter that
+// iteration), so that the landmarks follow the trajectory exactly. After it
+// converges, tracks whose sum (e / sigma)^2 exceeds the 99.9% point of
+// chi-square(2n - 3) over their n rays (mismatches) are left out and it runs
+// again, up to kMismatchRounds times. With `bias_information`, the biases'
+// corrections are unknowns too, with that prior information, the deltas
+// taken at them (WindowDeltas::Corrected).
+std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDeltas>& epochs,
                                                       const std::vector<WindowRay>& rays,
                                                       const TiltVelocityAlignment& start, const NavState& x_r,
-                                                      double gravity) {
+                                                      double gravity,
+                                                      const std::optional<Eigen::Matrix<double, 6, 6>>& bias_information) {
   std::map<int, std::vector<const WindowRay*>> by_track;
   for (const WindowRay& ray : rays) by_track[ray.track].push_back(&ray);
-  std::map<int, Eigen::Vector3d> m;  // the tracks that enter
-  for (const auto& [track, track_rays] : by_track) {
-    if (track_rays.size() < 2) continue;
+  // The deltas of every epoch at the current bias corrections.
+  std::vector<ImuDeltas> corrected(epochs.size());
+  const auto correct = [&](const TiltVelocityAlignment& at) {
+    for (std::size_t k = 0; k < epochs.size(); ++k) corrected[k] = epochs[k].Corrected(at.bias_correction);
+  };
+  // A track triangulated in the frame of r at the current solution.
+  const auto triangulate = [&](const std::vector<const WindowRay*>& track_rays,
+                               const TiltVelocityAlignment& at) -> std::optional<Eigen::Vector3d> {
+    if (track_rays.size() < 2) return std::nullopt;
     std::vector<TriangulationRay> in_r;
     for (const WindowRay* ray : track_rays) {
-      const ImuDeltas& d = epochs[ray->epoch].deltas;
-      in_r.push_back({start.ab.head<3>() * d.T + 0.5 * start.ab.tail<3>() * d.T * d.T + d.R * ray->r_b + d.p,
+      const ImuDeltas& d = corrected[ray->epoch];
+      in_r.push_back({at.ab.head<3>() * d.T + 0.5 * at.ab.tail<3>() * d.T * d.T + d.R * ray->r_b + d.p,
                       d.R * ray->f_b});
     }
-    if (const StatusOr<TriangulatedPoint> point = TriangulatePoint(in_r); point.ok()) m[track] = point.value().m_n;
-  }
+    const StatusOr<TriangulatedPoint> point = TriangulatePoint(in_r);
+    return point.ok() ? std::optional(point.value().m_n) : std::nullopt;
+  };
   std::optional<TiltVelocityAlignment> aligned = start;
+  correct(*aligned);
+  std::set<int> mismatched;
   for (int round = 0; round < kMismatchRounds && aligned; ++round) {
     for (int iteration = 0; iteration < kGaussNewtonIterations && aligned; ++iteration) {
       TiltVelocityLeastSquares gn;
-      for (const auto& [track, m_r] : m) {
-        for (const WindowRay* ray : by_track[track]) {
-          const WindowEpoch& epoch = epochs[ray->epoch];
-          const ImuDeltas& d = epoch.deltas;
-          const AngularResidual r = ResidualOf(*ray, d, m_r, aligned->ab);
-          // The linearised rows B (m - A theta - s) = -e at s = c0 - B^+ e,
-          // c0 = m_r - A theta_0, with the covariance of e.
-          const Eigen::Matrix<double, 2, 9> BJ = r.B * TiltVelocityLeastSquares::DeltasJacobian(d, r.y_b);
+      if (bias_information) gn.SetBiasPrior(*bias_information);
+      for (const auto& [track, track_rays] : by_track) {
+        if (mismatched.count(track) > 0) continue;
+        const std::optional<Eigen::Vector3d> m_r = triangulate(track_rays, *aligned);
+        if (!m_r) continue;
+        for (const WindowRay* ray : track_rays) {
+          const WindowDeltas& epoch = epochs[ray->epoch];
+          const ImuDeltas& d = corrected[ray->epoch];
+          const AngularResidual r = ResidualOf(*ray, d, *m_r, aligned->ab);
+          // The linearised rows B (m - A theta - K db - s) = -e at
+          // s = c0 - B^+ e, c0 = m_r - A theta_0 - K db_0, with the
+          // covariance of e; K = ds/d(db) through the deltas.
+          const Eigen::Matrix<double, 3, 9> J = TiltVelocityLeastSquares::DeltasJacobian(d, r.y_b);
+          const Eigen::Matrix<double, 2, 9> BJ = r.B * J;
           const Eigen::Matrix2d C =
               ray->sigma * ray->sigma * Eigen::Matrix2d::Identity() + BJ * epoch.covariance * BJ.transpose();
-          const Eigen::Vector3d c0 = m_r - aligned->ab.head<3>() * d.T - 0.5 * aligned->ab.tail<3>() * d.T * d.T;
+          const Eigen::Matrix<double, 3, 6> K = J * epoch.bias_jacobian;
+          const Eigen::Vector3d c0 = *m_r - aligned->ab.head<3>() * d.T - 0.5 * aligned->ab.tail<3>() * d.T * d.T -
+                                     K * aligned->bias_correction;
           const Eigen::Matrix<double, 3, 2> B_plus = r.B.transpose() * (r.B * r.B.transpose()).inverse();
-          gn.AddRows(track, d.T, r.B.transpose() * C.inverse() * r.B, c0 - B_plus * r.e);
+          gn.AddRows(track, d.T, r.B.transpose() * C.inverse() * r.B, c0 - B_plus * r.e, K);
         }
       }
       const Eigen::Vector3d b_before = aligned->ab.tail<3>().normalized();
       aligned = gn.Solve(x_r, gravity);
       if (!aligned) break;
-      for (auto it = m.begin(); it != m.end();) {
-        const std::optional<Eigen::Vector3d> m_new = gn.Landmark(it->first, aligned->ab);
-        if (m_new) {
-          it->second = *m_new;
-          ++it;
-        } else {
-          it = m.erase(it);
-        }
-      }
+      correct(*aligned);
       if ((aligned->ab.tail<3>().normalized() - b_before).norm() < kSettledTiltRad) break;
     }
     if (!aligned) break;
-    std::vector<int> mismatched;
-    for (const auto& [track, m_r] : m) {
+    bool more = false;
+    for (const auto& [track, track_rays] : by_track) {
+      if (mismatched.count(track) > 0) continue;
+      const std::optional<Eigen::Vector3d> m_r = triangulate(track_rays, *aligned);
+      if (!m_r) continue;
       double chi2 = 0.0;
-      for (const WindowRay* ray : by_track[track]) {
-        chi2 += ResidualOf(*ray, epochs[ray->epoch].deltas, m_r, aligned->ab).e.squaredNorm() /
-                (ray->sigma * ray->sigma);
+      for (const WindowRay* ray : track_rays) {
+        chi2 += ResidualOf(*ray, corrected[ray->epoch], *m_r, aligned->ab).e.squaredNorm() / (ray->sigma * ray->sigma);
       }
-      const double dof = 2.0 * static_cast<double>(by_track[track].size()) - 3.0;
-      if (chi2 > ChiSquareQuantile(0.999, dof)) mismatched.push_back(track);
+      if (chi2 > ChiSquareQuantile(0.999, 2.0 * static_cast<double>(track_rays.size()) - 3.0)) {
+        mismatched.insert(track);
+        more = true;
+      }
     }
-    if (mismatched.empty()) break;
-    for (int track : mismatched) m.erase(track);
+    if (!more) break;
   }
   return aligned;
 }
@@ -180,39 +192,64 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowEp
 }  // namespace
 
 std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std::size_t first, const NavState& x_r,
-                                                          TimeNs window_end, double target_tilt_sigma, int* used,
+                                                          TimeNs window_end, double target_tilt_sigma,
+                                                          const std::optional<BiasPriorSpec>& bias_prior, int* used,
                                                           TimeNs* used_until) {
   const std::vector<PixelObservation>& obs = d.pixel_observations;
   const TimeNs t_r = obs[first].t_ns;
-  TiltVelocityLeastSquares stereo;
-  std::vector<WindowEpoch> epochs;
+  std::optional<Eigen::Matrix<double, 6, 6>> bias_information;
+  if (bias_prior) {
+    Eigen::Matrix<double, 6, 1> variances;
+    variances << Eigen::Vector3d::Constant(bias_prior->accel_var), Eigen::Vector3d::Constant(bias_prior->gyro_var);
+    bias_information = variances.cwiseInverse().asDiagonal();
+  }
+  TiltVelocityLeastSquares stereo;  // step 1, at the initial biases
+  std::vector<WindowDeltas> epochs;
   std::vector<WindowRay> rays;
-  std::optional<TiltVelocityAlignment> aligned;
-  *used = 0;
-  *used_until = t_r;
+  // Step 1's solution of smallest tilt sigma so far, and its window.
+  struct Best {
+    TiltVelocityAlignment alignment;
+    std::size_t epochs, rays;
+    int used;
+    TimeNs until;
+  };
+  std::optional<Best> best;
+  int pixels = 0;
   for (std::size_t j = first; j < obs.size() && obs[j].t_ns <= window_end;) {
     const TimeNs t_k = obs[j].t_ns;
     const std::size_t begin = j;
     while (j < obs.size() && obs[j].t_ns == t_k) ++j;
-    const auto [deltas, deltas_covariance] = DeltasFrom(d, t_r, t_k);
+    epochs.push_back(DeltasFrom(d, t_r, t_k));
+    const WindowDeltas& w = epochs.back();
     const auto first_pixel = obs.begin() + static_cast<std::ptrdiff_t>(begin);
     const auto end_pixel = obs.begin() + static_cast<std::ptrdiff_t>(j);
     for (const StereoPoint& p : StereoPoints(d.config, first_pixel, end_pixel)) {
-      stereo.Add(p.track, deltas, p.y_b, p.covariance, deltas_covariance);
+      stereo.Add(p.track, w.deltas, p.y_b, p.covariance, w.covariance);
     }
-    epochs.push_back({deltas, deltas_covariance});
     for (auto o = first_pixel; o != end_pixel; ++o) {
       const PinholeCamera& camera = d.config.camera.pinhole_cameras[static_cast<std::size_t>(o->camera)];
       Eigen::Vector3d ray_c;
       if (!camera.Unproject(o->uv, &ray_c)) continue;
       rays.push_back({o->track_id, epochs.size() - 1, camera.r_b(), camera.C_bc() * ray_c, AngularSigma(d.config, camera)});
     }
-    *used += static_cast<int>(j - begin);
-    *used_until = t_k;
-    aligned = stereo.Solve(x_r, d.config.gravity);
+    pixels += static_cast<int>(j - begin);
+    const std::optional<TiltVelocityAlignment> aligned = stereo.Solve(x_r, d.config.gravity);
+    if (aligned && (!best || aligned->tilt_sigma < best->alignment.tilt_sigma)) {
+      best = Best{*aligned, epochs.size(), rays.size(), pixels, t_k};
+    }
     if (aligned && aligned->tilt_sigma <= target_tilt_sigma) break;
   }
-  return aligned ? RefineOnBearings(epochs, rays, *aligned, x_r, d.config.gravity) : aligned;
+  *used = pixels;
+  *used_until = epochs.empty() ? t_r : t_r + FromSeconds(epochs.back().deltas.T);
+  if (!best) return std::nullopt;
+  // The window of that solution: the first one to reach the target, or,
+  // where none does (the deltas at the initial biases drift from the rays),
+  // the best.
+  *used = best->used;
+  *used_until = best->until;
+  epochs.resize(best->epochs);
+  rays.resize(best->rays);
+  return RefineOnBearings(epochs, rays, best->alignment, x_r, d.config.gravity, bias_information);
 }
 
 }  // namespace obslam::internal

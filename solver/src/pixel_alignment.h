@@ -15,8 +15,13 @@
 //     Gaussian, so this estimate is biased (measured on the swerving flight:
 //     0.4-1.3 deg off at a sigma of 0.1-0.45 deg);
 //  2. Gauss-Newton on the angular residuals of every ray in the window
-//     (RefineOnBearings, pixel_alignment.cc), which is not (0.007-0.26 deg, NEES 5.8 in
-//     5 dof over 10 draws).
+//     (RefineOnBearings, pixel_alignment.cc), which is not (0.007-0.26 deg,
+//     NEES 5.8 in 5 dof over 10 draws). When the filter estimates biases it
+//     estimates their corrections too, with |b| = g as a measurement (the
+//     accelerometer bias trades off against b): with biases of 2 deg/s the
+//     gyro bias to 0.03 deg/s, but the start's NEES is 91 (bias-blind: 9,400).
+// Where step 1 never reaches the target sigma (the deltas at the initial
+// biases drift from the rays), step 2 runs on the window of its best.
 // Monocular tracks have no step 1, and over a window this short their
 // bearings fix the metric scale, and with it the tilt along the
 // acceleration, only through the accelerometer's excitation (none at
@@ -28,18 +33,23 @@
 #include "inertial_alignment.h"
 #include "obslam/core/dataset.h"
 #include "obslam/core/nav_state.h"
+#include "obslam/core/scenario.h"
 #include "obslam/core/time.h"
 
 namespace obslam::internal {
 
 // The alignment at r = the time of pixel observation `first`, from the
 // epochs up to `window_end`: step 1 stops at the first epoch whose tilt sigma
-// is at most target_tilt_sigma [rad], step 2 refines it; *used and
-// *used_until say which pixels the window took. nullopt when the stereo
+// is at most target_tilt_sigma [rad], step 2 refines it, and with
+// `bias_prior` estimates the biases' corrections (d_ba, d_bg) over the window
+// as well (the deltas' first-order bias Jacobians), with that prior; *used
+// and *used_until say which pixels the window took. nullopt when the stereo
 // points do not determine the gravity seen in the body.
 std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& dataset, std::size_t first,
                                                           const NavState& x_r, TimeNs window_end,
-                                                          double target_tilt_sigma, int* used, TimeNs* used_until);
+                                                          double target_tilt_sigma,
+                                                          const std::optional<BiasPriorSpec>& bias_prior, int* used,
+                                                          TimeNs* used_until);
 
 }  // namespace obslam::internal
 

@@ -179,13 +179,20 @@ TEST(EkfPixels, AMiscalibratedStereoPairIsReportedLostTheCalibratedOneIsNot) {
 
 // The swerving flight from a prior draw of the paper's attitude prior (17
 // deg per axis): the first `seconds`.
-Dataset SwerveFromWidePrior(bool stereo, std::uint64_t seed, double seconds, bool exact = false) {
+// With `biased`, the IMU has constant biases (0.05, -0.08, 0.1) m/s^2 and
+// (0.5, -1, 2) deg/s and a slight random walk, so the filters estimate them
+// from the default bias prior (0.5 m/s^2, 2.9 deg/s).
+Dataset SwerveFromWidePrior(bool stereo, std::uint64_t seed, double seconds, bool exact = false, bool biased = false) {
   std::string yaml = evaluation::SwervePixelScenarioYaml(stereo, exact ? 1e-4 : 1.0);
   const auto replace = [&](const std::string& from, const std::string& to) {
     yaml.replace(yaml.find(from), from.size(), to);
   };
   replace("attitude_var: 1.0e-4", "attitude_var: 0.09");
   if (exact) replace("accel_noise: 0.01, gyro_noise_deg_s: 0.05", "accel_noise: 1.0e-7, gyro_noise_deg_s: 1.0e-6");
+  if (biased) {
+    replace("gyro_noise_deg_s: 0.05}", "gyro_noise_deg_s: 0.05, accel_bias: [0.05, -0.08, 0.1], gyro_bias_deg_s: "
+                                       "[0.5, -1, 2], accel_bias_random_walk: 1.0e-4, gyro_bias_random_walk_deg_s: 1.0e-3}");
+  }
   const Scenario s = LoadScenarioFromString(yaml, "swerve.yaml").value();
   SimulationOptions sim;
   sim.seed = seed;
@@ -239,6 +246,32 @@ TEST(EkfPixels, TheStartIsAlignedFromStereoPairsConsistentlyWithItsCovariance) {
   }
   EXPECT_GT(nees_sum / runs, 2.5);
   EXPECT_LT(nees_sum / runs, 10.0);
+}
+
+TEST(EkfPixels, WithBiasesEstimatedTheAlignedStartCountsTheirUncertainty) {
+  // The alignment estimates the biases' corrections over its window with
+  // the filter's bias prior (and |b| = g), so the tilt sigma counts them.
+  // Measured over 10 draws: the gyro bias to 0.03 deg/s of the true (0.5,
+  // -1, 2) deg/s, tilt errors 0.3-5.5 deg, mean NEES 91; with the biases
+  // taken at their estimate (zero) without their uncertainty, 0.8-5.4 deg
+  // and 9,400. Still overconfident (the 95% bounds are [3.2, 7.0]): what
+  // remains is open (README). Bounds that catch the bias-blind start:
+  double nees_sum = 0.0;
+  const int runs = 10;
+  for (int seed = 1; seed <= runs; ++seed) {
+    const Dataset d = SwerveFromWidePrior(/*stereo=*/true, static_cast<std::uint64_t>(seed), 6.0, /*exact=*/false,
+                                          /*biased=*/true);
+    EkfOptions o;
+    o.alignment = StartAlignment::kOn;
+    const EkfResult r = RunEkf(d, o).value();
+    ASSERT_EQ(r.options.biases, BiasMode::kRandomWalk);
+    ASSERT_TRUE(r.alignment.has_value()) << seed;
+    const StartError e = AlignedStartError(d, r);
+    EXPECT_LT(e.tilt_deg, 8.0) << seed;
+    nees_sum += e.nees;
+  }
+  EXPECT_GT(nees_sum / runs, 2.5);
+  EXPECT_LT(nees_sum / runs, 300.0);
 }
 
 TEST(EkfPixels, ExactStereoPairsAlignTheStartToTheirSigma) {
