@@ -114,9 +114,8 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   // along that valley (bias_observability, seed 2: up to 81 iterations; with
   // the alignment at most 7 but for paper-case-1's yaw-rate bias, 22).
   // Not for pixel tracks: on the EuRoC stereo excerpt from a 17 deg prior
-  // the aligned start (filter_alignment.h) led to 26 iterations (30 before
-  // it estimated the biases), the unaligned invariant EKF to 14, and the
-  // same optimum.
+  // the aligned start (filter_alignment.h) led to 26 iterations, the
+  // unaligned invariant EKF to 14, and the same optimum.
   if (aligned_start && !pixels) options.alignment = StartAlignment::kOn;
   StatusOr<EkfResult> run = RunEkf(stride > 1 ? WithEveryKthTrack(d, stride) : d, options);
   if (!run.ok()) {

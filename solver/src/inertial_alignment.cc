@@ -26,19 +26,17 @@ Eigen::Matrix<double, 3, 9> TiltVelocityLeastSquares::DeltasJacobian(const ImuDe
 }
 
 void TiltVelocityLeastSquares::Add(int landmark, const ImuDeltas& d, const Eigen::Vector3d& y_b,
-                                   const Eigen::Matrix3d& covariance, const Matrix9d& deltas_covariance,
-                                   const Eigen::Matrix<double, 9, 6>& bias_jacobian) {
+                                   const Eigen::Matrix3d& covariance, const Matrix9d& deltas_covariance) {
   // Weighted by the observation's noise (range noise is large along y).
   const Eigen::Matrix<double, 3, 9> J = DeltasJacobian(d, y_b);
   const Eigen::Matrix3d W =
       (d.R * covariance * d.R.transpose() + J * deltas_covariance * J.transpose()).inverse();
-  Accumulate(landmark, d.T, W, d.R * y_b + d.p, J * bias_jacobian).has_vector = true;
+  Accumulate(landmark, d.T, W, d.R * y_b + d.p, Eigen::Matrix<double, 3, 6>::Zero()).has_vector = true;
 }
 
-TiltVelocityLeastSquares::Sums& TiltVelocityLeastSquares::Accumulate(int landmark, double T,
-                                                                         const Eigen::Matrix3d& W,
-                                                                         const Eigen::Vector3d& s,
-                                                                         const Eigen::Matrix<double, 3, 6>& K) {
+TiltVelocityLeastSquares::Sums& TiltVelocityLeastSquares::Accumulate(int landmark, double T, const Eigen::Matrix3d& W,
+                                                                     const Eigen::Vector3d& s,
+                                                                     const Eigen::Matrix<double, 3, 6>& K) {
   Eigen::Matrix<double, 3, 12> A;
   A << T * Eigen::Matrix3d::Identity(), 0.5 * T * T * Eigen::Matrix3d::Identity(), K;
   Sums& l = landmarks_[landmark];
@@ -54,17 +52,9 @@ TiltVelocityLeastSquares::Sums& TiltVelocityLeastSquares::Accumulate(int landmar
 bool TiltVelocityLeastSquares::Sums::Determined() const {
   if (times.size() < 2) return false;
   if (has_vector) return true;
-  const Eigen::Vector3d lambda = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(W, Eigen::EigenvaluesOnly).eigenvalues();
+  const Eigen::Vector3d lambda =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(W, Eigen::EigenvaluesOnly).eigenvalues();
   return lambda[0] >= 1e-8 * lambda[2];
-}
-
-std::optional<Eigen::Vector3d> TiltVelocityLeastSquares::Landmark(int landmark,
-                                                                  const TiltVelocityAlignment& at) const {
-  const auto it = landmarks_.find(landmark);
-  if (it == landmarks_.end() || !it->second.Determined()) return std::nullopt;
-  Vector12 theta;
-  theta << at.ab, at.bias_correction;
-  return Eigen::Vector3d(it->second.W.ldlt().solve(it->second.WA * theta + it->second.Ws));
 }
 
 std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavState& x_r, double gravity) const {
@@ -86,16 +76,23 @@ std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavSt
   const int unknowns = bias_information_ ? 12 : 6;
   if (bias_information_) H.bottomRightCorner<6, 6>() += *bias_information_;
   Eigen::LDLT<Eigen::MatrixXd> ldlt(H.topLeftCorner(unknowns, unknowns));
+  // A singular information (too few independent rays) has no solution.
+  const auto positive_definite = [&] {
+    return ldlt.info() == Eigen::Success && ldlt.isPositive() && (ldlt.vectorD().array() > 0.0).all();
+  };
+  if (!positive_definite()) return std::nullopt;
   Eigen::VectorXd theta = ldlt.solve(g.head(unknowns));
   if (bias_information_) {
-    // The accelerometer bias trades off against b along b (at constant
-    // attitude exactly); |b| = g separates them: n^T b = g, n = b / |b| at
-    // the first solution, as a measurement of sigma kGravityMagnitudeSigma.
+    // At constant attitude the accelerometer bias trades off against all of
+    // b; |b| = g fixes the part along b: n^T b = g, n = b / |b| at the first
+    // solution, as a measurement of sigma kGravityMagnitudeSigma (the tilt,
+    // across n, rests on the bias prior and the attitude changes).
     const Eigen::Vector3d n = theta.segment<3>(3).normalized();
     const double w = 1.0 / (kGravityMagnitudeSigma * kGravityMagnitudeSigma);
     H.block<3, 3>(3, 3) += w * n * n.transpose();
     g.segment<3>(3) += w * gravity * n;
     ldlt.compute(H);
+    if (!positive_definite()) return std::nullopt;
     theta = ldlt.solve(g);
   }
   // The covariance of (a, b), the bias corrections marginalised.
@@ -115,7 +112,7 @@ std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavSt
   if (axis.norm() > 1e-12) r.x_r.C_nb = Exp(angle * axis.normalized()) * x_r.C_nb;
   r.x_r.v_n = r.x_r.C_nb * a;
   r.ab = ab;
-  r.ab_information = S_ab.inverse();
+  r.ab_information = bias_information_ ? Eigen::Matrix<double, 6, 6>(S_ab.inverse()) : H.topLeftCorner<6, 6>();
   if (bias_information_) r.bias_correction = theta.tail<6>();
   // b's covariance across its direction, over |b|^2: the tilt's.
   const Eigen::Matrix3d S_bb = S_ab.bottomRightCorner<3, 3>();

@@ -19,7 +19,7 @@
 //
 // Other observations enter through the same form with a weight of their
 // own (AddRows): a pixel's ray linearised at an estimate gives a rank-2
-// weight across the ray (filter_alignment.cc's Gauss-Newton on the angular
+// weight across the ray (pixel_alignment.cc's Gauss-Newton on the angular
 // residuals), and m is then determined only by rays that are not parallel.
 //
 // The reference attitude is then the smallest rotation of its estimate that
@@ -74,15 +74,12 @@ class TiltVelocityLeastSquares {
  public:
   // Observation y_b (covariance S) of `landmark` at deltas `from_r` from r,
   // whose errors (d_theta, d_v, d_p) have covariance `deltas_covariance`.
-  // `bias_jacobian`: the deltas' d(d_theta, d_v, d_p)/d(d_ba, d_bg)
-  // (WindowDeltas), used once SetBiasPrior is called.
   void Add(int landmark, const ImuDeltas& from_r, const Eigen::Vector3d& y_b, const Eigen::Matrix3d& covariance,
-           const Matrix9d& deltas_covariance = Matrix9d::Zero(),
-           const Eigen::Matrix<double, 9, 6>& bias_jacobian = Eigen::Matrix<double, 9, 6>::Zero());
-  // The cost |m - A_k theta - K db - s|^2_W of `landmark` at time T from r,
-  // W symmetric positive semi-definite (a linearisation in Add's form with a
-  // weight of the caller's), K = ds / d(d_ba, d_bg) the bias corrections'
-  // part (used once SetBiasPrior is called).
+           const Matrix9d& deltas_covariance = Matrix9d::Zero());
+  // The cost |m - [T I, T^2/2 I] theta - K db - s|^2_W of `landmark` at
+  // time T from r, W symmetric positive semi-definite (a linearisation in
+  // Add's form with a weight of the caller's), K = ds / d(d_ba, d_bg) the
+  // bias corrections' part (used once SetBiasPrior is called).
   void AddRows(int landmark, double T, const Eigen::Matrix3d& W, const Eigen::Vector3d& s,
                const Eigen::Matrix<double, 3, 6>& K = Eigen::Matrix<double, 3, 6>::Zero()) {
     Accumulate(landmark, T, W, s, K);
@@ -93,11 +90,10 @@ class TiltVelocityLeastSquares {
   // d s_k / d(d_theta, d_v, d_p) for the body vector y_b at k (the deltas'
   // errors in the frame of r).
   static Eigen::Matrix<double, 3, 9> DeltasJacobian(const ImuDeltas& from_r, const Eigen::Vector3d& y_b);
-  // The landmark m at a solution: nothing when not Determined().
-  std::optional<Eigen::Vector3d> Landmark(int landmark, const TiltVelocityAlignment& at) const;
   // Aligns x_r (its position is kept); nullopt when the observations do not
   // determine b (landmarks seen twice or more, along rays not all parallel,
-  // at fewer than three distinct times, or |b| not within 20 % of g).
+  // at fewer than three distinct times, a singular information, or |b| not
+  // within 20 % of g).
   std::optional<TiltVelocityAlignment> Solve(const NavState& x_r, double gravity) const;
 
  private:
@@ -128,6 +124,8 @@ class TiltVelocityLeastSquares {
 // The IMU deltas from t_r to t_k of the dataset's log at its initial biases,
 // the covariance of their errors (d_theta, d_v, d_p), and their Jacobian in
 // the biases (d_ba, d_bg) (imu_preintegration.h; all zero when t_k <= t_r).
+// Invariant: the deltas are one preintegration from r (R starts at I), so
+// that the Jacobian applies to them directly.
 struct WindowDeltas {
   ImuDeltas deltas;
   Matrix9d covariance = Matrix9d::Zero();

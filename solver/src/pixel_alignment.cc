@@ -17,6 +17,8 @@ namespace obslam::internal {
 
 namespace {
 
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
 constexpr double kMaxStereoSigmas = 4.0;
 struct StereoPoint {
   int track;
@@ -99,12 +101,41 @@ AngularResidual ResidualOf(const WindowRay& ray, const ImuDeltas& d, const Eigen
   return r;
 }
 
+// A ray's angular residual e at the iterate (m_r, at), its covariance C
+// (the ray's angular noise and the epoch's deltas through J), and its
+// linearised rows in Add's form: B (m - A theta - K db - s) = -e at
+// s = c0 - B^+ e, c0 = m_r - A theta_0 - K db_0, weighted by C^-1, with
+// K = ds/d(db) = J * bias_jacobian through the deltas.
+struct RayRow {
+  Eigen::Vector2d e;
+  Eigen::Matrix2d C;
+  Eigen::Matrix3d W;
+  Eigen::Vector3d s;
+  Eigen::Matrix<double, 3, 6> K;
+};
+RayRow RowOf(const WindowRay& ray, const WindowDeltas& epoch, const ImuDeltas& d, const Eigen::Vector3d& m_r,
+             const TiltVelocityAlignment& at) {
+  const AngularResidual r = ResidualOf(ray, d, m_r, at.ab);
+  const Eigen::Matrix<double, 3, 9> J = TiltVelocityLeastSquares::DeltasJacobian(d, r.y_b);
+  const Eigen::Matrix<double, 2, 9> BJ = r.B * J;
+  RayRow row;
+  row.e = r.e;
+  row.C = ray.sigma * ray.sigma * Eigen::Matrix2d::Identity() + BJ * epoch.covariance * BJ.transpose();
+  row.K = J * epoch.bias_jacobian;
+  const Eigen::Vector3d c0 =
+      m_r - at.ab.head<3>() * d.T - 0.5 * at.ab.tail<3>() * d.T * d.T - row.K * at.bias_correction;
+  const Eigen::Matrix<double, 3, 2> B_plus = r.B.transpose() * (r.B * r.B.transpose()).inverse();
+  row.W = r.B.transpose() * row.C.inverse() * r.B;
+  row.s = c0 - B_plus * r.e;
+  return row;
+}
+
 // Gauss-Newton on the window's angular residuals (ResidualOf), whitened by
 // the rays' angular noise and the epochs' deltas, from `start`, every track
 // triangulated in the frame of r at each iterate (triangulation.h: parallax
 // at least 1 degree, in front of every camera; the others do not enter that
 // iteration), so that the landmarks follow the trajectory exactly. After it
-// converges, tracks whose sum (e / sigma)^2 exceeds the 99.9% point of
+// converges, tracks whose sum e^T C^-1 e (RowOf) exceeds the 99.9% point of
 // chi-square(2n - 3) over their n rays (mismatches) are left out and it runs
 // again, up to kMismatchRounds times. With `bias_information`, the biases'
 // corrections are unknowns too, with that prior information, the deltas
@@ -113,7 +144,7 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDe
                                                       const std::vector<WindowRay>& rays,
                                                       const TiltVelocityAlignment& start, const NavState& x_r,
                                                       double gravity,
-                                                      const std::optional<Eigen::Matrix<double, 6, 6>>& bias_information) {
+                                                      const std::optional<Matrix6d>& bias_information) {
   std::map<int, std::vector<const WindowRay*>> by_track;
   for (const WindowRay& ray : rays) by_track[ray.track].push_back(&ray);
   // The deltas of every epoch at the current bias corrections.
@@ -146,21 +177,8 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDe
         const std::optional<Eigen::Vector3d> m_r = triangulate(track_rays, *aligned);
         if (!m_r) continue;
         for (const WindowRay* ray : track_rays) {
-          const WindowDeltas& epoch = epochs[ray->epoch];
-          const ImuDeltas& d = corrected[ray->epoch];
-          const AngularResidual r = ResidualOf(*ray, d, *m_r, aligned->ab);
-          // The linearised rows B (m - A theta - K db - s) = -e at
-          // s = c0 - B^+ e, c0 = m_r - A theta_0 - K db_0, with the
-          // covariance of e; K = ds/d(db) through the deltas.
-          const Eigen::Matrix<double, 3, 9> J = TiltVelocityLeastSquares::DeltasJacobian(d, r.y_b);
-          const Eigen::Matrix<double, 2, 9> BJ = r.B * J;
-          const Eigen::Matrix2d C =
-              ray->sigma * ray->sigma * Eigen::Matrix2d::Identity() + BJ * epoch.covariance * BJ.transpose();
-          const Eigen::Matrix<double, 3, 6> K = J * epoch.bias_jacobian;
-          const Eigen::Vector3d c0 = *m_r - aligned->ab.head<3>() * d.T - 0.5 * aligned->ab.tail<3>() * d.T * d.T -
-                                     K * aligned->bias_correction;
-          const Eigen::Matrix<double, 3, 2> B_plus = r.B.transpose() * (r.B * r.B.transpose()).inverse();
-          gn.AddRows(track, d.T, r.B.transpose() * C.inverse() * r.B, c0 - B_plus * r.e, K);
+          const RayRow row = RowOf(*ray, epochs[ray->epoch], corrected[ray->epoch], *m_r, *aligned);
+          gn.AddRows(track, corrected[ray->epoch].T, row.W, row.s, row.K);
         }
       }
       const Eigen::Vector3d b_before = aligned->ab.tail<3>().normalized();
@@ -177,7 +195,8 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDe
       if (!m_r) continue;
       double chi2 = 0.0;
       for (const WindowRay* ray : track_rays) {
-        chi2 += ResidualOf(*ray, corrected[ray->epoch], *m_r, aligned->ab).e.squaredNorm() / (ray->sigma * ray->sigma);
+        const RayRow row = RowOf(*ray, epochs[ray->epoch], corrected[ray->epoch], *m_r, *aligned);
+        chi2 += row.e.dot(row.C.ldlt().solve(row.e));
       }
       if (chi2 > ChiSquareQuantile(0.999, 2.0 * static_cast<double>(track_rays.size()) - 3.0)) {
         mismatched.insert(track);
@@ -197,7 +216,7 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
                                                           TimeNs* used_until) {
   const std::vector<PixelObservation>& obs = d.pixel_observations;
   const TimeNs t_r = obs[first].t_ns;
-  std::optional<Eigen::Matrix<double, 6, 6>> bias_information;
+  std::optional<Matrix6d> bias_information;
   if (bias_prior) {
     Eigen::Matrix<double, 6, 1> variances;
     variances << Eigen::Vector3d::Constant(bias_prior->accel_var), Eigen::Vector3d::Constant(bias_prior->gyro_var);
@@ -230,7 +249,8 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
       const PinholeCamera& camera = d.config.camera.pinhole_cameras[static_cast<std::size_t>(o->camera)];
       Eigen::Vector3d ray_c;
       if (!camera.Unproject(o->uv, &ray_c)) continue;
-      rays.push_back({o->track_id, epochs.size() - 1, camera.r_b(), camera.C_bc() * ray_c, AngularSigma(d.config, camera)});
+      rays.push_back(
+          {o->track_id, epochs.size() - 1, camera.r_b(), camera.C_bc() * ray_c, AngularSigma(d.config, camera)});
     }
     pixels += static_cast<int>(j - begin);
     const std::optional<TiltVelocityAlignment> aligned = stereo.Solve(x_r, d.config.gravity);

@@ -16,7 +16,7 @@
 //     0.4-1.3 deg off at a sigma of 0.1-0.45 deg);
 //  2. Gauss-Newton on the angular residuals of every ray in the window
 //     (RefineOnBearings, pixel_alignment.cc), which is not (0.007-0.26 deg,
-//     NEES 5.8 in 5 dof over 10 draws). When the filter estimates biases it
+//     NEES 5.7 in 5 dof over 10 draws). When the filter estimates biases it
 //     estimates their corrections too, with |b| = g as a measurement (the
 //     accelerometer bias trades off against b): with biases of 2 deg/s the
 //     gyro bias to 0.03 deg/s, but the start's NEES is 91 (bias-blind: 9,400).

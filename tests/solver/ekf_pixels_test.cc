@@ -190,8 +190,9 @@ Dataset SwerveFromWidePrior(bool stereo, std::uint64_t seed, double seconds, boo
   replace("attitude_var: 1.0e-4", "attitude_var: 0.09");
   if (exact) replace("accel_noise: 0.01, gyro_noise_deg_s: 0.05", "accel_noise: 1.0e-7, gyro_noise_deg_s: 1.0e-6");
   if (biased) {
-    replace("gyro_noise_deg_s: 0.05}", "gyro_noise_deg_s: 0.05, accel_bias: [0.05, -0.08, 0.1], gyro_bias_deg_s: "
-                                       "[0.5, -1, 2], accel_bias_random_walk: 1.0e-4, gyro_bias_random_walk_deg_s: 1.0e-3}");
+    replace("gyro_noise_deg_s: 0.05}",
+            "gyro_noise_deg_s: 0.05, accel_bias: [0.05, -0.08, 0.1], gyro_bias_deg_s: [0.5, -1, 2], "
+            "accel_bias_random_walk: 1.0e-4, gyro_bias_random_walk_deg_s: 1.0e-3}");
   }
   const Scenario s = LoadScenarioFromString(yaml, "swerve.yaml").value();
   SimulationOptions sim;
@@ -227,8 +228,8 @@ StartError AlignedStartError(const Dataset& d, const EkfResult& r) {
 TEST(EkfPixels, TheStartIsAlignedFromStereoPairsConsistentlyWithItsCovariance) {
   // 10 draws of a 17 deg attitude prior: the aligned start's tilt error and
   // its NEES in velocity and tilt (5 dof). Measured: tilt errors 0.007-0.26
-  // deg after windows of 1.2-5.5 s, mean NEES 5.8 (the 95% bounds of the
-  // mean of 10 chi2(5) draws are [3.2, 7.0]). The stereo points alone gave
+  // deg after windows of 1.2-5.5 s, mean NEES 5.7 (the 95% bounds of the
+  // mean of 10 chi2(5) draws are [3.2, 7.1]). The stereo points alone gave
   // 0.4-1.3 deg and 18.8, the linear bearing constraint 2-5 deg and 3,700.
   double nees_sum = 0.0;
   const int runs = 10;
@@ -254,7 +255,7 @@ TEST(EkfPixels, WithBiasesEstimatedTheAlignedStartCountsTheirUncertainty) {
   // Measured over 10 draws: the gyro bias to 0.03 deg/s of the true (0.5,
   // -1, 2) deg/s, tilt errors 0.3-5.5 deg, mean NEES 91; with the biases
   // taken at their estimate (zero) without their uncertainty, 0.8-5.4 deg
-  // and 9,400. Still overconfident (the 95% bounds are [3.2, 7.0]): what
+  // and 9,400. Still overconfident (the 95% bounds are [3.2, 7.1]): what
   // remains is open (README). Bounds that catch the bias-blind start:
   double nees_sum = 0.0;
   const int runs = 10;
