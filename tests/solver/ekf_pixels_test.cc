@@ -19,16 +19,15 @@
 #include "obslam/core/trajectory_evaluation.h"
 #include "obslam/evaluation/benchmark_flights.h"
 #include "obslam/solver/ekf_run.h"
+#include "aligned_start_error.h"
 #include "ekf_gauge_passage.h"
 
 namespace obslam {
 namespace {
 
-// The swerving flight of benchmark_flights.h, forward cameras; the first
-// `seconds` of it.
-Dataset SwerveDataset(bool stereo, bool exact_initial, std::uint64_t seed, double seconds = 12.0) {
-  const Scenario s =
-      LoadScenarioFromString(evaluation::SwervePixelScenarioYaml(stereo), "swerve.yaml").value();
+// The first `seconds` of the flight of a scenario YAML.
+Dataset FirstSeconds(const std::string& yaml, bool exact_initial, std::uint64_t seed, double seconds) {
+  const Scenario s = LoadScenarioFromString(yaml, "swerve.yaml").value();
   SimulationOptions sim;
   sim.exact_initial = exact_initial;
   sim.seed = seed;
@@ -40,6 +39,12 @@ Dataset SwerveDataset(bool stereo, bool exact_initial, std::uint64_t seed, doubl
   d.pixel_observations.erase(std::remove_if(d.pixel_observations.begin(), d.pixel_observations.end(), late_pixel),
                              d.pixel_observations.end());
   return d;
+}
+
+// The swerving flight of benchmark_flights.h, forward cameras; the first
+// `seconds` of it.
+Dataset SwerveDataset(bool stereo, bool exact_initial, std::uint64_t seed, double seconds = 12.0) {
+  return FirstSeconds(evaluation::SwervePixelScenarioYaml(stereo), exact_initial, seed, seconds);
 }
 
 EkfOptions Variant(EkfVariant v) {
@@ -194,36 +199,11 @@ Dataset SwerveFromWidePrior(bool stereo, std::uint64_t seed, double seconds, boo
             "gyro_noise_deg_s: 0.05, accel_bias: [0.05, -0.08, 0.1], gyro_bias_deg_s: [0.5, -1, 2], "
             "accel_bias_random_walk: 1.0e-4, gyro_bias_random_walk_deg_s: 1.0e-3}");
   }
-  const Scenario s = LoadScenarioFromString(yaml, "swerve.yaml").value();
-  SimulationOptions sim;
-  sim.seed = seed;
-  Dataset d = SimulateDataset(s, sim).value().dataset;
-  const TimeNs end = d.imu.front().t_ns + FromSeconds(seconds);
-  const auto late_imu = [&](const ImuSample& x) { return x.t_ns > end; };
-  const auto late_pixel = [&](const PixelObservation& x) { return x.t_ns > end; };
-  d.imu.erase(std::remove_if(d.imu.begin(), d.imu.end(), late_imu), d.imu.end());
-  d.pixel_observations.erase(std::remove_if(d.pixel_observations.begin(), d.pixel_observations.end(), late_pixel),
-                             d.pixel_observations.end());
-  return d;
+  return FirstSeconds(yaml, /*exact_initial=*/false, seed, seconds);
 }
 
-// Error of the aligned start (the first recorded epoch) in velocity and
-// tilt, and its NEES against the start's covariance.
-struct StartError {
-  double tilt_deg;
-  double nees;
-};
-StartError AlignedStartError(const Dataset& d, const EkfResult& r) {
-  const NavState truth = GroundTruth::FromDataset(d).value().At(r.estimate.t_ns.front());
-  const NavState& x = r.estimate.states.front();
-  const Eigen::Vector3d psi = -Log(truth.C_nb * x.C_nb.transpose());  // C_true = Exp(-psi) C_hat
-  Eigen::Matrix<double, 5, 1> e;
-  e << truth.v_n - x.v_n, psi.head<2>();
-  const Eigen::Matrix<double, 9, 9>& P9 = r.estimate.covariances.front();
-  Eigen::Matrix<double, 5, 5> P;
-  P << P9.block<3, 3>(3, 3), P9.block<3, 2>(3, 6), P9.block<2, 3>(6, 3), P9.block<2, 2>(6, 6);
-  return {psi.head<2>().norm() * kRadToDeg, e.dot(P.ldlt().solve(e))};
-}
+using testing::AlignedStartError;
+using testing::StartError;
 
 TEST(EkfPixels, TheStartIsAlignedFromStereoPairsConsistentlyWithItsCovariance) {
   // 10 draws of a 17 deg attitude prior: the aligned start's tilt error and

@@ -12,6 +12,7 @@
 #include "obslam/core/so3.h"
 #include "obslam/core/trajectory_evaluation.h"
 #include "obslam/solver/ekf_run.h"
+#include "aligned_start_error.h"
 #include "paper_flights.h"
 
 namespace obslam {
@@ -77,16 +78,7 @@ TEST(EkfRun, TheAlignedStartIsConsistentWithItsCovariance) {
     ASSERT_TRUE(r.alignment.has_value()) << seed;
     EXPECT_LE(r.alignment->tilt_sigma_deg, 1.0) << seed;
     EXPECT_GT(r.alignment->observations, 0) << seed;
-    const NavState truth = GroundTruth::FromDataset(d).value().At(r.estimate.t_ns.front());
-    const NavState& x = r.estimate.states.front();
-    Eigen::Matrix<double, 5, 1> e;
-    // C_true = Exp(-psi) C_hat.
-    const Eigen::Vector3d psi = -Log(truth.C_nb * x.C_nb.transpose());
-    e << truth.v_n - x.v_n, psi.head<2>();
-    Eigen::Matrix<double, 5, 5> P;
-    const Eigen::Matrix<double, 9, 9>& P9 = r.estimate.covariances.front();
-    P << P9.block<3, 3>(3, 3), P9.block<3, 2>(3, 6), P9.block<2, 3>(6, 3), P9.block<2, 2>(6, 6);
-    nees_sum += e.dot(P.ldlt().solve(e));
+    nees_sum += testing::AlignedStartError(d, r).nees;
   }
   // The 95% bounds of the mean of 20 chi2(5) draws are [3.71, 6.48]
   // (chi2(100) / 20). Measured 7.1: somewhat overconfident, since the IMU
