@@ -82,7 +82,11 @@ int RunEkf() {
   if (r.alignment) {
     table.AddRow({"aligned start", "tilt sigma " + FormatG(r.alignment->tilt_sigma_deg, 3) + " deg from the " +
                                        std::to_string(r.alignment->observations) + " observations of the first " +
-                                       FormatG(r.alignment->window_s, 3) + " s"});
+                                       FormatG(r.alignment->window_s, 3) + " s" +
+                                       (r.alignment->mismatched_tracks > 0
+                                            ? ", " + std::to_string(r.alignment->mismatched_tracks) +
+                                                  " mismatched tracks left out"
+                                            : std::string())});
   }
   table.AddRow({"epochs, landmarks", std::to_string(r.estimate.t_ns.size()) + ", " +
                                          std::to_string(r.estimate.landmarks.size())});

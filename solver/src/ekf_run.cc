@@ -133,7 +133,8 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
       P0 = aligned->P0;
       aligned_until = aligned->window_end;
       r.alignment = EkfResult::Alignment{ToSeconds(aligned->window_end - t0), 0,
-                                         std::sqrt(std::max(P0(6, 6), P0(7, 7))) * kRadToDeg};
+                                         std::sqrt(std::max(P0(6, 6), P0(7, 7))) * kRadToDeg,
+                                         aligned->mismatched_tracks};
     } else {
       r.warnings.push_back("the start could not be aligned (" + why + "): the filter starts from the prior");
     }
@@ -300,6 +301,17 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     r.warnings.push_back("the start was aligned with the " + std::to_string(r.alignment->observations) +
                          " observations of the first " + std::to_string(r.alignment->window_s) +
                          " s: they are in the start, not updates (--alignment off to update with them)");
+    if (r.alignment->mismatched_tracks > 0) {
+      r.warnings.push_back("the start's alignment left out " + std::to_string(r.alignment->mismatched_tracks) +
+                           " pixel tracks of its window as mismatches (chi-square above its 99.9% point)");
+    }
+    if (r.alignment->tilt_sigma_deg > options.alignment_tilt_sigma_deg) {
+      r.warnings.push_back("the aligned start's tilt sigma, " + std::to_string(r.alignment->tilt_sigma_deg) +
+                           " deg, is above the alignment's target of " +
+                           std::to_string(options.alignment_tilt_sigma_deg) +
+                           " deg (the window did not determine the tilt better; with biases estimated, their "
+                           "prior counts)");
+    }
   }
   if (r.skipped > 0) {
     r.warnings.push_back(std::to_string(r.skipped) + " observations were skipped (updates at most every " +

@@ -119,17 +119,22 @@ std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0
   }
   FilterStart start;
   const TimeNs window_end = std::min(t_last, t_r + FromSeconds(window_s));
-  const std::optional<TiltVelocityAlignment> aligned =
-      pixels ? AlignWithPixelTracks(d, first, x_r, window_end, target_tilt_sigma, bias_prior, &start.observations,
-                                       &start.window_end)
-             : AlignAtFirstEpoch(d, first, x_r, window_end, target_tilt_sigma, &start.observations,
-                                 &start.window_end);
-  if (!aligned) {
-    *why = "the " + std::to_string(start.observations) + (pixels ? " pixels" : " observations") + " of the first " +
-           FormatG(window_s, 3) + " s do not determine the gravity seen in the body (" +
-           (pixels ? "tracks triangulated by two cameras at" : "landmarks seen at") +
-           " fewer than three times, or |b| not within 20% of g)";
-    return std::nullopt;
+  std::optional<TiltVelocityAlignment> aligned;
+  if (pixels) {
+    PixelWindow window;
+    aligned = AlignWithPixelTracks(d, first, x_r, window_end, target_tilt_sigma, bias_prior, &window, why);
+    if (!aligned) return std::nullopt;
+    start.observations = window.pixels;
+    start.window_end = window.until;
+    start.mismatched_tracks = window.mismatched_tracks;
+  } else {
+    aligned = AlignAtFirstEpoch(d, first, x_r, window_end, target_tilt_sigma, &start.observations, &start.window_end);
+    if (!aligned) {
+      *why = "the " + std::to_string(start.observations) + " observations of the first " + FormatG(window_s, 3) +
+             " s do not determine the gravity seen in the body (landmarks seen at fewer than three times, or |b| "
+             "not within 20% of g)";
+      return std::nullopt;
+    }
   }
   // From the aligned state at r, carried back to t0 through the IMU.
   start.x0 = x0;

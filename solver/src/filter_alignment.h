@@ -33,6 +33,7 @@ struct FilterStart {
   Eigen::Matrix<double, 9, 9> P0;
   TimeNs window_end = 0;  // the observations up to here are in the start
   int observations = 0;   // the alignment used (all of the window's)
+  int mismatched_tracks = 0;  // pixel tracks of the window it left out
 };
 
 // The window ends at the first epoch where the alignment's tilt sigma is

@@ -1,14 +1,17 @@
 #include "pixel_alignment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
 
 #include "obslam/core/chi_square.h"
+#include "obslam/core/text_table.h"
 #include "obslam/core/pinhole_camera.h"
 #include "obslam/core/triangulation.h"
 #include "obslam/solver/imu_preintegration.h"
@@ -19,42 +22,52 @@ namespace {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
+// The window's pixel rays (its epochs are WindowDeltas).
+struct WindowRay {
+  int track;
+  int camera;
+  std::size_t epoch;
+  Eigen::Vector3d r_b, f_b;  // camera centre and unit ray, body frame of the epoch
+  double sigma;              // angular noise [rad]
+};
+
+// A pixel's angular noise [rad]: the pixel noise over the focal length.
+double AngularSigma(const DatasetConfig& c, const PinholeCamera& camera) {
+  return c.camera.pixel_noise / std::sqrt(camera.intrinsics().fu * camera.intrinsics().fv);
+}
+
 constexpr double kMaxStereoSigmas = 4.0;
 struct StereoPoint {
   int track;
   Eigen::Vector3d y_b;
   Eigen::Matrix3d covariance;
 };
-// A pixel's angular noise [rad]: the pixel noise over the focal length.
-double AngularSigma(const DatasetConfig& c, const PinholeCamera& camera) {
-  return c.camera.pixel_noise / std::sqrt(camera.intrinsics().fu * camera.intrinsics().fv);
-}
 
-std::vector<StereoPoint> StereoPoints(const DatasetConfig& c, std::vector<PixelObservation>::const_iterator begin,
-                                      std::vector<PixelObservation>::const_iterator end) {
-  std::map<int, std::vector<const PixelObservation*>> by_track;
-  for (auto o = begin; o != end; ++o) by_track[o->track_id].push_back(&*o);
+// The stereo points of one epoch's rays [begin, end) (header comment).
+std::vector<StereoPoint> StereoPoints(std::vector<WindowRay>::const_iterator begin,
+                                      std::vector<WindowRay>::const_iterator end) {
+  std::map<int, std::vector<const WindowRay*>> by_track;
+  for (auto ray = begin; ray != end; ++ray) by_track[ray->track].push_back(&*ray);
   std::vector<StereoPoint> points;
-  for (const auto& [track, pixels] : by_track) {
-    std::vector<TriangulationRay> rays;
-    Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  for (const auto& [track, track_rays] : by_track) {
+    std::vector<TriangulationRay> in_b;
     std::vector<double> sigma;
     std::set<int> cameras;
-    for (const PixelObservation* o : pixels) {
-      const PinholeCamera& camera = c.camera.pinhole_cameras[static_cast<std::size_t>(o->camera)];
-      Eigen::Vector3d ray_c;
-      if (!cameras.insert(o->camera).second || !camera.Unproject(o->uv, &ray_c)) continue;
-      rays.push_back({camera.r_b(), camera.C_bc() * ray_c});
-      sigma.push_back(AngularSigma(c, camera));
+    for (const WindowRay* ray : track_rays) {
+      if (!cameras.insert(ray->camera).second) continue;  // one ray per camera
+      in_b.push_back({ray->r_b, ray->f_b});
+      sigma.push_back(ray->sigma);
     }
-    if (rays.size() < 2) continue;
-    const StatusOr<TriangulatedPoint> point = TriangulatePoint(rays);
+    if (in_b.size() < 2) continue;
+    const StatusOr<TriangulatedPoint> point = TriangulatePoint(in_b);
     // A pair whose rays miss each other by more than the noise allows is a
     // mismatch: left out.
-    if (!point.ok() || point.value().max_angle_error_rad > kMaxStereoSigmas * sigma[0]) continue;
-    for (std::size_t i = 0; i < rays.size(); ++i) {
-      const Eigen::Vector3d d = point.value().m_n - rays[i].o_n;
-      const Eigen::Vector3d u = rays[i].u_n.normalized();
+    const double largest_sigma = *std::max_element(sigma.begin(), sigma.end());
+    if (!point.ok() || point.value().max_angle_error_rad > kMaxStereoSigmas * largest_sigma) continue;
+    Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < in_b.size(); ++i) {
+      const Eigen::Vector3d d = point.value().m_n - in_b[i].o_n;
+      const Eigen::Vector3d u = in_b[i].u_n.normalized();
       information += (Eigen::Matrix3d::Identity() - u * u.transpose()) / (d.squaredNorm() * sigma[i] * sigma[i]);
     }
     points.push_back({track, point.value().m_n, information.inverse()});
@@ -62,17 +75,10 @@ std::vector<StereoPoint> StereoPoints(const DatasetConfig& c, std::vector<PixelO
   return points;
 }
 
-// The window's pixel rays (its epochs are WindowDeltas).
-struct WindowRay {
-  int track;
-  std::size_t epoch;
-  Eigen::Vector3d r_b, f_b;  // camera centre and unit ray, body frame of the epoch
-  double sigma;              // angular noise [rad]
-};
-
 constexpr int kGaussNewtonIterations = 6;
 constexpr int kMismatchRounds = 3;
 constexpr double kSettledTiltRad = 1e-9;  // Gauss-Newton stops below this change of b's direction
+constexpr double kHuberWhitened = 3.0;    // |e|_C beyond which a ray's weight falls as 1 / |e|_C
 
 // The angular residual of a ray and its Jacobian, at the landmark m and the
 // alignment ab (frame of r): the predicted ray u = d / |d|, d = y - r_b,
@@ -134,17 +140,20 @@ RayRow RowOf(const WindowRay& ray, const WindowDeltas& epoch, const ImuDeltas& d
 // the rays' angular noise and the epochs' deltas, from `start`, every track
 // triangulated in the frame of r at each iterate (triangulation.h: parallax
 // at least 1 degree, in front of every camera; the others do not enter that
-// iteration), so that the landmarks follow the trajectory exactly. After it
+// iteration), so that the landmarks follow the trajectory exactly, each ray
+// with Huber's weight at kHuberWhitened (iteratively reweighted). After it
 // converges, tracks whose sum e^T C^-1 e (RowOf) exceeds the 99.9% point of
 // chi-square(2n - 3) over their n rays (mismatches) are left out and it runs
-// again, up to kMismatchRounds times. With `bias_information`, the biases'
+// again, up to kMismatchRounds times (*mismatched_tracks: how many). With
+// `bias_information`, the biases'
 // corrections are unknowns too, with that prior information, the deltas
 // taken at them (WindowDeltas::Corrected).
 std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDeltas>& epochs,
                                                       const std::vector<WindowRay>& rays,
                                                       const TiltVelocityAlignment& start, const NavState& x_r,
                                                       double gravity,
-                                                      const std::optional<Matrix6d>& bias_information) {
+                                                      const std::optional<Matrix6d>& bias_information,
+                                                      int* mismatched_tracks) {
   std::map<int, std::vector<const WindowRay*>> by_track;
   for (const WindowRay& ray : rays) by_track[ray.track].push_back(&ray);
   // The deltas of every epoch at the current bias corrections.
@@ -178,7 +187,11 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDe
         if (!m_r) continue;
         for (const WindowRay* ray : track_rays) {
           const RayRow row = RowOf(*ray, epochs[ray->epoch], corrected[ray->epoch], *m_r, *aligned);
-          gn.AddRows(track, corrected[ray->epoch].T, row.W, row.s, row.K);
+          // Huber's weight on the whitened residual, so that mismatches do
+          // not carry the iterates away before the chi-square test sees them.
+          const double whitened = std::sqrt(row.e.dot(row.C.ldlt().solve(row.e)));
+          const double weight = whitened > kHuberWhitened ? kHuberWhitened / whitened : 1.0;
+          gn.AddRows(track, corrected[ray->epoch].T, weight * row.W, row.s, row.K);
         }
       }
       const Eigen::Vector3d b_before = aligned->ab.tail<3>().normalized();
@@ -205,6 +218,7 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDe
     }
     if (!more) break;
   }
+  *mismatched_tracks = static_cast<int>(mismatched.size());
   return aligned;
 }
 
@@ -212,8 +226,8 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDe
 
 std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std::size_t first, const NavState& x_r,
                                                           TimeNs window_end, double target_tilt_sigma,
-                                                          const std::optional<BiasPriorSpec>& bias_prior, int* used,
-                                                          TimeNs* used_until) {
+                                                          const std::optional<BiasPriorSpec>& bias_prior,
+                                                          PixelWindow* window, std::string* why) {
   const std::vector<PixelObservation>& obs = d.pixel_observations;
   const TimeNs t_r = obs[first].t_ns;
   std::optional<Matrix6d> bias_information;
@@ -242,15 +256,16 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
     const WindowDeltas& w = epochs.back();
     const auto first_pixel = obs.begin() + static_cast<std::ptrdiff_t>(begin);
     const auto end_pixel = obs.begin() + static_cast<std::ptrdiff_t>(j);
-    for (const StereoPoint& p : StereoPoints(d.config, first_pixel, end_pixel)) {
-      stereo.Add(p.track, w.deltas, p.y_b, p.covariance, w.covariance);
-    }
+    const std::size_t epoch_rays = rays.size();
     for (auto o = first_pixel; o != end_pixel; ++o) {
       const PinholeCamera& camera = d.config.camera.pinhole_cameras[static_cast<std::size_t>(o->camera)];
       Eigen::Vector3d ray_c;
       if (!camera.Unproject(o->uv, &ray_c)) continue;
-      rays.push_back(
-          {o->track_id, epochs.size() - 1, camera.r_b(), camera.C_bc() * ray_c, AngularSigma(d.config, camera)});
+      rays.push_back({o->track_id, o->camera, epochs.size() - 1, camera.r_b(), camera.C_bc() * ray_c,
+                      AngularSigma(d.config, camera)});
+    }
+    for (const StereoPoint& p : StereoPoints(rays.cbegin() + static_cast<std::ptrdiff_t>(epoch_rays), rays.cend())) {
+      stereo.Add(p.track, w.deltas, p.y_b, p.covariance, w.covariance);
     }
     pixels += static_cast<int>(j - begin);
     const std::optional<TiltVelocityAlignment> aligned = stereo.Solve(x_r, d.config.gravity);
@@ -259,17 +274,27 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
     }
     if (aligned && aligned->tilt_sigma <= target_tilt_sigma) break;
   }
-  *used = pixels;
-  *used_until = epochs.empty() ? t_r : t_r + FromSeconds(epochs.back().deltas.T);
-  if (!best) return std::nullopt;
+  if (!best) {
+    *why = "the " + std::to_string(pixels) + " pixels up to " + FormatG(ToSeconds(window_end - t_r), 3) +
+           " s after the first epoch do not determine the gravity seen in the body (tracks triangulated by two "
+           "cameras at fewer than three times, or |b| not within 20% of g)";
+    return std::nullopt;
+  }
   // The window of that solution: the first one to reach the target, or,
   // where none does (the deltas at the initial biases drift from the rays),
   // the best.
-  *used = best->used;
-  *used_until = best->until;
+  window->pixels = best->used;
+  window->until = best->until;
   epochs.resize(best->epochs);
   rays.resize(best->rays);
-  return RefineOnBearings(epochs, rays, best->alignment, x_r, d.config.gravity, bias_information);
+  std::optional<TiltVelocityAlignment> refined = RefineOnBearings(epochs, rays, best->alignment, x_r,
+                                                                  d.config.gravity, bias_information,
+                                                                  &window->mismatched_tracks);
+  if (!refined) {
+    *why = "the Gauss-Newton refinement on the " + std::to_string(best->used) +
+           " pixels of the stereo alignment's window did not converge to a gravity within 20% of g";
+  }
+  return refined;
 }
 
 }  // namespace obslam::internal

@@ -19,7 +19,7 @@
 //     NEES 5.7 in 5 dof over 10 draws). When the filter estimates biases it
 //     estimates their corrections too, with |b| = g as a measurement (the
 //     accelerometer bias trades off against b): with biases of 2 deg/s the
-//     gyro bias to 0.03 deg/s, but the start's NEES is 91 (bias-blind: 9,400).
+//     gyro bias to 0.03 deg/s, but the start's NEES is 103 (bias-blind: 9,400).
 // Where step 1 never reaches the target sigma (the deltas at the initial
 // biases drift from the rays), step 2 runs on the window of its best.
 // Monocular tracks have no step 1, and over a window this short their
@@ -29,6 +29,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <string>
 
 #include "inertial_alignment.h"
 #include "obslam/core/dataset.h"
@@ -38,18 +39,26 @@
 
 namespace obslam::internal {
 
+// The pixels the alignment took: those up to `until`, of which the tracks
+// step 2 left out as mismatches.
+struct PixelWindow {
+  int pixels = 0;
+  TimeNs until = 0;
+  int mismatched_tracks = 0;
+};
+
 // The alignment at r = the time of pixel observation `first`, from the
 // epochs up to `window_end`: step 1 stops at the first epoch whose tilt sigma
 // is at most target_tilt_sigma [rad], step 2 refines it, and with
 // `bias_prior` estimates the biases' corrections (d_ba, d_bg) over the window
-// as well (the deltas' first-order bias Jacobians), with that prior; *used
-// and *used_until say which pixels the window took. nullopt when the stereo
-// points do not determine the gravity seen in the body.
+// as well (the deltas' first-order bias Jacobians), with that prior.
+// nullopt, with the reason in `why`, when the stereo points do not determine
+// the gravity seen in the body or step 2 fails.
 std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& dataset, std::size_t first,
                                                           const NavState& x_r, TimeNs window_end,
                                                           double target_tilt_sigma,
-                                                          const std::optional<BiasPriorSpec>& bias_prior, int* used,
-                                                          TimeNs* used_until);
+                                                          const std::optional<BiasPriorSpec>& bias_prior,
+                                                          PixelWindow* window, std::string* why);
 
 }  // namespace obslam::internal
 

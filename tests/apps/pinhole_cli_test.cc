@@ -122,6 +122,9 @@ TEST(PinholeCli, SimulateRefineEkfAlignAndAnalyse) {
   EXPECT_NE(aligned.err.find("the start was aligned with the"), std::string::npos) << aligned.err;
   const std::string aligned_summary = ReadAll(dir + "/ekf-aligned/summary.json");
   EXPECT_NE(aligned_summary.find("\"tilt_sigma_deg\""), std::string::npos) << aligned_summary;
+  // A tenth of the tracks are mismatches: the alignment leaves some out and says so.
+  EXPECT_NE(aligned.err.find("pixel tracks of its window as mismatches"), std::string::npos) << aligned.err;
+  EXPECT_EQ(aligned_summary.find("\"mismatched_tracks\": 0"), std::string::npos) << aligned_summary;
   EXPECT_NE(aligned_summary.find("\"lost\": null"), std::string::npos) << aligned_summary;
   std::filesystem::remove_all(dir);
 }

@@ -187,8 +187,10 @@ TEST(EkfPixels, AMiscalibratedStereoPairIsReportedLostTheCalibratedOneIsNot) {
 // With `biased`, the IMU has constant biases (0.05, -0.08, 0.1) m/s^2 and
 // (0.5, -1, 2) deg/s and a slight random walk, so the filters estimate them
 // from the default bias prior (0.5 m/s^2, 2.9 deg/s).
-Dataset SwerveFromWidePrior(bool stereo, std::uint64_t seed, double seconds, bool exact = false, bool biased = false) {
-  std::string yaml = evaluation::SwervePixelScenarioYaml(stereo, exact ? 1e-4 : 1.0);
+// `outliers`: the share of mismatched tracks (benchmark_flights.h).
+Dataset SwerveFromWidePrior(bool stereo, std::uint64_t seed, double seconds, bool exact = false, bool biased = false,
+                            double outliers = 0.0) {
+  std::string yaml = evaluation::SwervePixelScenarioYaml(stereo, exact ? 1e-4 : 1.0, outliers);
   const auto replace = [&](const std::string& from, const std::string& to) {
     yaml.replace(yaml.find(from), from.size(), to);
   };
@@ -229,11 +231,37 @@ TEST(EkfPixels, TheStartIsAlignedFromStereoPairsConsistentlyWithItsCovariance) {
   EXPECT_LT(nees_sum / runs, 10.0);
 }
 
+TEST(EkfPixels, TheAlignmentLeavesMismatchedTracksOut) {
+  // The same draws with and without 10% mismatched tracks (the simulator
+  // displaces some tracks, the rest and the noise stay the same): the
+  // mismatches are left out and counted, and the start stays where the
+  // clean tracks put it, to within twice its sigma. Measured: 18 tracks left
+  // out over 5 draws, starts 0.002-0.38 deg apart at sigmas of 0.03-0.37;
+  // without Huber's weights the alignment failed on the first draw.
+  int left_out = 0, left_out_clean = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    EkfOptions o;
+    o.alignment = StartAlignment::kOn;
+    const Dataset clean = SwerveFromWidePrior(/*stereo=*/true, seed, 6.0);
+    const Dataset mixed = SwerveFromWidePrior(/*stereo=*/true, seed, 6.0, false, false, /*outliers=*/0.1);
+    const EkfResult c = RunEkf(clean, o).value(), m = RunEkf(mixed, o).value();
+    ASSERT_TRUE(c.alignment && m.alignment) << seed;
+    left_out += m.alignment->mismatched_tracks;
+    left_out_clean += c.alignment->mismatched_tracks;
+    const NavState& x_clean = c.estimate.states.front();
+    const NavState& x_mixed = m.estimate.states.front();
+    const Eigen::Vector3d psi = -Log(x_clean.C_nb * x_mixed.C_nb.transpose());
+    EXPECT_LT(psi.head<2>().norm() * kRadToDeg, 2.0 * m.alignment->tilt_sigma_deg + 0.05) << seed;
+  }
+  EXPECT_GT(left_out, 0);
+  EXPECT_LE(left_out_clean, 1);  // 0.1% of clean tracks fail the test
+}
+
 TEST(EkfPixels, WithBiasesEstimatedTheAlignedStartCountsTheirUncertainty) {
   // The alignment estimates the biases' corrections over its window with
   // the filter's bias prior (and |b| = g), so the tilt sigma counts them.
   // Measured over 10 draws: the gyro bias to 0.03 deg/s of the true (0.5,
-  // -1, 2) deg/s, tilt errors 0.3-5.5 deg, mean NEES 91; with the biases
+  // -1, 2) deg/s, tilt errors 0.35-5.5 deg, mean NEES 103; with the biases
   // taken at their estimate (zero) without their uncertainty, 0.8-5.4 deg
   // and 9,400. Still overconfident (the 95% bounds are [3.2, 7.1]): what
   // remains is open (README). Bounds that catch the bias-blind start:

@@ -26,9 +26,9 @@
 // landmark_initialization, epochs, landmarks, observations (those used),
 // updates, rejected, dropped_observations, skipped_observations, initialized,
 // biases (none, constant or random_walk), update, alignment (null, or
-// {window_s, observations, tilt_sigma_deg} when the start was aligned:
-// ekf_options.h's StartAlignment; observations: those in the start, not used
-// again), mean_nis (of the accepted observations, the statistic the gate
+// {window_s, observations, tilt_sigma_deg, mismatched_tracks} when the start
+// was aligned: ekf_options.h's StartAlignment; observations: those in the
+// start, not used again; mismatched_tracks: pixel tracks it left out), mean_nis (of the accepted observations, the statistic the gate
 // tests: ekf_options.h's nis_gate_probability; 3 for a consistent filter),
 // nis_gate, lost ({at_s, why} when filter_divergence.h judged the filter
 // lost, else null), times_s {propagation, update}, rmse_note, warnings, and

@@ -49,6 +49,7 @@ struct EkfResult {
     double window_s = 0.0;  // from the first IMU sample to the window's last epoch
     int observations = 0;       // in the window: in the start, not updates
     double tilt_sigma_deg = 0.0;  // of the aligned start, largest of roll and pitch
+    int mismatched_tracks = 0;    // pixel tracks of the window the alignment left out
   };
   std::optional<Alignment> alignment;
   double nis_sum = 0.0;
