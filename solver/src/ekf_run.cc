@@ -116,7 +116,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
   EkfResult r;
   NavState x0 = simulate_covariance ? truth->At(t0) : c.initial;
   Eigen::Matrix<double, 9, 9> P0 = PriorCovariance(*c.prior);
-  std::optional<TimeNs> aligned_until;
+  std::optional<internal::FilterStart> aligned;
   const bool additive = options.variant == EkfVariant::kStandard || options.variant == EkfVariant::kFej;
   const bool align = !simulate_covariance &&
                      (options.alignment == StartAlignment::kOn ||
@@ -126,12 +126,11 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     std::string why;
     const std::optional<BiasPriorSpec> bias_prior =
         resolved.biases != BiasMode::kNone ? std::optional(c.bias_prior_or_default()) : std::nullopt;
-    if (const auto aligned = internal::AlignFilterStart(dataset, x0, P0, options.alignment_window_s,
-                                                        options.alignment_tilt_sigma_deg * kDegToRad, bias_prior,
-                                                        &why)) {
+    aligned = internal::AlignFilterStart(dataset, x0, P0, options.alignment_window_s,
+                                         options.alignment_tilt_sigma_deg * kDegToRad, bias_prior, &why);
+    if (aligned) {
       x0 = aligned->x0;
-      P0 = aligned->P0;
-      aligned_until = aligned->window_end;
+      P0 = aligned->P0.topLeftCorner<9, 9>();
       r.alignment = EkfResult::Alignment{ToSeconds(aligned->window_end - t0), 0,
                                          std::sqrt(std::max(P0(6, 6), P0(7, 7))) * kRadToDeg,
                                          aligned->mismatched_tracks};
@@ -139,7 +138,9 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
       r.warnings.push_back("the start could not be aligned (" + why + "): the filter starts from the prior");
     }
   }
-  ErrorStateEkf ekf(c, resolved, t0, x0, P0);
+  ErrorStateEkf ekf = aligned && aligned->biases
+                          ? ErrorStateEkf(c, resolved, t0, x0, *aligned->biases, Matrix15d(aligned->P0))
+                          : ErrorStateEkf(c, resolved, t0, x0, P0);
   if (dataset.landmarks) {
     for (const LandmarkSpec& l : *dataset.landmarks) {
       if (l.known) ekf.SetKnownLandmark(l.id, l.m_n);
@@ -206,7 +207,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
       // Epochs closer than min_update_interval_s to the last update are
       // propagated through, their observations skipped.
       // The aligned start holds the window's observations already.
-      const bool in_start = aligned_until && te <= *aligned_until;
+      const bool in_start = aligned && te <= aligned->window_end;
       const bool skip = in_start || (last_update && te - *last_update < FromSeconds(options.min_update_interval_s));
       if (!skip) last_update = te;
       if (in_start) {

@@ -59,6 +59,14 @@ void CholeskyUpdate(const Eigen::LLT<Eigen::MatrixXd>& S_llt, const Eigen::Matri
 }  // namespace
 
 ErrorStateEkf::ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
+                             const ImuBiases& b0, const Matrix15d& P0)
+    : ErrorStateEkf(config, options, t0, x0, P0.topLeftCorner<9, 9>()) {
+  if (!estimates_biases()) return;
+  b_ = b0;
+  P_ = P0;
+}
+
+ErrorStateEkf::ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
                              const Eigen::Matrix<double, 9, 9>& P0)
     : config_(config), options_(options), g_n_(config.gravity_n()), t_(t0), x_(x0), b_(config.initial_biases()) {
   if (config.camera.model == CameraModel::kPinhole) {

@@ -10,7 +10,6 @@
 #include "obslam/core/camera_model.h"
 #include "obslam/core/so3.h"
 #include "obslam/core/text_table.h"
-#include "obslam/solver/imu_preintegration.h"
 #include "obslam/solver/landmark_factor.h"
 
 namespace obslam::internal {
@@ -31,9 +30,10 @@ std::optional<TiltVelocityAlignment> AlignAtFirstEpoch(const Dataset& d, std::si
   std::optional<TiltVelocityAlignment> aligned;
   *used = 0;
   *used_until = t_r;
+  WindowIntegrator from_r(d, t_r);
   for (std::size_t j = first; j < obs.size() && obs[j].t_ns <= window_end;) {
     const TimeNs t_k = obs[j].t_ns;
-    const WindowDeltas w = DeltasFrom(d, t_r, t_k);
+    const WindowDeltas w = from_r.To(t_k);
     for (; j < obs.size() && obs[j].t_ns == t_k; ++j, ++*used) {
       const Eigen::Vector3d y_b = BodyVectorFromMeasurement(d.config.camera.model, obs[j].z);
       ls.Add(obs[j].landmark_id, w.deltas, y_b, BodyVectorCovariance(d.config.camera, y_b), w.covariance);
@@ -45,43 +45,62 @@ std::optional<TiltVelocityAlignment> AlignAtFirstEpoch(const Dataset& d, std::si
   return aligned;
 }
 
-// Gauss-Newton on |f(x) - (a, b)|^2_H + |x0 (-) x|^2_{P0^-1} from `start`,
-// with f(x) = (C_r^T v_r, C_r^T g_n) at r, C_r = C dR, v_r = v + g_n T + C dv
-// (`to_r`: the deltas from t0 to r) and x (+) dx = (p + dp, v + dv,
-// Exp(-psi) C). With C^T = C_hat^T Exp(psi),
-//   d(C_r^T v_r) = dR^T C^T (dv - [(v + g_n T) x] psi),
-//   d(C_r^T g_n) = -dR^T C^T [g_n x] psi.
-// The prior's velocity, with the aligned body velocity, is yaw information.
-// Returns the information at the minimum.
-Eigen::Matrix<double, 9, 9> FuseWithPrior(const TiltVelocityAlignment& aligned, const ImuDeltas& to_r,
-                                          const Eigen::Vector3d& g_n, const NavState& x0,
-                                          const Eigen::Matrix<double, 9, 9>& P0, NavState* start) {
-  const Eigen::Matrix<double, 9, 9> prior_information = P0.inverse();
-  const Eigen::Matrix<double, 6, 6>& H = aligned.ab_information;
-  Eigen::Matrix<double, 9, 9> information = prior_information;
+// Gauss-Newton on |f(x, db) - (a, b), db - db_hat|^2_H + |x0 (-) x|^2_{P0^-1}
+// from `start` (db and its rows only where the alignment estimated the bias
+// corrections; f: AlignmentUnknownsAtR). The prior's velocity, with the
+// aligned body velocity, is yaw information. Returns the information of
+// (dx, db) at the minimum.
+Eigen::MatrixXd FuseWithPrior(const TiltVelocityAlignment& aligned, const WindowDeltas& to_r,
+                              const Eigen::Vector3d& g_n, const NavState& x0, const Eigen::Matrix<double, 9, 9>& P0,
+                              NavState* start, Eigen::Matrix<double, 6, 1>* db) {
+  const int nb = aligned.estimates_biases() ? 6 : 0;
+  const int n = 9 + nb, m = 6 + nb;
+  const Eigen::MatrixXd& H = aligned.information;
+  Eigen::MatrixXd prior_information = Eigen::MatrixXd::Zero(n, n);
+  prior_information.topLeftCorner<9, 9>() = P0.inverse();
+  Eigen::MatrixXd information = prior_information;
+  *db = aligned.bias_correction;
   for (int iteration = 0; iteration < kAlignmentIterations; ++iteration) {
     const NavState& x = *start;
-    const Eigen::Matrix3d RtCt = to_r.R.transpose() * x.C_nb.transpose();
-    Eigen::Matrix<double, 6, 1> r_a;
-    r_a << RtCt * (x.v_n + g_n * to_r.T) + to_r.R.transpose() * to_r.v - aligned.ab.head<3>(),
-        RtCt * g_n - aligned.ab.tail<3>();
-    Eigen::Matrix<double, 6, 9> J = Eigen::Matrix<double, 6, 9>::Zero();
-    J.block<3, 3>(0, 3) = RtCt;
-    J.block<3, 3>(0, 6) = -RtCt * Skew(x.v_n + g_n * to_r.T);
-    J.block<3, 3>(3, 6) = -RtCt * Skew(g_n);
-    Eigen::Matrix<double, 9, 1> r_p;
-    r_p << x0.p_n - x.p_n, x0.v_n - x.v_n, -Log(x0.C_nb * x.C_nb.transpose());
+    const AlignmentUnknowns f = AlignmentUnknownsAtR(x, to_r, *db, g_n);
+    Eigen::VectorXd r_a(m);
+    r_a << f.ab - aligned.ab, (*db - aligned.bias_correction).head(nb);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
+    J.topLeftCorner(6, n) = f.J.leftCols(n);
+    J.bottomRightCorner(nb, nb).setIdentity();
+    Eigen::VectorXd r_p = Eigen::VectorXd::Zero(n);
+    r_p << x0.p_n - x.p_n, x0.v_n - x.v_n, -Log(x0.C_nb * x.C_nb.transpose()), Eigen::VectorXd::Zero(nb);
     information = J.transpose() * H * J + prior_information;
-    const Eigen::Matrix<double, 9, 1> dx = information.ldlt().solve(prior_information * r_p - J.transpose() * H * r_a);
+    const Eigen::VectorXd dx = information.ldlt().solve(prior_information * r_p - J.transpose() * H * r_a);
     start->p_n += dx.segment<3>(0);
     start->v_n += dx.segment<3>(3);
     start->C_nb = Exp(-Eigen::Vector3d(dx.segment<3>(6))) * start->C_nb;
+    db->head(nb) += dx.tail(nb);
     if (dx.cwiseAbs().maxCoeff() < 1e-12) break;
   }
   return information;
 }
 
 }  // namespace
+
+AlignmentUnknowns AlignmentUnknownsAtR(const NavState& x, const WindowDeltas& to_r,
+                                       const Eigen::Matrix<double, 6, 1>& db, const Eigen::Vector3d& g_n) {
+  const ImuDeltas d = to_r.Corrected(db);
+  const Eigen::Matrix3d RtCt = d.R.transpose() * x.C_nb.transpose();
+  AlignmentUnknowns f;
+  f.ab << RtCt * (x.v_n + g_n * d.T) + d.R.transpose() * d.v, RtCt * g_n;
+  f.J.setZero();
+  f.J.block<3, 3>(0, 3) = RtCt;
+  f.J.block<3, 3>(0, 6) = -RtCt * Skew(x.v_n + g_n * d.T);
+  f.J.block<3, 3>(3, 6) = -RtCt * Skew(g_n);
+  const Eigen::Matrix<double, 6, 1> from_lin = db - to_r.linearized_at;
+  const Eigen::Matrix<double, 3, 6> J_R =
+      RightJacobian(to_r.bias_jacobian.topRows<3>() * from_lin) * to_r.bias_jacobian.topRows<3>();
+  const Eigen::Matrix<double, 3, 6> J_v = to_r.bias_jacobian.middleRows<3>(3);
+  f.J.block<3, 6>(0, 9) = Skew(f.ab.head<3>()) * J_R + d.R.transpose() * J_v;
+  f.J.block<3, 6>(3, 9) = Skew(f.ab.tail<3>()) * J_R;
+  return f;
+}
 
 std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0, const Eigen::Matrix<double, 9, 9>& P0,
                                             double window_s, double target_tilt_sigma,
@@ -105,18 +124,14 @@ std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0
     *why = "monocular pixel tracks: the alignment takes tracks seen by two cameras at once (a stereo pair)";
     return std::nullopt;
   }
-  const ImuBiases b = d.config.initial_biases();
   const Eigen::Vector3d g_n = d.config.gravity_n();
 
-  // The prior carried to r, and the deltas from t0 to r.
-  ImuDeltas to_r;
+  // The deltas from t0 to r, and the prior carried to r.
+  WindowDeltas to_r = DeltasFrom(d, t0, t_r);
   NavState x_r = x0;
-  if (t_r > t0) {
-    const ImuPreintegration pre =
-        ImuPreintegration::Between(d.imu, t0, t_r, b, ImuNoise{d.config.imu.accel_noise, d.config.imu.gyro_noise});
-    to_r.Append(pre, b);
-    x_r = pre.Predict(x0, b, g_n);
-  }
+  x_r.p_n += x0.v_n * to_r.deltas.T + 0.5 * g_n * to_r.deltas.T * to_r.deltas.T + x0.C_nb * to_r.deltas.p;
+  x_r.v_n += g_n * to_r.deltas.T + x0.C_nb * to_r.deltas.v;
+  x_r.C_nb = x0.C_nb * to_r.deltas.R;
   FilterStart start;
   const TimeNs window_end = std::min(t_last, t_r + FromSeconds(window_s));
   std::optional<TiltVelocityAlignment> aligned;
@@ -136,13 +151,18 @@ std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0
       return std::nullopt;
     }
   }
-  // From the aligned state at r, carried back to t0 through the IMU.
+  // From the aligned state at r, carried back to t0 through the IMU, at the
+  // biases it estimated.
+  to_r = DeltasOver(d, t0, {t_r}, aligned->bias_correction).front();
+  const ImuDeltas& back = to_r.deltas;
   start.x0 = x0;
-  start.x0.C_nb = aligned->x_r.C_nb * to_r.R.transpose();
-  start.x0.v_n = aligned->x_r.v_n - g_n * to_r.T - start.x0.C_nb * to_r.v;
-  const Eigen::Matrix<double, 9, 9> information = FuseWithPrior(*aligned, to_r, g_n, x0, P0, &start.x0);
-  start.P0 = information.ldlt().solve(Eigen::Matrix<double, 9, 9>::Identity());
+  start.x0.C_nb = aligned->x_r.C_nb * back.R.transpose();
+  start.x0.v_n = aligned->x_r.v_n - g_n * back.T - start.x0.C_nb * back.v;
+  Eigen::Matrix<double, 6, 1> db;
+  const Eigen::MatrixXd information = FuseWithPrior(*aligned, to_r, g_n, x0, P0, &start.x0, &db);
+  start.P0 = information.ldlt().solve(Eigen::MatrixXd::Identity(information.rows(), information.cols()));
   start.P0 = 0.5 * (start.P0 + start.P0.transpose()).eval();
+  if (aligned->estimates_biases()) start.biases = CorrectedBiases(d.config.initial_biases(), db);
   return start;
 }
 

@@ -14,20 +14,26 @@ ImuPreintegration::ImuPreintegration(const ImuBiases& linearization_bias, const 
 ImuPreintegration ImuPreintegration::Between(const std::vector<ImuSample>& imu, TimeNs t_i, TimeNs t_j,
                                              const ImuBiases& linearization_bias, const ImuNoise& noise,
                                              std::size_t first) {
-  CHECK(!imu.empty() && imu.front().t_ns <= t_i && t_i < t_j && t_j <= imu.back().t_ns)
-      << "preintegration interval [" << t_i << ", " << t_j << "] ns outside the IMU log";
+  CHECK(t_i < t_j) << "preintegration interval [" << t_i << ", " << t_j << "] ns is empty";
   ImuPreintegration pre(linearization_bias, noise);
-  std::size_t k = std::min(first, imu.size() - 1);
+  pre.Extend(imu, t_i, t_j, &first);
+  return pre;
+}
+
+void ImuPreintegration::Extend(const std::vector<ImuSample>& imu, TimeNs t_i, TimeNs t_j, std::size_t* first) {
+  CHECK(!imu.empty() && imu.front().t_ns <= t_i && t_i <= t_j && t_j <= imu.back().t_ns)
+      << "preintegration interval [" << t_i << ", " << t_j << "] ns outside the IMU log";
+  std::size_t k = std::min(*first, imu.size() - 1);
   while (k > 0 && imu[k].t_ns > t_i) --k;
   while (k + 1 < imu.size() && imu[k + 1].t_ns <= t_i) ++k;
   TimeNs t = t_i;
   while (t < t_j) {
     const TimeNs next = k + 1 < imu.size() ? std::min(imu[k + 1].t_ns, t_j) : t_j;
-    pre.Integrate(imu[k].omega_b, imu[k].f_b, ToSeconds(next - t));
+    Integrate(imu[k].omega_b, imu[k].f_b, ToSeconds(next - t));
     t = next;
-    ++k;
+    if (t < t_j) ++k;
   }
-  return pre;
+  *first = k;
 }
 
 void ImuPreintegration::Integrate(const Eigen::Vector3d& omega_m, const Eigen::Vector3d& f_m, double dt) {

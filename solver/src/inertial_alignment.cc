@@ -112,7 +112,7 @@ std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavSt
   if (axis.norm() > 1e-12) r.x_r.C_nb = Exp(angle * axis.normalized()) * x_r.C_nb;
   r.x_r.v_n = r.x_r.C_nb * a;
   r.ab = ab;
-  r.ab_information = bias_information_ ? Eigen::Matrix<double, 6, 6>(S_ab.inverse()) : H.topLeftCorner<6, 6>();
+  r.information = H.topLeftCorner(unknowns, unknowns);
   if (bias_information_) r.bias_correction = theta.tail<6>();
   // b's covariance across its direction, over |b|^2: the tilt's.
   const Eigen::Matrix3d S_bb = S_ab.bottomRightCorner<3, 3>();
@@ -125,24 +125,47 @@ std::optional<TiltVelocityAlignment> TiltVelocityLeastSquares::Solve(const NavSt
   return r;
 }
 
-WindowDeltas DeltasFrom(const Dataset& d, TimeNs t_r, TimeNs t_k) {
+ImuBiases CorrectedBiases(const ImuBiases& b, const Eigen::Matrix<double, 6, 1>& db) {
+  return {b.accel + db.head<3>(), b.gyro + db.tail<3>()};
+}
+
+WindowIntegrator::WindowIntegrator(const Dataset& d, TimeNs t_r, const Eigen::Matrix<double, 6, 1>& db)
+    : dataset_(d),
+      db_(db),
+      b_(CorrectedBiases(d.config.initial_biases(), db)),
+      pre_(b_, ImuNoise{d.config.imu.accel_noise, d.config.imu.gyro_noise}),
+      t_r_(t_r),
+      t_(t_r) {}
+
+WindowDeltas WindowIntegrator::To(TimeNs t_k) {
   WindowDeltas w;
-  if (t_k <= t_r) return w;
-  const ImuBiases b = d.config.initial_biases();
-  const ImuPreintegration pre =
-      ImuPreintegration::Between(d.imu, t_r, t_k, b, ImuNoise{d.config.imu.accel_noise, d.config.imu.gyro_noise});
-  w.deltas.Append(pre, b);
-  w.covariance = pre.covariance();
-  w.bias_jacobian.block<3, 3>(0, 3) = pre.dR_dbg();
-  w.bias_jacobian.block<3, 3>(3, 0) = pre.dv_dba();
-  w.bias_jacobian.block<3, 3>(3, 3) = pre.dv_dbg();
-  w.bias_jacobian.block<3, 3>(6, 0) = pre.dp_dba();
-  w.bias_jacobian.block<3, 3>(6, 3) = pre.dp_dbg();
+  w.linearized_at = db_;
+  if (t_k <= t_r_) return w;
+  if (t_k > t_) {
+    pre_.Extend(dataset_.imu, t_, t_k, &sample_);
+    t_ = t_k;
+  }
+  w.deltas.Append(pre_, b_);
+  w.covariance = pre_.covariance();
+  w.bias_jacobian.block<3, 3>(0, 3) = pre_.dR_dbg();
+  w.bias_jacobian.block<3, 3>(3, 0) = pre_.dv_dba();
+  w.bias_jacobian.block<3, 3>(3, 3) = pre_.dv_dbg();
+  w.bias_jacobian.block<3, 3>(6, 0) = pre_.dp_dba();
+  w.bias_jacobian.block<3, 3>(6, 3) = pre_.dp_dbg();
   return w;
 }
 
+std::vector<WindowDeltas> DeltasOver(const Dataset& d, TimeNs t_r, const std::vector<TimeNs>& times,
+                                     const Eigen::Matrix<double, 6, 1>& db) {
+  WindowIntegrator integrator(d, t_r, db);
+  std::vector<WindowDeltas> over;
+  over.reserve(times.size());
+  for (const TimeNs t_k : times) over.push_back(integrator.To(t_k));
+  return over;
+}
+
 ImuDeltas WindowDeltas::Corrected(const Eigen::Matrix<double, 6, 1>& db) const {
-  const Eigen::Matrix<double, 9, 1> change = bias_jacobian * db;
+  const Eigen::Matrix<double, 9, 1> change = bias_jacobian * (db - linearized_at);
   ImuDeltas d = deltas;
   d.R = deltas.R * Exp(Eigen::Vector3d(change.head<3>()));
   d.v += change.segment<3>(3);

@@ -57,16 +57,19 @@ struct ImuDeltas {
   void Append(const ImuPreintegration& pre, const ImuBiases& b);
 };
 
-// The aligned attitude and velocity at r, the solution (a, b) and its
-// information (marginal, with bias corrections), the bias corrections
-// (d_ba, d_bg) to the deltas' biases (zero unless estimated), and the tilt's
-// standard deviation [rad] (the largest, of b's direction).
+// The aligned attitude and velocity at r, the solution (a, b), the bias
+// corrections (d_ba, d_bg) to the deltas' biases (zero unless estimated),
+// the information of the unknowns solved for, (a, b) or (a, b, d_ba, d_bg)
+// (6 x 6 or 12 x 12; the bias prior and |b| = g included), and the tilt's
+// standard deviation [rad] (the largest, of b's direction, the bias
+// corrections marginalised).
 struct TiltVelocityAlignment {
   NavState x_r;
   Eigen::Matrix<double, 6, 1> ab;
-  Eigen::Matrix<double, 6, 6> ab_information;
   Eigen::Matrix<double, 6, 1> bias_correction = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::MatrixXd information;
   double tilt_sigma = 0.0;
+  bool estimates_biases() const { return information.rows() == 12; }
 };
 
 // The least squares in (a, b), accumulated observation by observation.
@@ -121,19 +124,50 @@ class TiltVelocityLeastSquares {
   std::optional<Eigen::Matrix<double, 6, 6>> bias_information_;
 };
 
-// The IMU deltas from t_r to t_k of the dataset's log at its initial biases,
-// the covariance of their errors (d_theta, d_v, d_p), and their Jacobian in
-// the biases (d_ba, d_bg) (imu_preintegration.h; all zero when t_k <= t_r).
-// Invariant: the deltas are one preintegration from r (R starts at I), so
-// that the Jacobian applies to them directly.
+// The biases b corrected by db = (d_ba, d_bg).
+ImuBiases CorrectedBiases(const ImuBiases& b, const Eigen::Matrix<double, 6, 1>& db);
+
+// The IMU deltas from t_r to t_k of the dataset's log at its initial biases
+// corrected by `linearized_at` = (d_ba, d_bg), the covariance of their errors
+// (d_theta, d_v, d_p), and their Jacobian in the biases (d_ba, d_bg)
+// (imu_preintegration.h; all zero when t_k <= t_r). Invariant: the deltas
+// are one preintegration from r (R starts at I), so that the Jacobian
+// applies to them directly.
 struct WindowDeltas {
   ImuDeltas deltas;
   Matrix9d covariance = Matrix9d::Zero();
   Eigen::Matrix<double, 9, 6> bias_jacobian = Eigen::Matrix<double, 9, 6>::Zero();
-  // The deltas at biases corrected by db = (d_ba, d_bg), to first order.
+  Eigen::Matrix<double, 6, 1> linearized_at = Eigen::Matrix<double, 6, 1>::Zero();
+  // The deltas at biases corrected by db, to first order about
+  // linearized_at. The first order does not carry far: a gyro bias 2 deg/s
+  // from linearized_at over 2-5 s left the aligned tilt 3-8 sigma off
+  // (integrate again at the estimate instead, DeltasOver).
   ImuDeltas Corrected(const Eigen::Matrix<double, 6, 1>& db) const;
 };
-WindowDeltas DeltasFrom(const Dataset& dataset, TimeNs t_r, TimeNs t_k);
+// The deltas from t_r to later and later times, at the initial biases
+// corrected by db: one preintegration, extended. Invariant: it has
+// integrated up to the latest time asked for (t_r at first).
+class WindowIntegrator {
+ public:
+  WindowIntegrator(const Dataset& dataset, TimeNs t_r,
+                   const Eigen::Matrix<double, 6, 1>& db = Eigen::Matrix<double, 6, 1>::Zero());
+  // Requires t_k at or after the previous call's, within the IMU log.
+  WindowDeltas To(TimeNs t_k);
+
+ private:
+  const Dataset& dataset_;
+  Eigen::Matrix<double, 6, 1> db_;
+  ImuBiases b_;
+  ImuPreintegration pre_;
+  TimeNs t_r_, t_;
+  std::size_t sample_ = 0;
+};
+// The deltas from t_r to each of `times` (ascending).
+std::vector<WindowDeltas> DeltasOver(const Dataset& dataset, TimeNs t_r, const std::vector<TimeNs>& times,
+                                     const Eigen::Matrix<double, 6, 1>& db);
+inline WindowDeltas DeltasFrom(const Dataset& dataset, TimeNs t_r, TimeNs t_k) {
+  return WindowIntegrator(dataset, t_r).To(t_k);
+}
 
 // Aligns keyframe 0 using the observations within `window_s` of the start,
 // then predicts every later keyframe with the IMU. Returns false (changing

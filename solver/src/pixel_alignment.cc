@@ -111,7 +111,9 @@ AngularResidual ResidualOf(const WindowRay& ray, const ImuDeltas& d, const Eigen
 // (the ray's angular noise and the epoch's deltas through J), and its
 // linearised rows in Add's form: B (m - A theta - K db - s) = -e at
 // s = c0 - B^+ e, c0 = m_r - A theta_0 - K db_0, weighted by C^-1, with
-// K = ds/d(db) = J * bias_jacobian through the deltas.
+// K = ds/d(db) = J * bias_jacobian through the deltas. Requires the epoch's
+// deltas integrated at the iterate's bias corrections (linearized_at =
+// at.bias_correction = db_0).
 struct RayRow {
   Eigen::Vector2d e;
   Eigen::Matrix2d C;
@@ -119,8 +121,9 @@ struct RayRow {
   Eigen::Vector3d s;
   Eigen::Matrix<double, 3, 6> K;
 };
-RayRow RowOf(const WindowRay& ray, const WindowDeltas& epoch, const ImuDeltas& d, const Eigen::Vector3d& m_r,
+RayRow RowOf(const WindowRay& ray, const WindowDeltas& epoch, const Eigen::Vector3d& m_r,
              const TiltVelocityAlignment& at) {
+  const ImuDeltas& d = epoch.deltas;
   const AngularResidual r = ResidualOf(ray, d, m_r, at.ab);
   const Eigen::Matrix<double, 3, 9> J = TiltVelocityLeastSquares::DeltasJacobian(d, r.y_b);
   const Eigen::Matrix<double, 2, 9> BJ = r.B * J;
@@ -146,20 +149,23 @@ RayRow RowOf(const WindowRay& ray, const WindowDeltas& epoch, const ImuDeltas& d
 // chi-square(2n - 3) over their n rays (mismatches) are left out and it runs
 // again, up to kMismatchRounds times (*mismatched_tracks: how many). With
 // `bias_information`, the biases'
-// corrections are unknowns too, with that prior information, the deltas
-// taken at them (WindowDeltas::Corrected).
-std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDeltas>& epochs,
+// corrections are unknowns too, with that prior information, and the deltas
+// are integrated again at each iterate's (WindowDeltas' first order does not
+// carry far enough).
+std::optional<TiltVelocityAlignment> RefineOnBearings(const Dataset& dataset, TimeNs t_r,
+                                                      const std::vector<TimeNs>& times,
                                                       const std::vector<WindowRay>& rays,
                                                       const TiltVelocityAlignment& start, const NavState& x_r,
-                                                      double gravity,
                                                       const std::optional<Matrix6d>& bias_information,
                                                       int* mismatched_tracks) {
+  const double gravity = dataset.config.gravity;
   std::map<int, std::vector<const WindowRay*>> by_track;
   for (const WindowRay& ray : rays) by_track[ray.track].push_back(&ray);
-  // The deltas of every epoch at the current bias corrections.
-  std::vector<ImuDeltas> corrected(epochs.size());
+  // The deltas of every epoch (times) at the current bias corrections,
+  // integrated again at them.
+  std::vector<WindowDeltas> epochs;
   const auto correct = [&](const TiltVelocityAlignment& at) {
-    for (std::size_t k = 0; k < epochs.size(); ++k) corrected[k] = epochs[k].Corrected(at.bias_correction);
+    if (epochs.empty() || bias_information) epochs = DeltasOver(dataset, t_r, times, at.bias_correction);
   };
   // A track triangulated in the frame of r at the current solution.
   const auto triangulate = [&](const std::vector<const WindowRay*>& track_rays,
@@ -167,7 +173,7 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDe
     if (track_rays.size() < 2) return std::nullopt;
     std::vector<TriangulationRay> in_r;
     for (const WindowRay* ray : track_rays) {
-      const ImuDeltas& d = corrected[ray->epoch];
+      const ImuDeltas& d = epochs[ray->epoch].deltas;
       in_r.push_back({at.ab.head<3>() * d.T + 0.5 * at.ab.tail<3>() * d.T * d.T + d.R * ray->r_b + d.p,
                       d.R * ray->f_b});
     }
@@ -186,12 +192,12 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDe
         const std::optional<Eigen::Vector3d> m_r = triangulate(track_rays, *aligned);
         if (!m_r) continue;
         for (const WindowRay* ray : track_rays) {
-          const RayRow row = RowOf(*ray, epochs[ray->epoch], corrected[ray->epoch], *m_r, *aligned);
+          const RayRow row = RowOf(*ray, epochs[ray->epoch], *m_r, *aligned);
           // Huber's weight on the whitened residual, so that mismatches do
           // not carry the iterates away before the chi-square test sees them.
           const double whitened = std::sqrt(row.e.dot(row.C.ldlt().solve(row.e)));
           const double weight = whitened > kHuberWhitened ? kHuberWhitened / whitened : 1.0;
-          gn.AddRows(track, corrected[ray->epoch].T, weight * row.W, row.s, row.K);
+          gn.AddRows(track, epochs[ray->epoch].deltas.T, weight * row.W, row.s, row.K);
         }
       }
       const Eigen::Vector3d b_before = aligned->ab.tail<3>().normalized();
@@ -208,7 +214,7 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const std::vector<WindowDe
       if (!m_r) continue;
       double chi2 = 0.0;
       for (const WindowRay* ray : track_rays) {
-        const RayRow row = RowOf(*ray, epochs[ray->epoch], corrected[ray->epoch], *m_r, *aligned);
+        const RayRow row = RowOf(*ray, epochs[ray->epoch], *m_r, *aligned);
         chi2 += row.e.dot(row.C.ldlt().solve(row.e));
       }
       if (chi2 > ChiSquareQuantile(0.999, 2.0 * static_cast<double>(track_rays.size()) - 3.0)) {
@@ -237,7 +243,8 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
     bias_information = variances.cwiseInverse().asDiagonal();
   }
   TiltVelocityLeastSquares stereo;  // step 1, at the initial biases
-  std::vector<WindowDeltas> epochs;
+  WindowIntegrator from_r(d, t_r);
+  std::vector<TimeNs> times;  // of the window's epochs
   std::vector<WindowRay> rays;
   // Step 1's solution of smallest tilt sigma so far, and its window.
   struct Best {
@@ -252,8 +259,8 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
     const TimeNs t_k = obs[j].t_ns;
     const std::size_t begin = j;
     while (j < obs.size() && obs[j].t_ns == t_k) ++j;
-    epochs.push_back(DeltasFrom(d, t_r, t_k));
-    const WindowDeltas& w = epochs.back();
+    times.push_back(t_k);
+    const WindowDeltas w = from_r.To(t_k);
     const auto first_pixel = obs.begin() + static_cast<std::ptrdiff_t>(begin);
     const auto end_pixel = obs.begin() + static_cast<std::ptrdiff_t>(j);
     const std::size_t epoch_rays = rays.size();
@@ -261,7 +268,7 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
       const PinholeCamera& camera = d.config.camera.pinhole_cameras[static_cast<std::size_t>(o->camera)];
       Eigen::Vector3d ray_c;
       if (!camera.Unproject(o->uv, &ray_c)) continue;
-      rays.push_back({o->track_id, o->camera, epochs.size() - 1, camera.r_b(), camera.C_bc() * ray_c,
+      rays.push_back({o->track_id, o->camera, times.size() - 1, camera.r_b(), camera.C_bc() * ray_c,
                       AngularSigma(d.config, camera)});
     }
     for (const StereoPoint& p : StereoPoints(rays.cbegin() + static_cast<std::ptrdiff_t>(epoch_rays), rays.cend())) {
@@ -270,7 +277,7 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
     pixels += static_cast<int>(j - begin);
     const std::optional<TiltVelocityAlignment> aligned = stereo.Solve(x_r, d.config.gravity);
     if (aligned && (!best || aligned->tilt_sigma < best->alignment.tilt_sigma)) {
-      best = Best{*aligned, epochs.size(), rays.size(), pixels, t_k};
+      best = Best{*aligned, times.size(), rays.size(), pixels, t_k};
     }
     if (aligned && aligned->tilt_sigma <= target_tilt_sigma) break;
   }
@@ -285,11 +292,10 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
   // the best.
   window->pixels = best->used;
   window->until = best->until;
-  epochs.resize(best->epochs);
+  times.resize(best->epochs);
   rays.resize(best->rays);
-  std::optional<TiltVelocityAlignment> refined = RefineOnBearings(epochs, rays, best->alignment, x_r,
-                                                                  d.config.gravity, bias_information,
-                                                                  &window->mismatched_tracks);
+  std::optional<TiltVelocityAlignment> refined = RefineOnBearings(d, t_r, times, rays, best->alignment, x_r,
+                                                                  bias_information, &window->mismatched_tracks);
   if (!refined) {
     *why = "the Gauss-Newton refinement on the " + std::to_string(best->used) +
            " pixels of the stereo alignment's window did not converge to a gravity within 20% of g";

@@ -18,8 +18,10 @@
 //     (RefineOnBearings, pixel_alignment.cc), which is not (0.007-0.26 deg,
 //     NEES 5.7 in 5 dof over 10 draws). When the filter estimates biases it
 //     estimates their corrections too, with |b| = g as a measurement (the
-//     accelerometer bias trades off against b): with biases of 2 deg/s the
-//     gyro bias to 0.03 deg/s, but the start's NEES is 103 (bias-blind: 9,400).
+//     accelerometer bias trades off against b), the deltas integrated again
+//     at each iterate's biases: with biases of 2 deg/s the gyro bias to
+//     0.03 deg/s, tilt errors of 0.4-1.5 deg and a NEES of 5.4 (the first-
+//     order correction about the initial biases: 103; bias-blind: 9,400).
 // Where step 1 never reaches the target sigma (the deltas at the initial
 // biases drift from the rays), step 2 runs on the window of its best.
 // Monocular tracks have no step 1, and over a window this short their
@@ -51,7 +53,8 @@ struct PixelWindow {
 // epochs up to `window_end`: step 1 stops at the first epoch whose tilt sigma
 // is at most target_tilt_sigma [rad], step 2 refines it, and with
 // `bias_prior` estimates the biases' corrections (d_ba, d_bg) over the window
-// as well (the deltas' first-order bias Jacobians), with that prior.
+// as well (the deltas' bias Jacobians about each iterate's), with that
+// prior.
 // nullopt, with the reason in `why`, when the stereo points do not determine
 // the gravity seen in the body or step 2 fails.
 std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& dataset, std::size_t first,

@@ -7,10 +7,12 @@ obslam_add_test(
     ekf_pixels_test.cc
     ekf_run_test.cc
     error_state_ekf_test.cc
+    filter_alignment_test.cc
     filter_divergence_test.cc
     gauge_block_test.cc
     factor_jacobians_test.cc
     imu_preintegration_test.cc
+    inertial_alignment_test.cc
     information_at_solution_test.cc
     marginal_covariance_test.cc
     noise_consistency_test.cc

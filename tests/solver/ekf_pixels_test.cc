@@ -257,16 +257,17 @@ TEST(EkfPixels, TheAlignmentLeavesMismatchedTracksOut) {
   EXPECT_LE(left_out_clean, 1);  // 0.1% of clean tracks fail the test
 }
 
-TEST(EkfPixels, WithBiasesEstimatedTheAlignedStartCountsTheirUncertainty) {
+TEST(EkfPixels, WithBiasesEstimatedTheAlignedStartIsConsistentAndStartsTheBiasesAtItsEstimate) {
   // The alignment estimates the biases' corrections over its window with
-  // the filter's bias prior (and |b| = g), so the tilt sigma counts them.
-  // Measured over 10 draws: the gyro bias to 0.03 deg/s of the true (0.5,
-  // -1, 2) deg/s, tilt errors 0.35-5.5 deg, mean NEES 103; with the biases
-  // taken at their estimate (zero) without their uncertainty, 0.8-5.4 deg
-  // and 9,400. Still overconfident (the 95% bounds are [3.2, 7.1]): what
-  // remains is open (README). Bounds that catch the bias-blind start:
+  // the filter's bias prior (and |b| = g), integrating the deltas again at
+  // each iterate's biases. Measured over 10 draws of biases (0.05, -0.08,
+  // 0.1) m/s^2, (0.5, -1, 2) deg/s: tilt errors 0.4-1.5 deg, mean NEES 5.4,
+  // the gyro bias to 0.03 deg/s. With the deltas' first-order bias
+  // correction about the initial (zero) biases instead: 0.35-5.5 deg and
+  // 103; with the biases taken at zero without their uncertainty, 9,400.
   double nees_sum = 0.0;
   const int runs = 10;
+  const Eigen::Vector3d true_gyro_bias = Eigen::Vector3d(0.5, -1.0, 2.0) * kDegToRad;
   for (int seed = 1; seed <= runs; ++seed) {
     const Dataset d = SwerveFromWidePrior(/*stereo=*/true, static_cast<std::uint64_t>(seed), 6.0, /*exact=*/false,
                                           /*biased=*/true);
@@ -276,11 +277,33 @@ TEST(EkfPixels, WithBiasesEstimatedTheAlignedStartCountsTheirUncertainty) {
     ASSERT_EQ(r.options.biases, BiasMode::kRandomWalk);
     ASSERT_TRUE(r.alignment.has_value()) << seed;
     const StartError e = AlignedStartError(d, r);
-    EXPECT_LT(e.tilt_deg, 8.0) << seed;
+    EXPECT_LT(e.tilt_deg, 2.5) << seed;
     nees_sum += e.nees;
+    // The filter's biases start at the alignment's estimate, not at zero.
+    EXPECT_LT((r.estimate.biases.front().gyro - true_gyro_bias).cwiseAbs().maxCoeff(), 0.06 * kDegToRad) << seed;
   }
   EXPECT_GT(nees_sum / runs, 2.5);
-  EXPECT_LT(nees_sum / runs, 300.0);
+  EXPECT_LT(nees_sum / runs, 10.0);
+}
+
+TEST(EkfPixels, TheStartsJointCovarianceWithTheBiasesCarriesTheFilter) {
+  // The same biased flight over 12 s: the filter starts from the joint
+  // covariance of the start and the biases (the accelerometer bias and the
+  // tilt trade off over the window). Measured (4-dof position RMSE, 10
+  // draws): median 0.10 m (0.06-0.21); from the same start's 9 x 9
+  // marginal, the biases at their prior, 0.38 m (0.15-1.95). Over these 4
+  // draws: 0.07-0.14 m, against 0.17-1.56 m.
+  double rmse_sum = 0.0;
+  const int runs = 4;
+  for (std::uint64_t seed = 1; seed <= runs; ++seed) {
+    const Dataset d = SwerveFromWidePrior(/*stereo=*/true, seed, 12.0, /*exact=*/false, /*biased=*/true);
+    EkfOptions o;
+    o.alignment = StartAlignment::kOn;
+    const EkfResult r = RunEkf(d, o).value();
+    EXPECT_FALSE(r.lost.has_value()) << seed;
+    rmse_sum += EvaluateAgainstTruth(d, r.estimate, /*align=*/true).rmse.value().position_m;
+  }
+  EXPECT_LT(rmse_sum / runs, 0.2);
 }
 
 TEST(EkfPixels, ExactStereoPairsAlignTheStartToTheirSigma) {

@@ -143,6 +143,12 @@ class ErrorStateEkf {
   // empty as kNone (RunEkf resolves an empty one by bias_mode.h's rule first).
   ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
                 const Eigen::Matrix<double, 9, 9>& P0);
+  // With estimated biases, a start of the caller's: the biases' estimate b0
+  // and the joint covariance P0 of (dp, dv, psi, d_ba, d_bg) (the start
+  // aligned with pixel tracks, ekf_options.h's StartAlignment); without
+  // estimated biases, as the constructor above with P0's (dp, dv, psi) block.
+  ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
+                const ImuBiases& b0, const Matrix15d& P0);
 
   // A surveyed landmark: observations of it update the vehicle only, and it
   // never enters the state.

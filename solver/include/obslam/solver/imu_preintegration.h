@@ -60,6 +60,11 @@ class ImuPreintegration {
                                    const ImuBiases& linearization_bias, const ImuNoise& noise,
                                    std::size_t first = 0);
 
+  // Continues over [t_i, t_j] of `imu` as Between does; *first is the hint
+  // there, and is left at the sample at or before t_j (the next call's).
+  // Requires imu[0].t_ns <= t_i <= t_j <= imu.back().t_ns.
+  void Extend(const std::vector<ImuSample>& imu, TimeNs t_i, TimeNs t_j, std::size_t* first);
+
   // One held sample (raw readings) over dt seconds.
   void Integrate(const Eigen::Vector3d& omega_m, const Eigen::Vector3d& f_m, double dt);
 
