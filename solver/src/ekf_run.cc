@@ -6,6 +6,8 @@
 #include <map>
 #include <unordered_map>
 
+#include <glog/logging.h>
+
 #include "filter_alignment.h"
 #include "obslam/core/trajectory_evaluation.h"
 #include "obslam/core/units.h"
@@ -138,6 +140,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
       r.warnings.push_back("the start could not be aligned (" + why + "): the filter starts from the prior");
     }
   }
+  CHECK(!aligned || aligned->P0.rows() == (aligned->biases ? kBiasedVehicleErrorDim : 9));
   ErrorStateEkf ekf = aligned && aligned->biases
                           ? ErrorStateEkf(c, resolved, t0, x0, *aligned->biases, Matrix15d(aligned->P0))
                           : ErrorStateEkf(c, resolved, t0, x0, P0);

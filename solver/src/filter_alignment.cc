@@ -45,14 +45,30 @@ std::optional<TiltVelocityAlignment> AlignAtFirstEpoch(const Dataset& d, std::si
   return aligned;
 }
 
-// Gauss-Newton on |f(x, db) - (a, b), db - db_hat|^2_H + |x0 (-) x|^2_{P0^-1}
-// from `start` (db and its rows only where the alignment estimated the bias
-// corrections; f: AlignmentUnknownsAtR). The prior's velocity, with the
-// aligned body velocity, is yaw information. Returns the information of
-// (dx, db) at the minimum.
-Eigen::MatrixXd FuseWithPrior(const TiltVelocityAlignment& aligned, const WindowDeltas& to_r,
-                              const Eigen::Vector3d& g_n, const NavState& x0, const Eigen::Matrix<double, 9, 9>& P0,
-                              NavState* start, Eigen::Matrix<double, 6, 1>* db) {
+}  // namespace
+
+AlignmentUnknowns AlignmentUnknownsAtR(const NavState& x, const WindowDeltas& to_r,
+                                       const Eigen::Matrix<double, 6, 1>& db, const Eigen::Vector3d& g_n) {
+  const ImuDeltas d = to_r.Corrected(db);
+  const Eigen::Matrix3d RtCt = d.R.transpose() * x.C_nb.transpose();
+  AlignmentUnknowns f;
+  f.ab << RtCt * (x.v_n + g_n * d.T) + d.R.transpose() * d.v, RtCt * g_n;
+  f.J.setZero();
+  f.J.block<3, 3>(0, 3) = RtCt;
+  f.J.block<3, 3>(0, 6) = -RtCt * Skew(x.v_n + g_n * d.T);
+  f.J.block<3, 3>(3, 6) = -RtCt * Skew(g_n);
+  const Eigen::Matrix<double, 6, 1> from_lin = db - to_r.linearized_at;
+  const Eigen::Matrix<double, 3, 6> J_R =
+      RightJacobian(to_r.bias_jacobian.topRows<3>() * from_lin) * to_r.bias_jacobian.topRows<3>();
+  const Eigen::Matrix<double, 3, 6> J_v = to_r.bias_jacobian.middleRows<3>(3);
+  f.J.block<3, 6>(0, 9) = Skew(f.ab.head<3>()) * J_R + d.R.transpose() * J_v;
+  f.J.block<3, 6>(3, 9) = Skew(f.ab.tail<3>()) * J_R;
+  return f;
+}
+
+Eigen::MatrixXd FuseWithPrior(const TiltVelocityAlignment& aligned, const WindowDeltas& to_r, const Eigen::Vector3d& g_n,
+                              const NavState& x0, const Eigen::Matrix<double, 9, 9>& P0, NavState* start,
+                              Eigen::Matrix<double, 6, 1>* db) {
   const int nb = aligned.estimates_biases() ? 6 : 0;
   const int n = 9 + nb, m = 6 + nb;
   const Eigen::MatrixXd& H = aligned.information;
@@ -81,27 +97,6 @@ Eigen::MatrixXd FuseWithPrior(const TiltVelocityAlignment& aligned, const Window
   return information;
 }
 
-}  // namespace
-
-AlignmentUnknowns AlignmentUnknownsAtR(const NavState& x, const WindowDeltas& to_r,
-                                       const Eigen::Matrix<double, 6, 1>& db, const Eigen::Vector3d& g_n) {
-  const ImuDeltas d = to_r.Corrected(db);
-  const Eigen::Matrix3d RtCt = d.R.transpose() * x.C_nb.transpose();
-  AlignmentUnknowns f;
-  f.ab << RtCt * (x.v_n + g_n * d.T) + d.R.transpose() * d.v, RtCt * g_n;
-  f.J.setZero();
-  f.J.block<3, 3>(0, 3) = RtCt;
-  f.J.block<3, 3>(0, 6) = -RtCt * Skew(x.v_n + g_n * d.T);
-  f.J.block<3, 3>(3, 6) = -RtCt * Skew(g_n);
-  const Eigen::Matrix<double, 6, 1> from_lin = db - to_r.linearized_at;
-  const Eigen::Matrix<double, 3, 6> J_R =
-      RightJacobian(to_r.bias_jacobian.topRows<3>() * from_lin) * to_r.bias_jacobian.topRows<3>();
-  const Eigen::Matrix<double, 3, 6> J_v = to_r.bias_jacobian.middleRows<3>(3);
-  f.J.block<3, 6>(0, 9) = Skew(f.ab.head<3>()) * J_R + d.R.transpose() * J_v;
-  f.J.block<3, 6>(3, 9) = Skew(f.ab.tail<3>()) * J_R;
-  return f;
-}
-
 std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0, const Eigen::Matrix<double, 9, 9>& P0,
                                             double window_s, double target_tilt_sigma,
                                             const std::optional<BiasPriorSpec>& bias_prior, std::string* why) {
@@ -127,11 +122,7 @@ std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0
   const Eigen::Vector3d g_n = d.config.gravity_n();
 
   // The deltas from t0 to r, and the prior carried to r.
-  WindowDeltas to_r = DeltasFrom(d, t0, t_r);
-  NavState x_r = x0;
-  x_r.p_n += x0.v_n * to_r.deltas.T + 0.5 * g_n * to_r.deltas.T * to_r.deltas.T + x0.C_nb * to_r.deltas.p;
-  x_r.v_n += g_n * to_r.deltas.T + x0.C_nb * to_r.deltas.v;
-  x_r.C_nb = x0.C_nb * to_r.deltas.R;
+  const NavState x_r = DeltasFrom(d, t0, t_r).deltas.Predict(x0, g_n);
   FilterStart start;
   const TimeNs window_end = std::min(t_last, t_r + FromSeconds(window_s));
   std::optional<TiltVelocityAlignment> aligned;
@@ -153,11 +144,11 @@ std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0
   }
   // From the aligned state at r, carried back to t0 through the IMU, at the
   // biases it estimated.
-  to_r = DeltasOver(d, t0, {t_r}, aligned->bias_correction).front();
-  const ImuDeltas& back = to_r.deltas;
+  const WindowDeltas to_r = WindowIntegrator(d, t0, aligned->bias_correction).To(t_r);
+  const NavState before = to_r.deltas.PredictBackward(aligned->x_r, g_n);
   start.x0 = x0;
-  start.x0.C_nb = aligned->x_r.C_nb * back.R.transpose();
-  start.x0.v_n = aligned->x_r.v_n - g_n * back.T - start.x0.C_nb * back.v;
+  start.x0.C_nb = before.C_nb;
+  start.x0.v_n = before.v_n;
   Eigen::Matrix<double, 6, 1> db;
   const Eigen::MatrixXd information = FuseWithPrior(*aligned, to_r, g_n, x0, P0, &start.x0, &db);
   start.P0 = information.ldlt().solve(Eigen::MatrixXd::Identity(information.rows(), information.cols()));

@@ -64,6 +64,16 @@ struct AlignmentUnknowns {
 AlignmentUnknowns AlignmentUnknownsAtR(const NavState& x, const WindowDeltas& to_r,
                                        const Eigen::Matrix<double, 6, 1>& db, const Eigen::Vector3d& g_n);
 
+// Gauss-Newton on |f(x, db) - (a, b), db - db_hat|^2_H + |x0 (-) x|^2_{P0^-1}
+// (f: AlignmentUnknownsAtR; H: aligned.information) from *start, the bias
+// corrections db and their rows only where the alignment estimated them
+// (*db: zero otherwise). The prior's velocity, with the aligned body
+// velocity, is yaw information. Returns the information of (dp, dv, psi)
+// or (dp, dv, psi, db) at the minimum.
+Eigen::MatrixXd FuseWithPrior(const TiltVelocityAlignment& aligned, const WindowDeltas& to_r, const Eigen::Vector3d& g_n,
+                              const NavState& x0, const Eigen::Matrix<double, 9, 9>& P0, NavState* start,
+                              Eigen::Matrix<double, 6, 1>* db);
+
 // The window ends at the first epoch where the alignment's tilt sigma is
 // at most target_tilt_sigma [rad], or window_s after the first epoch. With
 // `bias_prior` (the filter estimates biases), pixel tracks' alignment

@@ -4,6 +4,7 @@
 #include <map>
 
 #include <Eigen/Cholesky>
+#include <glog/logging.h>
 #include <Eigen/Eigenvalues>
 
 #include "obslam/core/so3.h"
@@ -16,6 +17,22 @@ void ImuDeltas::Append(const ImuPreintegration& pre, const ImuBiases& b) {
   v += R * pre.CorrectedDeltaV(b);
   R = R * pre.CorrectedDeltaR(b);
   T += pre.duration();
+}
+
+NavState ImuDeltas::Predict(const NavState& x_i, const Eigen::Vector3d& g_n) const {
+  NavState x_j;
+  x_j.C_nb = x_i.C_nb * R;
+  x_j.v_n = x_i.v_n + g_n * T + x_i.C_nb * v;
+  x_j.p_n = x_i.p_n + x_i.v_n * T + 0.5 * g_n * T * T + x_i.C_nb * p;
+  return x_j;
+}
+
+NavState ImuDeltas::PredictBackward(const NavState& x_j, const Eigen::Vector3d& g_n) const {
+  NavState x_i;
+  x_i.C_nb = x_j.C_nb * R.transpose();
+  x_i.v_n = x_j.v_n - g_n * T - x_i.C_nb * v;
+  x_i.p_n = x_j.p_n - x_i.v_n * T - 0.5 * g_n * T * T - x_i.C_nb * p;
+  return x_i;
 }
 
 Eigen::Matrix<double, 3, 9> TiltVelocityLeastSquares::DeltasJacobian(const ImuDeltas& d, const Eigen::Vector3d& y_b) {
@@ -135,23 +152,32 @@ WindowIntegrator::WindowIntegrator(const Dataset& d, TimeNs t_r, const Eigen::Ma
       b_(CorrectedBiases(d.config.initial_biases(), db)),
       pre_(b_, ImuNoise{d.config.imu.accel_noise, d.config.imu.gyro_noise}),
       t_r_(t_r),
-      t_(t_r) {}
+      t_(t_r),
+      latest_(t_r) {}
 
 WindowDeltas WindowIntegrator::To(TimeNs t_k) {
+  CHECK_GE(t_k, latest_) << "WindowIntegrator::To asked for an earlier time";
+  latest_ = t_k;
   WindowDeltas w;
   w.linearized_at = db_;
   if (t_k <= t_r_) return w;
-  if (t_k > t_) {
-    pre_.Extend(dataset_.imu, t_, t_k, &sample_);
-    t_ = t_k;
+  const std::vector<ImuSample>& imu = dataset_.imu;
+  while (sample_ + 1 < imu.size() && imu[sample_ + 1].t_ns <= t_k) ++sample_;
+  if (const TimeNs s = imu[sample_].t_ns; s > t_) {
+    std::size_t hint = sample_;
+    pre_.Extend(imu, t_, s, &hint);
+    t_ = s;
   }
-  w.deltas.Append(pre_, b_);
-  w.covariance = pre_.covariance();
-  w.bias_jacobian.block<3, 3>(0, 3) = pre_.dR_dbg();
-  w.bias_jacobian.block<3, 3>(3, 0) = pre_.dv_dba();
-  w.bias_jacobian.block<3, 3>(3, 3) = pre_.dv_dbg();
-  w.bias_jacobian.block<3, 3>(6, 0) = pre_.dp_dba();
-  w.bias_jacobian.block<3, 3>(6, 3) = pre_.dp_dbg();
+  ImuPreintegration to_k = pre_;
+  std::size_t hint = sample_;
+  to_k.Extend(imu, t_, t_k, &hint);
+  w.deltas.Append(to_k, b_);
+  w.covariance = to_k.covariance();
+  w.bias_jacobian.block<3, 3>(0, 3) = to_k.dR_dbg();
+  w.bias_jacobian.block<3, 3>(3, 0) = to_k.dv_dba();
+  w.bias_jacobian.block<3, 3>(3, 3) = to_k.dv_dbg();
+  w.bias_jacobian.block<3, 3>(6, 0) = to_k.dp_dba();
+  w.bias_jacobian.block<3, 3>(6, 3) = to_k.dp_dbg();
   return w;
 }
 
@@ -203,8 +229,9 @@ bool AlignWithLandmarks(SmootherProblem* p, double window_s) {
   } else {
     ImuDeltas d;
     for (int k = 0; k < r; ++k) d.Append(p->Preintegration(k), p->Biases(k));
-    x0.C_nb = x_r.C_nb * d.R.transpose();
-    x0.v_n = x_r.v_n - GravityNav(p->gravity()) * d.T - x0.C_nb * d.v;
+    const NavState before = d.PredictBackward(x_r, GravityNav(p->gravity()));
+    x0.C_nb = before.C_nb;
+    x0.v_n = before.v_n;
   }
   const NavStateBlock block = ToBlock(x0);
   std::copy(block.begin(), block.end(), p->state_block(0));

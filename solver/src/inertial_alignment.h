@@ -55,6 +55,11 @@ struct ImuDeltas {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   double T = 0.0;
   void Append(const ImuPreintegration& pre, const ImuBiases& b);
+  // The state after the deltas from x_i, and before them from x_j (gravity
+  // g_n): C_j = C_i R, v_j = v_i + g_n T + C_i v,
+  // p_j = p_i + v_i T + g_n T^2 / 2 + C_i p.
+  NavState Predict(const NavState& x_i, const Eigen::Vector3d& g_n) const;
+  NavState PredictBackward(const NavState& x_j, const Eigen::Vector3d& g_n) const;
 };
 
 // The aligned attitude and velocity at r, the solution (a, b), the bias
@@ -145,12 +150,16 @@ struct WindowDeltas {
   ImuDeltas Corrected(const Eigen::Matrix<double, 6, 1>& db) const;
 };
 // The deltas from t_r to later and later times, at the initial biases
-// corrected by db: one preintegration, extended. Invariant: it has
-// integrated up to the latest time asked for (t_r at first).
+// corrected by db: one preintegration, extended, equal to a fresh one from
+// t_r to each time (ImuPreintegration::Between). Invariant: it has
+// integrated up to t_, the later of t_r and the last sample at or before the
+// latest time asked for; each answer extends a copy from there, so that no
+// sample is cut in two (each piece would have its own per-sample noise).
 class WindowIntegrator {
  public:
   WindowIntegrator(const Dataset& dataset, TimeNs t_r,
                    const Eigen::Matrix<double, 6, 1>& db = Eigen::Matrix<double, 6, 1>::Zero());
+  WindowIntegrator(const Dataset&& dataset, TimeNs t_r, const Eigen::Matrix<double, 6, 1>& db) = delete;
   // Requires t_k at or after the previous call's, within the IMU log.
   WindowDeltas To(TimeNs t_k);
 
@@ -159,8 +168,8 @@ class WindowIntegrator {
   Eigen::Matrix<double, 6, 1> db_;
   ImuBiases b_;
   ImuPreintegration pre_;
-  TimeNs t_r_, t_;
-  std::size_t sample_ = 0;
+  TimeNs t_r_, t_, latest_;
+  std::size_t sample_ = 0;  // at or before t_
 };
 // The deltas from t_r to each of `times` (ascending).
 std::vector<WindowDeltas> DeltasOver(const Dataset& dataset, TimeNs t_r, const std::vector<TimeNs>& times,

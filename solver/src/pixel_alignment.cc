@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <glog/logging.h>
 
 #include "obslam/core/chi_square.h"
 #include "obslam/core/text_table.h"
@@ -123,6 +124,7 @@ struct RayRow {
 };
 RayRow RowOf(const WindowRay& ray, const WindowDeltas& epoch, const Eigen::Vector3d& m_r,
              const TiltVelocityAlignment& at) {
+  DCHECK(epoch.linearized_at == at.bias_correction) << "the deltas are not at the iterate's biases";
   const ImuDeltas& d = epoch.deltas;
   const AngularResidual r = ResidualOf(ray, d, m_r, at.ab);
   const Eigen::Matrix<double, 3, 9> J = TiltVelocityLeastSquares::DeltasJacobian(d, r.y_b);
@@ -150,10 +152,12 @@ RayRow RowOf(const WindowRay& ray, const WindowDeltas& epoch, const Eigen::Vecto
 // again, up to kMismatchRounds times (*mismatched_tracks: how many). With
 // `bias_information`, the biases'
 // corrections are unknowns too, with that prior information, and the deltas
-// are integrated again at each iterate's (WindowDeltas' first order does not
-// carry far enough).
+// (`epochs`, at `times`, from step 1 at the initial biases) are integrated
+// again at each iterate's (WindowDeltas' first order does not carry far
+// enough).
 std::optional<TiltVelocityAlignment> RefineOnBearings(const Dataset& dataset, TimeNs t_r,
                                                       const std::vector<TimeNs>& times,
+                                                      std::vector<WindowDeltas> epochs,
                                                       const std::vector<WindowRay>& rays,
                                                       const TiltVelocityAlignment& start, const NavState& x_r,
                                                       const std::optional<Matrix6d>& bias_information,
@@ -161,11 +165,12 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const Dataset& dataset, Ti
   const double gravity = dataset.config.gravity;
   std::map<int, std::vector<const WindowRay*>> by_track;
   for (const WindowRay& ray : rays) by_track[ray.track].push_back(&ray);
-  // The deltas of every epoch (times) at the current bias corrections,
-  // integrated again at them.
-  std::vector<WindowDeltas> epochs;
+  // The deltas of every epoch at the iterate's bias corrections: integrated
+  // again whenever they differ from those `epochs` were integrated at.
   const auto correct = [&](const TiltVelocityAlignment& at) {
-    if (epochs.empty() || bias_information) epochs = DeltasOver(dataset, t_r, times, at.bias_correction);
+    if (!epochs.empty() && epochs.front().linearized_at != at.bias_correction) {
+      epochs = DeltasOver(dataset, t_r, times, at.bias_correction);
+    }
   };
   // A track triangulated in the frame of r at the current solution.
   const auto triangulate = [&](const std::vector<const WindowRay*>& track_rays,
@@ -245,6 +250,7 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
   TiltVelocityLeastSquares stereo;  // step 1, at the initial biases
   WindowIntegrator from_r(d, t_r);
   std::vector<TimeNs> times;  // of the window's epochs
+  std::vector<WindowDeltas> epochs;
   std::vector<WindowRay> rays;
   // Step 1's solution of smallest tilt sigma so far, and its window.
   struct Best {
@@ -260,7 +266,8 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
     const std::size_t begin = j;
     while (j < obs.size() && obs[j].t_ns == t_k) ++j;
     times.push_back(t_k);
-    const WindowDeltas w = from_r.To(t_k);
+    epochs.push_back(from_r.To(t_k));
+    const WindowDeltas& w = epochs.back();
     const auto first_pixel = obs.begin() + static_cast<std::ptrdiff_t>(begin);
     const auto end_pixel = obs.begin() + static_cast<std::ptrdiff_t>(j);
     const std::size_t epoch_rays = rays.size();
@@ -293,9 +300,11 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
   window->pixels = best->used;
   window->until = best->until;
   times.resize(best->epochs);
+  epochs.resize(best->epochs);
   rays.resize(best->rays);
-  std::optional<TiltVelocityAlignment> refined = RefineOnBearings(d, t_r, times, rays, best->alignment, x_r,
-                                                                  bias_information, &window->mismatched_tracks);
+  std::optional<TiltVelocityAlignment> refined =
+      RefineOnBearings(d, t_r, times, std::move(epochs), rays, best->alignment, x_r, bias_information,
+                       &window->mismatched_tracks);
   if (!refined) {
     *why = "the Gauss-Newton refinement on the " + std::to_string(best->used) +
            " pixels of the stereo alignment's window did not converge to a gravity within 20% of g";

@@ -262,7 +262,7 @@ TEST(EkfPixels, WithBiasesEstimatedTheAlignedStartIsConsistentAndStartsTheBiases
   // the filter's bias prior (and |b| = g), integrating the deltas again at
   // each iterate's biases. Measured over 10 draws of biases (0.05, -0.08,
   // 0.1) m/s^2, (0.5, -1, 2) deg/s: tilt errors 0.4-1.5 deg, mean NEES 5.4,
-  // the gyro bias to 0.03 deg/s. With the deltas' first-order bias
+  // the gyro bias to 0.04 deg/s. With the deltas' first-order bias
   // correction about the initial (zero) biases instead: 0.35-5.5 deg and
   // 103; with the biases taken at zero without their uncertainty, 9,400.
   double nees_sum = 0.0;
@@ -279,8 +279,12 @@ TEST(EkfPixels, WithBiasesEstimatedTheAlignedStartIsConsistentAndStartsTheBiases
     const StartError e = AlignedStartError(d, r);
     EXPECT_LT(e.tilt_deg, 2.5) << seed;
     nees_sum += e.nees;
-    // The filter's biases start at the alignment's estimate, not at zero.
-    EXPECT_LT((r.estimate.biases.front().gyro - true_gyro_bias).cwiseAbs().maxCoeff(), 0.06 * kDegToRad) << seed;
+    // The filter's biases start at the alignment's estimate, not at zero,
+    // with its sigma (measured 0.01-0.06 deg/s, errors within 1.9 sigma).
+    const Eigen::Vector3d gyro_sigma = r.estimate.bias_covariances.front().diagonal().tail<3>().cwiseSqrt();
+    EXPECT_LT(gyro_sigma.maxCoeff(), 0.1 * kDegToRad) << seed;
+    EXPECT_LT((r.estimate.biases.front().gyro - true_gyro_bias).cwiseAbs().cwiseQuotient(gyro_sigma).maxCoeff(), 3.0)
+        << seed;
   }
   EXPECT_GT(nees_sum / runs, 2.5);
   EXPECT_LT(nees_sum / runs, 10.0);
@@ -290,9 +294,10 @@ TEST(EkfPixels, TheStartsJointCovarianceWithTheBiasesCarriesTheFilter) {
   // The same biased flight over 12 s: the filter starts from the joint
   // covariance of the start and the biases (the accelerometer bias and the
   // tilt trade off over the window). Measured (4-dof position RMSE, 10
-  // draws): median 0.10 m (0.06-0.21); from the same start's 9 x 9
+  // draws): median 0.10 m (0.06-0.21); without the cross terms between
+  // the biases and the rest, 0.14 m (0.06-0.20); from the start's 9 x 9
   // marginal, the biases at their prior, 0.38 m (0.15-1.95). Over these 4
-  // draws: 0.07-0.14 m, against 0.17-1.56 m.
+  // draws: 0.07-0.14 m, against 0.17-1.56 m from the 9 x 9 marginal.
   double rmse_sum = 0.0;
   const int runs = 4;
   for (std::uint64_t seed = 1; seed <= runs; ++seed) {

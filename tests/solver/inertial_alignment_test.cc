@@ -1,6 +1,6 @@
 // The window deltas of the start alignment (inertial_alignment.h): one
-// extended preintegration against fresh ones, and the first-order bias
-// correction against integrating again.
+// extended preintegration against fresh ones, the first-order bias
+// correction against integrating again, and the deltas' predictions.
 
 #include "inertial_alignment.h"
 
@@ -38,14 +38,13 @@ double DeltasDistance(const ImuDeltas& a, const ImuDeltas& b) {
 
 TEST(WindowIntegrator, OneExtendedPreintegrationEqualsFreshOnesFromR) {
   const Dataset d = TurningLog(ImuBiases{Eigen::Vector3d(0.1, -0.2, 0.05), Eigen::Vector3d(0.01, 0.02, -0.01)});
-  // r between samples, as camera epochs are; the later times on samples, so
-  // that no sample is cut in two (its discretisation and its per-sample
-  // noise would differ at O(dt^2), a 0.4% covariance change here).
+  // r and the later times between samples, as camera epochs are, and on
+  // them; a time repeated.
   const TimeNs t_r = FromSeconds(0.4025);
   Eigen::Matrix<double, 6, 1> db;
   db << 0.05, 0.02, -0.1, 0.003, -0.002, 0.01;
-  const std::vector<TimeNs> times = {t_r, FromSeconds(0.45), FromSeconds(0.45), FromSeconds(1.235),
-                                     FromSeconds(2.9)};
+  const std::vector<TimeNs> times = {t_r, FromSeconds(0.4035), FromSeconds(0.45), FromSeconds(0.4533),
+                                     FromSeconds(0.4533), FromSeconds(1.2351), FromSeconds(2.9)};
   const std::vector<WindowDeltas> over = DeltasOver(d, t_r, times, db);
   ASSERT_EQ(over.size(), times.size());
   EXPECT_EQ(over[0].deltas.T, 0.0);
@@ -58,8 +57,10 @@ TEST(WindowIntegrator, OneExtendedPreintegrationEqualsFreshOnesFromR) {
     expected.Append(fresh, b);
     EXPECT_LT(DeltasDistance(over[k].deltas, expected), 1e-12) << k;
     EXPECT_LT((over[k].covariance - fresh.covariance()).norm(), 1e-12 * fresh.covariance().norm()) << k;
-    EXPECT_LT((over[k].bias_jacobian.block<3, 3>(0, 3) - fresh.dR_dbg()).norm(), 1e-12) << k;
-    EXPECT_LT((over[k].bias_jacobian.block<3, 3>(6, 0) - fresh.dp_dba()).norm(), 1e-12) << k;
+    Eigen::Matrix<double, 9, 6> bias_jacobian = Eigen::Matrix<double, 9, 6>::Zero();
+    bias_jacobian << Eigen::Matrix3d::Zero(), fresh.dR_dbg(), fresh.dv_dba(), fresh.dv_dbg(), fresh.dp_dba(),
+        fresh.dp_dbg();
+    EXPECT_LT((over[k].bias_jacobian - bias_jacobian).norm(), 1e-12 * bias_jacobian.norm()) << k;
     EXPECT_EQ(over[k].linearized_at, db);
   }
 }
@@ -85,6 +86,21 @@ TEST(WindowDeltas, TheBiasCorrectionIsFirstOrderAboutItsLinearisationPoint) {
   }
   EXPECT_NEAR(errors[0] / errors[1], 4.0, 1.0);
   EXPECT_NEAR(errors[1] / errors[2], 4.0, 1.0);
+}
+
+TEST(ImuDeltas, TheBackwardPredictionInvertsThePrediction) {
+  const Dataset d = TurningLog(ImuBiases{});
+  const ImuDeltas deltas = DeltasFrom(d, FromSeconds(0.2), FromSeconds(2.7)).deltas;
+  NavState x;
+  x.p_n << 1.0, 2.0, -3.0;
+  x.v_n << 0.5, -1.5, 0.2;
+  x.C_nb = Exp(Eigen::Vector3d(0.4, 0.1, -2.0));
+  const Eigen::Vector3d g_n(0.0, 0.0, -9.81);
+  const NavState there = deltas.Predict(x, g_n), back = deltas.PredictBackward(there, g_n);
+  EXPECT_GT((there.p_n - x.p_n).norm(), 1.0);
+  EXPECT_LT((back.p_n - x.p_n).norm(), 1e-12);
+  EXPECT_LT((back.v_n - x.v_n).norm(), 1e-12);
+  EXPECT_LT(Log(back.C_nb * x.C_nb.transpose()).norm(), 1e-14);
 }
 
 }  // namespace
