@@ -13,21 +13,44 @@
 namespace obslam::internal {
 namespace {
 
-TEST(AlignmentUnknownsAtR, TheJacobianMatchesCentralDifferences) {
+// A start at t0, in general position.
+NavState AStart() {
   NavState x;
   x.p_n << 1.0, -2.0, 3.0;
   x.v_n << 1.5, -0.4, 0.2;
   x.C_nb = Exp(Eigen::Vector3d(0.3, -0.2, 1.1));
+  return x;
+}
+
+// Deltas from t0 to r, bias Jacobian entries of up to `bias_jacobian_scale`,
+// linearised at small bias corrections.
+WindowDeltas DeltasToR(double bias_jacobian_scale) {
   WindowDeltas to_r;
   to_r.deltas.R = Exp(Eigen::Vector3d(0.05, 0.02, -0.08));
   to_r.deltas.v << 0.2, -0.1, 0.05;
   to_r.deltas.p << 0.01, 0.004, -0.002;
   to_r.deltas.T = 0.07;
-  to_r.bias_jacobian = Eigen::Matrix<double, 9, 6>::Random();
+  to_r.bias_jacobian = bias_jacobian_scale * Eigen::Matrix<double, 9, 6>::Random();
   to_r.linearized_at << 0.01, 0.0, -0.02, 0.001, 0.0, 0.002;
+  return to_r;
+}
+
+const Eigen::Vector3d kGravity(0.0, 0.0, -9.81);
+
+// Bias corrections (d_ba [m/s^2], d_bg [rad/s]).
+Eigen::Matrix<double, 6, 1> BiasCorrections() {
   Eigen::Matrix<double, 6, 1> db;
   db << 0.05, -0.03, 0.02, 0.004, -0.002, 0.003;
-  const Eigen::Vector3d g_n(0.0, 0.0, -9.81);
+  return db;
+}
+
+TEST(AlignmentUnknownsAtR, TheJacobianMatchesCentralDifferences) {
+  // Bias Jacobian entries of order 1, so that SO(3)'s right Jacobian in the
+  // bias columns is well above the tolerance.
+  const NavState x = AStart();
+  const WindowDeltas to_r = DeltasToR(1.0);
+  const Eigen::Matrix<double, 6, 1> db = BiasCorrections();
+  const Eigen::Vector3d& g_n = kGravity;
 
   const AlignmentUnknowns f = AlignmentUnknownsAtR(x, to_r, db, g_n);
   // x (+) dx = (p + dp, v + dv, Exp(-psi) C), db additively.
@@ -69,19 +92,10 @@ TEST(FuseWithPrior, TheStartsCovarianceWithTheBiasesIsTheEstimatorsResponseToIts
   // S_a and S_p its responses to them (central differences of the whole
   // Gauss-Newton): the 15 x 15 covariance the filter starts from, its cross
   // terms between the biases and (dp, dv, psi) included, must be that.
-  NavState truth;
-  truth.p_n << 1.0, -2.0, 3.0;
-  truth.v_n << 1.5, -0.4, 0.2;
-  truth.C_nb = Exp(Eigen::Vector3d(0.3, -0.2, 1.1));
-  WindowDeltas to_r;
-  to_r.deltas.R = Exp(Eigen::Vector3d(0.02, 0.01, -0.03));
-  to_r.deltas.v << 0.1, -0.05, 0.02;
-  to_r.deltas.p << 0.004, 0.002, -0.001;
-  to_r.deltas.T = 0.05;
-  to_r.bias_jacobian = 0.05 * Eigen::Matrix<double, 9, 6>::Random();
-  Eigen::Matrix<double, 6, 1> db_true;
-  db_true << 0.05, -0.03, 0.02, 0.004, -0.002, 0.003;
-  const Eigen::Vector3d g_n(0.0, 0.0, -9.81);
+  const NavState truth = AStart();
+  const WindowDeltas to_r = DeltasToR(0.05);
+  const Eigen::Matrix<double, 6, 1> db_true = BiasCorrections();
+  const Eigen::Vector3d& g_n = kGravity;
 
   TiltVelocityAlignment aligned;
   aligned.ab = AlignmentUnknownsAtR(truth, to_r, db_true, g_n).ab;
