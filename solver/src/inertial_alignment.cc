@@ -4,8 +4,8 @@
 #include <map>
 
 #include <Eigen/Cholesky>
-#include <glog/logging.h>
 #include <Eigen/Eigenvalues>
+#include <glog/logging.h>
 
 #include "obslam/core/so3.h"
 #include "obslam/solver/nav_state_block.h"

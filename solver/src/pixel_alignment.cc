@@ -12,8 +12,8 @@
 #include <glog/logging.h>
 
 #include "obslam/core/chi_square.h"
-#include "obslam/core/text_table.h"
 #include "obslam/core/pinhole_camera.h"
+#include "obslam/core/text_table.h"
 #include "obslam/core/triangulation.h"
 #include "obslam/solver/imu_preintegration.h"
 

@@ -21,7 +21,8 @@
 //     accelerometer bias trades off against b), the deltas integrated again
 //     at each iterate's biases: with biases of 2 deg/s the gyro bias to
 //     0.04 deg/s, tilt errors of 0.4-1.5 deg and a NEES of 5.4 (the first-
-//     order correction about the initial biases: 103; bias-blind: 9,400).
+//     order correction about the initial biases: 103; bias-blind: 9,400);
+//     with other biases or pixel noise 11-21 (README: open).
 // Where step 1 never reaches the target sigma (the deltas at the initial
 // biases drift from the rays), step 2 runs on the window of its best.
 // Monocular tracks have no step 1, and over a window this short their
