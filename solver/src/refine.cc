@@ -132,25 +132,6 @@ namespace {
 
 bool Pixels(const Dataset& dataset) { return dataset.config.camera.model == CameraModel::kPinhole; }
 
-// Pixel tracks that could not be triangulated from the initial trajectory
-// (the strapdown INS drifts within seconds) are triangulated from the
-// solution: the problem is built again with every track the refined
-// trajectory triangulates, and solved from the solution.
-Status RetriangulateFromSolution(const Dataset& dataset, const RefineOptions& options, RefineResult* r) {
-  const SmootherProblem& first = *r->problem;
-  if (!Pixels(dataset) || !r->solve.converged || first.untriangulated_tracks() == 0) return Status::Ok();
-  StatusOr<std::unique_ptr<SmootherProblem>> again = SmootherProblem::Build(dataset, options.smoother, &first);
-  if (!again.ok()) return again.status();
-  if (again.value()->untriangulated_tracks() >= first.untriangulated_tracks()) return Status::Ok();
-  if (options.smoother.progress) {
-    std::fprintf(stderr, "refine: %d of %d tracks triangulated from the initial trajectory, %d from the solution; "
-                 "solving again\n", first.num_landmarks(), first.num_landmarks() + first.untriangulated_tracks(),
-                 again.value()->num_landmarks());
-  }
-  SolveAgain(std::move(again).value(), options, "with the tracks triangulated from the solution", r);
-  return Status::Ok();
-}
-
 // The pixel tracks the pixel noise does not explain at the solution — a
 // frontend's mismatches: a track's chi-square, the sum of its whitened
 // squared residuals over its n pixels, above the kOutlierTrackProbability
@@ -199,19 +180,34 @@ TrackTest OutlierTracks(const SmootherProblem& p) {
 // dataset.yaml is too small for the residuals, not that the tracks are wrong.
 constexpr double kMaxOutlierShare = 0.5;
 
-// Solves again without the outlier tracks (OutlierTracks), from the
-// solution. Outliers pull the first solution, and with it the residuals of
+// The pixel tracks at the solution: solves again, from it, with every track
+// that it triangulates (the strapdown INS of the initial trajectory drifts
+// within seconds, so some tracks triangulate only from the solution) and
+// without the outlier tracks (OutlierTracks), when either changes the
+// problem. Outliers pull the first solution, and with it the residuals of
 // good tracks near them, so the tracks are judged again at each new solution
 // (all of them, triangulated anew from it), up to kOutlierRounds times, until
 // the set no longer changes (EuRoC V1_02 stereo with 5% of its tracks
 // displaced: 166 of 172 rejected, RMSE 3.8 cm against 3.6 cm without them;
-// README).
+// README). The noise rounds before this rebuild from their solutions too,
+// which triangulates the new tracks as well; without noise rounds this is
+// where they join. Returns in *changed whether it solved again.
 constexpr int kOutlierRounds = 3;
 
-Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options, internal::NoiseEstimation* noise,
-                           RefineResult* r) {
+Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, internal::NoiseEstimation* noise,
+                         RefineResult* r, bool* changed) {
+  *changed = false;
   if (!Pixels(dataset) || !r->solve.converged) return Status::Ok();
-  const TrackTest first = OutlierTracks(*r->problem);
+  const SmootherProblem& solved = *r->problem;
+  int triangulated = 0;  // by the solution
+  {
+    StatusOr<std::unique_ptr<SmootherProblem>> all = SmootherProblem::Build(dataset, options.smoother, &solved);
+    if (!all.ok()) return all.status();
+    triangulated = all.value()->num_landmarks();
+  }
+  const bool more_tracks = triangulated > solved.num_landmarks();
+  TrackTest first;
+  if (options.reject_outlier_tracks) first = OutlierTracks(solved);
   if (first.outliers.size() > kMaxOutlierShare * first.tracks) {
     char text[320];
     std::snprintf(text, sizeof(text),
@@ -219,12 +215,18 @@ Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options,
                   "pixel noise of dataset.yaml (%g px) looks too small for these residuals; none rejected",
                   first.outliers.size(), first.tracks, first.chi_square_per_dof, dataset.config.camera.pixel_noise);
     r->solve.warnings.push_back(text);
-    return Status::Ok();
+    first.outliers.clear();
+  }
+  if (first.outliers.empty() && !more_tracks) return Status::Ok();
+  if (options.smoother.progress && more_tracks) {
+    std::fprintf(stderr, "refine: %d of %d tracks triangulated from the initial trajectory, %d from the solution%s\n",
+                 solved.num_landmarks(), solved.num_landmarks() + solved.untriangulated_tracks(), triangulated,
+                 first.outliers.empty() ? "; solving again" : "");
   }
   std::set<int> outliers = first.outliers;
   std::set<int> rejected;
   std::size_t rejected_pixels = 0;
-  for (int round = 0; round < kOutlierRounds && outliers != rejected; ++round) {
+  for (int round = 0; round < kOutlierRounds && (round == 0 || outliers != rejected); ++round) {
     Dataset kept = dataset;
     kept.pixel_observations.erase(
         std::remove_if(kept.pixel_observations.begin(), kept.pixel_observations.end(),
@@ -239,16 +241,17 @@ Status RejectOutlierTracks(const Dataset& dataset, const RefineOptions& options,
                                   again.status().message());
       break;
     }
-    if (options.smoother.progress) {
+    if (options.smoother.progress && !outliers.empty()) {
       std::fprintf(stderr, "refine: %zu tracks judged outliers (%zu pixels); solving without them\n",
                    outliers.size(), dataset.pixel_observations.size() - kept.pixel_observations.size());
     }
-    if (!SolveAgain(std::move(again).value(), options,
-                    "without " + std::to_string(outliers.size()) + " outlier tracks", r)) {
-      break;
-    }
+    const std::string why = outliers.empty() ? "with the tracks triangulated from the solution"
+                                             : "without " + std::to_string(outliers.size()) + " outlier tracks";
+    if (!SolveAgain(std::move(again).value(), options, why, r)) break;
+    *changed = true;
     rejected = outliers;
     rejected_pixels = dataset.pixel_observations.size() - kept.pixel_observations.size();
+    if (!options.reject_outlier_tracks) break;
     StatusOr<std::unique_ptr<SmootherProblem>> all = SmootherProblem::Build(dataset, options.smoother, r->problem.get());
     if (!all.ok()) break;
     outliers = OutlierTracks(*all.value()).outliers;
@@ -391,7 +394,6 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   rounds.smoother.negligible_cost_change = std::max(options.smoother.negligible_cost_change, kRoundCostChange);
   r.solve = Solve(rounds.smoother, r.problem.get());
   memory.End(kRefinePhases[1]);
-  if (Status s = RetriangulateFromSolution(dataset, rounds, &r); !s.ok()) return s;
   // The dataset with the noise the final solution weights by.
   // Outlier tracks distort the solution and with it the IMU's residuals, so
   // the noise is estimated again once they are rejected.
@@ -401,17 +403,16 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   if (estimate_noise) {
     if (Status s = noise.Run(rounds, &weighted, &r); !s.ok()) return s;
   }
-  if (options.reject_outlier_tracks) {
-    if (Status s = RejectOutlierTracks(weighted, rounds, &noise, &r); !s.ok()) return s;
-    if (estimate_noise && !r.rejected_track_ids.empty()) {
-      const std::set<int> rejected(r.rejected_track_ids.begin(), r.rejected_track_ids.end());
-      std::vector<PixelObservation>& pixels = weighted.pixel_observations;
-      pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
-                                  [&](const PixelObservation& o) { return rejected.count(o.track_id) > 0; }),
-                   pixels.end());
-      noise.Restart();
-      if (Status s = noise.Run(rounds, &weighted, &r); !s.ok()) return s;
-    }
+  bool tracks_changed = false;
+  if (Status s = SettlePixelTracks(weighted, rounds, &noise, &r, &tracks_changed); !s.ok()) return s;
+  if (estimate_noise && tracks_changed) {
+    const std::set<int> rejected(r.rejected_track_ids.begin(), r.rejected_track_ids.end());
+    std::vector<PixelObservation>& pixels = weighted.pixel_observations;
+    pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
+                                [&](const PixelObservation& o) { return rejected.count(o.track_id) > 0; }),
+                 pixels.end());
+    noise.Restart();
+    if (Status s = noise.Run(rounds, &weighted, &r); !s.ok()) return s;
   }
   if (estimate_noise) noise.Report(&r);
   memory.End(kRefinePhases[2]);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -131,6 +132,47 @@ TEST(PixelRefine, OutlierTracksAreRejectedAfterConvergence) {
   EXPECT_GT(rejected.cost_per_residual, 0.75);
   EXPECT_LT(rejected.cost_per_residual, 1.05);
   EXPECT_LT(rejected.mean_position_nees, 16.3);
+}
+
+// Tracks the initial trajectory cannot triangulate (a prior draw's strapdown
+// INS drifts: they fall behind a camera or below the parallax threshold) are
+// triangulated from the solution and solved with: the final problem holds
+// every track that a build from its own solution triangulates, whether or not
+// noise rounds or outlier rejection rebuild the problem on the way.
+TEST(PixelRefine, TracksTheInitialTrajectoryCannotTriangulateJoinFromTheSolution) {
+  // A prior of 10 cm/s and 3 deg: the INS drifts metres in the 12 s.
+  std::string yaml = evaluation::SwervePixelScenarioYaml(false);
+  const std::string prior = "velocity_var: 1.0e-4, attitude_var: 1.0e-4";
+  ASSERT_NE(yaml.find(prior), std::string::npos);
+  yaml.replace(yaml.find(prior), prior.size(), "velocity_var: 1.0e-2, attitude_var: 3.0e-3");
+  const obslam::Scenario s = LoadScenarioFromString(yaml, "pixels.yaml").value();
+  SimulationOptions sim;
+  sim.seed = 3;
+  const Dataset d = SimulateDataset(s, sim).value().dataset;
+  for (const bool stated_noise_no_rejection : {true, false}) {
+    RefineOptions options;
+    options.smoother.progress = false;
+    options.covariance = false;
+    // From the INS as it is: the filter's pass would triangulate them first.
+    options.smoother.initialization = SmootherInitialization::kNone;
+    if (stated_noise_no_rejection) {
+      options.noise_model = NoiseModel::kStated;
+      options.reject_outlier_tracks = false;
+    }
+    const std::unique_ptr<SmootherProblem> initial = SmootherProblem::Build(d, options.smoother).value();
+    StatusOr<RefineResult> r = Refine(d, options);
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    ASSERT_TRUE(r.value().solve.converged);
+    const SmootherProblem& solved = *r.value().problem;
+    const std::unique_ptr<SmootherProblem> again = SmootherProblem::Build(d, options.smoother, &solved).value();
+    std::set<int> held(r.value().rejected_track_ids.begin(), r.value().rejected_track_ids.end());
+    for (int l = 0; l < solved.num_landmarks(); ++l) held.insert(solved.landmark_id(l));
+    EXPECT_GT(held.size(), static_cast<std::size_t>(initial->num_landmarks()))
+        << "stated noise, no rejection: " << stated_noise_no_rejection;
+    int left_out = 0;  // tracks the solution triangulates that the final problem does not hold
+    for (int l = 0; l < again->num_landmarks(); ++l) left_out += held.count(again->landmark_id(l)) == 0 ? 1 : 0;
+    EXPECT_EQ(left_out, 0) << "stated noise, no rejection: " << stated_noise_no_rejection;
+  }
 }
 
 // Pixels noisier than dataset.yaml says fail the outlier test nearly all:
