@@ -86,6 +86,10 @@ int RunEkf() {
                                        (r.alignment->mismatched_tracks > 0
                                             ? ", " + std::to_string(r.alignment->mismatched_tracks) +
                                                   " mismatched tracks left out"
+                                            : std::string()) +
+                                       (r.alignment->left_out > 0
+                                            ? ", " + std::to_string(r.alignment->left_out) +
+                                                  " pixels in neither the start nor an update"
                                             : std::string())});
   }
   table.AddRow({"epochs, landmarks", std::to_string(r.estimate.t_ns.size()) + ", " +

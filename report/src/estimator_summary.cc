@@ -131,7 +131,9 @@ nlohmann::ordered_json EkfSummaryJson(const EkfResult& r, const TruthEvaluation&
   j["alignment"] = r.alignment ? nlohmann::ordered_json{{"window_s", r.alignment->window_s},
                                                       {"observations", r.alignment->observations},
                                                       {"tilt_sigma_deg", r.alignment->tilt_sigma_deg},
-                                                      {"mismatched_tracks", r.alignment->mismatched_tracks}}
+                                                      {"mismatched_tracks", r.alignment->mismatched_tracks},
+                                                      {"untriangulated_tracks", r.alignment->untriangulated_tracks},
+                                                      {"left_out_pixels", r.alignment->left_out}}
                              : nlohmann::ordered_json(nullptr);
   j["lost"] = r.lost ? nlohmann::ordered_json{{"at_s", r.lost->at_s}, {"why", r.lost->why}} : nlohmann::ordered_json(nullptr);
   j["times_s"] = {{"propagation", r.propagation_s}, {"update", r.update_s}};

@@ -135,7 +135,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
       P0 = aligned->P0.topLeftCorner<9, 9>();
       r.alignment = EkfResult::Alignment{ToSeconds(aligned->window_end - t0), 0,
                                          std::sqrt(std::max(P0(6, 6), P0(7, 7))) * kRadToDeg,
-                                         aligned->mismatched_tracks};
+                                         aligned->mismatched_tracks, aligned->untriangulated_tracks, 0};
     } else {
       r.warnings.push_back("the start could not be aligned (" + why + "): the filter starts from the prior");
     }
@@ -209,12 +209,22 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
       }
       // Epochs closer than min_update_interval_s to the last update are
       // propagated through, their observations skipped.
-      // The aligned start holds the window's observations already.
+      // The aligned start holds the window's observations already, but for
+      // the pixels of the tracks it left out, which update nothing either
+      // (given to the filter, they made its tilt worse: README).
       const bool in_start = aligned && te <= aligned->window_end;
       const bool skip = in_start || (last_update && te - *last_update < FromSeconds(options.min_update_interval_s));
       if (!skip) last_update = te;
       if (in_start) {
-        r.alignment->observations += epoch_size;
+        int in_the_start = epoch_size;
+        if (pixels) {
+          in_the_start = 0;
+          for (std::size_t i = epoch.begin; i < epoch.end; ++i) {
+            in_the_start += aligned->start_tracks.count(dataset.pixel_observations[i].track_id) > 0 ? 1 : 0;
+          }
+        }
+        r.alignment->observations += in_the_start;
+        r.alignment->left_out += epoch_size - in_the_start;
       } else if (skip) {
         r.skipped += epoch_size;
       }
@@ -305,6 +315,14 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
     r.warnings.push_back("the start was aligned with the " + std::to_string(r.alignment->observations) +
                          " observations of the first " + std::to_string(r.alignment->window_s) +
                          " s: they are in the start, not updates (--alignment off to update with them)");
+    if (r.alignment->left_out > 0) {
+      r.warnings.push_back(std::to_string(r.alignment->left_out) +
+                           " pixels of the alignment's window are in neither the start nor an update: those of the " +
+                           std::to_string(r.alignment->untriangulated_tracks) +
+                           " tracks that do not triangulate in it (one view, or too little parallax there) and of the " +
+                           std::to_string(r.alignment->mismatched_tracks) +
+                           " mismatched tracks, and any outside the lens model");
+    }
     if (r.alignment->mismatched_tracks > 0) {
       r.warnings.push_back("the start's alignment left out " + std::to_string(r.alignment->mismatched_tracks) +
                            " pixel tracks of its window as mismatches (chi-square above its 99.9% point)");

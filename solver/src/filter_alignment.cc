@@ -1,6 +1,7 @@
 #include "filter_alignment.h"
 
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -133,6 +134,8 @@ std::optional<FilterStart> AlignFilterStart(const Dataset& d, const NavState& x0
     start.observations = window.pixels;
     start.window_end = window.until;
     start.mismatched_tracks = window.mismatched_tracks;
+    start.untriangulated_tracks = window.untriangulated_tracks;
+    start.start_tracks = std::move(window.start_tracks);
   } else {
     aligned = AlignAtFirstEpoch(d, first, x_r, window_end, target_tilt_sigma, &start.observations, &start.window_end);
     if (!aligned) {

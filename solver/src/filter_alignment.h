@@ -23,6 +23,7 @@
 // over the window: somewhat optimistic (README, "the aligned start").
 
 #include <optional>
+#include <set>
 #include <string>
 
 #include <Eigen/Core>
@@ -43,7 +44,12 @@ struct FilterStart {
   Eigen::MatrixXd P0;
   TimeNs window_end = 0;  // the observations up to here are in the start
   int observations = 0;   // the alignment used (all of the window's)
-  int mismatched_tracks = 0;  // pixel tracks of the window it left out
+  // Pixel tracks: those whose pixels up to window_end are in the start, and
+  // those of the others that the alignment left out as mismatches or could
+  // not triangulate.
+  std::set<int> start_tracks;
+  int mismatched_tracks = 0;
+  int untriangulated_tracks = 0;
 };
 
 // The alignment's unknowns at r, f(x, db) = (C_r^T v_r, C_r^T g_n), of the

@@ -149,7 +149,8 @@ RayRow RowOf(const WindowRay& ray, const WindowDeltas& epoch, const Eigen::Vecto
 // with Huber's weight at kHuberWhitened (iteratively reweighted). After it
 // converges, tracks whose sum e^T C^-1 e (RowOf) exceeds the 99.9% point of
 // chi-square(2n - 3) over their n rays (mismatches) are left out and it runs
-// again, up to kMismatchRounds times (*mismatched_tracks: how many). With
+// again, up to kMismatchRounds times; `window` gets how many, how many do
+// not triangulate at the solution, and the tracks that are in it. With
 // `bias_information`, the biases'
 // corrections are unknowns too, with that prior information, and the deltas
 // (`epochs`, at `times`, from step 1 at the initial biases) are integrated
@@ -161,7 +162,7 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const Dataset& dataset, Ti
                                                       const std::vector<WindowRay>& rays,
                                                       const TiltVelocityAlignment& start, const NavState& x_r,
                                                       const std::optional<Matrix6d>& bias_information,
-                                                      int* mismatched_tracks) {
+                                                      PixelWindow* window) {
   const double gravity = dataset.config.gravity;
   std::map<int, std::vector<const WindowRay*>> by_track;
   for (const WindowRay& ray : rays) by_track[ray.track].push_back(&ray);
@@ -229,7 +230,17 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const Dataset& dataset, Ti
     }
     if (!more) break;
   }
-  *mismatched_tracks = static_cast<int>(mismatched.size());
+  window->mismatched_tracks = static_cast<int>(mismatched.size());
+  if (aligned) {
+    for (const auto& [track, track_rays] : by_track) {
+      if (mismatched.count(track) > 0) continue;
+      if (triangulate(track_rays, *aligned)) {
+        window->start_tracks.insert(track);
+      } else {
+        ++window->untriangulated_tracks;
+      }
+    }
+  }
   return aligned;
 }
 
@@ -304,7 +315,7 @@ std::optional<TiltVelocityAlignment> AlignWithPixelTracks(const Dataset& d, std:
   rays.resize(best->rays);
   std::optional<TiltVelocityAlignment> refined =
       RefineOnBearings(d, t_r, times, std::move(epochs), rays, best->alignment, x_r, bias_information,
-                       &window->mismatched_tracks);
+                       window);
   if (!refined) {
     *why = "the Gauss-Newton refinement on the " + std::to_string(best->used) +
            " pixels of the stereo alignment's window did not converge to a gravity within 20% of g";

@@ -32,6 +32,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "inertial_alignment.h"
@@ -42,12 +43,16 @@
 
 namespace obslam::internal {
 
-// The pixels the alignment took: those up to `until`, of which the tracks
-// step 2 left out as mismatches.
+// The window the alignment took: the pixels up to `until`, of which those of
+// `start_tracks` are in the start; not the tracks step 2 left out as
+// mismatches, nor those that do not triangulate in the window (one view, or
+// too little parallax in it), nor pixels outside the lens model.
 struct PixelWindow {
   int pixels = 0;
   TimeNs until = 0;
+  std::set<int> start_tracks;
   int mismatched_tracks = 0;
+  int untriangulated_tracks = 0;
 };
 
 // The alignment at r = the time of pixel observation `first`, from the

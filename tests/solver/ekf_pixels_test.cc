@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -255,6 +256,47 @@ TEST(EkfPixels, TheAlignmentLeavesMismatchedTracksOut) {
   }
   EXPECT_GT(left_out, 0);
   EXPECT_LE(left_out_clean, 1);  // 0.1% of clean tracks fail the test
+}
+
+TEST(EkfPixels, TheWindowsPixelsOfTracksTheStartLeavesOutAreCountedApart) {
+  // A track with a single pixel in the window (it begins at the window's
+  // last epoch, in one camera) has no ray to triangulate with there, and a
+  // far one too little parallax: the start leaves them out, and their window
+  // pixels, in neither the start nor an update, are counted apart and
+  // warned of. Every pixel is counted once.
+  int single_pixel_tracks = 0, left_out = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Dataset d = SwerveFromWidePrior(/*stereo=*/true, seed, 6.0);
+    EkfOptions o;
+    o.alignment = StartAlignment::kOn;
+    const EkfResult r = RunEkf(d, o).value();
+    ASSERT_TRUE(r.alignment.has_value()) << seed;
+    const TimeNs window_end = d.imu.front().t_ns + FromSeconds(r.alignment->window_s) + 1000;
+    std::map<int, int> in_window;  // track -> pixels
+    int pixels = 0;
+    for (const PixelObservation& p : d.pixel_observations) {
+      if (p.t_ns > window_end) continue;
+      ++in_window[p.track_id];
+      ++pixels;
+    }
+    int single = 0;
+    for (const auto& [track, n] : in_window) single += n == 1 ? 1 : 0;
+    single_pixel_tracks += single;
+    left_out += r.alignment->left_out;
+    EXPECT_EQ(r.alignment->observations + r.alignment->left_out, pixels) << seed;
+    EXPECT_GE(r.alignment->untriangulated_tracks, single) << seed;
+    EXPECT_GE(r.alignment->left_out, single) << seed;
+    EXPECT_LT(r.alignment->left_out, pixels / 4) << seed;  // most are in the start
+    EXPECT_EQ(r.alignment->observations + r.alignment->left_out + r.observations + r.skipped + r.dropped,
+              static_cast<int>(d.pixel_observations.size()))
+        << seed;
+    const bool warned = std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) {
+      return w.find("pixels of the alignment's window are in neither the start nor an update") != std::string::npos;
+    });
+    EXPECT_EQ(warned, r.alignment->left_out > 0) << seed;
+  }
+  EXPECT_GT(single_pixel_tracks, 0);
+  EXPECT_GT(left_out, single_pixel_tracks);
 }
 
 TEST(EkfPixels, WithBiasesEstimatedTheAlignedStartIsConsistentAndStartsTheBiasesAtItsEstimate) {

@@ -47,9 +47,16 @@ struct EkfResult {
   // Set when the start was aligned (ekf_options.h's StartAlignment).
   struct Alignment {
     double window_s = 0.0;  // from the first IMU sample to the window's last epoch
-    int observations = 0;       // in the window: in the start, not updates
+    int observations = 0;       // in the window and in the start: not updates
     double tilt_sigma_deg = 0.0;  // of the aligned start, largest of roll and pitch
-    int mismatched_tracks = 0;    // pixel tracks of the window the alignment left out
+    // Pixel tracks of the window that are not in the start: those the
+    // alignment left out as mismatches, those that do not triangulate in the
+    // window (one view, or too little parallax in it), and the window's
+    // pixels of them and outside the lens model, which are in neither the
+    // start nor an update.
+    int mismatched_tracks = 0;
+    int untriangulated_tracks = 0;
+    int left_out = 0;
   };
   std::optional<Alignment> alignment;
   double nis_sum = 0.0;
