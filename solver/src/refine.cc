@@ -199,8 +199,8 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
   *changed = false;
   if (!Pixels(dataset) || !r->solve.converged) return Status::Ok();
   const SmootherProblem& solved = *r->problem;
-  int triangulated = 0;  // by the solution
-  {
+  int triangulated = solved.num_landmarks();  // by the solution
+  if (solved.untriangulated_tracks() > 0) {
     StatusOr<std::unique_ptr<SmootherProblem>> all = SmootherProblem::Build(dataset, options.smoother, &solved);
     if (!all.ok()) return all.status();
     triangulated = all.value()->num_landmarks();
