@@ -321,7 +321,7 @@ StatusOr<EkfResult> RunEkf(const Dataset& dataset, const EkfOptions& options, co
                            std::to_string(r.alignment->untriangulated_tracks) +
                            " tracks that do not triangulate in it (one view, or too little parallax there) and of the " +
                            std::to_string(r.alignment->mismatched_tracks) +
-                           " mismatched tracks, and any outside the lens model");
+                           " mismatched tracks");
     }
     if (r.alignment->mismatched_tracks > 0) {
       r.warnings.push_back("the start's alignment left out " + std::to_string(r.alignment->mismatched_tracks) +

@@ -43,7 +43,7 @@ struct FilterStart {
   std::optional<ImuBiases> biases;
   Eigen::MatrixXd P0;
   TimeNs window_end = 0;  // the observations up to here are in the start
-  int observations = 0;   // the alignment used (all of the window's)
+  int observations = 0;   // relative positions: the window's; pixels: all up to window_end
   // Pixel tracks: those whose pixels up to window_end are in the start, and
   // those of the others that the alignment left out as mismatches or could
   // not triangulate.

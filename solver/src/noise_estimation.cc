@@ -105,6 +105,10 @@ Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, Ref
                    RoundText(fit, step, x).c_str());
     }
     ++r->noise_rounds;
+    // The build from the solution triangulates every track from it, so a few
+    // may join or leave (EuRoC V1_02 stereo: a handful of its 2,900). The
+    // secant goes on across them: each round's fit decides at its own
+    // problem, and restarting cost a round there (4 s).
     if (!SolveAgain(std::move(again).value(), options, "with the estimated noise", r)) {
       search_ = before;
       break;

@@ -149,8 +149,9 @@ RayRow RowOf(const WindowRay& ray, const WindowDeltas& epoch, const Eigen::Vecto
 // with Huber's weight at kHuberWhitened (iteratively reweighted). After it
 // converges, tracks whose sum e^T C^-1 e (RowOf) exceeds the 99.9% point of
 // chi-square(2n - 3) over their n rays (mismatches) are left out and it runs
-// again, up to kMismatchRounds times; `window` gets how many, how many do
-// not triangulate at the solution, and the tracks that are in it. With
+// again, up to kMismatchRounds times. `window` gets the tracks whose rays
+// gave the solution, and how many of the others were left out as mismatches
+// or did not triangulate at the iterate. With
 // `bias_information`, the biases'
 // corrections are unknowns too, with that prior information, and the deltas
 // (`epochs`, at `times`, from step 1 at the initial biases) are integrated
@@ -189,14 +190,17 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const Dataset& dataset, Ti
   std::optional<TiltVelocityAlignment> aligned = start;
   correct(*aligned);
   std::set<int> mismatched;
+  std::set<int> fed;  // the tracks whose rays gave `aligned`
   for (int round = 0; round < kMismatchRounds && aligned; ++round) {
     for (int iteration = 0; iteration < kGaussNewtonIterations && aligned; ++iteration) {
       TiltVelocityLeastSquares gn;
       if (bias_information) gn.SetBiasPrior(*bias_information);
+      std::set<int> feeding;
       for (const auto& [track, track_rays] : by_track) {
         if (mismatched.count(track) > 0) continue;
         const std::optional<Eigen::Vector3d> m_r = triangulate(track_rays, *aligned);
         if (!m_r) continue;
+        feeding.insert(track);
         for (const WindowRay* ray : track_rays) {
           const RayRow row = RowOf(*ray, epochs[ray->epoch], *m_r, *aligned);
           // Huber's weight on the whitened residual, so that mismatches do
@@ -209,6 +213,7 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const Dataset& dataset, Ti
       const Eigen::Vector3d b_before = aligned->ab.tail<3>().normalized();
       aligned = gn.Solve(x_r, gravity);
       if (!aligned) break;
+      fed = std::move(feeding);
       correct(*aligned);
       if ((aligned->ab.tail<3>().normalized() - b_before).norm() < kSettledTiltRad) break;
     }
@@ -230,17 +235,12 @@ std::optional<TiltVelocityAlignment> RefineOnBearings(const Dataset& dataset, Ti
     }
     if (!more) break;
   }
-  window->mismatched_tracks = static_cast<int>(mismatched.size());
-  if (aligned) {
-    for (const auto& [track, track_rays] : by_track) {
-      if (mismatched.count(track) > 0) continue;
-      if (triangulate(track_rays, *aligned)) {
-        window->start_tracks.insert(track);
-      } else {
-        ++window->untriangulated_tracks;
-      }
-    }
+  if (!aligned) return std::nullopt;
+  for (const auto& [track, track_rays] : by_track) {
+    if (fed.count(track) > 0) continue;
+    ++(mismatched.count(track) > 0 ? window->mismatched_tracks : window->untriangulated_tracks);
   }
+  window->start_tracks = std::move(fed);
   return aligned;
 }
 

@@ -46,7 +46,7 @@ namespace obslam::internal {
 // The window the alignment took: the pixels up to `until`, of which those of
 // `start_tracks` are in the start; not the tracks step 2 left out as
 // mismatches, nor those that do not triangulate in the window (one view, or
-// too little parallax in it), nor pixels outside the lens model.
+// too little parallax in it).
 struct PixelWindow {
   int pixels = 0;
   TimeNs until = 0;

@@ -187,27 +187,49 @@ constexpr double kMaxOutlierShare = 0.5;
 // problem. Outliers pull the first solution, and with it the residuals of
 // good tracks near them, so the tracks are judged again at each new solution
 // (all of them, triangulated anew from it), up to kOutlierRounds times, until
-// the set no longer changes (EuRoC V1_02 stereo with 5% of its tracks
-// displaced: 166 of 172 rejected, RMSE 3.8 cm against 3.6 cm without them;
-// README). The noise rounds before this rebuild from their solutions too,
-// which triangulates the new tracks as well; without noise rounds this is
-// where they join. Returns in *changed whether it solved again.
+// neither the outliers nor the tracks change (EuRoC V1_02 stereo with 5% of
+// its tracks displaced: 166 of 172 rejected, RMSE 3.8 cm against 3.6 cm
+// without them; README). When more than kMaxOutlierShare of the tracks fail
+// at the first solution, no round rejects any. The noise rounds before this
+// rebuild from their solutions too, which triangulates the new tracks as
+// well; without noise rounds this is where they join. Returns in *changed
+// whether it solved again.
 constexpr int kOutlierRounds = 3;
+
+// The landmark ids of p's tracks.
+std::set<int> TrackIds(const SmootherProblem& p) {
+  std::set<int> ids;
+  for (int l = 0; l < p.num_landmarks(); ++l) ids.insert(p.landmark_id(l));
+  return ids;
+}
+
+// How many tracks of `all` (built from r's solution with every track) r's
+// problem does not hold and are not `rejected`.
+int JoiningTracks(const SmootherProblem& all, const RefineResult& r, const std::set<int>& rejected) {
+  const std::set<int> held = TrackIds(*r.problem);
+  int joining = 0;
+  for (int l = 0; l < all.num_landmarks(); ++l) {
+    const int id = all.landmark_id(l);
+    joining += held.count(id) == 0 && rejected.count(id) == 0 ? 1 : 0;
+  }
+  return joining;
+}
 
 Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, internal::NoiseEstimation* noise,
                          RefineResult* r, bool* changed) {
   *changed = false;
   if (!Pixels(dataset) || !r->solve.converged) return Status::Ok();
-  const SmootherProblem& solved = *r->problem;
-  int triangulated = solved.num_landmarks();  // by the solution
-  if (solved.untriangulated_tracks() > 0) {
-    StatusOr<std::unique_ptr<SmootherProblem>> all = SmootherProblem::Build(dataset, options.smoother, &solved);
-    if (!all.ok()) return all.status();
-    triangulated = all.value()->num_landmarks();
+  std::unique_ptr<SmootherProblem> all;  // every track, triangulated from the current solution
+  int joining = 0;
+  if (r->problem->untriangulated_tracks() > 0) {
+    StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(dataset, options.smoother, r->problem.get());
+    if (!built.ok()) return built.status();
+    all = std::move(built).value();
+    joining = JoiningTracks(*all, *r, {});
   }
-  const bool more_tracks = triangulated > solved.num_landmarks();
+  bool judge = options.reject_outlier_tracks;
   TrackTest first;
-  if (options.reject_outlier_tracks) first = OutlierTracks(solved);
+  if (judge) first = OutlierTracks(*r->problem);
   if (first.outliers.size() > kMaxOutlierShare * first.tracks) {
     char text[320];
     std::snprintf(text, sizeof(text),
@@ -216,30 +238,37 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
                   first.outliers.size(), first.tracks, first.chi_square_per_dof, dataset.config.camera.pixel_noise);
     r->solve.warnings.push_back(text);
     first.outliers.clear();
+    judge = false;  // the noise, not the tracks: no round rejects any
   }
-  if (first.outliers.empty() && !more_tracks) return Status::Ok();
-  if (options.smoother.progress && more_tracks) {
-    std::fprintf(stderr, "refine: %d of %d tracks triangulated from the initial trajectory, %d from the solution%s\n",
-                 solved.num_landmarks(), solved.num_landmarks() + solved.untriangulated_tracks(), triangulated,
-                 first.outliers.empty() ? "; solving again" : "");
+  if (first.outliers.empty() && joining == 0) return Status::Ok();
+  if (options.smoother.progress && joining > 0) {
+    std::fprintf(stderr, "refine: %d more tracks triangulate from the solution (the problem holds %d)%s\n", joining,
+                 r->problem->num_landmarks(), first.outliers.empty() ? "; solving again" : "");
   }
   std::set<int> outliers = first.outliers;
   std::set<int> rejected;
   std::size_t rejected_pixels = 0;
-  for (int round = 0; round < kOutlierRounds && (round == 0 || outliers != rejected); ++round) {
+  for (int round = 0; round < kOutlierRounds && (outliers != rejected || joining > 0); ++round) {
     Dataset kept = dataset;
     kept.pixel_observations.erase(
         std::remove_if(kept.pixel_observations.begin(), kept.pixel_observations.end(),
                        [&](const PixelObservation& o) { return outliers.count(o.track_id) > 0; }),
         kept.pixel_observations.end());
     noise->DropInformation();  // not at the next solution; its memory is the build's and the solve's
-    StatusOr<std::unique_ptr<SmootherProblem>> again = SmootherProblem::Build(kept, options.smoother, r->problem.get());
-    if (!again.ok()) {
-      // Some keyframe saw only outlier tracks: keep the solution as it is.
-      r->solve.warnings.push_back(std::to_string(outliers.size()) +
-                                  " pixel tracks are outliers (chi-square above its 99.9% point) but stay in: " +
-                                  again.status().message());
-      break;
+    std::unique_ptr<SmootherProblem> again;
+    if (outliers.empty() && all) {
+      again = std::move(all);  // the same build
+    } else {
+      all.reset();
+      StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(kept, options.smoother, r->problem.get());
+      if (!built.ok()) {
+        // Some keyframe saw only outlier tracks: keep the solution as it is.
+        r->solve.warnings.push_back(std::to_string(outliers.size()) +
+                                    " pixel tracks are outliers (chi-square above its 99.9% point) but stay in: " +
+                                    built.status().message());
+        break;
+      }
+      again = std::move(built).value();
     }
     if (options.smoother.progress && !outliers.empty()) {
       std::fprintf(stderr, "refine: %zu tracks judged outliers (%zu pixels); solving without them\n",
@@ -247,19 +276,23 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
     }
     const std::string why = outliers.empty() ? "with the tracks triangulated from the solution"
                                              : "without " + std::to_string(outliers.size()) + " outlier tracks";
-    if (!SolveAgain(std::move(again).value(), options, why, r)) break;
+    if (!SolveAgain(std::move(again), options, why, r)) break;
     *changed = true;
     rejected = outliers;
     rejected_pixels = dataset.pixel_observations.size() - kept.pixel_observations.size();
-    if (!options.reject_outlier_tracks) break;
-    StatusOr<std::unique_ptr<SmootherProblem>> all = SmootherProblem::Build(dataset, options.smoother, r->problem.get());
-    if (!all.ok()) break;
-    outliers = OutlierTracks(*all.value()).outliers;
-    if (round + 1 == kOutlierRounds && outliers != rejected) {
-      r->solve.warnings.push_back("the outlier tracks had not settled after " + std::to_string(kOutlierRounds) +
+    joining = 0;
+    if (!judge && r->problem->untriangulated_tracks() == 0) break;
+    StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(dataset, options.smoother, r->problem.get());
+    if (!built.ok()) break;
+    all = std::move(built).value();
+    joining = JoiningTracks(*all, *r, rejected);
+    if (judge) outliers = OutlierTracks(*all).outliers;
+    if (round + 1 == kOutlierRounds && (outliers != rejected || joining > 0)) {
+      r->solve.warnings.push_back("the pixel tracks had not settled after " + std::to_string(kOutlierRounds) +
                                   " rounds: " + std::to_string(outliers.size()) +
-                                  " fail the test at the final solution, " + std::to_string(rejected.size()) +
-                                  " are rejected");
+                                  " fail the outlier test at the final solution, " + std::to_string(rejected.size()) +
+                                  " are rejected, " + std::to_string(joining) +
+                                  " more triangulate from it and are left out");
     }
   }
   if (rejected.empty()) return Status::Ok();

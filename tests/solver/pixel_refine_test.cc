@@ -173,6 +173,30 @@ TEST(PixelRefine, TracksTheInitialTrajectoryCannotTriangulateJoinFromTheSolution
     for (int l = 0; l < again->num_landmarks(); ++l) left_out += held.count(again->landmark_id(l)) == 0 ? 1 : 0;
     EXPECT_EQ(left_out, 0) << "stated noise, no rejection: " << stated_noise_no_rejection;
   }
+  // With a pixel noise stated 5 times too small, most tracks fail the outlier
+  // test: no round rejects any, while the tracks still join.
+  Dataset understated = d;
+  understated.config.camera.pixel_noise = 0.2;
+  RefineOptions options;
+  options.smoother.progress = false;
+  options.covariance = false;
+  options.smoother.initialization = SmootherInitialization::kNone;
+  options.noise_model = NoiseModel::kStated;
+  StatusOr<RefineResult> r = Refine(understated, options);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_TRUE(r.value().solve.converged);
+  EXPECT_TRUE(r.value().rejected_track_ids.empty());
+  const auto& w = r.value().warnings;
+  EXPECT_TRUE(std::any_of(w.begin(), w.end(), [](const std::string& m) {
+    return m.find("looks too small for these residuals; none rejected") != std::string::npos;
+  }));
+  // Nor does any later round judge them (which would contradict that warning).
+  EXPECT_FALSE(std::any_of(w.begin(), w.end(), [](const std::string& m) {
+    return m.find("rejected as outliers") != std::string::npos || m.find("but stay in") != std::string::npos;
+  }));
+  const SmootherProblem& solved = *r.value().problem;
+  const std::unique_ptr<SmootherProblem> again = SmootherProblem::Build(understated, options.smoother, &solved).value();
+  EXPECT_EQ(again->num_landmarks(), solved.num_landmarks());
 }
 
 // Pixels noisier than dataset.yaml says fail the outlier test nearly all:

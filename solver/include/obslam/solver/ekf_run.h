@@ -52,8 +52,7 @@ struct EkfResult {
     // Pixel tracks of the window that are not in the start: those the
     // alignment left out as mismatches, those that do not triangulate in the
     // window (one view, or too little parallax in it), and the window's
-    // pixels of them and outside the lens model, which are in neither the
-    // start nor an update.
+    // pixels of them, which are in neither the start nor an update.
     int mismatched_tracks = 0;
     int untriangulated_tracks = 0;
     int left_out = 0;
