@@ -134,21 +134,24 @@ TEST(PixelRefine, OutlierTracksAreRejectedAfterConvergence) {
   EXPECT_LT(rejected.mean_position_nees, 16.3);
 }
 
+// The monocular swerving flight from a prior draw of 10 cm/s and 3 deg: its
+// strapdown INS drifts metres in the 12 s.
+Dataset WidePriorMonocularSwerve() {
+  std::string yaml = evaluation::SwervePixelScenarioYaml(false);
+  const std::string prior = "velocity_var: 1.0e-4, attitude_var: 1.0e-4";
+  yaml.replace(yaml.find(prior), prior.size(), "velocity_var: 1.0e-2, attitude_var: 3.0e-3");
+  SimulationOptions sim;
+  sim.seed = 3;
+  return SimulateDataset(LoadScenarioFromString(yaml, "pixels.yaml").value(), sim).value().dataset;
+}
+
 // Tracks the initial trajectory cannot triangulate (a prior draw's strapdown
 // INS drifts: they fall behind a camera or below the parallax threshold) are
 // triangulated from the solution and solved with: the final problem holds
 // every track that a build from its own solution triangulates, whether or not
 // noise rounds or outlier rejection rebuild the problem on the way.
 TEST(PixelRefine, TracksTheInitialTrajectoryCannotTriangulateJoinFromTheSolution) {
-  // A prior of 10 cm/s and 3 deg: the INS drifts metres in the 12 s.
-  std::string yaml = evaluation::SwervePixelScenarioYaml(false);
-  const std::string prior = "velocity_var: 1.0e-4, attitude_var: 1.0e-4";
-  ASSERT_NE(yaml.find(prior), std::string::npos);
-  yaml.replace(yaml.find(prior), prior.size(), "velocity_var: 1.0e-2, attitude_var: 3.0e-3");
-  const obslam::Scenario s = LoadScenarioFromString(yaml, "pixels.yaml").value();
-  SimulationOptions sim;
-  sim.seed = 3;
-  const Dataset d = SimulateDataset(s, sim).value().dataset;
+  const Dataset d = WidePriorMonocularSwerve();
   for (const bool stated_noise_no_rejection : {true, false}) {
     RefineOptions options;
     options.smoother.progress = false;
@@ -173,34 +176,23 @@ TEST(PixelRefine, TracksTheInitialTrajectoryCannotTriangulateJoinFromTheSolution
     for (int l = 0; l < again->num_landmarks(); ++l) left_out += held.count(again->landmark_id(l)) == 0 ? 1 : 0;
     EXPECT_EQ(left_out, 0) << "stated noise, no rejection: " << stated_noise_no_rejection;
   }
-  // With a pixel noise stated 5 times too small, most tracks fail the outlier
-  // test: no round rejects any, while the tracks still join.
-  Dataset understated = d;
-  understated.config.camera.pixel_noise = 0.2;
-  RefineOptions options;
-  options.smoother.progress = false;
-  options.covariance = false;
-  options.smoother.initialization = SmootherInitialization::kNone;
-  options.noise_model = NoiseModel::kStated;
-  StatusOr<RefineResult> r = Refine(understated, options);
-  ASSERT_TRUE(r.ok()) << r.status().message();
-  ASSERT_TRUE(r.value().solve.converged);
-  EXPECT_TRUE(r.value().rejected_track_ids.empty());
-  const auto& w = r.value().warnings;
-  EXPECT_TRUE(std::any_of(w.begin(), w.end(), [](const std::string& m) {
-    return m.find("looks too small for these residuals; none rejected") != std::string::npos;
-  }));
-  // Nor does any later round judge them (which would contradict that warning).
-  EXPECT_FALSE(std::any_of(w.begin(), w.end(), [](const std::string& m) {
-    return m.find("rejected as outliers") != std::string::npos || m.find("but stay in") != std::string::npos;
-  }));
-  const SmootherProblem& solved = *r.value().problem;
-  const std::unique_ptr<SmootherProblem> again = SmootherProblem::Build(understated, options.smoother, &solved).value();
-  EXPECT_EQ(again->num_landmarks(), solved.num_landmarks());
 }
 
 // Pixels noisier than dataset.yaml says fail the outlier test nearly all:
-// that is the noise model, not the tracks, and nothing is rejected.
+// that is the noise model, not the tracks, and nothing is rejected, in no
+// round (a later one would contradict the warning).
+void ExpectNothingRejectedAndSaid(const RefineResult& r) {
+  ASSERT_TRUE(r.solve.converged);
+  EXPECT_TRUE(r.rejected_track_ids.empty());
+  const auto& w = r.warnings;
+  EXPECT_TRUE(std::any_of(w.begin(), w.end(), [](const std::string& m) {
+    return m.find("looks too small for these residuals; none rejected") != std::string::npos;
+  }));
+  EXPECT_FALSE(std::any_of(w.begin(), w.end(), [](const std::string& m) {
+    return m.find("rejected as outliers") != std::string::npos || m.find("but stay in") != std::string::npos;
+  }));
+}
+
 TEST(PixelRefine, AnUnderstatedPixelNoiseRejectsNothingAndSaysSo) {
   const obslam::Scenario s = LoadScenarioFromString(evaluation::SwervePixelScenarioYaml(true), "pixels.yaml").value();
   SimulationOptions sim;
@@ -213,12 +205,28 @@ TEST(PixelRefine, AnUnderstatedPixelNoiseRejectsNothingAndSaysSo) {
   options.covariance = false;
   StatusOr<RefineResult> r = Refine(d, options);
   ASSERT_TRUE(r.ok()) << r.status().message();
-  ASSERT_TRUE(r.value().solve.converged);
-  EXPECT_TRUE(r.value().rejected_track_ids.empty());
-  const auto& w = r.value().warnings;
-  EXPECT_TRUE(std::any_of(w.begin(), w.end(), [](const std::string& m) {
-    return m.find("looks too small for these residuals; none rejected") != std::string::npos;
-  }));
+  ExpectNothingRejectedAndSaid(r.value());
+}
+
+// The same while tracks join from the solution (TracksTheInitialTrajectory...'s
+// flight, from the INS as it is, with the stated noise), which solves again:
+// no round rejects any then either, and the tracks still join.
+TEST(PixelRefine, AnUnderstatedPixelNoiseRejectsNothingWhileTracksJoin) {
+  Dataset d = WidePriorMonocularSwerve();
+  d.config.camera.pixel_noise = 0.2;
+  RefineOptions options;
+  options.smoother.progress = false;
+  options.covariance = false;
+  options.smoother.initialization = SmootherInitialization::kNone;
+  options.noise_model = NoiseModel::kStated;
+  const std::unique_ptr<SmootherProblem> initial = SmootherProblem::Build(d, options.smoother).value();
+  StatusOr<RefineResult> r = Refine(d, options);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ExpectNothingRejectedAndSaid(r.value());
+  const SmootherProblem& solved = *r.value().problem;
+  EXPECT_GT(solved.num_landmarks(), initial->num_landmarks());
+  const std::unique_ptr<SmootherProblem> again = SmootherProblem::Build(d, options.smoother, &solved).value();
+  EXPECT_EQ(again->num_landmarks(), solved.num_landmarks());
 }
 
 }  // namespace
