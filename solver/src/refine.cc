@@ -196,6 +196,16 @@ constexpr double kMaxOutlierShare = 0.5;
 // whether it solved again.
 constexpr int kOutlierRounds = 3;
 
+// The dataset without the pixels of `tracks`.
+Dataset WithoutTracks(const Dataset& dataset, const std::set<int>& tracks) {
+  Dataset kept = dataset;
+  std::vector<PixelObservation>& pixels = kept.pixel_observations;
+  pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
+                              [&](const PixelObservation& o) { return tracks.count(o.track_id) > 0; }),
+               pixels.end());
+  return kept;
+}
+
 // The landmark ids of p's tracks.
 std::set<int> TrackIds(const SmootherProblem& p) {
   std::set<int> ids;
@@ -249,17 +259,15 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
   std::set<int> rejected;
   std::size_t rejected_pixels = 0;
   for (int round = 0; round < kOutlierRounds && (outliers != rejected || joining > 0); ++round) {
-    Dataset kept = dataset;
-    kept.pixel_observations.erase(
-        std::remove_if(kept.pixel_observations.begin(), kept.pixel_observations.end(),
-                       [&](const PixelObservation& o) { return outliers.count(o.track_id) > 0; }),
-        kept.pixel_observations.end());
     noise->DropInformation();  // not at the next solution; its memory is the build's and the solve's
+    std::size_t without = 0;  // pixels of the outliers
     std::unique_ptr<SmootherProblem> again;
     if (outliers.empty() && all) {
       again = std::move(all);  // the same build
     } else {
       all.reset();
+      const Dataset kept = WithoutTracks(dataset, outliers);
+      without = dataset.pixel_observations.size() - kept.pixel_observations.size();
       StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(kept, options.smoother, r->problem.get());
       if (!built.ok()) {
         // Some keyframe saw only outlier tracks: keep the solution as it is.
@@ -272,14 +280,14 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
     }
     if (options.smoother.progress && !outliers.empty()) {
       std::fprintf(stderr, "refine: %zu tracks judged outliers (%zu pixels); solving without them\n",
-                   outliers.size(), dataset.pixel_observations.size() - kept.pixel_observations.size());
+                   outliers.size(), without);
     }
     const std::string why = outliers.empty() ? "with the tracks triangulated from the solution"
                                              : "without " + std::to_string(outliers.size()) + " outlier tracks";
     if (!SolveAgain(std::move(again), options, why, r)) break;
     *changed = true;
     rejected = outliers;
-    rejected_pixels = dataset.pixel_observations.size() - kept.pixel_observations.size();
+    rejected_pixels = without;
     joining = 0;
     if (!judge && r->problem->untriangulated_tracks() == 0) break;
     StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(dataset, options.smoother, r->problem.get());
@@ -439,11 +447,7 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   bool tracks_changed = false;
   if (Status s = SettlePixelTracks(weighted, rounds, &noise, &r, &tracks_changed); !s.ok()) return s;
   if (estimate_noise && tracks_changed) {
-    const std::set<int> rejected(r.rejected_track_ids.begin(), r.rejected_track_ids.end());
-    std::vector<PixelObservation>& pixels = weighted.pixel_observations;
-    pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
-                                [&](const PixelObservation& o) { return rejected.count(o.track_id) > 0; }),
-                 pixels.end());
+    weighted = WithoutTracks(weighted, {r.rejected_track_ids.begin(), r.rejected_track_ids.end()});
     noise.Restart();
     if (Status s = noise.Run(rounds, &weighted, &r); !s.ok()) return s;
   }

@@ -54,20 +54,14 @@ TEST(AlignmentUnknownsAtR, TheJacobianMatchesCentralDifferences) {
 
   const AlignmentUnknowns f = AlignmentUnknownsAtR(x, to_r, db, g_n);
   // x (+) dx = (p + dp, v + dv, Exp(-psi) C), db additively.
-  const auto at = [&](const Eigen::Matrix<double, 15, 1>& dz) {
+  const auto at = [&](const Eigen::VectorXd& dz) -> Eigen::VectorXd {
     NavState y = x;
     y.p_n += dz.segment<3>(0);
     y.v_n += dz.segment<3>(3);
     y.C_nb = Exp(-Eigen::Vector3d(dz.segment<3>(6))) * x.C_nb;
     return AlignmentUnknownsAtR(y, to_r, db + dz.tail<6>(), g_n).ab;
   };
-  Eigen::Matrix<double, 6, 15> numeric;
-  const double h = 1e-6;
-  for (int i = 0; i < 15; ++i) {
-    Eigen::Matrix<double, 15, 1> dz = Eigen::Matrix<double, 15, 1>::Zero();
-    dz[i] = h;
-    numeric.col(i) = (at(dz) - at(-dz)) / (2.0 * h);
-  }
+  const Eigen::MatrixXd numeric = testing::NumericJacobian(at, Eigen::VectorXd::Zero(15));
   EXPECT_TRUE(testing::MatricesNear(f.J, numeric, 1e-6)) << "analytic\n" << f.J << "\nnumeric\n" << numeric;
   // The body velocity and gravity at r, C_r^T v_r and C_r^T g_n.
   const ImuDeltas d = to_r.Corrected(db);
@@ -130,21 +124,12 @@ TEST(FuseWithPrior, TheStartsCovarianceWithTheBiasesIsTheEstimatorsResponseToIts
   ASSERT_EQ(information.rows(), 15);
   EXPECT_LT(at_truth.norm(), 1e-12) << "consistent inputs: the start is the truth";
 
-  const double h = 1e-6;
-  Eigen::Matrix<double, 15, 12> S_a;
-  for (int i = 0; i < 12; ++i) {
-    Eigen::Matrix<double, 12, 1> e = Eigen::Matrix<double, 12, 1>::Zero();
-    e[i] = h;
-    S_a.col(i) = (fuse(e, Eigen::Matrix<double, 9, 1>::Zero(), nullptr) -
-                  fuse(-e, Eigen::Matrix<double, 9, 1>::Zero(), nullptr)) / (2.0 * h);
-  }
-  Eigen::Matrix<double, 15, 9> S_p;
-  for (int i = 0; i < 9; ++i) {
-    Eigen::Matrix<double, 9, 1> e = Eigen::Matrix<double, 9, 1>::Zero();
-    e[i] = h;
-    S_p.col(i) = (fuse(Eigen::Matrix<double, 12, 1>::Zero(), e, nullptr) -
-                  fuse(Eigen::Matrix<double, 12, 1>::Zero(), -e, nullptr)) / (2.0 * h);
-  }
+  const Eigen::MatrixXd S_a = testing::NumericJacobian(
+      [&](const Eigen::VectorXd& e) -> Eigen::VectorXd { return fuse(e, Eigen::Matrix<double, 9, 1>::Zero(), nullptr); },
+      Eigen::VectorXd::Zero(12));
+  const Eigen::MatrixXd S_p = testing::NumericJacobian(
+      [&](const Eigen::VectorXd& e) -> Eigen::VectorXd { return fuse(Eigen::Matrix<double, 12, 1>::Zero(), e, nullptr); },
+      Eigen::VectorXd::Zero(9));
   const Eigen::MatrixXd response_covariance =
       S_a * aligned.information.inverse() * S_a.transpose() + S_p * P0 * S_p.transpose();
   const Eigen::MatrixXd covariance = information.inverse();
