@@ -16,7 +16,6 @@
 #include "obslam/evaluation/benchmark_utils.h"
 #include "obslam/core/observation_schedule.h"
 #include "obslam/diagnostics/observability_analysis.h"
-#include "obslam/diagnostics/subspace.h"
 
 DEFINE_int32(runs, 5, "timed runs (the median is reported)");
 DEFINE_double(duration_s, 1000.0, "flight duration [s]");
@@ -82,7 +81,7 @@ void FastAgainstDense() {
       const SubspaceAnalysis& b = pwcs ? fast.pwcs : fast.time_varying;
       std::printf("  %-10.0f %-9d %-13s %-6d %-6d %-8.3f %-8.3f %.2e\n", duration, landmarks,
                   pwcs ? "PWCS" : "time-varying", a.rank.rank, b.rank.rank, t_dense, t_fast,
-                  MaxPrincipalAngle(a.rank.null_space, b.rank.null_space));
+                  MaxNullSpaceAngle(a.rank, b.rank));
     }
   }
   std::printf("  (t: whole analysis, both TOMs and the LOMs, median of 3)\n");

@@ -230,11 +230,12 @@ py::dict PyObservability(const std::optional<std::string>& scenario, const Datas
     report = Take(AnalyzeObservability(flight, options));
   }
   py::dict d = ToPython(ObservabilityJson(report));
-  // Orthonormal null-space bases, (columns, nullity): x0 = (dp, dv, psi), then dm per landmark.
-  d["time_varying_null_space"] = report.time_varying.rank.null_space;
-  if (report.has_pwcs) d["pwcs_null_space"] = report.pwcs.rank.null_space;
+  // Orthonormal null-space bases, (columns, nullity): x0 = (dp, dv, psi), then dm per landmark;
+  // the never-seen landmarks' axes last.
+  d["time_varying_null_space"] = report.time_varying.rank.NullBasis();
+  if (report.has_pwcs) d["pwcs_null_space"] = report.pwcs.rank.NullBasis();
   // With biases: x0 = (dp, dv, psi, db_a, db_g), then dm per landmark.
-  if (report.has_biases) d["with_biases_null_space"] = report.biased.rank.null_space;
+  if (report.has_biases) d["with_biases_null_space"] = report.biased.rank.NullBasis();
   return d;
 }
 

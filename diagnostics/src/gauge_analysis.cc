@@ -25,6 +25,9 @@ using internal::GaugeCoordinates;
 using internal::Multiply;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// The Jacobian's null bases hold their zero columns' axes (jacobian_null_space.h):
+// none is apart.
+const std::vector<int> kNoAxes;
 // |J_F n| below this (per metre, radian or m/s of the direction) is no
 // information: rounding of a factor that does not see n.
 constexpr double kNoInformation = 1e-12;
@@ -70,7 +73,7 @@ std::vector<int> HeldColumns(const SmootherProblem& p, const GaugeCoordinates& c
 // The named form of one direction: a dictionary entry or its components.
 std::string NameOf(const Eigen::VectorXd& w, const std::vector<GaugeDirection>& dictionary,
                    const NullSpaceColumns& columns, double angle_tolerance_rad) {
-  return DescribeNullSpace(dictionary, w.normalized(), columns, angle_tolerance_rad).Text();
+  return DescribeNullSpace(dictionary, w.normalized(), kNoAxes, columns, angle_tolerance_rad).Text();
 }
 
 // What the factors beyond the data and the held directions fix of the data
@@ -296,7 +299,7 @@ std::vector<GaugeEntry> FreeBiasAxisEntries(SmootherProblem* p, const GaugeCoord
     const Eigen::VectorXd x0 = g.x0;
     g.x0.resize(static_cast<Eigen::Index>(kept.size()));
     for (std::size_t i = 0; i < kept.size(); ++i) g.x0[static_cast<Eigen::Index>(i)] = x0[kept[i]];
-    const GaugeMembership m = Membership(g, N, columns, options.angle_tolerance_rad);
+    const GaugeMembership m = Membership(g, N, kNoAxes, columns, options.angle_tolerance_rad);
     if (m.free_dimensions == 0) continue;
     const double weak = g.unit == std::string("m/s^2") ? options.weak_accel_bias_mps2 : options.weak_gyro_bias_rad_s;
     entries.push_back(WholeProblemEntry(g.name, g.unit.c_str(), weak, m.directions.col(0), c, fixers, held));
@@ -333,7 +336,7 @@ std::vector<GaugeEntry> ClassifyGauges(const std::vector<GaugeDirection>& dictio
   std::vector<GaugeEntry> entries;
   Eigen::MatrixXd named(N_data.rows(), 0);  // the vehicle entries' data null directions so far
   for (const GaugeDirection& g : dictionary) {
-    const GaugeMembership in_data = Membership(g, N_data, columns, options.angle_tolerance_rad);
+    const GaugeMembership in_data = Membership(g, N_data, kNoAxes, columns, options.angle_tolerance_rad);
     if (!g.always_reported && in_data.free_dimensions == 0) continue;  // a determined landmark or velocity
     // A direction an earlier entry names (the velocity along v_0 that scale is).
     if (!g.is_landmark() && in_data.free_dimensions > 0) {
@@ -348,7 +351,7 @@ std::vector<GaugeEntry> ClassifyGauges(const std::vector<GaugeDirection>& dictio
     e.dimension = g.dimension();
     e.unit = g.unit;
     e.free_in_data = in_data.free_dimensions;
-    e.free_as_posed = Membership(g, posed.basis, columns, options.angle_tolerance_rad).free_dimensions;
+    e.free_as_posed = Membership(g, posed.basis, kNoAxes, columns, options.angle_tolerance_rad).free_dimensions;
     if (in_data.free_dimensions == 0) {
       e.status = GaugeStatus::kFixed;
       e.fixed_by = {kObservable};
@@ -358,7 +361,7 @@ std::vector<GaugeEntry> ClassifyGauges(const std::vector<GaugeDirection>& dictio
     }
     ClassifyFixers(in_data.directions, fixers, held, &e);
     const bool weak_as_posed =
-        Membership(g, posed.weak_basis, columns, options.angle_tolerance_rad).free_dimensions > 0;
+        Membership(g, posed.weak_basis, kNoAxes, columns, options.angle_tolerance_rad).free_dimensions > 0;
     if (e.free_as_posed > 0) {
       e.status = GaugeStatus::kFree;
       e.std = kInf;
@@ -409,8 +412,10 @@ StatusOr<GaugeReport> AnalyzeGauges(SmootherProblem* p, const GaugeOptions& opti
   }
   report.posed_seconds = Seconds(t_posed);
 
-  report.data_description = DescribeNullSpace(dictionary, report.data.basis, columns, options.angle_tolerance_rad);
-  report.posed_description = DescribeNullSpace(dictionary, report.posed.basis, columns, options.angle_tolerance_rad);
+  report.data_description =
+      DescribeNullSpace(dictionary, report.data.basis, kNoAxes, columns, options.angle_tolerance_rad);
+  report.posed_description =
+      DescribeNullSpace(dictionary, report.posed.basis, kNoAxes, columns, options.angle_tolerance_rad);
   report.gauges =
       ClassifyGauges(dictionary, columns, report.data.basis, report.posed, fixers, held, options);
   if (c.bearing_only) report.gauges.push_back(ScaleEntry(p, c, fixers, held, options));

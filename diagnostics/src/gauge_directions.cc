@@ -126,19 +126,47 @@ NullSpaceColumns NullSpaceColumns::Of(const StateLayout& layout) {
   return c;
 }
 
+namespace {
+
+// The null space's rows `rows` (of n): those rows of N, then a unit column
+// for each axis among them (the axes are ascending).
+struct GatheredRows {
+  Eigen::MatrixXd rows;
+  std::vector<int> axes;  // the axes in those rows, in the order of their columns
+};
+GatheredRows Gather(const Eigen::MatrixXd& null_space, const std::vector<int>& null_axes,
+                    const std::vector<int>& rows) {
+  GatheredRows g;
+  for (int r : rows) {
+    if (std::binary_search(null_axes.begin(), null_axes.end(), r)) g.axes.push_back(r);
+  }
+  g.rows = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows.size()),
+                                 null_space.cols() + static_cast<Eigen::Index>(g.axes.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    g.rows.row(r).head(null_space.cols()) = null_space.row(rows[i]);
+    const auto axis = std::find(g.axes.begin(), g.axes.end(), rows[i]);
+    if (axis != g.axes.end()) g.rows(r, null_space.cols() + (axis - g.axes.begin())) = 1.0;
+  }
+  return g;
+}
+
+}  // namespace
+
 GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& null_space,
-                           const NullSpaceColumns& columns, double angle_tolerance_rad) {
+                           const std::vector<int>& null_axes, const NullSpaceColumns& columns,
+                           double angle_tolerance_rad) {
   GaugeMembership m;
   const Eigen::Index n = null_space.rows();
   m.directions = Eigen::MatrixXd(n, 0);
-  if (null_space.cols() == 0) {
+  if (null_space.cols() == 0 && null_axes.empty()) {
     m.max_angle_rad = kHalfPi;
     return m;
   }
   if (gauge.is_landmark()) {
     // The landmark's own axes: sin^2 of the angles to N are the eigenvalues of
     // I - N_l N_l^T, N_l the landmark's three rows of N.
-    const Eigen::MatrixXd Nl = null_space.middleRows(gauge.offset, 3);
+    const Eigen::MatrixXd Nl = Gather(null_space, null_axes, {gauge.offset, gauge.offset + 1, gauge.offset + 2}).rows;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Eigen::Matrix3d::Identity() - Nl * Nl.transpose());
     const Eigen::Vector3d angles = eig.eigenvalues().cwiseMax(0.0).cwiseMin(1.0).cwiseSqrt().array().asin();
     m.max_angle_rad = angles.maxCoeff();
@@ -154,8 +182,8 @@ GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& n
   }
   const auto dim = static_cast<int>(columns.first_state.size());
   CHECK_EQ(dim, gauge.x0.size()) << gauge.name << ": a dictionary entry of another state layout";
-  Eigen::MatrixXd N0(dim, null_space.cols());
-  for (int i = 0; i < dim; ++i) N0.row(i) = null_space.row(columns.first_state[static_cast<std::size_t>(i)]);
+  const GatheredRows first = Gather(null_space, null_axes, columns.first_state);
+  const Eigen::MatrixXd& N0 = first.rows;
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(N0, Eigen::ComputeThinU | Eigen::ComputeThinV);
   Eigen::Index r = 0;
   while (r < svd.singularValues().size() && svd.singularValues()[r] > kTouchesFirstState) ++r;
@@ -167,7 +195,10 @@ GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& n
   m.free_dimensions = 1;
   const Eigen::VectorXd a = svd.matrixV().leftCols(r) *
                             (svd.singularValues().head(r).cwiseInverse().asDiagonal() * (U.transpose() * gauge.x0));
-  m.directions = null_space * a;
+  m.directions = null_space * a.head(null_space.cols());
+  for (std::size_t i = 0; i < first.axes.size(); ++i) {
+    m.directions(first.axes[i], 0) += a[null_space.cols() + static_cast<Eigen::Index>(i)];
+  }
   return m;
 }
 
@@ -211,11 +242,11 @@ std::string NullSpaceDescription::Text() const {
 }
 
 NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictionary,
-                                       const Eigen::MatrixXd& null_space, const NullSpaceColumns& columns,
-                                       double angle_tolerance_rad) {
+                                       const Eigen::MatrixXd& null_space, const std::vector<int>& null_axes,
+                                       const NullSpaceColumns& columns, double angle_tolerance_rad) {
   NullSpaceDescription description;
   const Eigen::Index n = null_space.rows();
-  if (null_space.cols() == 0) return description;
+  if (null_space.cols() == 0 && null_axes.empty()) return description;
   // Landmarks wholly in N (never observed, say) are explained by their own
   // coordinate axes: their rows leave the remainder exactly, so that the rest
   // is worked out on the other rows (few, where most landmarks are never seen).
@@ -223,7 +254,7 @@ NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictio
   std::vector<Eigen::VectorXd> explained;  // the other named directions
   Eigen::MatrixXd vehicle_explained(n, 0);  // (landmark entries' axes are disjoint from all others)
   for (const GaugeDirection& g : dictionary) {
-    const GaugeMembership m = Membership(g, null_space, columns, angle_tolerance_rad);
+    const GaugeMembership m = Membership(g, null_space, null_axes, columns, angle_tolerance_rad);
     if (m.free_dimensions == 0) continue;
     if (!g.is_landmark()) {
       if (!m.unobservable(g) || WithinSpan(m.directions, vehicle_explained, angle_tolerance_rad)) continue;
@@ -242,23 +273,31 @@ NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictio
     description.gauge_is_landmark.push_back(g.is_landmark());
   }
   // The part of N not spanned by the named directions (which lie in N), on
-  // the rows not explained whole.
+  // the rows not explained whole. The axes explain their own rows (a
+  // landmark's, whole); an axis not explained so is a remainder direction.
   std::vector<Eigen::Index> rows;
+  std::vector<int> remaining_axes;
   for (Eigen::Index r = 0; r < n; ++r) {
-    if (!row_explained[static_cast<std::size_t>(r)]) rows.push_back(r);
+    if (row_explained[static_cast<std::size_t>(r)]) continue;
+    rows.push_back(r);
+    if (std::binary_search(null_axes.begin(), null_axes.end(), r)) remaining_axes.push_back(static_cast<int>(r));
   }
   const auto restrict = [&rows](const Eigen::MatrixXd& X) {
     Eigen::MatrixXd Y(static_cast<Eigen::Index>(rows.size()), X.cols());
     for (std::size_t i = 0; i < rows.size(); ++i) Y.row(static_cast<Eigen::Index>(i)) = X.row(rows[i]);
     return Y;
   };
-  // The restricted rows span at most nullity - 3 (landmarks explained whole)
-  // dimensions: an orthonormal basis of their range from a random sketch
+  // The restricted rows of N span at most N's dimension less 3 per landmark
+  // it holds whole: an orthonormal basis of their range from a random sketch
   // (seeded: the same description every run) stands in for them.
-  const Eigen::MatrixXd restricted = restrict(null_space);
-  const Eigen::Index explained_whole =
-      static_cast<Eigen::Index>(std::count(row_explained.begin(), row_explained.end(), true));
-  const Eigen::Index sketch = std::min<Eigen::Index>(null_space.cols(), null_space.cols() - explained_whole + 8);
+  Eigen::Index explained_in_basis = 0;
+  for (Eigen::Index r = 0; r < n; ++r) {
+    if (row_explained[static_cast<std::size_t>(r)] &&
+        !std::binary_search(null_axes.begin(), null_axes.end(), static_cast<int>(r))) {
+      ++explained_in_basis;
+    }
+  }
+  const Eigen::Index sketch = std::min<Eigen::Index>(null_space.cols(), null_space.cols() - explained_in_basis + 8);
   Eigen::MatrixXd remainder;
   if (sketch < null_space.cols() && !rows.empty()) {
     std::mt19937 rng(1);
@@ -267,10 +306,19 @@ NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictio
     for (Eigen::Index j = 0; j < omega.cols(); ++j) {
       for (Eigen::Index i = 0; i < omega.rows(); ++i) omega(i, j) = normal(rng);
     }
-    const Eigen::BDCSVD<Eigen::MatrixXd> range(restricted * omega, Eigen::ComputeThinU);
+    const Eigen::BDCSVD<Eigen::MatrixXd> range(restrict(null_space * omega), Eigen::ComputeThinU);
     remainder = range.matrixU().leftCols(DecideRank(range.singularValues(), RankOptions{1e-9}).rank);
   } else {
-    remainder = restricted;
+    remainder = restrict(null_space);
+  }
+  if (!remaining_axes.empty()) {
+    const Eigen::Index at = remainder.cols();
+    remainder.conservativeResize(static_cast<Eigen::Index>(rows.size()), at + static_cast<Eigen::Index>(remaining_axes.size()));
+    remainder.rightCols(static_cast<Eigen::Index>(remaining_axes.size())).setZero();
+    for (std::size_t i = 0, r = 0; i < remaining_axes.size(); ++i) {
+      while (rows[r] != remaining_axes[i]) ++r;
+      remainder(static_cast<Eigen::Index>(r), at + static_cast<Eigen::Index>(i)) = 1.0;
+    }
   }
   if (!explained.empty() && !rows.empty()) {
     Eigen::MatrixXd E_all(n, static_cast<Eigen::Index>(explained.size()));

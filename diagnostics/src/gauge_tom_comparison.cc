@@ -89,7 +89,8 @@ void Compare(const Eigen::MatrixXd& jacobian, const NullSpectrum& jacobian_spect
   out->tom_weak = tom.weak;
   out->tom_columns = tom.columns;
   out->tom_gap = tom.gap;
-  out->max_principal_angle_rad = MaxPrincipalAngle(jacobian, tom.null_space);
+  // (The Jacobian's basis holds its zero columns' axes: the TOM's, formed, are as large.)
+  out->max_principal_angle_rad = MaxPrincipalAngle(jacobian, tom.NullBasis());
   out->agree = out->jacobian_nullity == out->tom_nullity && out->max_principal_angle_rad < kSubspacesAgreeRad;
   CompareExactNullSpaces(jacobian_spectrum, SpectrumOf(tom), tom_name, options.null_space.min_gap, out);
   const StateLayout layout{1, c.layout.landmark_ids, biases};
@@ -98,8 +99,9 @@ void Compare(const Eigen::MatrixXd& jacobian, const NullSpectrum& jacobian_spect
     for (GaugeDirection& g : BiasDirections(c.states.front(), g_n)) dictionary.push_back(std::move(g));
   }
   const NullSpaceColumns columns = NullSpaceColumns::Of(layout);
-  out->jacobian_description = DescribeNullSpace(dictionary, jacobian, columns, options.angle_tolerance_rad);
-  out->tom_description = DescribeNullSpace(dictionary, tom.null_space, columns, options.angle_tolerance_rad);
+  out->jacobian_description = DescribeNullSpace(dictionary, jacobian, {}, columns, options.angle_tolerance_rad);
+  out->tom_description =
+      DescribeNullSpace(dictionary, tom.null_space, tom.null_axes, columns, options.angle_tolerance_rad);
   const auto contains = [](const std::vector<std::string>& v, const std::string& s) {
     return std::find(v.begin(), v.end(), s) != v.end();
   };

@@ -110,14 +110,12 @@ Elimination<V> Eliminate(const MatrixB& R, const RankOptions& options) {
 template <int V>
 RankResult BasicLandmarkEliminatedTom<V>::Analyze(const RankOptions& options) const {
   MatrixV R = R_vehicle_;
-  int observed = 0;
   int landmark_rank = 0;
   int free_depths = 0;
   std::vector<Elimination<V>> eliminated(landmarks_.size());
   for (std::size_t l = 0; l < landmarks_.size(); ++l) {
     const LandmarkFactor& f = landmarks_[l];
     if (f.blocks == 0) continue;
-    ++observed;
     const MatrixB R_l = f.Factor();
     eliminated[l] = Eliminate<V>(R_l, options);
     landmark_rank += eliminated[l].kept;
@@ -144,18 +142,16 @@ RankResult BasicLandmarkEliminatedTom<V>::Analyze(const RankOptions& options) co
 
   const auto landmark_offset = [](std::size_t l) { return V + 3 * static_cast<int>(l); };
   const int vehicle_nullity = V - decision.rank;
-  const int unobserved = static_cast<int>(landmarks_.size()) - observed;
   // The null basis, columns: the vehicle's null directions x (with the
-  // landmark motions dm_l = -E_l x they imply), then per landmark its free
-  // depths or, unobserved, its three axes.
-  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(columns(), vehicle_nullity + free_depths + 3 * unobserved);
+  // landmark motions dm_l = -E_l x they imply), then the observed landmarks'
+  // free depths; an unobserved landmark's three axes are null axes.
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(columns(), vehicle_nullity + free_depths);
   const Eigen::MatrixXd X = d.asDiagonal() * svd.matrixV().rightCols(vehicle_nullity);
   N.topRows(V).leftCols(vehicle_nullity) = X;
   int col = vehicle_nullity;
   for (std::size_t l = 0; l < landmarks_.size(); ++l) {
     if (landmarks_[l].blocks == 0) {
-      N.block(landmark_offset(l), col, 3, 3).setIdentity();
-      col += 3;
+      for (int i = 0; i < 3; ++i) result.null_axes.push_back(landmark_offset(l) + i);
       continue;
     }
     const Elimination<V>& e = eliminated[l];
@@ -163,11 +159,10 @@ RankResult BasicLandmarkEliminatedTom<V>::Analyze(const RankOptions& options) co
     N.block(landmark_offset(l), col, 3, e.W_free.cols()) = e.W_free;
     col += static_cast<int>(e.W_free.cols());
   }
-  // The free depths' columns W_free (orthonormal, one landmark each) and the
-  // unobserved axes are orthonormal, and orthogonal to each other and to the
-  // vehicle columns, whose landmark part -E x lies in the span of the kept
-  // w_i: only the vehicle columns need orthonormalising (a QR of the whole
-  // basis costs n nullity^2, minutes with thousands of unobserved landmarks).
+  // The free depths' columns W_free (orthonormal, one landmark each) are
+  // orthonormal, and orthogonal to each other, to the axes and to the vehicle
+  // columns, whose landmark part -E x lies in the span of the kept w_i: only
+  // the vehicle columns need orthonormalising.
   N.leftCols(vehicle_nullity) = OrthonormalBasis(N.leftCols(vehicle_nullity));
   result.null_space = std::move(N);
   // Weak directions of the eliminated vehicle block, landmarks following.

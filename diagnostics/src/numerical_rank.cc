@@ -7,6 +7,7 @@
 #include <Eigen/SVD>
 
 #include "lapack_svd.h"
+#include "obslam/diagnostics/subspace.h"
 
 namespace obslam {
 
@@ -70,6 +71,22 @@ Eigen::MatrixXd OrthonormalBasis(const Eigen::MatrixXd& A) {
   if (A.cols() == 0) return Eigen::MatrixXd(A.rows(), 0);
   Eigen::HouseholderQR<Eigen::MatrixXd> qr(A);
   return qr.householderQ() * Eigen::MatrixXd::Identity(A.rows(), A.cols());
+}
+
+Eigen::MatrixXd RankResult::NullBasis() const {
+  Eigen::MatrixXd N = Eigen::MatrixXd::Zero(columns, nullity());
+  N.leftCols(null_space.cols()) = null_space;
+  for (std::size_t i = 0; i < null_axes.size(); ++i) {
+    N(null_axes[i], null_space.cols() + static_cast<Eigen::Index>(i)) = 1.0;
+  }
+  return N;
+}
+
+// Shared axes are in both null spaces, orthogonal to both dense parts: the
+// other principal angles are those between the rest.
+double MaxNullSpaceAngle(const RankResult& a, const RankResult& b) {
+  if (a.null_axes == b.null_axes) return MaxPrincipalAngle(a.null_space, b.null_space);
+  return MaxPrincipalAngle(a.NullBasis(), b.NullBasis());
 }
 
 RankResult ComputeNumericalRank(const Eigen::MatrixXd& Q, const RankOptions& options) {

@@ -30,8 +30,9 @@ SubspaceAnalysis Describe(RankResult rank, TomMethod method, int rows, const Sta
   SubspaceAnalysis a;
   a.method = method;
   a.rows = rows;
-  a.null_space = DescribeNullSpace(dictionary, rank.null_space, NullSpaceColumns::Of(layout), options.angle_tolerance_rad);
-  a.modes = NameObservableModes(layout, rank.null_space, rank.rank);
+  a.null_space = DescribeNullSpace(dictionary, rank.null_space, rank.null_axes, NullSpaceColumns::Of(layout),
+                                   options.angle_tolerance_rad);
+  a.modes = NameObservableModes(layout, rank.null_space, rank.null_axes, rank.rank);
   a.rank = std::move(rank);
   return a;
 }
@@ -152,8 +153,7 @@ void AnalyzePwcs(const PwcsModel& pwcs, const std::vector<double>& segment_start
   }
   report->pwcs = AnalyzeTom([&](TomRows* sink) { AppendPwcsTomRows(pwcs, pwcs_options, sink); }, method, layout,
                             dictionary, options);
-  report->null_space_angle_rad =
-      MaxPrincipalAngle(report->pwcs.rank.null_space, report->time_varying.rank.null_space);
+  report->null_space_angle_rad = MaxNullSpaceAngle(report->pwcs.rank, report->time_varying.rank);
 }
 
 // Gauge table: the global directions, and those free in either analysis.
@@ -162,7 +162,8 @@ void FillGauges(const std::vector<GaugeDirection>& dictionary, const StateLayout
   const NullSpaceColumns columns = NullSpaceColumns::Of(layout);
   Eigen::MatrixXd named(layout.columns(), 0);  // the vehicle entries' time-varying null directions so far
   for (const GaugeDirection& g : dictionary) {
-    const GaugeMembership t = Membership(g, report->time_varying.rank.null_space, columns, options.angle_tolerance_rad);
+    const RankResult& tv = report->time_varying.rank;
+    const GaugeMembership t = Membership(g, tv.null_space, tv.null_axes, columns, options.angle_tolerance_rad);
     // A direction an earlier entry names (the velocity along v_0 that scale is).
     if (!g.is_landmark() && t.free_dimensions > 0) {
       if (WithinSpan(t.directions, named, options.angle_tolerance_rad)) continue;
@@ -175,7 +176,8 @@ void FillGauges(const std::vector<GaugeDirection>& dictionary, const StateLayout
     row.time_varying_observable = !t.unobservable(g);
     row.time_varying_angle_rad = t.max_angle_rad;
     if (report->has_pwcs) {
-      const GaugeMembership p = Membership(g, report->pwcs.rank.null_space, columns, options.angle_tolerance_rad);
+      const RankResult& pwcs = report->pwcs.rank;
+      const GaugeMembership p = Membership(g, pwcs.null_space, pwcs.null_axes, columns, options.angle_tolerance_rad);
       row.pwcs_observable = !p.unobservable(g);
       row.pwcs_angle_rad = p.max_angle_rad;
     } else {
@@ -210,7 +212,8 @@ void AnalyzeBiases(const Generate& generate, const StateLayout& layout, const Na
   report->biased = AnalyzeTom<kBiasedVehicleErrorDim>(generate, method, biased, dictionary, options);
   const NullSpaceColumns columns = NullSpaceColumns::Of(biased);
   for (const GaugeDirection& g : dictionary) {
-    const GaugeMembership m = Membership(g, report->biased.rank.null_space, columns, options.angle_tolerance_rad);
+    const RankResult& b = report->biased.rank;
+    const GaugeMembership m = Membership(g, b.null_space, b.null_axes, columns, options.angle_tolerance_rad);
     // (Landmarks never seen are in the null space line; biases change nothing for them.)
     if (g.is_landmark() || (!g.always_reported && !m.unobservable(g))) continue;
     report->bias_directions.push_back({g.name, !m.unobservable(g), m.max_angle_rad});

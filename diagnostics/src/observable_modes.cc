@@ -37,8 +37,21 @@ struct Functional {
 
 class ModeNamer {
  public:
-  ModeNamer(int columns, const Eigen::MatrixXd& null_space, int rank)
-      : N_(null_space), rank_(rank), S_(columns, std::min(std::max(rank, 0), kInitialBasisColumns)) {}
+  ModeNamer(int columns, const Eigen::MatrixXd& null_space, const std::vector<int>& null_axes, int rank)
+      : N_(null_space),
+        is_axis_(static_cast<std::size_t>(columns), false),
+        rank_(rank),
+        S_(columns, std::min(std::max(rank, 0), kInitialBasisColumns)) {
+    for (int j : null_axes) is_axis_[static_cast<std::size_t>(j)] = true;
+  }
+
+  // Whether f weights a null axis (then no completion makes it observable).
+  bool TouchesAxis(const Functional& f) const {
+    for (Eigen::Index i = 0; i < f.columns.size(); ++i) {
+      if (is_axis_[static_cast<std::size_t>(f.columns[i])] && f.C_cols.col(i).norm() > 0.0) return true;
+    }
+    return false;
+  }
 
   int dimension() const { return kept_ + bulk_dimension_; }
   bool done() const { return dimension() >= rank_; }
@@ -99,10 +112,12 @@ class ModeNamer {
  private:
   // n: normalised rows.
   bool NormalizedObservable(const Functional& n) const {
+    if (TouchesAxis(n)) return false;
     return N_.cols() == 0 || n.Times(N_).norm() <= kObservableTolerance * n.C_cols.norm();
   }
 
   const Eigen::MatrixXd& N_;
+  std::vector<bool> is_axis_;  // per column: a null axis
   int rank_;
   Eigen::MatrixXd S_;  // its first kept_ columns: orthonormal basis of the kept functionals' span.
   int kept_ = 0;
@@ -149,9 +164,9 @@ Functional Completed(const Functional& c, double alpha, const Functional& e) {
 }  // namespace
 
 ObservableModes NameObservableModes(const StateLayout& layout, const Eigen::MatrixXd& null_space,
-                                    int rank) {
+                                    const std::vector<int>& null_axes, int rank) {
   const int n = layout.columns();
-  ModeNamer namer(n, null_space, rank);
+  ModeNamer namer(n, null_space, null_axes, rank);
 
   const bool large = layout.num_landmarks() > kMaxLandmarksForComponents;
   // Blocks, in the candidate order of the header comment.
@@ -166,6 +181,7 @@ ObservableModes NameObservableModes(const StateLayout& layout, const Eigen::Matr
   // Reference landmark: the last one not entirely free.
   int ref = -1;
   for (int l = layout.num_landmarks() - 1; l >= 0 && ref < 0; --l) {
+    if (namer.TouchesAxis(BlockRows("", layout.LandmarkOffset(l), -1))) continue;  // unobserved
     const double in_null = null_space.middleRows(layout.LandmarkOffset(l), 3).norm();
     if (in_null < std::sqrt(3.0) * (1.0 - 1e-9)) ref = l;
   }
@@ -209,7 +225,7 @@ ObservableModes NameObservableModes(const StateLayout& layout, const Eigen::Matr
   for (const Functional& e : vehicle) vehicle_in_null.push_back(e.Times(null_space));
   for (const Functional& c : components) {
     if (namer.done()) break;
-    if (namer.Observable(c)) continue;
+    if (namer.Observable(c) || namer.TouchesAxis(c)) continue;
     const Eigen::RowVectorXd cn = c.Times(null_space);
     for (std::size_t i = 0; i < vehicle.size(); ++i) {
       const Functional& e = vehicle[i];

@@ -142,19 +142,19 @@ TEST(BearingTom, EliminationMatchesTheDenseMatrixAndFindsFreeDepths) {
     const RankResult dense = ComputeNumericalRank(Q);
     EXPECT_EQ(fast.rank, dense.rank) << hover_like;
     EXPECT_EQ(fast.nullity(), hover_like ? 5 : 4);
-    ASSERT_EQ(fast.null_space.cols(), dense.null_space.cols());
-    EXPECT_LT(MaxPrincipalAngle(fast.null_space, dense.null_space), 1e-8);
+    ASSERT_EQ(fast.nullity(), dense.null_space.cols());
+    EXPECT_LT(MaxPrincipalAngle(fast.NullBasis(), dense.NullBasis()), 1e-8);
     if (hover_like) {
       // The free depth: landmark 5 along its one ray, nothing else moving.
       Eigen::VectorXd depth = Eigen::VectorXd::Zero(Q.cols());
       const StateEpoch& seen = f.epochs.front();
       depth.segment<3>(9 + 15) = f.landmarks_n[5] - seen.state.p_n - seen.state.C_nb * seen.r_bc.back();
       EXPECT_LT(RelativeResidual(Q, depth), 1e-14);
-      EXPECT_LT(MaxPrincipalAngle(depth, fast.null_space), 1e-8);
+      EXPECT_LT(MaxPrincipalAngle(depth, fast.NullBasis()), 1e-8);
       // Named as such, next to the gauge.
       const StateLayout layout{1, {0, 1, 2, 3, 4, 5}, false};
       const NullSpaceDescription d = DescribeNullSpace(GaugeDictionary(layout, f.x0, /*scale=*/true),
-                                                       fast.null_space, NullSpaceColumns::Of(layout), 1e-6);
+                                                       fast.null_space, fast.null_axes, NullSpaceColumns::Of(layout), 1e-6);
       EXPECT_EQ(d.gauges, (std::vector<std::string>{"translation_x", "translation_y", "translation_z", "yaw",
                                                     "landmark_5_depth"}));
       EXPECT_TRUE(d.unexplained.empty());
@@ -190,7 +190,7 @@ TEST(BearingTom, ScaleIsNullOnlyForOneCameraAtConstantVelocity) {
       EXPECT_GT(RelativeResidual(Q, scale), 1e-6);
     }
     ASSERT_EQ(r.nullity(), expected.cols()) << c.cameras.size() << " cameras";
-    EXPECT_LT(MaxPrincipalAngle(OrthonormalBasis(expected), r.null_space), 1e-8);
+    EXPECT_LT(MaxPrincipalAngle(OrthonormalBasis(expected), r.NullBasis()), 1e-8);
   }
 }
 

@@ -142,7 +142,7 @@ TEST(BiasedObservability, AtConstantAttitudeTheTiltBiasPairsAreNullAndATurnMakes
         }
       }
       if (r.nullity() == expected.cols()) {
-        EXPECT_LT(MaxPrincipalAngle(r.null_space, OrthonormalBasis(expected)), 1e-6) << what;
+        EXPECT_LT(MaxPrincipalAngle(r.NullBasis(), OrthonormalBasis(expected)), 1e-6) << what;
       }
     }
   }
@@ -162,7 +162,7 @@ TEST(BiasedObservability, TheEliminatedPathSpansTheDenseNullSpace) {
     const RankResult d = ComputeNumericalRank(DenseBiasedTom(trajectory, landmarks_n, f.schedule));
     EXPECT_EQ(e.nullity(), (rotate ? 4 : 6) + 3);
     ASSERT_EQ(e.nullity(), d.nullity());
-    EXPECT_LT(MaxPrincipalAngle(e.null_space, d.null_space), 1e-6);
+    EXPECT_LT(MaxPrincipalAngle(e.NullBasis(), d.NullBasis()), 1e-6);
   }
 }
 

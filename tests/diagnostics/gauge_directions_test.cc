@@ -53,7 +53,7 @@ TEST(GaugeDirections, YawOfATomNullSpaceIsTheDesignNullVector) {
   const RankResult r = ComputeNumericalRank(in.DenseTimeVarying());
   const auto dict = GaugeDictionary(TwoLandmarks(), in.scenario.initial);
   const GaugeMembership m =
-      Membership(Find(dict, "yaw"), r.null_space, NullSpaceColumns::Of(TwoLandmarks()), kGaugeAngleTolerance);
+      Membership(Find(dict, "yaw"), r.null_space, r.null_axes, NullSpaceColumns::Of(TwoLandmarks()), kGaugeAngleTolerance);
   ASSERT_EQ(m.free_dimensions, 1);
   EXPECT_TRUE(testing::MatricesNear(m.directions.col(0), testing::YawNullVector(in.scenario), 1e-8));
   EXPECT_EQ(TwoLandmarks().ColumnName(12), "dm2_x");
@@ -64,15 +64,15 @@ TEST(GaugeDirections, TimeVaryingNullSpaceIsFullyNamed) {
   const RankResult r = ComputeNumericalRank(in.DenseTimeVarying());
   const auto dict = GaugeDictionary(TwoLandmarks(), in.scenario.initial);
   const NullSpaceColumns columns = NullSpaceColumns::Of(TwoLandmarks());
-  const NullSpaceDescription d = DescribeNullSpace(dict, r.null_space, columns, kGaugeAngleTolerance);
+  const NullSpaceDescription d = DescribeNullSpace(dict, r.null_space, r.null_axes, columns, kGaugeAngleTolerance);
   EXPECT_EQ(d.gauges,
             std::vector<std::string>({"translation_x", "translation_y", "translation_z", "yaw"}));
   EXPECT_TRUE(d.unexplained.empty());
   EXPECT_EQ(d.count(), r.nullity());
-  EXPECT_FALSE(Membership(Find(dict, "roll"), r.null_space, columns, kGaugeAngleTolerance).unobservable(Find(dict, "roll")));
+  EXPECT_FALSE(Membership(Find(dict, "roll"), r.null_space, r.null_axes, columns, kGaugeAngleTolerance).unobservable(Find(dict, "roll")));
   // Roll's first-state error (a x p0 = 100 m against 1 rad of tilt) is mostly
   // a translation: 0.01 rad from the null space, far above the tolerance.
-  EXPECT_GT(Membership(Find(dict, "roll"), r.null_space, columns, kGaugeAngleTolerance).max_angle_rad, 1e-3);
+  EXPECT_GT(Membership(Find(dict, "roll"), r.null_space, r.null_axes, columns, kGaugeAngleTolerance).max_angle_rad, 1e-3);
 }
 
 TEST(GaugeDirections, LeftoverNullDirectionsAreReportedAsUnexplained) {
@@ -84,7 +84,7 @@ TEST(GaugeDirections, LeftoverNullDirectionsAreReportedAsUnexplained) {
   StateLayout layout;
   layout.landmark_ids = {1};
   const auto dict = GaugeDictionary(layout, in.scenario.initial);
-  const NullSpaceDescription d = DescribeNullSpace(dict, r.null_space, NullSpaceColumns::Of(layout), kGaugeAngleTolerance);
+  const NullSpaceDescription d = DescribeNullSpace(dict, r.null_space, r.null_axes, NullSpaceColumns::Of(layout), kGaugeAngleTolerance);
   EXPECT_EQ(d.gauges, std::vector<std::string>({"translation_x", "translation_y", "translation_z"}));
   ASSERT_EQ(d.unexplained.size(), 1u);
   EXPECT_EQ(d.count(), r.nullity());
@@ -101,7 +101,7 @@ TEST(GaugeDirections, UnseenLandmarkIsItsOwnGauge) {
   const RankResult r = ComputeNumericalRank(in.DenseTimeVarying());
   EXPECT_EQ(r.nullity(), 7);
   const auto dict = GaugeDictionary(layout, s.initial);
-  const NullSpaceDescription d = DescribeNullSpace(dict, r.null_space, NullSpaceColumns::Of(layout), kGaugeAngleTolerance);
+  const NullSpaceDescription d = DescribeNullSpace(dict, r.null_space, r.null_axes, NullSpaceColumns::Of(layout), kGaugeAngleTolerance);
   EXPECT_EQ(d.gauges, std::vector<std::string>({"translation_x", "translation_y", "translation_z",
                                                 "yaw", "landmark_9"}));
   EXPECT_TRUE(d.unexplained.empty());

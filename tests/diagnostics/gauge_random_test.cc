@@ -119,7 +119,7 @@ TEST(GaugeRandom, DataAndPosedNullSpacesMatchDenseSvdsAndCountsMatchNames) {
     const ProblemJacobian data = ExtractJacobian(p.get(), IsData, true);
     const RankResult dense_data = ComputeNumericalRank(Dense(data.J));
     ASSERT_EQ(r.data.nullity(), dense_data.nullity()) << c.text;
-    EXPECT_LT(MaxPrincipalAngle(r.data.basis, dense_data.null_space), 1e-6) << c.text;
+    EXPECT_LT(MaxPrincipalAngle(r.data.basis, dense_data.NullBasis()), 1e-6) << c.text;
     const Eigen::MatrixXd posed = PosedReference(p.get(), data);
     ASSERT_EQ(r.posed.nullity(), posed.cols()) << c.text;
     EXPECT_LT(MaxPrincipalAngle(r.posed.basis, posed), 1e-6) << c.text;

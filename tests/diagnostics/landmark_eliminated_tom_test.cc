@@ -18,12 +18,18 @@ void ExpectSameAsDense(const Eigen::MatrixXd& Q, const RankResult& fast, const s
   const RankResult dense = ComputeNumericalRank(Q);
   ASSERT_EQ(fast.columns, dense.columns) << what;
   EXPECT_EQ(fast.rank, dense.rank) << what;
-  ASSERT_EQ(fast.null_space.cols(), dense.null_space.cols()) << what;
-  EXPECT_LT(MaxPrincipalAngle(fast.null_space, dense.null_space), 1e-8) << what;
+  const Eigen::MatrixXd N = fast.NullBasis();
+  ASSERT_EQ(N.cols(), dense.null_space.cols()) << what;
+  EXPECT_LT(MaxPrincipalAngle(N, dense.null_space), 1e-8) << what;
+  // The null axes are the zero columns, apart from the rest of the basis.
+  for (int j : fast.null_axes) {
+    EXPECT_EQ(Q.col(j).norm(), 0.0) << what << ": column " << j;
+    EXPECT_EQ(fast.null_space.row(j).norm(), 0.0) << what << ": column " << j;
+  }
   // Every fast null vector is annihilated by the stacked matrix.
   const Eigen::VectorXd d = UnitColumnScales(Q);
-  for (Eigen::Index i = 0; i < fast.null_space.cols(); ++i) {
-    const Eigen::VectorXd n = fast.null_space.col(i);
+  for (Eigen::Index i = 0; i < N.cols(); ++i) {
+    const Eigen::VectorXd n = N.col(i);
     EXPECT_LT((Q * n).norm(), 1e-9 * Q.norm() * (d.cwiseInverse().asDiagonal() * n).norm() + 1e-12)
         << what;
   }
@@ -102,9 +108,11 @@ TEST(LandmarkEliminatedTom, LandmarksMixingRelativePositionAndBearingRowsMatchTh
     // The null space: n, the free depth and the never-seen landmark's three
     // axes, in an orthonormal basis.
     ASSERT_EQ(r.nullity(), 1 + 1 + 3) << what;
+    EXPECT_EQ(r.null_axes, (std::vector<int>{9 + 12, 9 + 13, 9 + 14})) << what;
     EXPECT_LT(MaxPrincipalAngle(n.normalized(), r.null_space), 1e-8) << what;
     EXPECT_LT(MaxPrincipalAngle(depth, r.null_space), 1e-8) << what;
-    EXPECT_LT((r.null_space.transpose() * r.null_space - Eigen::MatrixXd::Identity(5, 5)).norm(), 1e-12) << what;
+    const Eigen::MatrixXd N = r.NullBasis();
+    EXPECT_LT((N.transpose() * N - Eigen::MatrixXd::Identity(5, 5)).norm(), 1e-12) << what;
   }
 }
 

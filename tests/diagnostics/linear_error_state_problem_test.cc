@@ -31,7 +31,7 @@ TEST(LinearErrorStateProblem, NullSpaceIsThePwcsTomNullSpace) {
       const Eigen::MatrixXd N0 = RestrictToFirstStateAndLandmarks(n.basis, *p);
       EXPECT_EQ(n.nullity(), tom.nullity()) << name << " period " << period;
       EXPECT_EQ(N0.cols(), tom.nullity()) << name;
-      EXPECT_LT(MaxPrincipalAngle(N0, tom.null_space), 1e-8) << name << " period " << period;
+      EXPECT_LT(MaxPrincipalAngle(N0, tom.NullBasis()), 1e-8) << name << " period " << period;
     }
   }
 }

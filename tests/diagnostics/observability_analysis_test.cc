@@ -114,12 +114,51 @@ TEST(ObservabilityAnalysis, LomsWithTheLandmarksEliminatedMatchTheDenseLoms) {
       EXPECT_EQ(e.rows, d.rows) << "segment " << j;
       EXPECT_EQ(e.rank.columns, d.rank.columns);
       EXPECT_EQ(e.rank.rank, d.rank.rank) << "segment " << j;
-      ASSERT_EQ(e.rank.null_space.cols(), d.rank.null_space.cols()) << "segment " << j;
-      EXPECT_LT(MaxPrincipalAngle(e.rank.null_space, d.rank.null_space), 1e-8) << "segment " << j;
+      ASSERT_EQ(e.rank.nullity(), d.rank.null_space.cols()) << "segment " << j;
+      EXPECT_LT(MaxNullSpaceAngle(e.rank, d.rank), 1e-8) << "segment " << j;
       EXPECT_EQ(e.null_space.gauges, d.null_space.gauges) << "segment " << j;
       EXPECT_EQ(e.modes.named, d.modes.named) << "segment " << j;
     }
     EXPECT_EQ(eliminated.segments.back().lom.rank.nullity() == 9, s.visibility->back().empty());
+  }
+}
+
+TEST(ObservabilityAnalysis, EliminatedTomsDescribeTheirNullSpacesAsTheDenseOnesDo) {
+  // The eliminated TOMs hold the never-seen landmarks' axes apart
+  // (RankResult::null_axes); named, counted and compared, they are the same
+  // null spaces as the dense TOMs'.
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Scenario s = testing::RandomScenario(rng, 1 + trial % 3);
+    ObservabilityOptions dense_options;
+    dense_options.method = TomMethod::kDense;
+    ObservabilityOptions eliminated_options;
+    eliminated_options.method = TomMethod::kEliminated;
+    const ObservabilityReport dense = AnalyzeObservability(s, dense_options).value();
+    const ObservabilityReport eliminated = AnalyzeObservability(s, eliminated_options).value();
+    const std::string what = "trial " + std::to_string(trial);
+    ASSERT_FALSE(eliminated.never_seen_ids.empty()) << what;
+    for (SubspaceAnalysis ObservabilityReport::*tom : {&ObservabilityReport::time_varying, &ObservabilityReport::pwcs}) {
+      const SubspaceAnalysis& d = dense.*tom;
+      const SubspaceAnalysis& e = eliminated.*tom;
+      EXPECT_EQ(e.rank.null_axes.size(), 3 * eliminated.never_seen_ids.size()) << what;
+      EXPECT_TRUE(d.rank.null_axes.empty()) << what;
+      EXPECT_EQ(e.rank.nullity(), d.rank.nullity()) << what;
+      EXPECT_LT(MaxNullSpaceAngle(e.rank, d.rank), 1e-8) << what;
+      EXPECT_EQ(e.null_space.gauges, d.null_space.gauges) << what;
+      EXPECT_EQ(e.null_space.gauge_dimensions, d.null_space.gauge_dimensions) << what;
+      EXPECT_EQ(e.null_space.unexplained.size(), d.null_space.unexplained.size()) << what;
+      EXPECT_EQ(e.null_space.count(), e.rank.nullity()) << what;
+      EXPECT_EQ(e.modes.named, d.modes.named) << what;
+      EXPECT_EQ(e.modes.unnamed_dimension, d.modes.unnamed_dimension) << what;
+    }
+    EXPECT_NEAR(eliminated.null_space_angle_rad, dense.null_space_angle_rad, 1e-8) << what;
+    ASSERT_EQ(eliminated.gauges.size(), dense.gauges.size()) << what;
+    for (std::size_t i = 0; i < dense.gauges.size(); ++i) {
+      EXPECT_EQ(eliminated.gauges[i].name, dense.gauges[i].name) << what;
+      EXPECT_EQ(eliminated.gauges[i].time_varying_observable, dense.gauges[i].time_varying_observable) << what;
+      EXPECT_EQ(eliminated.gauges[i].pwcs_observable, dense.gauges[i].pwcs_observable) << what;
+    }
   }
 }
 

@@ -11,7 +11,7 @@ namespace {
 TEST(ObservableModes, FullRankNamesEveryBlock) {
   StateLayout layout;
   layout.landmark_ids = {4};
-  const ObservableModes m = NameObservableModes(layout, Eigen::MatrixXd(12, 0), 12);
+  const ObservableModes m = NameObservableModes(layout, Eigen::MatrixXd(12, 0), {}, 12);
   EXPECT_EQ(m.named, std::vector<std::string>({"dp", "dv", "psi", "dm4"}));
   EXPECT_EQ(m.named_dimension, 12);
   EXPECT_EQ(m.unnamed_dimension, 0);
@@ -24,7 +24,7 @@ TEST(ObservableModes, TranslationsLeaveRelativePositions) {
   T.topRows<3>().setIdentity();
   T.block<3, 3>(9, 0).setIdentity();
   T.block<3, 3>(12, 0).setIdentity();
-  const ObservableModes m = NameObservableModes(layout, OrthonormalBasis(T), 12);
+  const ObservableModes m = NameObservableModes(layout, OrthonormalBasis(T), {}, 12);
   EXPECT_EQ(m.named, std::vector<std::string>({"dv", "psi", "dp - dm2", "dm1 - dm2"}));
 }
 
@@ -41,7 +41,7 @@ TEST(ObservableModes, YawCouplingIsNamedWithItsCoefficient) {
   N.block<3, 1>(3, 3) = u.cross(Eigen::Vector3d(0, 2, 0));
   N.block<3, 1>(6, 3) = -u;
   N.block<3, 1>(9, 3) = u.cross(Eigen::Vector3d(10, 0, 0));
-  const ObservableModes m = NameObservableModes(layout, OrthonormalBasis(N), 8);
+  const ObservableModes m = NameObservableModes(layout, OrthonormalBasis(N), {}, 8);
   // dv_x couples to psi_z through u x v0 = (-2, 0, 0): dv_x - 2 psi_z is invariant.
   const auto has = [&m](const std::string& name) {
     return std::find(m.named.begin(), m.named.end(), name) != m.named.end();

@@ -28,13 +28,13 @@ TEST(ObservedFlight, DatasetFromGroundTruthAgreesWithTheScenario) {
   const ObservabilityReport from_data = AnalyzeObservability(f, Options()).value();
   const ObservabilityReport from_scenario = AnalyzeObservability(s, Options()).value();
   EXPECT_EQ(from_data.time_varying.rank.nullity(), 4);
-  EXPECT_LT(MaxPrincipalAngle(from_data.time_varying.rank.null_space, from_scenario.time_varying.rank.null_space), 1e-6);
+  EXPECT_LT(MaxNullSpaceAngle(from_data.time_varying.rank, from_scenario.time_varying.rank), 1e-6);
   ASSERT_TRUE(from_data.has_pwcs);
   // The two 50 s segments, found in the IMU log's specific force.
   ASSERT_EQ(from_data.segments.size(), 2u);
   EXPECT_NEAR(from_data.segments[1].start_s, 50.0, 0.05);
   EXPECT_EQ(from_data.pwcs.rank.nullity(), from_scenario.pwcs.rank.nullity());
-  EXPECT_LT(MaxPrincipalAngle(from_data.pwcs.rank.null_space, from_scenario.pwcs.rank.null_space), 1e-6);
+  EXPECT_LT(MaxNullSpaceAngle(from_data.pwcs.rank, from_scenario.pwcs.rank), 1e-6);
   EXPECT_EQ(from_data.time_varying.null_space.count(), from_data.time_varying.rank.nullity());
   EXPECT_EQ(from_data.pwcs.null_space.count(), from_data.pwcs.rank.nullity());
 }

@@ -47,7 +47,7 @@ TEST(PwcsObservability, TomRankTwelveOfFifteenForEveryCaseSignAndTransition) {
         EXPECT_EQ(r.columns, 15);
         EXPECT_EQ(r.rank, 12) << "case " << c << " sign " << ToString(sign) << " " << ToString(order);
         // The null space is exactly the three translations.
-        EXPECT_LT(MaxPrincipalAngle(r.null_space, Translations(2)), 1e-9) << "case " << c;
+        EXPECT_LT(MaxPrincipalAngle(r.NullBasis(), Translations(2)), 1e-9) << "case " << c;
       }
     }
   }
@@ -59,7 +59,7 @@ TEST(PwcsObservability, ObservableModesAreThePapers) {
   for (int c = 1; c <= 4; ++c) {
     const TomInputs in(PaperCase(c));
     const RankResult r = ComputeNumericalRank(in.DensePwcs());
-    const ObservableModes modes = NameObservableModes(layout, r.null_space, r.rank);
+    const ObservableModes modes = NameObservableModes(layout, r.null_space, r.null_axes, r.rank);
     EXPECT_EQ(modes.named, std::vector<std::string>({"dv", "psi", "dp - dm2", "dm1 - dm2"}))
         << "case " << c;
     EXPECT_EQ(modes.unnamed_dimension, 0);

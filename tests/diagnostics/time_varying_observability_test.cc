@@ -29,7 +29,7 @@ TEST(TimeVaryingObservability, NullityFourForEveryPaperCase) {
     EXPECT_EQ(r.rank, 11) << "case " << c;
     EXPECT_EQ(r.nullity(), 4) << "case " << c;
     EXPECT_GT(r.gap, 1e6);
-    EXPECT_LT(MaxPrincipalAngle(r.null_space, GaugeSpace(in.scenario)), 1e-9) << "case " << c;
+    EXPECT_LT(MaxPrincipalAngle(r.NullBasis(), GaugeSpace(in.scenario)), 1e-9) << "case " << c;
   }
 }
 

@@ -120,8 +120,12 @@ struct GaugeMembership {
 // the angle tolerance (an entry's directions already named by another).
 bool WithinSpan(const Eigen::MatrixXd& directions, const Eigen::MatrixXd& span, double angle_tolerance_rad);
 
+// The null space is N = [null_space, e_j for j in null_axes] (numerical_rank.h's
+// RankResult; null_axes ascending, null_space zero in their rows; empty when
+// null_space is the whole basis).
 GaugeMembership Membership(const GaugeDirection& gauge, const Eigen::MatrixXd& null_space,
-                           const NullSpaceColumns& columns, double angle_tolerance_rad);
+                           const std::vector<int>& null_axes, const NullSpaceColumns& columns,
+                           double angle_tolerance_rad);
 
 struct NullSpaceDescription {
   std::vector<std::string> gauges;        // dictionary entries wholly in N
@@ -136,8 +140,8 @@ struct NullSpaceDescription {
   std::string Text() const;
 };
 NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictionary,
-                                       const Eigen::MatrixXd& null_space, const NullSpaceColumns& columns,
-                                       double angle_tolerance_rad);
+                                       const Eigen::MatrixXd& null_space, const std::vector<int>& null_axes,
+                                       const NullSpaceColumns& columns, double angle_tolerance_rad);
 
 inline constexpr double kGaugeAngleTolerance = 1e-6;  // [rad]
 

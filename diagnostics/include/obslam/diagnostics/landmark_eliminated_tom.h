@@ -24,7 +24,8 @@
 //   rank(TOM) = rank(reduced) + the kept s_i of every observed landmark
 // (3 each with relative positions), and the null space is {(x, dm): x in
 // null(reduced), dm_l = -W S^+ U^T R12 x} plus the free w_i and the three
-// axes of every landmark that was never observed.
+// axes of every landmark that was never observed (RankResult::null_axes: not
+// formed, as most of a scenario's map may be out of every view).
 //
 // The reduced matrix is column-scaled with the column norms of the full TOM's
 // x0 columns before its SVD (numerical_rank.h), so units do not matter; the

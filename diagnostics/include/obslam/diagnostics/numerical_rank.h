@@ -21,6 +21,7 @@
 // largest to the smallest column scale).
 
 #include <limits>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -68,13 +69,26 @@ struct RankResult {
   // sigma_rank / sigma_{rank+1}; +inf when the matrix has full column rank
   // or sigma_{rank+1} is exactly zero, 0 when the matrix is zero.
   double gap = std::numeric_limits<double>::infinity();
-  Eigen::MatrixXd null_space;  // columns x nullity, orthonormal, unscaled coordinates.
+  // The null space: the unit axes e_j of `null_axes` (ascending), columns j
+  // that are identically zero in the matrix, null in closed form (the
+  // landmarks nothing observes; only landmark_eliminated_tom.h gives any),
+  // and `null_space`, columns x (nullity - null_axes), an orthonormal basis of
+  // the rest in unscaled coordinates, zero in the axes' rows. Held apart so
+  // that thousands of unseen landmarks do not make a dense basis of them.
+  std::vector<int> null_axes;
+  Eigen::MatrixXd null_space;
+  // columns x nullity: null_space, then the axes.
+  Eigen::MatrixXd NullBasis() const;
   // columns x weak, unit columns in unscaled coordinates, column i for
   // singular_values[rank - weak + i].
   Eigen::MatrixXd weak_space;
 };
 
 RankResult ComputeNumericalRank(const Eigen::MatrixXd& Q, const RankOptions& options = {});
+
+// Largest principal angle between the null spaces of a and b (subspace.h's
+// MaxPrincipalAngle of their whole bases); the axes both share are not formed.
+double MaxNullSpaceAngle(const RankResult& a, const RankResult& b);
 
 // Rank decision from the singular values of an already column-scaled matrix,
 // shared by every path that computes them (dense SVD, landmark elimination).

@@ -32,8 +32,9 @@ struct ObservableModes {
   int unnamed_dimension = 0;
 };
 
+// The null space is [null_space, e_j for j in null_axes] (RankResult's).
 ObservableModes NameObservableModes(const StateLayout& layout, const Eigen::MatrixXd& null_space,
-                                    int rank);
+                                    const std::vector<int>& null_axes, int rank);
 
 }  // namespace obslam
 
