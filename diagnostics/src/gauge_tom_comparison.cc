@@ -58,9 +58,23 @@ NullSpectrum SpectrumOf(const JacobianNullSpace& data, int restricted_nullity) {
   return {data.smallest_singular_values / data.sigma_max, data.nullity()};
 }
 
-NullSpectrum SpectrumOf(const RankResult& tom) {
-  if (tom.singular_values.size() == 0 || tom.singular_values[0] <= 0.0) return {};
-  return {tom.singular_values.reverse() / tom.singular_values[0], tom.nullity()};
+// An eliminated TOM's singular values are its reduced vehicle block's
+// (landmark_eliminated_tom.h): they hold the vehicle's null directions, not
+// the landmark depths that each landmark's own rays decide.
+NullSpectrum SpectrumOf(const RankResult& tom, const RankOptions& options) {
+  const auto n = static_cast<int>(tom.singular_values.size());
+  if (n == 0 || tom.singular_values[0] <= 0.0) return {};
+  const int nullity = n == tom.columns ? tom.nullity() : n - DecideRank(tom.singular_values, options).rank;
+  return {tom.singular_values.reverse() / tom.singular_values[0], nullity};
+}
+
+// The dimensions a description gives to landmarks (whole or their depths).
+int LandmarkDimensions(const NullSpaceDescription& d) {
+  int dimensions = 0;
+  for (std::size_t i = 0; i < d.gauges.size(); ++i) {
+    if (d.gauge_is_landmark[i]) dimensions += d.gauge_dimensions[i];
+  }
+  return dimensions;
 }
 
 // TomComparison's agree_exact and near_tolerance, when the nullities differ.
@@ -92,7 +106,6 @@ void Compare(const Eigen::MatrixXd& jacobian, const NullSpectrum& jacobian_spect
   // (The Jacobian's basis holds its zero columns' axes: the TOM's, formed, are as large.)
   out->max_principal_angle_rad = MaxPrincipalAngle(jacobian, tom.NullBasis());
   out->agree = out->jacobian_nullity == out->tom_nullity && out->max_principal_angle_rad < kSubspacesAgreeRad;
-  CompareExactNullSpaces(jacobian_spectrum, SpectrumOf(tom), tom_name, options.null_space.min_gap, out);
   const StateLayout layout{1, c.layout.landmark_ids, biases};
   std::vector<GaugeDirection> dictionary = GaugeDictionary(layout, c.states.front(), c.bearing_only);
   if (biases) {
@@ -102,6 +115,14 @@ void Compare(const Eigen::MatrixXd& jacobian, const NullSpectrum& jacobian_spect
   out->jacobian_description = DescribeNullSpace(dictionary, jacobian, {}, columns, options.angle_tolerance_rad);
   out->tom_description =
       DescribeNullSpace(dictionary, tom.null_space, tom.null_axes, columns, options.angle_tolerance_rad);
+  // The TOM's spectrum speaks for its extra null directions only when they
+  // are the vehicle's: landmark depths are decided landmark by landmark.
+  const bool tom_landmarks_extra = out->tom_nullity > out->jacobian_nullity &&
+                                   LandmarkDimensions(out->tom_description) >
+                                       LandmarkDimensions(out->jacobian_description);
+  const RankOptions rank{options.null_space.relative_tolerance, options.null_space.min_gap};
+  CompareExactNullSpaces(jacobian_spectrum, tom_landmarks_extra ? NullSpectrum{} : SpectrumOf(tom, rank), tom_name,
+                         options.null_space.min_gap, out);
   const auto contains = [](const std::vector<std::string>& v, const std::string& s) {
     return std::find(v.begin(), v.end(), s) != v.end();
   };
@@ -110,8 +131,16 @@ void Compare(const Eigen::MatrixXd& jacobian, const NullSpectrum& jacobian_spect
   for (const std::string& g : in_jacobian) {
     if (!contains(in_tom, g)) out->differences.push_back(g + ": free in the Jacobian, observable in the " + tom_name);
   }
-  for (const std::string& g : in_tom) {
-    if (!contains(in_jacobian, g)) out->differences.push_back(g + ": free in the " + tom_name + ", fixed in the Jacobian");
+  for (std::size_t i = 0; i < in_tom.size(); ++i) {
+    const std::string& g = in_tom[i];
+    if (contains(in_jacobian, g)) continue;
+    // A landmark's own rays decide its depth in the TOM, relative to their
+    // largest singular value; the Jacobian relative to the whole problem's.
+    const bool depth = out->tom_description.gauge_is_landmark[i] && out->tom_description.gauge_dimensions[i] < 3;
+    out->differences.push_back(g + ": free in the " + tom_name + ", fixed in the Jacobian" +
+                               (depth ? " (the landmark's rays at the estimate are parallel to the rank tolerance: "
+                                        "little parallax, or a depth the solve sent far out)"
+                                      : ""));
   }
   if (!out->agree_exact && out->differences.empty()) {
     out->differences.push_back("the null spaces differ (nullity " + std::to_string(out->jacobian_nullity) + " vs " +
