@@ -92,6 +92,12 @@ TEST(ObservabilityAnalysis, AutoMethodEliminatesLandmarksOnLargeProblems) {
   EXPECT_EQ(r.time_varying.rank.nullity(), 4 + 3 * 60);
 }
 
+ObservabilityReport AnalyzeWith(const Scenario& s, TomMethod method) {
+  ObservabilityOptions options;
+  options.method = method;
+  return AnalyzeObservability(s, options).value();
+}
+
 TEST(ObservabilityAnalysis, LomsWithTheLandmarksEliminatedMatchTheDenseLoms) {
   // Random flights, some with landmarks no segment sees, and a segment that
   // sees nothing (its LOM has no rows: nullity 9).
@@ -100,12 +106,8 @@ TEST(ObservabilityAnalysis, LomsWithTheLandmarksEliminatedMatchTheDenseLoms) {
   for (int trial = 0; trial < 8; ++trial) flights.push_back(testing::RandomScenario(rng, trial % 2));
   flights[0].visibility->back().clear();
   for (const Scenario& s : flights) {
-    ObservabilityOptions dense_options;
-    dense_options.method = TomMethod::kDense;
-    ObservabilityOptions eliminated_options;
-    eliminated_options.method = TomMethod::kEliminated;
-    const ObservabilityReport dense = AnalyzeObservability(s, dense_options).value();
-    const ObservabilityReport eliminated = AnalyzeObservability(s, eliminated_options).value();
+    const ObservabilityReport dense = AnalyzeWith(s, TomMethod::kDense);
+    const ObservabilityReport eliminated = AnalyzeWith(s, TomMethod::kEliminated);
     ASSERT_EQ(dense.segments.size(), eliminated.segments.size());
     for (std::size_t j = 0; j < dense.segments.size(); ++j) {
       const SubspaceAnalysis& d = dense.segments[j].lom;
@@ -130,12 +132,8 @@ TEST(ObservabilityAnalysis, EliminatedTomsDescribeTheirNullSpacesAsTheDenseOnesD
   std::mt19937 rng(31);
   for (int trial = 0; trial < 6; ++trial) {
     const Scenario s = testing::RandomScenario(rng, 1 + trial % 3);
-    ObservabilityOptions dense_options;
-    dense_options.method = TomMethod::kDense;
-    ObservabilityOptions eliminated_options;
-    eliminated_options.method = TomMethod::kEliminated;
-    const ObservabilityReport dense = AnalyzeObservability(s, dense_options).value();
-    const ObservabilityReport eliminated = AnalyzeObservability(s, eliminated_options).value();
+    const ObservabilityReport dense = AnalyzeWith(s, TomMethod::kDense);
+    const ObservabilityReport eliminated = AnalyzeWith(s, TomMethod::kEliminated);
     const std::string what = "trial " + std::to_string(trial);
     ASSERT_FALSE(eliminated.never_seen_ids.empty()) << what;
     for (SubspaceAnalysis ObservabilityReport::*tom : {&ObservabilityReport::time_varying, &ObservabilityReport::pwcs}) {
