@@ -69,14 +69,15 @@ std::vector<double> NoiseEstimation::Steps(const NoiseConsistency& fit) {
   return step;
 }
 
-Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, RefineResult* r) {
+Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, RefineResult* r, std::set<int>* rejected) {
   bool settled = false;
   for (int round = 0; round <= kNoiseRounds && r->solve.converged; ++round) {
     StatusOr<std::unique_ptr<InformationAtSolution>> info =
         InformationAtSolution::Compute(r->problem.get(), options.smoother.num_threads);
     if (!info.ok()) return Status::Error("noise estimate: " + info.status().message());
     information_ = std::move(info).value();
-    const NoiseConsistency fit = FitNoise(*r->problem, *information_, OutlierSlots(*r->problem));
+    const TrackTest tracks = OutlierTracks(*r->problem);
+    const NoiseConsistency fit = FitNoise(*r->problem, *information_, SlotsOf(*r->problem, tracks.outliers));
     const std::vector<Search> before = search_;
     const std::vector<double> step = Steps(fit);
     if (std::all_of(step.begin(), step.end(), [](double f) { return f == 1.0; })) {
@@ -90,8 +91,13 @@ Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, Ref
     information_.reset();  // not at the next solution; its memory is the solve's
     Dataset next = *weighted;
     for (std::size_t g = 0; g < step.size(); ++g) ScaleNoise(kEstimatedGroups[g], step[g], &next);
-    StatusOr<std::unique_ptr<SmootherProblem>> again =
-        SmootherProblem::Build(next, options.smoother, r->problem.get(), /*warm_landmarks=*/true);
+    std::set<int> leave_out = rejected != nullptr ? *rejected : std::set<int>();
+    if (rejected != nullptr && tracks.outliers.size() <= kMaxOutlierShare * tracks.tracks) {
+      leave_out.insert(tracks.clear.begin(), tracks.clear.end());
+    }
+    StatusOr<std::unique_ptr<SmootherProblem>> again = SmootherProblem::Build(
+        leave_out.empty() ? next : WithoutTracks(next, leave_out), options.smoother, r->problem.get(),
+        /*warm_landmarks=*/true);
     if (!again.ok()) {
       search_ = before;
       r->solve.warnings.push_back("the estimated noise could not be used (" + again.status().message() +
@@ -101,8 +107,9 @@ Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, Ref
     if (options.smoother.progress) {
       std::vector<double> x;
       for (const Search& s : search_) x.push_back(s.x);
-      std::fprintf(stderr, "refine: noise round %d: %s; solving again\n", round + 1,
-                   RoundText(fit, step, x).c_str());
+      const std::size_t more = rejected != nullptr ? leave_out.size() - rejected->size() : 0;
+      std::fprintf(stderr, "refine: noise round %d: %s; solving again%s\n", round + 1, RoundText(fit, step, x).c_str(),
+                   more > 0 ? (" without " + std::to_string(more) + " more clear outlier tracks").c_str() : "");
     }
     ++r->noise_rounds;
     // The build from the solution triangulates every track from it, so a few
@@ -114,6 +121,7 @@ Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, Ref
       break;
     }
     *weighted = std::move(next);
+    if (rejected != nullptr) *rejected = std::move(leave_out);
   }
   if (!settled && r->solve.converged) {
     r->solve.warnings.push_back("the noise estimate had not settled after " + std::to_string(kNoiseRounds) +

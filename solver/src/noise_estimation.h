@@ -19,6 +19,7 @@
 
 #include <memory>
 #include <optional>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -42,9 +43,17 @@ class NoiseEstimation {
   NoiseEstimation();
 
   // Rounds from r's converged solution, at most kNoiseRounds; `weighted` is
-  // the dataset r's problem was built from, and gets the noise of the last
-  // converged solve.
-  Status Run(const RefineOptions& options, Dataset* weighted, RefineResult* r);
+  // the dataset r's problem was built from (less the tracks of *rejected),
+  // and gets the noise of the last converged solve. With `rejected`, each
+  // round adds the clear outliers at its solution (OutlierTracks' `clear`)
+  // to *rejected and solves without them, unless more than kMaxOutlierShare
+  // of the tracks fail the test there. Displaced tracks pull the solution,
+  // and the IMU's residuals with it: on EuRoC V1_02 stereo with 5% of its
+  // tracks displaced, the IMU's sigma went to 14.4 times the stated one with
+  // them, and back to 7.0 once they were rejected after the rounds, two
+  // rounds more. The caller judges every track again at the final solution
+  // (refine.cc's SettlePixelTracks): this decides no track for good.
+  Status Run(const RefineOptions& options, Dataset* weighted, RefineResult* r, std::set<int>* rejected = nullptr);
   // The problem changed (tracks rejected), and with it g: the next Run's
   // first step is a plain one from the scales reached.
   void Restart();

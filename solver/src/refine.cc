@@ -132,22 +132,17 @@ namespace {
 
 bool Pixels(const Dataset& dataset) { return dataset.config.camera.model == CameraModel::kPinhole; }
 
-// The pixel tracks the pixel noise does not explain at the solution — a
-// frontend's mismatches: a track's chi-square, the sum of its whitened
-// squared residuals over its n pixels, above the kOutlierTrackProbability
-// quantile of chi-square(2n - 3) (3 landmark coordinates fitted to them). A
-// consistent track is rejected with probability 1 - kOutlierTrackProbability
-// (3 of EuRoC's 3,000); a track displaced by 10 px at 1 px noise has a
-// chi-square of 100 per pixel.
+// A consistent track fails OutlierTracks' test with probability
+// 1 - kOutlierTrackProbability (3 of EuRoC's 3,000); a track displaced by
+// 10 px at 1 px noise has a chi-square of 100 per pixel.
 constexpr double kOutlierTrackProbability = 0.999;
 
-struct TrackTest {
-  std::set<int> outliers;  // track ids
-  int tracks = 0;
-  double chi_square_per_dof = 0.0;  // over every track
-};
+}  // namespace
+
+namespace internal {
 
 TrackTest OutlierTracks(const SmootherProblem& p) {
+  if (!Pixels(p.dataset())) return {};
   std::map<int, std::pair<double, int>> chi_square;  // landmark index -> (sum |r|^2, pixels)
   for (FactorKind kind : {FactorKind::kLandmark, FactorKind::kKnownLandmark}) {
     for (ceres::ResidualBlockId id : p.factors(kind)) {
@@ -167,7 +162,10 @@ TrackTest OutlierTracks(const SmootherProblem& p) {
   for (const auto& [l, sum_pixels] : chi_square) {
     const auto [sum, pixels] = sum_pixels;
     const int dof = std::max(1, 2 * pixels - (p.landmark_known(l) ? 0 : 3));
-    if (sum > ChiSquareQuantile(kOutlierTrackProbability, dof)) test.outliers.insert(p.landmark_id(l));
+    if (sum > ChiSquareQuantile(kOutlierTrackProbability, dof)) {
+      test.outliers.insert(p.landmark_id(l));
+      if (sum > kClearOutlierChiSquare * dof) test.clear.insert(p.landmark_id(l));
+    }
     total += sum;
     total_dof += dof;
   }
@@ -176,9 +174,32 @@ TrackTest OutlierTracks(const SmootherProblem& p) {
   return test;
 }
 
-// More tracks than this share failing the test says that the pixel noise of
-// dataset.yaml is too small for the residuals, not that the tracks are wrong.
-constexpr double kMaxOutlierShare = 0.5;
+std::set<int> SlotsOf(const SmootherProblem& p, const std::set<int>& ids) {
+  std::set<int> slots;
+  for (int l = 0; l < p.num_landmarks(); ++l) {
+    if (ids.count(p.landmark_id(l)) > 0) slots.insert(l);
+  }
+  return slots;
+}
+
+// The dataset without the pixels of `tracks`.
+Dataset WithoutTracks(const Dataset& dataset, const std::set<int>& tracks) {
+  Dataset kept = dataset;
+  std::vector<PixelObservation>& pixels = kept.pixel_observations;
+  pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
+                              [&](const PixelObservation& o) { return tracks.count(o.track_id) > 0; }),
+               pixels.end());
+  return kept;
+}
+
+}  // namespace internal
+
+using internal::kMaxOutlierShare;
+using internal::OutlierTracks;
+using internal::TrackTest;
+using internal::WithoutTracks;
+
+namespace {
 
 // The pixel tracks at the solution: solves again, from it, with every track
 // that it triangulates (the strapdown INS of the initial trajectory drifts
@@ -192,18 +213,16 @@ constexpr double kMaxOutlierShare = 0.5;
 // without them; README). When more than kMaxOutlierShare of the tracks fail
 // at the first solution, no round rejects any. The noise rounds before this
 // rebuild from their solutions too, which triangulates the new tracks as
-// well; without noise rounds this is where they join. Returns in *changed
-// whether it solved again.
+// well; without noise rounds this is where they join. r's problem is built
+// from `dataset` less the tracks `rejected` (the noise rounds' clear
+// outliers): those are judged again with the rest, taken back when they
+// pass. Returns in *changed whether it solved again.
 constexpr int kOutlierRounds = 3;
 
-// The dataset without the pixels of `tracks`.
-Dataset WithoutTracks(const Dataset& dataset, const std::set<int>& tracks) {
-  Dataset kept = dataset;
-  std::vector<PixelObservation>& pixels = kept.pixel_observations;
-  pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
-                              [&](const PixelObservation& o) { return tracks.count(o.track_id) > 0; }),
-               pixels.end());
-  return kept;
+// How many pixels of `dataset` the tracks `tracks` have.
+std::size_t PixelsOf(const Dataset& dataset, const std::set<int>& tracks) {
+  return static_cast<std::size_t>(std::count_if(dataset.pixel_observations.begin(), dataset.pixel_observations.end(),
+                                                [&](const PixelObservation& o) { return tracks.count(o.track_id) > 0; }));
 }
 
 // The landmark ids of p's tracks.
@@ -225,21 +244,34 @@ int JoiningTracks(const SmootherProblem& all, const RefineResult& r, const std::
   return joining;
 }
 
+// RefineResult::rejected_track_ids, and the warning, for the tracks r's
+// problem was solved without.
+Status ReportRejected(const Dataset& dataset, const std::set<int>& rejected, RefineResult* r) {
+  if (rejected.empty()) return Status::Ok();
+  r->rejected_track_ids.assign(rejected.begin(), rejected.end());
+  r->solve.warnings.push_back(std::to_string(rejected.size()) + " of " +
+                              std::to_string(r->problem->num_landmarks() + static_cast<int>(rejected.size())) +
+                              " pixel tracks rejected as outliers after convergence (" +
+                              std::to_string(PixelsOf(dataset, rejected)) +
+                              " pixels; chi-square above its 99.9% point) and the problem solved without them");
+  return Status::Ok();
+}
+
 Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, internal::NoiseEstimation* noise,
-                         RefineResult* r, bool* changed) {
+                         std::set<int> rejected, RefineResult* r, bool* changed) {
   *changed = false;
   if (!Pixels(dataset) || !r->solve.converged) return Status::Ok();
   std::unique_ptr<SmootherProblem> all;  // every track, triangulated from the current solution
   int joining = 0;
-  if (r->problem->untriangulated_tracks() > 0) {
+  if (r->problem->untriangulated_tracks() > 0 || !rejected.empty()) {
     StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(dataset, options.smoother, r->problem.get());
     if (!built.ok()) return built.status();
     all = std::move(built).value();
-    joining = JoiningTracks(*all, *r, {});
+    joining = JoiningTracks(*all, *r, rejected);
   }
   bool judge = options.reject_outlier_tracks;
   TrackTest first;
-  if (judge) first = OutlierTracks(*r->problem);
+  if (judge) first = OutlierTracks(rejected.empty() ? *r->problem : *all);
   if (first.outliers.size() > kMaxOutlierShare * first.tracks) {
     char text[320];
     std::snprintf(text, sizeof(text),
@@ -250,24 +282,20 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
     first.outliers.clear();
     judge = false;  // the noise, not the tracks: no round rejects any
   }
-  if (first.outliers.empty() && joining == 0) return Status::Ok();
+  if (first.outliers == rejected && joining == 0) return ReportRejected(dataset, rejected, r);
   if (options.smoother.progress && joining > 0) {
     std::fprintf(stderr, "refine: %d more tracks triangulate from the solution (the problem holds %d)%s\n", joining,
-                 r->problem->num_landmarks(), first.outliers.empty() ? "; solving again" : "");
+                 r->problem->num_landmarks(), first.outliers == rejected ? "; solving again" : "");
   }
   std::set<int> outliers = first.outliers;
-  std::set<int> rejected;
-  std::size_t rejected_pixels = 0;
   for (int round = 0; round < kOutlierRounds && (outliers != rejected || joining > 0); ++round) {
     noise->DropInformation();  // not at the next solution; its memory is the build's and the solve's
-    std::size_t without = 0;  // pixels of the outliers
     std::unique_ptr<SmootherProblem> again;
     if (outliers.empty() && all) {
       again = std::move(all);  // the same build
     } else {
       all.reset();
       const Dataset kept = WithoutTracks(dataset, outliers);
-      without = dataset.pixel_observations.size() - kept.pixel_observations.size();
       StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(kept, options.smoother, r->problem.get());
       if (!built.ok()) {
         // Some keyframe saw only outlier tracks: keep the solution as it is.
@@ -280,14 +308,13 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
     }
     if (options.smoother.progress && !outliers.empty()) {
       std::fprintf(stderr, "refine: %zu tracks judged outliers (%zu pixels); solving without them\n",
-                   outliers.size(), without);
+                   outliers.size(), PixelsOf(dataset, outliers));
     }
     const std::string why = outliers.empty() ? "with the tracks triangulated from the solution"
                                              : "without " + std::to_string(outliers.size()) + " outlier tracks";
     if (!SolveAgain(std::move(again), options, why, r)) break;
     *changed = true;
     rejected = outliers;
-    rejected_pixels = without;
     joining = 0;
     if (!judge && r->problem->untriangulated_tracks() == 0) break;
     StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(dataset, options.smoother, r->problem.get());
@@ -303,33 +330,9 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
                                   " more triangulate from it and are left out");
     }
   }
-  if (rejected.empty()) return Status::Ok();
-  r->rejected_track_ids.assign(rejected.begin(), rejected.end());
-  r->solve.warnings.push_back(std::to_string(rejected.size()) + " of " +
-                              std::to_string(r->problem->num_landmarks() + static_cast<int>(rejected.size())) +
-                              " pixel tracks rejected as outliers after convergence (" +
-                              std::to_string(rejected_pixels) +
-                              " pixels; chi-square above its 99.9% point) and the problem solved without them");
-  return Status::Ok();
+  return ReportRejected(dataset, rejected, r);
 }
 
-}  // namespace
-
-namespace internal {
-
-std::set<int> OutlierSlots(const SmootherProblem& p) {
-  if (!Pixels(p.dataset())) return {};
-  const std::set<int> ids = OutlierTracks(p).outliers;
-  std::set<int> slots;
-  for (int l = 0; l < p.num_landmarks(); ++l) {
-    if (ids.count(p.landmark_id(l)) > 0) slots.insert(l);
-  }
-  return slots;
-}
-
-}  // namespace internal
-
-namespace {
 
 // Pixel-track landmarks whose depth the solve sent to infinity (their rays'
 // parallax fixes none; inverse depth writes them back at 1 / kMinInverseDepth
@@ -441,11 +444,13 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   Dataset weighted = dataset;
   const bool estimate_noise = options.noise_model == NoiseModel::kEstimated;
   internal::NoiseEstimation noise;
+  std::set<int> rejected;  // the noise rounds' clear outliers
+  const bool judge_in_rounds = options.reject_outlier_tracks && Pixels(dataset);
   if (estimate_noise) {
-    if (Status s = noise.Run(rounds, &weighted, &r); !s.ok()) return s;
+    if (Status s = noise.Run(rounds, &weighted, &r, judge_in_rounds ? &rejected : nullptr); !s.ok()) return s;
   }
   bool tracks_changed = false;
-  if (Status s = SettlePixelTracks(weighted, rounds, &noise, &r, &tracks_changed); !s.ok()) return s;
+  if (Status s = SettlePixelTracks(weighted, rounds, &noise, rejected, &r, &tracks_changed); !s.ok()) return s;
   if (estimate_noise && tracks_changed) {
     weighted = WithoutTracks(weighted, {r.rejected_track_ids.begin(), r.rejected_track_ids.end()});
     noise.Restart();

@@ -20,10 +20,37 @@ namespace obslam::internal {
 bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& options, const std::string& why,
                 RefineResult* r);
 
-// The landmark slots of the pixel tracks whose residuals the pixel noise does
-// not explain at p's solution (chi-square above its 99.9% point; refine.cc),
-// none without pixel tracks.
-std::set<int> OutlierSlots(const SmootherProblem& p);
+// The pixel tracks the pixel noise does not explain at p's solution — a
+// frontend's mismatches: a track's chi-square, the sum of its whitened
+// squared residuals over its n pixels, above the 99.9% point of
+// chi-square(2n - 3) (3 landmark coordinates fitted to them).
+// Of them, `clear` are those whose chi-square per degree of freedom exceeds
+// kClearOutlierChiSquare as well: a consistent track's does with
+// probability under 2e-3 (one degree of freedom) and under 1e-8 from six,
+// while a track displaced by 10 px at 1 px noise has about 100. On EuRoC
+// V1_02 no consistent track came near it, even with the IMU's variance 24
+// times too small (at most 4 per degree of freedom); of its 5% displaced
+// tracks, 137 of the 148 rejected exceed it at the first solution.
+inline constexpr double kClearOutlierChiSquare = 10.0;
+struct TrackTest {
+  std::set<int> outliers;  // track ids
+  std::set<int> clear;     // of the outliers
+  int tracks = 0;
+  double chi_square_per_dof = 0.0;  // over every track
+};
+// None without pixel tracks.
+TrackTest OutlierTracks(const SmootherProblem& p);
+
+// More tracks than this share failing the test says that the pixel noise of
+// dataset.yaml is too small for the residuals, not that the tracks are wrong:
+// none is rejected.
+inline constexpr double kMaxOutlierShare = 0.5;
+
+// The landmark slots of p's tracks `ids`.
+std::set<int> SlotsOf(const SmootherProblem& p, const std::set<int>& ids);
+
+// The dataset without the pixels of `tracks`.
+Dataset WithoutTracks(const Dataset& dataset, const std::set<int>& tracks);
 
 }  // namespace obslam::internal
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <set>
 #include <string>
@@ -14,7 +15,9 @@
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
 #include "obslam/evaluation/benchmark_flights.h"
+#include "obslam/solver/noise_consistency.h"
 #include "obslam/solver/refine.h"
+#include "refine_rounds.h"
 
 namespace obslam {
 namespace {
@@ -132,6 +135,65 @@ TEST(PixelRefine, OutlierTracksAreRejectedAfterConvergence) {
   EXPECT_GT(rejected.cost_per_residual, 0.75);
   EXPECT_LT(rejected.cost_per_residual, 1.05);
   EXPECT_LT(rejected.mean_position_nees, 16.3);
+}
+
+// Displaced tracks pull the solution, and the IMU's residuals with it, so
+// the noise rounds solve without the clear outliers (chi-square above
+// kClearOutlierChiSquare per degree of freedom) as they go: with dataset.yaml
+// stating a third of the IMU noise, and 10% of the tracks displaced, the
+// rounds end where they end without the displaced tracks, and no round after
+// the rejection re-estimates the noise from an inflated start. Every track,
+// the left-out ones included, is judged again at the final solution: the
+// tracks rejected are those that fail it there (the borderline ones aside).
+TEST(PixelRefine, TheNoiseRoundsLeaveOutClearOutliersAndTheFinalSolutionJudgesEveryTrack) {
+  SimulationOptions sim;
+  sim.exact_initial = true;
+  sim.seed = 3;
+  // An IMU noisy enough that its residuals are redundant next to the
+  // camera's (with the flight's own, the camera's 10 Hz keyframes leave them
+  // a redundancy of about 1: nothing to estimate).
+  std::string yaml = evaluation::SwervePixelScenarioYaml(true, 1.0, 0.1);
+  const std::string imu = "accel_noise: 0.01, gyro_noise_deg_s: 0.05";
+  yaml.replace(yaml.find(imu), imu.size(), "accel_noise: 0.3, gyro_noise_deg_s: 1.5");
+  const SimulatedDataset simulated = SimulateDataset(LoadScenarioFromString(yaml, "pixels.yaml").value(), sim).value();
+  Dataset understated = simulated.dataset;
+  understated.config.imu.accel_noise /= 3.0;
+  understated.config.imu.gyro_noise /= 3.0;
+  const std::set<int> displaced(simulated.outlier_track_ids.begin(), simulated.outlier_track_ids.end());
+  RefineOptions options;
+  options.smoother.progress = false;
+  options.covariance = false;
+  const RefineResult r = Refine(understated, options).value();
+  const RefineResult clean = Refine(internal::WithoutTracks(understated, displaced), options).value();
+  ASSERT_TRUE(r.solve.converged) << r.solve.termination;
+  ASSERT_TRUE(clean.solve.converged) << clean.solve.termination;
+  ASSERT_GE(clean.noise_rounds, 1);
+  EXPECT_LE(r.noise_rounds, clean.noise_rounds + 1);
+  const auto imu_scale = [](const RefineResult& x) {
+    for (const auto& [group, scale] : x.noise_scales) {
+      if (group == NoiseGroup::kImu) return scale;
+    }
+    return 1.0;
+  };
+  EXPECT_NEAR(imu_scale(r), imu_scale(clean), 0.1 * imu_scale(clean));
+
+  // The test at the final solution, every track triangulated from it.
+  Dataset weighted = understated;
+  for (const auto& [group, scale] : r.noise_scales) ScaleNoise(group, scale, &weighted);
+  const std::unique_ptr<SmootherProblem> all =
+      SmootherProblem::Build(weighted, options.smoother, r.problem.get()).value();
+  const internal::TrackTest at_solution = internal::OutlierTracks(*all);
+  const std::set<int> rejected(r.rejected_track_ids.begin(), r.rejected_track_ids.end());
+  // Every clear outlier there is rejected; the borderline ones may differ,
+  // as the noise estimated again after the rejection moves the solution.
+  for (int id : at_solution.clear) EXPECT_EQ(rejected.count(id), 1u) << "track " << id;
+  std::vector<int> differ;
+  std::set_symmetric_difference(rejected.begin(), rejected.end(), at_solution.outliers.begin(),
+                                at_solution.outliers.end(), std::back_inserter(differ));
+  EXPECT_LE(differ.size(), 2u);
+  int displaced_rejected = 0;
+  for (int id : rejected) displaced_rejected += displaced.count(id) > 0 ? 1 : 0;
+  EXPECT_GT(displaced_rejected, static_cast<int>(displaced.size()) / 2);
 }
 
 // The monocular swerving flight from a prior draw of 10 cm/s and 3 deg: its
