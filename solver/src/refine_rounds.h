@@ -28,8 +28,8 @@ bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& opt
 // kClearOutlierChiSquare as well: a consistent track's does with
 // probability under 2e-3 (one degree of freedom) and under 1e-8 from six,
 // while a track displaced by 10 px at 1 px noise has about 100. On EuRoC
-// V1_02 no consistent track came near it, even with the IMU's variance 24
-// times too small (at most 4 per degree of freedom); of its 5% displaced
+// V1_02 no consistent track exceeded it, even with the IMU's variance 24
+// times too small (4 to 5 of 2,600-2,900 above 3); of its 5% displaced
 // tracks, 137 of the 148 rejected exceed it at the first solution.
 inline constexpr double kClearOutlierChiSquare = 10.0;
 struct TrackTest {
