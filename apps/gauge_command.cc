@@ -37,6 +37,7 @@ int RunGauge() {
   if (!dataset.ok()) return Fail(dataset.status().message());
   StatusOr<GaugeReport> report = AnalyzeDatasetGauges(dataset.value(), smoother, options, at);
   if (!report.ok()) return Fail(report.status().message());
+  for (const std::string& w : report.value().warnings) std::cerr << "gauge: warning: " << w << "\n";
   if (FLAGS_format == "json") {
     nlohmann::ordered_json j = GaugeJson(report.value());
     j["dataset"] = FLAGS_dataset;

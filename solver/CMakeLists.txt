@@ -17,6 +17,7 @@ obslam_add_library(
     src/information_at_solution.cc
     src/filter_alignment.cc
     src/pixel_alignment.cc
+    src/pixel_track_warnings.cc
     src/landmark_factor.cc
     src/linear_error_state_problem.cc
     src/marginal_covariance.cc

@@ -5,6 +5,7 @@
 
 #include "obslam/core/enum_names.h"
 #include "obslam/solver/batch_smoother.h"
+#include "obslam/solver/pixel_track_warnings.h"
 #include "obslam/solver/smoother_problem.h"
 
 namespace obslam {
@@ -22,10 +23,13 @@ StatusOr<GaugeReport> AnalyzeDatasetGauges(const Dataset& dataset, const Smoothe
   StatusOr<std::unique_ptr<SmootherProblem>> problem = SmootherProblem::Build(dataset, smoother);
   if (!problem.ok()) return problem.status();
   SmootherProblem* p = problem.value().get();
+  std::vector<std::string> warnings;
   if (at == Linearization::kSolution) {
     const SolveReport solve = Solve(smoother, p);
     if (!solve.converged) return Status::Error("the solve did not converge (" + solve.termination + ")");
+    warnings = solve.warnings;
   }
+  for (std::string& w : PixelTrackWarnings(*p)) warnings.push_back(std::move(w));
   // (A pixel-track dataset's landmarks.csv is the simulator's map, not the
   // problem's: the tracks that were not triangulated are reported by refine.)
   if (dataset.landmarks && dataset.config.camera.model != CameraModel::kPinhole) {
@@ -35,7 +39,9 @@ StatusOr<GaugeReport> AnalyzeDatasetGauges(const Dataset& dataset, const Smoothe
       if (!lm.known && in_problem.count(lm.id) == 0) options.unobserved_landmarks.push_back(lm);
     }
   }
-  return AnalyzeGauges(p, options);
+  StatusOr<GaugeReport> report = AnalyzeGauges(p, options);
+  if (report.ok()) report.value().warnings = std::move(warnings);
+  return report;
 }
 
 }  // namespace obslam

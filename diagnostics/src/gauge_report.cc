@@ -199,6 +199,7 @@ std::string FormatGaugeText(const GaugeReport& r) {
   }
   out += table.Render();
   out += "\n  covariance gauge: " + r.covariance_gauge + "\n";
+  for (const std::string& w : r.warnings) out += "  warning: " + w + "\n";
   out += "  elapsed " + FormatF(r.seconds, 2) + " s\n";
   return out;
 }
@@ -235,6 +236,7 @@ Json GaugeJson(const GaugeReport& r) {
     gauges.push_back(std::move(g));
   }
   j["gauges"] = std::move(gauges);
+  j["warnings"] = r.warnings;
   j["elapsed_s"] = r.seconds;
   return j;
 }

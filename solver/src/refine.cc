@@ -14,11 +14,10 @@
 #include "obslam/core/chi_square.h"
 #include "obslam/core/enum_names.h"
 #include "obslam/core/resident_memory.h"
-#include "obslam/core/text_table.h"
+#include "obslam/solver/pixel_track_warnings.h"
 #include "information_at_solution.h"
 #include "noise_estimation.h"
 #include "refine_rounds.h"
-#include "solve_form.h"
 
 namespace obslam {
 
@@ -334,25 +333,6 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
 }
 
 
-// Pixel-track landmarks whose depth the solve sent to infinity (their rays'
-// parallax fixes none; inverse depth writes them back at 1 / kMinInverseDepth
-// along the ray, xyz leaves them wherever they drifted): farther than a tenth
-// of that from the keyframe that first saw them. Their bearings still inform
-// the attitude; their positions mean nothing, which the warning says.
-void ReportLandmarksAtInfinity(const SmootherProblem& p, RefineResult* r) {
-  if (!Pixels(p.dataset())) return;
-  constexpr double kFarM = 0.1 / internal::kMinInverseDepth;
-  int far = 0;
-  for (int l = 0; l < p.num_landmarks(); ++l) {
-    if (!p.landmark_known(l) && (p.Landmark(l) - p.State(p.first_keyframe(l)).p_n).norm() > kFarM) ++far;
-  }
-  if (far == 0) return;
-  r->warnings.push_back(std::to_string(far) + " of " + std::to_string(p.num_landmarks()) +
-                        " pixel-track landmarks lie beyond " + FormatG(kFarM / 1000.0, 3) +
-                        " km of the camera that first saw them: their parallax fixes no depth (landmarks.csv holds "
-                        "them there, along their rays)");
-}
-
 // The final solve, from the last round's solution, to options' tolerances;
 // none when `at` (computed there) says its first step would already lower the
 // cost by less than them: by less than negligible_cost_change and 1e-6 of the
@@ -480,14 +460,7 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
 
   const SmootherProblem& p = *r.problem;
   if (r.covariances) ReportBiasesHeldByPrior(p, *r.covariances, &r);
-  if (p.untriangulated_tracks() > 0 || p.untriangulated_pixels() > 0) {
-    r.warnings.push_back(std::to_string(p.untriangulated_tracks()) + " of " +
-                         std::to_string(p.num_landmarks() + p.untriangulated_tracks()) + " pixel tracks (" +
-                         std::to_string(p.untriangulated_pixels()) +
-                         " pixels) were left out: not triangulated from the trajectory (a single view, parallax "
-                         "below 1 degree, or behind a camera) or outside the lens model");
-  }
-  ReportLandmarksAtInfinity(p, &r);
+  for (std::string& w : PixelTrackWarnings(p)) r.warnings.push_back(std::move(w));
   if (p.dropped_observations() > 0) {
     char text[200];
     std::snprintf(text, sizeof(text),

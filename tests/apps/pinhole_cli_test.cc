@@ -4,8 +4,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
 
@@ -68,6 +72,27 @@ TEST(PinholeCli, SimulateRefineEkfAlignAndAnalyse) {
   EXPECT_NE(gauge.out.find("rad: agree"), std::string::npos) << gauge.out;
   EXPECT_NE(gauge.out.find("\n  scale "), std::string::npos) << gauge.out;
   EXPECT_NE(gauge.out.find("PWCS: not compared"), std::string::npos) << gauge.out;
+  // The tracks the problem leaves out are said, on stderr and in the report:
+  // every track of tracks.csv is in the problem or counted there.
+  const auto gauge_json = RunObslam("gauge --dataset " + dir + "/ds --quiet --format json", "pinhole_gauge_json");
+  ASSERT_EQ(gauge_json.exit_code, 0) << gauge_json.err;
+  const nlohmann::json jg = nlohmann::json::parse(gauge_json.out);
+  std::set<std::string> track_ids;
+  std::istringstream tracks(ReadAll(dir + "/ds/tracks.csv"));
+  for (std::string line; std::getline(tracks, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t a = line.find(',', line.find(',') + 1);
+    track_ids.insert(line.substr(a + 1, line.find(',', a + 1) - a - 1));
+  }
+  const int left_out = static_cast<int>(track_ids.size()) - jg["landmarks"].get<int>();
+  ASSERT_GT(left_out, 0);
+  const std::string said = std::to_string(left_out) + " of " + std::to_string(track_ids.size()) + " pixel tracks (";
+  ASSERT_TRUE(jg["warnings"].is_array());
+  bool in_report = false;
+  for (const auto& w : jg["warnings"]) in_report = in_report || w.get<std::string>().rfind(said, 0) == 0;
+  EXPECT_TRUE(in_report) << jg["warnings"].dump() << " (expected \"" << said << "\")";
+  EXPECT_NE(gauge_json.err.find("gauge: warning: " + said), std::string::npos) << gauge_json.err;
+  EXPECT_NE(gauge.out.find("  warning: " + said), std::string::npos) << gauge.out;
 
   // The observability analysis along the truth, bearing rows, no PWCS (the
   // scenario with fewer landmarks: every one in view is analysed).
@@ -109,7 +134,9 @@ TEST(PinholeCli, SimulateRefineEkfAlignAndAnalyse) {
     EXPECT_NE(ekf_summary.find("\"nis_dof\": 2"), std::string::npos) << ekf_summary;
     EXPECT_NE(ekf_summary.find("\"untriangulated_tracks\""), std::string::npos) << ekf_summary;
     EXPECT_NE(ekf_summary.find("\"lost\": null"), std::string::npos) << variant << ": " << ekf_summary;
-    if (variant != "truth") EXPECT_EQ(ekf_summary.find("\"rejected\": 0,"), std::string::npos) << ekf_summary;
+    if (variant != "truth") {
+      EXPECT_EQ(ekf_summary.find("\"rejected\": 0,"), std::string::npos) << ekf_summary;
+    }
     for (const char* f : {"trajectory.tum", "landmarks.csv", "std_over_time.csv"}) {
       EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << variant << ": " << f;
     }

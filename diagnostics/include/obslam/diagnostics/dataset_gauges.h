@@ -19,7 +19,9 @@ std::string ToString(Linearization at);
 bool FromString(std::string_view text, Linearization* at);
 
 // Errors: a dataset the smoother cannot use, a solve that does not converge
-// ("the solve did not converge (...)"), a failed null space.
+// ("the solve did not converge (...)"), a failed null space. The report's
+// warnings: the solve's, and what the problem leaves out of the pixel tracks
+// (pixel_track_warnings.h).
 StatusOr<GaugeReport> AnalyzeDatasetGauges(const Dataset& dataset, const SmootherOptions& smoother,
                                            GaugeOptions options, Linearization at);
 

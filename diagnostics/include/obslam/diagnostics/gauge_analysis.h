@@ -194,6 +194,9 @@ struct GaugeReport {
   // landmarks) against the time-varying TOM with constant bias errors at the
   // estimate (time_varying_observability.h, one step between keyframes).
   TomComparison time_varying_biases;
+  // What the estimate analysed leaves out or could not place: the solve's
+  // warnings and, for pixel tracks, pixel_track_warnings.h's (dataset_gauges.h).
+  std::vector<std::string> warnings;
   double seconds = 0.0;
 };
 
