@@ -31,7 +31,7 @@ StatusOr<GaugeReport> AnalyzeDatasetGauges(const Dataset& dataset, const Smoothe
   }
   for (std::string& w : PixelTrackWarnings(*p)) warnings.push_back(std::move(w));
   // (A pixel-track dataset's landmarks.csv is the simulator's map, not the
-  // problem's: the tracks that were not triangulated are reported by refine.)
+  // problem's: the tracks not triangulated are in the warnings above.)
   if (dataset.landmarks && dataset.config.camera.model != CameraModel::kPinhole) {
     std::set<int> in_problem;
     for (int l = 0; l < p->num_landmarks(); ++l) in_problem.insert(p->landmark_id(l));

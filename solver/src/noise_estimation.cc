@@ -93,11 +93,20 @@ Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, Ref
     for (std::size_t g = 0; g < step.size(); ++g) ScaleNoise(kEstimatedGroups[g], step[g], &next);
     std::set<int> leave_out = rejected != nullptr ? *rejected : std::set<int>();
     if (rejected != nullptr && tracks.outliers.size() <= kMaxOutlierShare * tracks.tracks) {
-      leave_out.insert(tracks.clear.begin(), tracks.clear.end());
+      const NoiseGroupFit* camera = fit.Find(NoiseGroup::kCamera);
+      const std::set<int> clear = tracks.Clear(camera != nullptr ? camera->VarianceFactor() : 1.0);
+      leave_out.insert(clear.begin(), clear.end());
     }
-    StatusOr<std::unique_ptr<SmootherProblem>> again = SmootherProblem::Build(
-        leave_out.empty() ? next : WithoutTracks(next, leave_out), options.smoother, r->problem.get(),
-        /*warm_landmarks=*/true);
+    const auto build = [&](const std::set<int>& without) {
+      return SmootherProblem::Build(without.empty() ? next : WithoutTracks(next, without), options.smoother,
+                                    r->problem.get(), /*warm_landmarks=*/true);
+    };
+    StatusOr<std::unique_ptr<SmootherProblem>> again = build(leave_out);
+    if (!again.ok() && rejected != nullptr && leave_out != *rejected) {
+      // Some keyframe saw only the new clear outliers: they stay in this round.
+      leave_out = *rejected;
+      again = build(leave_out);
+    }
     if (!again.ok()) {
       search_ = before;
       r->solve.warnings.push_back("the estimated noise could not be used (" + again.status().message() +

@@ -45,9 +45,10 @@ class NoiseEstimation {
   // Rounds from r's converged solution, at most kNoiseRounds; `weighted` is
   // the dataset r's problem was built from (less the tracks of *rejected),
   // and gets the noise of the last converged solve. With `rejected`, each
-  // round adds the clear outliers at its solution (OutlierTracks' `clear`)
-  // to *rejected and solves without them, unless more than kMaxOutlierShare
-  // of the tracks fail the test there. Displaced tracks pull the solution,
+  // round adds the clear outliers at its solution (TrackTest::Clear at the
+  // camera's fitted variance factor) to *rejected and solves without them,
+  // unless more than kMaxOutlierShare of the tracks fail the test there, or
+  // a keyframe would see none but them. Displaced tracks pull the solution,
   // and the IMU's residuals with it: on EuRoC V1_02 stereo with 5% of its
   // tracks displaced, the IMU's sigma went to 14.4 times the stated one with
   // them, and back to 7.0 once they were rejected after the rounds, two

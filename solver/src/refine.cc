@@ -163,7 +163,7 @@ TrackTest OutlierTracks(const SmootherProblem& p) {
     const int dof = std::max(1, 2 * pixels - (p.landmark_known(l) ? 0 : 3));
     if (sum > ChiSquareQuantile(kOutlierTrackProbability, dof)) {
       test.outliers.insert(p.landmark_id(l));
-      if (sum > kClearOutlierChiSquare * dof) test.clear.insert(p.landmark_id(l));
+      test.outlier_chi_square_per_dof[p.landmark_id(l)] = sum / dof;
     }
     total += sum;
     total_dof += dof;
@@ -171,6 +171,15 @@ TrackTest OutlierTracks(const SmootherProblem& p) {
   test.tracks = static_cast<int>(chi_square.size());
   test.chi_square_per_dof = total_dof > 0 ? total / total_dof : 0.0;
   return test;
+}
+
+std::set<int> TrackTest::Clear(double camera_variance_factor) const {
+  const double threshold = kClearOutlierChiSquare * std::max(1.0, camera_variance_factor);
+  std::set<int> clear;
+  for (const auto& [id, per_dof] : outlier_chi_square_per_dof) {
+    if (per_dof > threshold) clear.insert(id);
+  }
+  return clear;
 }
 
 std::set<int> SlotsOf(const SmootherProblem& p, const std::set<int>& ids) {
@@ -264,7 +273,14 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
   int joining = 0;
   if (r->problem->untriangulated_tracks() > 0 || !rejected.empty()) {
     StatusOr<std::unique_ptr<SmootherProblem>> built = SmootherProblem::Build(dataset, options.smoother, r->problem.get());
-    if (!built.ok()) return built.status();
+    if (!built.ok() && rejected.empty()) return built.status();
+    if (!built.ok()) {
+      // The rounds' build without them held; the solution stays as it is.
+      r->solve.warnings.push_back(std::to_string(rejected.size()) +
+                                  " pixel tracks left out by the noise rounds (clear outliers) could not be judged "
+                                  "again: " + built.status().message());
+      return ReportRejected(dataset, rejected, r);
+    }
     all = std::move(built).value();
     joining = JoiningTracks(*all, *r, rejected);
   }
@@ -284,7 +300,7 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
   if (first.outliers == rejected && joining == 0) return ReportRejected(dataset, rejected, r);
   if (options.smoother.progress && joining > 0) {
     std::fprintf(stderr, "refine: %d more tracks triangulate from the solution (the problem holds %d)%s\n", joining,
-                 r->problem->num_landmarks(), first.outliers == rejected ? "; solving again" : "");
+                 r->problem->num_landmarks(), first.outliers.empty() ? "; solving again" : "");
   }
   std::set<int> outliers = first.outliers;
   for (int round = 0; round < kOutlierRounds && (outliers != rejected || joining > 0); ++round) {
@@ -299,7 +315,8 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
       if (!built.ok()) {
         // Some keyframe saw only outlier tracks: keep the solution as it is.
         r->solve.warnings.push_back(std::to_string(outliers.size()) +
-                                    " pixel tracks are outliers (chi-square above its 99.9% point) but stay in: " +
+                                    " pixel tracks are outliers (chi-square above its 99.9% point) but the problem "
+                                    "keeps the " + std::to_string(rejected.size()) + " it was solved without: " +
                                     built.status().message());
         break;
       }
@@ -308,6 +325,9 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
     if (options.smoother.progress && !outliers.empty()) {
       std::fprintf(stderr, "refine: %zu tracks judged outliers (%zu pixels); solving without them\n",
                    outliers.size(), PixelsOf(dataset, outliers));
+    } else if (options.smoother.progress && !rejected.empty()) {
+      std::fprintf(stderr, "refine: the %zu tracks left out before pass the outlier test; solving with them\n",
+                   rejected.size());
     }
     const std::string why = outliers.empty() ? "with the tracks triangulated from the solution"
                                              : "without " + std::to_string(outliers.size()) + " outlier tracks";

@@ -5,6 +5,7 @@
 // noise_estimation.cc): solving a rebuilt problem again from the solution, and
 // the outlier tracks at a solution.
 
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -24,7 +25,7 @@ bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& opt
 // frontend's mismatches: a track's chi-square, the sum of its whitened
 // squared residuals over its n pixels, above the 99.9% point of
 // chi-square(2n - 3) (3 landmark coordinates fitted to them).
-// Of them, `clear` are those whose chi-square per degree of freedom exceeds
+// Of them, Clear() are those whose chi-square per degree of freedom exceeds
 // kClearOutlierChiSquare as well: a consistent track's does with
 // probability under 2e-3 (one degree of freedom) and under 1e-8 from six,
 // while a track displaced by 10 px at 1 px noise has about 100. On EuRoC
@@ -34,9 +35,13 @@ bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& opt
 inline constexpr double kClearOutlierChiSquare = 10.0;
 struct TrackTest {
   std::set<int> outliers;  // track ids
-  std::set<int> clear;     // of the outliers
+  std::map<int, double> outlier_chi_square_per_dof;
   int tracks = 0;
   double chi_square_per_dof = 0.0;  // over every track
+  // The clear outliers, the threshold scaled by the camera's variance factor
+  // when that is above 1 (a stated pixel noise too small inflates every
+  // track's chi-square by it).
+  std::set<int> Clear(double camera_variance_factor = 1.0) const;
 };
 // None without pixel tracks.
 TrackTest OutlierTracks(const SmootherProblem& p);

@@ -186,7 +186,7 @@ TEST(PixelRefine, TheNoiseRoundsLeaveOutClearOutliersAndTheFinalSolutionJudgesEv
   const std::set<int> rejected(r.rejected_track_ids.begin(), r.rejected_track_ids.end());
   // Every clear outlier there is rejected; the borderline ones may differ,
   // as the noise estimated again after the rejection moves the solution.
-  for (int id : at_solution.clear) EXPECT_EQ(rejected.count(id), 1u) << "track " << id;
+  for (int id : at_solution.Clear()) EXPECT_EQ(rejected.count(id), 1u) << "track " << id;
   std::vector<int> differ;
   std::set_symmetric_difference(rejected.begin(), rejected.end(), at_solution.outliers.begin(),
                                 at_solution.outliers.end(), std::back_inserter(differ));

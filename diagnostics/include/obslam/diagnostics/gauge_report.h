@@ -23,7 +23,7 @@
 //    "pwcs": {same keys as tom_match}, "linear_model": {same keys} (or {"skipped": why}),
 //    "gauges": [{"name", "status", "fixed_by": [...], "free_in_data", "free_as_posed",
 //                "singular_value", "std", "unit"}],
-//    "elapsed_s"}
+//    "warnings": [...] (dataset_gauges.h), "elapsed_s"}
 // status is free, fixed or weakly_fixed; singular_value and std are null where
 // they do not apply (held, observable, free). With bias blocks the gauges also
 // list roll_accel_bias and pitch_accel_bias (gauge_analysis.cc's

@@ -6,10 +6,11 @@
 //   - the tracks not triangulated from the trajectory (a single view,
 //     parallax below 1 degree, behind a camera) and the pixels outside the
 //     lens model, which the problem does not hold;
-//   - the landmarks the solve sent to infinity: farther from the keyframe
-//     that first saw them than a tenth of the inverse-depth floor's distance
-//     (solve_form.h: 100 km), whose parallax fixes no depth: their bearings
-//     still inform the attitude, their positions mean nothing.
+//   - the landmarks at infinity in the estimate (a solve sends them there):
+//     farther from the keyframe that first saw them than a tenth of the
+//     inverse-depth floor's distance (solve_form.h: 100 km), whose parallax
+//     fixes no depth: their bearings still inform the attitude, their
+//     positions mean nothing.
 // None for a problem without pixel tracks.
 
 #include <string>
