@@ -275,28 +275,27 @@ NullSpaceDescription DescribeNullSpace(const std::vector<GaugeDirection>& dictio
   // The part of N not spanned by the named directions (which lie in N), on
   // the rows not explained whole. The axes explain their own rows (a
   // landmark's, whole); an axis not explained so is a remainder direction.
+  // The restricted rows of N span at most N's dimension less 3 per landmark
+  // it holds whole (explained rows that are not axes).
   std::vector<Eigen::Index> rows;
   std::vector<int> remaining_axes;
+  Eigen::Index explained_in_basis = 0;
   for (Eigen::Index r = 0; r < n; ++r) {
-    if (row_explained[static_cast<std::size_t>(r)]) continue;
+    const bool axis = std::binary_search(null_axes.begin(), null_axes.end(), r);
+    if (row_explained[static_cast<std::size_t>(r)]) {
+      explained_in_basis += axis ? 0 : 1;
+      continue;
+    }
     rows.push_back(r);
-    if (std::binary_search(null_axes.begin(), null_axes.end(), r)) remaining_axes.push_back(static_cast<int>(r));
+    if (axis) remaining_axes.push_back(static_cast<int>(r));
   }
   const auto restrict = [&rows](const Eigen::MatrixXd& X) {
     Eigen::MatrixXd Y(static_cast<Eigen::Index>(rows.size()), X.cols());
     for (std::size_t i = 0; i < rows.size(); ++i) Y.row(static_cast<Eigen::Index>(i)) = X.row(rows[i]);
     return Y;
   };
-  // The restricted rows of N span at most N's dimension less 3 per landmark
-  // it holds whole: an orthonormal basis of their range from a random sketch
-  // (seeded: the same description every run) stands in for them.
-  Eigen::Index explained_in_basis = 0;
-  for (Eigen::Index r = 0; r < n; ++r) {
-    if (row_explained[static_cast<std::size_t>(r)] &&
-        !std::binary_search(null_axes.begin(), null_axes.end(), static_cast<int>(r))) {
-      ++explained_in_basis;
-    }
-  }
+  // An orthonormal basis of their range from a random sketch (seeded: the
+  // same description every run) stands in for them.
   const Eigen::Index sketch = std::min<Eigen::Index>(null_space.cols(), null_space.cols() - explained_in_basis + 8);
   Eigen::MatrixXd remainder;
   if (sketch < null_space.cols() && !rows.empty()) {
