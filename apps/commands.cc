@@ -61,10 +61,12 @@ const std::vector<Command>& Commands() {
        {"scenario", "out", "overwrite", "seed", "exact_initial", "quiet"}, &RunSimulate},
       {"refine", "batch smoother: refine the trajectory and map of a dataset (Ceres)",
        "obslam refine --dataset DIR --out DIR [--gauge prior|fixed|free]",
-       "Estimates the nav state (position, velocity, attitude) at every camera epoch,\n"
-       "the IMU biases and the landmarks of the dataset by batch least squares over the\n"
-       "whole flight (preintegrated IMU factors, landmark factors, priors), with their\n"
-       "marginal covariances, and writes DIR:\n"
+       "Estimates the nav state (position, velocity, attitude) at every camera epoch\n"
+       "(with --keyframe_interval S and pixel tracks: at keyframes S seconds apart,\n"
+       "the frames between them seen from the IMU's prediction), the IMU biases and\n"
+       "the landmarks of the dataset by batch least squares over the whole flight\n"
+       "(preintegrated IMU factors, landmark factors, priors), with their marginal\n"
+       "covariances, and writes DIR:\n"
        "  trajectory.tum      estimated poses (TUM)\n"
        "  landmarks.csv       estimated landmarks\n"
        "  std_over_time.csv   standard deviations of dp, dv, psi per keyframe\n"
@@ -81,7 +83,7 @@ const std::vector<Command>& Commands() {
        "A solve that fails or does not converge exits with status 1 and writes nothing.\n"
        "DIR is replaced only if refine wrote it, never if it holds the dataset.",
        {"dataset", "out", "overwrite", "gauge", "biases", "linear_solver", "pixel_landmarks", "robust_loss",
-        "landmark_prior", "max_iterations", "threads", "noise_model", "covariance", "quiet"},
+        "keyframe_interval", "landmark_prior", "max_iterations", "threads", "noise_model", "covariance", "quiet"},
        &RunRefine},
       {"ekf", "error-state EKF over a dataset (standard, FEJ, invariant, or covariance simulation)",
        "obslam ekf --dataset DIR --out DIR [--variant standard|fej|invariant|truth]",
@@ -146,8 +148,8 @@ const std::vector<Command>& Commands() {
        "    at constant attitude: held by the bias prior), the bias axes\n"
        "    accel_bias_x..gyro_bias_z the data leave free, and, with a constant bias,\n"
        "    the match with the time-varying TOM with bias errors.",
-       {"dataset", "gauge", "biases", "linear_solver", "pixel_landmarks", "robust_loss", "landmark_prior",
-        "max_iterations", "threads", "at", "format", "pwcs_segment_s", "null_space", "rank_tol", "quiet"},
+       {"dataset", "gauge", "biases", "linear_solver", "pixel_landmarks", "robust_loss", "keyframe_interval",
+        "landmark_prior", "max_iterations", "threads", "at", "format", "pwcs_segment_s", "null_space", "rank_tol", "quiet"},
        &RunGauge},
       {"bench", "batch smoother against the EKF: the paper's figures, Monte Carlo, timing vs map size",
        "obslam bench [--out DIR] [--runs N] [--parts paper,monte_carlo,large_prior,real_imu,map_size]\n"

@@ -42,6 +42,7 @@ DECLARE_string(biases);
 DECLARE_string(linear_solver);
 DECLARE_string(pixel_landmarks);
 DECLARE_string(robust_loss);
+DECLARE_double(keyframe_interval);
 DECLARE_bool(landmark_prior);
 DECLARE_int32(max_iterations);
 DECLARE_int32(threads);

@@ -1,5 +1,8 @@
 #include "smoother_flags.h"
 
+#include <cmath>
+#include <string>
+
 #include "flags.h"
 #include "obslam/core/message_text.h"
 
@@ -33,6 +36,11 @@ bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
     *error = "--robust_loss must be none, huber or cauchy, got " + QuoteForMessage(FLAGS_robust_loss);
     return false;
   }
+  if (!(FLAGS_keyframe_interval >= 0.0) || !std::isfinite(FLAGS_keyframe_interval)) {
+    *error = "--keyframe_interval must be a number of seconds >= 0, got " + std::to_string(FLAGS_keyframe_interval);
+    return false;
+  }
+  o->keyframe_interval_s = FLAGS_keyframe_interval;
   o->landmark_prior = FLAGS_landmark_prior;
   o->max_iterations = FLAGS_max_iterations;
   o->num_threads = FLAGS_threads;

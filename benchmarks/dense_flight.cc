@@ -55,7 +55,9 @@ std::optional<RefineFigures> Measure(double length_s, double camera_hz) {
     std::fprintf(stderr, "dense_flight: %s\n", simulated.status().message().c_str());
     return std::nullopt;
   }
-  return MedianRefine(simulated.value().dataset, FLAGS_threads, FLAGS_runs);
+  SmootherOptions options;
+  options.num_threads = FLAGS_threads;
+  return MedianRefine(simulated.value().dataset, options, FLAGS_runs);
 }
 
 // One table: a flight per value, with the log-log slope of the wall time.

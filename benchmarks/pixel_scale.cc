@@ -12,8 +12,8 @@
 // alignment (the prior draw's yaw, unobservable, turns the whole flight), and
 // the log-log slope of the wall time against the length.
 //
-//   build/benchmarks/pixel_scale [--lengths=30,60,120,240] [--runs=1]
-//   build/benchmarks/pixel_scale --lengths=600
+//   build/benchmarks/pixel_scale [--lengths=30,60,120,240] [--runs=1] [--keyframe_interval=S]
+//   build/benchmarks/pixel_scale --lengths=600 --keyframe_interval=0.25
 
 #include <algorithm>
 #include <cmath>
@@ -33,13 +33,19 @@
 DEFINE_string(lengths, "30,60,120,240", "flight lengths [s], comma-separated");
 DEFINE_int32(runs, 1, "timed runs per length (the median is reported)");
 DEFINE_int32(threads, 2, "Ceres threads");
+DEFINE_double(keyframe_interval, 0.0,
+              "seconds between keyframes (refine --keyframe_interval); 0: every camera frame is one");
 
 namespace obslam::evaluation {
 namespace {
 
 int Main() {
-  std::printf("Stereo pixel tracks, refine with covariances (%d threads; median of %d run(s) per length)\n",
-              FLAGS_threads, FLAGS_runs);
+  std::printf("Stereo pixel tracks, refine with covariances (%d threads, keyframe interval %g s; median of %d "
+              "run(s) per length)\n",
+              FLAGS_threads, FLAGS_keyframe_interval, FLAGS_runs);
+  SmootherOptions options;
+  options.num_threads = FLAGS_threads;
+  options.keyframe_interval_s = FLAGS_keyframe_interval;
   std::printf("  %8s %9s %9s %9s %10s %10s %10s %10s %8s %9s %8s\n", "length", "keyframes", "landmarks", "pixels",
               "wall [s]", "init [s]", "solve [s]", "cov [s]", "iters", "peak MB", "RMSE 4dof");
   const std::optional<std::vector<double>> lengths = ParseList(FLAGS_lengths);
@@ -62,7 +68,7 @@ int Main() {
       return 1;
     }
     const Dataset& d = simulated.value().dataset;
-    const std::optional<RefineFigures> median = MedianRefine(d, FLAGS_threads, FLAGS_runs);
+    const std::optional<RefineFigures> median = MedianRefine(d, options, FLAGS_runs);
     if (!median) {
       std::printf("  %7.0fs  refine failed or did not converge\n", length);
       continue;

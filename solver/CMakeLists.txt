@@ -27,6 +27,7 @@ obslam_add_library(
     src/prior_factors.cc
     src/refine.cc
     src/inverse_depth_factor.cc
+    src/propagated_reprojection_factor.cc
     src/reprojection_factor.cc
     src/smoother_options.cc
     src/selected_inverse.cc

@@ -215,13 +215,19 @@ StatusOr<ObservedFlight> ObservedFlightOfScenario(const Scenario& scenario) {
 }
 
 std::vector<StateEpoch> ProblemEpochs(const SmootherProblem& p, const std::function<int(int)>& index) {
-  std::vector<StateEpoch> at(static_cast<std::size_t>(p.num_keyframes()));
+  // One slot per keyframe, then one per frame between keyframes.
+  const std::size_t K = static_cast<std::size_t>(p.num_keyframes());
+  std::vector<StateEpoch> at(K + p.frames().size());
   const std::vector<PinholeCamera>& cameras = p.dataset().config.camera.pinhole_cameras;
   for (std::size_t l = 0; l < p.pixel_rays().size(); ++l) {
     const int i = index(static_cast<int>(l));
     if (i < 0) continue;
     for (const SmootherProblem::PixelRay& ray : p.pixel_rays()[l]) {
-      StateEpoch& e = at[static_cast<std::size_t>(ray.keyframe)];
+      StateEpoch& e = at[ray.frame < 0 ? static_cast<std::size_t>(ray.keyframe) : K + static_cast<std::size_t>(ray.frame)];
+      if (e.landmarks.empty()) {
+        e.t_ns = p.RayTime(ray);
+        e.state = p.RayState(ray);
+      }
       e.landmarks.push_back(i);
       e.r_bc.push_back(cameras[static_cast<std::size_t>(ray.camera)].r_b());
     }
@@ -231,17 +237,21 @@ std::vector<StateEpoch> ProblemEpochs(const SmootherProblem& p, const std::funct
     if (i >= 0) at[static_cast<std::size_t>(o.keyframe)].landmarks.push_back(i);
   }
   std::vector<StateEpoch> epochs;
-  for (int k = 0; k < p.num_keyframes(); ++k) {
-    StateEpoch& e = at[static_cast<std::size_t>(k)];
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    StateEpoch& e = at[k];
     if (e.landmarks.empty()) continue;
     if (e.r_bc.empty()) {
       std::sort(e.landmarks.begin(), e.landmarks.end());
       e.landmarks.erase(std::unique(e.landmarks.begin(), e.landmarks.end()), e.landmarks.end());
     }
-    e.t_ns = p.keyframe_time(k);
-    e.state = p.State(k);
+    if (k < K) {
+      e.t_ns = p.keyframe_time(static_cast<int>(k));
+      e.state = p.State(static_cast<int>(k));
+    }
     epochs.push_back(std::move(e));
   }
+  std::stable_sort(epochs.begin(), epochs.end(),
+                   [](const StateEpoch& a, const StateEpoch& b) { return a.t_ns < b.t_ns; });
   return epochs;
 }
 

@@ -14,11 +14,11 @@
 
 namespace obslam::evaluation {
 
-RefineFigures MeasureRefine(const Dataset& d, int threads) {
+RefineFigures MeasureRefine(const Dataset& d, const SmootherOptions& smoother) {
   RefineFigures f;
   RefineOptions options;
+  options.smoother = smoother;
   options.smoother.progress = false;
-  options.smoother.num_threads = threads;
   options.memory_per_phase = true;
   const auto start = std::chrono::steady_clock::now();
   StatusOr<RefineResult> r = Refine(d, options);
@@ -61,10 +61,10 @@ std::string PhaseMemoryText(const PhaseMemoryMb& phase_mb) {
   return text;
 }
 
-std::optional<RefineFigures> MedianRefine(const Dataset& d, int threads, int runs) {
+std::optional<RefineFigures> MedianRefine(const Dataset& d, const SmootherOptions& options, int runs) {
   std::vector<RefineFigures> done;
   for (int i = 0; i < std::max(1, runs); ++i) {
-    const std::optional<RefineFigures> f = InChildProcess([&] { return MeasureRefine(d, threads); });
+    const std::optional<RefineFigures> f = InChildProcess([&] { return MeasureRefine(d, options); });
     if (f && f->ok) done.push_back(*f);
   }
   if (done.empty()) return std::nullopt;

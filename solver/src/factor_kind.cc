@@ -8,6 +8,7 @@ const std::vector<BlockRole>& BlockRoles(FactorKind kind) {
   static const std::vector<BlockRole> kBiasPair = {R::kBias, R::kBias};
   static const std::vector<BlockRole> kBias = {R::kBias};
   static const std::vector<BlockRole> kObservation = {R::kNavState, R::kLandmark};
+  static const std::vector<BlockRole> kPropagated = {R::kNavState, R::kBias, R::kLandmark};
   static const std::vector<BlockRole> kState = {R::kNavState};
   static const std::vector<BlockRole> kKnown = {R::kNavState, R::kSurveyedLandmark};
   static const std::vector<BlockRole> kLandmarkOnly = {R::kLandmark};
@@ -20,6 +21,8 @@ const std::vector<BlockRole>& BlockRoles(FactorKind kind) {
       return kBias;
     case FactorKind::kLandmark:
       return kObservation;
+    case FactorKind::kPropagatedPixel:
+      return kPropagated;
     case FactorKind::kStatePrior:
     case FactorKind::kPositionFix:
       return kState;
@@ -44,13 +47,15 @@ bool IsAbsolute(FactorKind kind) {
     case FactorKind::kBiasRandomWalk:
     case FactorKind::kBiasPrior:
     case FactorKind::kLandmark:
+    case FactorKind::kPropagatedPixel:
       return false;
   }
   return false;
 }
 
 bool IsData(FactorKind kind) {
-  return kind == FactorKind::kImu || kind == FactorKind::kBiasRandomWalk || kind == FactorKind::kLandmark;
+  return kind == FactorKind::kImu || kind == FactorKind::kBiasRandomWalk || kind == FactorKind::kLandmark ||
+         kind == FactorKind::kPropagatedPixel;
 }
 
 std::string ToString(FactorKind kind) {
@@ -63,6 +68,8 @@ std::string ToString(FactorKind kind) {
       return "the bias prior";
     case FactorKind::kLandmark:
       return "the landmark observations";
+    case FactorKind::kPropagatedPixel:
+      return "the pixels between keyframes";
     case FactorKind::kStatePrior:
       return "the first-state prior";
     case FactorKind::kPositionFix:

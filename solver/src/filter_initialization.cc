@@ -78,6 +78,22 @@ Dataset WithEveryKthTrack(const Dataset& d, int stride) {
   return thinned;
 }
 
+// The dataset without the pixels of the problem's frames between keyframes
+// (smoother_options.h: keyframe_interval_s): the filter's epochs are the
+// keyframes, and it updates at their rate.
+Dataset WithKeyframePixelsOnly(const SmootherProblem& p) {
+  Dataset kept = p.dataset();
+  std::vector<TimeNs> frames;
+  for (const SmootherProblem::PropagatedFrame& f : p.frames()) frames.push_back(f.t_ns);
+  const auto at_frame = [&](const PixelObservation& o) {
+    const auto it = std::upper_bound(frames.begin(), frames.end(), o.t_ns);
+    return it != frames.begin() && o.t_ns - *std::prev(it) < SmootherProblem::kSimultaneousNs;
+  };
+  std::vector<PixelObservation>& pixels = kept.pixel_observations;
+  pixels.erase(std::remove_if(pixels.begin(), pixels.end(), at_frame), pixels.end());
+  return kept;
+}
+
 constexpr double kMaxRejectedShare = 0.05;
 constexpr double kMaxMeanNis = 10.0;
 // The invariant EKF first (the best start of the bias-free flights); with
@@ -157,7 +173,8 @@ Dataset WithBiasesOf(const Dataset& d, const EkfResult& r) {
 }  // namespace
 
 bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std::string>* warnings) {
-  const Dataset& d = p->dataset();
+  const Dataset keyframe_pixels = p->frames().empty() ? Dataset{} : WithKeyframePixelsOnly(*p);
+  const Dataset& d = p->frames().empty() ? p->dataset() : keyframe_pixels;
   if (!d.config.prior) {
     *note = "no prior on the first state";
     return false;

@@ -143,14 +143,14 @@ namespace internal {
 TrackTest OutlierTracks(const SmootherProblem& p) {
   if (!Pixels(p.dataset())) return {};
   std::map<int, std::pair<double, int>> chi_square;  // landmark index -> (sum |r|^2, pixels)
-  for (FactorKind kind : {FactorKind::kLandmark, FactorKind::kKnownLandmark}) {
+  for (FactorKind kind : {FactorKind::kLandmark, FactorKind::kPropagatedPixel, FactorKind::kKnownLandmark}) {
     for (ceres::ResidualBlockId id : p.factors(kind)) {
       std::vector<double*> blocks;
       p.problem().GetParameterBlocksForResidualBlock(id, &blocks);
       double residuals[2];
       double cost = 0.0;
       if (!p.problem().EvaluateResidualBlock(id, false, &cost, residuals, nullptr)) continue;
-      auto& [sum, pixels] = chi_square[p.LandmarkOf(blocks[1])];
+      auto& [sum, pixels] = chi_square[p.LandmarkOf(blocks.back())];
       sum += residuals[0] * residuals[0] + residuals[1] * residuals[1];
       ++pixels;
     }

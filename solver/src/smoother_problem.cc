@@ -15,6 +15,7 @@
 #include "obslam/solver/landmark_factor.h"
 #include "obslam/solver/nav_state_manifold.h"
 #include "obslam/solver/prior_factors.h"
+#include "obslam/solver/propagated_reprojection_factor.h"
 #include "obslam/solver/reprojection_factor.h"
 
 namespace obslam {
@@ -58,6 +59,13 @@ Status CheckInputs(const Dataset& d, const SmootherOptions& options) {
   }
   if (options.gauge == GaugeMode::kPrior && !c.prior) {
     return Status::Error("dataset.yaml has no prior: use the fixed or free gauge, or add a prior");
+  }
+  if (!(options.keyframe_interval_s >= 0.0) || !std::isfinite(options.keyframe_interval_s)) {
+    return Status::Error("smoother: the keyframe interval must be a finite number of seconds >= 0");
+  }
+  if (options.keyframe_interval_s > 0.0 && !pinhole) {
+    return Status::Error("smoother: a keyframe interval needs pixel tracks (a pinhole camera): relative-position "
+                         "and range/bearing observations are made at keyframes");
   }
   if (options.landmark_prior && !c.landmark_prior_var) {
     return Status::Error("dataset.yaml has no landmark_prior_var for the landmark prior");
@@ -175,6 +183,33 @@ std::size_t NearestEpoch(const std::vector<TimeNs>& epochs, TimeNs t) {
   return k;
 }
 
+// The camera epochs that are keyframes (SmootherOptions::keyframe_interval_s):
+// the first, each at least `interval` after the last one kept, and those in
+// `always`; the others go to *frames.
+std::vector<TimeNs> SelectKeyframes(const std::vector<TimeNs>& epochs, TimeNs interval,
+                                    const std::set<TimeNs>& always, std::vector<TimeNs>* frames) {
+  std::vector<TimeNs> keyframes;
+  for (TimeNs t : epochs) {
+    if (keyframes.empty() || t - keyframes.back() >= interval - SmootherProblem::kSimultaneousNs || always.count(t) > 0) {
+      keyframes.push_back(t);
+    } else {
+      frames->push_back(t);
+    }
+  }
+  return keyframes;
+}
+
+// The camera epochs (of `epochs`) at which a surveyed landmark's pixel is
+// taken: they stay keyframes, whose surveyed-landmark factor holds no bias.
+std::set<TimeNs> SurveyedEpochs(const Dataset& d, const std::map<int, Eigen::Vector3d>& surveyed,
+                                const std::vector<TimeNs>& epochs) {
+  std::set<TimeNs> at;
+  for (const PixelObservation& o : d.pixel_observations) {
+    if (surveyed.count(o.track_id) > 0) at.insert(epochs[EpochOf(epochs, o.t_ns)]);
+  }
+  return at;
+}
+
 // The IMU sample holding at time t.
 const ImuSample& HeldSample(const std::vector<ImuSample>& imu, TimeNs t) {
   const auto it = std::upper_bound(imu.begin(), imu.end(), t, [](TimeNs x, const ImuSample& s) { return x < s.t_ns; });
@@ -214,7 +249,20 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   };
   for (const Observation& o : d.observations) add_time(o.t_ns);
   for (const PixelObservation& o : d.pixel_observations) add_time(o.t_ns);
-  const std::vector<TimeNs> camera_epochs = Epochs(times, kSimultaneousNs);
+  std::vector<TimeNs> camera_epochs = Epochs(times, kSimultaneousNs);
+  // Landmarks surveyed in landmarks.csv are held at their position.
+  std::map<int, Eigen::Vector3d> surveyed;
+  if (d.landmarks) {
+    for (const LandmarkSpec& lm : *d.landmarks) {
+      if (lm.known) surveyed[lm.id] = lm.m_n;
+    }
+  }
+  std::vector<TimeNs> frame_times;
+  if (options.keyframe_interval_s > 0.0) {
+    camera_epochs = SelectKeyframes(camera_epochs, FromSeconds(options.keyframe_interval_s),
+                                    SurveyedEpochs(d, surveyed, camera_epochs), &frame_times);
+  }
+  times = camera_epochs;
   for (const PositionFix& f : d.position_fixes) {
     if (!inside(f.t_ns)) {
       p->Drop(f.t_ns);
@@ -307,14 +355,8 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   }
 
   // Landmarks: surveyed ones from landmarks.csv, the others at their first observation.
-  std::map<int, Eigen::Vector3d> surveyed;
-  if (d.landmarks) {
-    for (const LandmarkSpec& lm : *d.landmarks) {
-      if (lm.known) surveyed[lm.id] = lm.m_n;
-    }
-  }
   if (c.camera.model == CameraModel::kPinhole) {
-    p->AddPixelTracks(options, surveyed);
+    p->AddPixelTracks(options, surveyed, frame_times);
     if (warm_start != nullptr && warm_landmarks) p->CopyLandmarks(*warm_start);
     if (Status s = p->CheckFinite(); !s.ok()) return s;
     return p;
@@ -385,7 +427,7 @@ std::optional<Eigen::Vector3d> SmootherProblem::Triangulate(const std::vector<Pi
   std::vector<TriangulationRay> nav_rays;
   nav_rays.reserve(rays.size());
   for (const PixelRay& r : rays) {
-    const NavState x = State(r.keyframe);
+    const NavState x = RayState(r);
     const PinholeCamera& camera = cameras[static_cast<std::size_t>(r.camera)];
     nav_rays.push_back({x.p_n + x.C_nb * camera.r_b(), x.C_nb * camera.C_bc() * r.ray_c});
   }
@@ -394,7 +436,7 @@ std::optional<Eigen::Vector3d> SmootherProblem::Triangulate(const std::vector<Pi
   // Every pixel's factor must be defined there (in front of its camera, in
   // its lens model's domain).
   for (const PixelRay& r : rays) {
-    const NavState x = State(r.keyframe);
+    const NavState x = RayState(r);
     const PinholeCamera& camera = cameras[static_cast<std::size_t>(r.camera)];
     Eigen::Vector2d uv;
     if (!camera.Project(camera.CameraFromBody(x.C_nb.transpose() * (point.value().m_n - x.p_n)), &uv)) {
@@ -404,11 +446,31 @@ std::optional<Eigen::Vector3d> SmootherProblem::Triangulate(const std::vector<Pi
   return point.value().m_n;
 }
 
-void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::map<int, Eigen::Vector3d>& surveyed) {
+NavState SmootherProblem::RayState(const PixelRay& ray) const {
+  if (ray.frame < 0) return State(ray.keyframe);
+  return frames_[static_cast<std::size_t>(ray.frame)].delta->Predict(State(ray.keyframe), Biases(ray.keyframe),
+                                                                      GravityNav(gravity_));
+}
+
+void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::map<int, Eigen::Vector3d>& surveyed,
+                                     const std::vector<TimeNs>& frame_times) {
   const Dataset& d = dataset_;
   const CameraSpec& camera = d.config.camera;
   const TimeNs t_first = d.imu.front().t_ns;
   const TimeNs t_last = d.imu.back().t_ns;
+  // The frames between keyframes, with the IMU preintegrated from the
+  // keyframe before each at the IMU factors' linearisation bias.
+  const ImuBiases b0 = d.config.biases.value_or(ImuBiases{});
+  const ImuNoise noise{d.config.imu.accel_noise, d.config.imu.gyro_noise};
+  frames_.clear();
+  std::size_t hint = 0;
+  for (TimeNs t : frame_times) {
+    const int k = static_cast<int>(EpochOf(times_, t));
+    const TimeNs t_k = times_[static_cast<std::size_t>(k)];
+    while (hint + 1 < d.imu.size() && d.imu[hint + 1].t_ns <= t_k) ++hint;
+    frames_.push_back({k, t, std::make_shared<const ImuPreintegration>(
+                                 ImuPreintegration::Between(d.imu, t_k, t, b0, noise, hint))});
+  }
   // Each track's pixels inside the IMU log, as rays.
   std::map<int, std::vector<PixelRay>> tracks;
   for (const PixelObservation& o : d.pixel_observations) {
@@ -418,7 +480,13 @@ void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::
       ++untriangulated_pixels_;
       continue;
     }
-    tracks[o.track_id].push_back({static_cast<int>(EpochOf(times_, o.t_ns)), o.camera, ray_c, o.uv});
+    const int k = static_cast<int>(EpochOf(times_, o.t_ns));
+    int frame = -1;
+    if (!frame_times.empty() && o.t_ns - times_[static_cast<std::size_t>(k)] >= kSimultaneousNs) {
+      const std::size_t f = EpochOf(frame_times, o.t_ns);
+      if (frame_times[f] > times_[static_cast<std::size_t>(k)]) frame = static_cast<int>(f);
+    }
+    tracks[o.track_id].push_back({k, o.camera, ray_c, o.uv, frame});
   }
   std::vector<std::pair<int, Eigen::Vector3d>> placed;  // track id, landmark
   std::vector<std::vector<PixelRay>> placed_rays;
@@ -446,7 +514,8 @@ void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::
     const std::vector<PixelRay>& rays = placed_rays[l];
     int determined = rays.back().keyframe;
     for (std::size_t j = 1; j < rays.size(); ++j) {
-      if (rays[j].keyframe != rays[0].keyframe || rays[j].camera != rays[0].camera) {
+      if (rays[j].keyframe != rays[0].keyframe || rays[j].frame != rays[0].frame ||
+          rays[j].camera != rays[0].camera) {
         determined = rays[j].keyframe;
         break;
       }
@@ -461,10 +530,18 @@ void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::
       AddFactor(FactorKind::kLandmarkPrior, new LandmarkPriorFactor(m_n, *d.config.landmark_prior_var), nullptr, {m});
     }
     for (const PixelRay& r : placed_rays[l]) {
+      const PinholeCamera& pinhole = camera.pinhole_cameras[static_cast<std::size_t>(r.camera)];
+      if (r.frame >= 0) {
+        AddFactor(FactorKind::kPropagatedPixel,
+                  new PropagatedReprojectionFactor(pinhole, r.uv, camera.pixel_noise,
+                                                   frames_[static_cast<std::size_t>(r.frame)].delta,
+                                                   GravityNav(gravity_)),
+                  MakeLoss(options), {state_block(r.keyframe), bias_block(r.keyframe), m});
+        continue;
+      }
       AddFactor(known ? FactorKind::kKnownLandmark : FactorKind::kLandmark,
-                new ReprojectionFactor(camera.pinhole_cameras[static_cast<std::size_t>(r.camera)], r.uv,
-                                       camera.pixel_noise),
-                MakeLoss(options), {state_block(r.keyframe), m});
+                new ReprojectionFactor(pinhole, r.uv, camera.pixel_noise), MakeLoss(options),
+                {state_block(r.keyframe), m});
     }
   }
   pixel_rays_ = std::move(placed_rays);

@@ -231,7 +231,8 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit, Pix
   std::vector<ceres::ResidualBlockId> absolute;
   for (FactorKind kind : kAllFactorKinds) {
     const bool through_gauge =
-        hold_first && (IsAbsolute(kind) || (with_tilt && (kind == FactorKind::kImu || kind == FactorKind::kBiasPrior)));
+        hold_first && (IsAbsolute(kind) || (with_tilt && (kind == FactorKind::kImu || kind == FactorKind::kPropagatedPixel ||
+                                                       kind == FactorKind::kBiasPrior)));
     for (ceres::ResidualBlockId id : p->factors(kind)) {
       std::vector<double*> params;
       posed.GetParameterBlocksForResidualBlock(id, &params);

@@ -49,10 +49,11 @@ Dataset PixelDataset(bool stereo, const std::string& segments) {
   return d;
 }
 
-GaugeReport Analyze(const Dataset& d, std::optional<BiasMode> biases = std::nullopt) {
+GaugeReport Analyze(const Dataset& d, std::optional<BiasMode> biases = std::nullopt, double keyframe_interval_s = 0.0) {
   SmootherOptions smoother;
   smoother.progress = false;
   smoother.biases = biases;
+  smoother.keyframe_interval_s = keyframe_interval_s;
   StatusOr<GaugeReport> r = AnalyzeDatasetGauges(d, smoother, GaugeOptions{}, Linearization::kInitial);
   EXPECT_TRUE(r.ok()) << r.status().message();
   return std::move(r).value();
@@ -109,6 +110,24 @@ TEST(PixelGauges, ConstantBiasesMatchTheBiasedTomWithBearingRows) {
   EXPECT_TRUE(Contains(r.time_varying_biases.tom_description.gauges, "roll_accel_bias"));
   EXPECT_TRUE(Contains(r.time_varying_biases.tom_description.gauges, "pitch_accel_bias"));
   EXPECT_EQ(Entry(r, "roll_accel_bias").free_in_data, 1);
+}
+
+// Keyframes 0.35 s apart, the frames between them seen from the IMU's
+// prediction (propagated_reprojection_factor.h; their TOM epochs at the
+// predicted states): the same gauges, the Jacobian and the TOM agreeing, with
+// constant biases too.
+TEST(PixelGauges, KeyframesApartFromTheFramesLeaveTheSameGauges) {
+  ExpectTheFourGauges(Analyze(PixelDataset(true, kManoeuvres), std::nullopt, 0.35), "stereo, keyframes 0.35 s apart");
+  ExpectTheFourGauges(Analyze(PixelDataset(false, kManoeuvres), std::nullopt, 0.35), "monocular, keyframes apart");
+  const GaugeReport biased = Analyze(PixelDataset(true, kManoeuvres), BiasMode::kConstant, 0.35);
+  ASSERT_TRUE(biased.time_varying_biases.computed);
+  EXPECT_TRUE(biased.time_varying_biases.agree);
+  EXPECT_LT(biased.time_varying_biases.max_principal_angle_rad, 1e-6);
+  const GaugeReport constant_velocity = Analyze(PixelDataset(false, kConstantVelocity), std::nullopt, 0.35);
+  EXPECT_EQ(constant_velocity.data.nullity(), 5);
+  ASSERT_TRUE(constant_velocity.time_varying.computed);
+  EXPECT_EQ(constant_velocity.time_varying.tom_nullity, 5);
+  EXPECT_LT(constant_velocity.time_varying.max_principal_angle_rad, 1e-6);
 }
 
 TEST(PixelGauges, StereoAtConstantVelocityKeepsTheScale) {

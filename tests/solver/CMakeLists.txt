@@ -20,6 +20,8 @@ obslam_add_test(
     pixel_refine_test.cc
     refine_test.cc
     inverse_depth_factor_test.cc
+    keyframe_interval_test.cc
+    propagated_reprojection_factor_test.cc
     reprojection_factor_test.cc
     selected_inverse_test.cc
     smoother_consistency_test.cc

@@ -49,7 +49,9 @@ StatusOr<ObservedFlight> ObservedFlightOfScenario(const Scenario& scenario);
 // at its current states: what each sees, as index(l) of the problem's
 // landmark l (left out when negative; ascending and once each for relative
 // observations), and for pixel tracks one entry per pixel with the centre of
-// its camera (bearing rows).
+// its camera (bearing rows). The frames between keyframes that see something
+// are epochs too, at the states the IMU carries them to (SmootherProblem::
+// RayState); epochs ascend in time.
 std::vector<StateEpoch> ProblemEpochs(const SmootherProblem& p, const std::function<int(int)>& index);
 
 }  // namespace obslam

@@ -35,14 +35,13 @@ struct RefineFigures {
   bool ok = false;            // converged, with covariances
 };
 
-// Refines d with covariances (progress off, `threads` Ceres threads), with
-// the peak memory of each phase.
-RefineFigures MeasureRefine(const Dataset& d, int threads);
-
+// Refines d with covariances and the smoother's `options` (progress off),
+// with the peak memory of each phase.
+RefineFigures MeasureRefine(const Dataset& d, const SmootherOptions& options);
 
 // The run of median wall time among `runs` MeasureRefine runs, each in a
 // child process (its own peak RSS); nothing when no run converged.
-std::optional<RefineFigures> MedianRefine(const Dataset& d, int threads, int runs);
+std::optional<RefineFigures> MedianRefine(const Dataset& d, const SmootherOptions& options, int runs);
 
 // "30,60,120" -> {30, 60, 120}; nothing when an item is not a positive
 // number ("" -> {}).

@@ -10,6 +10,8 @@
 //   kBiasRandomWalk    b_i, b_j                    relative
 //   kBiasPrior         b_0                         relative (biases are body-frame)
 //   kLandmark          x_k, m_l                    relative (body-frame observation)
+//   kPropagatedPixel   x_k, b_k, m_l               relative (a pixel between keyframes,
+//                                                  propagated_reprojection_factor.h)
 //   kStatePrior        x_0                         absolute
 //   kPositionFix       x_k                         absolute
 //   kKnownLandmark     x_k, surveyed m_l (held)    absolute
@@ -19,6 +21,7 @@
 // estimated landmark; an absolute one's is not, so absolute factors alone fix
 // the gauge. The data (what the measurements of the relative geometry say)
 // are the IMU, bias random-walk and estimated-landmark observation factors.
+// kImu and kPropagatedPixel see gravity, so a tilt of the world moves them.
 
 #include <array>
 #include <string>
@@ -31,14 +34,16 @@ enum class FactorKind {
   kBiasRandomWalk,
   kBiasPrior,
   kLandmark,
+  kPropagatedPixel,
   kStatePrior,
   kPositionFix,
   kKnownLandmark,
   kLandmarkPrior,
 };
-inline constexpr std::array<FactorKind, 8> kAllFactorKinds = {
-    FactorKind::kImu,        FactorKind::kBiasRandomWalk, FactorKind::kBiasPrior,     FactorKind::kLandmark,
-    FactorKind::kStatePrior, FactorKind::kPositionFix,    FactorKind::kKnownLandmark, FactorKind::kLandmarkPrior};
+inline constexpr std::array<FactorKind, 9> kAllFactorKinds = {
+    FactorKind::kImu,           FactorKind::kBiasRandomWalk, FactorKind::kBiasPrior,
+    FactorKind::kLandmark,      FactorKind::kPropagatedPixel, FactorKind::kStatePrior,
+    FactorKind::kPositionFix,   FactorKind::kKnownLandmark,  FactorKind::kLandmarkPrior};
 
 // What a parameter block of a factor is.
 enum class BlockRole {
@@ -53,7 +58,7 @@ const std::vector<BlockRole>& BlockRoles(FactorKind kind);
 bool MovedByGauge(BlockRole role);
 // Absolute: sees the gauge (table above).
 bool IsAbsolute(FactorKind kind);
-// The data: kImu, kBiasRandomWalk, kLandmark.
+// The data: kImu, kBiasRandomWalk, kLandmark, kPropagatedPixel.
 bool IsData(FactorKind kind);
 // For reports: "the IMU factors", "the first-state prior", ...
 std::string ToString(FactorKind kind);

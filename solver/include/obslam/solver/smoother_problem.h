@@ -25,8 +25,12 @@
 // manifold holding kGaugeHeldDirections). Initial values: the strapdown INS
 // from dataset.yaml's estimate, and each landmark at its first observation.
 //
-// Pinhole cameras (pixel tracks): keyframes at the track epochs; a
-// reprojection factor (reprojection_factor.h) per pixel, of kind kLandmark;
+// Pinhole cameras (pixel tracks): keyframes at the track epochs, or with
+// SmootherOptions::keyframe_interval_s at those epochs the interval apart
+// (the others are frames: see frames()); a reprojection factor
+// (reprojection_factor.h) per pixel of a keyframe, of kind kLandmark, and per
+// pixel of a frame one from the pose the IMU carries forward from the
+// keyframe before it (propagated_reprojection_factor.h), kPropagatedPixel;
 // each track's landmark triangulated (triangulation.h) from the rays of all
 // its pixels at the initial keyframe states. A track that cannot be
 // triangulated — one ray, parallax below 1 degree, behind a camera, or a
@@ -104,7 +108,8 @@ class SmootherProblem {
   double* landmark_block(int l) { return landmarks_[static_cast<std::size_t>(l)].data(); }
   Eigen::Vector3d Landmark(int l) const { return landmarks_[static_cast<std::size_t>(l)]; }
   int num_observations() const {
-    return static_cast<int>(factors(FactorKind::kLandmark).size() + factors(FactorKind::kKnownLandmark).size());
+    return static_cast<int>(factors(FactorKind::kLandmark).size() + factors(FactorKind::kPropagatedPixel).size() +
+                            factors(FactorKind::kKnownLandmark).size());
   }
   // Whether any factor sees the gauge (factor_kind.h: the first-state prior,
   // position fixes, surveyed landmarks, landmark priors).
@@ -137,14 +142,31 @@ class SmootherProblem {
   // states and biases, so that tracks the earlier trajectory could not
   // triangulate join (initialisation); the landmarks are triangulated anew.
   Status Retriangulate();
+  // A camera frame that is no keyframe (SmootherOptions::keyframe_interval_s):
+  // its time, the keyframe before it and the IMU preintegrated from there.
+  struct PropagatedFrame {
+    int keyframe;
+    TimeNs t_ns;
+    std::shared_ptr<const ImuPreintegration> delta;
+  };
+  const std::vector<PropagatedFrame>& frames() const { return frames_; }
   // One pixel of a track: its keyframe, camera and unit ray in the camera
-  // frame (PinholeCamera::Unproject).
+  // frame (PinholeCamera::Unproject); frame: its index in frames(), or -1
+  // when it is the keyframe's own.
   struct PixelRay {
     int keyframe;
     int camera;
     Eigen::Vector3d ray_c;
     Eigen::Vector2d uv;
+    int frame = -1;
   };
+  // The state of the camera epoch a pixel was taken at, from the current
+  // estimate: its keyframe's, or its frame's as the IMU predicts it from
+  // that keyframe with the keyframe's biases.
+  NavState RayState(const PixelRay& ray) const;
+  TimeNs RayTime(const PixelRay& ray) const {
+    return ray.frame < 0 ? keyframe_time(ray.keyframe) : frames_[static_cast<std::size_t>(ray.frame)].t_ns;
+  }
   // Pinhole cameras: per landmark, the pixels its factors hold (empty
   // otherwise).
   const std::vector<std::vector<PixelRay>>& pixel_rays() const { return pixel_rays_; }
@@ -182,7 +204,9 @@ class SmootherProblem {
   // states, if every pixel's factor can be evaluated there.
   std::optional<Eigen::Vector3d> Triangulate(const std::vector<PixelRay>& rays) const;
   // The landmarks and reprojection factors of the pixel tracks.
-  void AddPixelTracks(const SmootherOptions& options, const std::map<int, Eigen::Vector3d>& surveyed);
+  // frame_times: the camera epochs that are no keyframes, ascending.
+  void AddPixelTracks(const SmootherOptions& options, const std::map<int, Eigen::Vector3d>& surveyed,
+                      const std::vector<TimeNs>& frame_times);
   std::size_t BiasIndex(int k) const {
     return bias_mode_ == BiasMode::kRandomWalk ? static_cast<std::size_t>(k) : 0;
   }
@@ -203,6 +227,7 @@ class SmootherProblem {
   std::vector<Eigen::Vector3d> first_z_;
   std::vector<BodyObservation> body_observations_;
   std::vector<std::vector<PixelRay>> pixel_rays_;  // per landmark, pinhole only
+  std::vector<PropagatedFrame> frames_;
   int untriangulated_tracks_ = 0;
   int untriangulated_pixels_ = 0;
   CameraModel camera_model_ = CameraModel::kRelativePosition;

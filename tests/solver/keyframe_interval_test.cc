@@ -1,0 +1,164 @@
+// Keyframes apart from the camera frames (SmootherOptions::keyframe_interval_s):
+// every pixel stays in the problem, the frames between keyframes see the
+// state the IMU carries them to (the strapdown INS's, exactly), and refine
+// on them meets the accuracy of a keyframe per frame with a quarter of the
+// keyframes.
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "obslam/core/scenario_loader.h"
+#include "obslam/core/simulation.h"
+#include "obslam/evaluation/benchmark_flights.h"
+#include "obslam/solver/refine.h"
+#include "obslam/solver/smoother_problem.h"
+
+namespace obslam {
+namespace {
+
+constexpr double kInterval = 0.35;  // [s]: every 4th frame of the 10 Hz camera
+
+// The swerving stereo flight with `imu` replacing its IMU noise settings.
+SimulatedDataset Swerve(const std::string& imu, double pixel_noise, bool exact_initial) {
+  std::string yaml = evaluation::SwervePixelScenarioYaml(true, pixel_noise);
+  const std::string stated = "accel_noise: 0.01, gyro_noise_deg_s: 0.05";
+  yaml.replace(yaml.find(stated), stated.size(), imu);
+  SimulationOptions sim;
+  sim.exact_initial = exact_initial;
+  sim.seed = 5;
+  return SimulateDataset(LoadScenarioFromString(yaml, "pixels.yaml").value(), sim).value();
+}
+
+std::unique_ptr<SmootherProblem> BuildWith(const Dataset& d, double interval) {
+  SmootherOptions options;
+  options.progress = false;
+  options.keyframe_interval_s = interval;
+  StatusOr<std::unique_ptr<SmootherProblem>> p = SmootherProblem::Build(d, options);
+  EXPECT_TRUE(p.ok()) << p.status().message();
+  return std::move(p).value();
+}
+
+TEST(KeyframeInterval, FramesBetweenKeyframesKeepEveryPixelAndSeeTheInsState) {
+  // Exact readings and start: the strapdown INS, the initial estimate, is
+  // the true trajectory; the dataset then states a noise to weight by.
+  Dataset d = Swerve("accel_noise: 0, gyro_noise_deg_s: 0", 0.0, true).dataset;
+  d.config.imu.accel_noise = 0.01;
+  d.config.imu.gyro_noise = 1e-3;
+  d.config.camera.pixel_noise = 1.0;
+  const std::unique_ptr<SmootherProblem> every = BuildWith(d, 0.0);
+  const std::unique_ptr<SmootherProblem> spaced = BuildWith(d, kInterval);
+  ASSERT_TRUE(every->frames().empty());
+  EXPECT_EQ(spaced->num_observations(), every->num_observations());
+  EXPECT_EQ(spaced->num_landmarks(), every->num_landmarks());
+  EXPECT_LT(spaced->num_keyframes(), every->num_keyframes() / 3);
+  // Keyframes the interval apart (the first IMU sample is one too), and
+  // every camera epoch a keyframe or a frame.
+  for (int k = 2; k < spaced->num_keyframes(); ++k) {
+    EXPECT_GE(ToSeconds(spaced->keyframe_time(k) - spaced->keyframe_time(k - 1)), kInterval - 1e-6) << k;
+  }
+  EXPECT_EQ(spaced->num_keyframes() + static_cast<int>(spaced->frames().size()), every->num_keyframes());
+
+  // A frame's state is the INS state at its time: the keyframe problem's.
+  std::map<TimeNs, NavState> ins;
+  for (int k = 0; k < every->num_keyframes(); ++k) ins[every->keyframe_time(k)] = every->State(k);
+  std::size_t propagated = 0;
+  for (const std::vector<SmootherProblem::PixelRay>& rays : spaced->pixel_rays()) {
+    for (const SmootherProblem::PixelRay& ray : rays) {
+      if (ray.frame < 0) continue;
+      ++propagated;
+      const NavState x = spaced->RayState(ray);
+      const NavState& truth = ins.at(spaced->RayTime(ray));
+      EXPECT_LT((x.p_n - truth.p_n).norm(), 1e-9 * (1.0 + truth.p_n.norm()));
+      EXPECT_LT((x.v_n - truth.v_n).norm(), 1e-9 * (1.0 + truth.v_n.norm()));
+      EXPECT_LT((x.C_nb - truth.C_nb).norm(), 1e-9);
+    }
+  }
+  EXPECT_EQ(spaced->factors(FactorKind::kPropagatedPixel).size(), propagated);
+  EXPECT_GT(propagated, spaced->factors(FactorKind::kLandmark).size());
+  // ... and the pixels of exact data are where it projects the landmarks.
+  for (ceres::ResidualBlockId id : spaced->factors(FactorKind::kPropagatedPixel)) {
+    double r[2];
+    ASSERT_TRUE(spaced->problem().EvaluateResidualBlock(id, false, nullptr, r, nullptr));
+    EXPECT_LT(std::hypot(r[0], r[1]), 0.05);
+  }
+}
+
+struct KeyframeRun {
+  RefineResult result;
+  std::map<TimeNs, double> error;  // |p - p_true| per keyframe [m]
+};
+
+KeyframeRun RefineWith(const SimulatedDataset& simulated, double interval) {
+  RefineOptions options;
+  options.smoother.progress = false;
+  options.smoother.keyframe_interval_s = interval;
+  StatusOr<RefineResult> r = Refine(simulated.dataset, options);
+  EXPECT_TRUE(r.ok()) << r.status().message();
+  KeyframeRun run{std::move(r).value(), {}};
+  std::map<TimeNs, Eigen::Vector3d> truth;
+  for (const GroundTruthState& g : simulated.truth) truth[g.t_ns] = g.p_n;
+  const SmootherProblem& p = *run.result.problem;
+  for (int k = 0; k < p.num_keyframes(); ++k) run.error[p.keyframe_time(k)] = (p.State(k).p_n - truth.at(p.keyframe_time(k))).norm();
+  return run;
+}
+
+// Random-walk biases estimated (the factors' bias Jacobians, the tilted
+// gauge block of the solve form), from a draw of the prior: the keyframes'
+// positions are as accurate as with a keyframe per frame, at the same times.
+TEST(KeyframeInterval, RefineMeetsTheAccuracyOfAKeyframePerFrame) {
+  const SimulatedDataset simulated =
+      Swerve("accel_noise: 0.01, gyro_noise_deg_s: 0.05, accel_bias_random_walk: 0.002, "
+             "gyro_bias_random_walk_deg_s: 0.001",
+             1.0, false);
+  const KeyframeRun every = RefineWith(simulated, 0.0);
+  const KeyframeRun spaced = RefineWith(simulated, kInterval);
+  ASSERT_TRUE(every.result.solve.converged) << every.result.solve.termination;
+  ASSERT_TRUE(spaced.result.solve.converged) << spaced.result.solve.termination;
+  EXPECT_EQ(spaced.result.problem->bias_mode(), BiasMode::kRandomWalk);
+  double sum_every = 0.0, sum_spaced = 0.0;
+  for (const auto& [t, e] : spaced.error) {
+    sum_every += every.error.at(t) * every.error.at(t);
+    sum_spaced += e * e;
+  }
+  const double rmse_every = std::sqrt(sum_every / spaced.error.size());
+  const double rmse_spaced = std::sqrt(sum_spaced / spaced.error.size());
+  EXPECT_LT(rmse_spaced, 1.1 * rmse_every) << rmse_spaced << " m against " << rmse_every << " m";
+  // The cost is the noise's: chi-square per residual (m - n) / m of 1, n
+  // parameters for m residuals (0.86 with every frame a keyframe, fewer
+  // parameters here).
+  const double per_residual = 2.0 * spaced.result.solve.final_cost / spaced.result.solve.residuals;
+  EXPECT_GT(per_residual, 0.85);
+  EXPECT_LT(per_residual, 1.05);
+  ASSERT_TRUE(spaced.result.covariances.has_value()) << spaced.result.covariance_error;
+}
+
+TEST(KeyframeInterval, NegativeOrRelativePositionIntervalsAreRefused) {
+  const Dataset pixels = Swerve("accel_noise: 0.01, gyro_noise_deg_s: 0.05", 1.0, true).dataset;
+  SmootherOptions options;
+  options.keyframe_interval_s = -0.1;
+  StatusOr<std::unique_ptr<SmootherProblem>> p = SmootherProblem::Build(pixels, options);
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.status().message().find("keyframe interval"), std::string::npos) << p.status().message();
+
+  const Scenario relative = LoadScenarioFromString(
+      "name: relpos\n"
+      "initial: {position: [0, 0, 2], velocity: [1, 0, 0]}\n"
+      "trajectory: {kind: segments, segments: [{duration: 4, specific_force: [0, 0.2, 9.81]}]}\n"
+      "landmarks: {random: {count: 20, min: [-5, -5, -2], max: [10, 5, 4], seed: 1}}\n"
+      "imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.05}\n"
+      "prior: {position_var: 1.0e-4, velocity_var: 1.0e-4, attitude_var: 1.0e-4}\n"
+      "camera: {model: relative_position, rate_hz: 10, fov_half_angle_deg: 60, mount_axis: [1, 0, 0], position_noise: 0.05}\n",
+      "relpos.yaml").value();
+  const Dataset d = SimulateDataset(relative, SimulationOptions{}).value().dataset;
+  options.keyframe_interval_s = 0.3;
+  p = SmootherProblem::Build(d, options);
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.status().message().find("pixel tracks"), std::string::npos) << p.status().message();
+}
+
+}  // namespace
+}  // namespace obslam

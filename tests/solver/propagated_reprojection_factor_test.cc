@@ -1,0 +1,165 @@
+// The reprojection factor of a frame between keyframes: Jacobians against
+// central differences on the manifold (bias included, away from the
+// preintegration's linearisation bias), its pose model against
+// ImuPreintegration::Predict, and the gauge directions its Jacobian cannot
+// see (translation and yaw; a tilt moves gravity and is seen).
+
+#include "obslam/solver/propagated_reprojection_factor.h"
+
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "obslam/core/so3.h"
+#include "obslam/solver/imu_factor.h"
+#include "obslam/solver/nav_state_block.h"
+#include "obslam/solver/nav_state_manifold.h"
+#include "obslam/solver/reprojection_factor.h"
+#include "cost_function_checker.h"
+#include "test_utils.h"
+
+namespace obslam {
+namespace {
+
+PinholeCamera EurocCam0() {
+  Eigen::Matrix3d C_bc;
+  C_bc << 0.0148655429818, -0.999880929698, 0.00414029679422,  //
+      0.999557249008, 0.0149672133247, 0.025715529948,         //
+      -0.0257744366974, 0.00375618835797, 0.999660727178;
+  const StatusOr<LensDistortion> distortion = LensDistortion::Create(
+      DistortionModel::kRadialTangential, {-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05});
+  EXPECT_TRUE(distortion.ok());
+  const StatusOr<PinholeCamera> camera = PinholeCamera::Create({458.654, 457.296, 367.215, 248.375},
+                                                               distortion.value(), 752, 480, C_bc,
+                                                               {-0.0216401454975, -0.064676986768, 0.00981073058949});
+  EXPECT_TRUE(camera.ok());
+  return camera.value();
+}
+
+// A flight's key pieces: keyframe state, bias, the preintegration from it to
+// the frame (random 200 Hz readings over 0.05-0.3 s, linearised at a bias
+// other than b), and a landmark the frame sees.
+struct Frame {
+  NavState x_k;
+  ImuBiases b;
+  std::shared_ptr<const ImuPreintegration> delta;
+  Eigen::Vector3d m_n;
+  Eigen::Vector2d uv;  // where the frame sees m_n
+};
+
+const Eigen::Vector3d kGravity = GravityNav(9.81);
+
+Frame RandomFrame(const PinholeCamera& camera, std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> duration(0.05, 0.3);
+  Frame f;
+  f.x_k.p_n = {10 * g(rng), 10 * g(rng), 3 * g(rng)};
+  f.x_k.v_n = {g(rng), g(rng), 0.3 * g(rng)};
+  f.x_k.C_nb = Exp(Eigen::Vector3d(g(rng), g(rng), g(rng)));
+  f.b.accel = 0.1 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  f.b.gyro = 0.02 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  ImuBiases linearization;
+  linearization.accel = f.b.accel + 0.05 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  linearization.gyro = f.b.gyro + 0.01 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  auto pre = std::make_shared<ImuPreintegration>(linearization, ImuNoise{0.02, 0.002});
+  const Eigen::Vector3d w = 0.5 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  const Eigen::Vector3d f_b = f.x_k.C_nb.transpose() * -kGravity + Eigen::Vector3d(g(rng), g(rng), g(rng));
+  const int samples = static_cast<int>(duration(rng) * 200.0);
+  for (int i = 0; i < samples; ++i) {
+    pre->Integrate(w + 0.1 * Eigen::Vector3d(g(rng), g(rng), g(rng)), f_b + 0.3 * Eigen::Vector3d(g(rng), g(rng), g(rng)),
+                   0.005);
+  }
+  f.delta = pre;
+  const NavState x_t = pre->Predict(f.x_k, f.b, kGravity);
+  std::uniform_real_distribution<double> u(50.0, camera.width() - 50.0);
+  std::uniform_real_distribution<double> v(50.0, camera.height() - 50.0);
+  std::uniform_real_distribution<double> depth(1.0, 20.0);
+  Eigen::Vector3d ray_c;
+  while (!camera.Unproject({u(rng), v(rng)}, &ray_c)) {
+  }
+  f.m_n = x_t.p_n + x_t.C_nb * (camera.C_bc() * (depth(rng) * ray_c) + camera.r_b());
+  EXPECT_TRUE(camera.Project(camera.CameraFromBody(x_t.C_nb.transpose() * (f.m_n - x_t.p_n)), &f.uv));
+  return f;
+}
+
+std::array<double, 6> BiasBlock(const ImuBiases& b) { return {b.accel.x(), b.accel.y(), b.accel.z(), b.gyro.x(), b.gyro.y(), b.gyro.z()}; }
+
+TEST(PropagatedReprojectionFactor, JacobiansMatchCentralDifferencesOnTheManifold) {
+  std::mt19937 rng(31);
+  const PinholeCamera camera = EurocCam0();
+  for (int trial = 0; trial < 30; ++trial) {
+    Frame f = RandomFrame(camera, rng);
+    const PropagatedReprojectionFactor factor(camera, f.uv + Eigen::Vector2d(2.1, -1.4), 1.3, f.delta, kGravity);
+    NavStateBlock x = ToBlock(f.x_k);
+    std::array<double, 6> b = BiasBlock(f.b);
+    testing::ExpectJacobiansMatchCentralDifferences(factor, {x.data(), b.data(), f.m_n.data()}, 1e-5,
+                                                    "trial " + std::to_string(trial));
+  }
+}
+
+// The frame's pose is the preintegration's prediction from keyframe k: the
+// factor agrees with the keyframe reprojection factor evaluated there.
+TEST(PropagatedReprojectionFactor, SeesFromThePosePredictedByThePreintegration) {
+  std::mt19937 rng(32);
+  const PinholeCamera camera = EurocCam0();
+  for (int trial = 0; trial < 20; ++trial) {
+    Frame f = RandomFrame(camera, rng);
+    const Eigen::Vector2d measured = f.uv + Eigen::Vector2d(-3.0, 0.5);
+    NavStateBlock x = ToBlock(f.x_k);
+    std::array<double, 6> b = BiasBlock(f.b);
+    const double* propagated[3] = {x.data(), b.data(), f.m_n.data()};
+    Eigen::Vector2d r;
+    ASSERT_TRUE(PropagatedReprojectionFactor(camera, measured, 0.7, f.delta, kGravity).Evaluate(propagated, r.data(), nullptr));
+    NavStateBlock x_t = ToBlock(f.delta->Predict(f.x_k, f.b, kGravity));
+    const double* at_frame[2] = {x_t.data(), f.m_n.data()};
+    Eigen::Vector2d r_frame;
+    ASSERT_TRUE(ReprojectionFactor(camera, measured, 0.7).Evaluate(at_frame, r_frame.data(), nullptr));
+    EXPECT_TRUE(testing::MatricesNear(r, r_frame, 1e-9)) << "trial " << trial;
+    EXPECT_TRUE(testing::MatricesNear(r, Eigen::Vector2d(3.0, -0.5) / 0.7, 1e-6)) << "trial " << trial;
+  }
+}
+
+// A world translation t (p -> p + t, m -> m + t) and a yaw a = e_z
+// (p -> p + a x p, v -> v + a x v, psi = -a, m -> m + a x m) leave the image
+// unchanged, gravity included; a tilt about a horizontal axis does not.
+TEST(PropagatedReprojectionFactor, JacobianAnnihilatesTranslationAndYawButSeesTilt) {
+  std::mt19937 rng(33);
+  const PinholeCamera camera = EurocCam0();
+  for (int trial = 0; trial < 10; ++trial) {
+    Frame f = RandomFrame(camera, rng);
+    const PropagatedReprojectionFactor factor(camera, f.uv, 1.0, f.delta, kGravity);
+    NavStateBlock x = ToBlock(f.x_k);
+    std::array<double, 6> b = BiasBlock(f.b);
+    const double* parameters[3] = {x.data(), b.data(), f.m_n.data()};
+    Eigen::Vector2d r;
+    Eigen::Matrix<double, 2, 10, Eigen::RowMajor> d_r_d_x;
+    Eigen::Matrix<double, 2, 6, Eigen::RowMajor> d_r_d_b;
+    Eigen::Matrix<double, 2, 3, Eigen::RowMajor> d_r_d_m;
+    double* jacobians[3] = {d_r_d_x.data(), d_r_d_b.data(), d_r_d_m.data()};
+    ASSERT_TRUE(factor.Evaluate(parameters, r.data(), jacobians));
+    const Eigen::Matrix<double, 2, 9> d_r_d_dx = d_r_d_x * NavStateManifold::FullPlusJacobian(x.data());
+    const double scale = d_r_d_dx.cwiseAbs().maxCoeff();
+    const auto world_rotation = [&](const Eigen::Vector3d& a) {
+      Eigen::Matrix<double, 9, 1> dx;
+      dx << a.cross(f.x_k.p_n), a.cross(f.x_k.v_n), -a;
+      return Eigen::Vector2d(d_r_d_dx * dx + d_r_d_m * a.cross(f.m_n));
+    };
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Vector3d t = Eigen::Vector3d::Unit(axis);
+      Eigen::Matrix<double, 9, 1> dx;
+      dx << t, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero();
+      EXPECT_LT((d_r_d_dx * dx + d_r_d_m * t).norm(), 1e-12 * scale) << "trial " << trial;
+    }
+    const double lever = f.m_n.norm() + f.x_k.p_n.norm() + f.x_k.v_n.norm();
+    EXPECT_LT(world_rotation(Eigen::Vector3d::UnitZ()).norm(), 1e-12 * scale * lever) << "trial " << trial;
+    // A tilt turns g_n T^2 / 2 against the world: seen at T^2 |g| / 2 metres.
+    const double T = f.delta->duration();
+    EXPECT_GT(world_rotation(Eigen::Vector3d::UnitX()).norm(), 1e-3 * scale * T * T) << "trial " << trial;
+  }
+}
+
+}  // namespace
+}  // namespace obslam
