@@ -27,6 +27,8 @@ obslam_add_library(
     src/prior_factors.cc
     src/refine.cc
     src/inverse_depth_factor.cc
+    src/propagated_inverse_depth_factor.cc
+    src/propagated_pose.cc
     src/propagated_reprojection_factor.cc
     src/reprojection_factor.cc
     src/smoother_options.cc

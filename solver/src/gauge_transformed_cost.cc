@@ -13,9 +13,10 @@ namespace obslam {
 
 namespace {
 // Bounds of the wrapped factors (prior_factors.h, imu_factor.h,
-// landmark_factor.h): Evaluate then works on the stack.
+// landmark_factor.h, propagated_inverse_depth_factor.h): Evaluate then works
+// on the stack.
 constexpr int kMaxResiduals = 9;
-constexpr int kMaxBlocks = 3;
+constexpr int kMaxBlocks = 4;
 constexpr int kMaxBlockSize = kNavStateAmbientSize;
 
 template <int MaxCols>

@@ -6,6 +6,7 @@
 #include <glog/logging.h>
 
 #include "ceres_block_maps.h"
+#include "propagated_pose.h"
 #include "obslam/core/so3.h"
 #include "obslam/solver/imu_factor.h"
 #include "obslam/solver/nav_state_block.h"
@@ -28,34 +29,27 @@ PropagatedReprojectionFactor::PropagatedReprojectionFactor(const PinholeCamera& 
 bool PropagatedReprojectionFactor::Evaluate(double const* const* parameters, double* residuals,
                                             double** jacobians) const {
   const NavState x_k = FromBlock(parameters[0]);
-  const ImuBiases b = BiasesFromBlock(parameters[1]);
   const Eigen::Map<const Eigen::Vector3d> m_n(parameters[2]);
-  const ImuPreintegration& pre = *delta_;
-  const double T = pre.duration();
-  const Eigen::Vector3d phi = pre.dR_dbg() * (b.gyro - pre.linearization_bias().gyro);
-  const Eigen::Matrix3d C_t = x_k.C_nb * pre.delta_R() * Exp(phi);
-  const Eigen::Vector3d a_n = x_k.C_nb * pre.CorrectedDeltaP(b);
-  const Eigen::Vector3d p_t = x_k.p_n + x_k.v_n * T + 0.5 * T * T * g_n_ + a_n;
-  const Eigen::Vector3d r_n = m_n - p_t;
+  const internal::PropagatedPose pose = internal::Propagate(x_k, BiasesFromBlock(parameters[1]), *delta_, g_n_);
+  const Eigen::Vector3d r_n = m_n - pose.p_t;
   Eigen::Vector2d uv;
   Eigen::Matrix<double, 2, 3> d_uv_d_p_c;
-  if (!camera_.Project(camera_.CameraFromBody(C_t.transpose() * r_n), &uv,
+  if (!camera_.Project(camera_.CameraFromBody(pose.C_t.transpose() * r_n), &uv,
                        jacobians != nullptr ? &d_uv_d_p_c : nullptr)) {
     return false;
   }
   internal::MapResidual<2>(residuals) = inverse_sigma_ * (uv - uv_measured_);
   if (jacobians == nullptr) return true;
-  const Eigen::Matrix<double, 2, 3> J_m = inverse_sigma_ * d_uv_d_p_c * camera_.C_bc().transpose() * C_t.transpose();
+  // dr/dm = J_m, dr/d(dp_t) = -J_m, dr/d(psi_t) = -J_m [r x].
+  const Eigen::Matrix<double, 2, 3> J_m =
+      inverse_sigma_ * d_uv_d_p_c * camera_.C_bc().transpose() * pose.C_t.transpose();
+  const Eigen::Matrix<double, 2, 3> J_psi = -J_m * Skew(r_n);
   if (jacobians[0] != nullptr) {
-    Eigen::Matrix<double, 2, 9> d_r_d_x;
-    d_r_d_x << -J_m, -T * J_m, -J_m * Skew(a_n + r_n);
-    internal::MapJacobian<2, 10>(jacobians[0]) = d_r_d_x * NavStateManifold::FullMinusJacobian(parameters[0]);
+    internal::MapJacobian<2, 10>(jacobians[0]) =
+        internal::ChainToKeyframe(-J_m, J_psi, pose) * NavStateManifold::FullMinusJacobian(parameters[0]);
   }
   if (jacobians[1] != nullptr) {
-    Eigen::Matrix<double, 2, 6> d_r_d_b;
-    d_r_d_b << -J_m * x_k.C_nb * pre.dp_dba(),
-        -J_m * x_k.C_nb * pre.dp_dbg() + J_m * Skew(r_n) * C_t * RightJacobian(phi) * pre.dR_dbg();
-    internal::MapJacobian<2, 6>(jacobians[1]) = d_r_d_b;
+    internal::MapJacobian<2, 6>(jacobians[1]) = internal::ChainToBias(-J_m, J_psi, pose, *delta_, x_k.C_nb);
   }
   if (jacobians[2] != nullptr) internal::MapJacobian<2, 3>(jacobians[2]) = J_m;
   return true;

@@ -462,14 +462,21 @@ void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::
   // keyframe before each at the IMU factors' linearisation bias.
   const ImuBiases b0 = d.config.biases.value_or(ImuBiases{});
   const ImuNoise noise{d.config.imu.accel_noise, d.config.imu.gyro_noise};
+  // A frame after another of the same keyframe continues its preintegration.
   frames_.clear();
   std::size_t hint = 0;
   for (TimeNs t : frame_times) {
     const int k = static_cast<int>(EpochOf(times_, t));
     const TimeNs t_k = times_[static_cast<std::size_t>(k)];
-    while (hint + 1 < d.imu.size() && d.imu[hint + 1].t_ns <= t_k) ++hint;
-    frames_.push_back({k, t, std::make_shared<const ImuPreintegration>(
-                                 ImuPreintegration::Between(d.imu, t_k, t, b0, noise, hint))});
+    std::shared_ptr<ImuPreintegration> delta;
+    if (!frames_.empty() && frames_.back().keyframe == k) {
+      delta = std::make_shared<ImuPreintegration>(*frames_.back().delta);
+      delta->Extend(d.imu, frames_.back().t_ns, t, &hint);
+    } else {
+      while (hint + 1 < d.imu.size() && d.imu[hint + 1].t_ns <= t_k) ++hint;
+      delta = std::make_shared<ImuPreintegration>(ImuPreintegration::Between(d.imu, t_k, t, b0, noise, hint));
+    }
+    frames_.push_back({k, t, std::move(delta)});
   }
   // Each track's pixels inside the IMU log, as rays.
   std::map<int, std::vector<PixelRay>> tracks;

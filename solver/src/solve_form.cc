@@ -12,6 +12,8 @@
 #include "obslam/solver/gauge_block.h"
 #include "obslam/solver/gauge_transformed_cost.h"
 #include "obslam/solver/nav_state_block.h"
+#include "obslam/solver/propagated_inverse_depth_factor.h"
+#include "obslam/solver/propagated_reprojection_factor.h"
 #include "obslam/solver/reprojection_factor.h"
 
 namespace obslam::internal {
@@ -146,8 +148,13 @@ void ChooseAnchors(SmootherProblem* problem, int keyframe_limit, SolveForm* form
     for (ceres::ResidualBlockId id : p.factors(kind)) {
       std::vector<double*> params;
       posed.GetParameterBlocksForResidualBlock(id, &params);
-      const auto* pixel = dynamic_cast<const ReprojectionFactor*>(posed.GetCostFunctionForResidualBlock(id));
-      const bool anchorable = kind == FactorKind::kLandmark && pixel != nullptr && params.size() == 2;
+      const ceres::CostFunction* cost = posed.GetCostFunctionForResidualBlock(id);
+      const auto* pixel = dynamic_cast<const ReprojectionFactor*>(cost);
+      // A frame's pixel between keyframes has its inverse-depth form too, but
+      // no keyframe camera to anchor in.
+      const bool propagated = kind == FactorKind::kPropagatedPixel &&
+                              dynamic_cast<const PropagatedReprojectionFactor*>(cost) != nullptr;
+      const bool anchorable = (kind == FactorKind::kLandmark && pixel != nullptr && params.size() == 2) || propagated;
       for (const double* b : params) {
         const int l = p.LandmarkOf(b);
         if (l < 0) continue;
@@ -156,7 +163,7 @@ void ChooseAnchors(SmootherProblem* problem, int keyframe_limit, SolveForm* form
           excluded[static_cast<std::size_t>(l)] = true;
           continue;
         }
-        if (!InWindow(p, params, keyframe_limit)) continue;
+        if (propagated || !InWindow(p, params, keyframe_limit)) continue;
         const int k = p.KeyframeOf(params[0]);
         if (entry.anchor < 0 || k < entry.anchor) {
           entry.anchor = k;
@@ -177,19 +184,41 @@ void ChooseAnchors(SmootherProblem* problem, int keyframe_limit, SolveForm* form
   }
 }
 
-// The inverse-depth factor replacing the xyz reprojection factor `pixel` of
-// landmark slot l seen from keyframe block x_k, and its parameter blocks.
-std::unique_ptr<ceres::CostFunction> InverseDepthCost(SmootherProblem* p, const ReprojectionFactor& pixel,
-                                                      double* x_k, SolveForm* form, int l,
-                                                      std::vector<double*>* params) {
+// The inverse-depth factor replacing the xyz reprojection factor `cost` of
+// landmark slot l (blocks `params`: x_k, m or x_k, b_k, m), its parameter
+// blocks and their roles under the gauge.
+std::unique_ptr<ceres::CostFunction> InverseDepthCost(SmootherProblem* p, const ceres::CostFunction& cost,
+                                                      SolveForm* form, int l, std::vector<double*>* params,
+                                                      std::vector<BlockRole>* roles) {
+  using R = BlockRole;
   InverseDepthLandmark& entry = form->inverse_depth[static_cast<std::size_t>(l)];
-  if (p->KeyframeOf(x_k) == entry.anchor) {
-    *params = {entry.lambda.data()};
-    return std::make_unique<InverseDepthSameKeyframeFactor>(*entry.camera, pixel.camera(), pixel.uv_measured(),
-                                                            pixel.pixel_sigma());
+  double* x_k = (*params)[0];
+  double* lambda = entry.lambda.data();
+  const bool at_anchor = p->KeyframeOf(x_k) == entry.anchor;
+  if (const auto* pixel = dynamic_cast<const ReprojectionFactor*>(&cost)) {
+    if (at_anchor) {
+      *params = {lambda};
+      *roles = {R::kAnchoredLandmark};
+      return std::make_unique<InverseDepthSameKeyframeFactor>(*entry.camera, pixel->camera(), pixel->uv_measured(),
+                                                              pixel->pixel_sigma());
+    }
+    *params = {p->state_block(entry.anchor), x_k, lambda};
+    *roles = {R::kNavState, R::kNavState, R::kAnchoredLandmark};
+    return std::make_unique<InverseDepthFactor>(*entry.camera, pixel->camera(), pixel->uv_measured(),
+                                                pixel->pixel_sigma());
   }
-  *params = {p->state_block(entry.anchor), x_k, entry.lambda.data()};
-  return std::make_unique<InverseDepthFactor>(*entry.camera, pixel.camera(), pixel.uv_measured(), pixel.pixel_sigma());
+  const auto& frame = dynamic_cast<const PropagatedReprojectionFactor&>(cost);
+  double* b_k = (*params)[1];
+  const PropagatedPixel pixel{entry.camera, &frame.camera(), frame.uv_measured(), frame.pixel_sigma(), frame.delta(),
+                              frame.g_n()};
+  if (at_anchor) {
+    *params = {x_k, b_k, lambda};
+    *roles = {R::kNavState, R::kBias, R::kAnchoredLandmark};
+    return std::make_unique<PropagatedInverseDepthAnchorFactor>(pixel);
+  }
+  *params = {p->state_block(entry.anchor), x_k, b_k, lambda};
+  *roles = {R::kNavState, R::kNavState, R::kBias, R::kAnchoredLandmark};
+  return std::make_unique<PropagatedInverseDepthFactor>(pixel);
 }
 
 }  // namespace
@@ -238,10 +267,11 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit, Pix
       posed.GetParameterBlocksForResidualBlock(id, &params);
       if (!InWindow(*p, params, keyframe_limit)) continue;
       const ceres::CostFunction* cost = posed.GetCostFunctionForResidualBlock(id);
-      const int l = kind == FactorKind::kLandmark && params.size() == 2 ? p->LandmarkOf(params[1]) : -1;
+      std::vector<BlockRole> roles = BlockRoles(kind);
+      const bool pixel = (kind == FactorKind::kLandmark && params.size() == 2) || kind == FactorKind::kPropagatedPixel;
+      const int l = pixel ? p->LandmarkOf(params.back()) : -1;
       if (l >= 0 && !form->inverse_depth.empty() && form->inverse_depth[static_cast<std::size_t>(l)].anchor >= 0) {
-        const auto& pixel = dynamic_cast<const ReprojectionFactor&>(*cost);
-        form->wrappers.push_back(InverseDepthCost(p, pixel, params[0], form, l, &params));
+        form->wrappers.push_back(InverseDepthCost(p, *cost, form, l, &params, &roles));
         cost = form->wrappers.back().get();
         double* lambda = form->inverse_depth[static_cast<std::size_t>(l)].lambda.data();
         if (!form->problem.HasParameterBlock(lambda)) form->problem.AddParameterBlock(lambda, kInverseDepthSize);
@@ -255,7 +285,7 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit, Pix
           form->problem.AddParameterBlock(form->gauge, form->gauge_spec.size);
           form->with_gauge_block = true;
         }
-        form->wrappers.push_back(std::make_unique<GaugeTransformedCost>(cost, BlockRoles(kind), form->gauge_spec,
+        form->wrappers.push_back(std::make_unique<GaugeTransformedCost>(cost, roles, form->gauge_spec,
                                                                         with_tilt ? &form->bias_shift : nullptr));
         cost = form->wrappers.back().get();
         params.push_back(form->gauge);

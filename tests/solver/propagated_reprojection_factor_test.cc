@@ -1,8 +1,9 @@
-// The reprojection factor of a frame between keyframes: Jacobians against
-// central differences on the manifold (bias included, away from the
-// preintegration's linearisation bias), its pose model against
-// ImuPreintegration::Predict, and the gauge directions its Jacobian cannot
-// see (translation and yaw; a tilt moves gravity and is seen).
+// The pixel factors of a frame between keyframes, xyz and inverse depth:
+// Jacobians against central differences on the manifold (bias included,
+// away from the preintegration's linearisation bias), the pose model against
+// ImuPreintegration::Predict, the inverse-depth factors against the xyz one
+// at the same point, and the gauge directions the Jacobian cannot see
+// (translation and yaw; a tilt moves gravity and is seen).
 
 #include "obslam/solver/propagated_reprojection_factor.h"
 
@@ -15,6 +16,8 @@
 
 #include "obslam/core/so3.h"
 #include "obslam/solver/imu_factor.h"
+#include "obslam/solver/inverse_depth_factor.h"
+#include "obslam/solver/propagated_inverse_depth_factor.h"
 #include "obslam/solver/nav_state_block.h"
 #include "obslam/solver/nav_state_manifold.h"
 #include "obslam/solver/reprojection_factor.h"
@@ -159,6 +162,81 @@ TEST(PropagatedReprojectionFactor, JacobianAnnihilatesTranslationAndYawButSeesTi
     const double T = f.delta->duration();
     EXPECT_GT(world_rotation(Eigen::Vector3d::UnitX()).norm(), 1e-3 * scale * T * T) << "trial " << trial;
   }
+}
+
+// An anchor keyframe elsewhere on the flight whose camera sees m_n, 2-25 m
+// away, and m_n in inverse depth there.
+struct Anchor {
+  NavStateBlock x_a;
+  std::array<double, 3> lambda;
+};
+
+Anchor AnchorFor(const PinholeCamera& camera, const Eigen::Vector3d& m_n, std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(50.0, camera.width() - 50.0);
+  std::uniform_real_distribution<double> v(50.0, camera.height() - 50.0);
+  std::uniform_real_distribution<double> depth(2.0, 25.0);
+  NavState x;
+  x.C_nb = Exp(Eigen::Vector3d(g(rng), g(rng), g(rng)));
+  x.v_n = {g(rng), g(rng), 0.2 * g(rng)};
+  Eigen::Vector3d ray_c;
+  while (!camera.Unproject({u(rng), v(rng)}, &ray_c)) {
+  }
+  x.p_n = m_n - x.C_nb * (camera.C_bc() * (depth(rng) * ray_c) + camera.r_b());
+  Anchor a{ToBlock(x), {}};
+  EXPECT_TRUE(ToInverseDepth(x, camera, m_n, a.lambda.data()));
+  return a;
+}
+
+TEST(PropagatedInverseDepthFactor, JacobiansMatchCentralDifferencesOnTheManifold) {
+  std::mt19937 rng(34);
+  const PinholeCamera camera = EurocCam0();
+  for (int trial = 0; trial < 30; ++trial) {
+    Frame f = RandomFrame(camera, rng);
+    Anchor a = AnchorFor(camera, f.m_n, rng);
+    const PropagatedPixel pixel{&camera, &camera, f.uv + Eigen::Vector2d(1.7, 2.2), 1.2, f.delta, kGravity};
+    NavStateBlock x = ToBlock(f.x_k);
+    std::array<double, 6> b = BiasBlock(f.b);
+    testing::ExpectJacobiansMatchCentralDifferences(PropagatedInverseDepthFactor(pixel),
+                                                    {a.x_a.data(), x.data(), b.data(), a.lambda.data()}, 1e-5,
+                                                    "trial " + std::to_string(trial));
+    // The frame after the anchor keyframe itself: m_n in x_k's camera.
+    std::array<double, 3> lambda_k;
+    if (!ToInverseDepth(f.x_k, camera, f.m_n, lambda_k.data())) continue;
+    testing::ExpectJacobiansMatchCentralDifferences(PropagatedInverseDepthAnchorFactor(pixel),
+                                                    {x.data(), b.data(), lambda_k.data()}, 1e-5,
+                                                    "anchor, trial " + std::to_string(trial));
+  }
+}
+
+// The same point in inverse depth and in xyz gives the same residual, from
+// another anchor and from the frame's own keyframe.
+TEST(PropagatedInverseDepthFactor, AgreesWithTheXyzFactorAtTheSamePoint) {
+  std::mt19937 rng(35);
+  const PinholeCamera camera = EurocCam0();
+  int anchored_at_k = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Frame f = RandomFrame(camera, rng);
+    Anchor a = AnchorFor(camera, f.m_n, rng);
+    const Eigen::Vector2d measured = f.uv + Eigen::Vector2d(-2.5, 1.0);
+    NavStateBlock x = ToBlock(f.x_k);
+    std::array<double, 6> b = BiasBlock(f.b);
+    const double* xyz[3] = {x.data(), b.data(), f.m_n.data()};
+    Eigen::Vector2d r_xyz;
+    ASSERT_TRUE(PropagatedReprojectionFactor(camera, measured, 0.9, f.delta, kGravity).Evaluate(xyz, r_xyz.data(), nullptr));
+    const PropagatedPixel pixel{&camera, &camera, measured, 0.9, f.delta, kGravity};
+    const double* other[4] = {a.x_a.data(), x.data(), b.data(), a.lambda.data()};
+    Eigen::Vector2d r;
+    ASSERT_TRUE(PropagatedInverseDepthFactor(pixel).Evaluate(other, r.data(), nullptr));
+    EXPECT_TRUE(testing::MatricesNear(r, r_xyz, 1e-7)) << "trial " << trial;
+    std::array<double, 3> lambda_k;
+    if (!ToInverseDepth(f.x_k, camera, f.m_n, lambda_k.data())) continue;
+    ++anchored_at_k;
+    const double* own[3] = {x.data(), b.data(), lambda_k.data()};
+    ASSERT_TRUE(PropagatedInverseDepthAnchorFactor(pixel).Evaluate(own, r.data(), nullptr));
+    EXPECT_TRUE(testing::MatricesNear(r, r_xyz, 1e-7)) << "anchor, trial " << trial;
+  }
+  EXPECT_GT(anchored_at_k, 0);
 }
 
 }  // namespace

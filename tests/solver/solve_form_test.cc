@@ -130,5 +130,36 @@ TEST(SolveFormInverseDepth, ReachesTheXyzOptimumStereoAndMonocular) {
   }
 }
 
+// The same with keyframes 0.35 s apart (the frames' pixels propagated from
+// their keyframes, in inverse depth as well) and random-walk biases (the
+// tilted gauge block wraps the propagated factors).
+TEST(SolveFormInverseDepth, ReachesTheXyzOptimumWithFramesBetweenKeyframes) {
+  std::string yaml = evaluation::SwervePixelScenarioYaml(true);
+  const std::string imu = "accel_noise: 0.01, gyro_noise_deg_s: 0.05";
+  yaml.replace(yaml.find(imu), imu.size(),
+               imu + ", accel_bias_random_walk: 0.002, gyro_bias_random_walk_deg_s: 0.001");
+  SimulationOptions sim;
+  sim.seed = 6;
+  const Dataset d = SimulateDataset(LoadScenarioFromString(yaml, "pixels.yaml").value(), sim).value().dataset;
+  RefineOptions options;
+  options.smoother.progress = false;
+  options.smoother.keyframe_interval_s = 0.35;
+  options.noise_model = NoiseModel::kStated;
+  options.covariance = false;
+  options.smoother.pixel_landmarks = PixelLandmarks::kXyz;
+  StatusOr<RefineResult> xyz = Refine(d, options);
+  options.smoother.pixel_landmarks = PixelLandmarks::kInverseDepth;
+  StatusOr<RefineResult> inverse = Refine(d, options);
+  ASSERT_TRUE(xyz.ok() && inverse.ok());
+  ASSERT_TRUE(xyz.value().solve.converged && inverse.value().solve.converged);
+  SmootherProblem& p = *inverse.value().problem;
+  ASSERT_EQ(p.bias_mode(), BiasMode::kRandomWalk);
+  ASSERT_GT(p.factors(FactorKind::kPropagatedPixel).size(), p.factors(FactorKind::kLandmark).size());
+  const double cost_before = Cost(&p.problem());
+  EXPECT_NEAR(cost_before, Cost(&xyz.value().problem->problem()), 1e-8 * cost_before);
+  const ceres::Solver::Summary summary = PlainSolve(&p.problem(), ceres::SPARSE_SCHUR);
+  EXPECT_LE(cost_before - Cost(&p.problem()), 1e-9 * cost_before) << summary.BriefReport();
+}
+
 }  // namespace
 }  // namespace obslam

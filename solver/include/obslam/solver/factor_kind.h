@@ -51,6 +51,8 @@ enum class BlockRole {
   kBias,              // b, body-frame: not moved
   kLandmark,          // estimated m_l, moved by G
   kSurveyedLandmark,  // held m_l: the absolute reference, not moved
+  kAnchoredLandmark,  // inverse depth in a keyframe's camera (solve_form.h): moves
+                      // with that keyframe, not by G itself
 };
 
 // The roles of a factor's parameter blocks, in its order (table above).

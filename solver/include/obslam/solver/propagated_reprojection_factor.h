@@ -53,6 +53,8 @@ class PropagatedReprojectionFactor final : public ceres::SizedCostFunction<2, 10
   const PinholeCamera& camera() const { return camera_; }
   const Eigen::Vector2d& uv_measured() const { return uv_measured_; }
   double pixel_sigma() const { return 1.0 / inverse_sigma_; }
+  const std::shared_ptr<const ImuPreintegration>& delta() const { return delta_; }
+  const Eigen::Vector3d& g_n() const { return g_n_; }
 
  private:
   PinholeCamera camera_;

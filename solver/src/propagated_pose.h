@@ -1,0 +1,47 @@
+#ifndef OBSLAM_SOLVER_SRC_PROPAGATED_POSE_H_
+#define OBSLAM_SOLVER_SRC_PROPAGATED_POSE_H_
+
+// The pose of a camera frame between keyframes, carried forward from
+// keyframe k by the IMU preintegrated from t_k to the frame's time t
+// (imu_preintegration.h), and the chain rule from that pose to x_k and b_k,
+// shared by the propagated pixel factors (propagated_reprojection_factor.h,
+// propagated_inverse_depth_factor.h):
+//   C_t = C_k dR Exp(phi),  phi = J_R_bg (b_g - b_lin),
+//   p_t = p_k + v_k T + g_n T^2 / 2 + a,  a = C_k dp(b),
+// and in the error state of ins_error_model.h (dp, dv, psi; C = Exp(-psi) C_hat)
+//   dp_t  = dp_k + T dv_k + [a x] psi_k + C_k (J_p_ba db_a + J_p_bg db_g),
+//   psi_t = psi_k - C_t Jr(phi) J_R_bg db_g,
+// so that a residual's Jacobians J_p = dr/d(dp_t), J_psi = dr/d(psi_t) give
+//   dr/d(dp_k, dv_k, psi_k) = [J_p, T J_p, J_p [a x] + J_psi],
+//   dr/d(b_a, b_g)          = [J_p C_k J_p_ba, J_p C_k J_p_bg - J_psi C_t Jr(phi) J_R_bg].
+
+#include <Eigen/Core>
+
+#include "obslam/core/imu_sample.h"
+#include "obslam/core/nav_state.h"
+#include "obslam/solver/imu_preintegration.h"
+
+namespace obslam::internal {
+
+struct PropagatedPose {
+  Eigen::Matrix3d C_t;  // C_nb at t
+  Eigen::Vector3d p_t;  // [m], nav frame
+  Eigen::Vector3d a_n;  // C_k dp(b) [m]
+  Eigen::Vector3d phi;  // J_R_bg (b_g - b_lin) [rad]
+  double T = 0.0;       // t - t_k [s]
+};
+
+PropagatedPose Propagate(const NavState& x_k, const ImuBiases& b, const ImuPreintegration& pre,
+                         const Eigen::Vector3d& g_n);
+
+// dr/d(dp_k, dv_k, psi_k) from dr/d(dp_t) and dr/d(psi_t).
+Eigen::Matrix<double, 2, 9> ChainToKeyframe(const Eigen::Matrix<double, 2, 3>& J_p,
+                                            const Eigen::Matrix<double, 2, 3>& J_psi, const PropagatedPose& pose);
+// dr/d(b_a, b_g) from dr/d(dp_t) and dr/d(psi_t); C_k the keyframe's attitude.
+Eigen::Matrix<double, 2, 6> ChainToBias(const Eigen::Matrix<double, 2, 3>& J_p, const Eigen::Matrix<double, 2, 3>& J_psi,
+                                        const PropagatedPose& pose, const ImuPreintegration& pre,
+                                        const Eigen::Matrix3d& C_k);
+
+}  // namespace obslam::internal
+
+#endif  // OBSLAM_SOLVER_SRC_PROPAGATED_POSE_H_
