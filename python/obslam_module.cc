@@ -240,9 +240,14 @@ py::dict PyObservability(const std::optional<std::string>& scenario, const Datas
 }
 
 py::dict PyRefine(const Dataset& dataset, const std::string& gauge, const std::string& biases, int max_iterations,
-                  bool covariance, const std::string& robust_loss, const std::string& noise_model) {
+                  bool covariance, const std::string& robust_loss, const std::string& noise_model,
+                  double keyframe_interval) {
   RefineOptions options;
   options.smoother = Smoother(gauge, biases, max_iterations, robust_loss);
+  if (!(keyframe_interval >= 0.0) || !std::isfinite(keyframe_interval)) {
+    throw py::value_error("keyframe_interval must be a number of seconds >= 0");
+  }
+  options.smoother.keyframe_interval_s = keyframe_interval;
   options.covariance = covariance;
   options.noise_model = Parse<NoiseModel>("noise_model", noise_model, "estimated or stated");
   RefineResult r = [&] {
@@ -376,9 +381,10 @@ PYBIND11_MODULE(obslam, m) {
         "biases='constant' or 'random_walk' adds the analysis with constant bias errors ('with_biases').");
   m.def("refine", &PyRefine, py::arg("dataset"), py::arg("gauge") = "prior", py::arg("biases") = "auto",
         py::arg("max_iterations") = 100, py::arg("covariance") = true, py::arg("robust_loss") = "none",
-        py::arg("noise_model") = "estimated",
+        py::arg("noise_model") = "estimated", py::arg("keyframe_interval") = 0.0,
         "The batch smoother over a dataset (obslam refine): trajectory, covariances, map and summary "
-        "(summary['noise']: the variance factor of each sensor's noise).");
+        "(summary['noise']: the variance factor of each sensor's noise). keyframe_interval: pixel tracks, "
+        "keyframes that many seconds apart (refine --keyframe_interval).");
   m.def("ekf", &PyEkf, py::arg("dataset"), py::arg("variant") = "standard", py::arg("biases") = "auto",
         py::arg("alignment") = "auto", py::arg("update") = "iterated",
         py::arg("noise_scales") = std::map<std::string, double>{},

@@ -73,3 +73,39 @@ def test_bad_option_values_are_value_errors(paper):
         obslam.refine(paper, robust_loss="tukey")
     with pytest.raises(ValueError, match="max_iterations must be positive"):
         obslam.refine(paper, max_iterations=0)
+
+
+SWERVE_STEREO = """name: swerve-stereo
+initial: {position: [0, 0, 2], velocity: [1.5, 0, 0]}
+trajectory: {kind: segments, segments: [{duration: 4, specific_force: [0, 0.4, 9.81]},
+  {duration: 4, specific_force: [0.3, -0.4, 10.1]}]}
+landmarks: {random: {count: 2000, min: [-2, -15, -4], max: [30, 15, 8], seed: 2}}
+imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.05}
+prior: {position_var: 1.0e-4, velocity_var: 1.0e-4, attitude_var: 1.0e-4}
+camera:
+  model: pinhole
+  rate_hz: 10
+  pixel_noise: 1
+  cameras:
+    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, 0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],
+       intrinsics: [400, 400, 319.5, 239.5], distortion_model: none}
+    - {T_BS: [0, 0, 1, 0.1, -1, 0, 0, -0.05, 0, -1, 0, 0, 0, 0, 0, 1], resolution: [640, 480],
+       intrinsics: [400, 400, 319.5, 239.5], distortion_model: none}
+  tracks: {per_frame: 30, length_s: [1, 3], range: [0.5, 30]}
+"""
+
+
+def test_refine_with_keyframes_apart_from_the_frames(tmp_path):
+    scenario = tmp_path / "swerve.yaml"
+    scenario.write_text(SWERVE_STEREO)
+    d = obslam.simulate(str(scenario), seed=4, exact_initial=True)
+    every = obslam.refine(d, covariance=False)
+    spaced = obslam.refine(d, covariance=False, keyframe_interval=0.35)
+    assert spaced["summary"]["converged"]
+    # A keyframe every 4th frame, at the frame times, every pixel in the problem.
+    assert 3 * spaced["summary"]["keyframes"] < every["summary"]["keyframes"]
+    assert abs(spaced["summary"]["observations"] - every["summary"]["observations"]) < 0.02 * every["summary"]["observations"]
+    assert np.all(np.isin(spaced["t"], every["t"]))
+    assert position_rmse(spaced, d.truth) < 1.2 * position_rmse(every, d.truth)
+    with pytest.raises(ValueError, match="keyframe_interval"):
+        obslam.refine(d, keyframe_interval=-1.0)
