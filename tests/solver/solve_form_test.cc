@@ -99,10 +99,33 @@ INSTANTIATE_TEST_SUITE_P(EveryGaugeAndAbsoluteFactor, SolveFormStationarity,
 INSTANTIATE_TEST_SUITE_P(TiltedGaugeBlock, SolveFormStationarity,
                          ::testing::ValuesIn(testing::BiasedAbsoluteFactorCases()), testing::AbsoluteFactorCaseName);
 
+// Refine of d in xyz and in inverse depth (keyframes `interval` apart):
+// both converge, to the same cost, and a plain Ceres solve of the xyz problem
+// from the inverse-depth answer finds nothing to improve. Returns the
+// inverse-depth result.
+RefineResult ExpectInverseDepthReachesTheXyzOptimum(const Dataset& d, double interval, const std::string& what) {
+  RefineOptions options;
+  options.smoother.progress = false;
+  options.smoother.keyframe_interval_s = interval;
+  options.noise_model = NoiseModel::kStated;
+  options.covariance = false;
+  options.smoother.pixel_landmarks = PixelLandmarks::kXyz;
+  StatusOr<RefineResult> xyz = Refine(d, options);
+  options.smoother.pixel_landmarks = PixelLandmarks::kInverseDepth;
+  StatusOr<RefineResult> inverse = Refine(d, options);
+  EXPECT_TRUE(xyz.ok() && inverse.ok()) << what;
+  if (!xyz.ok() || !inverse.ok()) return {};
+  EXPECT_TRUE(xyz.value().solve.converged && inverse.value().solve.converged) << what;
+  SmootherProblem& p = *inverse.value().problem;
+  const double cost_before = Cost(&p.problem());
+  EXPECT_NEAR(cost_before, Cost(&xyz.value().problem->problem()), 1e-8 * cost_before) << what;
+  const ceres::Solver::Summary summary = PlainSolve(&p.problem(), ceres::SPARSE_SCHUR);
+  EXPECT_LE(cost_before - Cost(&p.problem()), 1e-9 * cost_before) << what << "\n" << summary.BriefReport();
+  return std::move(inverse).value();
+}
+
 // Pixel-track landmarks solved in inverse depth (inverse_depth_factor.h)
-// reach the optimum of the problem as posed in xyz: a plain Ceres solve of
-// the xyz problem from refine's answer finds nothing to improve, and refine
-// in xyz ends at the same cost.
+// reach the optimum of the problem as posed in xyz.
 TEST(SolveFormInverseDepth, ReachesTheXyzOptimumStereoAndMonocular) {
   for (const bool stereo : {true, false}) {
     const Scenario s =
@@ -110,23 +133,8 @@ TEST(SolveFormInverseDepth, ReachesTheXyzOptimumStereoAndMonocular) {
     SimulationOptions sim;
     sim.exact_initial = true;
     sim.seed = 5;
-    const Dataset d = SimulateDataset(s, sim).value().dataset;
-    RefineOptions options;
-    options.smoother.progress = false;
-    options.noise_model = NoiseModel::kStated;
-    options.covariance = false;
-    options.smoother.pixel_landmarks = PixelLandmarks::kXyz;
-    StatusOr<RefineResult> xyz = Refine(d, options);
-    options.smoother.pixel_landmarks = PixelLandmarks::kInverseDepth;
-    StatusOr<RefineResult> inverse = Refine(d, options);
-    ASSERT_TRUE(xyz.ok() && inverse.ok());
-    ASSERT_TRUE(xyz.value().solve.converged && inverse.value().solve.converged);
-    SmootherProblem& p = *inverse.value().problem;
-    const double cost_before = Cost(&p.problem());
-    EXPECT_NEAR(cost_before, Cost(&xyz.value().problem->problem()), 1e-8 * cost_before) << stereo;
-
-    const ceres::Solver::Summary summary = PlainSolve(&p.problem(), ceres::SPARSE_SCHUR);
-    EXPECT_LE(cost_before - Cost(&p.problem()), 1e-9 * cost_before) << stereo << "\n" << summary.BriefReport();
+    ExpectInverseDepthReachesTheXyzOptimum(SimulateDataset(s, sim).value().dataset, 0.0,
+                                           stereo ? "stereo" : "monocular");
   }
 }
 
@@ -141,24 +149,10 @@ TEST(SolveFormInverseDepth, ReachesTheXyzOptimumWithFramesBetweenKeyframes) {
   SimulationOptions sim;
   sim.seed = 6;
   const Dataset d = SimulateDataset(LoadScenarioFromString(yaml, "pixels.yaml").value(), sim).value().dataset;
-  RefineOptions options;
-  options.smoother.progress = false;
-  options.smoother.keyframe_interval_s = 0.35;
-  options.noise_model = NoiseModel::kStated;
-  options.covariance = false;
-  options.smoother.pixel_landmarks = PixelLandmarks::kXyz;
-  StatusOr<RefineResult> xyz = Refine(d, options);
-  options.smoother.pixel_landmarks = PixelLandmarks::kInverseDepth;
-  StatusOr<RefineResult> inverse = Refine(d, options);
-  ASSERT_TRUE(xyz.ok() && inverse.ok());
-  ASSERT_TRUE(xyz.value().solve.converged && inverse.value().solve.converged);
-  SmootherProblem& p = *inverse.value().problem;
-  ASSERT_EQ(p.bias_mode(), BiasMode::kRandomWalk);
-  ASSERT_GT(p.factors(FactorKind::kPropagatedPixel).size(), p.factors(FactorKind::kLandmark).size());
-  const double cost_before = Cost(&p.problem());
-  EXPECT_NEAR(cost_before, Cost(&xyz.value().problem->problem()), 1e-8 * cost_before);
-  const ceres::Solver::Summary summary = PlainSolve(&p.problem(), ceres::SPARSE_SCHUR);
-  EXPECT_LE(cost_before - Cost(&p.problem()), 1e-9 * cost_before) << summary.BriefReport();
+  const RefineResult r = ExpectInverseDepthReachesTheXyzOptimum(d, 0.35, "keyframes 0.35 s apart");
+  ASSERT_NE(r.problem, nullptr);
+  EXPECT_EQ(r.problem->bias_mode(), BiasMode::kRandomWalk);
+  EXPECT_GT(r.problem->factors(FactorKind::kPropagatedPixel).size(), r.problem->factors(FactorKind::kLandmark).size());
 }
 
 }  // namespace
