@@ -112,6 +112,7 @@ const std::vector<FlagRange>& FlagRanges() {
       {"nis_gate", 0.0, 1.0, false, true, "", "a chi-square probability; 0 turns the gate off"},
       {"frozen_geometry_s", 0.0, 1e6, false, false, "s", "a segment length; 0 is the true r(t)"},
       {"landmark_window_s", 0.0, 1e6, false, false, "s", "a time since the last observation; 0 keeps every landmark"},
+      {"keyframe_interval", 0.0, 1e6, false, false, "s", "a time between keyframes; 0 makes every camera epoch one"},
       {"track_depth_sigma", 0.0, 1e6, true, false, "", "a fraction of the depth"},
       {"runs", 2.0, 10000.0, false, false, "", "Monte-Carlo runs"},
   };

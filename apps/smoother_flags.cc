@@ -1,8 +1,5 @@
 #include "smoother_flags.h"
 
-#include <cmath>
-#include <string>
-
 #include "flags.h"
 #include "obslam/core/message_text.h"
 
@@ -34,10 +31,6 @@ bool SmootherOptionsFromFlags(SmootherOptions* o, std::string* error) {
   }
   if (!FromString(FLAGS_robust_loss, &o->robust_loss)) {
     *error = "--robust_loss must be none, huber or cauchy, got " + QuoteForMessage(FLAGS_robust_loss);
-    return false;
-  }
-  if (!(FLAGS_keyframe_interval >= 0.0) || !std::isfinite(FLAGS_keyframe_interval)) {
-    *error = "--keyframe_interval must be a number of seconds >= 0, got " + std::to_string(FLAGS_keyframe_interval);
     return false;
   }
   o->keyframe_interval_s = FLAGS_keyframe_interval;

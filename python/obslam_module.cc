@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,13 +38,14 @@ namespace py = pybind11;
 namespace obslam::python {
 namespace {
 
-// The module's exception type, set at import.
-PyObject* g_error = nullptr;
+// Raised as obslam.Error (registered at import). A C++ exception, so that it
+// may be thrown where the GIL is released (the long computations): pybind11
+// translates it holding the GIL.
+struct Error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
-[[noreturn]] void Raise(const std::string& message) {
-  PyErr_SetString(g_error, message.c_str());
-  throw py::error_already_set();
-}
+[[noreturn]] void Raise(const std::string& message) { throw Error(message); }
 
 template <typename T>
 T Take(StatusOr<T> value) {
@@ -244,8 +246,8 @@ py::dict PyRefine(const Dataset& dataset, const std::string& gauge, const std::s
                   double keyframe_interval) {
   RefineOptions options;
   options.smoother = Smoother(gauge, biases, max_iterations, robust_loss);
-  if (!(keyframe_interval >= 0.0) || !std::isfinite(keyframe_interval)) {
-    throw py::value_error("keyframe_interval must be a number of seconds >= 0");
+  if (!(keyframe_interval >= 0.0 && keyframe_interval <= kMaxKeyframeIntervalS)) {
+    throw py::value_error("keyframe_interval must be a number of seconds in [0, 1e6]");
   }
   options.smoother.keyframe_interval_s = keyframe_interval;
   options.covariance = covariance;
@@ -322,8 +324,7 @@ PYBIND11_MODULE(obslam, m) {
   using namespace obslam;          // NOLINT: the module's body names the library's types
   using namespace obslam::python;  // NOLINT
   m.doc() = "obslam: observability analysis, batch smoothing and EKFs for inertial SLAM";
-  g_error = PyErr_NewException("obslam.Error", PyExc_RuntimeError, nullptr);
-  m.attr("Error") = py::handle(g_error);
+  py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
 
   py::class_<Dataset>(m, "Dataset", "A dataset folder's content (IMU, observations, ground truth, map).")
       .def_property_readonly("imu", [](const Dataset& d) {

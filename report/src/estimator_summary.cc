@@ -59,6 +59,8 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvalu
   j["initial_cost"] = r.solve.initial_cost;
   j["final_cost"] = r.solve.final_cost;
   j["keyframes"] = p.num_keyframes();
+  j["keyframe_interval_s"] = p.options().keyframe_interval_s;
+  j["frames_between_keyframes"] = p.frames().size();
   j["landmarks"] = p.num_landmarks();
   j["observations"] = p.num_observations();
   j["dropped_observations"] = p.dropped_observations();

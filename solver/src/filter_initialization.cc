@@ -225,40 +225,48 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std
   const double mean_nis = r.nis_sum / r.updates;
   std::unordered_map<TimeNs, std::size_t> epoch;
   for (std::size_t k = 0; k < r.estimate.t_ns.size(); ++k) epoch[r.estimate.t_ns[k]] = k;
-  std::vector<std::size_t> at(static_cast<std::size_t>(p->num_keyframes()));
+  // The filter's epoch of each keyframe; a keyframe of a position fix alone
+  // has none.
+  constexpr std::size_t kNoEpoch = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> at(static_cast<std::size_t>(p->num_keyframes()), kNoEpoch);
   for (int k = 1; k < p->num_keyframes(); ++k) {
     const auto it = epoch.find(p->keyframe_time(k));
-    if (it == epoch.end()) {
-      *note = "a keyframe is not a camera epoch (a position fix)";
-      return false;
-    }
-    at[static_cast<std::size_t>(k)] = it->second;
+    if (it != epoch.end()) at[static_cast<std::size_t>(k)] = it->second;
   }
-  for (int k = 1; k < p->num_keyframes(); ++k) {
-    const NavStateBlock b = ToBlock(r.estimate.states[at[static_cast<std::size_t>(k)]]);
-    std::copy(b.begin(), b.end(), p->state_block(k));
+  if (p->num_keyframes() < 2 || at[1] == kNoEpoch) {
+    *note = "the first keyframe after the start is not a camera epoch (a position fix)";
+    return false;
   }
   // Biases: per keyframe as filtered (random walk; x_0's block takes x_1's),
-  // or the filter's last estimate, which has seen the whole flight (constant).
+  // or the filter's last estimate, which has seen the whole flight
+  // (constant). A keyframe without an epoch is the IMU's prediction from the
+  // one before it, with its biases.
   const auto set_biases = [](const ImuBiases& b, double* block) {
     std::copy(b.accel.data(), b.accel.data() + 3, block);
     std::copy(b.gyro.data(), b.gyro.data() + 3, block + 3);
   };
-  const int last = p->num_keyframes() - 1;
-  if (r.estimate.biases.empty()) {
-    // A pass without bias states: the bias blocks keep dataset.yaml's estimate.
-  } else if (p->bias_mode() == BiasMode::kRandomWalk && last >= 1) {
-    for (int k = 0; k <= last; ++k) {
-      set_biases(r.estimate.biases[at[static_cast<std::size_t>(std::max(k, 1))]], p->bias_block(k));
-    }
-  } else if (p->bias_mode() == BiasMode::kConstant) {
+  const bool per_keyframe = !r.estimate.biases.empty() && p->bias_mode() == BiasMode::kRandomWalk;
+  if (!r.estimate.biases.empty() && p->bias_mode() == BiasMode::kConstant) {
     set_biases(r.estimate.biases.back(), p->bias_block(0));
   }
+  const Eigen::Vector3d g_n = GravityNav(p->gravity());
+  for (int k = 1; k < p->num_keyframes(); ++k) {
+    const std::size_t e = at[static_cast<std::size_t>(k)];
+    if (e == kNoEpoch) {
+      if (per_keyframe) std::copy(p->bias_block(k - 1), p->bias_block(k - 1) + 6, p->bias_block(k));
+      const NavStateBlock b = ToBlock(p->Preintegration(k - 1).Predict(p->State(k - 1), p->Biases(k - 1), g_n));
+      std::copy(b.begin(), b.end(), p->state_block(k));
+      continue;
+    }
+    if (per_keyframe) set_biases(r.estimate.biases[e], p->bias_block(k));
+    const NavStateBlock b = ToBlock(r.estimate.states[e]);
+    std::copy(b.begin(), b.end(), p->state_block(k));
+  }
+  if (per_keyframe) std::copy(p->bias_block(1), p->bias_block(1) + 6, p->bias_block(0));
   // The filter does not smooth back to x_0: take it from x_1 through the
   // first IMU factor, inverted exactly, so that the start is consistent with
   // the IMU (else its residual alone is ~1e9 after the filter's corrections).
-  const NavStateBlock x0 = ToBlock(p->Preintegration(0).PredictBackward(p->State(1), p->Biases(0),
-                                                                       GravityNav(p->gravity())));
+  const NavStateBlock x0 = ToBlock(p->Preintegration(0).PredictBackward(p->State(1), p->Biases(0), g_n));
   std::copy(x0.begin(), x0.end(), p->state_block(0));
   std::unordered_map<int, Eigen::Vector3d> landmark;
   for (const LandmarkSpec& l : r.estimate.landmarks) landmark[l.id] = l.m_n;

@@ -73,11 +73,15 @@ double Leverage(const ceres::CRSMatrix& J, int begin, int end, const internal::S
   return (J_b * S.Block(cols)).cwiseProduct(J_b).sum();
 }
 
-// The landmark slot a camera factor observes (its second block).
+// The landmark slot a camera factor observes (its landmark block: the
+// second of a keyframe's pixel, the third of a frame's).
 int ObservedLandmark(const SmootherProblem& p, const internal::SolveForm& form, ceres::ResidualBlockId id) {
   std::vector<double*> blocks;
   form.problem.GetParameterBlocksForResidualBlock(id, &blocks);
-  return p.LandmarkOf(blocks[1]);
+  for (const double* b : blocks) {
+    if (const int l = p.LandmarkOf(b); l >= 0) return l;
+  }
+  return -1;
 }
 
 }  // namespace

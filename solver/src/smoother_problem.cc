@@ -60,8 +60,9 @@ Status CheckInputs(const Dataset& d, const SmootherOptions& options) {
   if (options.gauge == GaugeMode::kPrior && !c.prior) {
     return Status::Error("dataset.yaml has no prior: use the fixed or free gauge, or add a prior");
   }
-  if (!(options.keyframe_interval_s >= 0.0) || !std::isfinite(options.keyframe_interval_s)) {
-    return Status::Error("smoother: the keyframe interval must be a finite number of seconds >= 0");
+  if (!(options.keyframe_interval_s >= 0.0 && options.keyframe_interval_s <= kMaxKeyframeIntervalS)) {
+    return Status::Error("smoother: the keyframe interval must be a number of seconds in [0, 1e6], got " +
+                         std::to_string(options.keyframe_interval_s));
   }
   if (options.keyframe_interval_s > 0.0 && !pinhole) {
     return Status::Error("smoother: a keyframe interval needs pixel tracks (a pinhole camera): relative-position "
@@ -200,7 +201,8 @@ std::vector<TimeNs> SelectKeyframes(const std::vector<TimeNs>& epochs, TimeNs in
 }
 
 // The camera epochs (of `epochs`) at which a surveyed landmark's pixel is
-// taken: they stay keyframes, whose surveyed-landmark factor holds no bias.
+// taken: they stay keyframes (the surveyed-landmark factor sees a keyframe's
+// state).
 std::set<TimeNs> SurveyedEpochs(const Dataset& d, const std::map<int, Eigen::Vector3d>& surveyed,
                                 const std::vector<TimeNs>& epochs) {
   std::set<TimeNs> at;
@@ -259,8 +261,15 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   }
   std::vector<TimeNs> frame_times;
   if (options.keyframe_interval_s > 0.0) {
-    camera_epochs = SelectKeyframes(camera_epochs, FromSeconds(options.keyframe_interval_s),
-                                    SurveyedEpochs(d, surveyed, camera_epochs), &frame_times);
+    // The epochs a position fix attaches to stay keyframes too (the fix's
+    // factor holds the keyframe's state).
+    std::set<TimeNs> always = SurveyedEpochs(d, surveyed, camera_epochs);
+    for (const PositionFix& f : d.position_fixes) {
+      if (!inside(f.t_ns)) continue;
+      const TimeNs nearest = camera_epochs[NearestEpoch(camera_epochs, f.t_ns)];
+      if (std::abs(f.t_ns - nearest) < imu_period) always.insert(nearest);
+    }
+    camera_epochs = SelectKeyframes(camera_epochs, FromSeconds(options.keyframe_interval_s), always, &frame_times);
   }
   times = camera_epochs;
   for (const PositionFix& f : d.position_fixes) {
@@ -293,7 +302,7 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   Eigen::Map<Eigen::Matrix<double, 6, 1>>(b0_block.data()) << b0.accel, b0.gyro;
   p->biases_ = BlockArray<SmootherProblem::BiasBlock>(bias_blocks, b0_block);
   if (warm_start != nullptr) {
-    if (warm_start->states_.size() != p->states_.size() || warm_start->biases_.size() != p->biases_.size()) {
+    if (warm_start->times_ != p->times_ || warm_start->biases_.size() != p->biases_.size()) {
       return Status::Error("smoother: the warm start has other keyframes or bias blocks than the problem");
     }
     std::copy(warm_start->states_.begin(), warm_start->states_.end(), p->states_.begin());
@@ -472,9 +481,11 @@ void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::
     if (!frames_.empty() && frames_.back().keyframe == k) {
       delta = std::make_shared<ImuPreintegration>(*frames_.back().delta);
       delta->Extend(d.imu, frames_.back().t_ns, t, &hint);
-    } else {
+    } else if (t > t_k) {
       while (hint + 1 < d.imu.size() && d.imu[hint + 1].t_ns <= t_k) ++hint;
       delta = std::make_shared<ImuPreintegration>(ImuPreintegration::Between(d.imu, t_k, t, b0, noise, hint));
+    } else {
+      delta = std::make_shared<ImuPreintegration>(b0, noise);  // no time to carry over (its pixels are the keyframe's)
     }
     frames_.push_back({k, t, std::move(delta)});
   }

@@ -19,7 +19,9 @@
 //
 // With IMU biases estimated, x_0's roll and pitch are held as well and g has
 // the tilt (size 6), which moves the accelerometer biases too: the IMU
-// factors and the bias prior see g as well (gauge_block.h). At constant
+// factors, the pixels of frames between keyframes (propagated from their
+// keyframe through gravity and the biases) and the bias prior see g as well
+// (gauge_block.h). At constant
 // attitude the tilt trades against the accelerometer bias, and this way that
 // near-null valley is a plane of the solver's coordinates, seen by the weak
 // priors only, instead of a sphere through every position and the bias.
@@ -39,10 +41,12 @@
 // landmark that only pixel tracks see is solved as lambda of
 // inverse_depth_factor.h, anchored in the earliest keyframe (of the window)
 // that sees it and the camera that does; landmarks behind their anchor
-// camera stay xyz. Its
-// reprojection factors are replaced by the inverse-depth ones (the same
-// residuals: the same problem in other coordinates); ApplyGauge writes the
-// landmark back as xyz, with rho at least kMinInverseDepth.
+// camera, and those seen from frames between keyframes only (no keyframe
+// camera to anchor in), stay xyz. Its reprojection factors, those of frames
+// too (propagated_inverse_depth_factor.h), are replaced by the inverse-depth
+// ones (the same residuals: the same problem in other coordinates);
+// ApplyGauge writes the landmark back as xyz, with rho at least
+// kMinInverseDepth.
 
 #include <array>
 #include <memory>

@@ -109,3 +109,9 @@ def test_refine_with_keyframes_apart_from_the_frames(tmp_path):
     assert position_rmse(spaced, d.truth) < 1.2 * position_rmse(every, d.truth)
     with pytest.raises(ValueError, match="keyframe_interval"):
         obslam.refine(d, keyframe_interval=-1.0)
+
+
+def test_an_error_inside_a_long_computation_is_an_obslam_error(paper):
+    # Raised while the GIL is released (it crashed the interpreter before).
+    with pytest.raises(obslam.Error, match="needs pixel tracks"):
+        obslam.refine(paper, keyframe_interval=0.2)

@@ -22,9 +22,11 @@ namespace {
 
 constexpr double kInterval = 0.35;  // [s]: every 4th frame of the 10 Hz camera
 
-// The swerving stereo flight with `imu` replacing its IMU noise settings.
-SimulatedDataset Swerve(const std::string& imu, double pixel_noise, bool exact_initial) {
-  std::string yaml = evaluation::SwervePixelScenarioYaml(true, pixel_noise);
+// The swerving stereo flight with `imu` replacing its IMU noise settings,
+// and `extra` scenario lines.
+SimulatedDataset Swerve(const std::string& imu, double pixel_noise, bool exact_initial, double outlier_fraction = 0.0,
+                        const std::string& extra = "") {
+  std::string yaml = evaluation::SwervePixelScenarioYaml(true, pixel_noise, outlier_fraction) + extra;
   const std::string stated = "accel_noise: 0.01, gyro_noise_deg_s: 0.05";
   yaml.replace(yaml.find(stated), stated.size(), imu);
   SimulationOptions sim;
@@ -134,6 +136,53 @@ TEST(KeyframeInterval, RefineMeetsTheAccuracyOfAKeyframePerFrame) {
   EXPECT_GT(per_residual, 0.85);
   EXPECT_LT(per_residual, 1.05);
   ASSERT_TRUE(spaced.result.covariances.has_value()) << spaced.result.covariance_error;
+}
+
+// Position fixes at 2 Hz, half of them at frames the interval would skip:
+// the epochs they attach to stay keyframes, the filter initialises the solve
+// (its epochs are the keyframes), and every fix is within an IMU period of
+// its keyframe.
+TEST(KeyframeInterval, EpochsPositionFixesAttachToStayKeyframes) {
+  const SimulatedDataset simulated =
+      Swerve("accel_noise: 0.01, gyro_noise_deg_s: 0.05", 1.0, false, 0.0, "gps: {rate_hz: 2, noise: 0.5}\n");
+  ASSERT_FALSE(simulated.dataset.position_fixes.empty());
+  const KeyframeRun run = RefineWith(simulated, kInterval);
+  ASSERT_TRUE(run.result.solve.converged) << run.result.solve.termination;
+  EXPECT_EQ(run.result.solve.initialization, SmootherInitialization::kFilter)
+      << ToString(run.result.solve.initialization) << ": " << run.result.solve.initialization_note;
+  const SmootherProblem& p = *run.result.problem;
+  EXPECT_GT(p.frames().size(), 0u);
+  // A fix at a frame makes that frame a keyframe, not a keyframe of its own
+  // beside it.
+  for (const SmootherProblem::PropagatedFrame& f : p.frames()) {
+    EXPECT_GT(f.t_ns - p.keyframe_time(f.keyframe), SmootherProblem::kSimultaneousNs) << "frame at " << f.t_ns;
+  }
+  EXPECT_EQ(p.factors(FactorKind::kPositionFix).size(), simulated.dataset.position_fixes.size());
+  for (const PositionFix& f : simulated.dataset.position_fixes) {
+    int nearest = 0;
+    for (int k = 1; k < p.num_keyframes(); ++k) {
+      if (std::llabs(p.keyframe_time(k) - f.t_ns) < std::llabs(p.keyframe_time(nearest) - f.t_ns)) nearest = k;
+    }
+    EXPECT_LT(std::llabs(p.keyframe_time(nearest) - f.t_ns), FromSeconds(0.01)) << "fix at " << f.t_ns;
+  }
+}
+
+// 10% displaced tracks: the noise rounds leave out the clear outliers with
+// the pixels of their frames too, so the stated noise, which fits the other
+// tracks, is kept.
+TEST(KeyframeInterval, TheNoiseRoundsLeaveOutTheOutliersFramePixels) {
+  const SimulatedDataset simulated = Swerve("accel_noise: 0.01, gyro_noise_deg_s: 0.05", 1.0, true, 0.1);
+  const KeyframeRun run = RefineWith(simulated, kInterval);
+  ASSERT_TRUE(run.result.solve.converged) << run.result.solve.termination;
+  EXPECT_GT(run.result.rejected_track_ids.size(), simulated.outlier_track_ids.size() / 2);
+  // Left in, the displaced frames' pixels took 5 rounds of camera and IMU
+  // reweighting.
+  EXPECT_LE(run.result.noise_rounds, 1);
+  for (const auto& [group, scale] : run.result.noise_scales) {
+    if (group == NoiseGroup::kCamera) {
+      EXPECT_NEAR(scale, 1.0, 0.1);
+    }
+  }
 }
 
 TEST(KeyframeInterval, NegativeOrRelativePositionIntervalsAreRefused) {

@@ -11,8 +11,9 @@
 // refine's keys: estimator ("batch"), wall_time_s, converged, termination,
 // iterations, initialization (none, filter or windows), initialization_note
 // (what it did, or why the filter was not used; when it ran),
-// initialization_iterations, initial_cost, final_cost, keyframes, landmarks,
-// observations, dropped_observations, parameters, residuals, gauge, biases,
+// initialization_iterations, initial_cost, final_cost, keyframes,
+// keyframe_interval_s and frames_between_keyframes (smoother_options.h),
+// landmarks, observations, dropped_observations, parameters, residuals, gauge, biases,
 // linear_solver, covariance_gauge (and covariance_shift, covariance_note when
 // marginal_covariance.h shifted; covariance_error when they failed), times_s
 // {build, initialization, solve, evaluation, linear_solver, covariance}, and

@@ -69,6 +69,9 @@ enum class SmootherInitialization {
 std::string ToString(SmootherInitialization initialization);
 bool FromString(std::string_view text, SmootherInitialization* initialization);
 
+// The longest keyframe interval [s] (the longest flight a scenario may describe).
+inline constexpr double kMaxKeyframeIntervalS = 1e6;
+
 struct SmootherOptions {
   GaugeMode gauge = GaugeMode::kPrior;
   // Bias model (bias_mode.h; kConstant: one bias block for the flight,
@@ -101,7 +104,7 @@ struct SmootherOptions {
   // problem and the keyframes, not the frames, set the cost of the linear
   // algebra. 0: every camera epoch is a keyframe. A frame that sees a
   // surveyed landmark is always one.
-  double keyframe_interval_s = 0.0;
+  double keyframe_interval_s = 0.0;  // in [0, kMaxKeyframeIntervalS]
   double initial_window_s = 4.0;
   double window_growth = 4.0;
 };

@@ -27,12 +27,13 @@
 //
 // Pinhole cameras (pixel tracks): keyframes at the track epochs, or with
 // SmootherOptions::keyframe_interval_s at those epochs the interval apart
+// and at those a position fix attaches to or that see a surveyed landmark
 // (the others are frames: see frames()); a reprojection factor
 // (reprojection_factor.h) per pixel of a keyframe, of kind kLandmark, and per
 // pixel of a frame one from the pose the IMU carries forward from the
 // keyframe before it (propagated_reprojection_factor.h), kPropagatedPixel;
 // each track's landmark triangulated (triangulation.h) from the rays of all
-// its pixels at the initial keyframe states. A track that cannot be
+// its pixels at the initial states of their epochs (RayState). A track that cannot be
 // triangulated — one ray, parallax below 1 degree, behind a camera, or a
 // pixel it would not project to — is left out with its pixels and counted
 // (untriangulated_tracks()); a pixel outside its lens model's domain too.
@@ -85,6 +86,7 @@ class SmootherProblem {
     return factors_[static_cast<std::size_t>(kind)];
   }
   GaugeMode gauge() const { return gauge_; }
+  const SmootherOptions& options() const { return options_; }
   double gravity() const { return gravity_; }
   BiasMode bias_mode() const { return bias_mode_; }
 
