@@ -223,8 +223,9 @@ std::vector<StateEpoch> ProblemEpochs(const SmootherProblem& p, const std::funct
     const int i = index(static_cast<int>(l));
     if (i < 0) continue;
     for (const SmootherProblem::PixelRay& ray : p.pixel_rays()[l]) {
-      StateEpoch& e = at[ray.frame < 0 ? static_cast<std::size_t>(ray.keyframe) : K + static_cast<std::size_t>(ray.frame)];
-      if (e.landmarks.empty()) {
+      const bool frame = ray.frame >= 0;
+      StateEpoch& e = at[frame ? K + static_cast<std::size_t>(ray.frame) : static_cast<std::size_t>(ray.keyframe)];
+      if (frame && e.landmarks.empty()) {
         e.t_ns = p.RayTime(ray);
         e.state = p.RayState(ray);
       }

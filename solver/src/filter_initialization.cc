@@ -83,8 +83,11 @@ Dataset WithEveryKthTrack(const Dataset& d, int stride) {
 // keyframes, and it updates at their rate.
 Dataset WithKeyframePixelsOnly(const SmootherProblem& p) {
   Dataset kept = p.dataset();
+  // A frame at its keyframe's time has the keyframe's pixels (smoother_problem.cc).
   std::vector<TimeNs> frames;
-  for (const SmootherProblem::PropagatedFrame& f : p.frames()) frames.push_back(f.t_ns);
+  for (const SmootherProblem::PropagatedFrame& f : p.frames()) {
+    if (f.t_ns > p.keyframe_time(f.keyframe)) frames.push_back(f.t_ns);
+  }
   const auto at_frame = [&](const PixelObservation& o) {
     const auto it = std::upper_bound(frames.begin(), frames.end(), o.t_ns);
     return it != frames.begin() && o.t_ns - *std::prev(it) < SmootherProblem::kSimultaneousNs;
