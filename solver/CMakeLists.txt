@@ -23,6 +23,7 @@ obslam_add_library(
     src/marginal_covariance.cc
     src/noise_consistency.cc
     src/noise_estimation.cc
+    src/normal_matrix.cc
     src/nav_state_manifold.cc
     src/prior_factors.cc
     src/refine.cc

@@ -10,6 +10,7 @@
 
 #include "obslam/core/enum_names.h"
 #include "information_at_solution.h"
+#include "normal_matrix.h"
 
 namespace obslam {
 
@@ -57,21 +58,59 @@ const NoiseGroupFit* NoiseConsistency::Find(NoiseGroup group) const {
 
 namespace {
 
-// tr(J_b A^{-1} J_b^T) for the residual block in rows [begin, end) of J.
+// tr(J_R A^{-1} J_R^T) for the rows R = [begin, end) of J: the sum of their
+// leverages, from one block of A^{-1} over the columns they hold.
 double Leverage(const ceres::CRSMatrix& J, int begin, int end, const internal::SelectedInverse& S) {
   std::vector<int> cols;
   for (int i = J.rows[begin]; i < J.rows[end]; ++i) cols.push_back(J.cols[i]);
   std::sort(cols.begin(), cols.end());
   cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
-  Eigen::MatrixXd J_b = Eigen::MatrixXd::Zero(end - begin, static_cast<Eigen::Index>(cols.size()));
+  Eigen::MatrixXd J_R = Eigen::MatrixXd::Zero(end - begin, static_cast<Eigen::Index>(cols.size()));
   for (int r = begin; r < end; ++r) {
     for (int i = J.rows[r]; i < J.rows[r + 1]; ++i) {
       const auto c = std::lower_bound(cols.begin(), cols.end(), J.cols[i]) - cols.begin();
-      J_b(r - begin, c) = J.values[i];
+      J_R(r - begin, c) = J.values[i];
     }
   }
-  return (J_b * S.Block(cols)).cwiseProduct(J_b).sum();
+  return (J_R * S.Block(cols)).cwiseProduct(J_R).sum();
 }
+
+// The leverages of a group's residual blocks, gathered while consecutive
+// blocks hold the same columns as the first (a landmark's pixels seen from
+// the frames after one keyframe, a stereo pair): one block of A^{-1} for them
+// all.
+class LeverageSum {
+ public:
+  LeverageSum(const ceres::CRSMatrix& J, const internal::SelectedInverse& S) : J_(J), S_(S) {}
+  // Adds the residual block in rows [begin, end) to the group `g`.
+  void Add(std::size_t g, int begin, int end) {
+    if (begin_ < end_ && (g != g_ || begin != end_ || !internal::SameColumns(J_, begin_, begin))) Flush();
+    if (begin_ == end_) {
+      g_ = g;
+      begin_ = begin;
+    }
+    end_ = end;
+  }
+  // The sums so far, group by group.
+  const std::vector<double>& Sums() {
+    Flush();
+    return sums_;
+  }
+
+ private:
+  void Flush() {
+    if (begin_ == end_) return;
+    if (sums_.size() <= g_) sums_.resize(g_ + 1, 0.0);
+    sums_[g_] += Leverage(J_, begin_, end_, S_);
+    begin_ = end_;
+  }
+
+  const ceres::CRSMatrix& J_;
+  const internal::SelectedInverse& S_;
+  std::size_t g_ = 0;
+  int begin_ = 0, end_ = 0;
+  std::vector<double> sums_;
+};
 
 // The landmark slot a camera factor observes (its landmark block: the
 // second of a keyframe's pixel, the third of a frame's).
@@ -93,6 +132,7 @@ NoiseConsistency FitNoise(const SmootherProblem& p, const InformationAtSolution&
   std::vector<NoiseGroupFit> fits;
   for (NoiseGroup g : kAllNoiseGroups) fits.push_back({g});
   std::vector<bool> present(fits.size(), false);
+  LeverageSum leverage(info.J(), info.S());
   int row = 0;
   for (FactorKind kind : kAllFactorKinds) {
     const auto g = static_cast<std::size_t>(GroupOf(kind));
@@ -108,11 +148,14 @@ NoiseConsistency FitNoise(const SmootherProblem& p, const InformationAtSolution&
           const double r_i = info.residuals()[static_cast<std::size_t>(i)];
           fit.chi_square += r_i * r_i;
         }
-        fit.redundancy += m - Leverage(info.J(), row, row + m, info.S());
+        fit.redundancy += m;
+        leverage.Add(g, row, row + m);
       }
       row += m;
     }
   }
+  const std::vector<double>& leverages = leverage.Sums();
+  for (std::size_t g = 0; g < leverages.size(); ++g) fits[g].redundancy -= leverages[g];
   NoiseConsistency out;
   for (std::size_t g = 0; g < fits.size(); ++g) {
     if (present[g]) out.groups.push_back(fits[g]);

@@ -5,6 +5,7 @@
 #include <glog/logging.h>
 
 #include "cholmod_factor.h"
+#include "normal_matrix.h"
 
 namespace obslam {
 
@@ -22,29 +23,25 @@ StatusOr<std::unique_ptr<SparseNormalCholesky>> SparseNormalCholesky::Factor(con
   c.print = 0;
   f->n_ = J.num_cols;
 
-  // J's CRS arrays are J^T in compressed columns; CHOLMOD factors J^T (J^T)^T
-  // and only reads them (the const_casts), so only the scaled values are copied.
-  std::vector<double> values(J.values.size());
-  for (std::size_t i = 0; i < values.size(); ++i) values[i] = J.values[i] * column_scale[J.cols[i]];
-  cholmod_sparse Jt{};
-  Jt.nrow = static_cast<std::size_t>(J.num_cols);
-  Jt.ncol = static_cast<std::size_t>(J.num_rows);
-  Jt.nzmax = values.size();
-  Jt.p = const_cast<int*>(J.rows.data());
-  Jt.i = const_cast<int*>(J.cols.data());
-  Jt.x = values.data();
-  Jt.stype = 0;
-  Jt.itype = CHOLMOD_INT;
-  Jt.xtype = CHOLMOD_REAL;
-  Jt.dtype = CHOLMOD_DOUBLE;
-  Jt.sorted = 1;
-  Jt.packed = 1;
+  internal::UpperTriangleCsc A = internal::NormalMatrix(J, column_scale);
+  cholmod_sparse At{};  // a view of A, which CHOLMOD reads in place
+  At.nrow = At.ncol = static_cast<std::size_t>(A.n);
+  At.nzmax = A.x.size();
+  At.p = A.p.data();
+  At.i = A.i.data();
+  At.x = A.x.data();
+  At.stype = 1;  // the upper triangle
+  At.itype = CHOLMOD_INT;
+  At.xtype = CHOLMOD_REAL;
+  At.dtype = CHOLMOD_DOUBLE;
+  At.sorted = 1;
+  At.packed = 1;
 
-  cholmod_factor* L = cholmod_analyze(&Jt, &c);
+  cholmod_factor* L = cholmod_analyze(&At, &c);
   if (L == nullptr) return Status::Error("sparse Cholesky: symbolic analysis failed");
   f->cholmod_->L = L;
   double shift[2] = {beta, 0.0};
-  cholmod_factorize_p(&Jt, shift, nullptr, 0, L, &c);
+  cholmod_factorize_p(&At, shift, nullptr, 0, L, &c);
   if (c.status == CHOLMOD_NOT_POSDEF || L->minor < L->n) {
     return Status::Error("the information matrix is singular at parameter " +
                          std::to_string(f->cholmod_->perm()[L->minor]) + " (a direction no factor fixes)");

@@ -16,6 +16,7 @@ obslam_add_test(
     information_at_solution_test.cc
     marginal_covariance_test.cc
     noise_consistency_test.cc
+    normal_matrix_test.cc
     nav_state_manifold_test.cc
     pixel_refine_test.cc
     refine_test.cc
@@ -29,6 +30,6 @@ obslam_add_test(
     sparse_normal_cholesky_test.cc
   DEPS obslam_solver obslam_evaluation GTest::gmock)
 # Tests of internal classes (information_at_solution_test.cc,
-# selected_inverse_test.cc) include the module's private headers, as the
+# normal_matrix_test.cc, selected_inverse_test.cc) include the module's private headers, as the
 # module's own sources do.
 target_include_directories(obslam_solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -16,7 +18,9 @@
 
 #include "crs_matrix_utils.h"
 #include "obslam/core/builtin_scenarios.h"
+#include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
+#include "obslam/evaluation/benchmark_flights.h"
 #include "obslam/solver/batch_smoother.h"
 #include "obslam/solver/marginal_covariance.h"
 #include "obslam/solver/noise_consistency.h"
@@ -71,6 +75,57 @@ TEST(InformationAtSolution, GaussNewtonDecreaseIsThatOfTheDenseNormalEquations) 
   const std::unique_ptr<InformationAtSolution> solved = At(p.get());
   ASSERT_TRUE(solved);
   EXPECT_LT(solved->GaussNewtonDecrease(), 1e-6) << "at the optimum";
+}
+
+// FitNoise's redundancies, m_g - tr(J_g A^{-1} J_g^T) per noise group g,
+// against the dense inverse of A = J^T J, on a stereo flight with frames
+// between its keyframes: a landmark's pixels from the frames after one
+// keyframe, on the same parameter blocks, share one block of A^{-1}; with
+// two tracks' pixels left out, their rows in no group.
+TEST(InformationAtSolution, FitNoiseHasEachGroupsDenseRedundancy) {
+  std::string yaml = evaluation::SwervePixelScenarioYaml(true);
+  for (std::size_t at = yaml.find("{duration: 4,"); at != std::string::npos; at = yaml.find("{duration: 4,", at)) {
+    yaml.replace(at, 13, "{duration: 2,");  // 6 s: a few hundred columns
+  }
+  SimulationOptions sim;
+  sim.seed = 8;
+  const Dataset d = SimulateDataset(LoadScenarioFromString(yaml, "pixels.yaml").value(), sim).value().dataset;
+  SmootherOptions options;
+  options.progress = false;
+  options.keyframe_interval_s = 0.35;
+  std::unique_ptr<SmootherProblem> p = SmootherProblem::Build(d, options).value();
+  ASSERT_FALSE(p->frames().empty());
+  ASSERT_TRUE(Solve(options, p.get()).converged);
+  const std::unique_ptr<InformationAtSolution> info = At(p.get());
+  ASSERT_TRUE(info);
+  const Eigen::MatrixXd J = testing::ToDense(info->J());
+  ASSERT_LT(J.cols(), 3000) << "dense inverse";
+  const Eigen::MatrixXd A_inv = (J.transpose() * J).ldlt().solve(Eigen::MatrixXd::Identity(J.cols(), J.cols()));
+  const std::set<int> excluded = {0, p->num_landmarks() / 2};
+
+  std::map<NoiseGroup, double> expected;
+  int row = 0;
+  for (FactorKind kind : kAllFactorKinds) {
+    for (ceres::ResidualBlockId id : info->form().factors[static_cast<std::size_t>(kind)]) {
+      const int m = info->form().problem.GetCostFunctionForResidualBlock(id)->num_residuals();
+      std::vector<double*> blocks;
+      info->form().problem.GetParameterBlocksForResidualBlock(id, &blocks);
+      const bool left_out = GroupOf(kind) == NoiseGroup::kCamera &&
+                            std::any_of(blocks.begin(), blocks.end(), [&](double* b) {
+                              return excluded.count(p->LandmarkOf(b)) > 0;
+                            });
+      if (!left_out) {
+        const Eigen::MatrixXd J_b = J.middleRows(row, m);
+        expected[GroupOf(kind)] += m - (J_b * A_inv * J_b.transpose()).trace();
+      }
+      row += m;
+    }
+  }
+  const NoiseConsistency fit = FitNoise(*p, *info, excluded);
+  ASSERT_EQ(fit.groups.size(), expected.size());
+  for (const NoiseGroupFit& g : fit.groups) {
+    EXPECT_NEAR(g.redundancy, expected.at(g.group), 1e-6 * g.residuals) << ToString(g.group);
+  }
 }
 
 TEST(InformationAtSolution, IsAtOnlyTheProblemAndValuesItWasComputedFor) {

@@ -3,9 +3,8 @@
 
 // CHOLMOD's supernodal Cholesky factorisation of the normal matrix of a
 // column-scaled Jacobian, (J D)^T (J D) + beta I = P^T L L^T P (D diagonal,
-// fill-reducing P), without forming the normal matrix: CHOLMOD factors A A^T
-// of J^T given in compressed columns, which is J's compressed rows as they
-// are. Used for the marginal covariances (marginal_covariance.h).
+// fill-reducing P), the normal matrix formed in dense blocks (src/normal_matrix.h).
+// Used for the marginal covariances (marginal_covariance.h).
 
 #include <memory>
 
