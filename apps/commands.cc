@@ -62,8 +62,8 @@ const std::vector<Command>& Commands() {
       {"refine", "batch smoother: refine the trajectory and map of a dataset (Ceres)",
        "obslam refine --dataset DIR --out DIR [--gauge prior|fixed|free]",
        "Estimates the nav state (position, velocity, attitude) at every camera epoch\n"
-       "(with --keyframe_interval S and pixel tracks: at keyframes S seconds apart,\n"
-       "the frames between them seen from the IMU's prediction), the IMU biases and\n"
+       "(with --keyframe_interval S: at keyframes S seconds apart, the camera epochs\n"
+       "between them seen from the IMU's prediction), the IMU biases and\n"
        "the landmarks of the dataset by batch least squares over the whole flight\n"
        "(preintegrated IMU factors, landmark factors, priors), with their marginal\n"
        "covariances, and writes DIR:\n"

@@ -33,9 +33,9 @@ DEFINE_string(pixel_landmarks, "inverse_depth",
               "depth in the first camera that sees the track) or xyz (nav-frame position); outputs are xyz either way");
 DEFINE_string(robust_loss, "none", "robust loss on landmark observations: none, huber or cauchy (scale 3 sigma)");
 DEFINE_double(keyframe_interval, 0.0,
-              "pixel tracks: seconds between keyframes; the camera frames between them are no keyframes, their "
-              "pixels see the pose the IMU carries forward from the keyframe before (all pixels stay in the "
-              "problem; outputs are per keyframe). 0: every camera epoch is a keyframe");
+              "seconds between keyframes; the camera epochs between them are no keyframes, their pixels or "
+              "landmark observations see the pose the IMU carries forward from the keyframe before (all stay "
+              "in the problem; outputs are per keyframe). 0: every camera epoch is a keyframe");
 DEFINE_bool(landmark_prior, false, "a prior on every landmark with dataset.yaml's landmark_prior_var");
 DEFINE_int32(max_iterations, 100, "maximum Levenberg-Marquardt iterations");
 DEFINE_int32(threads, 2,

@@ -9,7 +9,7 @@
 // rate) at a fixed length, each with its log-log slope.
 //
 //   build/benchmarks/dense_flight [--lengths=36,72,145] [--rates=5,10,20] [--rate_length=72] [--runs=1]
-//                                 [--threads=2]
+//                                 [--threads=2] [--keyframe_interval=S]
 //   build/benchmarks/dense_flight --lengths=145 --write_scenario=dense.yaml   (then obslam simulate --scenario)
 
 #include <algorithm>  // std::max
@@ -34,6 +34,8 @@ DEFINE_double(rate_length, 72.0, "flight length [s] of the camera-rate sweep");
 DEFINE_int32(landmarks, 150, "landmarks in the field");
 DEFINE_int32(runs, 1, "timed runs per flight (the median is reported)");
 DEFINE_int32(threads, 2, "Ceres threads");
+DEFINE_double(keyframe_interval, 0.0,
+              "seconds between keyframes (refine --keyframe_interval); 0: every camera epoch is one");
 DEFINE_string(write_scenario, "",
               "write the scenario YAML of a --lengths[0] s flight at 20 Hz to this file (for obslam simulate) and exit");
 
@@ -57,6 +59,7 @@ std::optional<RefineFigures> Measure(double length_s, double camera_hz) {
   }
   SmootherOptions options;
   options.num_threads = FLAGS_threads;
+  options.keyframe_interval_s = FLAGS_keyframe_interval;
   return MedianRefine(simulated.value().dataset, options, FLAGS_runs);
 }
 
@@ -110,9 +113,9 @@ int Main() {
     std::fprintf(stderr, "dense_flight: --lengths and --rates are comma-separated positive numbers\n");
     return 1;
   }
-  std::printf("Dense room flight, %d landmarks, refine with covariances (median of %d run(s); targets for 145 s: "
-              "<= 3 s, <= 250 MB)\n",
-              FLAGS_landmarks, FLAGS_runs);
+  std::printf("Dense room flight, %d landmarks, refine with covariances (keyframe interval %g s, median of %d "
+              "run(s); targets for 145 s: <= 3 s, <= 250 MB)\n",
+              FLAGS_landmarks, FLAGS_keyframe_interval, FLAGS_runs);
   Sweep("against the length, 20 Hz:", "length", *lengths,
         [](double length) { return Measure(length, 20.0); });
   char title[96];

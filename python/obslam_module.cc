@@ -384,8 +384,9 @@ PYBIND11_MODULE(obslam, m) {
         py::arg("max_iterations") = 100, py::arg("covariance") = true, py::arg("robust_loss") = "none",
         py::arg("noise_model") = "estimated", py::arg("keyframe_interval") = 0.0,
         "The batch smoother over a dataset (obslam refine): trajectory, covariances, map and summary "
-        "(summary['noise']: the variance factor of each sensor's noise). keyframe_interval: pixel tracks, "
-        "keyframes that many seconds apart (refine --keyframe_interval).");
+        "(summary['noise']: the variance factor of each sensor's noise). keyframe_interval: keyframes "
+        "that many seconds apart, the camera epochs between them seen through the IMU (refine "
+        "--keyframe_interval).");
   m.def("ekf", &PyEkf, py::arg("dataset"), py::arg("variant") = "standard", py::arg("biases") = "auto",
         py::arg("alignment") = "auto", py::arg("update") = "iterated",
         py::arg("noise_scales") = std::map<std::string, double>{},

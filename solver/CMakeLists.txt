@@ -29,6 +29,7 @@ obslam_add_library(
     src/refine.cc
     src/inverse_depth_factor.cc
     src/propagated_inverse_depth_factor.cc
+    src/propagated_landmark_factor.cc
     src/propagated_pose.cc
     src/propagated_reprojection_factor.cc
     src/reprojection_factor.cc

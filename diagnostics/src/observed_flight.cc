@@ -235,7 +235,14 @@ std::vector<StateEpoch> ProblemEpochs(const SmootherProblem& p, const std::funct
   }
   for (const SmootherProblem::BodyObservation& o : p.body_observations()) {
     const int i = index(o.landmark);
-    if (i >= 0) at[static_cast<std::size_t>(o.keyframe)].landmarks.push_back(i);
+    if (i < 0) continue;
+    const bool frame = o.frame >= 0;
+    StateEpoch& e = at[frame ? K + static_cast<std::size_t>(o.frame) : static_cast<std::size_t>(o.keyframe)];
+    if (frame && e.landmarks.empty()) {
+      e.t_ns = p.frames()[static_cast<std::size_t>(o.frame)].t_ns;
+      e.state = p.EpochState(o.keyframe, o.frame);
+    }
+    e.landmarks.push_back(i);
   }
   std::vector<StateEpoch> epochs;
   for (std::size_t k = 0; k < at.size(); ++k) {

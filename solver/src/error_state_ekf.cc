@@ -63,7 +63,7 @@ ErrorStateEkf::ErrorStateEkf(const DatasetConfig& config, const EkfOptions& opti
     : ErrorStateEkf(config, options, t0, x0, P0.topLeftCorner<9, 9>()) {
   if (!estimates_biases()) return;
   b_ = b0;
-  P_ = P0;
+  P() = P0;
 }
 
 ErrorStateEkf::ErrorStateEkf(const DatasetConfig& config, const EkfOptions& options, TimeNs t0, const NavState& x0,
@@ -76,14 +76,14 @@ ErrorStateEkf::ErrorStateEkf(const DatasetConfig& config, const EkfOptions& opti
     R_ = MeasurementSigma(config.camera).cwiseAbs2().asDiagonal();
   }
   if (options.biases.value_or(BiasMode::kNone) == BiasMode::kNone) {
-    P_ = P0;
+    P() = P0;
   } else {
     vehicle_dim_ = kBiasedVehicleErrorDim;
     const BiasPriorSpec bias_prior = config.bias_prior_or_default();
-    P_ = Eigen::MatrixXd::Zero(kBiasedVehicleErrorDim, kBiasedVehicleErrorDim);
-    P_.topLeftCorner<9, 9>() = P0;
-    P_.block<3, 3>(kAccelBias, kAccelBias).diagonal().setConstant(bias_prior.accel_var);
-    P_.block<3, 3>(kGyroBias, kGyroBias).diagonal().setConstant(bias_prior.gyro_var);
+    P() = Eigen::MatrixXd::Zero(kBiasedVehicleErrorDim, kBiasedVehicleErrorDim);
+    P().topLeftCorner<9, 9>() = P0;
+    P().block<3, 3>(kAccelBias, kAccelBias).diagonal().setConstant(bias_prior.accel_var);
+    P().block<3, 3>(kGyroBias, kGyroBias).diagonal().setConstant(bias_prior.gyro_var);
   }
   gate_ = options.nis_gate_probability > 0.0 && options.variant != EkfVariant::kTruth
               ? ChiSquareQuantile(options.nis_gate_probability, measurement_dim_)
@@ -103,7 +103,7 @@ std::vector<ErrorStateEkf::RetiredLandmark> ErrorStateEkf::Marginalize(const std
     CHECK(slot >= 0 && slot < num_landmarks() && !removed[static_cast<std::size_t>(slot)]) << slot;
     const std::size_t s = static_cast<std::size_t>(slot);
     const Eigen::Index o = LandmarkOffset(slot);
-    gone.push_back({ids_[s], m_[s], P_.block<3, 3>(o, o)});
+    gone.push_back({ids_[s], m_[s], P().block<3, 3>(o, o)});
     removed[s] = true;
   }
   if (gone.empty()) return gone;
@@ -117,7 +117,7 @@ std::vector<ErrorStateEkf::RetiredLandmark> ErrorStateEkf::Marginalize(const std
     ids.push_back(ids_[l]);
     m.push_back(m_[l]);
   }
-  P_ = P_(keep, keep).eval();
+  P() = P()(keep, keep).eval();
   ids_ = std::move(ids);
   m_ = std::move(m);
   slot_of_.clear();
@@ -157,15 +157,25 @@ void ErrorStateEkf::Propagate(const ImuSample& sample, double dt) {
     Q.block<3, 3>(kGyroBias, kGyroBias).diagonal().setConstant(wg * wg * dt);
   }
 
-  const Eigen::Index n = P_.rows();
   P_.topLeftCorner(nv, nv) = Phi * P_.topLeftCorner(nv, nv) * Phi.transpose() + Q;
-  if (n > nv) {
-    P_.topRightCorner(nv, n - nv) = Phi * P_.topRightCorner(nv, n - nv);
-    P_.bottomLeftCorner(n - nv, nv) = P_.topRightCorner(nv, n - nv).transpose();
-  }
+  if (P_.rows() > nv) pending_phi_ = pending_phi_.size() == 0 ? Phi : (Phi * pending_phi_).eval();
   x_ = to;
   if (options_.variant == EkfVariant::kTruth) truth_ = to;
   t_ += FromSeconds(dt);
+}
+
+Eigen::MatrixXd& ErrorStateEkf::P() {
+  return const_cast<Eigen::MatrixXd&>(static_cast<const ErrorStateEkf&>(*this).P());
+}
+
+const Eigen::MatrixXd& ErrorStateEkf::P() const {
+  if (pending_phi_.size() > 0) {
+    const Eigen::Index nv = vehicle_dim_, rest = P_.rows() - nv;
+    P_.topRightCorner(nv, rest) = pending_phi_ * P_.topRightCorner(nv, rest);
+    P_.bottomLeftCorner(rest, nv) = P_.topRightCorner(nv, rest).transpose();
+    pending_phi_.resize(0, 0);
+  }
+  return P_;
 }
 
 ErrorStateEkf::Linearization ErrorStateEkf::LinearizationFor(const EpochObservation& o, const Estimate& at) const {
@@ -252,7 +262,7 @@ void ErrorStateEkf::AddLandmark(int id, const Eigen::Vector3d& y_measured_b) {
 }
 
 void ErrorStateEkf::AppendLandmarks(const std::vector<NewLandmark>& landmarks) {
-  const Eigen::Index n = P_.rows(), k = 3 * static_cast<Eigen::Index>(landmarks.size());
+  const Eigen::Index n = P().rows(), k = 3 * static_cast<Eigen::Index>(landmarks.size());
   if (k == 0) return;
   Eigen::Index width = 0;
   for (const NewLandmark& l : landmarks) width = std::max(width, l.J.cols());
@@ -260,15 +270,15 @@ void ErrorStateEkf::AppendLandmarks(const std::vector<NewLandmark>& landmarks) {
   for (std::size_t i = 0; i < landmarks.size(); ++i) {
     J.block(3 * static_cast<Eigen::Index>(i), 0, 3, landmarks[i].J.cols()) = landmarks[i].J;
   }
-  const Eigen::MatrixXd JP = J * P_.topRows(width);  // k x n
+  const Eigen::MatrixXd JP = J * P().topRows(width);  // k x n
   const Eigen::MatrixXd JPJt = JP.leftCols(width) * J.transpose();
-  P_.conservativeResize(n + k, n + k);
-  P_.bottomLeftCorner(k, n) = JP;
-  P_.topRightCorner(n, k) = JP.transpose();
-  P_.bottomRightCorner(k, k) = JPJt;
+  P().conservativeResize(n + k, n + k);
+  P().bottomLeftCorner(k, n) = JP;
+  P().topRightCorner(n, k) = JP.transpose();
+  P().bottomRightCorner(k, k) = JPJt;
   for (const NewLandmark& l : landmarks) {
     const Eigen::Index o = LandmarkOffset(num_landmarks());
-    P_.block<3, 3>(o, o) += l.Sigma_e;
+    P().block<3, 3>(o, o) += l.Sigma_e;
     slot_of_[l.id] = static_cast<int>(ids_.size());
     ids_.push_back(l.id);
     m_.push_back(l.m_n);
@@ -278,13 +288,13 @@ void ErrorStateEkf::AppendLandmarks(const std::vector<NewLandmark>& landmarks) {
 int ErrorStateEkf::AddClone() {
   // The clone's error is the vehicle's (dp, psi): P gains the rows and
   // columns of those, placed after the other clones.
-  const Eigen::Index n = P_.rows(), at = CloneOffset(num_clones());
+  const Eigen::Index n = P().rows(), at = CloneOffset(num_clones());
   std::vector<Eigen::Index> from;  // row of P each row of the new P copies
   for (Eigen::Index i = 0; i < at; ++i) from.push_back(i);
   for (Eigen::Index i = 0; i < 3; ++i) from.push_back(kPos + i);
   for (Eigen::Index i = 0; i < 3; ++i) from.push_back(kAtt + i);
   for (Eigen::Index i = at; i < n; ++i) from.push_back(i);
-  P_ = P_(from, from).eval();
+  P() = P()(from, from).eval();
   clones_.push_back({next_clone_id_, x_.p_n, x_.C_nb});
   return next_clone_id_++;
 }
@@ -310,20 +320,20 @@ void ErrorStateEkf::DropUnreferencedClones() {
     for (Eigen::Index i = 0; i < 6; ++i) keep.push_back(CloneOffset(static_cast<int>(k)) + i);
     clones.push_back(clones_[k]);
   }
-  for (Eigen::Index i = LandmarkOffset(0); i < P_.rows(); ++i) keep.push_back(i);
-  P_ = P_(keep, keep).eval();
+  for (Eigen::Index i = LandmarkOffset(0); i < P().rows(); ++i) keep.push_back(i);
+  P() = P()(keep, keep).eval();
   clones_ = std::move(clones);
 }
 
 bool ErrorStateEkf::UpdateWithRows(const Eigen::MatrixXd& H, const Eigen::VectorXd& r, double var) {
   if (H.rows() == 0) return true;
-  const Eigen::MatrixXd PHt = P_ * H.transpose();
+  const Eigen::MatrixXd PHt = P() * H.transpose();
   Eigen::MatrixXd S = H * PHt;
   S.diagonal().array() += var;
   const Eigen::LLT<Eigen::MatrixXd> llt(S);
   if (llt.info() != Eigen::Success) return false;
   const Eigen::VectorXd dx = PHt * llt.solve(r);
-  CholeskyUpdate(llt, PHt, &P_);
+  CholeskyUpdate(llt, PHt, &P());
   if (options_.variant != EkfVariant::kTruth) MoveTo(Retracted(dx, GroupRetraction()));
   return true;
 }
@@ -352,7 +362,7 @@ std::optional<ErrorStateEkf::TrackInitialization> ErrorStateEkf::Triangulated(in
   // the angular triangulation): there H_f^T r = 0, so the 3 landmark rows
   // of Q^T r vanish and m0 is the landmark, the point at which H_f and the
   // gauge direction N_m are taken.
-  const Eigen::Index q = 2 * static_cast<Eigen::Index>(track.rays.size()), n = P_.rows();
+  const Eigen::Index q = 2 * static_cast<Eigen::Index>(track.rays.size()), n = P().rows();
   Eigen::MatrixXd H_f(q, 3), H_x;
   Eigen::VectorXd r = Eigen::VectorXd::Zero(q);
   // H_f and r at m0, and H_x with `clones`.
@@ -419,8 +429,8 @@ void ErrorStateEkf::UpdateOne(const EpochObservation& o, EpochStats* stats) {
   const bool known = o.slot < 0;
   const Eigen::Index o_l = LandmarkOffset(o.slot);
   // P H^T from the column blocks H touches (a surveyed landmark has none).
-  Eigen::MatrixXd PHt = P_.leftCols(9) * H.vehicle.transpose();
-  if (!known) PHt.noalias() += P_.middleCols(o_l, 3) * H.landmark.transpose();
+  Eigen::MatrixXd PHt = P().leftCols(9) * H.vehicle.transpose();
+  if (!known) PHt.noalias() += P().middleCols(o_l, 3) * H.landmark.transpose();
   Eigen::MatrixXd S = H.vehicle * PHt.topRows(9) + NoiseOf(o);
   if (!known) S.noalias() += H.landmark * PHt.middleRows(o_l, 3);
   const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);
@@ -433,14 +443,14 @@ void ErrorStateEkf::UpdateOne(const EpochObservation& o, EpochStats* stats) {
     stats->nis_sum += nis;
   }
   const Eigen::MatrixXd K = S_ldlt.solve(PHt.transpose()).transpose();  // n x dim
-  JosephUpdate(K, PHt, S, &P_);
+  JosephUpdate(K, PHt, S, &P());
   if (options_.variant != EkfVariant::kTruth) MoveTo(Retracted(K * nu, GroupRetraction()));
   ++stats->updates;
 }
 
 bool ErrorStateEkf::Linearize(const std::vector<EpochObservation>& obs, const Estimate& at,
                               const Eigen::VectorXd& dx, EpochLinearization* lin, std::size_t* unusable) const {
-  const Eigen::Index n = P_.rows();
+  const Eigen::Index n = P().rows();
   lin->rows.assign(1, 0);
   for (const EpochObservation& o : obs) lin->rows.push_back(lin->rows.back() + o.dim());
   const Eigen::Index q = lin->rows.back();
@@ -468,11 +478,11 @@ bool ErrorStateEkf::Linearize(const std::vector<EpochObservation>& obs, const Es
     }
     lin->r.segment(row, d) = r_j;
     lin->Hdx.segment(row, d) = H[j].vehicle * dx.head<9>();
-    lin->PHt.middleCols(row, d) = P_.leftCols(9) * H[j].vehicle.transpose();
+    lin->PHt.middleCols(row, d) = P().leftCols(9) * H[j].vehicle.transpose();
     if (obs[j].slot >= 0) {
       const Eigen::Index o_l = LandmarkOffset(obs[j].slot);
       lin->Hdx.segment(row, d) += H[j].landmark * dx.segment<3>(o_l);
-      lin->PHt.middleCols(row, d).noalias() += P_.middleCols(o_l, 3) * H[j].landmark.transpose();
+      lin->PHt.middleCols(row, d).noalias() += P().middleCols(o_l, 3) * H[j].landmark.transpose();
     }
   }
   for (std::size_t j = 0; j < obs.size(); ++j) {
@@ -523,7 +533,7 @@ void ErrorStateEkf::UpdateStacked(std::vector<EpochObservation> obs, EpochStats*
     // an LLT is not copyable before it has factored something).
     EpochLinearization linearizations[2];
     int accepted = 0, next_slot = 0;
-    Eigen::VectorXd dx = Eigen::VectorXd::Zero(P_.rows());
+    Eigen::VectorXd dx = Eigen::VectorXd::Zero(P().rows());
     Estimate at = prior;
     std::size_t unusable = 0;
     bool usable = true;
@@ -573,7 +583,7 @@ void ErrorStateEkf::UpdateStacked(std::vector<EpochObservation> obs, EpochStats*
       }
       stats->nis_sum += nis.sum();
     }
-    CholeskyUpdate(lin.S_llt, lin.PHt, &P_);
+    CholeskyUpdate(lin.S_llt, lin.PHt, &P());
     if (!truth) MoveTo(std::move(at));
     stats->updates += static_cast<int>(a);
     return;
@@ -650,7 +660,7 @@ void ErrorStateEkf::MoveTo(Estimate next) {
     // P <- T P T^T with T = I + W E_psi^T, W = [(a+ - a) x] per block (zero
     // for the biases): kInvariant keeps the covariance of xi, since
     // T = T(x+)^-1 T(x); for both, T N(x) = N(x+) (header comment).
-    const Eigen::Index n = P_.rows();
+    const Eigen::Index n = P().rows();
     Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, 3);
     W.middleRows<3>(kPos) = ResetBlock(next.x.p_n - x_.p_n);
     W.middleRows<3>(kVel) = ResetBlock(next.x.v_n - x_.v_n);
@@ -662,13 +672,13 @@ void ErrorStateEkf::MoveTo(Estimate next) {
     for (std::size_t k = 0; k < clones_.size(); ++k) {
       W.middleRows<3>(CloneOffset(static_cast<int>(k))) = ResetBlock(next.clones[k].p_n - clones_[k].p_n);
     }
-    const Eigen::MatrixXd P_psi = P_.middleRows<3>(kAtt);  // 3 x n
-    const Eigen::Matrix3d P_psipsi = P_.block<3, 3>(kAtt, kAtt);
+    const Eigen::MatrixXd P_psi = P().middleRows<3>(kAtt);  // 3 x n
+    const Eigen::Matrix3d P_psipsi = P().block<3, 3>(kAtt, kAtt);
     // T P T^T = P + W P_psi + P_psi^T W^T + W P_psipsi W^T, as one product.
     Eigen::Matrix<double, Eigen::Dynamic, 6> U(n, 6), V(n, 6);
     U << W, P_psi.transpose() + 0.5 * W * P_psipsi;
     V << P_psi.transpose() + 0.5 * W * P_psipsi, W;
-    P_.noalias() += U * V.transpose();
+    P().noalias() += U * V.transpose();
   }
   x_ = next.x;
   b_ = next.b;
@@ -713,7 +723,7 @@ ErrorStateEkf::EpochStats ErrorStateEkf::Update(const std::vector<Observation>& 
   }
   UpdateWith(std::move(epoch), &stats);
   // The rank updates above are symmetric up to rounding: take the lower triangle.
-  P_.triangularView<Eigen::StrictlyUpper>() = P_.transpose();
+  P().triangularView<Eigen::StrictlyUpper>() = P().transpose();
   return stats;
 }
 
@@ -736,7 +746,7 @@ ErrorStateEkf::EpochStats ErrorStateEkf::UpdatePixels(const std::vector<PixelObs
     }
   }
   UpdateWith(std::move(epoch), &stats);
-  P_.triangularView<Eigen::StrictlyUpper>() = P_.transpose();
+  P().triangularView<Eigen::StrictlyUpper>() = P().transpose();
 
   // The waiting tracks' pixels, seen from a clone of the updated pose.
   std::optional<int> clone_id;
@@ -771,7 +781,7 @@ ErrorStateEkf::EpochStats ErrorStateEkf::UpdatePixels(const std::vector<PixelObs
     ++stats.tracks_tested;
     // The gate (off, +inf, for kTruth) on the null-space rows as a whole.
     if (init->r2.size() > 0 && std::isfinite(gate_)) {
-      Eigen::MatrixXd S = init->H2 * P_ * init->H2.transpose();
+      Eigen::MatrixXd S = init->H2 * P() * init->H2.transpose();
       S.diagonal().array() += var;
       const double nis = init->r2.dot(S.ldlt().solve(init->r2));
       if (!(nis <= ChiSquareQuantile(options_.nis_gate_probability, static_cast<double>(init->r2.size())))) {
@@ -787,7 +797,7 @@ ErrorStateEkf::EpochStats ErrorStateEkf::UpdatePixels(const std::vector<PixelObs
     waiting_.erase(it);
     entering.push_back(std::move(*init));
   }
-  const Eigen::Index n = P_.rows();
+  const Eigen::Index n = P().rows();
   Eigen::Index rows = 0;
   std::vector<NewLandmark> landmarks;
   for (const TrackInitialization& e : entering) {
@@ -795,7 +805,7 @@ ErrorStateEkf::EpochStats ErrorStateEkf::UpdatePixels(const std::vector<PixelObs
     landmarks.push_back(e.landmark);
   }
   AppendLandmarks(landmarks);
-  Eigen::MatrixXd H2 = Eigen::MatrixXd::Zero(rows, P_.rows());
+  Eigen::MatrixXd H2 = Eigen::MatrixXd::Zero(rows, P().rows());
   Eigen::VectorXd r2(rows);
   rows = 0;
   for (const TrackInitialization& e : entering) {

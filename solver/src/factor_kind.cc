@@ -21,7 +21,7 @@ const std::vector<BlockRole>& BlockRoles(FactorKind kind) {
       return kBias;
     case FactorKind::kLandmark:
       return kObservation;
-    case FactorKind::kPropagatedPixel:
+    case FactorKind::kPropagatedObservation:
       return kPropagated;
     case FactorKind::kStatePrior:
     case FactorKind::kPositionFix:
@@ -47,7 +47,7 @@ bool IsAbsolute(FactorKind kind) {
     case FactorKind::kBiasRandomWalk:
     case FactorKind::kBiasPrior:
     case FactorKind::kLandmark:
-    case FactorKind::kPropagatedPixel:
+    case FactorKind::kPropagatedObservation:
       return false;
   }
   return false;
@@ -55,7 +55,7 @@ bool IsAbsolute(FactorKind kind) {
 
 bool IsData(FactorKind kind) {
   return kind == FactorKind::kImu || kind == FactorKind::kBiasRandomWalk || kind == FactorKind::kLandmark ||
-         kind == FactorKind::kPropagatedPixel;
+         kind == FactorKind::kPropagatedObservation;
 }
 
 std::string ToString(FactorKind kind) {
@@ -68,7 +68,7 @@ std::string ToString(FactorKind kind) {
       return "the bias prior";
     case FactorKind::kLandmark:
       return "the landmark observations";
-    case FactorKind::kPropagatedPixel:
+    case FactorKind::kPropagatedObservation:
       return "the pixels between keyframes";
     case FactorKind::kStatePrior:
       return "the first-state prior";

@@ -35,18 +35,27 @@ double ObservationsPerEpoch(const std::vector<Observation>& observations) {
 // 0.47 s instead of 0.64 s, with the same solve after them (2 and 8
 // iterations, the same optimum).
 constexpr double kRelinearizeEveryEpochUpTo = 10.0;
-// Pixel tracks: the pass uses every k-th track (by id), k the smallest for
-// which at most kPassTracksPerEpoch tracks are seen per epoch on average, and
-// when that pass is not consistent, every k/2-th, ... down to every track.
+// The pass uses every k-th pixel track or landmark (by id; surveyed
+// landmarks all), k the smallest for which at most kPassTracksPerEpoch are
+// seen per epoch on average, and when that pass is not consistent, every
+// k/2-th, ... down to every one.
 // The filter's update costs grow with the tracks and pose clones in its
 // state, the smoother's start hardly improves with them (EuRoC V1_02 stereo,
 // ~100 tracks per epoch: every track 12.1 s and 13 iterations after it,
 // every 4th 0.59 s and 11, the same optimum; monocular, every 4th loses
 // consistency, every 2nd 1.3 s against 6.3 s); the tracks left out are
-// triangulated from the filtered trajectory like the rest.
+// triangulated from the filtered trajectory like the rest. Relative
+// positions likewise (the dense room flight, 46 landmarks per epoch, 145 s:
+// every landmark 1.3 s, every second 0.3 s, and 2 iterations after either);
+// the landmarks left out are placed at their first observation from the
+// filtered trajectory.
 constexpr double kPassTracksPerEpoch = 25.0;
 
-int TrackStride(const std::vector<PixelObservation>& pixels) {
+int TrackStride(const Dataset& d) {
+  if (d.config.camera.model != CameraModel::kPinhole) {
+    return std::max(1, static_cast<int>(std::ceil(ObservationsPerEpoch(d.observations) / kPassTracksPerEpoch)));
+  }
+  const std::vector<PixelObservation>& pixels = d.pixel_observations;
   std::size_t epochs = 0, seen = 0;
   std::unordered_set<int> tracks;
   for (std::size_t i = 0; i < pixels.size(); ++i) {
@@ -64,36 +73,52 @@ int TrackStride(const std::vector<PixelObservation>& pixels) {
 }
 
 // ", one pixel track in k" when stride k > 1.
-std::string TracksUsed(int stride) {
-  return stride > 1 ? ", one pixel track in " + std::to_string(stride) : std::string();
+std::string TracksUsed(const Dataset& d, int stride) {
+  if (stride <= 1) return std::string();
+  const bool pixels = d.config.camera.model == CameraModel::kPinhole;
+  return std::string(pixels ? ", one pixel track in " : ", one landmark in ") + std::to_string(stride);
 }
 
-// The dataset with every stride-th pixel track (by id) only.
+// The dataset with every stride-th pixel track or landmark (by id) only, and
+// the surveyed ones.
 Dataset WithEveryKthTrack(const Dataset& d, int stride) {
+  std::unordered_set<int> surveyed;
+  for (const LandmarkSpec& l : d.landmarks.value_or(std::vector<LandmarkSpec>{})) {
+    if (l.known) surveyed.insert(l.id);
+  }
+  const auto dropped = [&](int id) { return id % stride != 0 && surveyed.count(id) == 0; };
   Dataset thinned = d;
   std::vector<PixelObservation>& pixels = thinned.pixel_observations;
-  pixels.erase(std::remove_if(pixels.begin(), pixels.end(),
-                              [&](const PixelObservation& o) { return o.track_id % stride != 0; }),
+  pixels.erase(std::remove_if(pixels.begin(), pixels.end(), [&](const PixelObservation& o) { return dropped(o.track_id); }),
                pixels.end());
+  std::vector<Observation>& observations = thinned.observations;
+  observations.erase(std::remove_if(observations.begin(), observations.end(),
+                                    [&](const Observation& o) { return dropped(o.landmark_id); }),
+                     observations.end());
   return thinned;
 }
 
-// The dataset without the pixels of the problem's frames between keyframes
-// (smoother_options.h: keyframe_interval_s): the filter's epochs are the
-// keyframes, and it updates at their rate.
-Dataset WithKeyframePixelsOnly(const SmootherProblem& p) {
+// The dataset without the observations of the problem's frames between
+// keyframes (smoother_options.h: keyframe_interval_s): the filter's epochs
+// are the keyframes, and it updates at their rate.
+Dataset WithKeyframeObservationsOnly(const SmootherProblem& p) {
   Dataset kept = p.dataset();
-  // A frame at its keyframe's time has the keyframe's pixels (smoother_problem.cc).
+  // A frame at its keyframe's time has the keyframe's observations (smoother_problem.cc).
   std::vector<TimeNs> frames;
   for (const SmootherProblem::PropagatedFrame& f : p.frames()) {
     if (f.t_ns > p.keyframe_time(f.keyframe)) frames.push_back(f.t_ns);
   }
-  const auto at_frame = [&](const PixelObservation& o) {
-    const auto it = std::upper_bound(frames.begin(), frames.end(), o.t_ns);
-    return it != frames.begin() && o.t_ns - *std::prev(it) < SmootherProblem::kSimultaneousNs;
+  const auto at_frame = [&](TimeNs t) {
+    const auto it = std::upper_bound(frames.begin(), frames.end(), t);
+    return it != frames.begin() && t - *std::prev(it) < SmootherProblem::kSimultaneousNs;
   };
   std::vector<PixelObservation>& pixels = kept.pixel_observations;
-  pixels.erase(std::remove_if(pixels.begin(), pixels.end(), at_frame), pixels.end());
+  pixels.erase(std::remove_if(pixels.begin(), pixels.end(), [&](const PixelObservation& o) { return at_frame(o.t_ns); }),
+               pixels.end());
+  std::vector<Observation>& observations = kept.observations;
+  observations.erase(
+      std::remove_if(observations.begin(), observations.end(), [&](const Observation& o) { return at_frame(o.t_ns); }),
+      observations.end());
   return kept;
 }
 
@@ -117,7 +142,9 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   options.biases = biases;
   const bool pixels = d.config.camera.model == CameraModel::kPinhole;
   if (!pixels) options.landmark_window_s = kLandmarkWindowS;  // pixel tracks: the filter's own
-  const double per_epoch = ObservationsPerEpoch(d.observations);
+  const Dataset thinned = stride > 1 ? WithEveryKthTrack(d, stride) : Dataset{};
+  const Dataset& used = stride > 1 ? thinned : d;
+  const double per_epoch = ObservationsPerEpoch(used.observations);
   options.min_update_interval_s = per_epoch / kObservationsPerSecond;
   // Sparse data relinearises every epoch (ekf_options.h: the better start
   // on the paper's flight); dense data and pixel tracks, whose relinearisations
@@ -136,7 +163,7 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   // the aligned start (filter_alignment.h) led to 26 iterations, the
   // unaligned invariant EKF to 14, and the same optimum.
   if (aligned_start && !pixels) options.alignment = StartAlignment::kOn;
-  StatusOr<EkfResult> run = RunEkf(stride > 1 ? WithEveryKthTrack(d, stride) : d, options);
+  StatusOr<EkfResult> run = RunEkf(used, options);
   if (!run.ok()) {
     *why = run.status().message();
     return std::nullopt;
@@ -144,7 +171,7 @@ std::optional<EkfResult> ConsistentPass(const Dataset& d, EkfVariant variant, Bi
   const EkfResult& r = run.value();
   const double mean_nis = r.updates > 0 ? r.nis_sum / r.updates : 0.0;
   if (r.updates == 0 || r.rejected > kMaxRejectedShare * r.observations || mean_nis > kMaxMeanNis) {
-    *why = "the " + ToString(variant) + " EKF (biases " + ToString(biases) + TracksUsed(stride) +
+    *why = "the " + ToString(variant) + " EKF (biases " + ToString(biases) + TracksUsed(d, stride) +
            ") was not consistent (" + std::to_string(r.rejected) + " of " + std::to_string(r.observations) +
            " observations rejected, mean NIS " + std::to_string(mean_nis) + ")";
     return std::nullopt;
@@ -176,8 +203,8 @@ Dataset WithBiasesOf(const Dataset& d, const EkfResult& r) {
 }  // namespace
 
 bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std::string>* warnings) {
-  const Dataset keyframe_pixels = p->frames().empty() ? Dataset{} : WithKeyframePixelsOnly(*p);
-  const Dataset& d = p->frames().empty() ? p->dataset() : keyframe_pixels;
+  const Dataset at_keyframes = p->frames().empty() ? Dataset{} : WithKeyframeObservationsOnly(*p);
+  const Dataset& d = p->frames().empty() ? p->dataset() : at_keyframes;
   if (!d.config.prior) {
     *note = "no prior on the first state";
     return false;
@@ -192,7 +219,7 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std
   if (p->bias_mode() != BiasMode::kNone) models.push_back(BiasMode::kNone);
   for (BiasMode biases : models) {
     for (EkfVariant variant : kVariantsInOrder) {
-      for (stride = pixels ? TrackStride(d.pixel_observations) : 1;; stride /= 2) {
+      for (stride = TrackStride(d);; stride /= 2) {
         std::string this_why;
         pass = ConsistentPass(d, variant, biases, p->bias_mode() != BiasMode::kNone, stride, &this_why);
         if (pass) break;
@@ -275,15 +302,19 @@ bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std
   for (const LandmarkSpec& l : r.estimate.landmarks) landmark[l.id] = l.m_n;
   for (int l = 0; l < p->num_landmarks(); ++l) {
     const auto it = landmark.find(p->landmark_id(l));
-    if (p->landmark_known(l) || it == landmark.end()) continue;
-    std::copy(it->second.data(), it->second.data() + 3, p->landmark_block(l));
+    if (p->landmark_known(l)) continue;
+    if (it != landmark.end()) {
+      std::copy(it->second.data(), it->second.data() + 3, p->landmark_block(l));
+    } else if (!pixels) {
+      p->ReinitializeLandmark(l);  // left out of the pass: from the filtered trajectory
+    }
   }
   if (p->bias_mode() != BiasMode::kNone && !r.alignment && d.config.camera.model != CameraModel::kPinhole) {
     warnings->push_back("the filter initialisation could not align its start with gravity; from the prior, at "
                         "constant attitude the solve may walk far along the tilt/accelerometer-bias pairs");
   }
   *note = "initialised by the " + ToString(r.options.variant) + " EKF (biases " +
-          ToString(r.options.biases.value_or(BiasMode::kNone)) + TracksUsed(stride) + second_pass + ", mean NIS " +
+          ToString(r.options.biases.value_or(BiasMode::kNone)) + TracksUsed(d, stride) + second_pass + ", mean NIS " +
           std::to_string(mean_nis) + ", " + std::to_string(pass_s) + " s)";
   return true;
 }

@@ -215,7 +215,9 @@ bool AlignWithLandmarks(SmootherProblem* p, double window_s) {
   for (const auto& o : obs) {
     const int j = o.keyframe - r;
     if (j < 0 || j >= static_cast<int>(deltas.size())) continue;
-    ls.Add(o.landmark, deltas[static_cast<std::size_t>(j)], o.y_b, o.covariance);
+    ImuDeltas d = deltas[static_cast<std::size_t>(j)];
+    if (o.frame >= 0) d.Append(*p->frames()[static_cast<std::size_t>(o.frame)].delta, p->Biases(o.keyframe));
+    ls.Add(o.landmark, d, o.y_b, o.covariance);
   }
   const std::optional<TiltVelocityAlignment> aligned = ls.Solve(p->State(r), p->gravity());
   if (!aligned) return false;

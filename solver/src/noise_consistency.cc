@@ -32,7 +32,7 @@ NoiseGroup GroupOf(FactorKind kind) {
     case FactorKind::kBiasRandomWalk:
       return NoiseGroup::kBiasRandomWalk;
     case FactorKind::kLandmark:
-    case FactorKind::kPropagatedPixel:
+    case FactorKind::kPropagatedObservation:
     case FactorKind::kKnownLandmark:
       return NoiseGroup::kCamera;
     case FactorKind::kPositionFix:

@@ -52,8 +52,8 @@ bool EvaluateAt(const PropagatedPixel& px, const double* x_a_block, const double
   const Eigen::Matrix<double, 2, 3> A = d_r_d_q * C_ct;
   const Eigen::Matrix<double, 2, 3> J_p = -rho * A;
   const Eigen::Matrix<double, 2, 3> J_psi = -A * Skew(z);
-  d->x_k = internal::ChainToKeyframe(J_p, J_psi, pose);
-  d->b = internal::ChainToBias(J_p, J_psi, pose, *px.delta, x_k.C_nb);
+  d->x_k = internal::ChainToKeyframe<2>(J_p, J_psi, pose);
+  d->b = internal::ChainToBias<2>(J_p, J_psi, pose, *px.delta, x_k.C_nb);
   d->x_a.setZero();
   d->x_a.leftCols<3>() = rho * A;
   d->x_a.rightCols<3>() = A * Skew(u);

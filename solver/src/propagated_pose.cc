@@ -15,19 +15,4 @@ PropagatedPose Propagate(const NavState& x_k, const ImuBiases& b, const ImuPrein
   return pose;
 }
 
-Eigen::Matrix<double, 2, 9> ChainToKeyframe(const Eigen::Matrix<double, 2, 3>& J_p,
-                                            const Eigen::Matrix<double, 2, 3>& J_psi, const PropagatedPose& pose) {
-  Eigen::Matrix<double, 2, 9> J;
-  J << J_p, pose.T * J_p, J_p * Skew(pose.a_n) + J_psi;
-  return J;
-}
-
-Eigen::Matrix<double, 2, 6> ChainToBias(const Eigen::Matrix<double, 2, 3>& J_p, const Eigen::Matrix<double, 2, 3>& J_psi,
-                                        const PropagatedPose& pose, const ImuPreintegration& pre,
-                                        const Eigen::Matrix3d& C_k) {
-  Eigen::Matrix<double, 2, 6> J;
-  J << J_p * C_k * pre.dp_dba(), J_p * C_k * pre.dp_dbg() - J_psi * pose.C_t * RightJacobian(pose.phi) * pre.dR_dbg();
-  return J;
-}
-
 }  // namespace obslam::internal

@@ -4,8 +4,9 @@
 // The pose of a camera frame between keyframes, carried forward from
 // keyframe k by the IMU preintegrated from t_k to the frame's time t
 // (imu_preintegration.h), and the chain rule from that pose to x_k and b_k,
-// shared by the propagated pixel factors (propagated_reprojection_factor.h,
-// propagated_inverse_depth_factor.h):
+// shared by the factors of observations between keyframes
+// (propagated_reprojection_factor.h, propagated_inverse_depth_factor.h,
+// propagated_landmark_factor.h):
 //   C_t = C_k dR Exp(phi),  phi = J_R_bg (b_g - b_lin),
 //   p_t = p_k + v_k T + g_n T^2 / 2 + a,  a = C_k dp(b),
 // and in the error state of ins_error_model.h (dp, dv, psi; C = Exp(-psi) C_hat)
@@ -19,6 +20,7 @@
 
 #include "obslam/core/imu_sample.h"
 #include "obslam/core/nav_state.h"
+#include "obslam/core/so3.h"
 #include "obslam/solver/imu_preintegration.h"
 
 namespace obslam::internal {
@@ -34,13 +36,24 @@ struct PropagatedPose {
 PropagatedPose Propagate(const NavState& x_k, const ImuBiases& b, const ImuPreintegration& pre,
                          const Eigen::Vector3d& g_n);
 
-// dr/d(dp_k, dv_k, psi_k) from dr/d(dp_t) and dr/d(psi_t).
-Eigen::Matrix<double, 2, 9> ChainToKeyframe(const Eigen::Matrix<double, 2, 3>& J_p,
-                                            const Eigen::Matrix<double, 2, 3>& J_psi, const PropagatedPose& pose);
+// dr/d(dp_k, dv_k, psi_k) from dr/d(dp_t) and dr/d(psi_t), for a residual of
+// M rows.
+template <int M>
+Eigen::Matrix<double, M, 9> ChainToKeyframe(const Eigen::Matrix<double, M, 3>& J_p,
+                                            const Eigen::Matrix<double, M, 3>& J_psi, const PropagatedPose& pose) {
+  Eigen::Matrix<double, M, 9> J;
+  J << J_p, pose.T * J_p, J_p * Skew(pose.a_n) + J_psi;
+  return J;
+}
 // dr/d(b_a, b_g) from dr/d(dp_t) and dr/d(psi_t); C_k the keyframe's attitude.
-Eigen::Matrix<double, 2, 6> ChainToBias(const Eigen::Matrix<double, 2, 3>& J_p, const Eigen::Matrix<double, 2, 3>& J_psi,
+template <int M>
+Eigen::Matrix<double, M, 6> ChainToBias(const Eigen::Matrix<double, M, 3>& J_p, const Eigen::Matrix<double, M, 3>& J_psi,
                                         const PropagatedPose& pose, const ImuPreintegration& pre,
-                                        const Eigen::Matrix3d& C_k);
+                                        const Eigen::Matrix3d& C_k) {
+  Eigen::Matrix<double, M, 6> J;
+  J << J_p * C_k * pre.dp_dba(), J_p * C_k * pre.dp_dbg() - J_psi * pose.C_t * RightJacobian(pose.phi) * pre.dR_dbg();
+  return J;
+}
 
 }  // namespace obslam::internal
 

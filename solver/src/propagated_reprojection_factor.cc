@@ -46,10 +46,10 @@ bool PropagatedReprojectionFactor::Evaluate(double const* const* parameters, dou
   const Eigen::Matrix<double, 2, 3> J_psi = -J_m * Skew(r_n);
   if (jacobians[0] != nullptr) {
     internal::MapJacobian<2, 10>(jacobians[0]) =
-        internal::ChainToKeyframe(-J_m, J_psi, pose) * NavStateManifold::FullMinusJacobian(parameters[0]);
+        internal::ChainToKeyframe<2>(-J_m, J_psi, pose) * NavStateManifold::FullMinusJacobian(parameters[0]);
   }
   if (jacobians[1] != nullptr) {
-    internal::MapJacobian<2, 6>(jacobians[1]) = internal::ChainToBias(-J_m, J_psi, pose, *delta_, x_k.C_nb);
+    internal::MapJacobian<2, 6>(jacobians[1]) = internal::ChainToBias<2>(-J_m, J_psi, pose, *delta_, x_k.C_nb);
   }
   if (jacobians[2] != nullptr) internal::MapJacobian<2, 3>(jacobians[2]) = J_m;
   return true;

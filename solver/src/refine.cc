@@ -143,7 +143,7 @@ namespace internal {
 TrackTest OutlierTracks(const SmootherProblem& p) {
   if (!Pixels(p.dataset())) return {};
   std::map<int, std::pair<double, int>> chi_square;  // landmark index -> (sum |r|^2, pixels)
-  for (FactorKind kind : {FactorKind::kLandmark, FactorKind::kPropagatedPixel, FactorKind::kKnownLandmark}) {
+  for (FactorKind kind : {FactorKind::kLandmark, FactorKind::kPropagatedObservation, FactorKind::kKnownLandmark}) {
     for (ceres::ResidualBlockId id : p.factors(kind)) {
       std::vector<double*> blocks;
       p.problem().GetParameterBlocksForResidualBlock(id, &blocks);

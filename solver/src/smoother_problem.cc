@@ -15,6 +15,7 @@
 #include "obslam/solver/landmark_factor.h"
 #include "obslam/solver/nav_state_manifold.h"
 #include "obslam/solver/prior_factors.h"
+#include "obslam/solver/propagated_landmark_factor.h"
 #include "obslam/solver/propagated_reprojection_factor.h"
 #include "obslam/solver/reprojection_factor.h"
 
@@ -36,9 +37,9 @@ ceres::LossFunction* MakeLoss(const SmootherOptions& options) {
 
 // y_b = h^{-1}(z) and its covariance J_h^{-1} diag(sigma^2) J_h^{-T}.
 SmootherProblem::BodyObservation BodyObservationOf(const CameraSpec& camera, int keyframe, int landmark,
-                                                   const Eigen::Vector3d& z) {
+                                                   const Eigen::Vector3d& z, int frame) {
   const Eigen::Vector3d y_b = BodyVectorFromMeasurement(camera.model, z);
-  return {keyframe, landmark, y_b, BodyVectorCovariance(camera, y_b)};
+  return {keyframe, landmark, y_b, BodyVectorCovariance(camera, y_b), frame};
 }
 
 Status CheckInputs(const Dataset& d, const SmootherOptions& options) {
@@ -63,10 +64,6 @@ Status CheckInputs(const Dataset& d, const SmootherOptions& options) {
   if (!(options.keyframe_interval_s >= 0.0 && options.keyframe_interval_s <= kMaxKeyframeIntervalS)) {
     return Status::Error("smoother: the keyframe interval must be a number of seconds in [0, 1e6], got " +
                          std::to_string(options.keyframe_interval_s));
-  }
-  if (options.keyframe_interval_s > 0.0 && !pinhole) {
-    return Status::Error("smoother: a keyframe interval needs pixel tracks (a pinhole camera): relative-position "
-                         "and range/bearing observations are made at keyframes");
   }
   if (options.landmark_prior && !c.landmark_prior_var) {
     return Status::Error("dataset.yaml has no landmark_prior_var for the landmark prior");
@@ -106,7 +103,7 @@ void SmootherProblem::ReinitializeLandmark(int l) {
     if (const std::optional<Eigen::Vector3d> m = Triangulate(pixel_rays_[i])) landmarks_[i] = *m;
     return;
   }
-  const NavState x = State(first_keyframe_[i]);
+  const NavState x = EpochState(first_keyframe_[i], first_frame_[i]);
   landmarks_[i] = x.p_n + x.C_nb * BodyVectorFromMeasurement(camera_model_, first_z_[i]);
 }
 
@@ -200,14 +197,16 @@ std::vector<TimeNs> SelectKeyframes(const std::vector<TimeNs>& epochs, TimeNs in
   return keyframes;
 }
 
-// The camera epochs (of `epochs`) at which a surveyed landmark's pixel is
-// taken: they stay keyframes (the surveyed-landmark factor sees a keyframe's
-// state).
+// The camera epochs (of `epochs`) at which a surveyed landmark is observed:
+// they stay keyframes (the surveyed-landmark factor sees a keyframe's state).
 std::set<TimeNs> SurveyedEpochs(const Dataset& d, const std::map<int, Eigen::Vector3d>& surveyed,
                                 const std::vector<TimeNs>& epochs) {
   std::set<TimeNs> at;
   for (const PixelObservation& o : d.pixel_observations) {
     if (surveyed.count(o.track_id) > 0) at.insert(epochs[EpochOf(epochs, o.t_ns)]);
+  }
+  for (const Observation& o : d.observations) {
+    if (surveyed.count(o.landmark_id) > 0) at.insert(epochs[EpochOf(epochs, o.t_ns)]);
   }
   return at;
 }
@@ -364,8 +363,9 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   }
 
   // Landmarks: surveyed ones from landmarks.csv, the others at their first observation.
+  p->AddFrames(frame_times);
   if (c.camera.model == CameraModel::kPinhole) {
-    p->AddPixelTracks(options, surveyed, frame_times);
+    p->AddPixelTracks(options, surveyed);
     if (warm_start != nullptr && warm_landmarks) p->CopyLandmarks(*warm_start);
     if (Status s = p->CheckFinite(); !s.ok()) return s;
     return p;
@@ -380,9 +380,10 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
   for (const Observation& o : d.observations) {
     if (!inside(o.t_ns)) continue;
     const int k = static_cast<int>(EpochOf(p->times_, o.t_ns));
+    const int frame = p->FrameOf(o.t_ns, k);
     auto it = index_of.find(o.landmark_id);
     if (it == index_of.end()) {
-      const NavState x = p->State(k);
+      const NavState x = p->EpochState(k, frame);
       const auto s = surveyed.find(o.landmark_id);
       const bool known = s != surveyed.end();
       const int l = static_cast<int>(index_of.size());
@@ -391,6 +392,7 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
       p->landmark_ids_.push_back(o.landmark_id);
       p->known_.push_back(known);
       p->first_keyframe_.push_back(k);
+      p->first_frame_.push_back(frame);
       p->first_z_.push_back(o.z);
       it = index_of.emplace(o.landmark_id, l).first;
       double* m = p->landmark_block(it->second);
@@ -402,10 +404,17 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
                      nullptr, {m});
       }
     }
-    p->body_observations_.push_back(BodyObservationOf(c.camera, k, it->second, o.z));
-    p->AddFactor(p->landmark_known(it->second) ? FactorKind::kKnownLandmark : FactorKind::kLandmark,
-                 new LandmarkFactor(c.camera.model, o.z, sigma), MakeLoss(options),
-                 {p->state_block(k), p->landmark_block(it->second)});
+    p->body_observations_.push_back(BodyObservationOf(c.camera, k, it->second, o.z, frame));
+    if (frame >= 0) {  // never a surveyed landmark's (SurveyedEpochs)
+      p->AddFactor(FactorKind::kPropagatedObservation,
+                   new PropagatedLandmarkFactor(c.camera.model, o.z, sigma,
+                                                p->frames_[static_cast<std::size_t>(frame)].delta, g_n),
+                   MakeLoss(options), {p->state_block(k), p->bias_block(k), p->landmark_block(it->second)});
+    } else {
+      p->AddFactor(p->landmark_known(it->second) ? FactorKind::kKnownLandmark : FactorKind::kLandmark,
+                   new LandmarkFactor(c.camera.model, o.z, sigma), MakeLoss(options),
+                   {p->state_block(k), p->landmark_block(it->second)});
+    }
   }
   if (warm_start != nullptr && warm_landmarks) p->CopyLandmarks(*warm_start);
   if (Status s = p->CheckFinite(); !s.ok()) return s;
@@ -455,23 +464,13 @@ std::optional<Eigen::Vector3d> SmootherProblem::Triangulate(const std::vector<Pi
   return point.value().m_n;
 }
 
-NavState SmootherProblem::RayState(const PixelRay& ray) const {
-  if (ray.frame < 0) return State(ray.keyframe);
-  return frames_[static_cast<std::size_t>(ray.frame)].delta->Predict(State(ray.keyframe), Biases(ray.keyframe),
-                                                                      GravityNav(gravity_));
-}
-
-void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::map<int, Eigen::Vector3d>& surveyed,
-                                     const std::vector<TimeNs>& frame_times) {
+void SmootherProblem::AddFrames(const std::vector<TimeNs>& frame_times) {
   const Dataset& d = dataset_;
-  const CameraSpec& camera = d.config.camera;
-  const TimeNs t_first = d.imu.front().t_ns;
-  const TimeNs t_last = d.imu.back().t_ns;
-  // The frames between keyframes, with the IMU preintegrated from the
-  // keyframe before each at the IMU factors' linearisation bias.
+  // The IMU preintegrated from the keyframe before each frame at the IMU
+  // factors' linearisation bias; a frame after another of the same keyframe
+  // continues its preintegration.
   const ImuBiases b0 = d.config.biases.value_or(ImuBiases{});
   const ImuNoise noise{d.config.imu.accel_noise, d.config.imu.gyro_noise};
-  // A frame after another of the same keyframe continues its preintegration.
   frames_.clear();
   std::size_t hint = 0;
   for (TimeNs t : frame_times) {
@@ -485,10 +484,32 @@ void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::
       while (hint + 1 < d.imu.size() && d.imu[hint + 1].t_ns <= t_k) ++hint;
       delta = std::make_shared<ImuPreintegration>(ImuPreintegration::Between(d.imu, t_k, t, b0, noise, hint));
     } else {
-      delta = std::make_shared<ImuPreintegration>(b0, noise);  // no time to carry over (its pixels are the keyframe's)
+      delta = std::make_shared<ImuPreintegration>(b0, noise);  // no time to carry over (its observations are the keyframe's)
     }
     frames_.push_back({k, t, std::move(delta)});
   }
+}
+
+int SmootherProblem::FrameOf(TimeNs t, int k) const {
+  if (frames_.empty() || t - times_[static_cast<std::size_t>(k)] < kSimultaneousNs) return -1;
+  const auto after = std::upper_bound(frames_.begin(), frames_.end(), t,
+                                      [](TimeNs x, const PropagatedFrame& f) { return x < f.t_ns; });
+  if (after == frames_.begin()) return -1;
+  const auto f = std::prev(after);
+  return f->t_ns > times_[static_cast<std::size_t>(k)] ? static_cast<int>(f - frames_.begin()) : -1;
+}
+
+NavState SmootherProblem::EpochState(int keyframe, int frame) const {
+  if (frame < 0) return State(keyframe);
+  return frames_[static_cast<std::size_t>(frame)].delta->Predict(State(keyframe), Biases(keyframe),
+                                                                  GravityNav(gravity_));
+}
+
+void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::map<int, Eigen::Vector3d>& surveyed) {
+  const Dataset& d = dataset_;
+  const CameraSpec& camera = d.config.camera;
+  const TimeNs t_first = d.imu.front().t_ns;
+  const TimeNs t_last = d.imu.back().t_ns;
   // Each track's pixels inside the IMU log, as rays.
   std::map<int, std::vector<PixelRay>> tracks;
   for (const PixelObservation& o : d.pixel_observations) {
@@ -499,12 +520,7 @@ void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::
       continue;
     }
     const int k = static_cast<int>(EpochOf(times_, o.t_ns));
-    int frame = -1;
-    if (!frame_times.empty() && o.t_ns - times_[static_cast<std::size_t>(k)] >= kSimultaneousNs) {
-      const std::size_t f = EpochOf(frame_times, o.t_ns);
-      if (frame_times[f] > times_[static_cast<std::size_t>(k)]) frame = static_cast<int>(f);
-    }
-    tracks[o.track_id].push_back({k, o.camera, ray_c, o.uv, frame});
+    tracks[o.track_id].push_back({k, o.camera, ray_c, o.uv, FrameOf(o.t_ns, k)});
   }
   std::vector<std::pair<int, Eigen::Vector3d>> placed;  // track id, landmark
   std::vector<std::vector<PixelRay>> placed_rays;
@@ -539,6 +555,7 @@ void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::
       }
     }
     first_keyframe_.push_back(determined);
+    first_frame_.push_back(-1);
     first_z_.push_back(Eigen::Vector3d::Zero());
     double* m = landmark_block(static_cast<int>(l));
     problem.AddParameterBlock(m, 3);
@@ -550,7 +567,7 @@ void SmootherProblem::AddPixelTracks(const SmootherOptions& options, const std::
     for (const PixelRay& r : placed_rays[l]) {
       const PinholeCamera& pinhole = camera.pinhole_cameras[static_cast<std::size_t>(r.camera)];
       if (r.frame >= 0) {
-        AddFactor(FactorKind::kPropagatedPixel,
+        AddFactor(FactorKind::kPropagatedObservation,
                   new PropagatedReprojectionFactor(pinhole, r.uv, camera.pixel_noise,
                                                    frames_[static_cast<std::size_t>(r.frame)].delta,
                                                    GravityNav(gravity_)),

@@ -152,7 +152,7 @@ void ChooseAnchors(SmootherProblem* problem, int keyframe_limit, SolveForm* form
       const auto* pixel = dynamic_cast<const ReprojectionFactor*>(cost);
       // A frame's pixel between keyframes has its inverse-depth form too, but
       // no keyframe camera to anchor in.
-      const bool propagated = kind == FactorKind::kPropagatedPixel &&
+      const bool propagated = kind == FactorKind::kPropagatedObservation &&
                               dynamic_cast<const PropagatedReprojectionFactor*>(cost) != nullptr;
       const bool anchorable = (kind == FactorKind::kLandmark && pixel != nullptr && params.size() == 2) || propagated;
       for (const double* b : params) {
@@ -260,15 +260,17 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit, Pix
   std::vector<ceres::ResidualBlockId> absolute;
   for (FactorKind kind : kAllFactorKinds) {
     const bool through_gauge =
-        hold_first && (IsAbsolute(kind) || (with_tilt && (kind == FactorKind::kImu || kind == FactorKind::kPropagatedPixel ||
-                                                       kind == FactorKind::kBiasPrior)));
+        hold_first && (IsAbsolute(kind) || (with_tilt && (kind == FactorKind::kImu ||
+                                                          kind == FactorKind::kPropagatedObservation ||
+                                                          kind == FactorKind::kBiasPrior)));
     for (ceres::ResidualBlockId id : p->factors(kind)) {
       std::vector<double*> params;
       posed.GetParameterBlocksForResidualBlock(id, &params);
       if (!InWindow(*p, params, keyframe_limit)) continue;
       const ceres::CostFunction* cost = posed.GetCostFunctionForResidualBlock(id);
       std::vector<BlockRole> roles = BlockRoles(kind);
-      const bool pixel = (kind == FactorKind::kLandmark && params.size() == 2) || kind == FactorKind::kPropagatedPixel;
+      const bool pixel = dynamic_cast<const ReprojectionFactor*>(cost) != nullptr ||
+                         dynamic_cast<const PropagatedReprojectionFactor*>(cost) != nullptr;
       const int l = pixel ? p->LandmarkOf(params.back()) : -1;
       if (l >= 0 && !form->inverse_depth.empty() && form->inverse_depth[static_cast<std::size_t>(l)].anchor >= 0) {
         form->wrappers.push_back(InverseDepthCost(p, *cost, form, l, &params, &roles));

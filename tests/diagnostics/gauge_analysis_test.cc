@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -171,6 +172,33 @@ TEST(GaugeAnalysis, JacobianNullSpaceMatchesTheTimeVaryingTom) {
     EXPECT_EQ(r.time_varying.tom_nullity, r.time_varying.jacobian_nullity) << s.name;
     EXPECT_LT(r.time_varying.max_principal_angle_rad, 1e-6) << s.name;
     EXPECT_TRUE(r.time_varying.differences.empty()) << s.name;
+  }
+}
+
+// Keyframes 0.25 s apart on the turning flight (a 20 Hz camera), the
+// landmark observations between them seen from the IMU's prediction
+// (propagated_landmark_factor.h; their TOM epochs at the predicted states):
+// the four gauges, the Jacobian and the TOM agreeing, biases estimated too.
+TEST(GaugeAnalysis, ObservationsBetweenKeyframesLeaveTheFourGaugesAndMatchTheTom) {
+  Scenario s = TurningFlight(5.0, 5, "apart");
+  s.camera.rate_hz = 20.0;
+  for (const std::optional<BiasMode> biases : {std::optional<BiasMode>(), std::optional<BiasMode>(BiasMode::kConstant)}) {
+    BuiltProblem b = Build(s, GaugeMode::kFree, true, [&](SmootherOptions* o) {
+      o->keyframe_interval_s = 0.25;
+      o->biases = biases;
+    });
+    ASSERT_GT(b.problem->factors(FactorKind::kPropagatedObservation).size(), 0u);
+    ASSERT_LT(b.problem->num_keyframes(), 30);
+    const GaugeReport r = AnalyzeGauges(b.problem.get()).value();
+    EXPECT_EQ(r.data.nullity(), 4);
+    EXPECT_EQ(r.data_description.gauges, kFourGauges);
+    ASSERT_TRUE(r.time_varying.computed);
+    EXPECT_EQ(r.time_varying.tom_nullity, 4);
+    EXPECT_LT(r.time_varying.max_principal_angle_rad, 1e-6);
+    if (biases) {
+      ASSERT_TRUE(r.time_varying_biases.computed);
+      EXPECT_LT(r.time_varying_biases.max_principal_angle_rad, 1e-6);
+    }
   }
 }
 

@@ -111,7 +111,19 @@ def test_refine_with_keyframes_apart_from_the_frames(tmp_path):
         obslam.refine(d, keyframe_interval=-1.0)
 
 
-def test_an_error_inside_a_long_computation_is_an_obslam_error(paper):
+NO_PRIOR = """name: no-prior
+initial: {position: [0, 0, 2], velocity: [1, 0, 0]}
+trajectory: {kind: segments, segments: [{duration: 4, specific_force: [0, 0.2, 9.81]}]}
+landmarks: {random: {count: 20, min: [-5, -5, -2], max: [10, 5, 4], seed: 1}}
+imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.05}
+camera: {model: relative_position, rate_hz: 10, fov_half_angle_deg: 60, mount_axis: [1, 0, 0], position_noise: 0.05}
+"""
+
+
+def test_an_error_inside_a_long_computation_is_an_obslam_error(tmp_path):
     # Raised while the GIL is released (it crashed the interpreter before).
-    with pytest.raises(obslam.Error, match="needs pixel tracks"):
-        obslam.refine(paper, keyframe_interval=0.2)
+    scenario = tmp_path / "no-prior.yaml"
+    scenario.write_text(NO_PRIOR)
+    d = obslam.simulate(str(scenario))
+    with pytest.raises(obslam.Error, match="has no prior"):
+        obslam.refine(d)

@@ -22,6 +22,7 @@ obslam_add_test(
     refine_test.cc
     inverse_depth_factor_test.cc
     keyframe_interval_test.cc
+    propagated_landmark_factor_test.cc
     propagated_reprojection_factor_test.cc
     reprojection_factor_test.cc
     selected_inverse_test.cc

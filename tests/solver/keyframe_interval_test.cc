@@ -1,5 +1,5 @@
 // Keyframes apart from the camera frames (SmootherOptions::keyframe_interval_s):
-// every pixel stays in the problem, the frames between keyframes see the
+// every pixel (and relative position) stays in the problem, the frames between keyframes see the
 // state the IMU carries them to (the strapdown INS's, exactly), and refine
 // on them meets the accuracy of a keyframe per frame with a quarter of the
 // keyframes.
@@ -79,10 +79,10 @@ TEST(KeyframeInterval, FramesBetweenKeyframesKeepEveryPixelAndSeeTheInsState) {
       EXPECT_LT((x.C_nb - truth.C_nb).norm(), 1e-9);
     }
   }
-  EXPECT_EQ(spaced->factors(FactorKind::kPropagatedPixel).size(), propagated);
+  EXPECT_EQ(spaced->factors(FactorKind::kPropagatedObservation).size(), propagated);
   EXPECT_GT(propagated, spaced->factors(FactorKind::kLandmark).size());
   // ... and the pixels of exact data are where it projects the landmarks.
-  for (ceres::ResidualBlockId id : spaced->factors(FactorKind::kPropagatedPixel)) {
+  for (ceres::ResidualBlockId id : spaced->factors(FactorKind::kPropagatedObservation)) {
     double r[2];
     ASSERT_TRUE(spaced->problem().EvaluateResidualBlock(id, false, nullptr, r, nullptr));
     EXPECT_LT(std::hypot(r[0], r[1]), 0.05);
@@ -185,28 +185,66 @@ TEST(KeyframeInterval, TheNoiseRoundsLeaveOutTheOutliersFramePixels) {
   }
 }
 
-TEST(KeyframeInterval, NegativeOrRelativePositionIntervalsAreRefused) {
+TEST(KeyframeInterval, NegativeIntervalsAreRefused) {
   const Dataset pixels = Swerve("accel_noise: 0.01, gyro_noise_deg_s: 0.05", 1.0, true).dataset;
   SmootherOptions options;
   options.keyframe_interval_s = -0.1;
   StatusOr<std::unique_ptr<SmootherProblem>> p = SmootherProblem::Build(pixels, options);
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.status().message().find("keyframe interval"), std::string::npos) << p.status().message();
+}
 
-  const Scenario relative = LoadScenarioFromString(
-      "name: relpos\n"
-      "initial: {position: [0, 0, 2], velocity: [1, 0, 0]}\n"
-      "trajectory: {kind: segments, segments: [{duration: 4, specific_force: [0, 0.2, 9.81]}]}\n"
-      "landmarks: {random: {count: 20, min: [-5, -5, -2], max: [10, 5, 4], seed: 1}}\n"
-      "imu: {rate_hz: 100, accel_noise: 0.01, gyro_noise_deg_s: 0.05}\n"
-      "prior: {position_var: 1.0e-4, velocity_var: 1.0e-4, attitude_var: 1.0e-4}\n"
-      "camera: {model: relative_position, rate_hz: 10, fov_half_angle_deg: 60, mount_axis: [1, 0, 0], position_noise: 0.05}\n",
-      "relpos.yaml").value();
-  const Dataset d = SimulateDataset(relative, SimulationOptions{}).value().dataset;
-  options.keyframe_interval_s = 0.3;
-  p = SmootherProblem::Build(d, options);
-  ASSERT_FALSE(p.ok());
-  EXPECT_NE(p.status().message().find("pixel tracks"), std::string::npos) << p.status().message();
+// Relative positions at visual-inertial density (the dense room flight, 20
+// Hz, about 46 landmarks in view), keyframes 0.25 s apart: every observation
+// stays in the problem, an epoch's state is the strapdown INS's at its time,
+// and refine meets the accuracy of a keyframe per epoch at the same times.
+TEST(KeyframeInterval, RelativePositionsBetweenKeyframes) {
+  const std::string yaml = evaluation::DenseRoomScenarioYaml(12.0, 150, 20.0);
+  // Exact readings and start: the strapdown INS is the true trajectory; the
+  // dataset then states a noise to weight by.
+  std::string exact_yaml = yaml;
+  const std::size_t imu = exact_yaml.find("imu: {");
+  exact_yaml.replace(imu, exact_yaml.find('}', imu) + 1 - imu, "imu: {rate_hz: 200, accel_noise: 0, gyro_noise_deg_s: 0}");
+  SimulationOptions sim;
+  sim.seed = 6;
+  sim.exact_initial = true;
+  Dataset exact = SimulateDataset(LoadScenarioFromString(exact_yaml, "dense.yaml").value(), sim).value().dataset;
+  exact.config.imu.accel_noise = 0.01;
+  exact.config.imu.gyro_noise = 1e-3;
+  const std::unique_ptr<SmootherProblem> every = BuildWith(exact, 0.0);
+  const std::unique_ptr<SmootherProblem> spaced = BuildWith(exact, 0.25);
+  EXPECT_EQ(spaced->num_observations(), every->num_observations());
+  EXPECT_LT(spaced->num_keyframes(), every->num_keyframes() / 4);
+  EXPECT_GT(spaced->factors(FactorKind::kPropagatedObservation).size(), 3 * spaced->factors(FactorKind::kLandmark).size());
+  std::map<TimeNs, NavState> ins;
+  for (int k = 0; k < every->num_keyframes(); ++k) ins[every->keyframe_time(k)] = every->State(k);
+  ASSERT_EQ(spaced->body_observations().size(), every->body_observations().size());
+  for (const SmootherProblem::BodyObservation& o : spaced->body_observations()) {
+    if (o.frame < 0) continue;
+    const NavState x = spaced->EpochState(o.keyframe, o.frame);
+    const NavState& truth = ins.at(spaced->frames()[static_cast<std::size_t>(o.frame)].t_ns);
+    EXPECT_LT((x.p_n - truth.p_n).norm(), 1e-9 * (1.0 + truth.p_n.norm()));
+    EXPECT_LT((x.C_nb - truth.C_nb).norm(), 1e-9);
+  }
+
+  sim.exact_initial = false;
+  const SimulatedDataset simulated = SimulateDataset(LoadScenarioFromString(yaml, "dense.yaml").value(), sim).value();
+  const KeyframeRun all = RefineWith(simulated, 0.0);
+  const KeyframeRun apart = RefineWith(simulated, 0.25);
+  ASSERT_TRUE(all.result.solve.converged) << all.result.solve.termination;
+  ASSERT_TRUE(apart.result.solve.converged) << apart.result.solve.termination;
+  EXPECT_EQ(apart.result.solve.initialization, SmootherInitialization::kFilter)
+      << apart.result.solve.initialization_note;
+  double sum_all = 0.0, sum_apart = 0.0;
+  for (const auto& [t, e] : apart.error) {
+    sum_all += all.error.at(t) * all.error.at(t);
+    sum_apart += e * e;
+  }
+  EXPECT_LT(std::sqrt(sum_apart), 1.1 * std::sqrt(sum_all)) << std::sqrt(sum_apart / apart.error.size()) << " m against "
+                                                            << std::sqrt(sum_all / apart.error.size()) << " m";
+  const double per_residual = 2.0 * apart.result.solve.final_cost / apart.result.solve.residuals;
+  EXPECT_GT(per_residual, 0.85);
+  EXPECT_LT(per_residual, 1.05);
 }
 
 }  // namespace

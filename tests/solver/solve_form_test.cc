@@ -152,7 +152,38 @@ TEST(SolveFormInverseDepth, ReachesTheXyzOptimumWithFramesBetweenKeyframes) {
   const RefineResult r = ExpectInverseDepthReachesTheXyzOptimum(d, 0.35, "keyframes 0.35 s apart");
   ASSERT_NE(r.problem, nullptr);
   EXPECT_EQ(r.problem->bias_mode(), BiasMode::kRandomWalk);
-  EXPECT_GT(r.problem->factors(FactorKind::kPropagatedPixel).size(), r.problem->factors(FactorKind::kLandmark).size());
+  EXPECT_GT(r.problem->factors(FactorKind::kPropagatedObservation).size(), r.problem->factors(FactorKind::kLandmark).size());
+}
+
+// Relative positions with keyframes 0.25 s apart and random-walk biases
+// (the dense room flight): the tilted gauge block wraps the propagated
+// landmark factors, which see gravity, so the solve's solution is the optimum
+// of the problem as posed: a plain solve from it finds nothing to lower.
+TEST(SolveForm, RelativePositionsBetweenKeyframesReachTheOptimumOfTheProblemAsPosed) {
+  // A start drawn from a prior of 6 degrees in attitude: the solution's tilt
+  // lies in the gauge block, which the propagated factors must see.
+  std::string yaml = evaluation::DenseRoomScenarioYaml(8.0, 150, 20.0);
+  const std::string attitude = "attitude_var: 1.0e-4";
+  yaml.replace(yaml.find(attitude), attitude.size(), "attitude_var: 1.0e-2");
+  SimulationOptions sim;
+  sim.seed = 7;
+  const Scenario s = LoadScenarioFromString(yaml, "dense.yaml").value();
+  // One solve from the dead-reckoned start (no initialisation, no rounds),
+  // so that the solution's tilt is the gauge block's.
+  SmootherOptions options;
+  options.progress = false;
+  options.keyframe_interval_s = 0.25;
+  options.initialization = SmootherInitialization::kNone;
+  std::unique_ptr<SmootherProblem> p = SmootherProblem::Build(SimulateDataset(s, sim).value().dataset, options).value();
+  ASSERT_EQ(p->bias_mode(), BiasMode::kRandomWalk);
+  ASSERT_GT(p->factors(FactorKind::kPropagatedObservation).size(), 0u);
+  const SolveReport solved = Solve(options, p.get());
+  ASSERT_TRUE(solved.converged) << solved.termination;
+  const double cost_before = Cost(&p->problem());
+  const ceres::Solver::Summary summary = PlainSolve(&p->problem(), ceres::SPARSE_NORMAL_CHOLESKY);
+  const double cost_after = Cost(&p->problem());
+  EXPECT_LE(cost_before - cost_after, 1e-9 * cost_before)
+      << "cost " << cost_before << " -> " << cost_after << "\n" << summary.BriefReport();
 }
 
 }  // namespace

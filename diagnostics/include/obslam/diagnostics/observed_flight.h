@@ -51,7 +51,7 @@ StatusOr<ObservedFlight> ObservedFlightOfScenario(const Scenario& scenario);
 // observations), and for pixel tracks one entry per pixel with the centre of
 // its camera (bearing rows). The frames between keyframes that see something
 // are epochs too, at the states the IMU carries them to (SmootherProblem::
-// RayState); epochs ascend in time.
+// EpochState); epochs ascend in time.
 std::vector<StateEpoch> ProblemEpochs(const SmootherProblem& p, const std::function<int(int)>& index);
 
 }  // namespace obslam

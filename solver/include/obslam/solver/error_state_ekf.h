@@ -217,7 +217,7 @@ class ErrorStateEkf {
   // The full covariance, (dp, dv, psi, [db_a, db_g,] clones, dm_1, ...):
   // the pose clones of waiting pixel tracks (dp_c, psi_c; header comment),
   // then the landmarks in the order they were added.
-  const Eigen::MatrixXd& covariance() const { return P_; }
+  const Eigen::MatrixXd& covariance() const { return P(); }
   int num_landmarks() const { return static_cast<int>(ids_.size()); }
   int landmark_id(int slot) const { return ids_[static_cast<std::size_t>(slot)]; }
   Eigen::Vector3d landmark(int slot) const { return m_[static_cast<std::size_t>(slot)]; }
@@ -380,7 +380,15 @@ class ErrorStateEkf {
   TimeNs t_ = 0;
   NavState x_;
   ImuBiases b_;
-  Eigen::MatrixXd P_;
+  // The covariance, read and changed through P(). Propagation moves only the
+  // vehicle block and the vehicle rows of the cross block, P_vr <- Phi P_vr:
+  // it updates P_'s vehicle block and accumulates the product of the Phi's in
+  // pending_phi_, which P() applies to the cross block (and its transpose)
+  // first, so that a step between two updates costs nv^3, not nv^2 (n - nv).
+  mutable Eigen::MatrixXd P_;
+  mutable Eigen::MatrixXd pending_phi_;  // empty when P_ is up to date
+  Eigen::MatrixXd& P();
+  const Eigen::MatrixXd& P() const;
   std::vector<int> ids_;
   std::vector<Eigen::Vector3d> m_;
   std::unordered_map<int, int> slot_of_;

@@ -10,7 +10,7 @@
 //   kBiasRandomWalk    b_i, b_j                    relative
 //   kBiasPrior         b_0                         relative (biases are body-frame)
 //   kLandmark          x_k, m_l                    relative (body-frame observation)
-//   kPropagatedPixel   x_k, b_k, m_l               relative (a pixel between keyframes,
+//   kPropagatedObservation   x_k, b_k, m_l               relative (a pixel between keyframes,
 //                                                  propagated_reprojection_factor.h)
 //   kStatePrior        x_0                         absolute
 //   kPositionFix       x_k                         absolute
@@ -21,7 +21,7 @@
 // estimated landmark; an absolute one's is not, so absolute factors alone fix
 // the gauge. The data (what the measurements of the relative geometry say)
 // are the IMU, bias random-walk and estimated-landmark observation factors.
-// kImu and kPropagatedPixel see gravity, so a tilt of the world moves them.
+// kImu and kPropagatedObservation see gravity, so a tilt of the world moves them.
 
 #include <array>
 #include <string>
@@ -34,7 +34,7 @@ enum class FactorKind {
   kBiasRandomWalk,
   kBiasPrior,
   kLandmark,
-  kPropagatedPixel,
+  kPropagatedObservation,
   kStatePrior,
   kPositionFix,
   kKnownLandmark,
@@ -42,7 +42,7 @@ enum class FactorKind {
 };
 inline constexpr std::array<FactorKind, 9> kAllFactorKinds = {
     FactorKind::kImu,           FactorKind::kBiasRandomWalk, FactorKind::kBiasPrior,
-    FactorKind::kLandmark,      FactorKind::kPropagatedPixel, FactorKind::kStatePrior,
+    FactorKind::kLandmark,      FactorKind::kPropagatedObservation, FactorKind::kStatePrior,
     FactorKind::kPositionFix,   FactorKind::kKnownLandmark,  FactorKind::kLandmarkPrior};
 
 // What a parameter block of a factor is.
@@ -60,7 +60,7 @@ const std::vector<BlockRole>& BlockRoles(FactorKind kind);
 bool MovedByGauge(BlockRole role);
 // Absolute: sees the gauge (table above).
 bool IsAbsolute(FactorKind kind);
-// The data: kImu, kBiasRandomWalk, kLandmark, kPropagatedPixel.
+// The data: kImu, kBiasRandomWalk, kLandmark, kPropagatedObservation.
 bool IsData(FactorKind kind);
 // For reports: "the IMU factors", "the first-state prior", ...
 std::string ToString(FactorKind kind);

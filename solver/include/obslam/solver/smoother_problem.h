@@ -25,14 +25,16 @@
 // manifold holding kGaugeHeldDirections). Initial values: the strapdown INS
 // from dataset.yaml's estimate, and each landmark at its first observation.
 //
-// Pinhole cameras (pixel tracks): keyframes at the track epochs, or with
-// SmootherOptions::keyframe_interval_s at those epochs the interval apart
-// and at those a position fix attaches to or that see a surveyed landmark
-// (the others are frames: see frames()); a reprojection factor
+// With SmootherOptions::keyframe_interval_s the keyframes are the camera
+// epochs the interval apart and those a position fix attaches to or that see
+// a surveyed landmark; the other camera epochs are frames (frames()), whose
+// observations are seen from the pose the IMU carries forward from the
+// keyframe before them (propagated_landmark_factor.h,
+// propagated_reprojection_factor.h), of kind kPropagatedObservation.
+//
+// Pinhole cameras (pixel tracks): a reprojection factor
 // (reprojection_factor.h) per pixel of a keyframe, of kind kLandmark, and per
-// pixel of a frame one from the pose the IMU carries forward from the
-// keyframe before it (propagated_reprojection_factor.h), kPropagatedPixel;
-// each track's landmark triangulated (triangulation.h) from the rays of all
+// pixel of a frame a propagated one; each track's landmark triangulated (triangulation.h) from the rays of all
 // its pixels at the initial states of their epochs (RayState). A track that cannot be
 // triangulated — one ray, parallax below 1 degree, behind a camera, or a
 // pixel it would not project to — is left out with its pixels and counted
@@ -110,7 +112,7 @@ class SmootherProblem {
   double* landmark_block(int l) { return landmarks_[static_cast<std::size_t>(l)].data(); }
   Eigen::Vector3d Landmark(int l) const { return landmarks_[static_cast<std::size_t>(l)]; }
   int num_observations() const {
-    return static_cast<int>(factors(FactorKind::kLandmark).size() + factors(FactorKind::kPropagatedPixel).size() +
+    return static_cast<int>(factors(FactorKind::kLandmark).size() + factors(FactorKind::kPropagatedObservation).size() +
                             factors(FactorKind::kKnownLandmark).size());
   }
   // Whether any factor sees the gauge (factor_kind.h: the first-state prior,
@@ -125,11 +127,14 @@ class SmootherProblem {
   TimeNs dropped_to() const { return dropped_to_; }
   // Every observation as a body-frame landmark vector (camera_model.h's
   // inverse of the measurement), for initialisation.
+  // frame: the index in frames() of the epoch it was made at, or -1 for a
+  // keyframe's own.
   struct BodyObservation {
     int keyframe;
     int landmark;
     Eigen::Vector3d y_b;
     Eigen::Matrix3d covariance;  // of y_b, from the camera noise
+    int frame = -1;
   };
   const std::vector<BodyObservation>& body_observations() const { return body_observations_; }
   // The keyframe of a landmark's first observation; for a pixel track, the
@@ -144,7 +149,7 @@ class SmootherProblem {
   // states and biases, so that tracks the earlier trajectory could not
   // triangulate join (initialisation); the landmarks are triangulated anew.
   Status Retriangulate();
-  // A camera frame that is no keyframe (SmootherOptions::keyframe_interval_s):
+  // A camera epoch that is no keyframe (SmootherOptions::keyframe_interval_s):
   // its time, the keyframe before it and the IMU preintegrated from there.
   struct PropagatedFrame {
     int keyframe;
@@ -152,6 +157,10 @@ class SmootherProblem {
     std::shared_ptr<const ImuPreintegration> delta;
   };
   const std::vector<PropagatedFrame>& frames() const { return frames_; }
+  // The state at keyframe k (frame -1) or at its frame `frame`, from the
+  // current estimate: the frame's as the IMU predicts it from the keyframe
+  // with the keyframe's biases.
+  NavState EpochState(int keyframe, int frame) const;
   // One pixel of a track: its keyframe, camera and unit ray in the camera
   // frame (PinholeCamera::Unproject); frame: its index in frames(), or -1
   // when it is the keyframe's own.
@@ -165,7 +174,7 @@ class SmootherProblem {
   // The state of the camera epoch a pixel was taken at, from the current
   // estimate: its keyframe's, or its frame's as the IMU predicts it from
   // that keyframe with the keyframe's biases.
-  NavState RayState(const PixelRay& ray) const;
+  NavState RayState(const PixelRay& ray) const { return EpochState(ray.keyframe, ray.frame); }
   TimeNs RayTime(const PixelRay& ray) const {
     return ray.frame < 0 ? keyframe_time(ray.keyframe) : frames_[static_cast<std::size_t>(ray.frame)].t_ns;
   }
@@ -205,10 +214,14 @@ class SmootherProblem {
   // The triangulated landmark of a track's pixels at the current keyframe
   // states, if every pixel's factor can be evaluated there.
   std::optional<Eigen::Vector3d> Triangulate(const std::vector<PixelRay>& rays) const;
+  // frames_ at frame_times, the camera epochs that are no keyframes
+  // (ascending), each preintegrated from the keyframe before it.
+  void AddFrames(const std::vector<TimeNs>& frame_times);
+  // The frame (index in frames_) an observation at t of keyframe k was made
+  // at, or -1 when it is the keyframe's.
+  int FrameOf(TimeNs t, int k) const;
   // The landmarks and reprojection factors of the pixel tracks.
-  // frame_times: the camera epochs that are no keyframes, ascending.
-  void AddPixelTracks(const SmootherOptions& options, const std::map<int, Eigen::Vector3d>& surveyed,
-                      const std::vector<TimeNs>& frame_times);
+  void AddPixelTracks(const SmootherOptions& options, const std::map<int, Eigen::Vector3d>& surveyed);
   std::size_t BiasIndex(int k) const {
     return bias_mode_ == BiasMode::kRandomWalk ? static_cast<std::size_t>(k) : 0;
   }
@@ -226,6 +239,7 @@ class SmootherProblem {
   std::vector<int> landmark_ids_;
   std::vector<bool> known_;
   std::vector<int> first_keyframe_;
+  std::vector<int> first_frame_;  // relative position and range/bearing: of the first observation, or -1
   std::vector<Eigen::Vector3d> first_z_;
   std::vector<BodyObservation> body_observations_;
   std::vector<std::vector<PixelRay>> pixel_rays_;  // per landmark, pinhole only
