@@ -53,6 +53,50 @@ TEST(ErrorStateEkf, CovarianceStaysSymmetricPositiveDefinite) {
   EXPECT_NEAR(r.nis_sum / r.updates, 3.0, 0.15);
 }
 
+// Propagation leaves the vehicle/landmark cross-covariance to the next read
+// (the product of the transitions applied at once): a filter read after every
+// IMU sample and one read after 2 s of them hold the same covariance.
+TEST(ErrorStateEkf, TheLazyCrossCovarianceIsThatOfPropagatingItEverySample) {
+  const Dataset d = PaperFlight(/*exact_initial=*/false);
+  for (const BiasMode biases : {BiasMode::kNone, BiasMode::kRandomWalk}) {
+    EkfOptions options = Variant(EkfVariant::kInvariant);
+    options.biases = biases;
+    const PriorSpec& prior = *d.config.prior;
+    Eigen::Matrix<double, 9, 9> P0 = Eigen::Matrix<double, 9, 9>::Zero();
+    P0.diagonal() << Eigen::Vector3d::Constant(prior.position_var), Eigen::Vector3d::Constant(prior.velocity_var),
+        Eigen::Vector3d::Constant(prior.attitude_var);
+    const TimeNs t0 = d.imu.front().t_ns;
+    ErrorStateEkf eager(d.config, options, t0, d.config.initial, P0);
+    ErrorStateEkf lazy(d.config, options, t0, d.config.initial, P0);
+    // Landmarks into the state: the observations of the first epochs.
+    std::vector<Observation> first;
+    for (const Observation& o : d.observations) {
+      if (o.t_ns == d.observations.front().t_ns) first.push_back(o);
+    }
+    std::size_t k = 0;
+    const auto propagate_to = [&](ErrorStateEkf* ekf, TimeNs until, bool read) {
+      for (std::size_t i = k; i + 1 < d.imu.size() && ekf->t() < until; ++i) {
+        const TimeNs next = std::min(until, d.imu[i + 1].t_ns);
+        if (next > ekf->t()) ekf->Propagate(d.imu[i], ToSeconds(next - ekf->t()));
+        if (read) ekf->covariance();
+      }
+    };
+    propagate_to(&eager, first.front().t_ns, true);
+    propagate_to(&lazy, first.front().t_ns, false);
+    eager.Update(first);
+    lazy.Update(first);
+    ASSERT_GT(lazy.num_landmarks(), 0);
+    while (k + 1 < d.imu.size() && d.imu[k + 1].t_ns <= first.front().t_ns) ++k;
+    const TimeNs end = first.front().t_ns + FromSeconds(2.0);
+    propagate_to(&eager, end, true);
+    propagate_to(&lazy, end, false);
+    const Eigen::MatrixXd& P = eager.covariance();
+    ASSERT_EQ(lazy.covariance().rows(), P.rows());
+    EXPECT_LT((lazy.covariance() - P).cwiseAbs().maxCoeff(), 1e-12 * P.cwiseAbs().maxCoeff()) << ToString(biases);
+    EXPECT_GT(P.topRightCorner(lazy.vehicle_dim(), P.cols() - lazy.vehicle_dim()).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
 TEST(ErrorStateEkf, CovarianceSimulationKeepsYawUnobservableFrozenGeometryDoesNot) {
   const Dataset d = PaperFlight(/*exact_initial=*/true);
   const EkfResult tv = RunEkf(d, Variant(EkfVariant::kTruth)).value();
