@@ -58,60 +58,6 @@ const NoiseGroupFit* NoiseConsistency::Find(NoiseGroup group) const {
 
 namespace {
 
-// tr(J_R A^{-1} J_R^T) for the rows R = [begin, end) of J: the sum of their
-// leverages, from one block of A^{-1} over the columns they hold.
-double Leverage(const ceres::CRSMatrix& J, int begin, int end, const internal::SelectedInverse& S) {
-  std::vector<int> cols;
-  for (int i = J.rows[begin]; i < J.rows[end]; ++i) cols.push_back(J.cols[i]);
-  std::sort(cols.begin(), cols.end());
-  cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
-  Eigen::MatrixXd J_R = Eigen::MatrixXd::Zero(end - begin, static_cast<Eigen::Index>(cols.size()));
-  for (int r = begin; r < end; ++r) {
-    for (int i = J.rows[r]; i < J.rows[r + 1]; ++i) {
-      const auto c = std::lower_bound(cols.begin(), cols.end(), J.cols[i]) - cols.begin();
-      J_R(r - begin, c) = J.values[i];
-    }
-  }
-  return (J_R * S.Block(cols)).cwiseProduct(J_R).sum();
-}
-
-// The leverages of a group's residual blocks, gathered while consecutive
-// blocks hold the same columns as the first (a landmark's pixels seen from
-// the frames after one keyframe, a stereo pair): one block of A^{-1} for them
-// all.
-class LeverageSum {
- public:
-  LeverageSum(const ceres::CRSMatrix& J, const internal::SelectedInverse& S) : J_(J), S_(S) {}
-  // Adds the residual block in rows [begin, end) to the group `g`.
-  void Add(std::size_t g, int begin, int end) {
-    if (begin_ < end_ && (g != g_ || begin != end_ || !internal::SameColumns(J_, begin_, begin))) Flush();
-    if (begin_ == end_) {
-      g_ = g;
-      begin_ = begin;
-    }
-    end_ = end;
-  }
-  // The sums so far, group by group.
-  const std::vector<double>& Sums() {
-    Flush();
-    return sums_;
-  }
-
- private:
-  void Flush() {
-    if (begin_ == end_) return;
-    if (sums_.size() <= g_) sums_.resize(g_ + 1, 0.0);
-    sums_[g_] += Leverage(J_, begin_, end_, S_);
-    begin_ = end_;
-  }
-
-  const ceres::CRSMatrix& J_;
-  const internal::SelectedInverse& S_;
-  std::size_t g_ = 0;
-  int begin_ = 0, end_ = 0;
-  std::vector<double> sums_;
-};
-
 // The landmark slot a camera factor observes (its landmark block: the
 // second of a keyframe's pixel, the third of a frame's).
 int ObservedLandmark(const SmootherProblem& p, const internal::SolveForm& form, ceres::ResidualBlockId id) {
@@ -132,7 +78,7 @@ NoiseConsistency FitNoise(const SmootherProblem& p, const InformationAtSolution&
   std::vector<NoiseGroupFit> fits;
   for (NoiseGroup g : kAllNoiseGroups) fits.push_back({g});
   std::vector<bool> present(fits.size(), false);
-  LeverageSum leverage(info.J(), info.S());
+  std::vector<RowRanges> rows_of(fits.size());  // each group's rows of J
   int row = 0;
   for (FactorKind kind : kAllFactorKinds) {
     const auto g = static_cast<std::size_t>(GroupOf(kind));
@@ -149,13 +95,22 @@ NoiseConsistency FitNoise(const SmootherProblem& p, const InformationAtSolution&
           fit.chi_square += r_i * r_i;
         }
         fit.redundancy += m;
-        leverage.Add(g, row, row + m);
+        RowRanges& rows = rows_of[g];
+        if (!rows.empty() && rows.back().second == row) {
+          rows.back().second = row + m;
+        } else {
+          rows.emplace_back(row, row + m);
+        }
       }
       row += m;
     }
   }
-  const std::vector<double>& leverages = leverage.Sums();
-  for (std::size_t g = 0; g < leverages.size(); ++g) fits[g].redundancy -= leverages[g];
+  // The leverages of a group's residuals add up to tr(A^{-1} A_g), A_g the
+  // Gram matrix of its rows.
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(info.J().num_cols);
+  for (std::size_t g = 0; g < fits.size(); ++g) {
+    if (present[g]) fits[g].redundancy -= info.S().TraceProduct(NormalMatrix(info.J(), ones, rows_of[g]));
+  }
   NoiseConsistency out;
   for (std::size_t g = 0; g < fits.size(); ++g) {
     if (present[g]) out.groups.push_back(fits[g]);

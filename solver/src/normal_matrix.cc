@@ -43,6 +43,13 @@ ColumnBlocks CutColumns(const ceres::CRSMatrix& J) {
   return b;
 }
 
+// Whether rows a and b of J hold the same columns.
+bool SameColumns(const ceres::CRSMatrix& J, int a, int b) {
+  const int n = J.rows[a + 1] - J.rows[a];
+  return n == J.rows[b + 1] - J.rows[b] &&
+         std::memcmp(&J.cols[J.rows[a]], &J.cols[J.rows[b]], static_cast<std::size_t>(n) * sizeof(int)) == 0;
+}
+
 // The blocks of A that some row group meets, each stored dense in column
 // major order: A_IJ for block rows I <= J.
 class BlockUpperTriangle {
@@ -127,22 +134,21 @@ class BlockUpperTriangle {
 
 }  // namespace
 
-// Whether rows a and b of J hold the same columns.
-bool SameColumns(const ceres::CRSMatrix& J, int a, int b) {
-  const int n = J.rows[a + 1] - J.rows[a];
-  return n == J.rows[b + 1] - J.rows[b] &&
-         std::memcmp(&J.cols[J.rows[a]], &J.cols[J.rows[b]], static_cast<std::size_t>(n) * sizeof(int)) == 0;
+UpperTriangleCsc NormalMatrix(const ceres::CRSMatrix& J, const Eigen::VectorXd& column_scale) {
+  return NormalMatrix(J, column_scale, {{0, J.num_rows}});
 }
 
-UpperTriangleCsc NormalMatrix(const ceres::CRSMatrix& J, const Eigen::VectorXd& column_scale) {
+UpperTriangleCsc NormalMatrix(const ceres::CRSMatrix& J, const Eigen::VectorXd& column_scale, const RowRanges& rows) {
   const ColumnBlocks blocks = CutColumns(J);
   BlockUpperTriangle A(blocks);
-  for (int r = 0; r < J.num_rows;) {
-    int end = r + 1;
-    while (end < J.num_rows && SameColumns(J, r, end)) ++end;
-    const int k = J.rows[r + 1] - J.rows[r];
-    if (k > 0) A.AddGram(&J.values[J.rows[r]], end - r, &J.cols[J.rows[r]], k);
-    r = end;
+  for (const auto& [begin, end] : rows) {
+    for (int r = begin; r < end;) {
+      int next = r + 1;
+      while (next < end && SameColumns(J, r, next)) ++next;
+      const int k = J.rows[r + 1] - J.rows[r];
+      if (k > 0) A.AddGram(&J.values[J.rows[r]], next - r, &J.cols[J.rows[r]], k);
+      r = next;
+    }
   }
   return A.Compress(column_scale);
 }

@@ -17,6 +17,7 @@
 // multiply: on the 240 s stereo corridor its analysis and factorization took
 // 1.2 s, most of it forming A twice.
 
+#include <utility>
 #include <vector>
 
 #include <ceres/crs_matrix.h>
@@ -33,11 +34,11 @@ struct UpperTriangleCsc {
   std::vector<double> x;  // values
 };
 
-// Whether rows a and b of J hold the same columns.
-bool SameColumns(const ceres::CRSMatrix& J, int a, int b);
-
 // column_scale: the diagonal of D, one entry per column of J.
 UpperTriangleCsc NormalMatrix(const ceres::CRSMatrix& J, const Eigen::VectorXd& column_scale);
+// The same of the rows `rows` of J alone: ranges [begin, end), disjoint.
+using RowRanges = std::vector<std::pair<int, int>>;
+UpperTriangleCsc NormalMatrix(const ceres::CRSMatrix& J, const Eigen::VectorXd& column_scale, const RowRanges& rows);
 
 }  // namespace obslam::internal
 

@@ -126,6 +126,28 @@ Eigen::MatrixXd SelectedInverse::Block(const std::vector<int>& idx) const {
   return out;
 }
 
+double SelectedInverse::TraceProduct(const UpperTriangleCsc& B) const {
+  CHECK_EQ(B.n, n_);
+  Invert();
+  const CholmodFactor& ch = factor_->cholmod();
+  double trace = 0.0;
+  for (int c = 0; c < B.n; ++c) {
+    for (int k = B.p[c]; k < B.p[c + 1]; ++k) {
+      const int r = B.i[k];
+      // Z's entry (r, c) lies in the column of the smaller permuted index.
+      const auto [lo, hi] = std::minmax(iperm_[static_cast<std::size_t>(r)], iperm_[static_cast<std::size_t>(c)]);
+      const int sn = col_super_[static_cast<std::size_t>(lo)];
+      const int* rows = ch.s() + ch.pi()[sn];
+      const int nrows = ch.pi()[sn + 1] - ch.pi()[sn];
+      const int* at = std::lower_bound(rows + (lo - ch.super()[sn]), rows + nrows, hi);
+      CHECK(at != rows + nrows && *at == hi) << "entry (" << r << ", " << c << ") outside the pattern of the factor";
+      const double z = z_[static_cast<std::size_t>(ch.px()[sn] + (lo - ch.super()[sn]) * nrows + (at - rows))];
+      trace += (r == c ? 1.0 : 2.0) * scale_[r] * z * scale_[c] * B.x[static_cast<std::size_t>(k)];
+    }
+  }
+  return trace;
+}
+
 Eigen::MatrixXd SelectedInverse::Solve(const Eigen::MatrixXd& B) const {
   return scale_.asDiagonal() * factor_->Solve(scale_.asDiagonal() * B);
 }

@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 
 #include "obslam/core/status.h"
+#include "normal_matrix.h"
 #include "obslam/solver/sparse_normal_cholesky.h"
 
 namespace obslam::internal {
@@ -53,6 +54,10 @@ class SelectedInverse {
   Eigen::MatrixXd Block(const std::vector<int>& idx) const;
   // A^{-1} B.
   Eigen::MatrixXd Solve(const Eigen::MatrixXd& B) const;
+  // tr(A^{-1} B) for a symmetric B given by its upper triangle, whose
+  // entries lie in the pattern of the factor (a sum of the Gram matrices of
+  // some of J's rows: normal_matrix.h), else CHECK fails.
+  double TraceProduct(const UpperTriangleCsc& B) const;
 
  private:
   SelectedInverse() = default;

@@ -1,5 +1,5 @@
 // SelectedInverse (solver/src/selected_inverse.h): blocks of A^{-1},
-// A = J^T J, against the dense inverse, on a well-conditioned sparse J shaped
+// A = J^T J, and tr(A^{-1} B), against the dense inverse, on a well-conditioned sparse J shaped
 // like the smoother's (a chain of 6-column states, 3-column points each seen
 // from a few states, one point seen from all).
 
@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "crs_matrix_utils.h"
+#include "normal_matrix.h"
 
 namespace obslam::internal {
 namespace {
@@ -90,6 +91,30 @@ TEST(SelectedInverse, BlocksOfCoupledColumnsAreThoseOfTheDenseInverse) {
     ++tested;
   }
   EXPECT_GT(tested, 50);
+}
+
+// tr(A^{-1} A_R), A_R the Gram matrix of some of J's rows (a noise group's
+// leverages summed: noise_consistency.h), against the dense inverse.
+TEST(SelectedInverse, TraceProductIsThatOfTheDenseInverse) {
+  std::mt19937 rng(6);
+  const Eigen::MatrixXd J = ChainJacobian(&rng);
+  const Eigen::MatrixXd A_inv = (J.transpose() * J).inverse();
+  const ceres::CRSMatrix crs = testing::ToCrs(J);
+  StatusOr<std::unique_ptr<SelectedInverse>> S = SelectedInverse::Compute(crs);
+  ASSERT_TRUE(S.ok()) << S.status().message();
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(J.cols());
+  const int third = static_cast<int>(J.rows() / 3);
+  for (const RowRanges& rows : {RowRanges{{0, static_cast<int>(J.rows())}}, RowRanges{{0, third}},
+                                RowRanges{{third, 2 * third}, {2 * third + 5, static_cast<int>(J.rows())}}}) {
+    double expected = 0.0;
+    for (const auto& [begin, end] : rows) {
+      const Eigen::MatrixXd J_R = J.middleRows(begin, end - begin);
+      expected += (J_R * A_inv * J_R.transpose()).trace();
+    }
+    EXPECT_NEAR(S.value()->TraceProduct(NormalMatrix(crs, ones, rows)), expected, 1e-9 * J.cols());
+  }
+  // All rows: tr(I), the number of columns.
+  EXPECT_NEAR(S.value()->TraceProduct(NormalMatrix(crs, ones)), static_cast<double>(J.cols()), 1e-9 * J.cols());
 }
 
 }  // namespace
