@@ -4,12 +4,15 @@
 // Random camera frames between keyframes for the tests of the propagated
 // factors (propagated_reprojection_factor_test.cc,
 // propagated_landmark_factor_test.cc): a keyframe state and bias, the IMU
-// preintegrated from it to the frame, and a landmark the frame sees.
+// preintegrated from it to the frame, and a landmark the frame sees; and the
+// gauge directions such a factor's Jacobian must not see.
 
 #include <array>
 #include <memory>
 #include <random>
+#include <string>
 
+#include <ceres/cost_function.h>
 #include <gtest/gtest.h>
 #include <Eigen/Core>
 
@@ -18,6 +21,8 @@
 #include "obslam/core/so3.h"
 #include "obslam/solver/imu_factor.h"
 #include "obslam/solver/imu_preintegration.h"
+#include "obslam/solver/nav_state_block.h"
+#include "obslam/solver/nav_state_manifold.h"
 
 namespace obslam::testing {
 
@@ -83,6 +88,41 @@ inline Frame RandomFrame(const PinholeCamera& camera, std::mt19937& rng) {
 }
 
 inline std::array<double, 6> BiasBlock(const ImuBiases& b) { return {b.accel.x(), b.accel.y(), b.accel.z(), b.gyro.x(), b.gyro.y(), b.gyro.z()}; }
+
+// A world translation t (p -> p + t, m -> m + t) and a yaw a = e_z
+// (p -> p + a x p, v -> v + a x v, psi = -a, m -> m + a x m) leave a factor on
+// (x_k, b_k, m) of the frame f with M residuals unchanged, gravity included;
+// a tilt about a horizontal axis, which turns g_n T^2 / 2 against the world,
+// does not.
+template <int M>
+void ExpectSeesTiltButNotTranslationOrYaw(const ceres::CostFunction& factor, const Frame& f, const std::string& what) {
+  NavStateBlock x = ToBlock(f.x_k);
+  std::array<double, 6> b = BiasBlock(f.b);
+  const double* parameters[3] = {x.data(), b.data(), f.m_n.data()};
+  Eigen::Matrix<double, M, 1> r;
+  Eigen::Matrix<double, M, 10, Eigen::RowMajor> d_r_d_x;
+  Eigen::Matrix<double, M, 6, Eigen::RowMajor> d_r_d_b;
+  Eigen::Matrix<double, M, 3, Eigen::RowMajor> d_r_d_m;
+  double* jacobians[3] = {d_r_d_x.data(), d_r_d_b.data(), d_r_d_m.data()};
+  ASSERT_TRUE(factor.Evaluate(parameters, r.data(), jacobians)) << what;
+  const Eigen::Matrix<double, M, 9> d_r_d_dx = d_r_d_x * NavStateManifold::FullPlusJacobian(x.data());
+  const double scale = d_r_d_dx.cwiseAbs().maxCoeff();
+  const auto world_rotation = [&](const Eigen::Vector3d& a) {
+    Eigen::Matrix<double, 9, 1> dx;
+    dx << a.cross(f.x_k.p_n), a.cross(f.x_k.v_n), -a;
+    return Eigen::Matrix<double, M, 1>(d_r_d_dx * dx + d_r_d_m * a.cross(f.m_n));
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::Vector3d t = Eigen::Vector3d::Unit(axis);
+    Eigen::Matrix<double, 9, 1> dx;
+    dx << t, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero();
+    EXPECT_LT((d_r_d_dx * dx + d_r_d_m * t).norm(), 1e-12 * scale) << what;
+  }
+  const double lever = f.m_n.norm() + f.x_k.p_n.norm() + f.x_k.v_n.norm();
+  EXPECT_LT(world_rotation(Eigen::Vector3d::UnitZ()).norm(), 1e-12 * scale * lever) << what;
+  const double T = f.delta->duration();
+  EXPECT_GT(world_rotation(Eigen::Vector3d::UnitX()).norm(), 1e-3 * scale * T * T) << what;
+}
 
 }  // namespace obslam::testing
 

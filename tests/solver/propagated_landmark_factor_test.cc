@@ -76,47 +76,15 @@ TEST(PropagatedLandmarkFactor, SeesFromThePosePredictedByThePreintegration) {
   }
 }
 
-// A world translation t (p -> p + t, m -> m + t) and a yaw a = e_z
-// (p -> p + a x p, v -> v + a x v, psi = -a, m -> m + a x m) leave the
-// measurement unchanged, gravity included; a tilt about a horizontal axis
-// does not.
 TEST(PropagatedLandmarkFactor, JacobianAnnihilatesTranslationAndYawButSeesTilt) {
   std::mt19937 rng(43);
   const PinholeCamera camera = testing::EurocCam0();
   for (CameraModel model : kModels) {
     for (int trial = 0; trial < 10; ++trial) {
       Frame f = RandomFrame(camera, rng);
-      const PropagatedLandmarkFactor factor(model, Measured(model, f, Eigen::Vector3d::Zero()), kSigma, f.delta,
-                                            kGravity);
-      NavStateBlock x = ToBlock(f.x_k);
-      std::array<double, 6> b = BiasBlock(f.b);
-      const double* parameters[3] = {x.data(), b.data(), f.m_n.data()};
-      Eigen::Vector3d r;
-      Eigen::Matrix<double, 3, 10, Eigen::RowMajor> d_r_d_x;
-      Eigen::Matrix<double, 3, 6, Eigen::RowMajor> d_r_d_b;
-      Eigen::Matrix<double, 3, 3, Eigen::RowMajor> d_r_d_m;
-      double* jacobians[3] = {d_r_d_x.data(), d_r_d_b.data(), d_r_d_m.data()};
-      ASSERT_TRUE(factor.Evaluate(parameters, r.data(), jacobians));
-      const Eigen::Matrix<double, 3, 9> d_r_d_dx = d_r_d_x * NavStateManifold::FullPlusJacobian(x.data());
-      const double scale = d_r_d_dx.cwiseAbs().maxCoeff();
-      const auto world_rotation = [&](const Eigen::Vector3d& a) {
-        Eigen::Matrix<double, 9, 1> dx;
-        dx << a.cross(f.x_k.p_n), a.cross(f.x_k.v_n), -a;
-        return Eigen::Vector3d(d_r_d_dx * dx + d_r_d_m * a.cross(f.m_n));
-      };
-      for (int axis = 0; axis < 3; ++axis) {
-        const Eigen::Vector3d t = Eigen::Vector3d::Unit(axis);
-        Eigen::Matrix<double, 9, 1> dx;
-        dx << t, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero();
-        EXPECT_LT((d_r_d_dx * dx + d_r_d_m * t).norm(), 1e-12 * scale) << ToString(model) << " trial " << trial;
-      }
-      const double lever = f.m_n.norm() + f.x_k.p_n.norm() + f.x_k.v_n.norm();
-      EXPECT_LT(world_rotation(Eigen::Vector3d::UnitZ()).norm(), 1e-12 * scale * lever)
-          << ToString(model) << " trial " << trial;
-      // A tilt turns g_n T^2 / 2 against the world: seen at T^2 |g| / 2 metres.
-      const double T = f.delta->duration();
-      EXPECT_GT(world_rotation(Eigen::Vector3d::UnitX()).norm(), 1e-3 * scale * T * T)
-          << ToString(model) << " trial " << trial;
+      testing::ExpectSeesTiltButNotTranslationOrYaw<3>(
+          PropagatedLandmarkFactor(model, Measured(model, f, Eigen::Vector3d::Zero()), kSigma, f.delta, kGravity), f,
+          ToString(model) + " trial " + std::to_string(trial));
     }
   }
 }
