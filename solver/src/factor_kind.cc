@@ -69,7 +69,7 @@ std::string ToString(FactorKind kind) {
     case FactorKind::kLandmark:
       return "the landmark observations";
     case FactorKind::kPropagatedObservation:
-      return "the pixels between keyframes";
+      return "the observations between keyframes";
     case FactorKind::kStatePrior:
       return "the first-state prior";
     case FactorKind::kPositionFix:

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <unordered_map>
 
+#include <glog/logging.h>
+
 namespace obslam::internal {
 
 namespace {
@@ -26,6 +28,7 @@ ColumnBlocks CutColumns(const ceres::CRSMatrix& J) {
   for (int r = 0; r < J.num_rows; ++r) {
     for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) {
       const int c = J.cols[k];
+      DCHECK(k == J.rows[r] || J.cols[k - 1] < c) << "row " << r << " of J: columns not ascending";
       if (k == J.rows[r] || J.cols[k - 1] + 1 != c) {
         cut[static_cast<std::size_t>(c)] = 1;
         if (k > J.rows[r]) cut[static_cast<std::size_t>(J.cols[k - 1]) + 1] = 1;

@@ -3,7 +3,8 @@
 
 // The normal matrix A = (J D)^T (J D) of a column-scaled sparse Jacobian
 // (D diagonal), formed in dense blocks, for the sparse Cholesky factor
-// (sparse_normal_cholesky.h).
+// (sparse_normal_cholesky.h), and of some of its rows for the noise fit's
+// traces (noise_consistency.h).
 //
 // The columns are cut at every end of a run of consecutive columns in some
 // row: a least-squares Jacobian, whose residual blocks Ceres writes with
@@ -34,7 +35,8 @@ struct UpperTriangleCsc {
   std::vector<double> x;  // values
 };
 
-// column_scale: the diagonal of D, one entry per column of J.
+// column_scale: the diagonal of D, one entry per column of J. J's rows hold
+// their columns in ascending order (Ceres' CRSMatrix does).
 UpperTriangleCsc NormalMatrix(const ceres::CRSMatrix& J, const Eigen::VectorXd& column_scale);
 // The same of the rows `rows` of J alone: ranges [begin, end), disjoint.
 using RowRanges = std::vector<std::pair<int, int>>;

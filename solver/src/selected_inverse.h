@@ -61,7 +61,7 @@ class SelectedInverse {
 
  private:
   SelectedInverse() = default;
-  // Z, on the first Block: a caller that only solves with the factor (a
+  // Z, on the first Block or TraceProduct: a caller that only solves with the factor (a
   // Gauss-Newton decrease) does not pay for it.
   void Invert() const;
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,36 @@ TEST(ObservedFlight, EveryBuiltInReportCountsWhatItNames) {
     for (const SegmentLom& lom : r.segments) {
       EXPECT_EQ(lom.lom.null_space.count(), lom.lom.rank.nullity()) << name << " segment " << lom.index;
     }
+  }
+}
+
+// A problem's TOM epochs with keyframes 0.25 s apart on a 20 Hz relative-
+// position camera: every camera epoch that sees something, the frames at
+// their time and the state the IMU carries them to, each with the landmarks
+// observed there, in time order.
+TEST(ObservedFlight, ProblemEpochsHoldTheFramesAtTheirPredictedStates) {
+  Scenario s = testing::TurningFlight(5.0, 5, "epochs");
+  s.camera.rate_hz = 20.0;
+  testing::BuiltProblem b = testing::Build(s, GaugeMode::kPrior, false,
+                                           [](SmootherOptions* o) { o->keyframe_interval_s = 0.25; });
+  const SmootherProblem& p = *b.problem;
+  ASSERT_FALSE(p.frames().empty());
+  std::map<TimeNs, std::size_t> seen;  // observations per camera epoch
+  for (const Observation& o : b.sim.dataset.observations) ++seen[o.t_ns];
+  const std::vector<StateEpoch> epochs = ProblemEpochs(p, [](int l) { return l; });
+  ASSERT_EQ(epochs.size(), seen.size());
+  std::map<TimeNs, NavState> frame_state;
+  for (std::size_t f = 0; f < p.frames().size(); ++f) {
+    frame_state[p.frames()[f].t_ns] = p.EpochState(p.frames()[f].keyframe, static_cast<int>(f));
+  }
+  for (std::size_t e = 0; e < epochs.size(); ++e) {
+    if (e > 0) EXPECT_LT(epochs[e - 1].t_ns, epochs[e].t_ns);
+    ASSERT_EQ(seen.count(epochs[e].t_ns), 1u) << epochs[e].t_ns;
+    EXPECT_EQ(epochs[e].landmarks.size(), seen.at(epochs[e].t_ns)) << epochs[e].t_ns;
+    const auto frame = frame_state.find(epochs[e].t_ns);
+    if (frame == frame_state.end()) continue;
+    EXPECT_LT((epochs[e].state.p_n - frame->second.p_n).norm(), 1e-12 * (1.0 + frame->second.p_n.norm()));
+    EXPECT_LT((epochs[e].state.C_nb - frame->second.C_nb).norm(), 1e-12);
   }
 }
 

@@ -79,9 +79,8 @@ TEST(InformationAtSolution, GaussNewtonDecreaseIsThatOfTheDenseNormalEquations) 
 
 // FitNoise's redundancies, m_g - tr(J_g A^{-1} J_g^T) per noise group g,
 // against the dense inverse of A = J^T J, on a stereo flight with frames
-// between its keyframes: a landmark's pixels from the frames after one
-// keyframe, on the same parameter blocks, share one block of A^{-1}; with
-// two tracks' pixels left out, their rows in no group.
+// between its keyframes (the propagated pixels in the camera group); with two
+// tracks' pixels left out, their rows in no group.
 TEST(InformationAtSolution, FitNoiseHasEachGroupsDenseRedundancy) {
   std::string yaml = evaluation::SwervePixelScenarioYaml(true);
   for (std::size_t at = yaml.find("{duration: 4,"); at != std::string::npos; at = yaml.find("{duration: 4,", at)) {

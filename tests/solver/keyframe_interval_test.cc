@@ -205,12 +205,15 @@ TEST(KeyframeInterval, RelativePositionsBetweenKeyframes) {
   std::string exact_yaml = yaml;
   const std::size_t imu = exact_yaml.find("imu: {");
   exact_yaml.replace(imu, exact_yaml.find('}', imu) + 1 - imu, "imu: {rate_hz: 200, accel_noise: 0, gyro_noise_deg_s: 0}");
+  const std::string position_noise = "position_noise: 0.02";
+  exact_yaml.replace(exact_yaml.find(position_noise), position_noise.size(), "position_noise: 0");
   SimulationOptions sim;
   sim.seed = 6;
   sim.exact_initial = true;
   Dataset exact = SimulateDataset(LoadScenarioFromString(exact_yaml, "dense.yaml").value(), sim).value().dataset;
   exact.config.imu.accel_noise = 0.01;
   exact.config.imu.gyro_noise = 1e-3;
+  exact.config.camera.position_noise = 0.02;
   const std::unique_ptr<SmootherProblem> every = BuildWith(exact, 0.0);
   const std::unique_ptr<SmootherProblem> spaced = BuildWith(exact, 0.25);
   EXPECT_EQ(spaced->num_observations(), every->num_observations());
@@ -225,6 +228,14 @@ TEST(KeyframeInterval, RelativePositionsBetweenKeyframes) {
     const NavState& truth = ins.at(spaced->frames()[static_cast<std::size_t>(o.frame)].t_ns);
     EXPECT_LT((x.p_n - truth.p_n).norm(), 1e-9 * (1.0 + truth.p_n.norm()));
     EXPECT_LT((x.C_nb - truth.C_nb).norm(), 1e-9);
+  }
+  // Each observation seen from the epoch it was made at: exact data, zero
+  // residuals (an observation given another epoch's pose would be off by the
+  // ~1 m/s motion over a frame).
+  for (ceres::ResidualBlockId id : spaced->factors(FactorKind::kPropagatedObservation)) {
+    double cost = 0.0;
+    ASSERT_TRUE(spaced->problem().EvaluateResidualBlock(id, false, &cost, nullptr, nullptr));
+    EXPECT_LT(cost, 1e-12);
   }
 
   sim.exact_initial = false;

@@ -5,17 +5,17 @@
 // parameter blocks each sees, and how each behaves under the gauge group
 // G = (yaw about up, translation) of yaw_translation.h.
 //
-//   kind               blocks                      under G
-//   kImu               x_i, x_j, b_i               relative (invariant)
-//   kBiasRandomWalk    b_i, b_j                    relative
-//   kBiasPrior         b_0                         relative (biases are body-frame)
-//   kLandmark          x_k, m_l                    relative (body-frame observation)
-//   kPropagatedObservation   x_k, b_k, m_l               relative (a pixel between keyframes,
-//                                                  propagated_reprojection_factor.h)
-//   kStatePrior        x_0                         absolute
-//   kPositionFix       x_k                         absolute
-//   kKnownLandmark     x_k, surveyed m_l (held)    absolute
-//   kLandmarkPrior     m_l                         absolute (nav-frame position)
+//   kind                     blocks                      under G
+//   kImu                     x_i, x_j, b_i               relative (invariant)
+//   kBiasRandomWalk          b_i, b_j                    relative
+//   kBiasPrior               b_0                         relative (biases are body-frame)
+//   kLandmark                x_k, m_l                    relative (body-frame observation)
+//   kPropagatedObservation   x_k, b_k, m_l               relative (a pixel or landmark observation
+//                                                        between keyframes, propagated_*_factor.h)
+//   kStatePrior              x_0                         absolute
+//   kPositionFix             x_k                         absolute
+//   kKnownLandmark           x_k, surveyed m_l (held)    absolute
+//   kLandmarkPrior           m_l                         absolute (nav-frame position)
 //
 // A relative factor's residual is unchanged when G moves every nav state and
 // estimated landmark; an absolute one's is not, so absolute factors alone fix

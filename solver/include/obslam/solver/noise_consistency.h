@@ -26,8 +26,9 @@
 // ones at the solution (for Huber, sqrt(rho') r_i: the IRLS weights).
 //
 // A^{-1} is needed only on blocks a residual couples, which the selected
-// inverse of the covariance computation gives (selected_inverse.h); its cost is
-// one factorization and, per residual block, one small dense product.
+// inverse of the covariance computation gives (selected_inverse.h): a
+// group's leverages add up to tr(A^{-1} A_g), A_g the Gram matrix of its rows
+// (normal_matrix.h), one lookup per entry of A_g after one factorization.
 
 #include <set>
 #include <string>

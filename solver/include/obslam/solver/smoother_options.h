@@ -98,12 +98,13 @@ struct SmootherOptions {
   // Applied when the initial estimate is poor; the growing windows start at
   // initial_window_s and grow window_growth times longer.
   SmootherInitialization initialization = SmootherInitialization::kFilter;
-  // Pixel tracks: camera frames closer than this [s] to the last keyframe
-  // are no keyframes; their pixels see the pose the IMU carries forward from
-  // it (propagated_reprojection_factor.h), so every pixel stays in the
-  // problem and the keyframes, not the frames, set the cost of the linear
-  // algebra. 0: every camera epoch is a keyframe. A frame that sees a
-  // surveyed landmark is always one.
+  // Camera epochs closer than this [s] to the last keyframe are no
+  // keyframes; their pixels or landmark observations see the pose the IMU
+  // carries forward from it (propagated_reprojection_factor.h,
+  // propagated_landmark_factor.h), so every observation stays in the problem
+  // and the keyframes, not the epochs, set the cost of the linear algebra.
+  // 0: every camera epoch is a keyframe. An epoch that sees a surveyed
+  // landmark, or that a position fix attaches to, is always one.
   double keyframe_interval_s = 0.0;  // in [0, kMaxKeyframeIntervalS]
   double initial_window_s = 4.0;
   double window_growth = 4.0;
