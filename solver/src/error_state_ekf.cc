@@ -165,7 +165,8 @@ void ErrorStateEkf::Propagate(const ImuSample& sample, double dt) {
 }
 
 Eigen::MatrixXd& ErrorStateEkf::P() {
-  return const_cast<Eigen::MatrixXd&>(static_cast<const ErrorStateEkf&>(*this).P());
+  static_cast<const ErrorStateEkf&>(*this).P();  // brings P_ up to date
+  return P_;
 }
 
 const Eigen::MatrixXd& ErrorStateEkf::P() const {

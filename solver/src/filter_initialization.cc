@@ -83,8 +83,10 @@ std::string TracksUsed(const Dataset& d, int stride) {
 // the surveyed ones.
 Dataset WithEveryKthTrack(const Dataset& d, int stride) {
   std::unordered_set<int> surveyed;
-  for (const LandmarkSpec& l : d.landmarks.value_or(std::vector<LandmarkSpec>{})) {
-    if (l.known) surveyed.insert(l.id);
+  if (d.landmarks) {
+    for (const LandmarkSpec& l : *d.landmarks) {
+      if (l.known) surveyed.insert(l.id);
+    }
   }
   const auto dropped = [&](int id) { return id % stride != 0 && surveyed.count(id) == 0; };
   Dataset thinned = d;

@@ -10,6 +10,7 @@
 
 #include "obslam/core/camera_model.h"
 #include "obslam/core/strapdown_ins.h"
+#include "obslam/core/text_table.h"
 #include "obslam/core/triangulation.h"
 #include "obslam/solver/imu_factor.h"
 #include "obslam/solver/landmark_factor.h"
@@ -280,6 +281,10 @@ StatusOr<std::unique_ptr<SmootherProblem>> SmootherProblem::Build(const Dataset&
     if (std::abs(f.t_ns - nearest) >= imu_period) times.push_back(f.t_ns);
   }
   p->times_ = Epochs(std::move(times), kSimultaneousNs);
+  if (p->times_.size() < 2 && !frame_times.empty()) {
+    return Status::Error("smoother: the keyframe interval (" + FormatG(options.keyframe_interval_s, 6) +
+                         " s) leaves no keyframe after the first: choose one shorter than the flight");
+  }
   if (p->times_.size() < 2) return Status::Error("dataset: no observation or position fix inside the IMU log");
   const int K = p->num_keyframes();
 

@@ -185,13 +185,19 @@ TEST(KeyframeInterval, TheNoiseRoundsLeaveOutTheOutliersFramePixels) {
   }
 }
 
-TEST(KeyframeInterval, NegativeIntervalsAreRefused) {
+TEST(KeyframeInterval, NegativeOrTooLongIntervalsAreRefused) {
   const Dataset pixels = Swerve("accel_noise: 0.01, gyro_noise_deg_s: 0.05", 1.0, true).dataset;
   SmootherOptions options;
   options.keyframe_interval_s = -0.1;
   StatusOr<std::unique_ptr<SmootherProblem>> p = SmootherProblem::Build(pixels, options);
   ASSERT_FALSE(p.ok());
   EXPECT_NE(p.status().message().find("keyframe interval"), std::string::npos) << p.status().message();
+  // Longer than the flight: one keyframe, said as such.
+  options.keyframe_interval_s = 1e6;
+  p = SmootherProblem::Build(pixels, options);
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.status().message().find("leaves no keyframe after the first"), std::string::npos)
+      << p.status().message();
 }
 
 // Relative positions at visual-inertial density (the dense room flight, 20

@@ -216,7 +216,8 @@ class ErrorStateEkf {
   int vehicle_dim() const { return vehicle_dim_; }
   // The full covariance, (dp, dv, psi, [db_a, db_g,] clones, dm_1, ...):
   // the pose clones of waiting pixel tracks (dp_c, psi_c; header comment),
-  // then the landmarks in the order they were added.
+  // then the landmarks in the order they were added. The reference holds
+  // until the filter next propagates or updates.
   const Eigen::MatrixXd& covariance() const { return P(); }
   int num_landmarks() const { return static_cast<int>(ids_.size()); }
   int landmark_id(int slot) const { return ids_[static_cast<std::size_t>(slot)]; }
