@@ -38,6 +38,7 @@ obslam_add_library(
     src/smoother_problem.cc
     src/sparse_normal_cholesky.cc
     src/solve_form.cc
+    src/tilted_gravity_cost.cc
   DEPS obslam_core Ceres::ceres)
 # CHOLMOD for the marginal covariances (cmake/ObslamSuiteSparse.cmake).
 target_link_libraries(obslam_solver PRIVATE obslam::cholmod)

@@ -44,15 +44,21 @@ GaugeJacobian<3> GaugeBlockJacobian(const Eigen::Vector3d& moved_m, const double
   return WorldMotionTangent(y) * Generators(g, spec.size);
 }
 
-Eigen::Vector3d TiltBiasShift::Shift(const double* g) const {
-  return C_0.transpose() * (Exp(Tilt(g, kTiltedGaugeBlockSize)).transpose() * g_n - g_n);
+Eigen::Vector3d TiltBiasShift::Gravity(const double* g) const {
+  return Exp(Tilt(g, kTiltedGaugeBlockSize)).transpose() * g_n;
 }
 
-Eigen::Matrix<double, 3, kTiltedGaugeBlockSize> TiltBiasShift::Jacobian(const double* g) const {
+Eigen::Matrix<double, 3, kTiltedGaugeBlockSize> TiltBiasShift::GravityJacobian(const double* g) const {
   const Eigen::Vector3d tau = Tilt(g, kTiltedGaugeBlockSize);
   Eigen::Matrix<double, 3, kTiltedGaugeBlockSize> J = Eigen::Matrix<double, 3, kTiltedGaugeBlockSize>::Zero();
-  J.rightCols<2>() = (C_0.transpose() * Exp(tau).transpose() * Skew(g_n) * RightJacobian(tau).transpose()).leftCols<2>();
+  J.rightCols<2>() = (Exp(tau).transpose() * Skew(g_n) * RightJacobian(tau).transpose()).leftCols<2>();
   return J;
+}
+
+Eigen::Vector3d TiltBiasShift::Shift(const double* g) const { return C_0.transpose() * (Gravity(g) - g_n); }
+
+Eigen::Matrix<double, 3, kTiltedGaugeBlockSize> TiltBiasShift::Jacobian(const double* g) const {
+  return C_0.transpose() * GravityJacobian(g);
 }
 
 }  // namespace obslam

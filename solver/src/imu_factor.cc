@@ -37,15 +37,16 @@ ImuFactor::ImuFactor(ImuPreintegration preintegration, const Eigen::Vector3d& g_
   ok_ = SqrtInformation(cov, &sqrt_information_);
 }
 
-void ImuFactor::Linearize(const double* xi, const double* xj, const double* bi, Eigen::Matrix<double, 9, 1>* r,
-                          Matrix9d* J_i, Matrix9d* J_j, Eigen::Matrix<double, 9, 6>* J_b) const {
+void ImuFactor::LinearizeAt(const Eigen::Vector3d& g_n, const double* xi, const double* xj, const double* bi,
+                            Eigen::Matrix<double, 9, 1>* r, Matrix9d* J_i, Matrix9d* J_j,
+                            Eigen::Matrix<double, 9, 6>* J_b) const {
   const NavState a = FromBlock(xi);
   const NavState b = FromBlock(xj);
   const ImuBiases bias = BiasesFromBlock(bi);
   const double T = pre_.duration();
   const Eigen::Matrix3d Ct = a.C_nb.transpose();
-  const Eigen::Vector3d w_p = b.p_n - a.p_n - a.v_n * T - 0.5 * g_n_ * T * T;
-  const Eigen::Vector3d w_v = b.v_n - a.v_n - g_n_ * T;
+  const Eigen::Vector3d w_p = b.p_n - a.p_n - a.v_n * T - 0.5 * g_n * T * T;
+  const Eigen::Vector3d w_v = b.v_n - a.v_n - g_n * T;
   const Eigen::Vector3d db_g = bias.gyro - pre_.linearization_bias().gyro;
   const Eigen::Vector3d phi = pre_.dR_dbg() * db_g;
   const Eigen::Matrix3d dR = pre_.delta_R() * Exp(phi);
@@ -81,13 +82,25 @@ void ImuFactor::Linearize(const double* xi, const double* xj, const double* bi, 
 }
 
 bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  return EvaluateAtGravity(g_n_, parameters, residuals, jacobians, nullptr);
+}
+
+bool ImuFactor::EvaluateAtGravity(const Eigen::Vector3d& g_n, double const* const* parameters, double* residuals,
+                                  double** jacobians, double* dr_dg) const {
   Eigen::Matrix<double, 9, 1> r;
   Matrix9d J_i, J_j;
   Eigen::Matrix<double, 9, 6> J_b;
   const bool want = jacobians != nullptr;
-  Linearize(parameters[0], parameters[1], parameters[2], &r, want ? &J_i : nullptr, &J_j, &J_b);
+  LinearizeAt(g_n, parameters[0], parameters[1], parameters[2], &r, want ? &J_i : nullptr, &J_j, &J_b);
   internal::MapResidual<9>(residuals) = sqrt_information_ * r;
   if (!want) return true;
+  if (dr_dg != nullptr) {
+    // J_j's (r_p, dp_j) block is C_i^T.
+    const double T = pre_.duration();
+    internal::MapJacobian<9, 3>(dr_dg) =
+        sqrt_information_.leftCols<6>() *
+        (Eigen::Matrix<double, 6, 3>() << -0.5 * T * T * J_j.block<3, 3>(0, 0), -T * J_j.block<3, 3>(0, 0)).finished();
+  }
   if (jacobians[0] != nullptr) {
     internal::MapJacobian<9, 10>(jacobians[0]) =
         sqrt_information_ * J_i * NavStateManifold::FullMinusJacobian(parameters[0]);

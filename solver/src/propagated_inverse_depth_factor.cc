@@ -23,19 +23,21 @@ void Check(const PropagatedPixel& p) {
       << "PropagatedInverseDepthFactor: pixel_sigma must be positive and finite, got " << p.pixel_sigma;
 }
 
-// The residual and, when jacobians is set, the tangent Jacobians with
-// respect to x_a, x_k (as the observer), b_k and lambda.
+// The residual at gravity g_n and, when d is set, the tangent Jacobians with
+// respect to x_a, x_k (as the observer), b_k and lambda, and dr/dg_n.
 struct Derivatives {
   Eigen::Matrix<double, 2, 9> x_a, x_k;
   Eigen::Matrix<double, 2, 6> b;
   Eigen::Matrix<double, 2, 3> lambda;
+  Eigen::Matrix<double, 2, 3> g_n;
 };
 
-bool EvaluateAt(const PropagatedPixel& px, const double* x_a_block, const double* x_k_block, const double* b_block,
-              const double* lambda, double* residuals, Derivatives* d) {
+bool EvaluateAt(const PropagatedPixel& px, const Eigen::Vector3d& g_n, const double* x_a_block,
+                const double* x_k_block, const double* b_block, const double* lambda, double* residuals,
+                Derivatives* d) {
   const NavState x_a = FromBlock(x_a_block);
   const NavState x_k = FromBlock(x_k_block);
-  const internal::PropagatedPose pose = internal::Propagate(x_k, BiasesFromBlock(b_block), *px.delta, px.g_n);
+  const internal::PropagatedPose pose = internal::Propagate(x_k, BiasesFromBlock(b_block), *px.delta, g_n);
   const double rho = lambda[2];
   const Eigen::Vector3d w = px.anchor->C_bc() * Eigen::Vector3d(lambda[0], lambda[1], 1.0) + rho * px.anchor->r_b();
   const Eigen::Vector3d u = x_a.C_nb * w;
@@ -54,6 +56,7 @@ bool EvaluateAt(const PropagatedPixel& px, const double* x_a_block, const double
   const Eigen::Matrix<double, 2, 3> J_psi = -A * Skew(z);
   d->x_k = internal::ChainToKeyframe<2>(J_p, J_psi, pose);
   d->b = internal::ChainToBias<2>(J_p, J_psi, pose, *px.delta, x_k.C_nb);
+  d->g_n = internal::GravityJacobian<2>(J_p, pose);
   d->x_a.setZero();
   d->x_a.leftCols<3>() = rho * A;
   d->x_a.rightCols<3>() = A * Skew(u);
@@ -71,9 +74,14 @@ PropagatedInverseDepthFactor::PropagatedInverseDepthFactor(PropagatedPixel pixel
 
 bool PropagatedInverseDepthFactor::Evaluate(double const* const* parameters, double* residuals,
                                             double** jacobians) const {
+  return EvaluateAtGravity(pixel_.g_n, parameters, residuals, jacobians, nullptr);
+}
+
+bool PropagatedInverseDepthFactor::EvaluateAtGravity(const Eigen::Vector3d& g_n, double const* const* parameters,
+                                                     double* residuals, double** jacobians, double* dr_dg) const {
   Derivatives d;
-  if (!EvaluateAt(pixel_, parameters[0], parameters[1], parameters[2], parameters[3], residuals,
-                        jacobians != nullptr ? &d : nullptr)) {
+  if (!EvaluateAt(pixel_, g_n, parameters[0], parameters[1], parameters[2], parameters[3], residuals,
+                  jacobians != nullptr ? &d : nullptr)) {
     return false;
   }
   if (jacobians == nullptr) return true;
@@ -85,6 +93,7 @@ bool PropagatedInverseDepthFactor::Evaluate(double const* const* parameters, dou
   }
   if (jacobians[2] != nullptr) internal::MapJacobian<2, 6>(jacobians[2]) = d.b;
   if (jacobians[3] != nullptr) internal::MapJacobian<2, 3>(jacobians[3]) = d.lambda;
+  if (dr_dg != nullptr) internal::MapJacobian<2, 3>(dr_dg) = d.g_n;
   return true;
 }
 
@@ -95,9 +104,15 @@ PropagatedInverseDepthAnchorFactor::PropagatedInverseDepthAnchorFactor(Propagate
 
 bool PropagatedInverseDepthAnchorFactor::Evaluate(double const* const* parameters, double* residuals,
                                                   double** jacobians) const {
+  return EvaluateAtGravity(pixel_.g_n, parameters, residuals, jacobians, nullptr);
+}
+
+bool PropagatedInverseDepthAnchorFactor::EvaluateAtGravity(const Eigen::Vector3d& g_n,
+                                                           double const* const* parameters, double* residuals,
+                                                           double** jacobians, double* dr_dg) const {
   Derivatives d;
-  if (!EvaluateAt(pixel_, parameters[0], parameters[0], parameters[1], parameters[2], residuals,
-                        jacobians != nullptr ? &d : nullptr)) {
+  if (!EvaluateAt(pixel_, g_n, parameters[0], parameters[0], parameters[1], parameters[2], residuals,
+                  jacobians != nullptr ? &d : nullptr)) {
     return false;
   }
   if (jacobians == nullptr) return true;
@@ -106,6 +121,7 @@ bool PropagatedInverseDepthAnchorFactor::Evaluate(double const* const* parameter
   }
   if (jacobians[1] != nullptr) internal::MapJacobian<2, 6>(jacobians[1]) = d.b;
   if (jacobians[2] != nullptr) internal::MapJacobian<2, 3>(jacobians[2]) = d.lambda;
+  if (dr_dg != nullptr) internal::MapJacobian<2, 3>(dr_dg) = d.g_n;
   return true;
 }
 

@@ -23,9 +23,14 @@ PropagatedLandmarkFactor::PropagatedLandmarkFactor(CameraModel model, const Eige
 }
 
 bool PropagatedLandmarkFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  return EvaluateAtGravity(g_n_, parameters, residuals, jacobians, nullptr);
+}
+
+bool PropagatedLandmarkFactor::EvaluateAtGravity(const Eigen::Vector3d& g_n, double const* const* parameters,
+                                                 double* residuals, double** jacobians, double* dr_dg) const {
   const NavState x_k = FromBlock(parameters[0]);
   const Eigen::Map<const Eigen::Vector3d> m_n(parameters[2]);
-  const internal::PropagatedPose pose = internal::Propagate(x_k, BiasesFromBlock(parameters[1]), *delta_, g_n_);
+  const internal::PropagatedPose pose = internal::Propagate(x_k, BiasesFromBlock(parameters[1]), *delta_, g_n);
   const Eigen::Vector3d y_b = pose.C_t.transpose() * (m_n - pose.p_t);
   if (!(y_b.squaredNorm() > 0.0)) return false;
   internal::MapResidual<3>(residuals) =
@@ -43,6 +48,7 @@ bool PropagatedLandmarkFactor::Evaluate(double const* const* parameters, double*
     internal::MapJacobian<3, 6>(jacobians[1]) = internal::ChainToBias<3>(J_p, J_psi, pose, *delta_, x_k.C_nb);
   }
   if (jacobians[2] != nullptr) internal::MapJacobian<3, 3>(jacobians[2]) = inverse_sigma_.asDiagonal() * H.landmark;
+  if (dr_dg != nullptr) internal::MapJacobian<3, 3>(dr_dg) = internal::GravityJacobian<3>(J_p, pose);
   return true;
 }
 

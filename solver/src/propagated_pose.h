@@ -14,7 +14,8 @@
 //   psi_t = psi_k - C_t Jr(phi) J_R_bg db_g,
 // so that a residual's Jacobians J_p = dr/d(dp_t), J_psi = dr/d(psi_t) give
 //   dr/d(dp_k, dv_k, psi_k) = [J_p, T J_p, J_p [a x] + J_psi],
-//   dr/d(b_a, b_g)          = [J_p C_k J_p_ba, J_p C_k J_p_bg - J_psi C_t Jr(phi) J_R_bg].
+//   dr/d(b_a, b_g)          = [J_p C_k J_p_ba, J_p C_k J_p_bg - J_psi C_t Jr(phi) J_R_bg],
+//   dr/dg_n                 = J_p T^2/2.
 
 #include <Eigen/Core>
 
@@ -53,6 +54,12 @@ Eigen::Matrix<double, M, 6> ChainToBias(const Eigen::Matrix<double, M, 3>& J_p, 
   Eigen::Matrix<double, M, 6> J;
   J << J_p * C_k * pre.dp_dba(), J_p * C_k * pre.dp_dbg() - J_psi * pose.C_t * RightJacobian(pose.phi) * pre.dR_dbg();
   return J;
+}
+
+// dr/dg_n from dr/d(dp_t) (gravity_dependent_factor.h).
+template <int M>
+Eigen::Matrix<double, M, 3> GravityJacobian(const Eigen::Matrix<double, M, 3>& J_p, const PropagatedPose& pose) {
+  return 0.5 * pose.T * pose.T * J_p;
 }
 
 }  // namespace obslam::internal

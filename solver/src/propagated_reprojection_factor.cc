@@ -28,9 +28,14 @@ PropagatedReprojectionFactor::PropagatedReprojectionFactor(const PinholeCamera& 
 
 bool PropagatedReprojectionFactor::Evaluate(double const* const* parameters, double* residuals,
                                             double** jacobians) const {
+  return EvaluateAtGravity(g_n_, parameters, residuals, jacobians, nullptr);
+}
+
+bool PropagatedReprojectionFactor::EvaluateAtGravity(const Eigen::Vector3d& g_n, double const* const* parameters,
+                                                     double* residuals, double** jacobians, double* dr_dg) const {
   const NavState x_k = FromBlock(parameters[0]);
   const Eigen::Map<const Eigen::Vector3d> m_n(parameters[2]);
-  const internal::PropagatedPose pose = internal::Propagate(x_k, BiasesFromBlock(parameters[1]), *delta_, g_n_);
+  const internal::PropagatedPose pose = internal::Propagate(x_k, BiasesFromBlock(parameters[1]), *delta_, g_n);
   const Eigen::Vector3d r_n = m_n - pose.p_t;
   Eigen::Vector2d uv;
   Eigen::Matrix<double, 2, 3> d_uv_d_p_c;
@@ -52,6 +57,7 @@ bool PropagatedReprojectionFactor::Evaluate(double const* const* parameters, dou
     internal::MapJacobian<2, 6>(jacobians[1]) = internal::ChainToBias<2>(-J_m, J_psi, pose, *delta_, x_k.C_nb);
   }
   if (jacobians[2] != nullptr) internal::MapJacobian<2, 3>(jacobians[2]) = J_m;
+  if (dr_dg != nullptr) internal::MapJacobian<2, 3>(dr_dg) = internal::GravityJacobian<2>(-J_m, pose);
   return true;
 }
 

@@ -11,10 +11,12 @@
 
 #include "obslam/solver/gauge_block.h"
 #include "obslam/solver/gauge_transformed_cost.h"
+#include "obslam/solver/gravity_dependent_factor.h"
 #include "obslam/solver/nav_state_block.h"
 #include "obslam/solver/propagated_inverse_depth_factor.h"
 #include "obslam/solver/propagated_reprojection_factor.h"
 #include "obslam/solver/reprojection_factor.h"
+#include "obslam/solver/tilted_gravity_cost.h"
 
 namespace obslam::internal {
 
@@ -287,8 +289,12 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit, Pix
           form->problem.AddParameterBlock(form->gauge, form->gauge_spec.size);
           form->with_gauge_block = true;
         }
-        form->wrappers.push_back(std::make_unique<GaugeTransformedCost>(cost, roles, form->gauge_spec,
-                                                                        with_tilt ? &form->bias_shift : nullptr));
+        if (with_tilt && dynamic_cast<const GravityDependentFactor*>(cost) != nullptr) {
+          form->wrappers.push_back(std::make_unique<TiltedGravityCost>(cost, roles, &form->bias_shift));
+        } else {
+          form->wrappers.push_back(std::make_unique<GaugeTransformedCost>(cost, roles, form->gauge_spec,
+                                                                          with_tilt ? &form->bias_shift : nullptr));
+        }
         cost = form->wrappers.back().get();
         params.push_back(form->gauge);
       }

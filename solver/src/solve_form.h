@@ -19,10 +19,11 @@
 //
 // With IMU biases estimated, x_0's roll and pitch are held as well and g has
 // the tilt (size 6), which moves the accelerometer biases too: the IMU
-// factors, the pixels of frames between keyframes (propagated from their
-// keyframe through gravity and the biases) and the bias prior see g as well
-// (gauge_block.h). At constant
-// attitude the tilt trades against the accelerometer bias, and this way that
+// factors, the observations of frames between keyframes (propagated from
+// their keyframe through gravity and the biases) and the bias prior see g as
+// well (gauge_block.h), the first two through gravity alone
+// (tilted_gravity_cost.h), the bias prior through GaugeTransformedCost. At
+// constant attitude the tilt trades against the accelerometer bias, and this way that
 // near-null valley is a plane of the solver's coordinates, seen by the weak
 // priors only, instead of a sphere through every position and the bias.
 //

@@ -29,6 +29,7 @@ obslam_add_test(
     smoother_consistency_test.cc
     solve_form_test.cc
     sparse_normal_cholesky_test.cc
+    tilted_gravity_cost_test.cc
   DEPS obslam_solver obslam_evaluation GTest::gmock)
 # Tests of internal classes (information_at_solution_test.cc,
 # normal_matrix_test.cc, selected_inverse_test.cc) include the module's private headers, as the

@@ -3,9 +3,10 @@
 
 // Random camera frames between keyframes for the tests of the propagated
 // factors (propagated_reprojection_factor_test.cc,
-// propagated_landmark_factor_test.cc): a keyframe state and bias, the IMU
-// preintegrated from it to the frame, and a landmark the frame sees; and the
-// gauge directions such a factor's Jacobian must not see.
+// propagated_landmark_factor_test.cc, tilted_gravity_cost_test.cc): a
+// keyframe state and bias, the IMU preintegrated from it to the frame, a
+// landmark the frame sees and an anchor keyframe for it in inverse depth; and
+// the gauge directions such a factor's Jacobian must not see.
 
 #include <array>
 #include <memory>
@@ -21,6 +22,7 @@
 #include "obslam/core/so3.h"
 #include "obslam/solver/imu_factor.h"
 #include "obslam/solver/imu_preintegration.h"
+#include "obslam/solver/inverse_depth_factor.h"
 #include "obslam/solver/nav_state_block.h"
 #include "obslam/solver/nav_state_manifold.h"
 
@@ -85,6 +87,30 @@ inline Frame RandomFrame(const PinholeCamera& camera, std::mt19937& rng) {
   f.m_n = x_t.p_n + x_t.C_nb * (camera.C_bc() * (depth(rng) * ray_c) + camera.r_b());
   EXPECT_TRUE(camera.Project(camera.CameraFromBody(x_t.C_nb.transpose() * (f.m_n - x_t.p_n)), &f.uv));
   return f;
+}
+
+// An anchor keyframe elsewhere on the flight whose camera sees m_n, 2-25 m
+// away, and m_n in inverse depth there.
+struct Anchor {
+  NavStateBlock x_a;
+  std::array<double, 3> lambda;
+};
+
+inline Anchor AnchorFor(const PinholeCamera& camera, const Eigen::Vector3d& m_n, std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(50.0, camera.width() - 50.0);
+  std::uniform_real_distribution<double> v(50.0, camera.height() - 50.0);
+  std::uniform_real_distribution<double> depth(2.0, 25.0);
+  NavState x;
+  x.C_nb = Exp(Eigen::Vector3d(g(rng), g(rng), g(rng)));
+  x.v_n = {g(rng), g(rng), 0.2 * g(rng)};
+  Eigen::Vector3d ray_c;
+  while (!camera.Unproject({u(rng), v(rng)}, &ray_c)) {
+  }
+  x.p_n = m_n - x.C_nb * (camera.C_bc() * (depth(rng) * ray_c) + camera.r_b());
+  Anchor a{ToBlock(x), {}};
+  EXPECT_TRUE(ToInverseDepth(x, camera, m_n, a.lambda.data()));
+  return a;
 }
 
 inline std::array<double, 6> BiasBlock(const ImuBiases& b) { return {b.accel.x(), b.accel.y(), b.accel.z(), b.gyro.x(), b.gyro.y(), b.gyro.z()}; }

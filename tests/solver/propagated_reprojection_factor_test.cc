@@ -28,6 +28,8 @@
 namespace obslam {
 namespace {
 
+using testing::AnchorFor;
+using testing::Anchor;
 using testing::BiasBlock;
 using testing::EurocCam0;
 using testing::Frame;
@@ -77,30 +79,6 @@ TEST(PropagatedReprojectionFactor, JacobianAnnihilatesTranslationAndYawButSeesTi
     testing::ExpectSeesTiltButNotTranslationOrYaw<2>(PropagatedReprojectionFactor(camera, f.uv, 1.0, f.delta, kGravity),
                                                      f, "trial " + std::to_string(trial));
   }
-}
-
-// An anchor keyframe elsewhere on the flight whose camera sees m_n, 2-25 m
-// away, and m_n in inverse depth there.
-struct Anchor {
-  NavStateBlock x_a;
-  std::array<double, 3> lambda;
-};
-
-Anchor AnchorFor(const PinholeCamera& camera, const Eigen::Vector3d& m_n, std::mt19937& rng) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  std::uniform_real_distribution<double> u(50.0, camera.width() - 50.0);
-  std::uniform_real_distribution<double> v(50.0, camera.height() - 50.0);
-  std::uniform_real_distribution<double> depth(2.0, 25.0);
-  NavState x;
-  x.C_nb = Exp(Eigen::Vector3d(g(rng), g(rng), g(rng)));
-  x.v_n = {g(rng), g(rng), 0.2 * g(rng)};
-  Eigen::Vector3d ray_c;
-  while (!camera.Unproject({u(rng), v(rng)}, &ray_c)) {
-  }
-  x.p_n = m_n - x.C_nb * (camera.C_bc() * (depth(rng) * ray_c) + camera.r_b());
-  Anchor a{ToBlock(x), {}};
-  EXPECT_TRUE(ToInverseDepth(x, camera, m_n, a.lambda.data()));
-  return a;
 }
 
 TEST(PropagatedInverseDepthFactor, JacobiansMatchCentralDifferencesOnTheManifold) {

@@ -67,13 +67,19 @@ using GaugeJacobian = Eigen::Matrix<double, Rows, Eigen::Dynamic, Eigen::ColMajo
 GaugeJacobian<9> GaugeBlockJacobian(const NavState& moved, const double* g, const GaugeBlockSpec& spec);
 GaugeJacobian<3> GaugeBlockJacobian(const Eigen::Vector3d& moved_m, const double* g, const GaugeBlockSpec& spec);
 
-// The accelerometer-bias shift s(g) of a tilted gauge block (size 6), above.
+// The accelerometer-bias shift s(g) of a tilted gauge block (size 6), above,
+// and the gravity R^T g_n = Exp(tau)^T g_n that the unmoved states see under
+// G(g) (g_n along the nav frame's z, which the yaw leaves alone), with
+//   d (R^T g_n) / d tau = Exp(tau)^T [g_n x] Jl(tau) [I_2; 0],
+// zero in (t, theta): s(g) = C_0^T (R^T g_n - g_n).
 struct TiltBiasShift {
   Eigen::Matrix3d C_0 = Eigen::Matrix3d::Identity();  // x_0's attitude before the move, C_nb
   Eigen::Vector3d g_n = Eigen::Vector3d::Zero();      // gravity [m/s^2], nav frame
 
   Eigen::Vector3d Shift(const double* g) const;
   Eigen::Matrix<double, 3, kTiltedGaugeBlockSize> Jacobian(const double* g) const;
+  Eigen::Vector3d Gravity(const double* g) const;
+  Eigen::Matrix<double, 3, kTiltedGaugeBlockSize> GravityJacobian(const double* g) const;
 };
 
 }  // namespace obslam

@@ -14,7 +14,8 @@
 //   d x' / d g, d m' / d g = GaugeBlockJacobian,
 // so the ambient Jacobians are J_wrapped,tangent(x') * R * MinusJacobian(x).
 // The smoother's solve form (solve_form.h) wraps the absolute factors in it,
-// and with a tilted gauge block the IMU factors and the bias prior too.
+// and with a tilted gauge block the bias prior too; the factors that see
+// gravity take a tilted block through gravity instead (tilted_gravity_cost.h).
 
 #include <vector>
 

@@ -18,16 +18,18 @@
 //   dr_theta/d(psi_i) = Jr^{-1}(r_theta) C_j^T, dr_theta/d(psi_j) = -Jr^{-1}(r_theta) C_j^T,
 //   dr_p/d(dp_j) = C_i^T, dr_v/d(dv_j) = C_i^T,
 //   dr/db from the preintegration's bias Jacobians,
-// where w_p, w_v are the bracketed vectors above.
+// where w_p, w_v are the bracketed vectors above, and with respect to gravity
+//   dr_p/dg_n = -C_i^T T^2/2,  dr_v/dg_n = -C_i^T T,  dr_theta/dg_n = 0.
 
 #include <ceres/sized_cost_function.h>
 #include <Eigen/Core>
 
+#include "obslam/solver/gravity_dependent_factor.h"
 #include "obslam/solver/imu_preintegration.h"
 
 namespace obslam {
 
-class ImuFactor final : public ceres::SizedCostFunction<9, 10, 10, 6> {
+class ImuFactor final : public ceres::SizedCostFunction<9, 10, 10, 6>, public GravityDependentFactor {
  public:
   ImuFactor(ImuPreintegration preintegration, const Eigen::Vector3d& g_n);
   // False when the preintegration covariance is not positive definite in
@@ -35,16 +37,24 @@ class ImuFactor final : public ceres::SizedCostFunction<9, 10, 10, 6> {
   bool ok() const { return ok_; }
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool EvaluateAtGravity(const Eigen::Vector3d& g_n, double const* const* parameters, double* residuals,
+                         double** jacobians, double* dr_dg) const override;
+  const Eigen::Vector3d& gravity() const override { return g_n_; }
 
   // The unwhitened residual and its tangent Jacobians (9 x 9, 9 x 9, 9 x 6).
   void Linearize(const double* x_i, const double* x_j, const double* b_i, Eigen::Matrix<double, 9, 1>* r,
-                 Matrix9d* J_i, Matrix9d* J_j, Eigen::Matrix<double, 9, 6>* J_b) const;
+                 Matrix9d* J_i, Matrix9d* J_j, Eigen::Matrix<double, 9, 6>* J_b) const {
+    LinearizeAt(g_n_, x_i, x_j, b_i, r, J_i, J_j, J_b);
+  }
 
   const ImuPreintegration& preintegration() const { return pre_; }
   // Whitening: residual_whitened = sqrt_information * residual.
   const Matrix9d& sqrt_information() const { return sqrt_information_; }
 
  private:
+  void LinearizeAt(const Eigen::Vector3d& g_n, const double* x_i, const double* x_j, const double* b_i,
+                   Eigen::Matrix<double, 9, 1>* r, Matrix9d* J_i, Matrix9d* J_j, Eigen::Matrix<double, 9, 6>* J_b) const;
+
   ImuPreintegration pre_;
   Eigen::Vector3d g_n_;
   Matrix9d sqrt_information_;

@@ -13,7 +13,8 @@
 //                                                   as in propagated_pose.h),
 //   dr/dx_a = A [rho I, 0, [u x]],  u = C_a w,
 //   dr/d(alpha, beta) = A C_a C_bc_a [e_1 e_2],
-//   dr/drho = A (p_a - p_t + C_a r_b_a) - dr/dq C_bc_k^T r_b_k.
+//   dr/drho = A (p_a - p_t + C_a r_b_a) - dr/dq C_bc_k^T r_b_k,
+//   dr/dg_n = -rho A T^2/2   (p_t moves by g_n T^2/2).
 // PropagatedInverseDepthFactor: blocks x_a, x_k, b_k, lambda, a != k.
 // PropagatedInverseDepthAnchorFactor: the frame follows the anchor keyframe
 // itself (a = k): blocks x_k, b_k, lambda, the two x Jacobians summed.
@@ -28,6 +29,7 @@
 #include <Eigen/Core>
 
 #include "obslam/core/pinhole_camera.h"
+#include "obslam/solver/gravity_dependent_factor.h"
 #include "obslam/solver/imu_preintegration.h"
 
 namespace obslam {
@@ -42,19 +44,27 @@ struct PropagatedPixel {
   Eigen::Vector3d g_n;
 };
 
-class PropagatedInverseDepthFactor final : public ceres::SizedCostFunction<2, 10, 10, 6, 3> {
+class PropagatedInverseDepthFactor final : public ceres::SizedCostFunction<2, 10, 10, 6, 3>,
+                                           public GravityDependentFactor {
  public:
   explicit PropagatedInverseDepthFactor(PropagatedPixel pixel);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool EvaluateAtGravity(const Eigen::Vector3d& g_n, double const* const* parameters, double* residuals,
+                         double** jacobians, double* dr_dg) const override;
+  const Eigen::Vector3d& gravity() const override { return pixel_.g_n; }
 
  private:
   PropagatedPixel pixel_;
 };
 
-class PropagatedInverseDepthAnchorFactor final : public ceres::SizedCostFunction<2, 10, 6, 3> {
+class PropagatedInverseDepthAnchorFactor final : public ceres::SizedCostFunction<2, 10, 6, 3>,
+                                           public GravityDependentFactor {
  public:
   explicit PropagatedInverseDepthAnchorFactor(PropagatedPixel pixel);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool EvaluateAtGravity(const Eigen::Vector3d& g_n, double const* const* parameters, double* residuals,
+                         double** jacobians, double* dr_dg) const override;
+  const Eigen::Vector3d& gravity() const override { return pixel_.g_n; }
 
  private:
   PropagatedPixel pixel_;

@@ -18,7 +18,7 @@
 // Tangent Jacobians, with H = W J_h C_t^T [-I, 0, -[r x]] (the error-state
 // measurement Jacobian at the epoch's pose, r = m - p_t), J_p and J_psi its
 // position and attitude columns: dr/d(x_k) and dr/d(b_k) by the chain rule of
-// propagated_pose.h, dr/dm = -J_p.
+// propagated_pose.h, dr/dm = -J_p, dr/dg_n = J_p T^2/2.
 //
 // Evaluation fails where h is not differentiable, as LandmarkFactor's.
 
@@ -28,17 +28,21 @@
 #include <Eigen/Core>
 
 #include "obslam/core/camera_model.h"
+#include "obslam/solver/gravity_dependent_factor.h"
 #include "obslam/solver/imu_preintegration.h"
 
 namespace obslam {
 
-class PropagatedLandmarkFactor final : public ceres::SizedCostFunction<3, 10, 6, 3> {
+class PropagatedLandmarkFactor final : public ceres::SizedCostFunction<3, 10, 6, 3>, public GravityDependentFactor {
  public:
   // z finite, sigma > 0 and finite, delta non-null (CHECKed: the problem
   // builds them from validated input).
   PropagatedLandmarkFactor(CameraModel model, const Eigen::Vector3d& z, const Eigen::Vector3d& sigma,
                            std::shared_ptr<const ImuPreintegration> delta, const Eigen::Vector3d& g_n);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool EvaluateAtGravity(const Eigen::Vector3d& g_n, double const* const* parameters, double* residuals,
+                         double** jacobians, double* dr_dg) const override;
+  const Eigen::Vector3d& gravity() const override { return g_n_; }
 
  private:
   CameraModel model_;

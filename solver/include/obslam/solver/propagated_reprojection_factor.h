@@ -24,7 +24,7 @@
 //   dr/d(dp_k, dv_k, psi_k) = -J_m [I, T I, [(a + r) x]],
 //   dr/db_a = -J_m C_k J_p_ba,
 //   dr/db_g = -J_m C_k J_p_bg + J_m [r x] C_t Jr(phi) J_R_bg,
-//   dr/dm   =  J_m,
+//   dr/dm   =  J_m,  dr/dg_n = -J_m T^2/2,
 // since psi_t = psi_k - C_t Jr(phi) J_R_bg db_g and
 // dp_t = dp_k + T dv_k + [a x] psi_k + C_k (J_p_ba db_a + J_p_bg db_g).
 //
@@ -37,11 +37,13 @@
 #include <Eigen/Core>
 
 #include "obslam/core/pinhole_camera.h"
+#include "obslam/solver/gravity_dependent_factor.h"
 #include "obslam/solver/imu_preintegration.h"
 
 namespace obslam {
 
-class PropagatedReprojectionFactor final : public ceres::SizedCostFunction<2, 10, 6, 3> {
+class PropagatedReprojectionFactor final : public ceres::SizedCostFunction<2, 10, 6, 3>,
+                                           public GravityDependentFactor {
  public:
   // uv_measured finite, pixel_sigma > 0 and finite, delta non-null (CHECKed:
   // the problem builds them from validated input).
@@ -49,6 +51,9 @@ class PropagatedReprojectionFactor final : public ceres::SizedCostFunction<2, 10
                                std::shared_ptr<const ImuPreintegration> delta, const Eigen::Vector3d& g_n);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  bool EvaluateAtGravity(const Eigen::Vector3d& g_n, double const* const* parameters, double* residuals,
+                         double** jacobians, double* dr_dg) const override;
+  const Eigen::Vector3d& gravity() const override { return g_n_; }
 
   const PinholeCamera& camera() const { return camera_; }
   const Eigen::Vector2d& uv_measured() const { return uv_measured_; }
