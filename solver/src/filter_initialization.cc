@@ -79,26 +79,6 @@ std::string TracksUsed(const Dataset& d, int stride) {
   return std::string(pixels ? ", one pixel track in " : ", one landmark in ") + std::to_string(stride);
 }
 
-// The dataset with every stride-th pixel track or landmark (by id) only, and
-// the surveyed ones.
-Dataset WithEveryKthTrack(const Dataset& d, int stride) {
-  std::unordered_set<int> surveyed;
-  if (d.landmarks) {
-    for (const LandmarkSpec& l : *d.landmarks) {
-      if (l.known) surveyed.insert(l.id);
-    }
-  }
-  const auto dropped = [&](int id) { return id % stride != 0 && surveyed.count(id) == 0; };
-  Dataset thinned = d;
-  std::vector<PixelObservation>& pixels = thinned.pixel_observations;
-  pixels.erase(std::remove_if(pixels.begin(), pixels.end(), [&](const PixelObservation& o) { return dropped(o.track_id); }),
-               pixels.end());
-  std::vector<Observation>& observations = thinned.observations;
-  observations.erase(std::remove_if(observations.begin(), observations.end(),
-                                    [&](const Observation& o) { return dropped(o.landmark_id); }),
-                     observations.end());
-  return thinned;
-}
 
 // The dataset without the observations of the problem's frames between
 // keyframes (smoother_options.h: keyframe_interval_s): the filter's epochs
@@ -203,6 +183,25 @@ Dataset WithBiasesOf(const Dataset& d, const EkfResult& r) {
 }
 
 }  // namespace
+
+Dataset WithEveryKthTrack(const Dataset& d, int stride) {
+  std::unordered_set<int> surveyed;
+  if (d.landmarks) {
+    for (const LandmarkSpec& l : *d.landmarks) {
+      if (l.known) surveyed.insert(l.id);
+    }
+  }
+  const auto dropped = [&](int id) { return id % stride != 0 && surveyed.count(id) == 0; };
+  Dataset thinned = d;
+  std::vector<PixelObservation>& pixels = thinned.pixel_observations;
+  pixels.erase(std::remove_if(pixels.begin(), pixels.end(), [&](const PixelObservation& o) { return dropped(o.track_id); }),
+               pixels.end());
+  std::vector<Observation>& observations = thinned.observations;
+  observations.erase(std::remove_if(observations.begin(), observations.end(),
+                                    [&](const Observation& o) { return dropped(o.landmark_id); }),
+                     observations.end());
+  return thinned;
+}
 
 bool InitializeFromFilter(SmootherProblem* p, std::string* note, std::vector<std::string>* warnings) {
   const Dataset at_keyframes = p->frames().empty() ? Dataset{} : WithKeyframeObservationsOnly(*p);

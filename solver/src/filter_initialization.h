@@ -44,6 +44,11 @@ namespace obslam::internal {
 // start that could not be aligned.
 bool InitializeFromFilter(SmootherProblem* problem, std::string* note, std::vector<std::string>* warnings);
 
+// The dataset with the observations and pixels of every stride-th landmark or
+// pixel track (by id: those whose id is a multiple of stride) and of every
+// surveyed landmark, which the pass always keeps: they hold its gauge.
+Dataset WithEveryKthTrack(const Dataset& d, int stride);
+
 }  // namespace obslam::internal
 
 #endif  // OBSLAM_SOLVER_SRC_FILTER_INITIALIZATION_H_

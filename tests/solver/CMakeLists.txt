@@ -9,6 +9,7 @@ obslam_add_test(
     error_state_ekf_test.cc
     filter_alignment_test.cc
     filter_divergence_test.cc
+    filter_initialization_test.cc
     gauge_block_test.cc
     factor_jacobians_test.cc
     imu_preintegration_test.cc
@@ -31,7 +32,7 @@ obslam_add_test(
     sparse_normal_cholesky_test.cc
     tilted_gravity_cost_test.cc
   DEPS obslam_solver obslam_evaluation GTest::gmock)
-# Tests of internal classes (information_at_solution_test.cc,
+# Tests of internal classes (filter_initialization_test.cc, information_at_solution_test.cc,
 # normal_matrix_test.cc, selected_inverse_test.cc) include the module's private headers, as the
 # module's own sources do.
 target_include_directories(obslam_solver_tests PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)
