@@ -79,7 +79,6 @@ std::string TracksUsed(const Dataset& d, int stride) {
   return std::string(pixels ? ", one pixel track in " : ", one landmark in ") + std::to_string(stride);
 }
 
-
 // The dataset without the observations of the problem's frames between
 // keyframes (smoother_options.h: keyframe_interval_s): the filter's epochs
 // are the keyframes, and it updates at their rate.

@@ -55,8 +55,6 @@ Eigen::Matrix<double, 3, kTiltedGaugeBlockSize> TiltBiasShift::GravityJacobian(c
   return J;
 }
 
-Eigen::Vector3d TiltBiasShift::Shift(const double* g) const { return C_0.transpose() * (Gravity(g) - g_n); }
-
 Eigen::Matrix<double, 3, kTiltedGaugeBlockSize> TiltBiasShift::Jacobian(const double* g) const {
   return C_0.transpose() * GravityJacobian(g);
 }

@@ -12,9 +12,9 @@
 namespace obslam {
 
 namespace {
-// Bounds of the wrapped factors (prior_factors.h, imu_factor.h,
-// landmark_factor.h, propagated_inverse_depth_factor.h): Evaluate then works
-// on the stack.
+// Bounds of the factors it may wrap (prior_factors.h, landmark_factor.h,
+// imu_factor.h, the propagated_*_factor.h, which the solve form takes through
+// tilted_gravity_cost.h instead): Evaluate then works on the stack.
 constexpr int kMaxResiduals = 9;
 constexpr int kMaxBlocks = 4;
 constexpr int kMaxBlockSize = kNavStateAmbientSize;

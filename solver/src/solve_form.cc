@@ -289,7 +289,7 @@ void BuildSolveForm(SmootherProblem* p, SolveForm* form, int keyframe_limit, Pix
           form->problem.AddParameterBlock(form->gauge, form->gauge_spec.size);
           form->with_gauge_block = true;
         }
-        if (with_tilt && dynamic_cast<const GravityDependentFactor*>(cost) != nullptr) {
+        if (with_tilt && !IsAbsolute(kind) && dynamic_cast<const GravityDependentFactor*>(cost) != nullptr) {
           form->wrappers.push_back(std::make_unique<TiltedGravityCost>(cost, roles, &form->bias_shift));
         } else {
           form->wrappers.push_back(std::make_unique<GaugeTransformedCost>(cost, roles, form->gauge_spec,

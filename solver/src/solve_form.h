@@ -11,7 +11,8 @@
 // converge or to invert. So, in the prior and free gauges, the first
 // keyframe's kGaugeHeldDirections (position and yaw) are held, and the world
 // is the shape moved by an explicit gauge block g (gauge_block.h), seen
-// through GaugeTransformedCost by every absolute factor and by nothing else:
+// through GaugeTransformedCost by every absolute factor and, without the
+// tilt below, by nothing else:
 //   x = G(g) x_shape,  r_relative(x) = r_relative(x_shape),
 //   r_absolute(x) = r_absolute(G(g) x_shape),
 // the same problem in other coordinates, with the same optimum. After solving,
@@ -23,8 +24,8 @@
 // their keyframe through gravity and the biases) and the bias prior see g as
 // well (gauge_block.h), the first two through gravity alone
 // (tilted_gravity_cost.h), the bias prior through GaugeTransformedCost. At
-// constant attitude the tilt trades against the accelerometer bias, and this way that
-// near-null valley is a plane of the solver's coordinates, seen by the weak
+// constant attitude the tilt trades against the accelerometer bias, and this
+// way that near-null valley is a plane of the solver's coordinates, seen by the weak
 // priors only, instead of a sphere through every position and the bias.
 //
 // The absolute factors may leave part of the gauge unfixed (one surveyed

@@ -5,7 +5,6 @@
 
 #include <glog/logging.h>
 
-
 namespace obslam {
 
 namespace {
@@ -22,23 +21,24 @@ using Rows = Eigen::Matrix<double, Eigen::Dynamic, Cols, Eigen::RowMajor, kMaxRe
 
 TiltedGravityCost::TiltedGravityCost(const ceres::CostFunction* wrapped, const std::vector<BlockRole>& roles,
                                      const TiltBiasShift* bias_shift)
-    : wrapped_(wrapped),
-      gravity_dependent_(dynamic_cast<const GravityDependentFactor*>(wrapped)),
+    : gravity_dependent_(dynamic_cast<const GravityDependentFactor*>(wrapped)),
       roles_(roles),
       bias_shift_(bias_shift) {
   CHECK(gravity_dependent_ != nullptr) << "TiltedGravityCost: the wrapped factor does not see gravity";
   CHECK(bias_shift_ != nullptr);
   CHECK(gravity_dependent_->gravity() == bias_shift_->g_n) << "TiltedGravityCost: two gravities";
-  CHECK_EQ(roles_.size(), wrapped_->parameter_block_sizes().size());
+  // The yaw leaves gravity alone only when it is vertical.
+  CHECK(bias_shift_->g_n.head<2>().isZero(0.0)) << "TiltedGravityCost: gravity not along the nav frame's z";
+  CHECK_EQ(roles_.size(), wrapped->parameter_block_sizes().size());
   CHECK_LE(roles_.size(), static_cast<std::size_t>(kMaxBlocks));
-  CHECK_LE(wrapped_->num_residuals(), kMaxResiduals);
+  CHECK_LE(wrapped->num_residuals(), kMaxResiduals);
   for (std::size_t b = 0; b < roles_.size(); ++b) {
     CHECK(roles_[b] != BlockRole::kSurveyedLandmark) << "TiltedGravityCost: a surveyed landmark does not turn";
-    if (roles_[b] == BlockRole::kBias) CHECK_EQ(wrapped_->parameter_block_sizes()[b], kBiasSize);
+    if (roles_[b] == BlockRole::kBias) CHECK_EQ(wrapped->parameter_block_sizes()[b], kBiasSize);
   }
-  set_num_residuals(wrapped_->num_residuals());
+  set_num_residuals(wrapped->num_residuals());
   std::vector<int32_t>* sizes = mutable_parameter_block_sizes();
-  *sizes = wrapped_->parameter_block_sizes();
+  *sizes = wrapped->parameter_block_sizes();
   sizes->push_back(kTiltedGaugeBlockSize);
 }
 
@@ -46,7 +46,7 @@ bool TiltedGravityCost::Evaluate(double const* const* parameters, double* residu
   const std::size_t n = roles_.size();
   const double* g = parameters[n];
   const Eigen::Vector3d tilted = bias_shift_->Gravity(g);
-  const Eigen::Vector3d shift = bias_shift_->C_0.transpose() * (tilted - bias_shift_->g_n);
+  const Eigen::Vector3d shift = bias_shift_->ShiftAt(tilted);
   std::array<std::array<double, kBiasSize>, kMaxBlocks> shifted;
   std::array<const double*, kMaxBlocks> at;
   for (std::size_t b = 0; b < n; ++b) {

@@ -8,6 +8,7 @@
 
 #include "obslam/solver/tilted_gravity_cost.h"
 
+#include <limits>
 #include <memory>
 #include <random>
 #include <string>
@@ -127,9 +128,14 @@ TEST(GravityDependentFactor, GravityJacobianMatchesCentralDifferences) {
       const Evaluation own = Evaluate(*c.factor, c.blocks);
       // Evaluate is EvaluateAtGravity at the factor's own gravity.
       Evaluation at = own;
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      at.r.setConstant(nan);
       std::vector<double*> jac;
-      for (RowMajor& J : at.J) jac.push_back(J.data());
-      RowMajor dr_dg(m, 3);
+      for (RowMajor& J : at.J) {
+        J.setConstant(nan);
+        jac.push_back(J.data());
+      }
+      RowMajor dr_dg = RowMajor::Constant(m, 3, nan);
       ASSERT_TRUE(factor.EvaluateAtGravity(factor.gravity(), p.data(), at.r.data(), jac.data(), dr_dg.data())) << what;
       EXPECT_EQ(at.r, own.r) << what;
       for (std::size_t b = 0; b < at.J.size(); ++b) EXPECT_EQ(at.J[b], own.J[b]) << what << ", block " << b;
@@ -148,7 +154,7 @@ TEST(GravityDependentFactor, GravityJacobianMatchesCentralDifferences) {
       ++checked;
     }
   }
-  EXPECT_GE(checked, 60);
+  EXPECT_GE(checked, 60);  // six cases a trial, and an anchor case where x_k's camera sees m_n
 }
 
 // A tilted gauge block away from zero in every coordinate.
@@ -175,6 +181,37 @@ TEST(TiltedGravityCost, IsTheFactorAtTheStatesMovedByTheGaugeBlock) {
       }
       // Translation and yaw: no column at all.
       EXPECT_EQ(through_gravity.J.back().leftCols<4>().cwiseAbs().maxCoeff(), 0.0) << what;
+    }
+  }
+}
+
+// Ceres passes no Jacobian for a constant block: each left out in turn, the
+// others (the gauge block's needs the bias block's) are those of the full
+// evaluation.
+TEST(TiltedGravityCost, BlocksWithoutAJacobianLeaveTheOthersAlone) {
+  std::mt19937 rng(74);
+  const PinholeCamera camera = testing::EurocCam0();
+  const TiltBiasShift shift{RotationFromRpy({0.1, 0.3, -0.5}), kGravity};
+  Blocks s;
+  for (const Case& c : Cases(camera, testing::RandomFrame(camera, rng), rng, &s)) {
+    std::vector<double> g(kGauge, kGauge + kTiltedGaugeBlockSize);
+    std::vector<double*> blocks = c.blocks;
+    blocks.push_back(g.data());
+    const TiltedGravityCost cost(c.factor.get(), c.roles, &shift);
+    const Evaluation full = Evaluate(cost, blocks);
+    std::vector<const double*> p(blocks.begin(), blocks.end());
+    for (std::size_t left_out = 0; left_out < blocks.size(); ++left_out) {
+      Evaluation e = full;
+      std::vector<double*> jac;
+      for (std::size_t b = 0; b < blocks.size(); ++b) {
+        e.J[b].setConstant(std::numeric_limits<double>::quiet_NaN());
+        jac.push_back(b == left_out ? nullptr : e.J[b].data());
+      }
+      ASSERT_TRUE(cost.Evaluate(p.data(), e.r.data(), jac.data())) << c.name;
+      EXPECT_EQ(e.r, full.r) << c.name;
+      for (std::size_t b = 0; b < blocks.size(); ++b) {
+        if (b != left_out) EXPECT_EQ(e.J[b], full.J[b]) << c.name << ", block " << b << " without " << left_out;
+      }
     }
   }
 }

@@ -76,9 +76,11 @@ struct TiltBiasShift {
   Eigen::Matrix3d C_0 = Eigen::Matrix3d::Identity();  // x_0's attitude before the move, C_nb
   Eigen::Vector3d g_n = Eigen::Vector3d::Zero();      // gravity [m/s^2], nav frame
 
-  Eigen::Vector3d Shift(const double* g) const;
+  Eigen::Vector3d Shift(const double* g) const { return ShiftAt(Gravity(g)); }
   Eigen::Matrix<double, 3, kTiltedGaugeBlockSize> Jacobian(const double* g) const;
   Eigen::Vector3d Gravity(const double* g) const;
+  // s from the tilted gravity R^T g_n.
+  Eigen::Vector3d ShiftAt(const Eigen::Vector3d& tilted_gravity) const { return C_0.transpose() * (tilted_gravity - g_n); }
   Eigen::Matrix<double, 3, kTiltedGaugeBlockSize> GravityJacobian(const double* g) const;
 };
 

@@ -9,8 +9,11 @@
 // of gravity the other way and nothing else:
 //   r(G x, G m, b; g_n) = r(x, m, b; R^T g_n),
 // since every residual is a body- or camera-frame quantity of differences of
-// positions, of velocities and of attitudes. The tilted gauge block acts on
-// these factors through gravity alone (tilted_gravity_cost.h).
+// positions, of velocities and of attitudes. A landmark in inverse depth
+// anchored in a keyframe's camera turns with that keyframe unmoved; a
+// surveyed landmark does not turn, and a factor on one is not of this kind.
+// The tilted gauge block acts on these factors through gravity alone
+// (tilted_gravity_cost.h).
 //
 // A mixin beside ceres::CostFunction: the factors stay sized cost functions,
 // and their Evaluate is EvaluateAtGravity at their own g_n.

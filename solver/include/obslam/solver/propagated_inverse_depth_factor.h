@@ -58,7 +58,7 @@ class PropagatedInverseDepthFactor final : public ceres::SizedCostFunction<2, 10
 };
 
 class PropagatedInverseDepthAnchorFactor final : public ceres::SizedCostFunction<2, 10, 6, 3>,
-                                           public GravityDependentFactor {
+                                                 public GravityDependentFactor {
  public:
   explicit PropagatedInverseDepthAnchorFactor(PropagatedPixel pixel);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;

@@ -25,15 +25,15 @@ namespace obslam {
 
 class TiltedGravityCost final : public ceres::CostFunction {
  public:
-  // `wrapped` (a GravityDependentFactor) and `bias_shift` are not owned and
-  // must outlive it; `roles`: of the wrapped cost's blocks, in its order.
-  // `wrapped`'s gravity must be bias_shift's g_n.
+  // `wrapped` (a GravityDependentFactor, relative: factor_kind.h) and
+  // `bias_shift` are not owned and must outlive it; `roles`: of the wrapped
+  // cost's blocks, in its order. `wrapped`'s gravity must be bias_shift's g_n,
+  // along the nav frame's z.
   TiltedGravityCost(const ceres::CostFunction* wrapped, const std::vector<BlockRole>& roles,
                     const TiltBiasShift* bias_shift);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
-  const ceres::CostFunction* wrapped_;
   const GravityDependentFactor* gravity_dependent_;
   std::vector<BlockRole> roles_;
   const TiltBiasShift* bias_shift_;
