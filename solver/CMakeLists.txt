@@ -7,6 +7,7 @@ obslam_add_library(
     src/ekf_run.cc
     src/error_state_ekf.cc
     src/filter_divergence.cc
+    src/frame_pose_noise.cc
     src/filter_initialization.cc
     src/factor_kind.cc
     src/gauge_block.cc

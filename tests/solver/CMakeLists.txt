@@ -10,6 +10,7 @@ obslam_add_test(
     filter_alignment_test.cc
     filter_divergence_test.cc
     filter_initialization_test.cc
+    frame_pose_noise_test.cc
     gauge_block_test.cc
     factor_jacobians_test.cc
     imu_preintegration_test.cc

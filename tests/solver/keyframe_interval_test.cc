@@ -14,6 +14,7 @@
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
 #include "obslam/evaluation/benchmark_flights.h"
+#include "obslam/solver/frame_pose_noise.h"
 #include "obslam/solver/refine.h"
 #include "obslam/solver/smoother_problem.h"
 
@@ -94,6 +95,13 @@ struct KeyframeRun {
   std::map<TimeNs, double> error;  // |p - p_true| per keyframe [m]
 };
 
+bool Warns(const RefineResult& r, const std::string& text) {
+  for (const std::string& w : r.warnings) {
+    if (w.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
 KeyframeRun RefineWith(const SimulatedDataset& simulated, double interval) {
   RefineOptions options;
   options.smoother.progress = false;
@@ -136,6 +144,22 @@ TEST(KeyframeInterval, RefineMeetsTheAccuracyOfAKeyframePerFrame) {
   EXPECT_GT(per_residual, 0.85);
   EXPECT_LT(per_residual, 1.05);
   ASSERT_TRUE(spaced.result.covariances.has_value()) << spaced.result.covariance_error;
+  // The IMU over the interval adds little to the pixels' noise: no warning.
+  EXPECT_LT(FramePoseNoiseOf(*spaced.result.problem).median_share, kFramePoseNoiseShare);
+  EXPECT_FALSE(Warns(spaced.result, "keyframe interval"));
+}
+
+// An IMU 30 times as noisy: over the interval its noise adds more than
+// kFramePoseNoiseShare to the pixels' variance, and refine says so.
+TEST(KeyframeInterval, RefineWarnsWhenTheImuNoiseOverTheIntervalIsNotSmall) {
+  const SimulatedDataset simulated = Swerve("accel_noise: 0.3, gyro_noise_deg_s: 1.5", 1.0, true);
+  const KeyframeRun spaced = RefineWith(simulated, kInterval);
+  const FramePoseNoise noise = FramePoseNoiseOf(*spaced.result.problem);
+  EXPECT_GT(noise.observations, 0u);
+  EXPECT_GT(noise.median_share, kFramePoseNoiseShare);
+  EXPECT_TRUE(Warns(spaced.result, "keyframe interval (0.35 s) takes the IMU between a keyframe and its frames as exact"));
+  // A keyframe per frame: nothing to warn about.
+  EXPECT_FALSE(Warns(RefineWith(simulated, 0.0).result, "keyframe interval"));
 }
 
 // Position fixes at 2 Hz, half of them at frames the interval would skip:

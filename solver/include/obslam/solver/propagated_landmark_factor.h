@@ -43,6 +43,8 @@ class PropagatedLandmarkFactor final : public ceres::SizedCostFunction<3, 10, 6,
   bool EvaluateAtGravity(const Eigen::Vector3d& g_n, double const* const* parameters, double* residuals,
                          double** jacobians, double* dr_dg) const override;
   const Eigen::Vector3d& gravity() const override { return g_n_; }
+  // The preintegration from t_k to the epoch.
+  const std::shared_ptr<const ImuPreintegration>& delta() const { return delta_; }
 
  private:
   CameraModel model_;
