@@ -35,7 +35,7 @@ Matrix6d FramePoseCovariance(const ImuPreintegration& delta, const internal::Pro
                              const Eigen::Matrix3d& C_k) {
   Eigen::Matrix<double, 6, 9> M = Eigen::Matrix<double, 6, 9>::Zero();
   M.block<3, 3>(0, 6) = C_k;
-  M.block<3, 3>(3, 0) = -pose.C_t;
+  M.block<3, 3>(3, 0) = -pose.C_t * Exp(pose.phi).transpose();
   return M * delta.covariance() * M.transpose();
 }
 

@@ -7,10 +7,11 @@
 // (propagated_pose.h), so the preintegration's own covariance Sigma of
 // (d_theta, d_v, d_p) (imu_preintegration.h) adds to the whitened residual's
 // covariance, which the factor takes as I, the amount
-//   A = J Sigma_t J^T,  Sigma_t = M Sigma M^T,  M = [0, 0, C_k; -C_t, 0, 0],
+//   A = J Sigma_t J^T,  Sigma_t = M Sigma M^T,  M = [0, 0, C_k; -C_t Exp(phi)^T, 0, 0],
 // J = [dr/d(dp_t), dr/d(psi_t)] (m x 6), since to first order dp_t = C_k d_p
-// and psi_t = -C_t d_theta (C = Exp(-psi) C_hat, ins_error_model.h; the
-// gyro-bias correction's rotation of d_theta neglected). Its share of the
+// and, from C_t = C_k dR Exp(d_theta) Exp(phi) = C_t Exp(Exp(phi)^T d_theta),
+// psi_t = -C_t Exp(phi)^T d_theta (C = Exp(-psi) C_hat, ins_error_model.h;
+// phi the gyro-bias correction, propagated_pose.h). Its share of the
 // variance the factor states is tr(A) / m; the factor's weights are 1 + share
 // times too large, and where the share is large they overstate what the
 // frames' observations know.
