@@ -61,6 +61,11 @@ nlohmann::ordered_json RefineSummaryJson(const RefineResult& r, const TruthEvalu
   j["keyframes"] = p.num_keyframes();
   j["keyframe_interval_s"] = p.options().keyframe_interval_s;
   j["frames_between_keyframes"] = p.frames().size();
+  if (r.frame_pose_noise.observations > 0) {
+    j["frame_pose_noise"] = {{"observations", r.frame_pose_noise.observations},
+                             {"median_share", r.frame_pose_noise.median_share},
+                             {"largest_share", r.frame_pose_noise.largest_share}};
+  }
   j["landmarks"] = p.num_landmarks();
   j["observations"] = p.num_observations();
   j["dropped_observations"] = p.dropped_observations();

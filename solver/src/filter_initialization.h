@@ -45,8 +45,8 @@ namespace obslam::internal {
 bool InitializeFromFilter(SmootherProblem* problem, std::string* note, std::vector<std::string>* warnings);
 
 // The dataset with the observations and pixels of every stride-th landmark or
-// pixel track (by id: those whose id is a multiple of stride) and of every
-// surveyed landmark, which the pass always keeps: they hold its gauge.
+// pixel track (by id: those whose id is a multiple of stride >= 1) and of
+// every surveyed landmark, which the pass always keeps: they hold its gauge.
 Dataset WithEveryKthTrack(const Dataset& d, int stride);
 
 }  // namespace obslam::internal

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <unordered_map>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -81,9 +81,8 @@ FramePoseNoise FramePoseNoiseOf(const SmootherProblem& p) {
   return noise;
 }
 
-std::vector<std::string> FramePoseNoiseWarnings(const SmootherProblem& p, double keyframe_interval_s) {
-  const FramePoseNoise noise = FramePoseNoiseOf(p);
-  if (noise.observations == 0 || !(noise.median_share > kFramePoseNoiseShare)) return {};
+std::optional<std::string> FramePoseNoiseWarning(const FramePoseNoise& noise, double keyframe_interval_s) {
+  if (noise.observations == 0 || !(noise.median_share > kFramePoseNoiseShare)) return std::nullopt;
   char text[480];
   std::snprintf(text, sizeof(text),
                 "the keyframe interval (%.3g s) takes the IMU between a keyframe and its frames as exact, but its "
@@ -91,7 +90,7 @@ std::vector<std::string> FramePoseNoiseWarnings(const SmootherProblem& p, double
                 "states for the %zu observations between keyframes, which are weighted as if it added nothing: a "
                 "shorter --keyframe_interval weights them as they are",
                 keyframe_interval_s, 100.0 * noise.median_share, 100.0 * noise.largest_share, noise.observations);
-  return {text};
+  return std::string(text);
 }
 
 }  // namespace obslam

@@ -14,7 +14,6 @@
 #include "obslam/core/chi_square.h"
 #include "obslam/core/enum_names.h"
 #include "obslam/core/resident_memory.h"
-#include "obslam/solver/frame_pose_noise.h"
 #include "obslam/solver/pixel_track_warnings.h"
 #include "information_at_solution.h"
 #include "noise_estimation.h"
@@ -482,7 +481,10 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   const SmootherProblem& p = *r.problem;
   if (r.covariances) ReportBiasesHeldByPrior(p, *r.covariances, &r);
   for (std::string& w : PixelTrackWarnings(p)) r.warnings.push_back(std::move(w));
-  for (std::string& w : FramePoseNoiseWarnings(p, options.smoother.keyframe_interval_s)) r.warnings.push_back(std::move(w));
+  r.frame_pose_noise = FramePoseNoiseOf(p);
+  if (std::optional<std::string> w = FramePoseNoiseWarning(r.frame_pose_noise, p.options().keyframe_interval_s)) {
+    r.warnings.push_back(std::move(*w));
+  }
   if (p.dropped_observations() > 0) {
     char text[200];
     std::snprintf(text, sizeof(text),

@@ -107,6 +107,13 @@ def test_refine_with_keyframes_apart_from_the_frames(tmp_path):
     assert abs(spaced["summary"]["observations"] - every["summary"]["observations"]) < 0.02 * every["summary"]["observations"]
     assert np.all(np.isin(spaced["t"], every["t"]))
     assert position_rmse(spaced, d.truth) < 1.2 * position_rmse(every, d.truth)
+    # What the IMU noise over the interval adds to the frames' pixels: reported,
+    # small here (no warning), and absent without frames.
+    noise = spaced["summary"]["frame_pose_noise"]
+    assert noise["observations"] > 0
+    assert 0 < noise["median_share"] <= noise["largest_share"]
+    assert noise["median_share"] < 0.1
+    assert "frame_pose_noise" not in every["summary"]
     with pytest.raises(ValueError, match="keyframe_interval"):
         obslam.refine(d, keyframe_interval=-1.0)
 

@@ -14,7 +14,6 @@
 #include "obslam/core/scenario_loader.h"
 #include "obslam/core/simulation.h"
 #include "obslam/evaluation/benchmark_flights.h"
-#include "obslam/solver/frame_pose_noise.h"
 #include "obslam/solver/refine.h"
 #include "obslam/solver/smoother_problem.h"
 
@@ -145,7 +144,8 @@ TEST(KeyframeInterval, RefineMeetsTheAccuracyOfAKeyframePerFrame) {
   EXPECT_LT(per_residual, 1.05);
   ASSERT_TRUE(spaced.result.covariances.has_value()) << spaced.result.covariance_error;
   // The IMU over the interval adds little to the pixels' noise: no warning.
-  EXPECT_LT(FramePoseNoiseOf(*spaced.result.problem).median_share, kFramePoseNoiseShare);
+  EXPECT_GT(spaced.result.frame_pose_noise.observations, 0u);
+  EXPECT_LT(spaced.result.frame_pose_noise.median_share, kFramePoseNoiseShare);
   EXPECT_FALSE(Warns(spaced.result, "keyframe interval"));
 }
 
@@ -154,12 +154,15 @@ TEST(KeyframeInterval, RefineMeetsTheAccuracyOfAKeyframePerFrame) {
 TEST(KeyframeInterval, RefineWarnsWhenTheImuNoiseOverTheIntervalIsNotSmall) {
   const SimulatedDataset simulated = Swerve("accel_noise: 0.3, gyro_noise_deg_s: 1.5", 1.0, true);
   const KeyframeRun spaced = RefineWith(simulated, kInterval);
-  const FramePoseNoise noise = FramePoseNoiseOf(*spaced.result.problem);
+  const FramePoseNoise& noise = spaced.result.frame_pose_noise;
   EXPECT_GT(noise.observations, 0u);
   EXPECT_GT(noise.median_share, kFramePoseNoiseShare);
+  EXPECT_GE(noise.largest_share, noise.median_share);
   EXPECT_TRUE(Warns(spaced.result, "keyframe interval (0.35 s) takes the IMU between a keyframe and its frames as exact"));
   // A keyframe per frame: nothing to warn about.
-  EXPECT_FALSE(Warns(RefineWith(simulated, 0.0).result, "keyframe interval"));
+  const KeyframeRun every = RefineWith(simulated, 0.0);
+  EXPECT_EQ(every.result.frame_pose_noise.observations, 0u);
+  EXPECT_FALSE(Warns(every.result, "keyframe interval"));
 }
 
 // Position fixes at 2 Hz, half of them at frames the interval would skip:

@@ -13,6 +13,9 @@
 // (what it did, or why the filter was not used; when it ran),
 // initialization_iterations, initial_cost, final_cost, keyframes,
 // keyframe_interval_s and frames_between_keyframes (smoother_options.h),
+// frame_pose_noise {observations, median_share, largest_share} with frames
+// (frame_pose_noise.h: the share of the camera's stated variance the IMU
+// noise over the interval adds, which their factors leave out),
 // landmarks, observations, dropped_observations, parameters, residuals, gauge, biases,
 // linear_solver, covariance_gauge (and covariance_shift, covariance_note when
 // marginal_covariance.h shifted; covariance_error when they failed), times_s

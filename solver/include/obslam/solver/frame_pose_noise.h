@@ -18,7 +18,6 @@
 
 #include <optional>
 #include <string>
-#include <vector>
 
 #include <ceres/cost_function.h>
 
@@ -31,8 +30,10 @@ namespace obslam {
 // (x_k, b_k, m); none for another factor, or where it cannot be evaluated.
 std::optional<double> FramePoseNoiseShare(const ceres::CostFunction& factor, double const* const* parameters);
 
+// Over p's factors of observations between keyframes at p's estimate
+// (summary.json: frame_pose_noise).
 struct FramePoseNoise {
-  std::size_t observations = 0;  // the factors of observations between keyframes
+  std::size_t observations = 0;  // those that evaluate; 0 without frames
   double median_share = 0.0;
   double largest_share = 0.0;
 };
@@ -46,9 +47,9 @@ FramePoseNoise FramePoseNoiseOf(const SmootherProblem& p);
 // with a keyframe per frame.
 inline constexpr double kFramePoseNoiseShare = 0.1;
 
-// The warning, at p's estimate, when the median share exceeds
-// kFramePoseNoiseShare; none without observations between keyframes.
-std::vector<std::string> FramePoseNoiseWarnings(const SmootherProblem& p, double keyframe_interval_s);
+// The warning when the median share exceeds kFramePoseNoiseShare, naming
+// the keyframe interval [s] that left the frames; none otherwise.
+std::optional<std::string> FramePoseNoiseWarning(const FramePoseNoise& noise, double keyframe_interval_s);
 
 }  // namespace obslam
 

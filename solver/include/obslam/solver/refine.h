@@ -18,6 +18,7 @@
 #include "obslam/core/status.h"
 #include "obslam/core/trajectory_estimate.h"
 #include "obslam/solver/batch_smoother.h"
+#include "obslam/solver/frame_pose_noise.h"
 #include "obslam/solver/marginal_covariance.h"
 #include "obslam/solver/noise_consistency.h"
 #include "obslam/solver/smoother_problem.h"
@@ -116,6 +117,9 @@ struct RefineResult {
   // Pixel tracks rejected as outliers (RefineOptions::reject_outlier_tracks),
   // ascending.
   std::vector<int> rejected_track_ids;
+  // The IMU noise the observations between keyframes leave out, at the
+  // solution (frame_pose_noise.h); warned about above kFramePoseNoiseShare.
+  FramePoseNoise frame_pose_noise;
   // What the user must hear even with --quiet: data left out (summary.json:
   // warnings).
   std::vector<std::string> warnings;
