@@ -1,6 +1,7 @@
 #include "obslam/solver/batch_smoother.h"
 
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <algorithm>
 #include <cstdio>
@@ -32,11 +33,22 @@ constexpr double kWellInitializedMeanCost = 12.5;
 // fixed directions (yaw held by a loose prior over kilometres) otherwise take
 // many iterations of such steps before Ceres' relative tolerance is met. Noise-free
 // problems, whose cost goes to zero, are left to the relative tolerances.
+//
+// Also once the next step is forecast to lower it by less than
+// SmootherOptions::forecast_cost_change and 1e-6 of it: a successful step's
+// model error, |actual - predicted decrease| with the predicted decrease that
+// of the Gauss-Newton model Ceres' step minimised, is what the linearisation
+// missed, and the next step recovers about that much (EuRoC V1_02, refine's
+// solves: forecasts 5.3e3, 1.6e-2 and 9.5e-4 where the next steps lowered the
+// cost by 5.2e3, 8.1e-3 and 2.3e-5). That saves the step, one
+// factorization, that only confirmed convergence.
 // Also prints Ceres' per-iteration line when asked.
 class IterationControl final : public ceres::IterationCallback {
  public:
-  IterationControl(bool progress, double negligible_cost_change)
-      : progress_(progress), negligible_cost_change_(negligible_cost_change) {}
+  IterationControl(bool progress, double negligible_cost_change, double forecast_cost_change)
+      : progress_(progress),
+        negligible_cost_change_(negligible_cost_change),
+        forecast_cost_change_(forecast_cost_change) {}
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (progress_) {
       std::fprintf(stderr, "refine: iteration %3d  cost %.6e  |dcost| %.2e  |gradient| %.2e  |step| %.2e  "
@@ -44,16 +56,26 @@ class IterationControl final : public ceres::IterationCallback {
                    s.iteration, s.cost, s.cost_change, s.gradient_max_norm, s.step_norm,
                    s.trust_region_radius, s.cumulative_time_in_seconds);
     }
-    if (s.iteration > 0 && s.step_is_successful && s.cost_change < negligible_cost_change_ &&
-        s.cost_change < 1e-6 * s.cost) {
+    if (s.iteration == 0 || !s.step_is_successful) return ceres::SOLVER_CONTINUE;
+    const double relative = 1e-6 * s.cost;
+    if (s.cost_change < negligible_cost_change_ && s.cost_change < relative) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+    const bool forecast = s.relative_decrease > 0.0 && std::isfinite(s.relative_decrease);
+    const double model_error = forecast ? std::abs(s.cost_change / s.relative_decrease - s.cost_change) : kInf;
+    if (model_error < forecast_cost_change_ && model_error < relative) {
+      stopped_on_forecast_ = true;
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
     return ceres::SOLVER_CONTINUE;
   }
+  // Whether the stop was on the forecast, not on the step's own decrease.
+  bool stopped_on_forecast() const { return stopped_on_forecast_; }
 
  private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
   bool progress_;
   double negligible_cost_change_;
+  double forecast_cost_change_;
+  bool stopped_on_forecast_ = false;
 };
 
 ceres::Solver::Options CeresOptions(const SmootherOptions& options) {
@@ -208,7 +230,7 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   internal::BuildSolveForm(p, &form, -1, options.pixel_landmarks);
   ceres::Solver::Options o = CeresOptions(options);
   SetLinearSolver(options, *p, form, &o);
-  IterationControl control(options.progress, options.negligible_cost_change);
+  IterationControl control(options.progress, options.negligible_cost_change, options.forecast_cost_change);
   o.callbacks.push_back(&control);
 
   ceres::Solver::Summary summary;
@@ -219,8 +241,10 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
   r.converged = summary.termination_type == ceres::CONVERGENCE ||
                 summary.termination_type == ceres::USER_SUCCESS;
   if (summary.termination_type == ceres::USER_SUCCESS) {  // IterationControl stopped it
-    char reason[128];
-    std::snprintf(reason, sizeof(reason), "CONVERGENCE: the last step lowered the cost (chi-square / 2) by less than %g",
+    char reason[160];
+    std::snprintf(reason, sizeof(reason), "CONVERGENCE: the %s the cost (chi-square / 2) by less than %g",
+                  control.stopped_on_forecast() ? "next step, forecast from the last one's model error, lowers"
+                                                : "last step lowered",
                   options.negligible_cost_change);
     r.termination = reason;
   } else {

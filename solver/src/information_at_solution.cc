@@ -1,6 +1,8 @@
 #include "information_at_solution.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <utility>
 
@@ -82,15 +84,62 @@ StatusOr<std::unique_ptr<InformationAtSolution>> InformationAtSolution::Compute(
   return info;
 }
 
+Eigen::VectorXd InformationAtSolution::Gradient() const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(J_.num_cols);
+  for (int i = 0; i < J_.num_rows; ++i) {
+    for (int k = J_.rows[i]; k < J_.rows[i + 1]; ++k) g(J_.cols[k]) += J_.values[k] * residuals_[static_cast<std::size_t>(i)];
+  }
+  return g;
+}
+
 double InformationAtSolution::GaussNewtonDecrease() const {
   if (shift_ > 0.0) return std::numeric_limits<double>::infinity();
-  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(J_.num_cols, 1);
-  for (int i = 0; i < J_.num_rows; ++i) {
-    for (int k = J_.rows[i]; k < J_.rows[i + 1]; ++k) {
-      g(J_.cols[k], 0) += J_.values[k] * residuals_[static_cast<std::size_t>(i)];
+  const Eigen::VectorXd g = Gradient();
+  return 0.5 * g.dot(S_->Solve(g).col(0));
+}
+
+StatusOr<double> InformationAtSolution::TakeGaussNewtonStep(SmootherProblem* problem) {
+  if (problem != problem_) return Status::Error("the Gauss-Newton step is for the problem it was computed for");
+  if (shift_ > 0.0) return Status::Error("the information factored only with a shift: no Gauss-Newton step");
+  const Eigen::VectorXd delta = -S_->Solve(Gradient()).col(0);
+  ceres::Problem& solved = form_->problem;
+  std::vector<double> moved;
+  int column = 0;
+  for (double* b : layout_.blocks) {
+    moved.resize(static_cast<std::size_t>(solved.ParameterBlockSize(b)));
+    const ceres::Manifold* manifold = solved.GetManifold(b);
+    if (manifold != nullptr) {
+      if (!manifold->Plus(b, delta.data() + column, moved.data())) {
+        Restore(problem);
+        return Status::Error("the Gauss-Newton step left a parameter block's manifold");
+      }
+    } else {
+      for (std::size_t i = 0; i < moved.size(); ++i) moved[i] = b[i] + delta(column + static_cast<int>(i));
     }
+    std::copy(moved.begin(), moved.end(), b);
+    column += solved.ParameterBlockTangentSize(b);
   }
-  return 0.5 * g.col(0).dot(S_->Solve(g).col(0));
+  ApplyGauge(form_.get(), problem);
+  double cost = 0.0;
+  ceres::Problem::EvaluateOptions eval;
+  eval.residual_blocks = ResidualsByKind(*form_);
+  if (!solved.Evaluate(eval, &cost, nullptr, nullptr, nullptr) || !std::isfinite(cost)) {
+    Restore(problem);
+    return Status::Error("the problem could not be evaluated at the Gauss-Newton step");
+  }
+  return cost;
+}
+
+void InformationAtSolution::Restore(SmootherProblem* problem) const {
+  std::vector<double*> blocks;
+  problem->problem().GetParameterBlocks(&blocks);
+  std::size_t i = 0;
+  for (double* b : blocks) {
+    const int size = problem->problem().ParameterBlockSize(b);
+    std::copy(values_.begin() + static_cast<std::ptrdiff_t>(i), values_.begin() + static_cast<std::ptrdiff_t>(i + size), b);
+    i += static_cast<std::size_t>(size);
+  }
+  std::fill(form_->gauge, form_->gauge + form_->gauge_spec.size, 0.0);
 }
 
 bool InformationAtSolution::IsAt(const SmootherProblem& p) const {

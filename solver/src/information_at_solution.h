@@ -6,7 +6,7 @@
 // marginal covariances (marginal_covariance.h), the noise variance factors
 // (noise_consistency.h) and refine's test whether its last solve has anything
 // left to do (the Gauss-Newton decrease, which needs the factor only; the
-// selected inverse is computed on first use). refine computes it at the last
+// selected inverse is computed on first use), and the step when it has. refine computes it at the last
 // noise round's solution, or, without noise rounds, just before that test,
 // and uses it for all three while the parameters stay where it was computed.
 //
@@ -79,12 +79,23 @@ class InformationAtSolution {
   // first step. Infinity with a shift (A + beta I understates it).
   double cost() const { return cost_; }
   double GaussNewtonDecrease() const;
+  // Takes that step, delta = -A^{-1} g, in place: every free parameter block
+  // of the solve form moved by its part of delta through its manifold, then
+  // the solution written to `problem` (solve_form.h: ApplyGauge). Returns
+  // the cost there (as cost()); this information then no longer holds there
+  // (IsAt is false). Fails, with `problem` as it was, when `problem` is not
+  // the one this was computed for, with a shift (no Gauss-Newton step), or
+  // when the cost at the step cannot be evaluated.
+  StatusOr<double> TakeGaussNewtonStep(SmootherProblem* problem);
+  // Writes the parameter values this was computed at back to `problem`.
+  void Restore(SmootherProblem* problem) const;
   // The time Compute took: evaluation and factorization (the selected
   // inverse is timed by its first user).
   double seconds() const { return seconds_; }
 
  private:
   InformationAtSolution() = default;
+  Eigen::VectorXd Gradient() const;  // g = J^T r
 
   const SmootherProblem* problem_ = nullptr;
   int parameter_blocks_ = 0, residual_blocks_ = 0;  // the problem's

@@ -72,9 +72,9 @@ std::vector<double> NoiseEstimation::Steps(const NoiseConsistency& fit) {
 Status NoiseEstimation::Run(const RefineOptions& options, Dataset* weighted, RefineResult* r, std::set<int>* rejected) {
   bool settled = false;
   for (int round = 0; round <= kNoiseRounds && r->solve.converged; ++round) {
-    StatusOr<std::unique_ptr<InformationAtSolution>> info =
-        InformationAtSolution::Compute(r->problem.get(), options.smoother.num_threads);
+    StatusOr<std::unique_ptr<InformationAtSolution>> info = SettledInformation(options, nullptr, r);
     if (!info.ok()) return Status::Error("noise estimate: " + info.status().message());
+    if (!r->solve.converged) break;
     information_ = std::move(info).value();
     const TrackTest tracks = OutlierTracks(*r->problem);
     const NoiseConsistency fit = FitNoise(*r->problem, *information_, SlotsOf(*r->problem, tracks.outliers));

@@ -123,6 +123,63 @@ bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& opt
   return true;
 }
 
+bool SolveOn(const RefineOptions& options, const std::string& why, RefineResult* r) {
+  r->solve = AfterFirst(r->solve, Solve(options.smoother, r->problem.get()));
+  if (!r->solve.converged) {
+    r->solve.warnings.push_back("solving on " + why + " did not converge (" + r->solve.termination + ")");
+  }
+  return r->solve.converged;
+}
+
+double ConvergedBelow(const SmootherOptions& options, double cost) {
+  return std::max(std::min(options.negligible_cost_change, 1e-6 * cost), options.function_tolerance * cost);
+}
+
+StatusOr<std::unique_ptr<InformationAtSolution>> SettledInformation(const RefineOptions& options,
+                                                                    std::unique_ptr<InformationAtSolution> at,
+                                                                    RefineResult* r) {
+  const int threads = options.smoother.num_threads;
+  if (at && !at->IsAt(*r->problem)) at.reset();
+  if (!at) {
+    StatusOr<std::unique_ptr<InformationAtSolution>> info = InformationAtSolution::Compute(r->problem.get(), threads);
+    if (!info.ok()) return info;
+    at = std::move(info).value();
+  }
+  const double decrease = at->GaussNewtonDecrease();
+  const double tolerance = ConvergedBelow(options.smoother, at->cost());
+  char reason[240];
+  if (decrease < tolerance) {
+    std::snprintf(reason, sizeof(reason),
+                  "CONVERGENCE: the Gauss-Newton step from the solution lowers the cost (chi-square / 2) by %.2g, "
+                  "below the tolerance %g",
+                  decrease, tolerance);
+    r->solve.termination = reason;
+    return at;
+  }
+  bool settled = false;
+  if (StatusOr<double> cost = at->TakeGaussNewtonStep(r->problem.get()); cost.ok()) {
+    const double lowered = at->cost() - cost.value();
+    if (lowered > 0.0) {
+      ++r->solve.iterations;
+      r->solve.final_cost = cost.value();
+      const double forecast = std::abs(lowered - decrease);  // the step's model error
+      settled = forecast < tolerance;
+      if (settled) {
+        std::snprintf(reason, sizeof(reason),
+                      "CONVERGENCE: the Gauss-Newton step from the solution, taken from its factor, lowered the cost "
+                      "(chi-square / 2) by %.3g; the next is forecast to lower it by %.2g, below the tolerance %g",
+                      lowered, forecast, tolerance);
+        r->solve.termination = reason;
+      }
+    } else {
+      at->Restore(r->problem.get());
+    }
+  }
+  at.reset();  // no longer at the solution; its memory is the next factorization's
+  if (!settled) SolveOn(options, "from a solution whose Gauss-Newton step was not below the tolerance", r);
+  return InformationAtSolution::Compute(r->problem.get(), threads);
+}
+
 }  // namespace internal
 
 using internal::SolveAgain;
@@ -353,36 +410,22 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
 }
 
 
-// The final solve, from the last round's solution, to options' tolerances;
-// none when `at` (computed there) says its first step would already lower the
-// cost by less than them: by less than negligible_cost_change and 1e-6 of the
-// cost (IterationControl's rule, batch_smoother.cc), or by less than
-// function_tolerance of the cost (Ceres' own). Else `at` is released first:
-// it no longer holds at the new solution, and the solve needs its memory.
+// The final solve, from the last round's solution, to options' tolerances:
+// with `at` (the information wanted at the solution), internal::
+// SettledInformation's, which leaves `at` at the final solution; else
+// Ceres'.
 void Polish(const RefineOptions& options, std::unique_ptr<internal::InformationAtSolution>* at, RefineResult* r) {
-  const double negligible = options.smoother.negligible_cost_change;
-  if (!r->solve.converged || negligible >= kRoundCostChange) return;
-  if (*at && (*at)->IsAt(*r->problem)) {
-    const double decrease = (*at)->GaussNewtonDecrease();
-    const double cost = (*at)->cost();
-    if ((decrease < negligible && decrease < 1e-6 * cost) || decrease < options.smoother.function_tolerance * cost) {
-      char reason[200];
-      std::snprintf(reason, sizeof(reason),
-                    "CONVERGENCE: the Gauss-Newton step from the solution lowers the cost (chi-square / 2) by %.2g, "
-                    "below the final tolerance %g",
-                    decrease, std::max(std::min(negligible, 1e-6 * cost), options.smoother.function_tolerance * cost));
-      r->solve.termination = reason;
-      if (options.smoother.progress) std::fprintf(stderr, "refine: %s\n", reason);
-      return;
-    }
+  if (!r->solve.converged || options.smoother.negligible_cost_change >= kRoundCostChange) return;
+  if (!*at) {
+    internal::SolveOn(options, "to the final tolerances", r);
+    return;
   }
-  at->reset();
-  SolveReport polished = internal::AfterFirst(r->solve, Solve(options.smoother, r->problem.get()));
-  if (!polished.converged) {
-    polished.warnings.push_back("the last solve to the final tolerances did not converge (" + polished.termination +
-                                ")");
+  StatusOr<std::unique_ptr<internal::InformationAtSolution>> settled =
+      internal::SettledInformation(options, std::move(*at), r);
+  if (settled.ok()) *at = std::move(settled).value();  // else AtSolution computes it again and reports why
+  if (options.smoother.progress && r->solve.termination.rfind("CONVERGENCE: the Gauss-Newton", 0) == 0) {
+    std::fprintf(stderr, "refine: %s\n", r->solve.termination.c_str());
   }
-  r->solve = std::move(polished);
 }
 
 // The covariances (options.covariance) and the noise check at r's solution,
@@ -446,15 +489,19 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   internal::NoiseEstimation noise;
   std::set<int> rejected;  // the noise rounds' clear outliers
   const bool judge_in_rounds = options.reject_outlier_tracks && Pixels(dataset);
+  // The noise rounds check each solution's Gauss-Newton step at their own
+  // tolerance (SettledInformation), so their solves may stop on the forecast.
+  RefineOptions noise_rounds = rounds;
+  noise_rounds.smoother.forecast_cost_change = rounds.smoother.negligible_cost_change;
   if (estimate_noise) {
-    if (Status s = noise.Run(rounds, &weighted, &r, judge_in_rounds ? &rejected : nullptr); !s.ok()) return s;
+    if (Status s = noise.Run(noise_rounds, &weighted, &r, judge_in_rounds ? &rejected : nullptr); !s.ok()) return s;
   }
   bool tracks_changed = false;
   if (Status s = SettlePixelTracks(weighted, rounds, &noise, rejected, &r, &tracks_changed); !s.ok()) return s;
   if (estimate_noise && tracks_changed) {
     weighted = WithoutTracks(weighted, {r.rejected_track_ids.begin(), r.rejected_track_ids.end()});
     noise.Restart();
-    if (Status s = noise.Run(rounds, &weighted, &r); !s.ok()) return s;
+    if (Status s = noise.Run(noise_rounds, &weighted, &r); !s.ok()) return s;
   }
   if (estimate_noise) noise.Report(&r);
   memory.End(kRefinePhases[2]);

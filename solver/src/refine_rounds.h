@@ -10,7 +10,9 @@
 #include <set>
 #include <string>
 
+#include "obslam/core/status.h"
 #include "obslam/solver/refine.h"
+#include "information_at_solution.h"
 
 namespace obslam::internal {
 
@@ -20,6 +22,34 @@ namespace obslam::internal {
 // (the iterations spent count all the same); returns whether it converged.
 bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& options, const std::string& why,
                 RefineResult* r);
+
+// Solves r's problem on from its solution, to `options`' tolerances; the
+// reports add up. Returns whether it converged (r->solve says so as well);
+// when not, r->solve has a warning naming `why`.
+bool SolveOn(const RefineOptions& options, const std::string& why, RefineResult* r);
+
+// The cost decrease (chi-square / 2) below which a solve to `options`
+// tolerances stops, at cost `cost`: below negligible_cost_change and 1e-6 of
+// the cost (batch_smoother.cc's rule), or below function_tolerance of the
+// cost (Ceres' own). A solution whose Gauss-Newton step would lower the cost
+// by less (InformationAtSolution::GaussNewtonDecrease) needs no more solving.
+double ConvergedBelow(const SmootherOptions& options, double cost);
+
+// The information at r's solution, converged to `options`' tolerance: `at`
+// when it holds there (else computed there), when its Gauss-Newton step would
+// lower the cost by less than ConvergedBelow. Else that step is taken from
+// its factor (InformationAtSolution::TakeGaussNewtonStep), and when it did
+// not lower the cost, or its model error — the next step's forecast
+// (batch_smoother.cc) — is not below the tolerance either, solving goes on
+// from there (SolveOn); the information is computed again at the end.
+// Where a solve stopped on a forecast that did not hold, or the last round's
+// tolerance is looser than the final one, this finishes the work for one
+// factorization and no solve. Sets r->solve's termination when the
+// solution is settled without a solve; r->solve.converged is false when the
+// solve did not converge.
+StatusOr<std::unique_ptr<InformationAtSolution>> SettledInformation(const RefineOptions& options,
+                                                                    std::unique_ptr<InformationAtSolution> at,
+                                                                    RefineResult* r);
 
 // The pixel tracks the pixel noise does not explain at p's solution — a
 // frontend's mismatches: a track's chi-square, the sum of its whitened

@@ -25,6 +25,7 @@
 #include "obslam/solver/marginal_covariance.h"
 #include "obslam/solver/noise_consistency.h"
 #include "obslam/solver/refine.h"
+#include "refine_rounds.h"
 
 namespace obslam::internal {
 namespace {
@@ -75,6 +76,94 @@ TEST(InformationAtSolution, GaussNewtonDecreaseIsThatOfTheDenseNormalEquations) 
   const std::unique_ptr<InformationAtSolution> solved = At(p.get());
   ASSERT_TRUE(solved);
   EXPECT_LT(solved->GaussNewtonDecrease(), 1e-6) << "at the optimum";
+}
+
+// A solve that stops because its next step is forecast to lower the cost by
+// less than the tolerances (batch_smoother.cc: the last step's model error)
+// has its Gauss-Newton decrease below them too, on flights from four draws.
+TEST(InformationAtSolution, ASolveStoppedOnItsForecastHasNothingLeftToDo) {
+  int forecast_stops = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    for (double negligible : {1e-6, 0.1}) {
+      std::unique_ptr<SmootherProblem> p = Built(ShortFlight(seed));
+      SmootherOptions options;
+      options.progress = false;
+      options.negligible_cost_change = negligible;
+      options.forecast_cost_change = negligible;
+      const SolveReport solve = Solve(options, p.get());
+      ASSERT_TRUE(solve.converged) << solve.termination;
+      if (solve.termination.find("forecast") == std::string::npos) continue;
+      ++forecast_stops;
+      const std::unique_ptr<InformationAtSolution> at = At(p.get());
+      ASSERT_TRUE(at);
+      EXPECT_LT(at->GaussNewtonDecrease(), ConvergedBelow(options, at->cost()))
+          << "seed " << seed << ", negligible " << negligible;
+    }
+  }
+  EXPECT_GT(forecast_stops, 0) << "no solve stopped on its forecast: the test saw nothing";
+}
+
+// SettledInformation solves on from a solution its Gauss-Newton step would
+// still improve (one iteration), and not from one it would not.
+TEST(InformationAtSolution, SettledInformationSolvesOnOnlyWhereTheSolutionIsNotConverged) {
+  RefineOptions options;
+  options.smoother.progress = false;
+  options.smoother.biases = BiasMode::kRandomWalk;
+  RefineResult r;
+  r.problem = Built(ShortFlight(3));
+  SmootherOptions one_step = options.smoother;
+  one_step.max_iterations = 1;
+  r.solve = Solve(one_step, r.problem.get());
+  ASSERT_EQ(r.solve.iterations, 1);
+  ASSERT_GT(At(r.problem.get())->GaussNewtonDecrease(), 1.0) << "one step from the start leaves work";
+
+  StatusOr<std::unique_ptr<InformationAtSolution>> settled = SettledInformation(options, nullptr, &r);
+  ASSERT_TRUE(settled.ok()) << settled.status().message();
+  EXPECT_TRUE(r.solve.converged) << r.solve.termination;
+  EXPECT_GT(r.solve.iterations, 1);
+  const InformationAtSolution& at = *settled.value();
+  EXPECT_TRUE(at.IsAt(*r.problem));
+  EXPECT_LT(at.GaussNewtonDecrease(), ConvergedBelow(options.smoother, at.cost()));
+
+  const int iterations = r.solve.iterations;
+  const InformationAtSolution* given = settled.value().get();
+  StatusOr<std::unique_ptr<InformationAtSolution>> again = SettledInformation(options, std::move(settled).value(), &r);
+  ASSERT_TRUE(again.ok()) << again.status().message();
+  EXPECT_EQ(r.solve.iterations, iterations) << "a converged solution is not solved again";
+  EXPECT_EQ(again.value().get(), given) << "the information given is kept";
+  EXPECT_EQ(r.solve.termination.rfind("CONVERGENCE: the Gauss-Newton step from the solution lowers", 0), 0u)
+      << r.solve.termination;
+}
+
+// The step taken from the factor lowers the cost by what it predicts, near
+// a solution (one iteration from the filter's start), and the next step's
+// decrease is far smaller; Restore puts back every value bit for bit.
+TEST(InformationAtSolution, TheGaussNewtonStepLowersTheCostAsPredictedAndRestoreUndoesIt) {
+  std::unique_ptr<SmootherProblem> p = Built(ShortFlight(5));
+  SmootherOptions one_step;
+  one_step.progress = false;
+  one_step.max_iterations = 1;
+  Solve(one_step, p.get());
+  const std::unique_ptr<InformationAtSolution> at = At(p.get());
+  ASSERT_TRUE(at);
+  const double predicted = at->GaussNewtonDecrease();
+  ASSERT_GT(predicted, 1e-3) << "one iteration leaves a step to take";
+
+  std::unique_ptr<SmootherProblem> other = Built(ShortFlight(5));
+  EXPECT_FALSE(at->TakeGaussNewtonStep(other.get()).ok()) << "only for its own problem";
+  StatusOr<double> cost = at->TakeGaussNewtonStep(p.get());
+  ASSERT_TRUE(cost.ok()) << cost.status().message();
+  EXPECT_FALSE(at->IsAt(*p));
+  double evaluated = 0.0;
+  p->problem().Evaluate(ceres::Problem::EvaluateOptions(), &evaluated, nullptr, nullptr, nullptr);
+  EXPECT_NEAR(cost.value(), evaluated, 1e-9 * evaluated) << "the cost of the problem as posed, moved by the step";
+  EXPECT_NEAR(at->cost() - cost.value(), predicted, 0.05 * predicted);
+  const std::unique_ptr<InformationAtSolution> next = At(p.get());
+  ASSERT_TRUE(next);
+  EXPECT_LT(next->GaussNewtonDecrease(), 1e-2 * predicted);
+
+  at->Restore(p.get());
+  EXPECT_TRUE(at->IsAt(*p));
 }
 
 // FitNoise's redundancies, m_g - tr(J_g A^{-1} J_g^T) per noise group g,

@@ -93,6 +93,12 @@ struct SmootherOptions {
   // Converged also once a successful step lowers the cost (chi-square / 2)
   // by less than this and by less than 1e-6 of it (batch_smoother.cc).
   double negligible_cost_change = 1e-6;
+  // Converged also once the next step is forecast to lower it by less than
+  // this and 1e-6 of it: the last step's model error (batch_smoother.cc).
+  // It saves the step that only confirms convergence; refine raises it to
+  // its rounds' tolerance only where the Gauss-Newton step at the solution is
+  // checked next, at that tolerance.
+  double forecast_cost_change = 1e-6;
   // Ceres' per-iteration line on stderr.
   bool progress = true;
   // Applied when the initial estimate is poor; the growing windows start at
