@@ -44,6 +44,7 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/ObslamSuiteSparse.cmake)
+include(cmake/ObslamBlas.cmake)
 include(cmake/ObslamTargets.cmake)
 
 if(OBSLAM_BUILD_TESTS)

@@ -35,13 +35,20 @@ constexpr double kWellInitializedMeanCost = 12.5;
 // problems, whose cost goes to zero, are left to the relative tolerances.
 //
 // Also once the next step is forecast to lower it by less than
-// SmootherOptions::forecast_cost_change and 1e-6 of it: a successful step's
-// model error, |actual - predicted decrease| with the predicted decrease that
-// of the Gauss-Newton model Ceres' step minimised, is what the linearisation
-// missed, and the next step recovers about that much (EuRoC V1_02, refine's
-// solves: forecasts 5.3e3, 1.6e-2 and 9.5e-4 where the next steps lowered the
-// cost by 5.2e3, 8.1e-3 and 2.3e-5). That saves the step, one
-// factorization, that only confirmed convergence.
+// SmootherOptions::forecast_cost_change and 1e-6 of it: a successful
+// undamped step's model error, |actual - predicted decrease| with the
+// predicted decrease that of the Gauss-Newton model Ceres' step minimised,
+// is what the linearisation missed, and the next step recovers about that
+// much (EuRoC V1_02, refine's solves: forecasts 5.3e3, 1.6e-2 and 9.5e-4
+// where the next steps lowered the cost by 5.2e3, 8.1e-3 and 2.3e-5). That
+// saves the step, one factorization, that only confirmed convergence. To
+// second order, with S = sum_i r_i d2r_i the curvature Gauss-Newton leaves
+// out, the model error is delta^T S delta / 2 and the next decrease
+// (S delta)^T A^{-1} (S delta) / 2: they can differ (an indefinite S cancels
+// in the first), so it is a forecast, for solves whose Gauss-Newton decrease
+// is checked next. A damped step (radius below
+// kUndampedRadius: after rejected steps) can leave most of its decrease with
+// a model error near 0, so only undamped ones forecast.
 // Also prints Ceres' per-iteration line when asked.
 class IterationControl final : public ceres::IterationCallback {
  public:
@@ -59,7 +66,8 @@ class IterationControl final : public ceres::IterationCallback {
     if (s.iteration == 0 || !s.step_is_successful) return ceres::SOLVER_CONTINUE;
     const double relative = 1e-6 * s.cost;
     if (s.cost_change < negligible_cost_change_ && s.cost_change < relative) return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
-    const bool forecast = s.relative_decrease > 0.0 && std::isfinite(s.relative_decrease);
+    const bool forecast = s.relative_decrease > 0.0 && std::isfinite(s.relative_decrease) &&
+                          s.trust_region_radius >= kUndampedRadius;
     const double model_error = forecast ? std::abs(s.cost_change / s.relative_decrease - s.cost_change) : kInf;
     if (model_error < forecast_cost_change_ && model_error < relative) {
       stopped_on_forecast_ = true;
@@ -72,6 +80,9 @@ class IterationControl final : public ceres::IterationCallback {
 
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
+  // The radius after a successful step, at most 3 times the one it was taken
+  // with: steps from 1e20 (CeresOptions) on, Gauss-Newton's to rounding.
+  static constexpr double kUndampedRadius = 3e19;
   bool progress_;
   double negligible_cost_change_;
   double forecast_cost_change_;
@@ -242,10 +253,11 @@ SolveReport Solve(const SmootherOptions& options, SmootherProblem* p) {
                 summary.termination_type == ceres::USER_SUCCESS;
   if (summary.termination_type == ceres::USER_SUCCESS) {  // IterationControl stopped it
     char reason[160];
-    std::snprintf(reason, sizeof(reason), "CONVERGENCE: the %s the cost (chi-square / 2) by less than %g",
+    std::snprintf(reason, sizeof(reason),
+                  "CONVERGENCE: the %s the cost (chi-square / 2) by less than %g and 1e-6 of it",
                   control.stopped_on_forecast() ? "next step, forecast from the last one's model error, lowers"
                                                 : "last step lowered",
-                  options.negligible_cost_change);
+                  control.stopped_on_forecast() ? options.forecast_cost_change : options.negligible_cost_change);
     r.termination = reason;
   } else {
     r.termination = ceres::TerminationTypeToString(summary.termination_type) + std::string(": ") + summary.message;

@@ -99,7 +99,7 @@ double InformationAtSolution::GaussNewtonDecrease() const {
 }
 
 StatusOr<double> InformationAtSolution::TakeGaussNewtonStep(SmootherProblem* problem) {
-  if (problem != problem_) return Status::Error("the Gauss-Newton step is for the problem it was computed for");
+  if (!IsAt(*problem)) return Status::Error("the information does not hold at this problem's values");
   if (shift_ > 0.0) return Status::Error("the information factored only with a shift: no Gauss-Newton step");
   const Eigen::VectorXd delta = -S_->Solve(Gradient()).col(0);
   ceres::Problem& solved = form_->problem;
@@ -130,16 +130,21 @@ StatusOr<double> InformationAtSolution::TakeGaussNewtonStep(SmootherProblem* pro
   return cost;
 }
 
-void InformationAtSolution::Restore(SmootherProblem* problem) const {
+bool InformationAtSolution::Restore(SmootherProblem* problem) {
+  if (problem != problem_ || problem->problem().NumParameterBlocks() != parameter_blocks_) return false;
   std::vector<double*> blocks;
   problem->problem().GetParameterBlocks(&blocks);
-  std::size_t i = 0;
+  std::size_t size = 0;
+  for (double* b : blocks) size += static_cast<std::size_t>(problem->problem().ParameterBlockSize(b));
+  if (size != values_.size()) return false;
+  const double* value = values_.data();
   for (double* b : blocks) {
-    const int size = problem->problem().ParameterBlockSize(b);
-    std::copy(values_.begin() + static_cast<std::ptrdiff_t>(i), values_.begin() + static_cast<std::ptrdiff_t>(i + size), b);
-    i += static_cast<std::size_t>(size);
+    const int n = problem->problem().ParameterBlockSize(b);
+    std::copy(value, value + n, b);
+    value += n;
   }
   std::fill(form_->gauge, form_->gauge + form_->gauge_spec.size, 0.0);
+  return true;
 }
 
 bool InformationAtSolution::IsAt(const SmootherProblem& p) const {

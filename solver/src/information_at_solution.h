@@ -4,11 +4,11 @@
 // The smoother's information A = J^T J at one point, in the solve form
 // (solve_form.h), factored once for everything that needs A^{-1} there: the
 // marginal covariances (marginal_covariance.h), the noise variance factors
-// (noise_consistency.h) and refine's test whether its last solve has anything
-// left to do (the Gauss-Newton decrease, which needs the factor only; the
-// selected inverse is computed on first use), and the step when it has. refine computes it at the last
-// noise round's solution, or, without noise rounds, just before that test,
-// and uses it for all three while the parameters stay where it was computed.
+// (noise_consistency.h) and refine's test whether a solve has left anything
+// to do (the Gauss-Newton decrease, which needs the factor only; the
+// selected inverse is computed on first use), and that step when it has.
+// refine computes it at each noise round's solution and at the final one,
+// and uses it while the parameters stay where it was computed.
 //
 // Columns: the free parameter blocks of the solve form in the order states,
 // biases, gauge block, landmarks (Layout). Rows: the residual blocks kind
@@ -83,12 +83,14 @@ class InformationAtSolution {
   // of the solve form moved by its part of delta through its manifold, then
   // the solution written to `problem` (solve_form.h: ApplyGauge). Returns
   // the cost there (as cost()); this information then no longer holds there
-  // (IsAt is false). Fails, with `problem` as it was, when `problem` is not
-  // the one this was computed for, with a shift (no Gauss-Newton step), or
-  // when the cost at the step cannot be evaluated.
+  // (IsAt is false). Fails, with `problem` as it was, when this does not
+  // hold at `problem` (IsAt), with a shift (no Gauss-Newton step), or when
+  // the cost at the step cannot be evaluated.
   StatusOr<double> TakeGaussNewtonStep(SmootherProblem* problem);
-  // Writes the parameter values this was computed at back to `problem`.
-  void Restore(SmootherProblem* problem) const;
+  // Writes the parameter values this was computed at back to `problem` (and
+  // g = 0 to the solve form's gauge block); false, writing nothing, when
+  // `problem` is not the one it was computed for or its blocks changed.
+  bool Restore(SmootherProblem* problem);
   // The time Compute took: evaluation and factorization (the selected
   // inverse is timed by its first user).
   double seconds() const { return seconds_; }

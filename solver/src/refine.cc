@@ -124,7 +124,10 @@ bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& opt
 }
 
 bool SolveOn(const RefineOptions& options, const std::string& why, RefineResult* r) {
-  r->solve = AfterFirst(r->solve, Solve(options.smoother, r->problem.get()));
+  SmootherOptions on = options.smoother;
+  on.initialization = SmootherInitialization::kNone;
+  on.forecast_cost_change = 0.0;  // no check follows
+  r->solve = AfterFirst(r->solve, Solve(on, r->problem.get()));
   if (!r->solve.converged) {
     r->solve.warnings.push_back("solving on " + why + " did not converge (" + r->solve.termination + ")");
   }
@@ -145,6 +148,7 @@ StatusOr<std::unique_ptr<InformationAtSolution>> SettledInformation(const Refine
     if (!info.ok()) return info;
     at = std::move(info).value();
   }
+  if (at->shift() > 0.0) return at;  // no Gauss-Newton decrease to judge by
   const double decrease = at->GaussNewtonDecrease();
   const double tolerance = ConvergedBelow(options.smoother, at->cost());
   char reason[240];
@@ -154,6 +158,7 @@ StatusOr<std::unique_ptr<InformationAtSolution>> SettledInformation(const Refine
                   "below the tolerance %g",
                   decrease, tolerance);
     r->solve.termination = reason;
+    r->solve.converged = true;
     return at;
   }
   bool settled = false;
@@ -170,6 +175,7 @@ StatusOr<std::unique_ptr<InformationAtSolution>> SettledInformation(const Refine
                       "(chi-square / 2) by %.3g; the next is forecast to lower it by %.2g, below the tolerance %g",
                       lowered, forecast, tolerance);
         r->solve.termination = reason;
+        r->solve.converged = true;
       }
     } else {
       at->Restore(r->problem.get());
@@ -410,19 +416,21 @@ Status SettlePixelTracks(const Dataset& dataset, const RefineOptions& options, i
 }
 
 
-// The final solve, from the last round's solution, to options' tolerances:
-// with `at` (the information wanted at the solution), internal::
-// SettledInformation's, which leaves `at` at the final solution; else
-// Ceres'.
+// The final solve, from the last round's solution, to options' tolerances.
+// With `at` (the information wanted at the solution): internal::
+// SettledInformation, which leaves `at` at the final solution (null when it
+// fails: AtSolution then computes it again and reports why). Without it, or
+// with a shifted factor (no Gauss-Newton decrease to judge by): Ceres'.
 void Polish(const RefineOptions& options, std::unique_ptr<internal::InformationAtSolution>* at, RefineResult* r) {
   if (!r->solve.converged || options.smoother.negligible_cost_change >= kRoundCostChange) return;
-  if (!*at) {
+  if (!*at || (*at)->shift() > 0.0) {
+    at->reset();  // not at the new solution; the solve needs its memory
     internal::SolveOn(options, "to the final tolerances", r);
     return;
   }
   StatusOr<std::unique_ptr<internal::InformationAtSolution>> settled =
       internal::SettledInformation(options, std::move(*at), r);
-  if (settled.ok()) *at = std::move(settled).value();  // else AtSolution computes it again and reports why
+  if (settled.ok()) *at = std::move(settled).value();
   if (options.smoother.progress && r->solve.termination.rfind("CONVERGENCE: the Gauss-Newton", 0) == 0) {
     std::fprintf(stderr, "refine: %s\n", r->solve.termination.c_str());
   }
@@ -489,8 +497,9 @@ StatusOr<RefineResult> Refine(const Dataset& dataset, const RefineOptions& optio
   internal::NoiseEstimation noise;
   std::set<int> rejected;  // the noise rounds' clear outliers
   const bool judge_in_rounds = options.reject_outlier_tracks && Pixels(dataset);
-  // The noise rounds check each solution's Gauss-Newton step at their own
-  // tolerance (SettledInformation), so their solves may stop on the forecast.
+  // The noise rounds check each solution's Gauss-Newton decrease at their
+  // own tolerance (SettledInformation), so their solves may stop on the
+  // forecast.
   RefineOptions noise_rounds = rounds;
   noise_rounds.smoother.forecast_cost_change = rounds.smoother.negligible_cost_change;
   if (estimate_noise) {

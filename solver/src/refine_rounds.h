@@ -23,9 +23,11 @@ namespace obslam::internal {
 bool SolveAgain(std::unique_ptr<SmootherProblem> again, const RefineOptions& options, const std::string& why,
                 RefineResult* r);
 
-// Solves r's problem on from its solution, to `options`' tolerances; the
-// reports add up. Returns whether it converged (r->solve says so as well);
-// when not, r->solve has a warning naming `why`.
+// Solves r's problem on from its solution, to `options`' tolerances, with
+// neither an initialisation nor a stop on the forecast; the reports add up.
+// Returns whether it converged (r->solve says so as well); when not, the
+// problem is where the solve left it and r->solve has a warning naming
+// `why`.
 bool SolveOn(const RefineOptions& options, const std::string& why, RefineResult* r);
 
 // The cost decrease (chi-square / 2) below which a solve to `options`
@@ -37,16 +39,17 @@ double ConvergedBelow(const SmootherOptions& options, double cost);
 
 // The information at r's solution, converged to `options`' tolerance: `at`
 // when it holds there (else computed there), when its Gauss-Newton step would
-// lower the cost by less than ConvergedBelow. Else that step is taken from
+// lower the cost by less than ConvergedBelow, or when it factored only with a
+// shift (no decrease to judge by: the solution is taken as it is). Else that step is taken from
 // its factor (InformationAtSolution::TakeGaussNewtonStep), and when it did
 // not lower the cost, or its model error — the next step's forecast
 // (batch_smoother.cc) — is not below the tolerance either, solving goes on
 // from there (SolveOn); the information is computed again at the end.
 // Where a solve stopped on a forecast that did not hold, or the last round's
 // tolerance is looser than the final one, this finishes the work for one
-// factorization and no solve. Sets r->solve's termination when the
-// solution is settled without a solve; r->solve.converged is false when the
-// solve did not converge.
+// factorization and no solve. Sets r->solve's termination, and converged,
+// when the solution is settled without a solve; r->solve.converged is false
+// when the solve did not converge.
 StatusOr<std::unique_ptr<InformationAtSolution>> SettledInformation(const RefineOptions& options,
                                                                     std::unique_ptr<InformationAtSolution> at,
                                                                     RefineResult* r);

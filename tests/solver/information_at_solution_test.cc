@@ -103,36 +103,54 @@ TEST(InformationAtSolution, ASolveStoppedOnItsForecastHasNothingLeftToDo) {
   EXPECT_GT(forecast_stops, 0) << "no solve stopped on its forecast: the test saw nothing";
 }
 
-// SettledInformation solves on from a solution its Gauss-Newton step would
-// still improve (one iteration), and not from one it would not.
-TEST(InformationAtSolution, SettledInformationSolvesOnOnlyWhereTheSolutionIsNotConverged) {
+// SettledInformation leaves every start a few iterations short of the
+// optimum with a Gauss-Newton decrease below the tolerance, by the step from
+// the factor alone where that step's model error forecasts the next below it
+// and by a solve on otherwise (both seen); from a converged solution it does
+// nothing and keeps the information given.
+TEST(InformationAtSolution, SettledInformationFinishesBySteppingFromTheFactorOrSolvingOn) {
   RefineOptions options;
   options.smoother.progress = false;
   options.smoother.biases = BiasMode::kRandomWalk;
-  RefineResult r;
-  r.problem = Built(ShortFlight(3));
-  SmootherOptions one_step = options.smoother;
-  one_step.max_iterations = 1;
-  r.solve = Solve(one_step, r.problem.get());
-  ASSERT_EQ(r.solve.iterations, 1);
-  ASSERT_GT(At(r.problem.get())->GaussNewtonDecrease(), 1.0) << "one step from the start leaves work";
+  int by_step = 0, by_solve = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    for (int iterations : {1, 2, 3}) {
+      RefineResult r;
+      r.problem = Built(ShortFlight(seed));
+      SmootherOptions short_of = options.smoother;
+      short_of.max_iterations = iterations;
+      r.solve = Solve(short_of, r.problem.get());
+      const std::unique_ptr<InformationAtSolution> before = At(r.problem.get());
+      ASSERT_TRUE(before);
+      if (!(before->GaussNewtonDecrease() >= ConvergedBelow(options.smoother, before->cost()))) continue;
+      const int spent = r.solve.iterations;
 
-  StatusOr<std::unique_ptr<InformationAtSolution>> settled = SettledInformation(options, nullptr, &r);
-  ASSERT_TRUE(settled.ok()) << settled.status().message();
-  EXPECT_TRUE(r.solve.converged) << r.solve.termination;
-  EXPECT_GT(r.solve.iterations, 1);
-  const InformationAtSolution& at = *settled.value();
-  EXPECT_TRUE(at.IsAt(*r.problem));
-  EXPECT_LT(at.GaussNewtonDecrease(), ConvergedBelow(options.smoother, at.cost()));
+      StatusOr<std::unique_ptr<InformationAtSolution>> settled = SettledInformation(options, nullptr, &r);
+      ASSERT_TRUE(settled.ok()) << settled.status().message();
+      EXPECT_TRUE(r.solve.converged) << r.solve.termination;
+      const InformationAtSolution& at = *settled.value();
+      EXPECT_TRUE(at.IsAt(*r.problem));
+      EXPECT_LT(at.GaussNewtonDecrease(), ConvergedBelow(options.smoother, at.cost()))
+          << "seed " << seed << ", " << iterations << " iterations";
+      if (r.solve.termination.find("taken from its factor") != std::string::npos) {
+        EXPECT_EQ(r.solve.iterations, spent + 1);
+        ++by_step;
+      } else {
+        EXPECT_GT(r.solve.iterations, spent + 1) << r.solve.termination;
+        ++by_solve;
+      }
 
-  const int iterations = r.solve.iterations;
-  const InformationAtSolution* given = settled.value().get();
-  StatusOr<std::unique_ptr<InformationAtSolution>> again = SettledInformation(options, std::move(settled).value(), &r);
-  ASSERT_TRUE(again.ok()) << again.status().message();
-  EXPECT_EQ(r.solve.iterations, iterations) << "a converged solution is not solved again";
-  EXPECT_EQ(again.value().get(), given) << "the information given is kept";
-  EXPECT_EQ(r.solve.termination.rfind("CONVERGENCE: the Gauss-Newton step from the solution lowers", 0), 0u)
-      << r.solve.termination;
+      const int done = r.solve.iterations;
+      const InformationAtSolution* given = settled.value().get();
+      StatusOr<std::unique_ptr<InformationAtSolution>> again =
+          SettledInformation(options, std::move(settled).value(), &r);
+      ASSERT_TRUE(again.ok()) << again.status().message();
+      EXPECT_EQ(r.solve.iterations, done) << "a converged solution is not solved again";
+      EXPECT_EQ(again.value().get(), given) << "the information given is kept";
+    }
+  }
+  EXPECT_GT(by_step, 0) << "no start was finished by the factor's step";
+  EXPECT_GT(by_solve, 0) << "no start needed a solve on";
 }
 
 // The step taken from the factor lowers the cost by what it predicts, near
@@ -162,7 +180,9 @@ TEST(InformationAtSolution, TheGaussNewtonStepLowersTheCostAsPredictedAndRestore
   ASSERT_TRUE(next);
   EXPECT_LT(next->GaussNewtonDecrease(), 1e-2 * predicted);
 
-  at->Restore(p.get());
+  EXPECT_FALSE(at->TakeGaussNewtonStep(p.get()).ok()) << "no second step from a stale factor";
+  EXPECT_FALSE(at->Restore(other.get()));
+  ASSERT_TRUE(at->Restore(p.get()));
   EXPECT_TRUE(at->IsAt(*p));
 }
 

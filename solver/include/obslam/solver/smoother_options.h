@@ -94,11 +94,12 @@ struct SmootherOptions {
   // by less than this and by less than 1e-6 of it (batch_smoother.cc).
   double negligible_cost_change = 1e-6;
   // Converged also once the next step is forecast to lower it by less than
-  // this and 1e-6 of it: the last step's model error (batch_smoother.cc).
-  // It saves the step that only confirms convergence; refine raises it to
-  // its rounds' tolerance only where the Gauss-Newton step at the solution is
-  // checked next, at that tolerance.
-  double forecast_cost_change = 1e-6;
+  // this and 1e-6 of it: the last undamped step's model error
+  // (batch_smoother.cc). A forecast, not a bound: it saves the step that
+  // only confirms convergence where the Gauss-Newton decrease at the
+  // solution is checked next, as refine's noise rounds do at their
+  // tolerance. 0: off.
+  double forecast_cost_change = 0.0;
   // Ceres' per-iteration line on stderr.
   bool progress = true;
   // Applied when the initial estimate is poor; the growing windows start at
