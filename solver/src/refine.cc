@@ -159,6 +159,7 @@ StatusOr<std::unique_ptr<InformationAtSolution>> SettledInformation(const Refine
                   decrease, tolerance);
     r->solve.termination = reason;
     r->solve.converged = true;
+    if (options.smoother.progress) std::fprintf(stderr, "refine: %s\n", reason);
     return at;
   }
   bool settled = false;
@@ -176,6 +177,7 @@ StatusOr<std::unique_ptr<InformationAtSolution>> SettledInformation(const Refine
                       lowered, forecast, tolerance);
         r->solve.termination = reason;
         r->solve.converged = true;
+        if (options.smoother.progress) std::fprintf(stderr, "refine: %s\n", reason);
       }
     } else {
       at->Restore(r->problem.get());
@@ -431,9 +433,6 @@ void Polish(const RefineOptions& options, std::unique_ptr<internal::InformationA
   StatusOr<std::unique_ptr<internal::InformationAtSolution>> settled =
       internal::SettledInformation(options, std::move(*at), r);
   if (settled.ok()) *at = std::move(settled).value();
-  if (options.smoother.progress && r->solve.termination.rfind("CONVERGENCE: the Gauss-Newton", 0) == 0) {
-    std::fprintf(stderr, "refine: %s\n", r->solve.termination.c_str());
-  }
 }
 
 // The covariances (options.covariance) and the noise check at r's solution,

@@ -48,7 +48,8 @@ double ConvergedBelow(const SmootherOptions& options, double cost);
 // Where a solve stopped on a forecast that did not hold, or the last round's
 // tolerance is looser than the final one, this finishes the work for one
 // factorization and no solve. Sets r->solve's termination, and converged,
-// when the solution is settled without a solve; r->solve.converged is false
+// when the solution is settled without a solve, and says so on stderr with
+// progress; r->solve.converged is false
 // when the solve did not converge.
 StatusOr<std::unique_ptr<InformationAtSolution>> SettledInformation(const RefineOptions& options,
                                                                     std::unique_ptr<InformationAtSolution> at,
