@@ -44,7 +44,6 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/ObslamSuiteSparse.cmake)
-include(cmake/ObslamBlas.cmake)
 include(cmake/ObslamTargets.cmake)
 
 if(OBSLAM_BUILD_TESTS)

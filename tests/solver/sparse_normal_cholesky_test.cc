@@ -1,9 +1,6 @@
 // SparseNormalCholesky: the factor of the column-scaled normal matrix
 // (J D)^T (J D) + beta I against the dense normal equations, and the shift
-// that makes an information matrix singular in double precision factorable;
-// and the BLAS CHOLMOD's dense kernels run on.
-
-#include <dlfcn.h>
+// that makes an information matrix singular in double precision factorable.
 
 #include <random>
 
@@ -19,23 +16,6 @@ namespace obslam {
 namespace {
 
 using testing::ToCrs;
-
-// CHOLMOD's supernodes call dgemm_, dsyrk_ and dtrsm_, which bind to the
-// first library of the executable that defines them: the system BLAS
-// (libblas.so.3, as update-alternatives selects it), linked ahead of the
-// ATLAS libf77blas that Debian's Ceres brings (cmake/ObslamSuiteSparse.cmake).
-TEST(SparseNormalCholesky, CholmodsDenseKernelsAreTheSystemBlas) {
-  void* blas = dlopen("libblas.so.3", RTLD_LAZY | RTLD_NOLOAD);
-  ASSERT_NE(blas, nullptr) << "libblas.so.3 is not loaded";
-  for (const char* kernel : {"dgemm_", "dsyrk_", "dtrsm_"}) {
-    void* bound = dlsym(RTLD_DEFAULT, kernel);
-    ASSERT_NE(bound, nullptr) << kernel;
-    Dl_info from{};
-    ASSERT_NE(dladdr(bound, &from), 0) << kernel;
-    EXPECT_EQ(bound, dlsym(blas, kernel)) << kernel << " binds to " << from.dli_fname << ", not libblas.so.3";
-  }
-  dlclose(blas);
-}
 
 TEST(SparseNormalCholesky, SolvesTheColumnScaledNormalEquations) {
   std::mt19937 rng(11);
